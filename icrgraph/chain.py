@@ -1,0 +1,249 @@
+"""The kinematic chain of a mechanism: rigid bodies joined by one-freedom pairs.
+
+This is the form every computation works on. A multiple joint of k links becomes k - 1
+pairs at one point. With actuators *free*, an actuated-length link becomes two bodies joined
+by a slide along the line of its two pins; with actuators *locked*, it is one rigid body and
+an actuated joint welds its two links into one body.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import IcrGraphError
+from .model import Mechanism
+
+__all__ = ["Chain", "Pair", "kinematic_chain"]
+
+Actuators = Literal["free", "locked"]
+
+
+@dataclass(frozen=True)
+class Pair:
+    """A one-freedom joint between two bodies.
+
+    ``point`` is the index (in the mechanism's joints) of the pin of an R pair. The slide of a
+    P pair is the axis of joint ``axis_joint``, or the line through the pins ``axis_pins``
+    (the slide of an actuated-length link).
+    """
+
+    kind: Literal["R", "P"]
+    bodies: tuple[int, int]
+    source: str
+    point: int | None = None
+    axis_joint: int | None = None
+    axis_pins: tuple[int, int] | None = None
+
+
+@dataclass(frozen=True)
+class Chain:
+    """Bodies and pairs of a mechanism, with actuators free or locked and some links removed.
+
+    ``bodies[0]`` is the ground. ``members[b]`` lists the mechanism links in body ``b``.
+    """
+
+    mechanism: Mechanism
+    bodies: tuple[str, ...]
+    members: tuple[tuple[str, ...], ...]
+    pairs: tuple[Pair, ...]
+    actuators: Actuators
+    removed: tuple[str, ...] = ()
+
+    @property
+    def grubler(self) -> int:
+        """Mobility by the extended Chebyshev–Kutzbach–Grübler formula (paper, eq. 1).
+
+        M = F - 3 (J - L + 1): every pair has one freedom, so F = J.
+        """
+        joints, links = len(self.pairs), len(self.bodies)
+        return joints - 3 * (joints - links + 1)
+
+    @cached_property
+    def body_index(self) -> dict[str, int]:
+        return {name: i for i, name in enumerate(self.bodies)}
+
+    def body_of(self, link: str | int) -> int:
+        """The body named ``link``, or the body holding that link (for a split actuated
+        link, its first end)."""
+        name = str(link)
+        if name in self.body_index:
+            return self.body_index[name]
+        for index, members in enumerate(self.members):
+            if name in members:
+                return index
+        raise KeyError(f"link {name!r} is not in this chain (removed: {list(self.removed)})")
+
+    @cached_property
+    def body_pairs(self) -> tuple[tuple[int, int], ...]:
+        """Every unordered pair of bodies, ``(i, j)`` with ``i < j``, in a fixed order."""
+        n = len(self.bodies)
+        return tuple((i, j) for i in range(n) for j in range(i + 1, n))
+
+    @cached_property
+    def pair_position(self) -> dict[tuple[int, int], int]:
+        return {pair: k for k, pair in enumerate(self.body_pairs)}
+
+    def position(self, a: int, b: int) -> int:
+        """Index of the body pair ``{a, b}`` in :attr:`body_pairs`."""
+        return self.pair_position[(a, b) if a < b else (b, a)]
+
+    def describe(self) -> str:
+        what = f"{self.mechanism.name}"
+        if self.removed:
+            what += f" without {', '.join(self.removed)}"
+        return f"{what} (actuators {self.actuators})"
+
+    # -- velocity constraints ---------------------------------------------------------------
+    def constraint_matrix(
+        self, points: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.float64]:
+        """Velocity constraints ``A t = 0`` on the body twists, batch axis first.
+
+        ``points`` and ``axes`` have shape ``(N, joints, 2)``; the result has shape
+        ``(N, 2 * pairs, 3 * (bodies - 1))``. A body's twist is ``(omega, vx, vy)``, the
+        velocity of the body point at the origin; the ground's twist is zero.
+        """
+        batch = points.shape[0]
+        rows = np.zeros((batch, 2 * len(self.pairs), 3 * len(self.bodies)))
+        for k, pair in enumerate(self.pairs):
+            a, b = pair.bodies
+            if pair.kind == "R":
+                x, y = points[:, pair.point, 0], points[:, pair.point, 1]
+                # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
+                for body, sign in ((b, 1.0), (a, -1.0)):
+                    rows[:, 2 * k, 3 * body] = -sign * y
+                    rows[:, 2 * k, 3 * body + 1] = sign
+                    rows[:, 2 * k + 1, 3 * body] = sign * x
+                    rows[:, 2 * k + 1, 3 * body + 2] = sign
+            else:
+                direction, anchor = self.slide(pair, points, axes)
+                nx_, ny_ = -direction[:, 1], direction[:, 0]
+                x, y = anchor[:, 0], anchor[:, 1]
+                for body, sign in ((b, 1.0), (a, -1.0)):
+                    rows[:, 2 * k, 3 * body] = sign
+                    rows[:, 2 * k + 1, 3 * body] = sign * (nx_ * -y + ny_ * x)
+                    rows[:, 2 * k + 1, 3 * body + 1] = sign * nx_
+                    rows[:, 2 * k + 1, 3 * body + 2] = sign * ny_
+        return rows[:, :, 3:]
+
+    def slide(
+        self, pair: Pair, points: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Unit direction and a point of the slide of a P pair, each ``(N, 2)``."""
+        if pair.axis_pins is not None:
+            start, end = pair.axis_pins
+            vector = points[:, end] - points[:, start]
+            anchor = points[:, start]
+        else:
+            vector = axes[:, pair.axis_joint]
+            anchor = points[:, pair.axis_joint]
+        norm = np.linalg.norm(vector, axis=-1, keepdims=True)
+        return vector / np.where(norm > 0, norm, 1.0), anchor
+
+
+def kinematic_chain(
+    mechanism: Mechanism,
+    *,
+    actuators: Actuators = "locked",
+    without: Iterable[str | int] = (),
+) -> Chain:
+    """The chain of ``mechanism`` with its actuators free or locked and links ``without``.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.load("baron2018-rpr")
+    >>> kinematic_chain(robot, actuators="free").grubler
+    4
+    >>> kinematic_chain(robot, actuators="locked").grubler
+    0
+    >>> kinematic_chain(robot, without=[4]).grubler
+    1
+    """
+    removed = tuple(dict.fromkeys(str(name) for name in without))
+    for name in removed:
+        mechanism.link(name)  # raises a KeyError naming the links
+        if name in (mechanism.ground, mechanism.platform):
+            role = "ground" if name == mechanism.ground else "platform"
+            raise IcrGraphError(f"link {name!r} is the {role}; it cannot be removed")
+    active = [link.name for link in mechanism.links if link.name not in removed]
+    is_active = set(active)
+
+    # Welds: a locked actuated joint makes its two links one body.
+    parent = {name: name for name in active}
+
+    def root(name: str) -> str:
+        while parent[name] != name:
+            parent[name] = parent[parent[name]]
+            name = parent[name]
+        return name
+
+    if actuators == "locked":
+        for joint in mechanism.joints:
+            if joint.actuated and all(m in is_active for m in joint.links):
+                a, b = (root(m) for m in joint.links)
+                if a != b:
+                    parent[b] = a
+    split = {
+        link.name
+        for link in mechanism.links
+        if actuators == "free" and link.actuated == "length" and link.name in is_active
+    }
+
+    groups: dict[str, list[str]] = {}
+    for name in active:
+        groups.setdefault(root(name), []).append(name)
+    ordered = sorted(groups.values(), key=lambda g: (mechanism.ground not in g, active.index(g[0])))
+
+    bodies: list[str] = []
+    members: list[tuple[str, ...]] = []
+    body_at: dict[tuple[str, str | None], int] = {}  # (link, joint) -> body; joint for split ends
+    for group in ordered:
+        if group[0] in split:
+            for pin in mechanism.pins_of(group[0]):
+                body_at[(group[0], pin.name)] = len(bodies)
+                bodies.append(f"{group[0]}@{pin.name}")
+                members.append((group[0],))
+            continue
+        name = mechanism.ground if mechanism.ground in group else "+".join(group)
+        for link in group:
+            body_at[(link, None)] = len(bodies)
+        bodies.append(name)
+        members.append(tuple(group))
+
+    def body(link: str, joint: str) -> int:
+        return body_at[(link, joint)] if link in split else body_at[(link, None)]
+
+    pairs: list[Pair] = []
+    for index, joint in enumerate(mechanism.joints):
+        touched = list(dict.fromkeys(body(m, joint.name) for m in joint.links if m in is_active))
+        for other in touched[1:]:
+            if joint.type == "R":
+                pairs.append(Pair("R", (touched[0], other), joint.name, point=index))
+            else:
+                pairs.append(Pair("P", (touched[0], other), joint.name, axis_joint=index))
+    for name in sorted(split, key=active.index):
+        ends = mechanism.pins_of(name)
+        first, second = (mechanism.joint_index(pin.name) for pin in ends)
+        pairs.append(
+            Pair(
+                "P",
+                (body(name, ends[0].name), body(name, ends[1].name)),
+                name,
+                axis_pins=(first, second),
+            )
+        )
+    return Chain(
+        mechanism=mechanism,
+        bodies=tuple(bodies),
+        members=tuple(members),
+        pairs=tuple(pairs),
+        actuators=actuators,
+        removed=removed,
+    )

@@ -1,0 +1,477 @@
+"""The YAML file format: reading with located, collected problems, and writing back.
+
+The structure of a file is described once, by the JSON Schema shipped in
+``icrgraph/schema/mechanism.schema.json`` (editors use the same file); what a schema cannot
+say (names that must exist, connectivity, geometry) is checked here. Every problem in a file
+is reported at once.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+import os
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import MechanismFileError, Problem
+from .model import Joint, Link, Mechanism
+from .yamlio import Document, compose_document
+
+__all__ = ["read_mechanism", "schema", "write_mechanism"]
+
+
+@cache
+def schema() -> dict[str, Any]:
+    """The JSON Schema of the mechanism format (a dict)."""
+    text = resources.files("icrgraph").joinpath("schema/mechanism.schema.json").read_text()
+    return json.loads(text)
+
+
+def _looks_like_path(source: str | Path) -> bool:
+    return isinstance(source, Path) or ("\n" not in source and source.endswith((".yaml", ".yml")))
+
+
+def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechanism:
+    """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`."""
+    if _looks_like_path(source):
+        path = Path(source)
+        filename = filename or str(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise MechanismFileError(
+                [Problem("no such file", (), "check the path, or run `icrgraph list`")], filename
+            ) from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise MechanismFileError([Problem(f"cannot read the file: {exc}")], filename) from None
+    else:
+        text = str(source)
+    document = compose_document(text)
+    mechanism = None
+    if not document.problems:
+        mechanism = _build(document, origin=filename)
+    if document.problems:
+        raise MechanismFileError(document.problems, filename)
+    assert mechanism is not None
+    return mechanism
+
+
+# -- checking -----------------------------------------------------------------------------------
+
+_FIELD_HELP = {
+    (): "name, title, description, source, units, ground, platform, links, joints",
+    ("links", "*"): "label, description, actuated, range",
+    ("joints", "*"): "type, links, at, axis, actuated, range, label, description",
+}
+
+
+def _schema_problems(document: Document) -> list[Problem]:
+    from jsonschema import Draft202012Validator
+
+    validator = Draft202012Validator(schema())
+    problems = []
+    for error in validator.iter_errors(document.data):
+        path = tuple(str(p) for p in error.absolute_path)
+        problems.append(_explain(document, error, path))
+    return problems
+
+
+def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
+    kind = error.validator
+    place = _describe(path)
+    if kind == "additionalProperties":
+        allowed = sorted(error.schema.get("properties", {}))
+        known = set(error.instance) if isinstance(error.instance, dict) else set()
+        unknown = sorted(known - set(allowed))
+        problems = []
+        for name in unknown:
+            close = difflib.get_close_matches(name, allowed, n=1)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            hint += f"allowed fields are: {', '.join(allowed)}"
+            problems.append(document.problem(f"unknown field {name!r} in {place}", (*path, name), hint))
+        # One error from jsonschema may name several fields; report the first here and the
+        # rest as separate problems so that each has its own line.
+        document.problems.extend(problems[1:])
+        return problems[0]
+    if kind == "required":
+        missing = error.message.split("'")[1] if "'" in error.message else error.message
+        hints = {
+            "at": "give the position as at: [x, y]",
+            "axis": "a P joint needs the slide direction, e.g. axis: [1, 0]",
+            "type": "type: R for a revolute pin, type: P for a prismatic slide",
+            "links": "list the links the joint connects, e.g. links: [1, 2]",
+            "ground": "name the fixed link, e.g. ground: 1",
+            "name": "give the mechanism a short name, e.g. name: my-fourbar",
+        }
+        return document.problem(
+            f"{place} is missing the field {missing!r}", path, hints.get(missing, "")
+        )
+    if kind == "type":
+        expected = error.validator_value
+        expected = " or ".join(expected) if isinstance(expected, list) else expected
+        words = {"number": "a number", "string": "a text", "object": "a mapping of fields",
+                 "array": "a list", "boolean": "true or false", "string or integer": "a name"}
+        if path and path[-1] in ("ground", "platform") or path[-2:-1] == ("links",):
+            expected = "string or integer"
+        return document.problem(
+            f"{place} should be {words.get(expected, expected)}, not {error.instance!r}",
+            path,
+            "quote a name that YAML reads as something else, e.g. 'on'"
+            if expected == "string or integer" else "",
+        )
+    if kind == "enum":
+        choices = ", ".join(map(str, error.validator_value))
+        return document.problem(
+            f"{place} is {error.instance!r}; it must be one of: {choices}", path
+        )
+    if kind in ("minItems", "maxItems"):
+        if path and path[-1] == "links":
+            return document.problem(
+                f"{place} names {len(error.instance)} link(s); a joint connects at least two",
+                path,
+                "list both links the joint connects, e.g. links: [1, 2]",
+            )
+        return document.problem(
+            f"{place} has {len(error.instance)} values; it takes exactly two", path,
+            "write it as [x, y] (or [min, max] for a range)",
+        )
+    if kind == "minProperties":
+        return document.problem(f"{place} is empty", path, "add at least two links and a joint")
+    return document.problem(f"{place}: {error.message}", path)
+
+
+def _describe(path: tuple[str, ...]) -> str:
+    if not path:
+        return "the mechanism"
+    if path[0] == "joints" and len(path) >= 2:
+        rest = f" field {path[2]!r}" if len(path) >= 3 else ""
+        return f"joint {path[1]!r}{rest}"
+    if path[0] == "links" and len(path) >= 2:
+        rest = f" field {path[2]!r}" if len(path) >= 3 else ""
+        return f"link {path[1]!r}{rest}"
+    return f"the field {'.'.join(path)!r}"
+
+
+def _name(document: Document, path: tuple[str, ...], value: Any) -> str:
+    return document.texts.get(path, str(value))
+
+
+def _finite_pair(value: Any) -> bool:
+    return (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    )
+
+
+def _build(document: Document, origin: str | None) -> Mechanism | None:
+    """Check ``document`` beyond its schema and build the mechanism; problems are collected."""
+    data = document.data
+    if not isinstance(data, dict):
+        document.problems.append(
+            document.problem("a mechanism file must be a mapping of fields", (),
+                             "start from a bundled file: icrgraph show baron2018-rpr")
+        )
+        return None
+    problems = _schema_problems(document)
+    broken = {p.path[:2] for p in problems if len(p.path) >= 2}
+    add = problems.append
+
+    raw_links = data.get("links") if isinstance(data.get("links"), dict) else {}
+    raw_joints = data.get("joints") if isinstance(data.get("joints"), dict) else {}
+    link_names = list(raw_links)
+
+    links: list[Link] = []
+    for name, fields in raw_links.items():
+        fields = fields if isinstance(fields, dict) else {}
+        if ("links", name) in broken:
+            fields = {k: v for k, v in fields.items() if k in ("label", "description")}
+        bounds = _range(document, ("links", name), fields, add, angle=False)
+        if bounds is not None and fields.get("actuated") is None:
+            add(document.problem(
+                f"link {name!r} has a range but is not actuated", ("links", name, "range"),
+                "add actuated: length, or remove the range"))
+        links.append(Link(name=name, label=str(fields.get("label", "")),
+                          actuated=fields.get("actuated"), range=bounds,
+                          description=str(fields.get("description", ""))))
+
+    joints: list[Joint] = []
+    incomplete = False  # some joint's links could not be read: skip the graph-wide checks
+    for name, fields in raw_joints.items():
+        path = ("joints", name)
+        if not isinstance(fields, dict):
+            incomplete = True
+            continue
+        members_raw = fields.get("links")
+        members: list[str] = []
+        if isinstance(members_raw, list):
+            members = [_name(document, (*path, "links", str(i)), v)
+                       for i, v in enumerate(members_raw)]
+        else:
+            incomplete = True
+        for i, member in enumerate(members):
+            if member not in raw_links:
+                close = difflib.get_close_matches(member, link_names, n=1)
+                add(document.problem(
+                    f"joint {name!r} names the unknown link {member!r}",
+                    (*path, "links", str(i)),
+                    (f"did you mean {close[0]!r}? " if close else "")
+                    + f"links are: {', '.join(link_names)}"))
+            elif members.index(member) != i:
+                add(document.problem(
+                    f"joint {name!r} names link {member!r} twice", (*path, "links", str(i)),
+                    "list each link once"))
+        kind = fields.get("type")
+        if kind == "P" and len(members) != 2 and len(members) >= 2:
+            add(document.problem(
+                f"P joint {name!r} connects {len(members)} links; a slide joins exactly two",
+                (*path, "links"), "split it into one P joint per pair of links"))
+        if fields.get("actuated") and len(members) > 2:
+            add(document.problem(
+                f"actuated joint {name!r} connects {len(members)} links: which pair is driven "
+                "is ambiguous", (*path, "actuated"),
+                "split the multiple joint so that the driven pair has a joint of its own"))
+        at = fields.get("at")
+        point = (0.0, 0.0)
+        if _finite_pair(at):
+            if all(math.isfinite(v) for v in at):
+                point = (float(at[0]), float(at[1]))
+            else:
+                add(document.problem(f"joint {name!r} has a non-finite position {at!r}",
+                                     (*path, "at"), "give finite numbers: at: [x, y]"))
+        axis = None
+        if kind == "P":
+            raw_axis = fields.get("axis")
+            if _finite_pair(raw_axis):
+                if not all(math.isfinite(v) for v in raw_axis):
+                    add(document.problem(f"joint {name!r} has a non-finite axis {raw_axis!r}",
+                                         (*path, "axis"), "give a direction such as [1, 0]"))
+                elif math.hypot(*raw_axis) == 0:
+                    add(document.problem(f"P joint {name!r} has a zero axis", (*path, "axis"),
+                                         "give the slide direction, e.g. axis: [1, 0]"))
+                else:
+                    norm = math.hypot(*raw_axis)
+                    axis = (raw_axis[0] / norm, raw_axis[1] / norm)
+        elif "axis" in fields and kind == "R":
+            add(document.problem(f"R joint {name!r} has an axis; only P joints slide",
+                                 (*path, "axis"), "remove the axis, or make it type: P"))
+        actuated = fields.get("actuated") is True
+        bounds = _range(document, path, fields, add, angle=(kind == "R"))
+        if bounds is not None and not actuated:
+            add(document.problem(f"joint {name!r} has a range but is not actuated",
+                                 (*path, "range"), "add actuated: true, or remove the range"))
+        joints.append(Joint(name=name, type=kind if kind in ("R", "P") else "R",
+                            links=tuple(members), at=point, axis=axis, actuated=actuated,
+                            range=bounds, label=str(fields.get("label", "")),
+                            description=str(fields.get("description", ""))))
+
+    ground = _name(document, ("ground",), data.get("ground")) if "ground" in data else None
+    platform = _name(document, ("platform",), data["platform"]) if "platform" in data else None
+    for role, value in (("ground", ground), ("platform", platform)):
+        if value is not None and raw_links and value not in raw_links:
+            add(document.problem(f"the {role} {value!r} is not a link", (role,),
+                                 f"name one of the links: {', '.join(link_names)}"))
+    if ground is not None and ground == platform:
+        add(document.problem("the ground and the platform are the same link", ("platform",),
+                             "the platform is the moving end-effector link"))
+
+    if not incomplete and raw_links and raw_joints:
+        _check_graph(document, links, joints, ground, platform, add)
+
+    document.problems.extend(problems)
+    if document.problems or ground is None:
+        return None
+    return Mechanism(
+        name=str(data.get("name")), links=tuple(links), joints=tuple(joints), ground=ground,
+        platform=platform, title=str(data.get("title", "")),
+        description=str(data.get("description", "")), source=str(data.get("source", "")),
+        units=str(data.get("units", "")), origin=origin,
+    )
+
+
+def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
+           angle: bool) -> tuple[float, float] | None:
+    value = fields.get("range")
+    if not _finite_pair(value):
+        return None
+    low, high = float(value[0]), float(value[1])
+    if not (math.isfinite(low) and math.isfinite(high)):
+        add(document.problem(f"the range {value!r} is not finite", (*path, "range"),
+                             "give finite bounds [min, max]"))
+        return None
+    if low >= high:
+        add(document.problem(f"the range {value!r} is empty: min must be below max",
+                             (*path, "range"), "write it as [min, max]"))
+        return None
+    return (math.radians(low), math.radians(high)) if angle else (low, high)
+
+
+def _check_graph(document: Document, links: list[Link], joints: list[Joint],
+                 ground: str | None, platform: str | None, add: Any) -> None:
+    import networkx as nx
+
+    known = {link.name for link in links}
+    graph = nx.Graph()
+    graph.add_nodes_from(known)
+    joints_of: dict[str, list[Joint]] = {name: [] for name in known}
+    for joint in joints:
+        members = [m for m in joint.links if m in known]
+        for m in dict.fromkeys(members):
+            joints_of[m].append(joint)
+        if members:
+            graph.add_edges_from((members[0], m) for m in members[1:])
+    for link in links:
+        if not joints_of[link.name]:
+            add(document.problem(f"link {link.name!r} has no joint", ("links", link.name),
+                                 "connect it with a joint, or remove it"))
+    parts = [part for part in nx.connected_components(graph) if any(joints_of[n] for n in part)]
+    if len(parts) > 1:
+        anchor = ground if ground in known else None
+        main = next((p for p in parts if anchor in p), max(parts, key=len))
+        apart = sorted(set().union(*(p for p in parts if p is not main)))
+        add(document.problem(
+            f"the mechanism is not connected: links {', '.join(apart)} are cut off from "
+            f"{'the ground' if anchor else 'the rest'}", ("joints",),
+            "add the joint that connects them, or remove them"))
+    scale = max(_span(joints), 1e-300)
+    for link in links:
+        pins = [j for j in joints_of[link.name] if j.type == "R"]
+        if link.actuated == "length":
+            slides = [j for j in joints_of[link.name] if j.type == "P"]
+            if len(pins) != 2 or slides:
+                add(document.problem(
+                    f"link {link.name!r} has an actuated length but is not a binary link "
+                    f"between two R joints (it has {len(pins)} R and {len(slides)} P joints)",
+                    ("links", link.name, "actuated"),
+                    "an actuated length is an RPR leg: exactly two pins; model other drives "
+                    "with actuated: true on a joint"))
+            for role in (ground, platform):
+                if link.name == role:
+                    add(document.problem(
+                        f"link {link.name!r} is the ground or platform and cannot be an "
+                        "actuated length", ("links", link.name, "actuated"),
+                        "make the leg a link of its own"))
+        for a in range(len(pins)):
+            for b in range(a + 1, len(pins)):
+                gap = math.dist(pins[a].at, pins[b].at)
+                if gap <= 1e-9 * scale:
+                    add(document.problem(
+                        f"link {link.name!r} has two pins, {pins[a].name!r} and "
+                        f"{pins[b].name!r}, at the same point {list(pins[a].at)}",
+                        ("joints", pins[b].name, "at"),
+                        "two pins of one rigid link must be apart; if several links share "
+                        "one pin, write one multiple joint: links: [a, b, c]"))
+
+
+def _span(joints: list[Joint]) -> float:
+    if not joints:
+        return 1.0
+    xs = [j.at[0] for j in joints]
+    ys = [j.at[1] for j in joints]
+    return math.hypot(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+
+
+# -- writing ----------------------------------------------------------------------------------
+
+def _scalar(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        number = float(value)
+        if number.is_integer() and abs(number) < 1e15:
+            return str(int(number))
+        return repr(number)
+    text = str(value)
+    dumped = yaml.safe_dump(text, default_flow_style=True, width=10**6).strip()
+    return dumped.removesuffix("\n...").strip()
+
+
+def _name_text(name: str) -> str:
+    # A name that YAML reads back as the same integer may stay bare, as authors write it.
+    if name.isdigit() and str(int(name)) == name:
+        return name
+    return _scalar(name)
+
+
+def _flow(fields: dict[str, Any]) -> str:
+    parts = []
+    for key, value in fields.items():
+        if isinstance(value, list | tuple):
+            text = "[" + ", ".join(
+                _name_text(v) if key == "links" else _scalar(v) for v in value) + "]"
+        else:
+            text = _scalar(value)
+        parts.append(f"{key}: {text}")
+    return "{" + ", ".join(parts) + "}"
+
+
+def _clean(value: float) -> float:
+    return float(f"{value:.12g}")
+
+
+def dump_mechanism(mechanism: Mechanism) -> str:
+    """The mechanism as text in the file format."""
+    lines = [f"name: {_scalar(mechanism.name)}"]
+    for key in ("title", "description", "source", "units"):
+        value = getattr(mechanism, key)
+        if value:
+            lines.append(f"{key}: {_scalar(value)}")
+    lines.append(f"ground: {_name_text(mechanism.ground)}")
+    if mechanism.platform is not None:
+        lines.append(f"platform: {_name_text(mechanism.platform)}")
+    lines.append("links:")
+    for link in mechanism.links:
+        fields: dict[str, Any] = {}
+        if link.label:
+            fields["label"] = link.label
+        if link.actuated:
+            fields["actuated"] = link.actuated
+        if link.range is not None:
+            fields["range"] = list(link.range)
+        if link.description:
+            fields["description"] = link.description
+        lines.append(f"  {_name_text(link.name)}: {_flow(fields)}")
+    lines.append("joints:")
+    for joint in mechanism.joints:
+        fields = {"type": joint.type, "links": list(joint.links),
+                  "at": [_clean(v) for v in joint.at]}
+        if joint.axis is not None:
+            fields["axis"] = [_clean(v) for v in joint.axis]
+        if joint.actuated:
+            fields["actuated"] = True
+        if joint.range is not None:
+            bounds = joint.range
+            if joint.type == "R":
+                bounds = tuple(math.degrees(v) for v in bounds)
+            fields["range"] = [_clean(v) for v in bounds]
+        if joint.label:
+            fields["label"] = joint.label
+        if joint.description:
+            fields["description"] = joint.description
+        lines.append(f"  {_name_text(joint.name)}: {_flow(fields)}")
+    return "\n".join(lines) + "\n"
+
+
+def write_mechanism(mechanism: Mechanism, path: str | Path | None = None, *,
+                    overwrite: bool = False) -> str:
+    """Write the mechanism as YAML; an existing file is kept unless ``overwrite=True``.
+
+    The text is written to a temporary file beside the target and moved into place, so a
+    reader never sees a half-written file.
+    """
+    text = dump_mechanism(mechanism)
+    if path is None:
+        return text
+    target = Path(path)
+    if target.exists() and not overwrite:
+        raise FileExistsError(f"{target} exists; choose another name or pass overwrite=True")
+    temporary = target.with_name(f".{target.name}.tmp{os.getpid()}")
+    temporary.write_text(text, encoding="utf-8")
+    os.replace(temporary, target)
+    return text

@@ -1,0 +1,106 @@
+"""Projective plane geometry on batches: a point is a homogeneous 3-vector, ``w = 0`` at infinity.
+
+The line through two points and the meet of two lines are both cross products, so parallel
+lines, vertical lines and points at infinity need no special case. Every function works on
+arrays whose last axis holds the three coordinates.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "AT_INFINITY",
+    "Frame",
+    "canonical",
+    "cartesian",
+    "join",
+    "meet",
+    "projective_distance",
+    "unit",
+]
+
+Array = npt.NDArray[np.float64]
+
+# A point whose w is below this fraction of its (x, y), in a frame where the mechanism has
+# size about 1, is farther than 1e12 mechanism sizes: it is reported at infinity.
+AT_INFINITY = 1e-12
+
+
+def join(p: Array, q: Array) -> Array:
+    """The line through points ``p`` and ``q`` (also: the meet of two lines)."""
+    return np.cross(p, q)
+
+
+meet = join
+
+
+def unit(v: Array) -> tuple[Array, Array]:
+    """``v`` scaled to unit length along the last axis, and the lengths (zero stays zero)."""
+    norm = np.linalg.norm(v, axis=-1)
+    safe = np.where(norm > 0, norm, 1.0)
+    return v / safe[..., None], norm
+
+
+def canonical(h: Array) -> Array:
+    """Finite points as ``(x, y, 1)``; points at infinity as a unit direction ``(dx, dy, 0)``
+    pointing to the right (or up, when vertical). Zero vectors become NaN."""
+    h = np.asarray(h, dtype=np.float64)
+    planar = np.hypot(h[..., 0], h[..., 1])
+    infinite = np.abs(h[..., 2]) <= AT_INFINITY * planar
+    out = np.empty(h.shape, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        finite = h / h[..., 2:3]
+        direction = h / planar[..., None]
+    flip = (direction[..., 0] < 0) | ((direction[..., 0] == 0) & (direction[..., 1] < 0))
+    direction = np.where(flip[..., None], -direction, direction)
+    direction[..., 2] = 0.0
+    out[...] = np.where(infinite[..., None], direction, finite)
+    undefined = (planar == 0) & (h[..., 2] == 0)
+    out[undefined] = np.nan
+    return out
+
+
+def cartesian(h: Array) -> Array:
+    """``(x, y)`` of homogeneous points; NaN for points at infinity."""
+    c = canonical(h)
+    xy = c[..., :2].copy()
+    xy[c[..., 2] == 0] = np.nan
+    return xy
+
+
+def projective_distance(p: Array, q: Array) -> Array:
+    """Sine of the angle between two homogeneous points as unit 3-vectors.
+
+    For points in a frame where the mechanism has size about 1 this is close to their
+    distance near the mechanism, and compares points at infinity by their direction.
+    """
+    pu, _ = unit(p)
+    qu, _ = unit(q)
+    return np.linalg.norm(np.cross(pu, qu), axis=-1)
+
+
+class Frame:
+    """A similarity that maps a batch of mechanisms to size about 1 around the origin.
+
+    Working in this frame makes every tolerance relative to the mechanism's size. ``points``
+    has shape ``(N, joints, 2)``.
+    """
+
+    def __init__(self, points: Array) -> None:
+        self.centre = points.mean(axis=1)
+        spread = np.sqrt(((points - self.centre[:, None, :]) ** 2).sum(axis=-1).mean(axis=1))
+        self.scale = np.where(spread > 0, spread, 1.0)
+
+    def to_local(self, points: Array) -> Array:
+        return (points - self.centre[:, None, :]) / self.scale[:, None, None]
+
+    def to_world(self, h: Array) -> Array:
+        """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates."""
+        shape = (h.shape[0],) + (1,) * (h.ndim - 2)
+        scale = self.scale.reshape(shape)
+        cx = self.centre[:, 0].reshape(shape)
+        cy = self.centre[:, 1].reshape(shape)
+        w = h[..., 2]
+        return np.stack([scale * h[..., 0] + cx * w, scale * h[..., 1] + cy * w, w], axis=-1)

@@ -1,0 +1,532 @@
+"""Instantaneous centres of rotation by circle-diagram (Aronhold–Kennedy) closure.
+
+A plan is computed once from the topology of a mobility-1 chain: the primary centres given
+by the joints, then each unknown centre ICR(i, j) as the meet of the lines
+ICR(i, k)–ICR(k, j) and ICR(i, l)–ICR(l, j), with every usable third body kept as an
+alternative. Where closure stalls (the double-butterfly eight-bar), one centre is taken from
+velocity analysis and closure goes on. The plan is then evaluated on numbers (a batch of
+configurations at once) or on sympy symbols (closed forms).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, Literal
+
+import networkx as nx
+import numpy as np
+import numpy.typing as npt
+
+from .chain import Chain, kinematic_chain
+from .errors import MobilityError
+from .geometry import Frame, canonical, cartesian, join, unit
+from .model import Mechanism
+from .velocity import body_twists, centres_from_twists, null_space
+
+__all__ = [
+    "METHODS",
+    "Centres",
+    "ICRPlan",
+    "Step",
+    "closed_form",
+    "icr_plan",
+    "instant_centres",
+    "velocity_centres",
+]
+
+Array = npt.NDArray[np.float64]
+METHODS = ("joint", "kennedy", "velocity", "undefined")
+JOINT, KENNEDY, VELOCITY, UNDEFINED = range(4)
+
+# A Kennedy step whose lines or meet are closer than this to coincident (as unit projective
+# vectors, in a frame of mechanism size 1) is degenerate: another pair of triangles is used.
+DEGENERATE = 1e-8
+MAX_ALTERNATIVES = 6
+
+
+@dataclass(frozen=True)
+class Step:
+    """How one centre is found: from a joint, by Kennedy closure through third bodies
+    ``via`` (best first; the first two are used unless degenerate), or by velocity analysis."""
+
+    pair: tuple[int, int]
+    method: Literal["joint", "kennedy", "velocity"]
+    via: tuple[int, ...] = ()
+    source: int | None = None
+
+
+def _key(a: int, b: int) -> tuple[int, int]:
+    return (a, b) if a < b else (b, a)
+
+
+def _closable(n: int, known: set[tuple[int, int]], pair: tuple[int, int]) -> list[int]:
+    i, j = pair
+    return [k for k in range(n) if k not in pair and _key(i, k) in known and _key(k, j) in known]
+
+
+def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]]) -> int:
+    """How many of ``unknown`` closure reaches from ``known`` (both copied)."""
+    known, unknown, found = set(known), list(unknown), 0
+    while True:
+        new = [u for u in unknown if len(_closable(n, known, u)) >= 2]
+        if not new:
+            return found
+        known.update(new)
+        unknown = [u for u in unknown if u not in new]
+        found += len(new)
+
+
+@dataclass(frozen=True)
+class ICRPlan:
+    """The topology-only recipe that finds every centre of a mobility-1 chain.
+
+    ``stalled`` lists the centres that closure from the joints alone could not reach (empty
+    unless the linkage is indeterminate, like the double-butterfly eight-bar).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> plan = icr_plan(icrgraph.load("baron2018-rpr"), without=[4])
+    >>> print(plan.explain("1", "7"))
+    ICR(1,7) = meet of line ICR(1,3)–ICR(3,7) and line ICR(1,2)–ICR(2,7)
+    """
+
+    chain: Chain
+    steps: tuple[Step, ...]
+    stalled: tuple[tuple[int, int], ...]
+
+    # -- reading the plan -------------------------------------------------------------------
+    def name(self, pair: tuple[int, int]) -> str:
+        a, b = (self.chain.bodies[i] for i in pair)
+        return f"ICR({a},{b})"
+
+    def step_for(self, a: str | int, b: str | int) -> Step:
+        key = _key(self.chain.body_of(a), self.chain.body_of(b))
+        return next(step for step in self.steps if step.pair == key)
+
+    def explain(self, a: str | int, b: str | int) -> str:
+        """One line saying how ICR(a, b) is found."""
+        step = self.step_for(a, b)
+        i, j = step.pair
+        if step.method == "joint":
+            pair = self.chain.pairs[step.source]
+            what = "pin" if pair.kind == "R" else "slide (at infinity, normal to it)"
+            return f"{self.name(step.pair)} = joint {pair.source} ({what})"
+        if step.method == "velocity":
+            return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
+        k, l = step.via[:2]
+        return (f"{self.name(step.pair)} = meet of line {self.name(_key(i, k))}–"
+                f"{self.name(_key(k, j))} and line {self.name(_key(i, l))}–{self.name(_key(l, j))}")
+
+    def __str__(self) -> str:
+        lines = [f"ICR plan of {self.chain.describe()}: {len(self.steps)} centres"]
+        lines += ["  " + self.explain(*(self.chain.bodies[i] for i in s.pair)) for s in self.steps]
+        if self.stalled:
+            lines.append("  closure alone stalls on: " + ", ".join(map(self.name, self.stalled)))
+        return "\n".join(lines)
+
+    def circle_diagram(self) -> nx.Graph:
+        """The circle diagram: bodies as nodes, one edge per centre, in the order found.
+
+        Each edge has ``method`` (joint, kennedy, velocity), ``order`` and, for derived
+        centres, ``triangles``: the two triangles (i, k, j) and (i, l, j) that gave it.
+        """
+        graph = nx.Graph(name=self.chain.describe())
+        graph.add_nodes_from(self.chain.bodies)
+        names = self.chain.bodies
+        for order, step in enumerate(self.steps):
+            i, j = step.pair
+            data: dict[str, Any] = {"method": step.method, "order": order}
+            if step.method == "kennedy":
+                data["triangles"] = tuple((names[i], names[k], names[j]) for k in step.via[:2])
+                data["alternatives"] = tuple(names[k] for k in step.via)
+            if step.method == "joint":
+                data["joint"] = self.chain.pairs[step.source].source
+            graph.add_edge(names[i], names[j], **data)
+        return graph
+
+    # -- evaluation -------------------------------------------------------------------------
+    def evaluate(self, points: npt.ArrayLike | None = None,
+                 axes: npt.ArrayLike | None = None) -> Centres:
+        """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
+
+        ``axes`` gives the slide directions of P joints in the same shape (default: those of
+        the mechanism's own configuration). The result keeps the batch axis of the input.
+        """
+        mechanism = self.chain.mechanism
+        raw = mechanism.points if points is None else np.asarray(points, dtype=np.float64)
+        single = raw.ndim == 2
+        batch = raw[None] if single else raw
+        if batch.shape[1:] != mechanism.points.shape:
+            raise ValueError(
+                f"points must have shape (N, {len(mechanism.joints)}, 2) or "
+                f"({len(mechanism.joints)}, 2) for {mechanism.name}, got {raw.shape}")
+        axes_raw = mechanism.axes if axes is None else np.asarray(axes, dtype=np.float64)
+        axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+        frame = Frame(batch)
+        local = frame.to_local(batch)
+        h, methods = self._evaluate_local(local, axes_batch)
+        world = canonical(frame.to_world(h))
+        if single:
+            return Centres(self.chain, world[0], methods[0])
+        return Centres(self.chain, world, methods)
+
+    def _evaluate_local(self, local: Array, axes: Array) -> tuple[Array, npt.NDArray[np.int8]]:
+        chain = self.chain
+        batch = local.shape[0]
+        h = np.zeros((batch, len(chain.body_pairs), 3))
+        methods = np.zeros((batch, len(chain.body_pairs)), dtype=np.int8)
+        by_velocity: dict[str, Any] = {}
+
+        def velocity(rows: npt.NDArray[np.intp] | None) -> tuple[Array, npt.NDArray[np.bool_]]:
+            if rows is None:
+                if "all" not in by_velocity:
+                    by_velocity["all"] = _velocity_local(chain, local, axes)
+                return by_velocity["all"]
+            return _velocity_local(chain, local[rows], axes[rows])
+
+        for step in self.steps:
+            at = chain.position(*step.pair)
+            if step.method == "joint":
+                h[:, at] = _primary(chain, step.source, local, axes)
+                continue
+            if step.method == "velocity":
+                centres, defined = velocity(None)
+                h[:, at] = centres[:, at]
+                methods[:, at] = np.where(defined, VELOCITY, UNDEFINED)
+                continue
+            result, good = _kennedy(chain, h, step)
+            h[:, at] = result
+            methods[:, at] = KENNEDY
+            if not good.all():
+                rows = np.flatnonzero(~good)
+                centres, defined = velocity(rows)
+                h[rows, at] = centres[:, at]
+                methods[rows, at] = np.where(defined, VELOCITY, UNDEFINED)
+        return h, methods
+
+    # -- closed forms -----------------------------------------------------------------------
+    @cached_property
+    def symbols(self) -> dict[str, Any]:
+        """The sympy symbols of the joint coordinates: ``x_P1``, ``y_P1``, and for P joints
+        the slide direction ``u_S``, ``v_S``."""
+        import sympy
+
+        table: dict[str, Any] = {}
+        for joint in self.chain.mechanism.joints:
+            table[f"x_{joint.name}"] = sympy.Symbol(f"x_{joint.name}", real=True)
+            table[f"y_{joint.name}"] = sympy.Symbol(f"y_{joint.name}", real=True)
+            if joint.type == "P":
+                table[f"u_{joint.name}"] = sympy.Symbol(f"u_{joint.name}", real=True)
+                table[f"v_{joint.name}"] = sympy.Symbol(f"v_{joint.name}", real=True)
+        return table
+
+    def symbolic(self) -> dict[tuple[int, int], Any]:
+        """Homogeneous sympy 3-vectors of every centre closure reaches, keyed by body pair.
+
+        The same steps as :meth:`evaluate`, with the first two alternatives of each.
+        """
+        import sympy
+
+        s = self.symbols
+        joints = self.chain.mechanism.joints
+        h: dict[tuple[int, int], Any] = {}
+        for step in self.steps:
+            if step.method == "joint":
+                pair = self.chain.pairs[step.source]
+                if pair.kind == "R":
+                    name = joints[pair.point].name
+                    h[step.pair] = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
+                elif pair.axis_pins is not None:
+                    a, b = (joints[p].name for p in pair.axis_pins)
+                    dx = s[f"x_{b}"] - s[f"x_{a}"]
+                    dy = s[f"y_{b}"] - s[f"y_{a}"]
+                    h[step.pair] = sympy.Matrix([-dy, dx, 0])
+                else:
+                    name = joints[pair.axis_joint].name
+                    h[step.pair] = sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
+            elif step.method == "kennedy":
+                i, j = step.pair
+                lines = []
+                for k in step.via[:2]:
+                    p, q = h.get(_key(i, k)), h.get(_key(k, j))
+                    lines.append(None if p is None or q is None else p.cross(q))
+                if None not in lines:
+                    h[step.pair] = lines[0].cross(lines[1])
+        return h
+
+
+def _primary(chain: Chain, source: int, local: Array, axes: Array) -> Array:
+    pair = chain.pairs[source]
+    if pair.kind == "R":
+        xy = local[:, pair.point]
+        return np.concatenate([xy, np.ones((xy.shape[0], 1))], axis=-1)
+    direction, _ = chain.slide(pair, local, axes)
+    return np.stack([-direction[:, 1], direction[:, 0], np.zeros(direction.shape[0])], axis=-1)
+
+
+def _line(chain: Chain, h: Array, i: int, k: int, j: int) -> tuple[Array, Array]:
+    p, _ = unit(h[..., chain.position(i, k), :])
+    q, _ = unit(h[..., chain.position(k, j), :])
+    line, quality = unit(join(p, q))
+    return line, quality
+
+
+def _kennedy(chain: Chain, h: Array, step: Step) -> tuple[Array, npt.NDArray[np.bool_]]:
+    """The meet of the first two Kennedy lines; where that is degenerate, the best pair of
+    all the alternatives. Returns the centres and which are well defined."""
+    i, j = step.pair
+    first, q1 = _line(chain, h, i, step.via[0], j)
+    second, q2 = _line(chain, h, i, step.via[1], j)
+    point, strength = unit(join(first, second))
+    score = np.minimum(np.minimum(q1, q2), strength)
+    good = score > DEGENERATE
+    if good.all() or len(step.via) == 2:
+        return point, good
+    rows = np.flatnonzero(~good)
+    sub = h[rows]
+    lines, qualities = zip(*(_line(chain, sub, i, k, j) for k in step.via), strict=True)
+    best_point = point[rows]
+    best_score = score[rows]
+    for a in range(len(lines)):
+        for b in range(a + 1, len(lines)):
+            candidate, meet_strength = unit(join(lines[a], lines[b]))
+            candidate_score = np.minimum(np.minimum(qualities[a], qualities[b]), meet_strength)
+            better = candidate_score > best_score
+            best_point = np.where(better[:, None], candidate, best_point)
+            best_score = np.where(better, candidate_score, best_score)
+    point[rows] = best_point
+    good[rows] = best_score > DEGENERATE
+    return point, good
+
+
+def _velocity_local(chain: Chain, local: Array, axes: Array) -> tuple[Array, npt.NDArray[np.bool_]]:
+    """Velocity-analysis centres in the local frame, and where the null space is 1-D."""
+    vh, dimension = null_space(chain, local, axes)
+    twists = body_twists(chain, vh[:, -1, :])
+    return centres_from_twists(chain, twists), dimension == 1
+
+
+# -- public functions -----------------------------------------------------------------------
+
+def _mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int],
+                        actuators: Literal["auto", "free", "locked"]) -> Chain:
+    without = tuple(without)
+    tries = ("locked", "free") if actuators == "auto" else (actuators,)
+    chains = [kinematic_chain(mechanism, actuators=a, without=without) for a in tries]
+    for chain in chains:
+        if chain.grubler == 1:
+            return chain
+    found = ", ".join(f"{c.grubler} with actuators {c.actuators}" for c in chains)
+    what = mechanism.name + (f" without {', '.join(map(str, without))}" if without else "")
+    raise MobilityError(
+        f"{what} has mobility {found}; instantaneous centres need a mobility-1 mechanism. "
+        "Lock its actuators, remove links (--without), or pick one of its mobility-1 "
+        f"sub-mechanisms (`icrgraph info {mechanism.name}` lists them)."
+    )
+
+
+def icr_plan(
+    mechanism: Mechanism | Chain,
+    *,
+    without: Iterable[str | int] = (),
+    actuators: Literal["auto", "free", "locked"] = "auto",
+) -> ICRPlan:
+    """The closure plan of a mobility-1 mechanism, or of ``mechanism`` without some links.
+
+    With ``actuators="auto"`` the actuators are locked if that gives mobility 1 (a robot's
+    sub-mechanism), else left free (a driven linkage). Raises
+    :class:`~icrgraph.errors.MobilityError` if neither does.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> plan = icr_plan(icrgraph.load("fourbar"))
+    >>> [step.method for step in plan.steps]
+    ['joint', 'joint', 'joint', 'joint', 'kennedy', 'kennedy']
+    """
+    chain = (mechanism if isinstance(mechanism, Chain)
+             else _mobility_one_chain(mechanism, without, actuators))
+    if chain.grubler != 1:
+        raise MobilityError(f"{chain.describe()} has mobility {chain.grubler}, not 1")
+    n = len(chain.bodies)
+    depth: dict[tuple[int, int], int] = {}
+    steps: list[Step] = []
+    for index, pair in enumerate(chain.pairs):
+        key = _key(*pair.bodies)
+        if key not in depth:
+            depth[key] = 0
+            steps.append(Step(key, "joint", source=index))
+    unknown = [p for p in chain.body_pairs if p not in depth]
+    stalled: tuple[tuple[int, int], ...] = ()
+    while unknown:
+        known = set(depth)
+        new = {u: _closable(n, known, u) for u in unknown}
+        new = {u: ks for u, ks in new.items() if len(ks) >= 2}
+        if new:
+            for (i, j), ks in new.items():
+                cost = sorted(max(depth[_key(i, k)], depth[_key(k, j)]) for k in ks)
+                depth[(i, j)] = 1 + cost[1]
+                steps.append(Step((i, j), "kennedy", tuple(ks)))
+            unknown = [u for u in unknown if u not in new]
+            continue
+        if not stalled:
+            stalled = tuple(unknown)
+        seed = max(unknown, key=lambda u: _close(n, known | {u}, [v for v in unknown if v != u]))
+        depth[seed] = 0
+        steps.append(Step(seed, "velocity"))
+        unknown.remove(seed)
+    # Every third body whose two centres come earlier is an alternative, shallowest first.
+    order = {step.pair: index for index, step in enumerate(steps)}
+    final = []
+    for index, step in enumerate(steps):
+        if step.method == "kennedy":
+            i, j = step.pair
+            ks = [k for k in range(n) if k not in step.pair
+                  and order[_key(i, k)] < index and order[_key(k, j)] < index]
+            ks.sort(key=lambda k: (max(depth[_key(i, k)], depth[_key(k, j)]),
+                                   depth[_key(i, k)] + depth[_key(k, j)], k))
+            step = Step(step.pair, "kennedy", tuple(ks[:MAX_ALTERNATIVES]))
+        final.append(step)
+    return ICRPlan(chain=chain, steps=tuple(final), stalled=stalled)
+
+
+@dataclass(frozen=True)
+class Centres:
+    """Instantaneous centres of every body pair of a chain, for one configuration or a batch.
+
+    ``homogeneous`` has shape ``(..., pairs, 3)``: ``(x, y, 1)`` for a finite centre, a unit
+    direction ``(dx, dy, 0)`` for a centre at infinity. ``methods`` holds indices into
+    :data:`METHODS` saying how each was found.
+    """
+
+    chain: Chain
+    homogeneous: Array
+    methods: npt.NDArray[np.int8]
+
+    @property
+    def pairs(self) -> tuple[tuple[str, str], ...]:
+        names = self.chain.bodies
+        return tuple((names[i], names[j]) for i, j in self.chain.body_pairs)
+
+    def _position(self, a: str | int, b: str | int) -> int:
+        return self.chain.position(self.chain.body_of(a), self.chain.body_of(b))
+
+    def __getitem__(self, pair: tuple[str | int, str | int]) -> Array:
+        """Homogeneous centre of two bodies (or links) by name: ``centres["1", "7"]``."""
+        return self.homogeneous[..., self._position(*pair), :]
+
+    def xy(self, a: str | int, b: str | int) -> Array:
+        """Cartesian centre ``(..., 2)``; NaN where it is at infinity."""
+        return cartesian(self.homogeneous[..., self._position(a, b), :])
+
+    def at_infinity(self, a: str | int, b: str | int) -> npt.NDArray[np.bool_] | bool:
+        w = self.homogeneous[..., self._position(a, b), 2]
+        return w == 0 if np.ndim(w) else bool(w == 0)
+
+    def method(self, a: str | int, b: str | int) -> str | npt.NDArray[np.str_]:
+        codes = self.methods[..., self._position(a, b)]
+        names = np.array(METHODS)[codes]
+        return str(names) if names.ndim == 0 else names
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One dict per centre of a single configuration, for tables and JSON."""
+        if self.homogeneous.ndim != 2:
+            raise ValueError("rows() needs the centres of a single configuration")
+        out = []
+        for (a, b), h, code in zip(self.pairs, self.homogeneous, self.methods, strict=True):
+            row: dict[str, Any] = {"pair": [a, b], "method": METHODS[code]}
+            if np.isnan(h).any():
+                row.update(x=None, y=None, at_infinity=False)
+            elif h[2] == 0:
+                row.update(direction=[float(h[0]), float(h[1])], at_infinity=True)
+            else:
+                row.update(x=float(h[0]), y=float(h[1]), at_infinity=False)
+            out.append(row)
+        return out
+
+
+def instant_centres(
+    mechanism: Mechanism,
+    points: npt.ArrayLike | None = None,
+    axes: npt.ArrayLike | None = None,
+    *,
+    without: Iterable[str | int] = (),
+    actuators: Literal["auto", "free", "locked"] = "auto",
+) -> Centres:
+    """All instantaneous centres of a mobility-1 mechanism (or sub-mechanism ``without``
+    some links) at its own configuration, at ``points`` ``(joints, 2)``, or at a batch
+    ``(N, joints, 2)``.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.load("baron2018-rpr")
+    >>> instant_centres(robot, without=[5]).xy(1, 7).round(2)      # the paper's S
+    array([8.  , 7.33])
+    >>> instant_centres(robot, without=[4]).xy(2, 7).round(2)      # the paper's Q
+    array([9.26, 6.71])
+    """
+    return icr_plan(mechanism, without=without, actuators=actuators).evaluate(points, axes)
+
+
+def velocity_centres(
+    mechanism: Mechanism | Chain,
+    points: npt.ArrayLike | None = None,
+    axes: npt.ArrayLike | None = None,
+    *,
+    without: Iterable[str | int] = (),
+    actuators: Literal["auto", "free", "locked"] = "auto",
+) -> Centres:
+    """The same centres from velocity analysis alone (the null space of the constraints)."""
+    chain = (mechanism if isinstance(mechanism, Chain)
+             else _mobility_one_chain(mechanism, without, actuators))
+    m = chain.mechanism
+    raw = m.points if points is None else np.asarray(points, dtype=np.float64)
+    single = raw.ndim == 2
+    batch = raw[None] if single else raw
+    axes_raw = m.axes if axes is None else np.asarray(axes, dtype=np.float64)
+    axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+    frame = Frame(batch)
+    local, defined = _velocity_local(chain, frame.to_local(batch), axes_batch)
+    world = canonical(frame.to_world(local))
+    methods = np.where(defined[:, None], VELOCITY, UNDEFINED).astype(np.int8)
+    methods = np.broadcast_to(methods, world.shape[:-1]).copy()
+    if single:
+        return Centres(chain, world[0], methods[0])
+    return Centres(chain, world, methods)
+
+
+def closed_form(
+    mechanism: Mechanism,
+    a: str | int,
+    b: str | int,
+    *,
+    without: Iterable[str | int] = (),
+    actuators: Literal["auto", "free", "locked"] = "auto",
+) -> tuple[Any, Any]:
+    """The centre ICR(a, b) as sympy expressions ``(x, y)`` of the joint coordinates.
+
+    The symbols are ``x_J``, ``y_J`` for joint J (see :attr:`ICRPlan.symbols`).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> x, y = closed_form(icrgraph.load("fourbar"), 1, 3)
+    >>> sorted(str(s) for s in x.free_symbols)[:4]
+    ['x_A', 'x_B', 'x_O2', 'x_O4']
+    """
+    import sympy
+
+    plan = icr_plan(mechanism, without=without, actuators=actuators)
+    step = plan.step_for(a, b)
+    h = plan.symbolic().get(step.pair)
+    if h is None:
+        raise MobilityError(
+            f"{plan.name(step.pair)} of {plan.chain.describe()} is found by velocity analysis "
+            "(closure stalls): it has no closed form by Kennedy closure")
+    if h[2] == 0:
+        return sympy.cancel(h[0]), sympy.cancel(h[1])
+    return sympy.cancel(h[0] / h[2]), sympy.cancel(h[1] / h[2])

@@ -1,0 +1,69 @@
+"""The bundled mechanisms, loadable by name from any install."""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+from .errors import UnknownMechanismError
+from .model import Mechanism
+
+__all__ = ["DEFAULT_MECHANISM", "bundled_names", "bundled_path", "load"]
+
+DEFAULT_MECHANISM = "baron2018-rpr"
+
+
+@cache
+def _bundled_dir() -> Path:
+    # A wheel carries the files inside the package; a source checkout keeps them at the top.
+    packaged = Path(str(resources.files("icrgraph"))) / "mechanisms"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parent.parent / "mechanisms"
+
+
+def bundled_names() -> list[str]:
+    """Names of the mechanisms that ship with icrgraph.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> "baron2018-rpr" in icrgraph.bundled_names()
+    True
+    """
+    return sorted(path.stem for path in _bundled_dir().glob("*.yaml"))
+
+
+def bundled_path(name: str) -> Path:
+    """The file of a bundled mechanism."""
+    path = _bundled_dir() / f"{name}.yaml"
+    if not path.is_file():
+        import difflib
+
+        close = difflib.get_close_matches(name, bundled_names(), n=3)
+        hint = f"; did you mean {', '.join(close)}?" if close else ""
+        raise UnknownMechanismError(
+            f"{name!r} is neither a file nor a bundled mechanism{hint} "
+            "(`icrgraph list` shows the bundled ones)"
+        )
+    return path
+
+
+def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
+    """A mechanism from a file path or a bundled name (``None``: the paper's robot).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> icrgraph.load("fourbar").link_names
+    ('1', '2', '3', '4')
+    """
+    if isinstance(mechanism, Mechanism):
+        return mechanism
+    if mechanism is None:
+        mechanism = DEFAULT_MECHANISM
+    path = Path(mechanism)
+    if path.suffix in (".yaml", ".yml") or path.exists():
+        return Mechanism.from_yaml(path)
+    return Mechanism.from_yaml(bundled_path(str(mechanism)))

@@ -1,0 +1,212 @@
+"""The immutable mechanism model: links, joints and the joint positions of one configuration.
+
+A :class:`Mechanism` is topology plus geometry. It never changes; a new configuration is a new
+``Mechanism`` (:meth:`Mechanism.with_configuration`), and everything computed on it (centres,
+mobility, measures) lives in separate result objects.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Joint", "Link", "Mechanism"]
+
+
+@dataclass(frozen=True)
+class Link:
+    """A rigid link. ``actuated="length"`` marks a binary link whose pin distance is driven.
+
+    ``range`` is the actuator range (a length) when the link is actuated.
+    """
+
+    name: str
+    label: str = ""
+    actuated: Literal["length"] | None = None
+    range: tuple[float, float] | None = None
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A revolute (``"R"``) or prismatic (``"P"``) joint between two or more links.
+
+    ``at`` is the pin centre of an R joint, or a point on the slide of a P joint (fixed in its
+    second link, the slider). ``axis`` is the unit direction of a P joint's slide. An R joint
+    with k links is a multiple joint, k - 1 joints in the mobility count. ``range`` is the
+    actuator range: radians for an R joint, a displacement along the slide for a P joint.
+    """
+
+    name: str
+    type: Literal["R", "P"]
+    links: tuple[str, ...]
+    at: tuple[float, float]
+    axis: tuple[float, float] | None = None
+    actuated: bool = False
+    range: tuple[float, float] | None = None
+    label: str = ""
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Mechanism:
+    """A planar mechanism: named links, joints, which link is fixed and which is the platform.
+
+    Build one with :meth:`from_yaml` (or :func:`icrgraph.load`, which also takes bundled
+    names); it is checked when built and immutable afterwards.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.load("baron2018-rpr")
+    >>> robot.ground, robot.platform, len(robot.links), len(robot.joints)
+    ('1', '7', 7, 7)
+    >>> robot.joint("P6").links
+    ('3', '5', '7')
+    """
+
+    name: str
+    links: tuple[Link, ...]
+    joints: tuple[Joint, ...]
+    ground: str
+    platform: str | None = None
+    title: str = ""
+    description: str = ""
+    source: str = ""
+    units: str = ""
+    origin: str | None = field(default=None, compare=False)
+
+    # -- construction and export ------------------------------------------------------------
+    @classmethod
+    def from_yaml(cls, source: str | Path, *, filename: str | None = None) -> Mechanism:
+        """Read a mechanism from a YAML file path, or from YAML text if ``source`` is text.
+
+        Raises :class:`~icrgraph.errors.MechanismFileError` listing every problem, each with
+        its line and column.
+        """
+        from .fileformat import read_mechanism
+
+        return read_mechanism(source, filename=filename)
+
+    def to_yaml(self, path: str | Path | None = None, *, overwrite: bool = False) -> str:
+        """The mechanism in the file format, as text; also written to ``path`` if given.
+
+        An existing file is never replaced unless ``overwrite=True``.
+        """
+        from .fileformat import write_mechanism
+
+        return write_mechanism(self, path, overwrite=overwrite)
+
+    # -- lookups ----------------------------------------------------------------------------
+    @cached_property
+    def _link_index(self) -> dict[str, int]:
+        return {link.name: i for i, link in enumerate(self.links)}
+
+    @cached_property
+    def _joint_index(self) -> dict[str, int]:
+        return {joint.name: i for i, joint in enumerate(self.joints)}
+
+    @property
+    def link_names(self) -> tuple[str, ...]:
+        return tuple(link.name for link in self.links)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(joint.name for joint in self.joints)
+
+    def link(self, name: str | int) -> Link:
+        return self.links[self.link_index(name)]
+
+    def joint(self, name: str | int) -> Joint:
+        return self.joints[self.joint_index(name)]
+
+    def link_index(self, name: str | int) -> int:
+        try:
+            return self._link_index[str(name)]
+        except KeyError:
+            raise KeyError(f"{self.name} has no link {name!r}; links: {self.link_names}") from None
+
+    def joint_index(self, name: str | int) -> int:
+        try:
+            return self._joint_index[str(name)]
+        except KeyError:
+            raise KeyError(
+                f"{self.name} has no joint {name!r}; joints: {self.joint_names}"
+            ) from None
+
+    def joints_of(self, link: str | int) -> tuple[Joint, ...]:
+        """The joints that touch ``link``, in file order."""
+        name = str(link)
+        return tuple(joint for joint in self.joints if name in joint.links)
+
+    def pins_of(self, link: str | int) -> tuple[Joint, ...]:
+        """The revolute joints of ``link``: the points that define its shape."""
+        return tuple(joint for joint in self.joints_of(link) if joint.type == "R")
+
+    # -- configuration ----------------------------------------------------------------------
+    @cached_property
+    def points(self) -> npt.NDArray[np.float64]:
+        """Joint positions, shape ``(joints, 2)``, in file order (read-only)."""
+        array = np.array([joint.at for joint in self.joints], dtype=np.float64).reshape(-1, 2)
+        array.flags.writeable = False
+        return array
+
+    @cached_property
+    def axes(self) -> npt.NDArray[np.float64]:
+        """Unit slide directions, shape ``(joints, 2)``; rows of R joints are zero (read-only)."""
+        array = np.array(
+            [joint.axis if joint.axis is not None else (0.0, 0.0) for joint in self.joints],
+            dtype=np.float64,
+        ).reshape(-1, 2)
+        array.flags.writeable = False
+        return array
+
+    @cached_property
+    def size(self) -> float:
+        """A characteristic length: the diagonal of the bounding box of the joint positions."""
+        span = np.ptp(self.points, axis=0) if len(self.points) else np.zeros(2)
+        diagonal = float(np.hypot(*span))
+        return diagonal if diagonal > 0 else 1.0
+
+    def with_configuration(
+        self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None
+    ) -> Mechanism:
+        """The same mechanism with new joint positions (and slide directions)."""
+        new_points = np.asarray(points, dtype=np.float64)
+        if new_points.shape != self.points.shape:
+            raise ValueError(f"points must have shape {self.points.shape}, got {new_points.shape}")
+        new_axes = self.axes if axes is None else np.asarray(axes, dtype=np.float64)
+        joints = []
+        for joint, point, axis in zip(self.joints, new_points, new_axes, strict=True):
+            direction = None
+            if joint.type == "P":
+                norm = math.hypot(*axis)
+                direction = (float(axis[0] / norm), float(axis[1] / norm))
+            joints.append(
+                replace(joint, at=(float(point[0]), float(point[1])), axis=direction)
+            )
+        return replace(self, joints=tuple(joints))
+
+    # -- actuators ----------------------------------------------------------------------------
+    @property
+    def actuators(self) -> tuple[Link | Joint, ...]:
+        """Actuated links (lengths) and actuated joints, links first, in file order."""
+        links = [link for link in self.links if link.actuated]
+        joints = [joint for joint in self.joints if joint.actuated]
+        return (*links, *joints)
+
+    def __iter__(self) -> Iterator[Link]:
+        return iter(self.links)
+
+    def __repr__(self) -> str:
+        return (
+            f"<Mechanism {self.name!r}: {len(self.links)} links, {len(self.joints)} joints, "
+            f"ground {self.ground!r}, platform {self.platform!r}>"
+        )

@@ -1,0 +1,290 @@
+"""Topology of a mechanism: its graph, mobility, actuators, redundancy and sub-mechanisms."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from math import comb
+
+import networkx as nx
+import numpy as np
+
+from .chain import Actuators, kinematic_chain
+from .errors import TooLargeError
+from .geometry import Frame
+from .model import Mechanism
+from .velocity import null_space, twist_rank
+
+__all__ = [
+    "MAX_SUBSETS",
+    "SubMechanism",
+    "Topology",
+    "instantaneous_mobility",
+    "mobility",
+    "submechanisms",
+    "topology",
+    "topology_graph",
+]
+
+# Sub-mechanism enumeration tries subsets of the removable links; past this many it stops
+# and asks for a bound on how many links a removal may hold.
+MAX_SUBSETS = 1 << 22
+
+
+def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
+    """The graph of the kinematic chain: links as nodes, one edge per joint pair.
+
+    A multiple joint of k links gives k - 1 edges from its first link, keyed by the joint's
+    name, as in the mobility count.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> g = topology_graph(icrgraph.load("baron2018-rpr"))
+    >>> g.number_of_nodes(), g.number_of_edges()
+    (7, 9)
+    >>> sorted(g["7"])
+    ['3', '4', '5', '6']
+    """
+    graph = nx.MultiGraph(name=mechanism.name)
+    for link in mechanism.links:
+        graph.add_node(
+            link.name,
+            label=link.label,
+            actuated=link.actuated,
+            ground=link.name == mechanism.ground,
+            platform=link.name == mechanism.platform,
+        )
+    for joint in mechanism.joints:
+        first = joint.links[0]
+        for other in joint.links[1:]:
+            graph.add_edge(first, other, key=joint.name, type=joint.type, actuated=joint.actuated)
+    return graph
+
+
+def mobility(
+    mechanism: Mechanism, *, actuators: Actuators = "free", without: Iterable[str | int] = ()
+) -> int:
+    """Mobility by the extended Chebyshev–Kutzbach–Grübler formula, M = F - 3 (J - L + 1).
+
+    A k-link multiple joint counts as k - 1 joints. With ``actuators="free"`` every
+    actuated length is a slide; with ``"locked"`` actuated lengths are rigid and actuated
+    joints are welded.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.load("baron2018-rpr")
+    >>> mobility(robot), mobility(robot, actuators="locked")
+    (4, 0)
+    """
+    return kinematic_chain(mechanism, actuators=actuators, without=without).grubler
+
+
+def instantaneous_mobility(
+    mechanism: Mechanism, *, actuators: Actuators = "free", without: Iterable[str | int] = ()
+) -> int:
+    """Mobility at the given configuration: the dimension of the velocity constraints' null
+    space. It exceeds Grübler's count where the geometry is special (parallelograms,
+    singular configurations)."""
+    chain = kinematic_chain(mechanism, actuators=actuators, without=without)
+    points = mechanism.points[None]
+    frame = Frame(points)
+    _, dimension = null_space(chain, frame.to_local(points), mechanism.axes[None])
+    return int(dimension[0])
+
+
+@dataclass(frozen=True)
+class SubMechanism:
+    """A mobility-1 sub-mechanism: the robot, actuators locked, without ``removed``."""
+
+    removed: tuple[str, ...]
+    links: tuple[str, ...]
+
+    @property
+    def label(self) -> str:
+        return "without " + ", ".join(self.removed)
+
+
+def _subsets(count: int, max_removed: int) -> Iterator[tuple[int, ...]]:
+    for size in range(1, max_removed + 1):
+        yield from itertools.combinations(range(count), size)
+
+
+def submechanisms(
+    mechanism: Mechanism, *, max_removed: int | None = None, limit: int = MAX_SUBSETS
+) -> tuple[SubMechanism, ...]:
+    """The mobility-1 sub-mechanisms: links removed so that the rest, actuators locked, has
+    mobility 1, is connected and has no dangling link (a link held by a single joint).
+
+    The ground and the platform are never removed. Every subset of the r removable links of
+    at most ``max_removed`` links is tried: sum over k <= max_removed of C(r, k) subsets,
+    2**r - 1 for all of them, each in time linear in the number of joints (vectorised). The
+    enumeration refuses to try more than ``limit`` subsets; bound ``max_removed`` to go on.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> [s.removed for s in submechanisms(icrgraph.load("baron2018-rpr"))]
+    [('3',), ('4',), ('5',), ('6',), ('2', '5', '6')]
+    """
+    names = mechanism.link_names
+    fixed = {mechanism.ground, mechanism.platform}
+    removable = [i for i, name in enumerate(names) if name not in fixed]
+    r = len(removable)
+    k = r if max_removed is None else max(0, min(max_removed, r))
+    count = sum(comb(r, size) for size in range(1, k + 1))
+    if count > limit:
+        affordable = 0
+        while affordable < k and sum(comb(r, s) for s in range(1, affordable + 2)) <= limit:
+            affordable += 1
+        raise TooLargeError(
+            f"{mechanism.name} has {r} removable links: trying every removal of up to {k} of "
+            f"them means {count:,} subsets, more than the bound of {limit:,}. Bound the size "
+            f"of a removal: max_removed={affordable} (`--max-removed {affordable}`) tries "
+            f"{sum(comb(r, s) for s in range(1, affordable + 1)):,}."
+        )
+
+    members = [[mechanism.link_index(m) for m in joint.links] for joint in mechanism.joints]
+    width = max(len(m) for m in members)
+    table = np.full((len(members), width), len(names))  # padded with a never-active link
+    for j, m in enumerate(members):
+        table[j, : len(m)] = m
+    welded = np.array([joint.actuated for joint in mechanism.joints])
+    incidence = np.zeros((len(names), len(members)), dtype=bool)
+    for j, m in enumerate(members):
+        incidence[m, j] = True
+
+    found: list[SubMechanism] = []
+    subsets = _subsets(r, k)
+    while True:
+        chunk = list(itertools.islice(subsets, 65536))
+        if not chunk:
+            break
+        active = np.ones((len(chunk), len(names) + 1), dtype=bool)
+        active[:, -1] = False
+        for row, subset in enumerate(chunk):
+            active[row, [removable[i] for i in subset]] = False
+        present = active[:, table].sum(axis=-1)  # (subsets, joints): active links per joint
+        live = present >= 2
+        links_left = active[:, :-1].sum(axis=-1)
+        # Locked: a welded joint takes 3 freedoms, every other pair 2 (M = 3 (L - 1) - sum(3 - f)).
+        pairs = np.where(live & ~welded, present - 1, 0).sum(axis=-1)
+        welds = (live & welded).sum(axis=-1)
+        m = 3 * (links_left - 1) - 2 * pairs - 3 * welds
+        degree = (live[:, None, :] & incidence[None]).sum(axis=-1)  # joints held by each link
+        dangling = (active[:, :-1] & (degree < 2)).any(axis=-1)
+        for row in np.flatnonzero((m == 1) & ~dangling):
+            removed = tuple(names[removable[i]] for i in chunk[row])
+            if _connected(mechanism, removed):
+                kept = tuple(n for n in names if n not in removed)
+                found.append(SubMechanism(removed=removed, links=kept))
+    return tuple(found)
+
+
+def _connected(mechanism: Mechanism, removed: tuple[str, ...]) -> bool:
+    graph = topology_graph(mechanism)
+    graph.remove_nodes_from(removed)
+    return nx.is_connected(graph)
+
+
+@dataclass(frozen=True)
+class Topology:
+    """What a mechanism is: the summary printed by ``icrgraph info``."""
+
+    mechanism: Mechanism
+    mobility_free: int
+    mobility_locked: int
+    instantaneous_free: int
+    instantaneous_locked: int
+    actuators: tuple[str, ...]
+    task_freedom: int
+    redundancy: int
+    submechanisms: tuple[SubMechanism, ...]
+    warnings: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, object]:
+        m = self.mechanism
+        return {
+            "name": m.name,
+            "title": m.title,
+            "ground": m.ground,
+            "platform": m.platform,
+            "links": [
+                {"name": link.name, "label": link.label, "actuated": link.actuated,
+                 "joints": [j.name for j in m.joints_of(link.name)]}
+                for link in m.links
+            ],
+            "joints": [
+                {"name": j.name, "type": j.type, "links": list(j.links), "at": list(j.at),
+                 **({"axis": list(j.axis)} if j.axis else {}), "actuated": j.actuated}
+                for j in m.joints
+            ],
+            "actuators": list(self.actuators),
+            "mobility": {
+                "actuators_free": self.mobility_free,
+                "actuators_locked": self.mobility_locked,
+                "instantaneous_free": self.instantaneous_free,
+                "instantaneous_locked": self.instantaneous_locked,
+            },
+            "task_freedom": self.task_freedom,
+            "redundancy": self.redundancy,
+            "submechanisms": [
+                {"removed": list(s.removed), "links": list(s.links)} for s in self.submechanisms
+            ],
+            "warnings": list(self.warnings),
+        }
+
+
+def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topology:
+    """Mobility both ways (formula and rank), actuators, task freedom, redundancy and the
+    mobility-1 sub-mechanisms of ``mechanism``.
+
+    The task freedom is the number of independent platform twists the mechanism allows at
+    its configuration (at most 3); the degree of kinematic redundancy is the number of
+    actuators less the task freedom, for a robot whose locked mobility is zero.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> t = topology(icrgraph.load("baron2018-rpr"))
+    >>> t.mobility_free, t.mobility_locked, t.task_freedom, t.redundancy
+    (4, 0, 3, 1)
+    """
+    free = kinematic_chain(mechanism, actuators="free")
+    locked = kinematic_chain(mechanism, actuators="locked")
+    points = mechanism.points[None]
+    local = Frame(points).to_local(points)
+    axes = mechanism.axes[None]
+    inst_free = int(null_space(free, local, axes)[1][0])
+    inst_locked = int(null_space(locked, local, axes)[1][0])
+    warnings = []
+    for label, formula, rank in (("free", free.grubler, inst_free),
+                                 ("locked", locked.grubler, inst_locked)):
+        if formula != rank:
+            warnings.append(
+                f"with actuators {label}, the mobility formula gives {formula} but the velocity "
+                f"constraints at this configuration allow {rank} freedom(s): special geometry "
+                "(parallel or equal links, a singular configuration) where the formula fails"
+            )
+    names = tuple(a.name for a in mechanism.actuators)
+    task = 0
+    if mechanism.platform is not None:
+        task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform))[0])
+    redundancy = max(len(names) - task, 0) if mechanism.platform is not None else 0
+    subs: tuple[SubMechanism, ...] = ()
+    if mechanism.platform is not None:
+        subs = submechanisms(mechanism, max_removed=max_removed)
+    return Topology(
+        mechanism=mechanism,
+        mobility_free=free.grubler,
+        mobility_locked=locked.grubler,
+        instantaneous_free=inst_free,
+        instantaneous_locked=inst_locked,
+        actuators=names,
+        task_freedom=task,
+        redundancy=redundancy,
+        submechanisms=subs,
+        warnings=tuple(warnings),
+    )
