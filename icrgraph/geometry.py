@@ -53,7 +53,9 @@ def canonical(h: Array) -> Array:
     with np.errstate(divide="ignore", invalid="ignore"):
         finite = h / h[..., 2:3]
         direction = h / planar[..., None]
-    flip = (direction[..., 0] < 0) | ((direction[..., 0] == 0) & (direction[..., 1] < 0))
+    # Rounding leaves a vertical direction with dx = +-1e-17: treat such dx as zero.
+    level = np.abs(direction[..., 0]) <= AT_INFINITY
+    flip = np.where(level, direction[..., 1] < 0, direction[..., 0] < 0)
     direction = np.where(flip[..., None], -direction, direction)
     direction[..., 2] = 0.0
     out[...] = np.where(infinite[..., None], direction, finite)

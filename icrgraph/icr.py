@@ -169,6 +169,7 @@ class ICRPlan:
         local = frame.to_local(batch)
         h, methods = self._evaluate_local(local, axes_batch)
         world = canonical(frame.to_world(h))
+        world[methods == UNDEFINED] = np.nan
         if single:
             return Centres(self.chain, world[0], methods[0])
         return Centres(self.chain, world, methods)
@@ -195,7 +196,7 @@ class ICRPlan:
             if step.method == "velocity":
                 centres, defined = velocity(None)
                 h[:, at] = centres[:, at]
-                methods[:, at] = np.where(defined, VELOCITY, UNDEFINED)
+                methods[:, at] = np.where(defined[:, at], VELOCITY, UNDEFINED)
                 continue
             result, good = _kennedy(chain, h, step)
             h[:, at] = result
@@ -204,7 +205,7 @@ class ICRPlan:
                 rows = np.flatnonzero(~good)
                 centres, defined = velocity(rows)
                 h[rows, at] = centres[:, at]
-                methods[rows, at] = np.where(defined, VELOCITY, UNDEFINED)
+                methods[rows, at] = np.where(defined[:, at], VELOCITY, UNDEFINED)
         return h, methods
 
     # -- closed forms -----------------------------------------------------------------------
@@ -306,7 +307,12 @@ def _velocity_local(chain: Chain, local: Array, axes: Array) -> tuple[Array, npt
     """Velocity-analysis centres in the local frame, and where the null space is 1-D."""
     vh, dimension = null_space(chain, local, axes)
     twists = body_twists(chain, vh[:, -1, :])
-    return centres_from_twists(chain, twists), dimension == 1
+    centres = centres_from_twists(chain, twists)
+    # Two bodies with no relative motion (one at rest relative to the other at this instant)
+    # have no centre: their relative twist is rounding noise.
+    size = np.linalg.norm(centres, axis=-1)
+    moving = size > 1e-9 * size.max(axis=-1, keepdims=True)
+    return centres, (dimension == 1)[:, None] & moving
 
 
 # -- public functions -----------------------------------------------------------------------
@@ -354,11 +360,18 @@ def icr_plan(
     n = len(chain.bodies)
     depth: dict[tuple[int, int], int] = {}
     steps: list[Step] = []
+    # A pin shared by several bodies is the centre of every pair of them.
+    pinned: dict[int, list[int]] = {}
     for index, pair in enumerate(chain.pairs):
-        key = _key(*pair.bodies)
-        if key not in depth:
-            depth[key] = 0
-            steps.append(Step(key, "joint", source=index))
+        keys = [_key(*pair.bodies)]
+        if pair.kind == "R":
+            sharing = pinned.setdefault(pair.point, [pair.bodies[0]])
+            keys = [_key(other, pair.bodies[1]) for other in sharing]
+            sharing.append(pair.bodies[1])
+        for key in keys:
+            if key not in depth:
+                depth[key] = 0
+                steps.append(Step(key, "joint", source=index))
     unknown = [p for p in chain.body_pairs if p not in depth]
     stalled: tuple[tuple[int, int], ...] = ()
     while unknown:
@@ -492,8 +505,8 @@ def velocity_centres(
     frame = Frame(batch)
     local, defined = _velocity_local(chain, frame.to_local(batch), axes_batch)
     world = canonical(frame.to_world(local))
-    methods = np.where(defined[:, None], VELOCITY, UNDEFINED).astype(np.int8)
-    methods = np.broadcast_to(methods, world.shape[:-1]).copy()
+    methods = np.where(defined, VELOCITY, UNDEFINED).astype(np.int8)
+    world[~defined] = np.nan
     if single:
         return Centres(chain, world[0], methods[0])
     return Centres(chain, world, methods)

@@ -10,7 +10,7 @@ from math import comb
 import networkx as nx
 import numpy as np
 
-from .chain import Actuators, kinematic_chain
+from .chain import Actuators, Chain, kinematic_chain
 from .errors import TooLargeError
 from .geometry import Frame
 from .model import Mechanism
@@ -191,24 +191,46 @@ def _connected(mechanism: Mechanism, removed: tuple[str, ...]) -> bool:
 
 @dataclass(frozen=True)
 class Topology:
-    """What a mechanism is: the summary printed by ``icrgraph info``."""
+    """What a mechanism is: the summary printed by ``icrgraph info``.
+
+    ``free`` and ``locked`` are its kinematic chains with actuators free and locked; the
+    mobility counts come from them.
+    """
 
     mechanism: Mechanism
-    mobility_free: int
-    mobility_locked: int
+    free: Chain
+    locked: Chain
     instantaneous_free: int
     instantaneous_locked: int
-    actuators: tuple[str, ...]
     task_freedom: int
     redundancy: int
     submechanisms: tuple[SubMechanism, ...]
     warnings: tuple[str, ...]
 
+    @property
+    def mobility_free(self) -> int:
+        return self.free.grubler
+
+    @property
+    def mobility_locked(self) -> int:
+        return self.locked.grubler
+
+    @property
+    def actuators(self) -> tuple[str, ...]:
+        return tuple(a.name for a in self.mechanism.actuators)
+
     def to_dict(self) -> dict[str, object]:
         m = self.mechanism
+
+        def count(chain: Chain, instantaneous: int) -> dict[str, int]:
+            joints, links = len(chain.pairs), len(chain.bodies)
+            return {"M": chain.grubler, "F": joints, "J": joints, "L": links,
+                    "loops": joints - links + 1, "instantaneous": instantaneous}
+
         return {
             "name": m.name,
             "title": m.title,
+            "source": m.source,
             "ground": m.ground,
             "platform": m.platform,
             "links": [
@@ -223,10 +245,8 @@ class Topology:
             ],
             "actuators": list(self.actuators),
             "mobility": {
-                "actuators_free": self.mobility_free,
-                "actuators_locked": self.mobility_locked,
-                "instantaneous_free": self.instantaneous_free,
-                "instantaneous_locked": self.instantaneous_locked,
+                "actuators_free": count(self.free, self.instantaneous_free),
+                "actuators_locked": count(self.locked, self.instantaneous_locked),
             },
             "task_freedom": self.task_freedom,
             "redundancy": self.redundancy,
@@ -278,11 +298,10 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
         subs = submechanisms(mechanism, max_removed=max_removed)
     return Topology(
         mechanism=mechanism,
-        mobility_free=free.grubler,
-        mobility_locked=locked.grubler,
+        free=free,
+        locked=locked,
         instantaneous_free=inst_free,
         instantaneous_locked=inst_locked,
-        actuators=names,
         task_freedom=task,
         redundancy=redundancy,
         submechanisms=subs,

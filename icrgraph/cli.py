@@ -1,0 +1,252 @@
+"""The ``icrgraph`` command line. Errors in the user's input exit with status 2 and a message
+that says where and how to fix it, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from .errors import IcrGraphError, MechanismFileError
+from .library import DEFAULT_MECHANISM
+
+USAGE_ERROR = 2
+
+
+def _links(text: str | None) -> tuple[str, ...]:
+    if not text:
+        return ()
+    return tuple(part for part in text.replace(",", " ").split() if part)
+
+
+def _number(value: float) -> str:
+    return f"{value:.6f}".rstrip("0").rstrip(".") if value == value else "nan"
+
+
+def _print_json(data: Any) -> None:
+    json.dump(data, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+# -- commands ---------------------------------------------------------------------------------
+
+def cmd_list(args: argparse.Namespace) -> int:
+    from .library import bundled_names, load
+
+    rows = [(name, load(name).title) for name in bundled_names()]
+    if args.json:
+        _print_json([{"name": n, "title": t} for n, t in rows])
+        return 0
+    width = max(len(n) for n, _ in rows)
+    for name, title in rows:
+        print(f"{name:<{width}}  {title}")
+    return 0
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    from .library import load
+
+    print(load(args.mechanism).to_yaml(), end="")
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from .model import Mechanism
+
+    status = 0
+    for path in args.files:
+        try:
+            m = Mechanism.from_yaml(Path(path))
+        except MechanismFileError as exc:
+            print(exc, file=sys.stderr)
+            status = USAGE_ERROR
+            continue
+        print(f"{path}: ok ({m.name}: {len(m.links)} links, {len(m.joints)} joints)")
+    return status
+
+
+def _grubler_line(chain: Any) -> str:
+    joints, links = len(chain.pairs), len(chain.bodies)
+    return (f"M = F - 3(J - L + 1) = {joints} - 3({joints} - {links} + 1) = {chain.grubler}")
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    from .library import load
+    from .model import Link
+    from .topology import topology
+
+    m = load(args.mechanism)
+    t = topology(m, max_removed=args.max_removed)
+    if args.json:
+        _print_json(t.to_dict())
+        return 0
+    print(f"{m.name}: {m.title}" if m.title else m.name)
+    if m.source:
+        print(f"source: {m.source}")
+    print(f"ground: {m.ground}    platform: {m.platform if m.platform is not None else '-'}")
+    print(f"\nlinks ({len(m.links)}):")
+    for link in m.links:
+        role = "ground" if link.name == m.ground else "platform" if link.name == m.platform else ""
+        drive = "actuated length" if link.actuated else ""
+        joints = ", ".join(j.name for j in m.joints_of(link.name))
+        print(f"  {link.name:<6} {link.label:<16} {role:<9} {drive:<16} joints {joints}")
+    print(f"\njoints ({len(m.joints)}):")
+    for joint in m.joints:
+        where = f"at ({_number(joint.at[0])}, {_number(joint.at[1])})"
+        if joint.axis is not None:
+            where += f" axis ({_number(joint.axis[0])}, {_number(joint.axis[1])})"
+        drive = "actuated" if joint.actuated else ""
+        print(f"  {joint.name:<6} {joint.type}  links {', '.join(joint.links):<12} {where} {drive}")
+    actuators = [f"{a.name} ({'length' if isinstance(a, Link) else a.type + ' joint'})"
+                 for a in m.actuators]
+    print(f"\nactuators ({len(actuators)}): {', '.join(actuators) if actuators else 'none'}")
+    print("\nmobility (extended Chebyshev–Kutzbach–Grübler, a k-link joint counts k - 1):")
+    print(f"  actuators free:   {_grubler_line(t.free):<40} at this configuration: "
+          f"{t.instantaneous_free}")
+    print(f"  actuators locked: {_grubler_line(t.locked):<40} at this configuration: "
+          f"{t.instantaneous_locked}")
+    for warning in t.warnings:
+        print(f"  warning: {warning}")
+    if m.platform is not None:
+        print(f"\nplatform task freedom: {t.task_freedom}")
+        print(f"degree of kinematic redundancy: {t.redundancy}")
+        print(f"\nmobility-1 sub-mechanisms ({len(t.submechanisms)}):")
+        for sub in t.submechanisms:
+            print(f"  without {', '.join(sub.removed):<12} links {', '.join(sub.links)}")
+    return 0
+
+
+def cmd_icr(args: argparse.Namespace) -> int:
+    from .icr import icr_plan
+    from .library import load
+
+    if args.mechanism is None:
+        m, without = load(DEFAULT_MECHANISM), _links(args.without) or ("4",)
+    else:
+        m, without = load(args.mechanism), _links(args.without)
+    plan = icr_plan(m, without=without)
+    centres = plan.evaluate()
+    rows = centres.rows()
+    if args.json:
+        _print_json({"mechanism": m.name, "without": list(without),
+                     "actuators": plan.chain.actuators, "bodies": list(plan.chain.bodies),
+                     "centres": rows,
+                     "stalled": [list(map(plan.chain.bodies.__getitem__, s))
+                                 for s in plan.stalled]})
+        return 0
+    print(f"instantaneous centres of {plan.chain.describe()}: {len(rows)}")
+    print(f"  {'pair':<12} {'x':>12} {'y':>12}  how")
+    for row, step in zip(rows, _steps_by_pair(plan), strict=True):
+        pair = ",".join(row["pair"])
+        how = row["method"]
+        if how == "joint":
+            how += " " + plan.chain.pairs[step.source].source
+        if row.get("at_infinity"):
+            dx, dy = row["direction"]
+            where = f"{'at infinity, direction':>25} ({_number(dx)}, {_number(dy)})"
+        elif row["x"] is None:
+            where = f"{'undefined':>25}"
+        else:
+            where = f"{_number(row['x']):>12} {_number(row['y']):>12}"
+        print(f"  {pair:<12} {where}  {how}")
+    if plan.stalled:
+        names = ", ".join(plan.name(p) for p in plan.stalled)
+        print(f"closure alone could not find: {names}")
+    return 0
+
+
+def _steps_by_pair(plan: Any) -> list[Any]:
+    by_pair = {step.pair: step for step in plan.steps}
+    return [by_pair[pair] for pair in plan.chain.body_pairs]
+
+
+def cmd_derive(args: argparse.Namespace) -> int:
+    import sympy
+
+    from .icr import closed_form, icr_plan
+    from .library import load
+
+    m = load(args.mechanism)
+    pair = _links(args.pair)
+    if len(pair) != 2:
+        raise IcrGraphError(f"PAIR must name two links, such as 1,7; got {args.pair!r}")
+    without = _links(args.without)
+    x, y = closed_form(m, *pair, without=without)
+    plan = icr_plan(m, without=without)
+    print(f"# {plan.explain(*pair)}  ({plan.chain.describe()})")
+    if args.latex:
+        print(f"x = {sympy.latex(x)}")
+        print(f"y = {sympy.latex(y)}")
+    else:
+        print(f"x = {x}")
+        print(f"y = {y}")
+    return 0
+
+
+# -- entry point ------------------------------------------------------------------------------
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="icrgraph",
+        description="Instantaneous kinematics of planar mechanisms. MECH is a YAML file or "
+        f"the name of a bundled mechanism (`icrgraph list`); without it, {DEFAULT_MECHANISM}.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = commands.add_parser("list", help="the bundled mechanisms")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(run=cmd_list)
+
+    p = commands.add_parser("show", help="print a mechanism in the file format")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.set_defaults(run=cmd_show)
+
+    p = commands.add_parser("validate", help="check mechanism files, reporting every problem")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.set_defaults(run=cmd_validate)
+
+    p = commands.add_parser("info", help="links, joints, mobility, redundancy, sub-mechanisms")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.add_argument("--json", action="store_true", help="the same as JSON")
+    p.add_argument("--max-removed", type=int, default=None, metavar="K",
+                   help="try removals of at most K links when enumerating sub-mechanisms")
+    p.set_defaults(run=cmd_info)
+
+    p = commands.add_parser(
+        "icr", help="all instantaneous centres of a mobility-1 mechanism or sub-mechanism")
+    p.add_argument("mechanism", nargs="?", default=None, metavar="MECH",
+                   help=f"default: {DEFAULT_MECHANISM} without link 4 (the paper's SM-B)")
+    p.add_argument("--without", metavar="LINKS", help="links to remove, e.g. 4 or 2,5,6")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(run=cmd_icr)
+
+    p = commands.add_parser("derive", help="the closed form of one centre")
+    p.add_argument("mechanism", metavar="MECH")
+    p.add_argument("pair", metavar="PAIR", help="two links, e.g. 1,7")
+    p.add_argument("--without", metavar="LINKS", help="links to remove, e.g. 4")
+    p.add_argument("--latex", action="store_true", help="print LaTeX")
+    p.set_defaults(run=cmd_derive)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except MechanismFileError as exc:
+        print(exc, file=sys.stderr)
+        return USAGE_ERROR
+    except (IcrGraphError, KeyError, FileExistsError) as exc:
+        message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+        print(f"icrgraph {args.command}: {message}", file=sys.stderr)
+        return USAGE_ERROR
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
