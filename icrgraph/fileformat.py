@@ -94,7 +94,8 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
             close = difflib.get_close_matches(name, allowed, n=1)
             hint = f"did you mean {close[0]!r}? " if close else ""
             hint += f"allowed fields are: {', '.join(allowed)}"
-            problems.append(document.problem(f"unknown field {name!r} in {place}", (*path, name), hint))
+            problems.append(
+                document.problem(f"unknown field {name!r} in {place}", (*path, name), hint))
         # One error from jsonschema may name several fields; report the first here and the
         # rest as separate problems so that each has its own line.
         document.problems.extend(problems[1:])
@@ -117,7 +118,8 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
         expected = " or ".join(expected) if isinstance(expected, list) else expected
         words = {"number": "a number", "string": "a text", "object": "a mapping of fields",
                  "array": "a list", "boolean": "true or false", "string or integer": "a name"}
-        if path and path[-1] in ("ground", "platform") or path[-2:-1] == ("links",):
+        naming = path in (("ground",), ("platform",))
+        if naming or (len(path) == 4 and path[0] == "joints" and path[2] == "links"):
             expected = "string or integer"
         return document.problem(
             f"{place} should be {words.get(expected, expected)}, not {error.instance!r}",

@@ -116,9 +116,9 @@ class ICRPlan:
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
         if step.method == "velocity":
             return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
-        k, l = step.via[:2]
-        return (f"{self.name(step.pair)} = meet of line {self.name(_key(i, k))}–"
-                f"{self.name(_key(k, j))} and line {self.name(_key(i, l))}–{self.name(_key(l, j))}")
+        first, second = (
+            f"line {self.name(_key(i, k))}–{self.name(_key(k, j))}" for k in step.via[:2])
+        return f"{self.name(step.pair)} = meet of {first} and {second}"
 
     def __str__(self) -> str:
         lines = [f"ICR plan of {self.chain.describe()}: {len(self.steps)} centres"]
