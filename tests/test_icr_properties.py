@@ -1,0 +1,110 @@
+"""Kennedy closure against velocity analysis, on every bundled mobility-1 mechanism and every
+sub-mechanism of the bundled robots, at many random configurations.
+
+Any positions of the pins are a configuration of a mechanism of the same topology, so the
+configurations are the file's own, displaced at random by up to a third of the mechanism's
+size, with slide directions turned at random.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import icrgraph
+from conftest import local_distance
+from icrgraph.errors import MobilityError
+from icrgraph.geometry import Frame
+from icrgraph.icr import icr_plan, velocity_centres
+from icrgraph.topology import submechanisms
+
+
+def _cases():
+    cases = []
+    for name in icrgraph.bundled_names():
+        m = icrgraph.load(name)
+        try:
+            icr_plan(m)
+            cases.append(pytest.param(name, (), id=name))
+        except MobilityError:
+            pass
+        if m.platform is not None:
+            for sub in submechanisms(m):
+                label = f"{name}-without-{'-'.join(sub.removed)}"
+                cases.append(pytest.param(name, sub.removed, id=label))
+    return cases
+
+
+CASES = _cases()
+
+
+def _configurations(m, seed, count=32):
+    rng = np.random.default_rng(seed)
+    points = m.points + rng.uniform(-1, 1, (count, *m.points.shape)) * m.size / 3
+    angles = rng.uniform(-0.6, 0.6, (count, len(m.joints)))
+    c, s = np.cos(angles), np.sin(angles)
+    ax = m.axes
+    axes = np.stack([c * ax[:, 0] - s * ax[:, 1], s * ax[:, 0] + c * ax[:, 1]], axis=-1)
+    return points, axes
+
+
+def _well_conditioned(chain, points, axes):
+    """Configurations whose velocity constraints are far from losing rank (away from the
+    sub-mechanism's own singularities, where no centre is well defined)."""
+    local = Frame(points).to_local(points)
+    values = np.linalg.svd(chain.constraint_matrix(local, axes), compute_uv=False)
+    return values[:, -1] > 1e-3 * values[:, 0]
+
+
+def test_every_bundled_mechanism_is_covered():
+    ids = {case.id for case in CASES}
+    for name in ("fourbar", "slider-crank", "offset-slider-crank", "inverted-slider-crank",
+                 "watt-sixbar", "stephenson-sixbar", "double-butterfly"):
+        assert name in ids
+    assert {"baron2018-rpr-without-4", "baron2018-rpr-without-2-5-6", "3rpr-without-2",
+            "3rrr-without-2-5", "3prrr-without-2-5-8"} <= ids
+
+
+@pytest.mark.parametrize(("name", "without"), CASES)
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_closure_equals_velocity_analysis(name, without, seed):
+    m = icrgraph.load(name)
+    plan = icr_plan(m, without=without)
+    points, axes = _configurations(m, seed)
+    good = _well_conditioned(plan.chain, points, axes)
+    points, axes = points[good], axes[good]
+    if len(points) == 0:
+        return
+    kennedy = plan.evaluate(points, axes)
+    velocity = velocity_centres(plan.chain, points, axes)
+    assert not np.isnan(kennedy.homogeneous).any()
+    error = local_distance(kennedy.homogeneous, velocity.homogeneous, points)
+    assert error.max() < 1e-7, (error.max(), np.unravel_index(error.argmax(), error.shape))
+
+
+@pytest.mark.parametrize(("name", "without"), CASES)
+@settings(max_examples=5, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_three_centres_of_three_bodies_are_collinear(name, without, seed):
+    m = icrgraph.load(name)
+    plan = icr_plan(m, without=without)
+    points, axes = _configurations(m, seed, count=8)
+    good = _well_conditioned(plan.chain, points, axes)
+    points, axes = points[good], axes[good]
+    if len(points) == 0:
+        return
+    h = plan.evaluate(points, axes).homogeneous
+    centre = points.mean(axis=1)[:, None, :]
+    scale = np.sqrt(((points - centre) ** 2).sum(-1).mean(-1))[:, None]
+    local = np.stack([(h[..., 0] - centre[..., 0] * h[..., 2]) / scale,
+                      (h[..., 1] - centre[..., 1] * h[..., 2]) / scale, h[..., 2]], axis=-1)
+    local /= np.linalg.norm(local, axis=-1, keepdims=True)
+    chain = plan.chain
+    for i, j, k in itertools.combinations(range(len(chain.bodies)), 3):
+        triple = local[:, [chain.position(i, j), chain.position(j, k), chain.position(i, k)]]
+        assert np.abs(np.linalg.det(triple)).max() < 1e-7
