@@ -54,7 +54,9 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
         text = str(source)
     document = compose_document(text)
     mechanism = None
-    if not document.problems:
+    # Go on after duplicate keys or refused tags, so that every problem is reported at once;
+    # a syntax error or an explosion leaves nothing sound to check.
+    if document.data is not None and not document.exploded:
         mechanism = _build(document, origin=filename)
     if document.problems:
         raise MechanismFileError(document.problems, filename)
@@ -121,12 +123,14 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
         naming = path in (("ground",), ("platform",))
         if naming or (len(path) == 4 and path[0] == "joints" and path[2] == "links"):
             expected = "string or integer"
+        hints = {"string or integer": "quote a name that YAML reads as something else: 'on'",
+                 "number": "write a number, such as 1.5", "array": "write a list: [x, y]",
+                 "object": "write the fields as a mapping: {label: ...}",
+                 "string": "write it as text, in quotes if need be",
+                 "boolean": "write true or false"}
         return document.problem(
             f"{place} should be {words.get(expected, expected)}, not {error.instance!r}",
-            path,
-            "quote a name that YAML reads as something else, e.g. 'on'"
-            if expected == "string or integer" else "",
-        )
+            path, hints.get(expected, ""))
     if kind == "enum":
         choices = ", ".join(map(str, error.validator_value))
         return document.problem(
@@ -205,6 +209,7 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
 
     joints: list[Joint] = []
     incomplete = False  # some joint's links could not be read: skip the graph-wide checks
+    unplaced: set[str] = set()
     for name, fields in raw_joints.items():
         path = ("joints", name)
         if not isinstance(fields, dict):
@@ -241,6 +246,8 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
                 "split the multiple joint so that the driven pair has a joint of its own"))
         at = fields.get("at")
         point = (0.0, 0.0)
+        if kind not in ("R", "P") or not _finite_pair(at) or not all(map(math.isfinite, at)):
+            unplaced.add(name)  # its position means nothing: keep it out of geometric checks
         if _finite_pair(at):
             if all(math.isfinite(v) for v in at):
                 point = (float(at[0]), float(at[1]))
@@ -258,8 +265,7 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
                     add(document.problem(f"P joint {name!r} has a zero axis", (*path, "axis"),
                                          "give the slide direction, e.g. axis: [1, 0]"))
                 else:
-                    norm = math.hypot(*raw_axis)
-                    axis = (raw_axis[0] / norm, raw_axis[1] / norm)
+                    axis = (float(raw_axis[0]), float(raw_axis[1]))
         elif "axis" in fields and kind == "R":
             add(document.problem(f"R joint {name!r} has an axis; only P joints slide",
                                  (*path, "axis"), "remove the axis, or make it type: P"))
@@ -284,7 +290,7 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
                              "the platform is the moving end-effector link"))
 
     if not incomplete and raw_links and raw_joints:
-        _check_graph(document, links, joints, ground, platform, add)
+        _check_graph(document, links, joints, ground, platform, add, unplaced)
 
     document.problems.extend(problems)
     if document.problems or ground is None:
@@ -315,7 +321,8 @@ def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], ad
 
 
 def _check_graph(document: Document, links: list[Link], joints: list[Joint],
-                 ground: str | None, platform: str | None, add: Any) -> None:
+                 ground: str | None, platform: str | None, add: Any,
+                 unplaced: set[str]) -> None:
     import networkx as nx
 
     known = {link.name for link in links}
@@ -339,9 +346,9 @@ def _check_graph(document: Document, links: list[Link], joints: list[Joint],
         apart = sorted(set().union(*(p for p in parts if p is not main)))
         add(document.problem(
             f"the mechanism is not connected: links {', '.join(apart)} are cut off from "
-            f"{'the ground' if anchor else 'the rest'}", ("joints",),
+            f"{'the ground' if anchor else 'the rest'}", ("links", apart[0]),
             "add the joint that connects them, or remove them"))
-    scale = max(_span(joints), 1e-300)
+    scale = max(_span([j for j in joints if j.name not in unplaced]), 1e-300)
     for link in links:
         pins = [j for j in joints_of[link.name] if j.type == "R"]
         if link.actuated == "length":
@@ -359,14 +366,15 @@ def _check_graph(document: Document, links: list[Link], joints: list[Joint],
                         f"link {link.name!r} is the ground or platform and cannot be an "
                         "actuated length", ("links", link.name, "actuated"),
                         "make the leg a link of its own"))
-        for a in range(len(pins)):
-            for b in range(a + 1, len(pins)):
-                gap = math.dist(pins[a].at, pins[b].at)
+        placed = [j for j in pins if j.name not in unplaced]
+        for a in range(len(placed)):
+            for b in range(a + 1, len(placed)):
+                gap = math.dist(placed[a].at, placed[b].at)
                 if gap <= 1e-9 * scale:
                     add(document.problem(
-                        f"link {link.name!r} has two pins, {pins[a].name!r} and "
-                        f"{pins[b].name!r}, at the same point {list(pins[a].at)}",
-                        ("joints", pins[b].name, "at"),
+                        f"link {link.name!r} has two pins, {placed[a].name!r} and "
+                        f"{placed[b].name!r}, at the same point {list(placed[a].at)}",
+                        ("joints", placed[b].name, "at"),
                         "two pins of one rigid link must be apart; if several links share "
                         "one pin, write one multiple joint: links: [a, b, c]"))
 
@@ -441,10 +449,9 @@ def dump_mechanism(mechanism: Mechanism) -> str:
         lines.append(f"  {_name_text(link.name)}: {_flow(fields)}")
     lines.append("joints:")
     for joint in mechanism.joints:
-        fields = {"type": joint.type, "links": list(joint.links),
-                  "at": [_clean(v) for v in joint.at]}
+        fields = {"type": joint.type, "links": list(joint.links), "at": list(joint.at)}
         if joint.axis is not None:
-            fields["axis"] = [_clean(v) for v in joint.axis]
+            fields["axis"] = list(joint.axis)
         if joint.actuated:
             fields["actuated"] = True
         if joint.range is not None:

@@ -7,7 +7,6 @@ mobility, measures) lives in separate result objects.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -39,7 +38,8 @@ class Joint:
     """A revolute (``"R"``) or prismatic (``"P"``) joint between two or more links.
 
     ``at`` is the pin centre of an R joint, or a point on the slide of a P joint (fixed in its
-    second link, the slider). ``axis`` is the unit direction of a P joint's slide. An R joint
+    second link, the slider). ``axis`` is the direction of a P joint's slide, as written
+    (any non-zero length; :attr:`Mechanism.axes` gives unit vectors). An R joint
     with k links is a multiple joint, k - 1 joints in the mobility count. ``range`` is the
     actuator range: radians for an R joint, a displacement along the slide for a P joint.
     """
@@ -165,6 +165,8 @@ class Mechanism:
             [joint.axis if joint.axis is not None else (0.0, 0.0) for joint in self.joints],
             dtype=np.float64,
         ).reshape(-1, 2)
+        norm = np.hypot(array[:, 0], array[:, 1])
+        array /= np.where(norm > 0, norm, 1.0)[:, None]
         array.flags.writeable = False
         return array
 
@@ -187,8 +189,7 @@ class Mechanism:
         for joint, point, axis in zip(self.joints, new_points, new_axes, strict=True):
             direction = None
             if joint.type == "P":
-                norm = math.hypot(*axis)
-                direction = (float(axis[0] / norm), float(axis[1] / norm))
+                direction = (float(axis[0]), float(axis[1]))
             joints.append(
                 replace(joint, at=(float(point[0]), float(point[1])), axis=direction)
             )

@@ -42,6 +42,7 @@ class Document:
     marks: dict[tuple[str, ...], tuple[int, int]] = field(default_factory=dict)
     texts: dict[tuple[str, ...], str] = field(default_factory=dict)
     problems: list[Problem] = field(default_factory=list)
+    exploded: bool = False
 
     def locate(self, path: tuple[str, ...]) -> tuple[int | None, int | None]:
         """Line and column of the longest prefix of ``path`` that has a mark."""
@@ -60,19 +61,18 @@ class _Walker:
     def __init__(self, document: Document) -> None:
         self.document = document
         self.count = 0
-        self.exploded = False
         self._scalars = yaml.constructor.SafeConstructor()
 
     def walk(self, node: yaml.Node, path: tuple[str, ...]) -> Any:
         self.count += 1
         if self.count > MAX_NODES:
-            if not self.exploded:
-                self.exploded = True
+            if not self.document.exploded:
+                self.document.exploded = True
                 self.document.problems.append(
                     self.document.problem(
                         f"the document expands to more than {MAX_NODES} values "
                         "(through aliases, or simply too large); it is refused",
-                        path,
+                        (),
                         "write the mechanism out without nested aliases",
                     )
                 )
@@ -165,6 +165,10 @@ def compose_document(text: str) -> Document:
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         message = " ".join(filter(None, [exc.context, exc.problem])) or "YAML syntax error"
+        if exc.context_mark is not None and exc.problem_mark is not None:
+            opened = exc.context_mark.line + 1
+            if opened != exc.problem_mark.line + 1:
+                message += f" (what was being read started on line {opened})"
         document.problems.append(
             Problem(
                 f"YAML syntax error: {message}",
