@@ -45,7 +45,7 @@ def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
     >>> g.number_of_nodes(), g.number_of_edges()
     (7, 9)
     >>> sorted(g["7"])
-    ['3', '4', '5', '6']
+    ['3', '4']
     """
     graph = nx.MultiGraph(name=mechanism.name)
     for link in mechanism.links:

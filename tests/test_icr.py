@@ -7,9 +7,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from conftest import local_distance, meet_of_lines
 
 import icrgraph
-from conftest import local_distance, meet_of_lines
 from icrgraph.errors import MobilityError
 from icrgraph.icr import METHODS, ICRPlan, icr_plan, instant_centres, velocity_centres
 
@@ -33,7 +33,7 @@ def test_slider_centre_is_at_infinity_normal_to_the_slide(name):
     assert centres.method(1, 4) == "joint"
     # ICR(1,3): crank line O2-A meets the normal to the slide through B.
     o2, a, b = (np.array(m.joint(n).at) for n in ("O2", "A", "B"))
-    np.testing.assert_allclose(centres.xy(1, 3), meet_of_lines(o2, a, b, b + [0, 1]),
+    np.testing.assert_allclose(centres.xy(1, 3), meet_of_lines(o2, a, b, b + np.array([0, 1])),
                                rtol=1e-12)
 
 

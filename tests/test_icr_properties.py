@@ -12,11 +12,11 @@ import itertools
 
 import numpy as np
 import pytest
+from conftest import local_distance
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import icrgraph
-from conftest import local_distance
 from icrgraph.errors import MobilityError
 from icrgraph.geometry import Frame
 from icrgraph.icr import icr_plan, velocity_centres

@@ -1,0 +1,134 @@
+"""Mobility of every bundled mechanism, worked out by hand; sub-mechanisms; redundancy."""
+
+from __future__ import annotations
+
+import pytest
+
+import icrgraph
+from icrgraph import Mechanism, TooLargeError
+from icrgraph.topology import submechanisms, topology, topology_graph
+
+# Grübler, M = F - 3 (J - L + 1), a k-link joint counting as k - 1 joints, F = J (one freedom
+# each). Free: every actuated length is a slide between two bodies (one more link and one
+# more joint each). Locked: actuated lengths rigid, actuated joints welded (L and J one less).
+BY_HAND = {
+    # name: (free M, locked M, actuators, task freedom, redundancy)
+    # paper: L = 7 + 4 = 11, J = 5 + 2 + 2 (P6, P7 are 3-link) + 4 = 13 -> 13 - 3*3 = 4;
+    #        locked L = 7, J = 9 -> 9 - 9 = 0
+    "baron2018-rpr": (13 - 3 * (13 - 11 + 1), 9 - 3 * (9 - 7 + 1), 4, 3, 1),
+    # four-bar family: L = 4, J = 4 -> 1; crank welded: L = 3, J = 3 -> 0
+    "fourbar": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
+    "slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
+    "offset-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
+    "inverted-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
+    # six-bars: L = 6, J = 7 -> 1; one drive welded: L = 5, J = 6 -> 0
+    "watt-sixbar": (7 - 3 * (7 - 6 + 1), 6 - 3 * (6 - 5 + 1), 1, 1, 0),
+    "stephenson-sixbar": (7 - 3 * (7 - 6 + 1), 6 - 3 * (6 - 5 + 1), 1, 1, 0),
+    # eight-bar: L = 8, J = 10 -> 1; locked: L = 7, J = 9 -> 0
+    "double-butterfly": (10 - 3 * (10 - 8 + 1), 9 - 3 * (9 - 7 + 1), 1, 1, 0),
+    # 3-RPR: L = 5 + 3, J = 6 + 3 -> 3; locked L = 5, J = 6 -> 0
+    "3rpr": (9 - 3 * (9 - 8 + 1), 6 - 3 * (6 - 5 + 1), 3, 3, 0),
+    # 3-RRR: L = 8, J = 9 -> 3; three welds: L = 5, J = 6 -> 0
+    "3rrr": (9 - 3 * (9 - 8 + 1), 6 - 3 * (6 - 5 + 1), 3, 3, 0),
+    # 3-PRRR: L = 11, J = 12 -> 6; six welds: L = 5, J = 6 -> 0; six actuators, task 3
+    "3prrr": (12 - 3 * (12 - 11 + 1), 6 - 3 * (6 - 5 + 1), 6, 3, 3),
+}
+
+
+def test_every_bundled_mechanism_is_counted_here():
+    assert set(BY_HAND) == set(icrgraph.bundled_names())
+
+
+@pytest.mark.parametrize("name", sorted(BY_HAND))
+def test_mobility_matches_hand_count(name):
+    free, locked, actuators, task, redundancy = BY_HAND[name]
+    t = topology(icrgraph.load(name))
+    assert (t.mobility_free, t.mobility_locked) == (free, locked)
+    assert (t.instantaneous_free, t.instantaneous_locked) == (free, locked)
+    assert len(t.actuators) == actuators
+    assert t.task_freedom == task
+    assert t.redundancy == redundancy
+    assert not t.warnings
+
+
+def test_paper_robot_has_exactly_the_five_submechanisms(robot):
+    removed = {s.removed for s in submechanisms(robot)}
+    assert removed == {("3",), ("4",), ("5",), ("6",), ("2", "5", "6")}
+
+
+@pytest.mark.parametrize(("name", "expected"), [
+    ("3rpr", {("2",), ("3",), ("4",)}),
+    ("3rrr", {("2", "5"), ("3", "6"), ("4", "7")}),
+    ("3prrr", {("2", "5", "8"), ("3", "6", "9"), ("4", "7", "10")}),
+])
+def test_parallel_robots_submechanisms(name, expected):
+    # Removing a whole leg leaves a four-bar (the welded leg bases join the ground); removing
+    # part of a leg leaves its base dangling.
+    assert {s.removed for s in submechanisms(icrgraph.load(name))} == expected
+
+
+def test_submechanisms_have_mobility_one_and_no_dangling_link(robot):
+    for sub in submechanisms(robot):
+        assert icrgraph.mobility(robot, actuators="locked", without=sub.removed) == 1
+        kept = set(sub.links)
+        for link in kept:
+            # joints that still join this link to another kept link
+            holding = [j for j in robot.joints
+                       if link in j.links and len(kept & set(j.links)) >= 2]
+            assert len(holding) >= 2, (sub.removed, link)
+
+
+PARALLELOGRAM = """\
+name: double-parallelogram
+ground: 1
+links:
+  1: {}
+  2: {}
+  3: {}
+  4: {}
+  5: {}
+joints:
+  A: {type: R, links: [1, 2], at: [0, 0]}
+  B: {type: R, links: [2, 3], at: [1, 2]}
+  C: {type: R, links: [1, 4], at: [2, 0]}
+  D: {type: R, links: [4, 3], at: [3, 2]}
+  E: {type: R, links: [1, 5], at: [4, 0]}
+  F: {type: R, links: [5, 3], at: [5, 2]}
+"""
+
+
+def test_parallelogram_warns_that_the_formula_fails():
+    # L = 5, J = 6: M = 6 - 3 (6 - 5 + 1) = 0, yet three equal parallel cranks move.
+    t = topology(Mechanism.from_yaml(PARALLELOGRAM))
+    assert t.mobility_free == 0
+    assert t.instantaneous_free == 1
+    assert any("formula gives 0" in w and "allow 1" in w for w in t.warnings)
+
+
+def _ladder(rungs):
+    """A chain of four-bar loops sharing sides: many removable links."""
+    lines = ["name: ladder", "ground: G", "platform: T", "links:", "  G: {}", "  T: {}"]
+    joints = []
+    for i in range(rungs):
+        lines += [f"  a{i}: {{}}", f"  b{i}: {{}}"]
+    for i in range(rungs):
+        lower = "G" if i == 0 else f"a{i - 1}"
+        joints.append(f"  L{i}: {{type: R, links: [{lower}, a{i}], at: [0, {i}]}}")
+        joints.append(f"  R{i}: {{type: R, links: [a{i}, b{i}], at: [1, {i + 0.5}]}}")
+    joints.append(f"  E: {{type: R, links: [a{rungs - 1}, T], at: [0.5, {rungs + 1}]}}")
+    lines.append("joints:")
+    return Mechanism.from_yaml("\n".join(lines + joints) + "\n")
+
+
+def test_enumeration_refuses_beyond_its_bound_with_a_way_out():
+    m = _ladder(10)   # 20 removable links: 2**20 - 1 subsets
+    with pytest.raises(TooLargeError, match=r"max_removed=\d+"):
+        submechanisms(m, limit=10_000)
+    submechanisms(m, max_removed=2, limit=10_000)  # C(20,1) + C(20,2) = 210 subsets
+
+
+def test_topology_graph_counts_multiple_joints(robot):
+    graph = topology_graph(robot)
+    assert graph.number_of_edges() == 9   # P6 and P7 join three links each: two edges each
+    assert graph.nodes["1"]["ground"] and graph.nodes["7"]["platform"]
+    assert sorted(k for _, _, k in graph.edges("7", keys=True)) == ["P6", "P7"]
