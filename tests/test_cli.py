@@ -52,6 +52,7 @@ def test_icr_default_is_the_papers_sm_b(capsys):
 
 def test_icr_json_without_link_5_gives_s(capsys):
     code, out, _ = run(capsys, "icr", "baron2018-rpr", "--without", "5", "--json")
+    assert code == 0
     data = json.loads(out)
     centre = next(c for c in data["centres"] if c["pair"] == ["1", "7"])
     assert centre["x"] == pytest.approx(8) and centre["y"] == pytest.approx(22 / 3)
