@@ -10,6 +10,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .errors import IcrGraphError, MechanismFileError
 from .library import DEFAULT_MECHANISM
 
@@ -186,6 +188,121 @@ def cmd_derive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _point(h: Any) -> str:
+    if h[2] == 0:
+        return f"at infinity ({_number(h[0])}, {_number(h[1])})"
+    return f"({_number(h[0])}, {_number(h[1])})"
+
+
+def _analysis_lines(a: Any) -> list[tuple[str, str]]:
+    """(label, value) rows describing one configuration, shared by analyze and avoid."""
+    from .avoidance import degrees
+    from .geometry import canonical
+
+    rows: list[tuple[str, str]] = []
+    pose = a.positions.platform_pose(a.state)
+    rows.append(("platform pose", f"({_number(pose[0])}, {_number(pose[1])}), "
+                                  f"{_number(degrees(pose[2]))} deg"))
+    for p, v in zip(a.redundant, a.positions.values(a.state, a.redundant), strict=True):
+        rows.append((f"redundant {p.name} ({p.kind})", _value(p, v)))
+    for p, v in zip(a.positions.actuators, a.positions.actuator_values(a.state), strict=True):
+        rows.append((f"actuator {p.name} ({p.kind})", _value(p, v)))
+    centres = canonical(a.measures.centres)
+    for g in range(len(a.model.groups)):
+        role = " (fixed)" if g == a.fixed_group else " (moving)" if g == a.moving_group else ""
+        rows.append((f"ICR({a.mechanism.ground},{a.mechanism.platform}) "
+                     f"{a.model.group_label(g)}{role}", _point(centres[g])))
+    d = a.d
+    rows.append(("d = moving - fixed", f"({_number(d[0])}, {_number(d[1])}), "
+                                       f"|d| = {_number(float(np.hypot(*d)))}"))
+    m = a.measures
+    rows.append(("smallest distance", f"{_number(float(m.distance))} "
+                                      f"({_number(float(m.relative))} of {_number(m.length)})"))
+    rows.append(("largest distance", _number(float(m.spread))))
+    rows.append(("simplex content", _number(float(m.content))))
+    rows.append(("projective distance", _number(float(m.projective))))
+    rows.append(("det J", f"{float(a.jacobian.determinant):.6g}"))
+    rows.append(("1/cond(J)", f"{float(a.jacobian.reciprocal_condition):.6g}"))
+    return rows
+
+
+def _value(parameter: Any, value: float) -> str:
+    from .avoidance import _edge
+
+    text = _number(_edge(parameter, value))
+    return text + (" deg" if parameter.angular else "")
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    from .avoidance import analyze
+    from .library import load
+    from .topology import topology
+
+    m = load(args.mechanism)
+    a = analyze(m, fixed=_links(args.fixed) or None, move=_links(args.move) or None,
+                jacobian_length=args.length)
+    t = topology(m)
+    if args.json:
+        data = a.to_dict()
+        data["topology"] = t.to_dict()
+        _print_json(data)
+        return 0
+    print(f"{m.name}: {m.title}" if m.title else m.name)
+    print(f"mobility {t.mobility_free} with actuators free, {t.mobility_locked} locked; "
+          f"{len(t.actuators)} actuators; task freedom {t.task_freedom}; "
+          f"redundancy {t.redundancy}"
+          + (f"; redundant parameter(s): {', '.join(p.name for p in a.redundant)}"
+             if a.redundant else ""))
+    print(f"mobility-1 sub-mechanisms: {len(a.model.submechanisms)}, "
+          f"{len(a.model.groups)} distinct platform centres")
+    rows = _analysis_lines(a)
+    width = max(len(label) for label, _ in rows)
+    for label, value in rows:
+        print(f"  {label:<{width}}  {value}")
+    print(f"Jacobian: q' = J [v, L w, redundant rates], v at the centroid of the platform's "
+          f"pins, L = {_number(args.length)} (docs/singularity.md)")
+    return 0
+
+
+def cmd_avoid(args: argparse.Namespace) -> int:
+    from .avoidance import avoid
+    from .library import load
+
+    m = load(args.mechanism)
+    if args.output and Path(args.output).exists() and not args.overwrite:
+        raise FileExistsError(f"{args.output} exists; choose another name or pass --overwrite")
+    result = avoid(m, lam=args.lam, maximize=args.maximize, fixed=_links(args.fixed) or None,
+                   move=_links(args.move) or None, jacobian_length=args.length)
+    if args.output:
+        result.mechanism.to_yaml(args.output, overwrite=args.overwrite)
+    if args.json:
+        data = result.to_dict()
+        data["written"] = args.output
+        _print_json(data)
+        return 0
+    print(f"{m.name}: {result.method}, platform pose held fixed")
+    if result.target is not None:
+        print(f"  target R* = S + lambda d = ({_number(result.target[0])}, "
+              f"{_number(result.target[1])})")
+    parameter = result.before.redundant[0] if len(result.before.redundant) == 1 else None
+    if parameter is not None and result.rejected:
+        print("  rejected sign changes at poles (a centre through infinity): "
+              + ", ".join(_value(parameter, v) for v in result.rejected))
+    if parameter is not None and result.alternatives:
+        print("  other solutions, farther along the self-motion: "
+              + ", ".join(_value(parameter, v) for v in result.alternatives))
+    before, after = _analysis_lines(result.before), _analysis_lines(result.after)
+    width = max(len(label) for label, _ in before)
+    column = max(len(value) for _, value in before)
+    print(f"  {'':<{width}}  {'before':<{column}}  after")
+    for (label, old), (_, new) in zip(before, after, strict=True):
+        print(f"  {label:<{width}}  {old:<{column}}  {new}")
+    print(f"  platform pose change: {result.pose_change:.3g}")
+    if args.output:
+        print(f"written: {args.output}")
+    return 0
+
+
 # -- entry point ------------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
@@ -229,6 +346,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--without", metavar="LINKS", help="links to remove, e.g. 4")
     p.add_argument("--latex", action="store_true", help="print LaTeX")
     p.set_defaults(run=cmd_derive)
+    p = commands.add_parser(
+        "analyze", help="distance to singularity: sub-mechanism centres, measures, Jacobian")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--fixed", metavar="LINKS",
+                   help="the fixed centre: that of the sub-mechanism without LINKS")
+    p.add_argument("--move", metavar="LINKS",
+                   help="the moving centre: that of the sub-mechanism without LINKS")
+    p.add_argument("--length", type=float, default=1.0, metavar="L",
+                   help="characteristic length for the Jacobian's angular columns (default 1)")
+    p.set_defaults(run=cmd_analyze)
+
+    p = commands.add_parser(
+        "avoid", help="reconfigure through the redundancy, platform fixed, away from singularity")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    how = p.add_mutually_exclusive_group(required=True)
+    how.add_argument("--lambda", dest="lam", type=float, metavar="L",
+                     help="move the moving centre to R* = S + L d (L > 1)")
+    how.add_argument("--maximize", metavar="MEASURE",
+                     choices=["distance", "content", "projective", "spread"],
+                     help="maximise distance, content, projective or spread")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the new configuration here")
+    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--fixed", metavar="LINKS")
+    p.add_argument("--move", metavar="LINKS")
+    p.add_argument("--length", type=float, default=1.0, metavar="L")
+    p.set_defaults(run=cmd_avoid)
     return parser
 
 

@@ -67,7 +67,7 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
 # -- checking -----------------------------------------------------------------------------------
 
 _FIELD_HELP = {
-    (): "name, title, description, source, units, ground, platform, links, joints",
+    (): "name, title, description, source, units, ground, platform, redundant, links, joints",
     ("links", "*"): "label, description, actuated, range",
     ("joints", "*"): "type, links, at, axis, actuated, range, label, description",
 }
@@ -285,6 +285,18 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
         if value is not None and raw_links and value not in raw_links:
             add(document.problem(f"the {role} {value!r} is not a link", (role,),
                                  f"name one of the links: {', '.join(link_names)}"))
+    redundant: list[str] = []
+    if isinstance(data.get("redundant"), list):
+        known = set(raw_joints) | {n for n, f in raw_links.items()
+                                   if isinstance(f, dict) and f.get("actuated")}
+        for i, value in enumerate(data["redundant"]):
+            name = _name(document, ("redundant", str(i)), value)
+            redundant.append(name)
+            if raw_joints and name not in known:
+                add(document.problem(
+                    f"the redundant parameter {name!r} is neither a joint nor an actuated link",
+                    ("redundant", str(i)),
+                    "name a joint (its angle or slide) or an actuated link (its length)"))
     if ground is not None and ground == platform:
         add(document.problem("the ground and the platform are the same link", ("platform",),
                              "the platform is the moving end-effector link"))
@@ -299,7 +311,7 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
         name=str(data.get("name")), links=tuple(links), joints=tuple(joints), ground=ground,
         platform=platform, title=str(data.get("title", "")),
         description=str(data.get("description", "")), source=str(data.get("source", "")),
-        units=str(data.get("units", "")), origin=origin,
+        units=str(data.get("units", "")), redundant=tuple(redundant), origin=origin,
     )
 
 
@@ -435,6 +447,8 @@ def dump_mechanism(mechanism: Mechanism) -> str:
     lines.append(f"ground: {_name_text(mechanism.ground)}")
     if mechanism.platform is not None:
         lines.append(f"platform: {_name_text(mechanism.platform)}")
+    if mechanism.redundant:
+        lines.append("redundant: [" + ", ".join(map(_name_text, mechanism.redundant)) + "]")
     lines.append("links:")
     for link in mechanism.links:
         fields: dict[str, Any] = {}

@@ -60,7 +60,8 @@ class Mechanism:
     """A planar mechanism: named links, joints, which link is fixed and which is the platform.
 
     Build one with :meth:`from_yaml` (or :func:`icrgraph.load`, which also takes bundled
-    names); it is checked when built and immutable afterwards.
+    names); it is checked when built and immutable afterwards. ``redundant`` optionally
+    names the joints (or actuated links) whose variables parametrise the self-motion.
 
     Examples
     --------
@@ -81,6 +82,7 @@ class Mechanism:
     description: str = ""
     source: str = ""
     units: str = ""
+    redundant: tuple[str, ...] = ()
     origin: str | None = field(default=None, compare=False)
 
     # -- construction and export ------------------------------------------------------------

@@ -3,7 +3,8 @@
 # passive revolutes; six actuators for the three freedoms of the platform (redundancy 3).
 # Architecture of Ebrahimi, Carretero & Boudreau, "3-PRRR redundant planar parallel
 # manipulator: inverse displacement, workspace and singularity analyses", Mech. Mach.
-# Theory 42 (2007); dimensions chosen for icrgraph.
+# Theory 42 (2007); dimensions chosen for icrgraph. A slider's value is the coordinate of its
+# point along the rail's axis, measured from the origin: each range spans its side of the base.
 name: 3prrr
 title: Kinematically redundant 3-PRRR planar parallel robot
 source: architecture of Ebrahimi, Carretero & Boudreau (2007); dimensions chosen for icrgraph
@@ -23,8 +24,8 @@ links:
   11: {label: platform}
 joints:
   S1: {type: P, links: [1, 2], at: [4, 0], axis: [1, 0], actuated: true, range: [0, 10]}
-  S2: {type: P, links: [1, 3], at: [8, 3.4641016151377544], axis: [-0.5, 0.8660254037844386], actuated: true, range: [0, 10]}
-  S3: {type: P, links: [1, 4], at: [3, 5.196152422706632], axis: [-0.5, -0.8660254037844386], actuated: true, range: [0, 10]}
+  S2: {type: P, links: [1, 3], at: [8, 3.4641016151377544], axis: [-0.5, 0.8660254037844386], actuated: true, range: [-5, 5]}
+  S3: {type: P, links: [1, 4], at: [3, 5.196152422706632], axis: [-0.5, -0.8660254037844386], actuated: true, range: [-10, 0]}
   R1: {type: R, links: [2, 5], at: [4, 0], actuated: true}
   R2: {type: R, links: [3, 6], at: [8, 3.4641016151377544], actuated: true}
   R3: {type: R, links: [4, 7], at: [3, 5.196152422706632], actuated: true}

@@ -1,0 +1,220 @@
+"""Geometric distance to singularity (Baron, Philippides & Rojas 2018, sections 2 and 3).
+
+Each mobility-1 sub-mechanism of a robot has a centre ICR(ground, platform). At a forward
+kinematic singularity they all coincide, so how far apart they are measures how far the robot
+is from one, in units of length. Sub-mechanisms that always share their centre (for the
+paper's robot, those without 5, without 6 and without 2, 5, 6 all give S) are grouped: the
+measures are taken over the distinct centres.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import IcrGraphError
+from .geometry import canonical, projective_distance
+from .icr import ICRPlan, icr_plan
+from .model import Mechanism
+from .topology import SubMechanism, submechanisms
+
+__all__ = ["Measures", "SingularityModel", "pairwise_distance", "simplex_content"]
+
+Array = npt.NDArray[np.float64]
+
+
+def pairwise_distance(a: Array, b: Array) -> Array:
+    """Euclidean distance of canonical homogeneous points; two points at infinity in the
+    same direction are the same point (distance 0), otherwise a point at infinity is
+    infinitely far."""
+    a, b = canonical(a), canonical(b)
+    finite_a, finite_b = a[..., 2] != 0, b[..., 2] != 0
+    both = finite_a & finite_b
+    euclid = np.hypot(a[..., 0] - b[..., 0], a[..., 1] - b[..., 1])
+    same_direction = np.abs(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]) <= 1e-9
+    neither = ~finite_a & ~finite_b
+    out = np.where(both, euclid, np.inf)
+    out = np.where(neither & same_direction, 0.0, out)
+    return np.where(np.isnan(a).any(-1) | np.isnan(b).any(-1), np.nan, out)
+
+
+def simplex_content(points: Array) -> Array:
+    """Content of the simplex of ``(..., k, 3)`` homogeneous points: the length for two,
+    the area for three; for more, the area of their convex hull (a plane holds no
+    higher simplex). Infinite where a point is at infinity, unless all coincide there."""
+    points = canonical(points)
+    k = points.shape[-2]
+    if k < 2:
+        return np.zeros(points.shape[:-2])
+    if k == 2:
+        return pairwise_distance(points[..., 0, :], points[..., 1, :])
+    xy = points[..., :2]
+    finite = (points[..., 2] != 0).all(axis=-1)
+    if k == 3:
+        u, v = xy[..., 1, :] - xy[..., 0, :], xy[..., 2, :] - xy[..., 0, :]
+        area = 0.5 * np.abs(u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0])
+    else:
+        area = _hull_area(xy)
+    together = np.ones(points.shape[:-2], dtype=bool)
+    for i in range(1, k):
+        together &= pairwise_distance(points[..., 0, :], points[..., i, :]) == 0
+    return np.where(finite, area, np.where(together, 0.0, np.inf))
+
+
+def _hull_area(xy: Array) -> Array:
+    flat = xy.reshape(-1, xy.shape[-2], 2)
+    out = np.empty(flat.shape[0])
+    for n, pts in enumerate(flat):   # k > 3 is rare; the hull of a handful of points
+        if not np.isfinite(pts).all():
+            out[n] = np.inf
+            continue
+        order = sorted(map(tuple, pts))
+        hull: list[tuple[float, float]] = []
+        for sweep in (order, order[::-1]):
+            start = len(hull)
+            for p in sweep:
+                while len(hull) - start >= 2 and (
+                    (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
+                    - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) <= 0:
+                    hull.pop()
+                hull.append(p)
+            hull.pop()
+        xs, ys = np.array(hull).T if hull else (np.zeros(1), np.zeros(1))
+        out[n] = 0.5 * abs(float(xs @ np.roll(ys, -1) - ys @ np.roll(xs, -1)))
+    return out.reshape(xy.shape[:-2])
+
+
+@dataclass(frozen=True)
+class Measures:
+    """Singularity measures of one configuration or a batch (leading axes).
+
+    ``centres`` ``(..., groups, 3)``: one homogeneous ICR(ground, platform) per distinct
+    centre. ``distance``: the smallest distance between two of them (a length; zero at a
+    singularity); ``spread``: the largest; ``content``: the simplex content (length for two
+    centres, area for three); ``projective``: the smallest distance as the sine of the angle
+    between unit homogeneous vectors in a frame of the robot's size, bounded by 1 and
+    meaningful near infinity; ``relative``: ``distance`` over ``length``.
+    """
+
+    centres: Array
+    distance: Array
+    spread: Array
+    content: Array
+    projective: Array
+    length: float
+
+    @property
+    def relative(self) -> Array:
+        return self.distance / self.length
+
+
+@dataclass(frozen=True)
+class SingularityModel:
+    """The mobility-1 sub-mechanisms of a robot, their closure plans, and which of them
+    share their platform centre. Built once from the topology; evaluated on any
+    configuration or batch."""
+
+    mechanism: Mechanism
+    submechanisms: tuple[SubMechanism, ...]
+    plans: tuple[ICRPlan, ...]
+    groups: tuple[tuple[int, ...], ...]
+
+    @classmethod
+    def build(cls, mechanism: Mechanism, *, max_removed: int | None = None) -> SingularityModel:
+        """Plans for every mobility-1 sub-mechanism, grouped by shared centre.
+
+        Two sub-mechanisms are grouped when their centres coincide at the mechanism's
+        configuration and at a few random displacements of it: a property of the topology
+        (such as two sub-mechanisms that keep the same two legs), not a coincidence.
+        """
+        if mechanism.platform is None:
+            raise IcrGraphError(f"{mechanism.name} names no platform: singularity measures "
+                                "compare the platform's centres (add platform: LINK)")
+        subs = submechanisms(mechanism, max_removed=max_removed)
+        if len(subs) < 2:
+            raise IcrGraphError(
+                f"{mechanism.name} has {len(subs)} mobility-1 sub-mechanism(s); the geometric "
+                "distance to singularity compares the platform centres of at least two")
+        plans = tuple(icr_plan(mechanism, without=s.removed, actuators="locked") for s in subs)
+        rng = np.random.default_rng(20180625)
+        base = mechanism.points
+        trials = np.concatenate([
+            base[None],
+            base + rng.uniform(-1, 1, (3, *base.shape)) * 0.1 * mechanism.size,
+        ])
+        centres = np.stack([_platform_centre(p, trials) for p in plans], axis=1)
+        groups: list[list[int]] = []
+        for s in range(len(subs)):
+            for group in groups:
+                gap = projective_distance(_unit_frame(centres[:, group[0]], trials),
+                                          _unit_frame(centres[:, s], trials))
+                if (gap < 1e-9).all():
+                    group.append(s)
+                    break
+            else:
+                groups.append([s])
+        return cls(mechanism, subs, plans, tuple(tuple(g) for g in groups))
+
+    def centres(self, points: npt.ArrayLike | None = None,
+                axes: npt.ArrayLike | None = None) -> Array:
+        """ICR(ground, platform) of every sub-mechanism, ``(..., submechanisms, 3)``."""
+        raw = self.mechanism.points if points is None else np.asarray(points, dtype=np.float64)
+        batch = raw[None] if raw.ndim == 2 else raw
+        out = np.stack([_platform_centre(p, batch, axes) for p in self.plans], axis=1)
+        return out[0] if raw.ndim == 2 else out
+
+    def group_label(self, group: int) -> str:
+        return " = ".join(self.submechanisms[s].label for s in self.groups[group])
+
+    def measures(self, points: npt.ArrayLike | None = None,
+                 axes: npt.ArrayLike | None = None, *,
+                 length: float | None = None) -> Measures:
+        """The measures over the distinct centres, for one configuration or a batch."""
+        raw = self.mechanism.points if points is None else np.asarray(points, dtype=np.float64)
+        batch = raw[None] if raw.ndim == 2 else raw
+        every = np.stack([_platform_centre(p, batch, axes) for p in self.plans], axis=1)
+        distinct = every[:, [g[0] for g in self.groups]]
+        pairs = list(itertools.combinations(range(len(self.groups)), 2))
+        gaps = np.stack([pairwise_distance(distinct[:, i], distinct[:, j]) for i, j in pairs],
+                        axis=-1)
+        local = _unit_frame(distinct, batch)
+        projective = np.stack([projective_distance(local[:, i], local[:, j]) for i, j in pairs],
+                              axis=-1)
+        result = Measures(
+            centres=distinct,
+            distance=gaps.min(axis=-1),
+            spread=gaps.max(axis=-1),
+            content=simplex_content(distinct),
+            projective=projective.min(axis=-1),
+            length=self.mechanism.size if length is None else float(length),
+        )
+        if raw.ndim == 2:
+            return Measures(*(getattr(result, f)[0] for f in
+                              ("centres", "distance", "spread", "content", "projective")),
+                            length=result.length)
+        return result
+
+    @cached_property
+    def pairs(self) -> tuple[tuple[int, int], ...]:
+        return tuple(itertools.combinations(range(len(self.groups)), 2))
+
+
+def _platform_centre(plan: ICRPlan, points: Array, axes: npt.ArrayLike | None = None) -> Array:
+    m = plan.chain.mechanism
+    return plan.evaluate(points, axes)[m.ground, m.platform]
+
+
+def _unit_frame(h: Array, points: Array) -> Array:
+    """Homogeneous points in a frame centred on the joints and scaled to their size."""
+    centre = points.mean(axis=-2)
+    scale = np.sqrt(((points - centre[..., None, :]) ** 2).sum(-1).mean(-1))
+    shape = h.shape[:-1]
+    extra = len(shape) - centre.ndim + 1
+    c = centre.reshape(centre.shape[:-1] + (1,) * extra + (2,))
+    s = scale.reshape(scale.shape + (1,) * extra)
+    w = h[..., 2]
+    return np.stack([(h[..., 0] - c[..., 0] * w) / s, (h[..., 1] - c[..., 1] * w) / s, w], axis=-1)
