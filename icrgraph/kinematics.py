@@ -286,8 +286,8 @@ class PositionModel:
                     jacs.append(jq - jp)
                 continue
             guide, slider = joint.links
-            tg, thg, kg = self._pose(state, guide)
-            ts, ths, ks = self._pose(state, slider)
+            _, thg, kg = self._pose(state, guide)
+            _, ths, ks = self._pose(state, slider)
             jac = np.zeros((2, self.unknowns))
             if ks is not None:
                 jac[0, ks + 2] += 1.0
