@@ -136,6 +136,7 @@ def _sensitivity(model: SingularityModel, positions: PositionModel, state: State
     if not positions.redundant:
         return speeds
     values = positions.values(state, positions.redundant)
+    here = canonical(model.centres(positions.points(state), positions.axes(state)))
     rows = []
     for k, parameter in enumerate(positions.redundant):
         h = 1e-5 if parameter.angular else 1e-5 * positions.mechanism.size
@@ -143,10 +144,19 @@ def _sensitivity(model: SingularityModel, positions: PositionModel, state: State
         for sign in (1.0, -1.0):
             target = values.copy()
             target[k] += sign * h
-            moved = positions.solve(target, start=state)
+            try:   # at the edge of the self-motion only one side may assemble
+                moved = positions.solve(target, start=state)
+            except UnreachableError:
+                continue
             ends.append(canonical(model.centres(positions.points(moved), positions.axes(moved))))
+        if not ends:
+            rows.append(np.full(len(here), np.nan))
+            continue
+        span = 2 * h if len(ends) == 2 else h
+        if len(ends) == 1:
+            ends.append(here)
         with np.errstate(invalid="ignore"):
-            rows.append(np.hypot(*(ends[0][:, :2] - ends[1][:, :2]).T) / (2 * h))
+            rows.append(np.hypot(*(ends[0][:, :2] - ends[1][:, :2]).T) / span)
     speed = np.sqrt((np.array(rows) ** 2).sum(axis=0))
     return np.nan_to_num(speed[groups], nan=np.inf)
 
@@ -436,7 +446,8 @@ def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
     for _ in range(60):
         gap = _pair_gap(before, positions, state)
         error = gap - goal
-        if np.linalg.norm(error) < 1e-10 * size:
+        # The centres are only as accurate as the assembly (Newton to 1e-11 of the size).
+        if np.linalg.norm(error) < 1e-8 * size:
             return _finish(before, state, f"lambda={lam:g}", jacobian_length, target=target)
         jac = np.zeros((2, len(parameters)))
         for k, p in enumerate(parameters):
@@ -502,7 +513,7 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
         if holder.range is not None:
             lows[k], highs[k] = holder.range
     rng = np.random.default_rng(0)
-    samples = [start, *(lows + rng.random(len(start)) * (highs - lows) for _ in range(96))]
+    samples = [start, *(lows + rng.random(len(start)) * (highs - lows) for _ in range(48))]
     best_value, best_state, best_score = start, before.state, score(before.state)
     for sample in samples[1:]:
         try:
@@ -524,7 +535,7 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
 
     found = minimize(negative_many, best_value, method="Nelder-Mead",
                      bounds=list(zip(lows, highs, strict=True)),
-                     options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 400})
+                     options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 200})
     if np.isfinite(found.fun) and -found.fun >= best_score:
         best_state = positions.solve(found.x, start=best_state)
     return _finish(before, best_state, f"maximize={measure}", jacobian_length)

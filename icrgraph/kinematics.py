@@ -116,6 +116,8 @@ class PositionModel:
                 self.owner[j] = joint.links[1]   # a point of the slider
                 continue
             owners = [name for name in joint.links if name in rigid]
+            # A pin on the ground or the platform is where that body puts it, exactly.
+            owners.sort(key=lambda name: name not in self.fixed)
             self.owner[j] = owners[0] if owners else None
             if not owners:
                 self.free_slot[j] = offset

@@ -1,0 +1,236 @@
+"""Singularity measures and the Jacobian at configurations built to be singular, the
+self-motion, reconfiguration of another redundant robot, and bad requests."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import icrgraph
+from conftest import meet_of_lines
+from icrgraph.avoidance import analyze, avoid
+from icrgraph.cli import main
+from icrgraph.jacobian import jacobian_indices
+from icrgraph.kinematics import PositionModel, UnreachableError
+from icrgraph.singularity import SingularityModel
+
+
+def pin_distances(m, points):
+    out = []
+    for link in m.links:
+        if link.actuated:
+            continue
+        pins = [m.joint_index(j.name) for j in m.pins_of(link.name)]
+        out += [np.linalg.norm(points[a] - points[b]) for a, b in itertools.combinations(pins, 2)]
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3prrr"])
+def test_self_motion_keeps_platform_and_rigid_links(name):
+    m = icrgraph.load(name)
+    model = PositionModel(m)
+    start = model.values(model.initial, model.redundant)
+    rng = np.random.default_rng(1)
+    pins = [m.joint_index(j.name) for j in m.pins_of(m.platform)]
+    reference = pin_distances(m, m.points)
+    for _ in range(5):
+        scale = np.array([0.3 if p.angular else 0.05 * m.size for p in model.redundant])
+        target = start + rng.uniform(-1, 1, len(start)) * scale
+        state = model.solve(target, start=model.initial)
+        points = model.points(state)
+        np.testing.assert_allclose(points[pins], m.points[pins], atol=1e-9 * m.size)
+        np.testing.assert_allclose(pin_distances(m, points), reference, atol=1e-9 * m.size)
+        np.testing.assert_allclose(model.values(state, model.redundant), target,
+                                   atol=1e-9 * m.size)
+
+
+def test_inverse_kinematics_moves_the_platform_and_reports_the_unreachable():
+    m = icrgraph.load("3prrr")
+    model = PositionModel(m)
+    pose = model.platform_pose(model.initial) + np.array([0.3, -0.2, 0.1])
+    state = model.solve(model.values(model.initial, model.redundant), pose=pose)
+    np.testing.assert_allclose(model.platform_pose(state), pose, atol=1e-9 * m.size)
+    np.testing.assert_allclose(pin_distances(m, model.points(state)), pin_distances(m, m.points),
+                               atol=1e-9 * m.size)
+    far = model.platform_pose(model.initial) + np.array([40.0, 0.0, 0.0])
+    with pytest.raises(UnreachableError, match="cannot be assembled"):
+        model.solve(model.values(model.initial, model.redundant), pose=far)
+
+
+# -- constructed singular configurations -------------------------------------------------------
+
+def turned(robot, angle):
+    points = robot.points.copy()
+    c, s = math.cos(angle), math.sin(angle)
+    p3 = points[robot.joint_index("P3")]
+    for name in ("P4", "P5"):
+        j = robot.joint_index(name)
+        points[j] = p3 + np.array([[c, -s], [s, c]]) @ (points[j] - p3)
+    return points
+
+
+def collinearity(robot, angle):
+    """Cross product of Q - P3 and S - P3, from the paper's construction."""
+    q = {n: turned(robot, angle)[robot.joint_index(n)] for n in robot.joint_names}
+    s = meet_of_lines(q["P1"], q["P6"], q["P2"], q["P7"])
+    big_q = meet_of_lines(q["P4"], q["P6"], q["P5"], q["P7"])
+    u, v = big_q - q["P3"], s - q["P3"]
+    return (u[0] * v[1] - u[1] * v[0]) / np.linalg.norm(u)
+
+
+def test_paper_robot_singular_where_s_q_and_p3_are_collinear(robot):
+    angles = np.radians(np.arange(-180, 181, 2.0))
+    values = [collinearity(robot, a) for a in angles]
+    singular = []
+    for a, b, fa, fb in zip(angles, angles[1:], values, values[1:], strict=False):
+        if np.sign(fa) != np.sign(fb):
+            root = brentq(lambda t: collinearity(robot, t), a, b, xtol=1e-15)
+            if abs(collinearity(robot, root)) < 1e-9:    # not a pole of Q
+                singular.append(root)
+    assert singular
+    model = SingularityModel.build(robot)
+    redundant = PositionModel(robot).redundant
+    regular = jacobian_indices(robot, redundant=redundant)
+    assert float(model.measures().distance) > 1.0
+    assert abs(float(regular.determinant)) > 1.0
+    for angle in singular:
+        points = turned(robot, angle)
+        measures = model.measures(points)
+        assert float(measures.distance) < 1e-6 * robot.size
+        assert float(measures.spread) < 1e-6 * robot.size     # all three centres coincide
+        det = float(jacobian_indices(robot, points, redundant=redundant).determinant)
+        assert abs(det) < 1e-6 * abs(float(regular.determinant))
+
+
+def rpr_with_platform(base, pins):
+    m = icrgraph.load("3rpr")
+    points = m.points.copy()
+    for name, point in zip(("B1", "B2", "B3"), pins, strict=True):
+        points[m.joint_index(name)] = point
+    return m.with_configuration(points)
+
+
+def test_3rpr_concurrent_and_parallel_legs_are_singular():
+    m = icrgraph.load("3rpr")
+    base = [np.array(m.joint(n).at) for n in ("A1", "A2", "A3")]
+    model = SingularityModel.build(m)
+    regular = model.measures()
+    det = float(jacobian_indices(m).determinant)
+    assert float(regular.distance) > 0.5 and abs(det) > 1e-2
+    meet = np.array([5.2, 3.1])
+    concurrent = rpr_with_platform(base, [a + f * (meet - a) for a, f in
+                                          zip(base, (0.55, 0.6, 0.7), strict=True)])
+    parallel = rpr_with_platform(base, [a + np.array([0.3, 3.0]) * f for a, f in
+                                        zip(base, (1.0, 1.2, -0.4), strict=True)])
+    for singular in (concurrent, parallel):
+        measures = model.measures(singular.points)
+        assert float(measures.distance) < 1e-9 * m.size
+        assert float(measures.projective) < 1e-9
+        assert abs(float(jacobian_indices(singular).determinant)) < 1e-9 * abs(det)
+    centres = model.measures(parallel.points).centres
+    assert (centres[:, 2] == 0).all()     # all three at infinity, in one direction
+
+
+def test_points_at_infinity_with_two_parallel_legs_are_not_singular():
+    m = icrgraph.load("3rpr")
+    base = [np.array(m.joint(n).at) for n in ("A1", "A2", "A3")]
+    pins = [base[0] + [0.5, 3.0], base[1] + [-1.0, 6.0], base[2] + [0.0, -3.0]]
+    pins[1] = base[1] + np.array([0.5, 3.0]) * 1.3       # legs 1 and 2 parallel, 3 not
+    mech = rpr_with_platform(base, pins)
+    measures = SingularityModel.build(m).measures(mech.points)
+    assert np.isfinite(float(measures.distance)) and float(measures.distance) > 0.1
+    assert abs(float(jacobian_indices(mech).determinant)) > 1e-3
+
+
+# -- another redundant robot --------------------------------------------------------------------
+
+def test_lambda_on_the_3prrr_doubles_the_gap_and_keeps_the_pose():
+    m = icrgraph.load("3prrr")
+    result = avoid(m, lam=2)
+    np.testing.assert_allclose(result.after.d, 2 * result.before.d, atol=1e-7 * m.size)
+    assert result.pose_change < 1e-9 * m.size
+    assert not result.after.positions.out_of_range(result.after.state)
+    for name in ("C1", "C2", "C3"):
+        np.testing.assert_allclose(result.mechanism.joint(name).at, m.joint(name).at,
+                                   atol=1e-9 * m.size)
+
+
+def test_maximize_on_the_3prrr_improves_within_ranges():
+    m = icrgraph.load("3prrr")
+    result = avoid(m, maximize="projective")
+    assert float(result.after.measures.projective) > float(result.before.measures.projective)
+    assert result.pose_change < 1e-9 * m.size
+    assert not result.after.positions.out_of_range(result.after.state)
+
+
+def smallest_gap(robot, angle):
+    q = {n: turned(robot, angle)[robot.joint_index(n)] for n in robot.joint_names}
+    s = meet_of_lines(q["P1"], q["P6"], q["P2"], q["P7"])
+    big_q = meet_of_lines(q["P4"], q["P6"], q["P5"], q["P7"])
+    r = meet_of_lines(q["P3"], big_q, q["P1"], q["P6"])
+    # without 3: legs 4, 5, 6: ICR(2,7) is Q again; ICR(1,7) on P3-Q and on link 4
+    t = meet_of_lines(q["P3"], big_q, q["P2"], q["P7"])
+    return min(np.linalg.norm(s - r), np.linalg.norm(s - t), np.linalg.norm(r - t))
+
+
+def test_maximize_on_the_paper_robot_finds_the_global_best(robot):
+    angles = np.radians(np.arange(-180, 180, 0.25))
+    best = max(smallest_gap(robot, a) for a in angles)
+    result = avoid(robot, maximize="distance")
+    assert float(result.after.measures.distance) >= best - 1e-6
+    turn = (float(result.after.positions.values(result.after.state, result.after.redundant)[0])
+            - float(result.before.positions.values(result.before.state,
+                                                   result.before.redundant)[0]))
+    assert smallest_gap(robot, turn) == pytest.approx(float(result.after.measures.distance),
+                                                      rel=1e-9)
+
+
+# -- bad requests ---------------------------------------------------------------------------------
+
+RANGED = icrgraph.load("baron2018-rpr").to_yaml().replace(
+    "5: {label: leg, actuated: length}", "5: {label: leg, actuated: length, range: [2.5, 3.5]}")
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--lambda", "1"], "greater than 1"),
+    (["--lambda", "0.5"], "greater than 1"),
+    (["3rpr", "--lambda", "2"], "no kinematic redundancy"),
+    (["3prrr", "--lambda", "50"], "cannot be assembled"),
+    (["RANGED", "--lambda", "3"], "outside the actuator ranges"),
+])
+def test_bad_requests_exit_2_and_write_nothing(tmp_path, capsys, args, message):
+    ranged = tmp_path / "ranged.yaml"
+    ranged.write_text(RANGED)
+    args = [str(ranged) if a == "RANGED" else a for a in args]
+    output = tmp_path / "out.yaml"
+    assert main(["avoid", *args, "-o", str(output)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not output.exists()
+
+
+def test_existing_output_is_not_overwritten(tmp_path, capsys):
+    output = tmp_path / "out.yaml"
+    output.write_text("keep me")
+    assert main(["avoid", "--lambda", "3", "-o", str(output)]) == 2
+    assert "exists" in capsys.readouterr().err
+    assert output.read_text() == "keep me"
+    assert main(["avoid", "--lambda", "3", "-o", str(output), "--overwrite"]) == 0
+    assert icrgraph.Mechanism.from_yaml(output).joint("P6").at == (6.0, 6.0)
+
+
+def test_analyze_command(capsys):
+    assert main(["analyze"]) == 0
+    out = capsys.readouterr().out
+    assert "without 4 (moving)" in out and "(9.333925, 8.222617)" in out
+    assert "without 5 = without 6 = without 2, 5, 6 (fixed)" in out and "(8, 7.333333)" in out
+    assert "(1.333925, 0.889283)" in out
+
+
+def test_analysis_relative_measures(robot):
+    a = analyze(robot)
+    assert float(a.measures.relative) == pytest.approx(float(a.measures.distance) / robot.size)
