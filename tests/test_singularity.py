@@ -8,10 +8,10 @@ import math
 
 import numpy as np
 import pytest
+from conftest import meet_of_lines
 from scipy.optimize import brentq
 
 import icrgraph
-from conftest import meet_of_lines
 from icrgraph.avoidance import analyze, avoid
 from icrgraph.cli import main
 from icrgraph.jacobian import jacobian_indices

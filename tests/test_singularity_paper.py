@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 import pytest
+from conftest import meet_of_lines
 from scipy.optimize import brentq
 
-from conftest import meet_of_lines
 from icrgraph.avoidance import analyze, avoid
 
 P = {"P1": (0, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36), "P5": (14.47, 1.70),
