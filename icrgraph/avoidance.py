@@ -92,11 +92,17 @@ class Analysis:
             "d": [float(v) for v in self.d],
             "measures": {
                 "distance": float(self.measures.distance),
-                "relative_distance": float(self.measures.relative),
                 "spread": float(self.measures.spread),
                 "content": float(self.measures.content),
                 "projective": float(self.measures.projective),
                 "characteristic_length": self.length,
+                "relative": {
+                    "distance": float(self.measures.relative),
+                    "spread": float(self.measures.spread) / self.length,
+                    # a length for two centres, an area for more
+                    "content": float(self.measures.content)
+                    / self.length ** (1 if len(self.model.groups) == 2 else 2),
+                },
             },
             "jacobian": {
                 "determinant": float(self.jacobian.determinant),

@@ -218,8 +218,12 @@ def _analysis_lines(a: Any) -> list[tuple[str, str]]:
     m = a.measures
     rows.append(("smallest distance", f"{_number(float(m.distance))} "
                                       f"({_number(float(m.relative))} of {_number(m.length)})"))
-    rows.append(("largest distance", _number(float(m.spread))))
-    rows.append(("simplex content", _number(float(m.content))))
+    rows.append(("largest distance", f"{_number(float(m.spread))} "
+                                     f"({_number(float(m.spread) / m.length)} of it)"))
+    power = 1 if len(a.model.groups) == 2 else 2
+    rows.append(("simplex content", f"{_number(float(m.content))} "
+                                    f"({_number(float(m.content) / m.length ** power)} of "
+                                    f"{'it' if power == 1 else 'its square'})"))
     rows.append(("projective distance", _number(float(m.projective))))
     rows.append(("det J", f"{float(a.jacobian.determinant):.6g}"))
     rows.append(("1/cond(J)", f"{float(a.jacobian.reciprocal_condition):.6g}"))

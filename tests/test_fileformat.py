@@ -267,3 +267,7 @@ def test_random_broken_graphs_are_located(case, corruption):
     matching = [p for p in info.value.problems if words in p.message]
     assert matching, [p.message for p in info.value.problems]
     assert all(p.line is not None and p.column is not None for p in matching)
+
+
+def test_redundant_parameter_must_name_a_joint_or_actuated_link():
+    only(FOURBAR + "redundant: [Q9]\n", ["redundant parameter 'Q9'"], 13, 13)

@@ -234,3 +234,22 @@ def test_analyze_command(capsys):
 def test_analysis_relative_measures(robot):
     a = analyze(robot)
     assert float(a.measures.relative) == pytest.approx(float(a.measures.distance) / robot.size)
+
+
+def test_redundant_parameter_named_in_the_file_gives_the_same_reconfiguration(robot):
+    # Leg 6's length parametrises the same self-motion as the moving base's angle at P3.
+    named = icrgraph.Mechanism.from_yaml(robot.to_yaml().replace(
+        "platform: 7\n", "platform: 7\nredundant: [6]\n"))
+    assert [p.name for p in PositionModel(named).redundant] == ["6"]
+    by_angle, by_length = avoid(robot, lam=3), avoid(named, lam=3)
+    for name in ("P4", "P5"):
+        np.testing.assert_allclose(by_length.mechanism.joint(name).at,
+                                   by_angle.mechanism.joint(name).at, atol=1e-8 * robot.size)
+
+
+def test_a_redundant_parameter_that_does_not_move_is_refused(robot):
+    # Leg 3's angle at P1 is fixed once the platform is: it cannot parametrise the self-motion.
+    named = icrgraph.Mechanism.from_yaml(robot.to_yaml().replace(
+        "platform: 7\n", "platform: 7\nredundant: [P1]\n"))
+    with pytest.raises(icrgraph.IcrGraphError, match="do not span"):
+        PositionModel(named).redundant
