@@ -252,4 +252,4 @@ def test_a_redundant_parameter_that_does_not_move_is_refused(robot):
     named = icrgraph.Mechanism.from_yaml(robot.to_yaml().replace(
         "platform: 7\n", "platform: 7\nredundant: [P1]\n"))
     with pytest.raises(icrgraph.IcrGraphError, match="do not span"):
-        PositionModel(named).redundant
+        _ = PositionModel(named).redundant
