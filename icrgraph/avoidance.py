@@ -236,23 +236,24 @@ def sweep_self_motion(positions: PositionModel, state: State, *, step: float | N
     if span is None:
         span = math.pi if parameter.angular else 2.0 * size
     start_value = float(positions.values(state, (parameter,))[0])
-    sides: list[list[tuple[float, State]]] = []
-    for direction in (-1.0, 1.0):
-        side: list[tuple[float, State]] = []
-        current, value = state, start_value
-        for _ in range(int(span / step)):
-            value = value + direction * step
-            try:
-                current = positions.solve([value], start=current, parameters=(parameter,),
-                                          max_step=step)
-            except UnreachableError:
-                break
-            side.append((value, current))
-        sides.append(side)
+    count = int(span / step)
+    offsets = np.arange(1, count + 1) * step
+    targets = np.concatenate([start_value - offsets, start_value + offsets])
+    # Every sample follows the straight path from the start: the same branch a step-by-step
+    # sweep would follow, computed for all samples at once.
+    batch, ok = positions.solve_batch(targets[:, None], start=state, parameters=(parameter,),
+                                      max_step=min(step, math.radians(5)) if parameter.angular
+                                      else min(step, 0.05 * size))
+    sides = []
+    for side in (slice(0, count), slice(count, 2 * count)):
+        good = ok[side]
+        reach = int(np.argmin(good)) if not good.all() else count
+        rows = np.arange(side.start, side.start + reach)
+        sides.append([(float(targets[i]), State(batch.z[i], batch.platform[i])) for i in rows])
     ordered = [*reversed(sides[0]), (start_value, state), *sides[1]]
     values = np.array([v for v, _ in ordered])
     states = tuple(s for _, s in ordered)
-    in_range = np.array([not positions.out_of_range(s) for s in states])
+    in_range = np.array([bool(positions.in_range(s)) for s in states])
     return Sweep(values, states, in_range, len(sides[0]))
 
 
@@ -519,18 +520,20 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
         if holder.range is not None:
             lows[k], highs[k] = holder.range
     rng = np.random.default_rng(0)
-    samples = [start, *(lows + rng.random(len(start)) * (highs - lows) for _ in range(48))]
+    samples = lows + rng.random((256, len(start))) * (highs - lows)
+    batch, ok = positions.solve_batch(samples, start=before.state)
+    ok &= positions.in_range(batch)
     best_value, best_state, best_score = start, before.state, score(before.state)
-    for sample in samples[1:]:
-        try:
-            state = positions.solve(sample, start=before.state)
-        except UnreachableError:
-            continue
-        if positions.out_of_range(state):
-            continue
-        s = score(state)
-        if s > best_score:
-            best_value, best_state, best_score = sample, state, s
+    if ok.any():
+        rows = np.flatnonzero(ok)
+        found = getattr(model.measures(positions.points(batch)[rows],
+                                       positions.axes(batch)[rows]), measure)
+        found = np.where(np.isfinite(found), found, -np.inf)
+        k = int(np.argmax(found))
+        if found[k] > best_score:
+            i = rows[k]
+            best_value, best_state, best_score = samples[i], State(batch.z[i],
+                                                                   batch.platform[i]), found[k]
 
     def negative_many(values: Sequence[float]) -> float:
         try:
@@ -541,7 +544,7 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
 
     found = minimize(negative_many, best_value, method="Nelder-Mead",
                      bounds=list(zip(lows, highs, strict=True)),
-                     options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 200})
+                     options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 120})
     if np.isfinite(found.fun) and -found.fun >= best_score:
         best_state = positions.solve(found.x, start=best_state)
     return _finish(before, best_state, f"maximize={measure}", jacobian_length)

@@ -17,7 +17,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -72,10 +72,6 @@ class State:
 def _rotate(theta: float, p: Array) -> Array:
     c, s = math.cos(theta), math.sin(theta)
     return np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]])
-
-
-def _perp(v: Array) -> Array:
-    return np.array([-v[1], v[0]])
 
 
 def _wrap(angle: float) -> float:
@@ -135,49 +131,68 @@ class PositionModel:
             self.platform_angle = math.atan2(d[1], d[0])
         self.initial = State(np.zeros(self.unknowns), np.zeros(3))
 
-    # -- bodies and points ----------------------------------------------------------------
-    def _pose(self, state: State, body: str) -> tuple[Array, float, int | None]:
-        if body == self.mechanism.ground:
-            return np.zeros(2), 0.0, None
-        if body == self.mechanism.platform:
-            return state.platform[:2], float(state.platform[2]), None
-        k = self.body_slot[body]
-        return state.z[k : k + 2], float(state.z[k + 2]), k
+    # -- bodies and points (batched: a state holds one configuration or a batch) ---------
+    @staticmethod
+    def _batch(state: State) -> tuple[Array, Array]:
+        z = state.z if state.z.ndim == 2 else state.z[None]
+        platform = state.platform if state.platform.ndim == 2 else state.platform[None]
+        if platform.shape[0] != z.shape[0]:
+            platform = np.broadcast_to(platform, (z.shape[0], 3))
+        return z, platform
 
-    def _body_point(self, state: State, body: str, p: Array) -> tuple[Array, Array]:
-        """World position of the body point at ``p`` (reference) and its Jacobian (2, n)."""
-        t, theta, k = self._pose(state, body)
-        rp = _rotate(theta, p)
-        jac = np.zeros((2, self.unknowns))
+    def _pose(self, z: Array, platform: Array, body: str) -> tuple[Array, Array, int | None]:
+        """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``."""
+        if body == self.mechanism.ground:
+            return np.zeros((len(z), 2)), np.zeros(len(z)), None
+        if body == self.mechanism.platform:
+            return platform[:, :2], platform[:, 2], None
+        k = self.body_slot[body]
+        return z[:, k : k + 2], z[:, k + 2], k
+
+    def _body_point(self, z: Array, platform: Array, body: str,
+                    p: Array) -> tuple[Array, Array]:
+        """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
+        ``(N, 2, n)``."""
+        t, theta, k = self._pose(z, platform, body)
+        c, s = np.cos(theta), np.sin(theta)
+        rp = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1)
+        jac = np.zeros((len(z), 2, self.unknowns))
         if k is not None:
-            jac[0, k] = jac[1, k + 1] = 1.0
-            jac[:, k + 2] = _perp(rp)
+            jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
+            jac[:, 0, k + 2] = -rp[:, 1]
+            jac[:, 1, k + 2] = rp[:, 0]
         return rp + t, jac
 
-    def _joint_point(self, state: State, j: int) -> tuple[Array, Array]:
+    def _joint_point(self, z: Array, platform: Array, j: int) -> tuple[Array, Array]:
         owner = self.owner[j]
         if owner is None:
             k = self.free_slot[j]
-            jac = np.zeros((2, self.unknowns))
-            jac[0, k] = jac[1, k + 1] = 1.0
-            return self.reference[j] + state.z[k : k + 2], jac
-        return self._body_point(state, owner, self.reference[j])
+            jac = np.zeros((len(z), 2, self.unknowns))
+            jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
+            return self.reference[j] + z[:, k : k + 2], jac
+        return self._body_point(z, platform, owner, self.reference[j])
 
     def points(self, state: State) -> Array:
-        """Joint positions ``(joints, 2)``."""
-        return np.array([self._joint_point(state, j)[0] for j in range(len(self.owner))])
+        """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
+        z, platform = self._batch(state)
+        out = np.stack([self._joint_point(z, platform, j)[0] for j in range(len(self.owner))],
+                       axis=1)
+        return out if state.z.ndim == 2 else out[0]
 
     def axes(self, state: State) -> Array:
-        """Slide directions ``(joints, 2)`` (zero rows for R joints)."""
-        out = np.zeros_like(self.reference)
+        """Slide directions ``(joints, 2)`` (zero rows for R joints), batched like points."""
+        z, platform = self._batch(state)
+        out = np.zeros((len(z), *self.reference.shape))
         for j, joint in enumerate(self.mechanism.joints):
             if joint.type == "P":
-                _, theta, _ = self._pose(state, joint.links[0])
-                out[j] = _rotate(theta, self.reference_axes[j])
-        return out
+                _, theta, _ = self._pose(z, platform, joint.links[0])
+                c, s = np.cos(theta), np.sin(theta)
+                u = self.reference_axes[j]
+                out[:, j] = np.stack([c * u[0] - s * u[1], s * u[0] + c * u[1]], axis=-1)
+        return out if state.z.ndim == 2 else out[0]
 
     def configuration(self, state: State) -> Mechanism:
-        """The mechanism in ``state``, as a new :class:`Mechanism`."""
+        """The mechanism in ``state`` (one configuration), as a new :class:`Mechanism`."""
         return self.mechanism.with_configuration(self.points(state), self.axes(state))
 
     # -- joint variables ------------------------------------------------------------------
@@ -201,24 +216,26 @@ class PositionModel:
                 for j in m.joints if j.actuated]
         return tuple(out)
 
-    def _direction(self, state: State, link: str, joint: Joint) -> tuple[float, Array]:
-        """Angle of ``link`` seen from ``joint``, and its Jacobian (n,)."""
+    def _direction(self, z: Array, platform: Array, link: str,
+                   joint: Joint) -> tuple[Array, Array]:
+        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)``."""
         m = self.mechanism
         if link in self.rigid:
-            _, theta, k = self._pose(state, link)
-            jac = np.zeros(self.unknowns)
+            _, theta, k = self._pose(z, platform, link)
+            jac = np.zeros((len(z), self.unknowns))
             if k is not None:
-                jac[k + 2] = 1.0
+                jac[:, k + 2] = 1.0
             return theta + self._reference_direction(link, joint), jac
         a, b = (m.joint_index(p.name) for p in m.pins_of(link))
         here = m.joint_index(joint.name)
         start, end = (a, b) if here == a else (b, a)
-        p, jp = self._joint_point(state, start)
-        q, jq = self._joint_point(state, end)
+        p, jp = self._joint_point(z, platform, start)
+        q, jq = self._joint_point(z, platform, end)
         d = q - p
-        norm2 = float(d @ d)
-        jac = (d[0] * (jq[1] - jp[1]) - d[1] * (jq[0] - jp[0])) / norm2
-        return math.atan2(d[1], d[0]), jac
+        norm2 = (d * d).sum(-1)
+        dj = jq - jp
+        jac = (d[:, 0, None] * dj[:, 1] - d[:, 1, None] * dj[:, 0]) / norm2[:, None]
+        return np.arctan2(d[:, 1], d[:, 0]), jac
 
     def _reference_direction(self, link: str, joint: Joint) -> float:
         m = self.mechanism
@@ -235,43 +252,53 @@ class PositionModel:
                 return math.atan2(other.axis[1], other.axis[0])
         return 0.0
 
-    def value(self, state: State, parameter: Parameter) -> tuple[float, Array]:
-        """A joint variable's value and its Jacobian (n,) with respect to ``z``."""
+    def _value(self, z: Array, platform: Array, parameter: Parameter) -> tuple[Array, Array]:
         m = self.mechanism
         if parameter.kind == "length":
             a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
-            p, jp = self._joint_point(state, a)
-            q, jq = self._joint_point(state, b)
+            p, jp = self._joint_point(z, platform, a)
+            q, jq = self._joint_point(z, platform, b)
             d = q - p
-            length = float(math.hypot(*d))
-            return length, (d / length) @ (jq - jp)
+            length = np.hypot(d[:, 0], d[:, 1])
+            unit = d / length[:, None]
+            return length, np.einsum("nk,nkj->nj", unit, jq - jp)
         joint = m.joint(parameter.name)
         if joint.type == "R":
-            first, jf = self._direction(state, joint.links[0], joint)
-            second, js = self._direction(state, joint.links[1], joint)
+            first, jf = self._direction(z, platform, joint.links[0], joint)
+            second, js = self._direction(z, platform, joint.links[1], joint)
             return second - first, js - jf
         guide, slider = joint.links
         j = m.joint_index(joint.name)
-        a = self.reference[j]
-        ps, jps = self._body_point(state, slider, a)
-        origin, jo = self._body_point(state, guide, np.zeros(2))
-        _, theta, k = self._pose(state, guide)
-        u = _rotate(theta, self.reference_axes[j])
+        ps, jps = self._body_point(z, platform, slider, self.reference[j])
+        origin, jo = self._body_point(z, platform, guide, np.zeros(2))
+        _, theta, k = self._pose(z, platform, guide)
+        u0 = self.reference_axes[j]
+        u = np.stack([np.cos(theta) * u0[0] - np.sin(theta) * u0[1],
+                      np.sin(theta) * u0[0] + np.cos(theta) * u0[1]], axis=-1)
         w = ps - origin
-        jac = u @ (jps - jo)
+        jac = np.einsum("nk,nkj->nj", u, jps - jo)
         if k is not None:
-            jac[k + 2] += w @ _perp(u)
-        return float(w @ u), jac
+            jac[:, k + 2] += w[:, 0] * -u[:, 1] + w[:, 1] * u[:, 0]
+        return (w * u).sum(-1), jac
+
+    def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
+        """A joint variable's value and its Jacobian with respect to ``z`` (batched like
+        the state)."""
+        z, platform = self._batch(state)
+        value, jac = self._value(z, platform, parameter)
+        return (value, jac) if state.z.ndim == 2 else (float(value[0]), jac[0])
 
     def values(self, state: State, parameters: Sequence[Parameter]) -> Array:
-        return np.array([self.value(state, p)[0] for p in parameters])
+        z, platform = self._batch(state)
+        out = np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
+            parameters) else np.zeros((len(z), 0))
+        return out if state.z.ndim == 2 else out[0]
 
     def actuator_values(self, state: State) -> Array:
         return self.values(state, self.actuators)
 
     # -- constraints ------------------------------------------------------------------------
-    def constraints(self, state: State) -> tuple[Array, Array]:
-        """Residuals of the joint equations and their Jacobian with respect to ``z``."""
+    def _constraints(self, z: Array, platform: Array) -> tuple[Array, Array]:
         m = self.mechanism
         rigid = set(self.rigid)
         rows: list[Array] = []
@@ -281,33 +308,41 @@ class PositionModel:
                 owners = [name for name in joint.links if name in rigid]
                 if len(owners) < 2:
                     continue
-                p, jp = self._body_point(state, owners[0], self.reference[j])
+                p, jp = self._body_point(z, platform, owners[0], self.reference[j])
                 for other in owners[1:]:
-                    q, jq = self._body_point(state, other, self.reference[j])
+                    q, jq = self._body_point(z, platform, other, self.reference[j])
                     rows.append(q - p)
                     jacs.append(jq - jp)
                 continue
             guide, slider = joint.links
-            _, thg, kg = self._pose(state, guide)
-            _, ths, ks = self._pose(state, slider)
-            jac = np.zeros((2, self.unknowns))
+            _, thg, kg = self._pose(z, platform, guide)
+            _, ths, ks = self._pose(z, platform, slider)
+            jac = np.zeros((len(z), 2, self.unknowns))
             if ks is not None:
-                jac[0, ks + 2] += 1.0
+                jac[:, 0, ks + 2] += 1.0
             if kg is not None:
-                jac[0, kg + 2] -= 1.0
+                jac[:, 0, kg + 2] -= 1.0
             a = self.reference[j]
-            ps, jps = self._body_point(state, slider, a)
-            pg, jpg = self._body_point(state, guide, a)
-            normal = _rotate(thg, _perp(self.reference_axes[j]))
+            ps, jps = self._body_point(z, platform, slider, a)
+            pg, jpg = self._body_point(z, platform, guide, a)
+            n0 = np.array([-self.reference_axes[j][1], self.reference_axes[j][0]])
+            c, s = np.cos(thg), np.sin(thg)
+            normal = np.stack([c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]], axis=-1)
             w = ps - pg
-            jac[1] = normal @ (jps - jpg)
+            jac[:, 1] = np.einsum("nk,nkj->nj", normal, jps - jpg)
             if kg is not None:
-                jac[1, kg + 2] += w @ _perp(normal)
-            rows.append(np.array([ths - thg, float(w @ normal)]))
+                jac[:, 1, kg + 2] += w[:, 0] * -normal[:, 1] + w[:, 1] * normal[:, 0]
+            rows.append(np.stack([ths - thg, (w * normal).sum(-1)], axis=-1))
             jacs.append(jac)
         if not rows:
-            return np.zeros(0), np.zeros((0, self.unknowns))
-        return np.concatenate(rows), np.concatenate(jacs)
+            return np.zeros((len(z), 0)), np.zeros((len(z), 0, self.unknowns))
+        return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
+
+    def constraints(self, state: State) -> tuple[Array, Array]:
+        """Residuals of the joint equations and their Jacobian with respect to ``z``."""
+        z, platform = self._batch(state)
+        residual, jac = self._constraints(z, platform)
+        return (residual, jac) if state.z.ndim == 2 else (residual[0], jac[0])
 
     def tangent(self, state: State) -> Array:
         """A basis ``(n, r)`` of the self-motion at ``state`` (platform fixed)."""
@@ -352,29 +387,98 @@ class PositionModel:
         return tuple(chosen)
 
     # -- solving -------------------------------------------------------------------------------
-    def _newton(self, state: State, parameters: Sequence[Parameter], targets: Array,
-                iterations: int = 30) -> State | None:
-        z = state.z.copy()
+    def _newton_batch(self, z: Array, platform: Array, parameters: Sequence[Parameter],
+                      targets: Array, iterations: int = 15) -> tuple[Array, Array]:
+        """Newton's method on every element at once; returns ``z`` and which converged."""
+        z = z.copy()
         tolerance = 1e-11 * self.mechanism.size
+        active = np.ones(len(z), dtype=bool)
+        done = np.zeros(len(z), dtype=bool)
+        angular = np.array([p.angular for p in parameters], dtype=bool)
         for _ in range(iterations):
-            current = State(z, state.platform)
-            residual, jac = self.constraints(current)
-            extra = [self.value(current, p) for p in parameters]
-            if extra:
-                gaps = np.array([v - t for (v, _), t in zip(extra, targets, strict=True)])
-                gaps = np.array([_wrap(g) if p.angular else g
-                                 for g, p in zip(gaps, parameters, strict=True)])
-                residual = np.concatenate([residual, gaps])
-                jac = np.vstack([jac, np.array([d for _, d in extra])])
-            if residual.size == 0 or np.abs(residual).max() < tolerance:
-                return current
-            step = np.linalg.lstsq(jac, -residual, rcond=None)[0]
-            z = z + step
-            if not np.isfinite(z).all():
-                return None
-        current = State(z, state.platform)
-        residual, _ = self.constraints(current)
-        return current if residual.size == 0 or np.abs(residual).max() < 1e3 * tolerance else None
+            rows = np.flatnonzero(active)
+            if rows.size == 0:
+                break
+            zz, pp = z[rows], platform[rows]
+            residual, jac = self._constraints(zz, pp)
+            if parameters:
+                extra = [self._value(zz, pp, p) for p in parameters]
+                gaps = np.stack([v for v, _ in extra], axis=-1) - targets[rows]
+                gaps = np.where(angular, (gaps + math.pi) % (2 * math.pi) - math.pi, gaps)
+                residual = np.concatenate([residual, gaps], axis=1)
+                jac = np.concatenate([jac, np.stack([d for _, d in extra], axis=1)], axis=1)
+            converged = np.abs(residual).max(axis=1) < tolerance if residual.shape[1] else (
+                np.ones(len(rows), dtype=bool))
+            done[rows[converged]] = True
+            active[rows[converged]] = False
+            going = ~converged
+            if not going.any():
+                break
+            jj, rr = jac[going], residual[going]
+            if jj.shape[1] == jj.shape[2]:
+                try:
+                    step = np.linalg.solve(jj, -rr[..., None])[..., 0]
+                except np.linalg.LinAlgError:
+                    step = -(np.linalg.pinv(jj) @ rr[..., None])[..., 0]
+            else:
+                step = -(np.linalg.pinv(jj) @ rr[..., None])[..., 0]
+            moved = rows[going]
+            z[moved] += step
+            bad = ~np.isfinite(z[moved]).all(axis=1)
+            active[moved[bad]] = False
+        if active.any():   # ran out of iterations: accept what is close enough
+            rows = np.flatnonzero(active)
+            residual, _ = self._constraints(z[rows], platform[rows])
+            close = (np.abs(residual).max(axis=1) < 1e3 * tolerance if residual.shape[1]
+                     else np.ones(len(rows), dtype=bool))
+            done[rows[close]] = True
+        return z, done
+
+    def _newton(self, state: State, parameters: Sequence[Parameter], targets: Array,
+                iterations: int = 15) -> State | None:
+        z, platform = self._batch(state)
+        z, ok = self._newton_batch(z, platform, parameters, np.atleast_2d(targets), iterations)
+        return State(z[0], platform[0]) if ok[0] else None
+
+    def solve_batch(self, targets: npt.ArrayLike, *, poses: npt.ArrayLike | None = None,
+                    start: State | None = None, parameters: Sequence[Parameter] | None = None,
+                    max_step: float = math.radians(5)) -> tuple[State, Array]:
+        """Inverse kinematics for a batch: ``targets`` ``(N, r)`` and platform ``poses``
+        ``(N, 3)`` (default: where the platform is), each reached from ``start`` along a
+        straight path in a common number of steps. Returns the states and which of them
+        assembled (the others are NaN)."""
+        parameters = tuple(self.redundant if parameters is None else parameters)
+        start = self.initial if start is None else start
+        targets = np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
+        count = len(targets) if poses is None else len(np.asarray(poses).reshape(-1, 3))
+        targets = np.broadcast_to(targets, (count, len(parameters)))
+        z0, p0 = self._batch(start)
+        z0 = np.broadcast_to(z0, (count, self.unknowns)).copy()
+        p0 = np.broadcast_to(p0, (count, 3)).copy()
+        end_pose = p0 if poses is None else np.stack(
+            [self.platform_state(pose) for pose in np.asarray(poses, dtype=float).reshape(-1, 3)])
+        begin = self.values(State(z0, p0), parameters)
+        angular = np.array([p.angular for p in parameters], dtype=bool)
+        gaps = targets - begin
+        gaps = np.where(angular, (gaps + math.pi) % (2 * math.pi) - math.pi, gaps)
+        size = self.mechanism.size
+        scales = np.where(angular, max_step, max_step * size)
+        pose_gap = end_pose - p0
+        spans = [np.abs(gaps) / scales if gaps.size else np.zeros((count, 1)),
+                 np.abs(pose_gap[:, :2]) / (max_step * size), np.abs(pose_gap[:, 2:]) / max_step]
+        steps = max(1, math.ceil(float(max(np.max(s, initial=0.0) for s in spans))))
+        z, ok = z0, np.ones(count, dtype=bool)
+        for step in range(1, steps + 1):
+            f = step / steps
+            rows = np.flatnonzero(ok)
+            if rows.size == 0:
+                break
+            zz, good = self._newton_batch(z[rows], p0[rows] + f * pose_gap[rows], parameters,
+                                          begin[rows] + f * gaps[rows])
+            z[rows] = zz
+            ok[rows[~good]] = False
+        z[~ok] = np.nan
+        return State(z, end_pose), ok
 
     def platform_state(self, pose: Sequence[float]) -> Array:
         """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``: the centroid
@@ -385,10 +489,14 @@ class PositionModel:
         return np.array([t[0], t[1], theta])
 
     def platform_pose(self, state: State) -> Array:
-        """The platform pose ``(x, y, φ)`` of ``state``."""
-        t, theta = state.platform[:2], float(state.platform[2])
-        centre = _rotate(theta, self.platform_reference) + t
-        return np.array([centre[0], centre[1], self.platform_angle + theta])
+        """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch)."""
+        _, platform = self._batch(state)
+        theta = platform[:, 2]
+        c, s = np.cos(theta), np.sin(theta)
+        p = self.platform_reference
+        centre = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1) + platform[:, :2]
+        out = np.column_stack([centre, self.platform_angle + theta])
+        return out if state.z.ndim == 2 else out[0]
 
     def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,
               start: State | None = None, parameters: Sequence[Parameter] | None = None,
@@ -424,7 +532,7 @@ class PositionModel:
             solved = self._newton(trial, parameters, begin_values + nxt * gaps)
             if solved is None:
                 fraction /= 2
-                if fraction < 1e-4 / steps:
+                if fraction < 1e-2 / steps:
                     reached = ", ".join(
                         f"{p.name} = {p.format(v)}" for p, v in
                         zip(parameters, begin_values + done * gaps, strict=True))
@@ -437,6 +545,24 @@ class PositionModel:
             state, done = solved, nxt
             fraction = min(1.0 / steps, fraction * 2)
         return state
+
+    def in_range(self, state: State) -> Array:
+        """Whether every actuator is inside its range, per element of a batch (or one)."""
+        values = self.actuator_values(state)
+        batch = values if values.ndim == 2 else values[None]
+        ok = np.ones(len(batch), dtype=bool)
+        m = self.mechanism
+        for k, parameter in enumerate(self.actuators):
+            holder = m.link(parameter.name) if parameter.kind == "length" else (
+                m.joint(parameter.name))
+            if holder.range is None:
+                continue
+            low, high = holder.range
+            value = batch[:, k]
+            if parameter.angular:
+                value = low + (value - low) % (2 * math.pi)
+            ok &= (value >= low - 1e-9) & (value <= high + 1e-9)
+        return ok if values.ndim == 2 else ok[0]
 
     def out_of_range(self, state: State) -> list[str]:
         """Why ``state`` leaves an actuator range (empty if it does not)."""
