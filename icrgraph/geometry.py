@@ -38,7 +38,7 @@ meet = join
 
 def unit(v: Array) -> tuple[Array, Array]:
     """``v`` scaled to unit length along the last axis, and the lengths (zero stays zero)."""
-    norm = np.linalg.norm(v, axis=-1)
+    norm = np.sqrt(np.einsum("...i,...i->...", v, v))
     safe = np.where(norm > 0, norm, 1.0)
     return v / safe[..., None], norm
 

@@ -148,13 +148,8 @@ class ICRPlan:
         return graph
 
     # -- evaluation -------------------------------------------------------------------------
-    def evaluate(self, points: npt.ArrayLike | None = None,
-                 axes: npt.ArrayLike | None = None) -> Centres:
-        """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
-
-        ``axes`` gives the slide directions of P joints in the same shape (default: those of
-        the mechanism's own configuration). The result keeps the batch axis of the input.
-        """
+    def _prepare(self, points: npt.ArrayLike | None,
+                 axes: npt.ArrayLike | None) -> tuple[bool, Array, Array]:
         mechanism = self.chain.mechanism
         raw = mechanism.points if points is None else np.asarray(points, dtype=np.float64)
         single = raw.ndim == 2
@@ -165,14 +160,69 @@ class ICRPlan:
                 f"({len(mechanism.joints)}, 2) for {mechanism.name}, got {raw.shape}")
         axes_raw = mechanism.axes if axes is None else np.asarray(axes, dtype=np.float64)
         axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+        return single, batch, axes_batch
+
+    def evaluate(self, points: npt.ArrayLike | None = None,
+                 axes: npt.ArrayLike | None = None) -> Centres:
+        """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
+
+        ``axes`` gives the slide directions of P joints in the same shape (default: those of
+        the mechanism's own configuration). The result keeps the batch axis of the input.
+        """
+        single, batch, axes_batch = self._prepare(points, axes)
         frame = Frame(batch)
-        local = frame.to_local(batch)
-        h, methods = self._evaluate_local(local, axes_batch)
+        h, methods = self._evaluate_local(frame.to_local(batch), axes_batch)
         world = canonical(frame.to_world(h))
         world[methods == UNDEFINED] = np.nan
         if single:
             return Centres(self.chain, world[0], methods[0])
         return Centres(self.chain, world, methods)
+
+    def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
+               axes: npt.ArrayLike | None = None) -> Array:
+        """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
+        evaluated (see :meth:`needed_for`)."""
+        key = _key(self.chain.body_of(a), self.chain.body_of(b))
+        plan = self.needed_for([key])
+        single, batch, axes_batch = plan._prepare(points, axes)
+        frame = Frame(batch)
+        h, methods = plan._evaluate_local(frame.to_local(batch), axes_batch)
+        at = self.chain.position(*key)
+        world = canonical(frame.to_world(h[:, at : at + 1]))[:, 0]
+        world[methods[:, at] == UNDEFINED] = np.nan
+        return world[0] if single else world
+
+    def needed_for(self, pairs: Iterable[tuple[int, int]]) -> ICRPlan:
+        """The plan cut down to the steps that ``pairs`` depend on (cached)."""
+        key = tuple(sorted(pairs))
+        cache = self.__dict__.setdefault("_needed", {})
+        if key in cache:
+            return cache[key]
+        by_pair = {step.pair: step for step in self.steps}
+        keep: set[tuple[int, int]] = set()
+        todo = list(key)
+        while todo:
+            pair = todo.pop()
+            if pair in keep:
+                continue
+            keep.add(pair)
+            step = by_pair[pair]
+            if step.method == "kennedy":
+                i, j = step.pair
+                for k in step.via[:2]:
+                    todo += [_key(i, k), _key(k, j)]
+        steps = []
+        for step in self.steps:
+            if step.pair not in keep:
+                continue
+            if step.method == "kennedy":
+                i, j = step.pair
+                via = tuple(k for k in step.via
+                            if _key(i, k) in keep and _key(k, j) in keep)
+                step = Step(step.pair, "kennedy", via)
+            steps.append(step)
+        cache[key] = ICRPlan(self.chain, tuple(steps), self.stalled)
+        return cache[key]
 
     def _evaluate_local(self, local: Array, axes: Array) -> tuple[Array, npt.NDArray[np.int8]]:
         chain = self.chain

@@ -205,7 +205,7 @@ class SingularityModel:
 
 def _platform_centre(plan: ICRPlan, points: Array, axes: npt.ArrayLike | None = None) -> Array:
     m = plan.chain.mechanism
-    return plan.evaluate(points, axes)[m.ground, m.platform]
+    return plan.centre(m.ground, m.platform, points, axes)
 
 
 def _unit_frame(h: Array, points: Array) -> Array:
