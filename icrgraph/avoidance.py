@@ -223,25 +223,29 @@ class Sweep:
     start: int                    # index of the starting configuration
 
 
-def sweep_self_motion(positions: PositionModel, state: State, *, step: float | None = None,
-                      span: float | None = None) -> Sweep:
-    """Follow the self-motion of a redundancy-1 robot both ways from ``state``, until it
-    cannot be assembled, or a full turn (angles), or ``span`` (lengths and slides)."""
-    if len(positions.redundant) != 1:
-        raise IcrGraphError("sweep_self_motion needs exactly one redundant parameter")
-    parameter = positions.redundant[0]
+def sweep_self_motion(positions: PositionModel, state: State, *, which: int = 0,
+                      step: float | None = None, span: float | None = None) -> Sweep:
+    """Follow the self-motion both ways from ``state`` along redundant parameter ``which``
+    (any others held), until it cannot be assembled, or a full turn (angles), or ``span``
+    (lengths and slides)."""
+    if not positions.redundant:
+        raise IcrGraphError(f"{positions.mechanism.name} has no self-motion to sweep")
+    parameter = positions.redundant[which]
     size = positions.mechanism.size
     if step is None:
         step = math.radians(1.0) if parameter.angular else 0.01 * size
     if span is None:
         span = math.pi if parameter.angular else 2.0 * size
-    start_value = float(positions.values(state, (parameter,))[0])
+    here = positions.values(state, positions.redundant)
+    start_value = float(here[which])
     count = int(span / step)
     offsets = np.arange(1, count + 1) * step
-    targets = np.concatenate([start_value - offsets, start_value + offsets])
+    line = np.concatenate([start_value - offsets, start_value + offsets])
+    targets = np.repeat(here[None], len(line), axis=0)
+    targets[:, which] = line
     # Every sample follows the straight path from the start: the same branch a step-by-step
     # sweep would follow, computed for all samples at once.
-    batch, ok = positions.solve_batch(targets[:, None], start=state, parameters=(parameter,),
+    batch, ok = positions.solve_batch(targets, start=state,
                                       max_step=min(step, math.radians(5)) if parameter.angular
                                       else min(step, 0.05 * size))
     sides = []
@@ -249,11 +253,12 @@ def sweep_self_motion(positions: PositionModel, state: State, *, step: float | N
         good = ok[side]
         reach = int(np.argmin(good)) if not good.all() else count
         rows = np.arange(side.start, side.start + reach)
-        sides.append([(float(targets[i]), State(batch.z[i], batch.platform[i])) for i in rows])
+        sides.append([(float(line[i]), State(batch.z[i], batch.platform[i])) for i in rows])
     ordered = [*reversed(sides[0]), (start_value, state), *sides[1]]
     values = np.array([v for v, _ in ordered])
     states = tuple(s for _, s in ordered)
-    in_range = np.array([bool(positions.in_range(s)) for s in states])
+    in_range = positions.in_range(State(np.stack([s.z for s in states]),
+                                        np.stack([s.platform for s in states])))
     return Sweep(values, states, in_range, len(sides[0]))
 
 

@@ -273,12 +273,17 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     from .library import load
 
     m = load(args.mechanism)
-    if args.output and Path(args.output).exists() and not args.overwrite:
-        raise FileExistsError(f"{args.output} exists; choose another name or pass --overwrite")
+    for target in (args.output, args.plot):
+        if target and Path(target).exists() and not args.overwrite:
+            raise FileExistsError(f"{target} exists; choose another name or pass --overwrite")
     result = avoid(m, lam=args.lam, maximize=args.maximize, fixed=_links(args.fixed) or None,
                    move=_links(args.move) or None, jacobian_length=args.length)
     if args.output:
         result.mechanism.to_yaml(args.output, overwrite=args.overwrite)
+    if args.plot:
+        from . import plotting
+
+        plotting.save(plotting.plot_before_after(result), args.plot, overwrite=args.overwrite)
     if args.json:
         data = result.to_dict()
         data["written"] = args.output
@@ -302,8 +307,72 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     for (label, old), (_, new) in zip(before, after, strict=True):
         print(f"  {label:<{width}}  {old:<{column}}  {new}")
     print(f"  platform pose change: {result.pose_change:.3g}")
-    if args.output:
-        print(f"written: {args.output}")
+    for written in (args.output, args.plot):
+        if written:
+            print(f"written: {written}")
+    return 0
+
+
+def _figure_path(args: argparse.Namespace, default: str) -> str:
+    path = args.output or default
+    if Path(path).exists() and not args.overwrite:
+        raise FileExistsError(f"{path} exists; choose another name (-o) or pass --overwrite")
+    if Path(path).suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise IcrGraphError(f"{path}: the picture's file must end in .png, .svg or .pdf")
+    return path
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from . import plotting
+    from .library import load
+
+    m = load(args.mechanism)
+    without = _links(args.without)
+    suffix = ("-without-" + "-".join(without) if without else "") + (
+        "-circle" if args.circle_diagram else "")
+    path = _figure_path(args, f"{m.name}{suffix}.png")
+    if args.circle_diagram:
+        ax = plotting.plot_circle_diagram(m, without=without)
+    else:
+        ax = plotting.plot_mechanism(m, centres=args.icr, without=without,
+                                     kennedy_lines=args.icr, platform_centres=args.centres)
+    plotting.save(ax, path, overwrite=args.overwrite)
+    print(f"written: {path}")
+    return 0
+
+
+def cmd_map(args: argparse.Namespace) -> int:
+    import math
+
+    from . import plotting
+    from .library import load
+
+    m = load(args.mechanism)
+    path = _figure_path(args, f"{m.name}-map.png")
+    orientation = None if args.orientation is None else math.radians(args.orientation)
+    result = plotting.singularity_map(m, grid=args.grid, orientation=orientation,
+                                      mode="maximize" if args.maximize else "fixed",
+                                      measure=args.measure)
+    ax = plotting.plot_singularity_map(result)
+    plotting.save(ax, path, overwrite=args.overwrite)
+    reachable = np.isfinite(result.values)
+    print(f"{m.name}: {args.measure} over a {args.grid} x {args.grid} grid, "
+          f"{reachable.mean():.0%} reachable, from {np.nanmin(result.values):.4g} "
+          f"to {np.nanmax(result.values):.4g}" if reachable.any() else
+          f"{m.name}: no grid point is reachable")
+    print(f"written: {path}")
+    return 0
+
+
+def cmd_self_motion(args: argparse.Namespace) -> int:
+    from . import plotting
+    from .library import load
+
+    m = load(args.mechanism)
+    path = _figure_path(args, f"{m.name}-self-motion.png")
+    ax = plotting.plot_self_motion(m, measure=args.measure, jacobian_length=args.length)
+    plotting.save(ax, path, overwrite=args.overwrite)
+    print(f"written: {path}")
     return 0
 
 
@@ -377,7 +446,42 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fixed", metavar="LINKS")
     p.add_argument("--move", metavar="LINKS")
     p.add_argument("--length", type=float, default=1.0, metavar="L")
+    p.add_argument("--plot", metavar="FILE", help="the before/after figure")
     p.set_defaults(run=cmd_avoid)
+    p = commands.add_parser("plot", help="draw a mechanism, its centres or a circle diagram")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF (by the suffix)")
+    p.add_argument("--overwrite", action="store_true")
+    p.add_argument("--icr", action="store_true",
+                   help="every centre, and the Kennedy lines that found ICR(ground, platform)")
+    p.add_argument("--centres", action="store_true",
+                   help="ICR(ground, platform) of every sub-mechanism and the vector d")
+    p.add_argument("--without", metavar="LINKS", help="a sub-mechanism: links removed")
+    p.add_argument("--circle-diagram", action="store_true", help="the circle diagram instead")
+    p.set_defaults(run=cmd_plot)
+
+    p = commands.add_parser("map", help="distance to singularity over platform positions")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.add_argument("--grid", type=int, default=100, metavar="N")
+    p.add_argument("--orientation", type=float, default=None, metavar="DEG",
+                   help="platform orientation (default: as in the file)")
+    p.add_argument("--maximize", action="store_true",
+                   help="choose the redundant parameters for the largest value at each point")
+    p.add_argument("--measure", default="distance",
+                   choices=["distance", "projective", "content", "spread"])
+    p.add_argument("-o", "--output", metavar="FILE")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(run=cmd_map)
+
+    p = commands.add_parser("self-motion",
+                            help="distance and 1/cond(J) along the self-motion")
+    p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
+    p.add_argument("--measure", default="distance",
+                   choices=["distance", "projective", "content", "spread"])
+    p.add_argument("--length", type=float, default=1.0, metavar="L")
+    p.add_argument("-o", "--output", metavar="FILE")
+    p.add_argument("--overwrite", action="store_true")
+    p.set_defaults(run=cmd_self_motion)
     return parser
 
 
@@ -389,7 +493,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except MechanismFileError as exc:
         print(exc, file=sys.stderr)
         return USAGE_ERROR
-    except (IcrGraphError, KeyError, FileExistsError) as exc:
+    except (IcrGraphError, KeyError, FileExistsError, ValueError) as exc:
         message = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
         print(f"icrgraph {args.command}: {message}", file=sys.stderr)
         return USAGE_ERROR

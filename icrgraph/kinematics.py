@@ -449,10 +449,12 @@ class PositionModel:
         assembled (the others are NaN)."""
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
-        targets = np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
-        count = len(targets) if poses is None else len(np.asarray(poses).reshape(-1, 3))
-        targets = np.broadcast_to(targets, (count, len(parameters)))
+        targets = (np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
+                   if parameters else np.zeros((1, 0)))
         z0, p0 = self._batch(start)
+        count = max(len(targets), len(z0),
+                    0 if poses is None else len(np.asarray(poses).reshape(-1, 3)))
+        targets = np.broadcast_to(targets, (count, len(parameters)))
         z0 = np.broadcast_to(z0, (count, self.unknowns)).copy()
         p0 = np.broadcast_to(p0, (count, 3)).copy()
         end_pose = p0 if poses is None else np.stack(
@@ -466,8 +468,10 @@ class PositionModel:
         pose_gap = end_pose - p0
         spans = [np.abs(gaps) / scales if gaps.size else np.zeros((count, 1)),
                  np.abs(pose_gap[:, :2]) / (max_step * size), np.abs(pose_gap[:, 2:]) / max_step]
+        spans = [np.nan_to_num(s, nan=0.0) for s in spans]
         steps = max(1, math.ceil(float(max(np.max(s, initial=0.0) for s in spans))))
-        z, ok = z0, np.ones(count, dtype=bool)
+        # A start that did not assemble (NaN) cannot go anywhere.
+        z, ok = z0, np.isfinite(z0).all(axis=1) & np.isfinite(begin).all(axis=1)
         for step in range(1, steps + 1):
             f = step / steps
             rows = np.flatnonzero(ok)

@@ -205,6 +205,12 @@ class Mechanism:
         joints = [joint for joint in self.joints if joint.actuated]
         return (*links, *joints)
 
+    def _repr_svg_(self) -> str:
+        """A drawing of the mechanism, so that it shows itself in a notebook."""
+        from .plotting import svg
+
+        return svg(self)
+
     def __iter__(self) -> Iterator[Link]:
         return iter(self.links)
 

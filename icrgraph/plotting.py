@@ -1,0 +1,619 @@
+"""Pictures: the mechanism with its centres, circle diagrams, before/after, singularity maps.
+
+Every ``plot_*`` function draws on ``ax`` (a new figure if none) and returns the Axes, so
+figures compose. matplotlib is imported only here, and the Agg backend is used when no
+display is available.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from .geometry import canonical
+from .icr import ICRPlan, icr_plan
+from .model import Mechanism
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+
+    from .avoidance import Analysis, Reconfiguration
+
+__all__ = [
+    "SingularityMap",
+    "plot_before_after",
+    "plot_circle_diagram",
+    "plot_mechanism",
+    "plot_self_motion",
+    "plot_singularity_map",
+    "save",
+    "self_motion_curve",
+    "singularity_map",
+    "svg",
+]
+
+Array = npt.NDArray[np.float64]
+LINK_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
+                "#7f7f7f", "#bcbd22", "#17becf"]
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    if not os.environ.get("DISPLAY") and "matplotlib.pyplot" not in sys.modules:
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _axes(ax: Axes | None) -> Axes:
+    if ax is not None:
+        return ax
+    _, ax = _pyplot().subplots(figsize=(7, 5.5))
+    return ax
+
+
+def _hull(points: Array) -> Array:
+    order = sorted(map(tuple, points))
+    if len(order) < 3:
+        return np.array(order)
+    hull: list[tuple[float, float]] = []
+    for sweep in (order, order[::-1]):
+        start = len(hull)
+        for p in sweep:
+            while len(hull) - start >= 2 and (
+                (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
+                - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) <= 0:
+                hull.pop()
+            hull.append(p)
+        hull.pop()
+    return np.array(hull)
+
+
+def plot_mechanism(
+    mechanism: Mechanism,
+    ax: Axes | None = None,
+    *,
+    centres: bool = False,
+    without: Iterable[str | int] = (),
+    kennedy_lines: bool = False,
+    platform_centres: bool = False,
+    analysis: Analysis | None = None,
+    labels: bool = True,
+    title: str | None = None,
+) -> Axes:
+    """Draw the mechanism: bars, plates for links of three or more pins, actuated lengths as
+    cylinder and rod, pins as circles, slides as blocks on their guides, the ground hatched.
+
+    ``centres`` adds every centre of the mechanism (or of the sub-mechanism ``without``
+    links) and ``kennedy_lines`` the lines that located ICR(ground, platform);
+    ``platform_centres`` adds ICR(ground, platform) of every mobility-1 sub-mechanism and the
+    paper's vector d (from ``analysis`` if given). Centres at infinity are arrows at the
+    border pointing their way.
+    """
+    ax = _axes(ax)
+    m = mechanism
+    removed = {str(w) for w in without}
+    points = m.points
+    ground_pins = [j for j in m.pins_of(m.ground)]
+    for k, link in enumerate(m.links):
+        if link.name == m.ground or link.name in removed:
+            continue
+        colour = LINK_COLOURS[k % len(LINK_COLOURS)]
+        pins = np.array([j.at for j in m.pins_of(link.name)])
+        slides = [j for j in m.joints_of(link.name) if j.type == "P"]
+        anchor = pins.mean(axis=0) if len(pins) else np.array(slides[0].at)
+        if link.actuated == "length" and len(pins) == 2:
+            a, b = pins
+            ax.plot(*np.array([a, a + 0.62 * (b - a)]).T, color=colour, lw=7, alpha=0.45,
+                    solid_capstyle="butt", gid=f"link:{link.name}")
+            ax.plot(*np.array([a + 0.38 * (b - a), b]).T, color=colour, lw=2.2,
+                    gid=f"link:{link.name}")
+        elif len(pins) >= 3:
+            hull = _hull(pins)
+            ax.fill(*hull.T, color=colour, alpha=0.25, gid=f"link:{link.name}")
+            ax.plot(*np.vstack([hull, hull[:1]]).T, color=colour, lw=2)
+        elif len(pins) == 2:
+            ax.plot(*pins.T, color=colour, lw=3.5, solid_capstyle="round",
+                    gid=f"link:{link.name}")
+        if labels:
+            ax.annotate(link.name, anchor, textcoords="offset points", xytext=(0, 7),
+                        ha="center", fontsize=8, color=colour, fontweight="bold",
+                        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour,
+                              "lw": 0.6, "alpha": 0.85})
+    size = m.size
+    for joint in m.joints:
+        if joint.type == "P":
+            _draw_slide(ax, joint, size, on_ground=joint.links[0] == m.ground)
+    for joint in ground_pins:
+        _draw_ground(ax, np.array(joint.at), size)
+    shown = [j for j in m.joints if j.type == "R"]
+    ax.plot(*points[[m.joint_index(j.name) for j in shown]].T, "o", ms=7, mfc="white",
+            mec="black", mew=1.4, zorder=5, gid="joints", linestyle="none")
+    if labels:
+        for joint in m.joints:
+            ax.annotate(joint.name, joint.at, textcoords="offset points", xytext=(6, -11),
+                        fontsize=8, color="0.25")
+    infinite: list[tuple[Array, str]] = []
+    if centres:
+        plan = icr_plan(m, without=tuple(removed))
+        infinite += _draw_centres(ax, plan, kennedy_lines)
+    if platform_centres:
+        infinite += _draw_platform_centres(ax, m, analysis)
+    # The view: the joints and whatever was drawn near them, with a margin; limits set
+    # here so that arrows for far centres can sit at its border.
+    ax.relim()
+    ax.autoscale_view()
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    pad = 0.08 * m.size
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel(f"x{f' ({m.units})' if m.units else ''}")
+    ax.set_ylabel(f"y{f' ({m.units})' if m.units else ''}")
+    ax.set_title(title if title is not None else (
+        m.name + (f" without {', '.join(sorted(removed))}" if removed else "")), fontsize=10)
+    _draw_infinite(ax, infinite)
+    return ax
+
+
+def _draw_ground(ax: Axes, at: Array, size: float) -> None:
+    s = 0.035 * size
+    triangle = at + s * np.array([[0, 0], [-1, -1.4], [1, -1.4]])
+    ax.fill(*triangle.T, facecolor="white", edgecolor="black", lw=1, zorder=3)
+    ax.fill(*(at + s * np.array([[-1.6, -1.4], [1.6, -1.4], [1.6, -2.0], [-1.6, -2.0]])).T,
+            facecolor="none", edgecolor="black", hatch="////", lw=0.8, zorder=3,
+            gid="ground")
+
+
+def _draw_slide(ax: Axes, joint: Any, size: float, on_ground: bool) -> None:
+    import matplotlib.patches as patches
+    import matplotlib.transforms as transforms
+
+    u = np.array(joint.axis) / math.hypot(*joint.axis)
+    at = np.array(joint.at)
+    reach = 0.35 * size
+    ax.plot(*np.array([at - reach * u, at + reach * u]).T, color="black", lw=1, ls="--",
+            zorder=2)
+    if on_ground:   # a guide fixed to the frame: hatched along one side
+        n = np.array([-u[1], u[0]]) * 0.035 * size
+        strip = np.array([at - reach * u - n, at + reach * u - n,
+                          at + reach * u - 2 * n, at - reach * u - 2 * n])
+        ax.fill(*strip.T, facecolor="none", edgecolor="black", hatch="////", lw=0.6,
+                zorder=2, gid="ground")
+    w, h = 0.09 * size, 0.05 * size
+    block = patches.Rectangle((-w / 2, -h / 2), w, h, facecolor="0.85", edgecolor="black",
+                              lw=1.2, zorder=4, gid=f"slide:{joint.name}")
+    angle = math.degrees(math.atan2(u[1], u[0]))
+    block.set_transform(transforms.Affine2D().rotate_deg(angle).translate(*at) + ax.transData)
+    ax.add_patch(block)
+
+
+def _centre_label(plan: ICRPlan, pair: tuple[int, int]) -> str:
+    a, b = (plan.chain.bodies[i] for i in pair)
+    return f"{a},{b}"
+
+
+def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool) -> list[tuple[Array, str]]:
+    m = plan.chain.mechanism
+    result = plan.evaluate()
+    target = (plan.chain.body_of(m.ground), plan.chain.body_of(m.platform)) if (
+        m.platform is not None and m.platform in plan.chain.body_index) else None
+    finite, infinite = [], []
+    lo, hi = m.points.min(axis=0) - m.size, m.points.max(axis=0) + m.size
+    middle = m.points.mean(axis=0)
+    for (i, j), h in zip(plan.chain.body_pairs, result.homogeneous, strict=True):
+        if np.isnan(h).any():
+            continue
+        if h[2] == 0:
+            infinite.append((h[:2], _centre_label(plan, (i, j))))
+            continue
+        if ((h[:2] < lo) | (h[:2] > hi)).any():   # far off: an arrow its way, as at infinity
+            infinite.append((h[:2] - middle, f"{_centre_label(plan, (i, j))} at "
+                             f"({h[0]:.4g}, {h[1]:.4g})"))
+            continue
+        finite.append(h[:2])
+        ax.annotate(_centre_label(plan, (i, j)), h[:2], textcoords="offset points",
+                    xytext=(4, 4), fontsize=7, color="#b2182b")
+    if finite:
+        ax.plot(*np.array(finite).T, "x", color="#b2182b", ms=6, mew=1.5, zorder=6,
+                gid="centres", linestyle="none")
+    if kennedy_lines and target is not None:
+        needed = plan.needed_for([tuple(sorted(target))])
+        for step in needed.steps:
+            if step.method != "kennedy":
+                continue
+            i, j = step.pair
+            for k in step.via[:2]:
+                p = result[plan.chain.bodies[i], plan.chain.bodies[k]]
+                q = result[plan.chain.bodies[k], plan.chain.bodies[j]]
+                c = result[plan.chain.bodies[i], plan.chain.bodies[j]]
+                ends = [v for v in (p, q, c) if v[2] != 0 and not np.isnan(v).any()
+                        and (np.abs(v[:2] - middle) < 2 * m.size).all()]
+                if len(ends) >= 2:
+                    xs = np.array([e[:2] for e in ends])
+                    order = np.argsort(xs[:, 0] if np.ptp(xs[:, 0]) > np.ptp(xs[:, 1])
+                                       else xs[:, 1])
+                    xs = xs[order]
+                    span = xs[-1] - xs[0]
+                    ax.plot(*np.array([xs[0] - 0.05 * span, xs[-1] + 0.05 * span]).T,
+                            color="0.4", lw=0.8, ls=":", zorder=1, gid="kennedy-line")
+    return infinite
+
+
+def _draw_platform_centres(ax: Axes, m: Mechanism,
+                           analysis: Analysis | None) -> list[tuple[Array, str]]:
+    if analysis is None:
+        from .avoidance import analyze
+
+        analysis = analyze(m)
+    centres = canonical(analysis.measures.centres)
+    infinite = []
+    for g, h in enumerate(centres):
+        label = analysis.model.group_label(g)
+        role = " (fixed)" if g == analysis.fixed_group else (
+            " (moving)" if g == analysis.moving_group else "")
+        if h[2] == 0:
+            infinite.append((h[:2], label))
+            continue
+        ax.plot(*h[:2], "*", ms=13, mfc="gold", mec="black", zorder=7, gid="platform-centre")
+        ax.annotate(f"ICR({m.ground},{m.platform}) {label}{role}", h[:2],
+                    textcoords="offset points", xytext=(7, 5), fontsize=7)
+    if analysis.fixed_group is not None and analysis.moving_group is not None:
+        a, b = centres[analysis.fixed_group], centres[analysis.moving_group]
+        if a[2] != 0 and b[2] != 0:
+            ax.annotate("", xy=b[:2], xytext=a[:2], gid="vector-d",
+                        arrowprops={"arrowstyle": "-|>", "color": "#b2182b", "lw": 1.8})
+            mid = (a[:2] + b[:2]) / 2
+            ax.annotate("d", mid, textcoords="offset points", xytext=(-10, 2),
+                        color="#b2182b", fontsize=10, fontweight="bold")
+    return infinite
+
+
+def _draw_infinite(ax: Axes, items: list[tuple[Array, str]]) -> None:
+    """Centres at infinity: an arrow at the border of the view, pointing their way."""
+    if not items:
+        return
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    half = np.array([(x1 - x0) / 2, (y1 - y0) / 2])
+    for k, (direction, label) in enumerate(items):
+        d = np.asarray(direction) / np.hypot(*direction)
+        t = min(half[0] / max(abs(d[0]), 1e-12), half[1] / max(abs(d[1]), 1e-12)) * 0.92
+        # Side by side along the border, so that arrows pointing alike stay readable.
+        side = np.array([-d[1], d[0]]) * (k - (len(items) - 1) / 2) * 0.25 * half.min()
+        tip = centre + t * d + side
+        text = label if " at (" in label else f"{label} at ∞"
+        tail = tip - 0.2 * t * d
+        ax.annotate(text, xy=tip, xytext=tail, fontsize=7,
+                    ha="right" if d[0] > 0.3 else "left" if d[0] < -0.3 else "center",
+                    va="top" if d[1] > 0.3 else "bottom" if d[1] < -0.3 else "center",
+                    arrowprops={"arrowstyle": "-|>", "color": "#2166ac", "lw": 1.5},
+                    color="#2166ac", gid="infinite-centre")
+
+
+def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
+                        without: Iterable[str | int] = (),
+                        target: tuple[str | int, str | int] | None = None) -> Axes:
+    """The circle diagram, as in the paper's Fig. 2: bodies on a circle, centres known from
+    the joints as solid chords, derived centres dashed and numbered in the order found, the
+    sought centre (default ICR(ground, platform)) dotted with its two triangles shaded."""
+    ax = _axes(ax)
+    if isinstance(plan, Mechanism):
+        plan = icr_plan(plan, without=tuple(without))
+    chain = plan.chain
+    n = len(chain.bodies)
+    angles = np.pi / 2 - 2 * np.pi * np.arange(n) / n
+    xy = np.column_stack([np.cos(angles), np.sin(angles)])
+    m = chain.mechanism
+    if target is None and m.platform is not None and m.platform in chain.body_index:
+        target = (m.ground, m.platform)
+    goal = tuple(sorted((chain.body_of(target[0]), chain.body_of(target[1])))) if target else None
+    graph = plan.circle_diagram()
+    if goal is not None:
+        data = graph.edges[chain.bodies[goal[0]], chain.bodies[goal[1]]]
+        for triangle in data.get("triangles", ()):
+            corners = xy[[chain.body_index[v] for v in triangle]]
+            ax.fill(*corners.T, color="#fddbc7", alpha=0.6, zorder=0, gid="triangle")
+    for u, v, data in graph.edges(data=True):
+        a, b = xy[chain.body_index[u]], xy[chain.body_index[v]]
+        pair = tuple(sorted((chain.body_index[u], chain.body_index[v])))
+        if pair == goal:
+            ax.plot(*np.array([a, b]).T, ls=":", lw=2.2, color="#b2182b", gid="sought")
+            continue
+        if data["method"] == "joint":
+            ax.plot(*np.array([a, b]).T, color="black", lw=1.6, gid="known")
+        else:
+            style = "--" if data["method"] == "kennedy" else "-."
+            ax.plot(*np.array([a, b]).T, ls=style, color="0.5", lw=1, gid="derived")
+            mid = (a + b) / 2
+            ax.annotate(str(data["order"]), mid, fontsize=6, color="0.35", ha="center")
+    ax.plot(*xy.T, "o", ms=22, mfc="white", mec="black", zorder=5, linestyle="none",
+            gid="bodies")
+    for name, p in zip(chain.bodies, xy, strict=True):
+        ax.annotate(name, p, ha="center", va="center", fontsize=8, zorder=6)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.3, 1.3)
+    ax.set_ylim(-1.3, 1.3)
+    ax.axis("off")
+    title = "circle diagram of " + chain.describe()
+    if goal is not None:
+        title += f"\n{plan.explain(chain.bodies[goal[0]], chain.bodies[goal[1]])}"
+    ax.set_title(title, fontsize=8)
+    return ax
+
+
+def _summary(analysis: Analysis) -> str:
+    m = analysis.measures
+    d = analysis.d
+    lines = [f"smallest distance {float(m.distance):.4g} ({float(m.relative):.3g} of "
+             f"{m.length:.4g})"]
+    if np.isfinite(d).all():
+        lines.append(f"|d| = {float(np.hypot(*d)):.4g}, d = ({d[0]:.3g}, {d[1]:.3g})")
+    lines.append(f"1/cond(J) = {float(analysis.jacobian.reciprocal_condition):.4g}, "
+                 f"det J = {float(analysis.jacobian.determinant):.4g}")
+    return "\n".join(lines)
+
+
+def plot_before_after(result: Reconfiguration, axes: Any = None) -> Any:
+    """The original and reconfigured robot side by side (the paper's Fig. 3), with the
+    sub-mechanisms' platform centres, d and the measures on each panel."""
+    if axes is None:
+        _, axes = _pyplot().subplots(1, 2, figsize=(12, 5.2))
+    for ax, analysis, name in ((axes[0], result.before, "original"),
+                               (axes[1], result.after, f"after {result.method}")):
+        plot_mechanism(analysis.mechanism if name == "original" else result.mechanism, ax,
+                       platform_centres=True, analysis=analysis,
+                       title=f"{result.before.mechanism.name}: {name}")
+        ax.text(0.02, 0.02, _summary(analysis), transform=ax.transAxes, fontsize=8,
+                va="bottom", bbox={"fc": "white", "ec": "0.6", "alpha": 0.9})
+    lims = np.array([axes[0].get_xlim(), axes[1].get_xlim()])
+    ylims = np.array([axes[0].get_ylim(), axes[1].get_ylim()])
+    for ax in axes:
+        ax.set_xlim(lims[:, 0].min(), lims[:, 1].max())
+        ax.set_ylim(ylims[:, 0].min(), ylims[:, 1].max())
+    return axes
+
+
+# -- singularity maps ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SingularityMap:
+    """Distance to singularity over a grid of platform positions, at one orientation.
+
+    ``values`` ``(ny, nx)`` is NaN where the platform cannot be placed (or the actuators
+    leave their ranges). ``mode`` is ``"fixed"`` (redundant parameters as they are) or
+    ``"maximize"`` (best of ``samples`` values of them at every point).
+    """
+
+    xs: Array
+    ys: Array
+    values: Array
+    measure: str
+    mode: str
+    orientation: float
+    mechanism: Mechanism
+    length: float
+
+
+def _progress(done: int, total: int, label: str) -> None:
+    if sys.stderr.isatty():
+        bar = "#" * int(30 * done / total)
+        sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
+        if done == total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def singularity_map(
+    mechanism: Mechanism,
+    *,
+    grid: int = 100,
+    orientation: float | None = None,
+    bounds: tuple[float, float, float, float] | None = None,
+    mode: Literal["fixed", "maximize"] = "fixed",
+    measure: Literal["distance", "projective", "content", "spread"] = "distance",
+    samples: int = 24,
+    chunk: int = 20000,
+) -> SingularityMap:
+    """The map of ``measure`` over platform positions (its pins' centroid) at the platform
+    orientation ``orientation`` (radians; default as in the file), computed in batches.
+
+    Each grid point is reached from the file's configuration along a straight path of the
+    platform (the assembly branch continuous with it). With ``mode="maximize"`` the
+    redundant parameters take ``samples`` values (evenly over a turn for one angle, at random
+    over their box for several) and the best is kept at each point.
+    """
+    from .kinematics import PositionModel
+    from .singularity import SingularityModel
+
+    positions = PositionModel(mechanism)
+    model = SingularityModel.build(mechanism)
+    pose0 = positions.platform_pose(positions.initial)
+    phi = float(pose0[2]) if orientation is None else float(orientation)
+    if bounds is None:   # the joints' box, with room around it for the platform to go
+        lo, hi = mechanism.points.min(axis=0), mechanism.points.max(axis=0)
+        pad = 0.3 * mechanism.size
+        bounds = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+    xs = np.linspace(bounds[0], bounds[1], grid)
+    ys = np.linspace(bounds[2], bounds[3], grid)
+    gx, gy = np.meshgrid(xs, ys)
+    poses = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, phi)])
+    current = positions.values(positions.initial, positions.redundant)
+    if mode == "fixed" or not positions.redundant:
+        choices = current[None]
+    elif len(positions.redundant) == 1 and positions.redundant[0].angular:
+        steps = np.arange(1, samples // 2 + 1) * (2 * np.pi / samples)
+        # Alternating +, -, +, -, ... so that sample i continues from sample i - 2.
+        offsets = np.ravel(np.column_stack([steps, -steps]))[: samples - 1]
+        choices = (current[0] + np.concatenate([[0.0], offsets]))[:, None]
+    else:
+        rng = np.random.default_rng(0)
+        half = np.array([np.pi if p.angular else 0.3 * mechanism.size
+                         for p in positions.redundant])
+        choices = current + rng.uniform(-1, 1, (samples, len(current))) * half
+        choices[0] = current
+    incremental = len(positions.redundant) == 1 and positions.redundant[0].angular
+    best = np.full(len(poses), -np.inf)
+    blocks = range(0, len(poses), chunk)
+    total, done = len(blocks) * len(choices), 0
+    for start in blocks:
+        block = poses[start:start + chunk]
+        # The platform moves with the redundancy as in the file, then the redundancy moves
+        # with the platform where it is: a path that keeps to the file's assembly branch.
+        placed, placed_ok = positions.solve_batch(current[None], poses=block)
+        previous: dict[int, tuple[Any, Array]] = {}
+        for index, choice in enumerate(choices):
+            state, ok = placed, placed_ok.copy()
+            if mode != "fixed" and positions.redundant:
+                # One angle: walk outwards from the file's value, each sample from the last
+                # one on its side, so every step of the continuation is short.
+                side = index - 2 if incremental and index >= 2 else None
+                begin, begin_ok = previous.get(side, (placed, placed_ok))
+                state, moved = positions.solve_batch(choice[None], start=begin)
+                ok = begin_ok & moved
+                previous[index] = (state, ok)
+            ok &= positions.in_range(state)
+            if ok.any():
+                rows = np.flatnonzero(ok)
+                found = getattr(model.measures(positions.points(state)[rows],
+                                               positions.axes(state)[rows]), measure)
+                found = np.where(np.isfinite(found), found, -np.inf)
+                best[start + rows] = np.maximum(best[start + rows], found)
+            done += 1
+            _progress(done, total, f"map of {mechanism.name}")
+    values = np.where(np.isfinite(best), best, np.nan).reshape(gy.shape)
+    return SingularityMap(xs, ys, values, measure, mode if positions.redundant else "fixed",
+                          phi, mechanism, mechanism.size)
+
+
+def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
+                         draw_mechanism: bool = True) -> Axes:
+    """The map as colours with a colour bar in length units, unreachable points left blank,
+    and the near-singular curves as a contour."""
+    ax = _axes(ax)
+    plt = _pyplot()
+    masked = np.ma.masked_invalid(result.values)
+    finite = result.values[np.isfinite(result.values)]
+    top = float(np.percentile(finite, 98)) if finite.size else 1.0
+    mesh = ax.pcolormesh(result.xs, result.ys, masked, shading="auto", cmap="viridis",
+                         vmin=0.0, vmax=top)
+    label = {"distance": "smallest distance between centres",
+             "projective": "projective distance (sine)", "content": "simplex content",
+             "spread": "largest distance between centres"}[result.measure]
+    unit = f" ({result.mechanism.units})" if result.mechanism.units else " (length)"
+    bar = plt.colorbar(mesh, ax=ax)
+    bar.set_label(label + (unit if result.measure in ("distance", "spread") else ""))
+    if finite.size:
+        level = 0.02 * top
+        with contextlib.suppress(ValueError):   # no contour at this level
+            ax.contour(result.xs, result.ys, np.nan_to_num(result.values, nan=top),
+                       levels=[level], colors="white", linewidths=0.8)
+    if draw_mechanism:
+        plot_mechanism(result.mechanism, ax, labels=False, title="")
+    ax.set_xlim(result.xs[0], result.xs[-1])
+    ax.set_ylim(result.ys[0], result.ys[-1])
+    mode = ("redundancy as in the file" if result.mode == "fixed"
+            else "redundancy chosen for the largest value at each point")
+    ax.set_title(f"{result.mechanism.name}: {label}\nplatform at "
+                 f"{math.degrees(result.orientation):.4g} deg, {mode}", fontsize=9)
+    return ax
+
+
+def self_motion_curve(mechanism: Mechanism, *, measure: str = "distance",
+                      jacobian_length: float = 1.0) -> dict[str, Array]:
+    """A measure and 1/cond(J) along the self-motion of a redundancy-1 robot (the first
+    redundant parameter for more): ``{"values", "measure", "rcn", "in_range"}``."""
+    from .avoidance import sweep_self_motion
+    from .errors import IcrGraphError
+    from .jacobian import jacobian_indices
+    from .kinematics import PositionModel, State
+    from .singularity import SingularityModel
+
+    positions = PositionModel(mechanism)
+    if not positions.redundant:
+        raise IcrGraphError(f"{mechanism.name} has no kinematic redundancy: it has no "
+                            "self-motion to plot (`icrgraph map` still works)")
+    sweep = sweep_self_motion(positions, positions.initial)
+    model = SingularityModel.build(mechanism)
+    batch = State(np.stack([s.z for s in sweep.states]),
+                  np.stack([s.platform for s in sweep.states]))
+    points, axes = positions.points(batch), positions.axes(batch)
+    values = getattr(model.measures(points, axes), measure)
+    rcn = jacobian_indices(mechanism, points, axes, redundant=positions.redundant,
+                           length=jacobian_length).reciprocal_condition
+    return {"values": sweep.values, "measure": values, "rcn": rcn, "in_range": sweep.in_range,
+            "start": np.array(sweep.start), "parameter": positions.redundant[0]}
+
+
+def plot_self_motion(mechanism: Mechanism, ax: Axes | None = None, *,
+                     measure: str = "distance", jacobian_length: float = 1.0) -> Axes:
+    """The distance to singularity along the self-motion, with 1/cond(J) on a second axis:
+    the two indices side by side."""
+    ax = _axes(ax)
+    curve = self_motion_curve(mechanism, measure=measure, jacobian_length=jacobian_length)
+    parameter = curve["parameter"]
+    xs = np.degrees(curve["values"]) if parameter.angular else curve["values"]
+    ys = np.where(np.isfinite(curve["measure"]), curve["measure"], np.nan)
+    ax.plot(xs, ys, color="#1f77b4", lw=1.6, label=measure, gid="measure")
+    outside = ~curve["in_range"]
+    if outside.any():
+        ax.plot(xs[outside], ys[outside], ".", color="0.6", ms=3, label="actuators out of range")
+    start = int(curve["start"])
+    ax.axvline(xs[start], color="0.3", lw=0.8, ls="--")
+    finite = ys[np.isfinite(ys)]
+    if finite.size:
+        ax.set_ylim(0, float(np.percentile(finite, 97)) * 1.1)
+    ax.set_xlabel(f"{parameter.name} ({'deg' if parameter.angular else 'length'})")
+    ax.set_ylabel(f"{measure} (length)", color="#1f77b4")
+    twin = ax.twinx()
+    twin.plot(xs, curve["rcn"], color="#d62728", lw=1.2, gid="rcn")
+    twin.set_ylabel("1/cond(J)", color="#d62728")
+    twin.set_ylim(0, None)
+    ax.set_title(f"{mechanism.name}: along the self-motion (dashed: the file's configuration)",
+                 fontsize=9)
+    return ax
+
+
+def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False) -> None:
+    """Save the figure holding ``ax_or_axes`` (PNG, SVG or PDF by the file's suffix).
+
+    An existing file is kept unless ``overwrite``; the image is written beside it first and
+    moved into place, so no half-written file is left.
+    """
+    from pathlib import Path
+
+    target = Path(path)
+    if target.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise ValueError(f"{target}: choose a .png, .svg or .pdf file")
+    if target.exists() and not overwrite:
+        raise FileExistsError(f"{target} exists; choose another name or pass --overwrite")
+    first = np.ravel(ax_or_axes)[0] if isinstance(ax_or_axes, (list, tuple, np.ndarray)) else (
+        ax_or_axes)
+    figure = first.figure
+    figure.tight_layout()
+    temporary = target.with_name(f".{target.stem}.tmp{os.getpid()}{target.suffix}")
+    figure.savefig(temporary, dpi=130)
+    os.replace(temporary, target)
+    _pyplot().close(figure)
+
+
+def svg(mechanism: Mechanism) -> str:
+    """The mechanism drawn as SVG text (for notebooks)."""
+    import io
+
+    ax = plot_mechanism(mechanism)
+    buffer = io.StringIO()
+    ax.figure.savefig(buffer, format="svg")
+    _pyplot().close(ax.figure)
+    return buffer.getvalue()

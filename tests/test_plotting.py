@@ -1,0 +1,204 @@
+"""Every figure kind, rendered with Agg: a real image, not blank, with what must be drawn."""
+
+from __future__ import annotations
+
+import matplotlib.image as mpimg
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from conftest import meet_of_lines
+
+import icrgraph
+from icrgraph import plotting
+from icrgraph.avoidance import avoid
+from icrgraph.cli import main
+from icrgraph.errors import IcrGraphError, MobilityError
+from icrgraph.icr import icr_plan
+
+ROBOTS = ["baron2018-rpr", "3rpr", "3rrr", "3prrr"]
+
+
+def saved(ax, path):
+    plotting.save(ax, path)
+    image = mpimg.imread(path)
+    assert image.ndim == 3 and image.shape[0] > 100 and image.shape[1] > 100
+    assert image[..., :3].std() > 0.02, "the image is blank"
+    return image
+
+
+def by_gid(ax, gid):
+    return [artist for artist in ax.get_children() if artist.get_gid() == gid]
+
+
+@pytest.mark.parametrize("name", icrgraph.bundled_names())
+def test_every_bundled_mechanism_draws(name, tmp_path):
+    m = icrgraph.load(name)
+    try:
+        icr_plan(m)
+        with_centres = True
+    except MobilityError:
+        with_centres = False
+    ax = plotting.plot_mechanism(m, centres=with_centres, kennedy_lines=with_centres)
+    joints = by_gid(ax, "joints")[0]
+    r_joints = [j for j in m.joints if j.type == "R"]
+    assert len(joints.get_xdata()) == len(r_joints)          # one marker per pin
+    np.testing.assert_allclose(np.column_stack([joints.get_xdata(), joints.get_ydata()]),
+                               [j.at for j in r_joints])
+    slides = [a for a in ax.patches if str(a.get_gid()).startswith("slide:")]
+    assert len(slides) == sum(j.type == "P" for j in m.joints)
+    assert by_gid(ax, "ground")
+    saved(ax, tmp_path / f"{name}.png")
+
+
+def test_centres_are_drawn_where_they_are(robot, tmp_path):
+    ax = plotting.plot_mechanism(robot, centres=True, without=[4], kennedy_lines=True)
+    drawn = by_gid(ax, "centres")[0]
+    xy = np.column_stack([drawn.get_xdata(), drawn.get_ydata()])
+    # The paper's R and Q, computed here from the joints.
+    p = {j.name: np.array(j.at) for j in robot.joints}
+    q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
+    r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
+    for point in (q, r):
+        assert np.min(np.linalg.norm(xy - point, axis=1)) < 1e-9
+    assert by_gid(ax, "kennedy-line")
+    # ICR(3,6) is 66 units away: drawn as an arrow at the border, not squashing the view.
+    assert any("3,6 at" in a.get_text() for a in by_gid(ax, "infinite-centre"))
+    assert ax.get_xlim()[0] > -20
+    saved(ax, tmp_path / "centres.png")
+
+
+def test_centre_at_infinity_is_an_arrow_its_way(tmp_path):
+    ax = plotting.plot_mechanism(icrgraph.load("slider-crank"), centres=True)
+    arrows = [a for a in by_gid(ax, "infinite-centre") if a.get_text().startswith("1,4")]
+    assert len(arrows) == 1
+    tip, tail = np.array(arrows[0].xy), np.array(arrows[0].xyann)
+    direction = (tip - tail) / np.linalg.norm(tip - tail)
+    np.testing.assert_allclose(direction, [0, 1], atol=1e-9)   # normal to the slide
+    saved(ax, tmp_path / "slider.png")
+
+
+@pytest.mark.parametrize("without", [[5], [4]])
+def test_circle_diagram_of_the_papers_submechanisms(robot, without, tmp_path):
+    plan = icr_plan(robot, without=without)
+    ax = plotting.plot_circle_diagram(plan)
+    joints = sum(s.method == "joint" for s in plan.steps)
+    assert len(by_gid(ax, "known")) == joints
+    assert len(by_gid(ax, "sought")) == 1
+    assert len(by_gid(ax, "derived")) == len(plan.steps) - joints - 1
+    assert len(by_gid(ax, "triangle")) == 2
+    bodies = by_gid(ax, "bodies")[0]
+    assert len(bodies.get_xdata()) == len(plan.chain.bodies)
+    saved(ax, tmp_path / "circle.png")
+
+
+def test_before_and_after(robot, tmp_path):
+    result = avoid(robot, lam=3)
+    axes = plotting.plot_before_after(result)
+    assert len(axes) == 2
+    for ax, analysis in zip(axes, (result.before, result.after), strict=True):
+        stars = by_gid(ax, "platform-centre")
+        assert len(stars) == 3
+        drawn = np.array([[s.get_xdata()[0], s.get_ydata()[0]] for s in stars])
+        np.testing.assert_allclose(np.sort(drawn, axis=0),
+                                   np.sort(analysis.measures.centres[:, :2], axis=0))
+        assert by_gid(ax, "vector-d")
+        assert any("1/cond(J)" in t.get_text() for t in ax.texts)
+    saved(axes, tmp_path / "before-after.png")
+
+
+def test_map_values_and_colour_bar(robot, tmp_path):
+    result = plotting.singularity_map(robot, grid=15)
+    assert result.values.shape == (15, 15)
+    # One grid point against the paper's construction: the platform moved to (x, y), the
+    # moving base as in the file; S, R and T from line intersections.
+    i, j = 4, 9
+    shift = np.array([result.xs[j], result.ys[i]]) - np.array([8.0, 6.0])
+    p = {k.name: np.array(k.at) for k in robot.joints}
+    p["P6"], p["P7"] = p["P6"] + shift, p["P7"] + shift
+    s = meet_of_lines(p["P1"], p["P6"], p["P2"], p["P7"])
+    q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
+    r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
+    t = meet_of_lines(p["P3"], q, p["P2"], p["P7"])
+    expected = min(np.linalg.norm(s - r), np.linalg.norm(s - t), np.linalg.norm(r - t))
+    assert result.values[i, j] == pytest.approx(expected, rel=1e-8)
+    ax = plotting.plot_singularity_map(result)
+    mesh = next(c for c in ax.collections if hasattr(c, "get_clim") and c.get_array() is not None
+                and c.get_array().size == 225)
+    low, high = mesh.get_clim()
+    assert low == 0 and high == pytest.approx(np.nanpercentile(result.values, 98))
+    assert len(ax.figure.axes) == 2      # the map and its colour bar
+    saved(ax, tmp_path / "map.png")
+
+
+def test_map_masks_the_unreachable(tmp_path):
+    m = icrgraph.load("3prrr")
+    result = plotting.singularity_map(m, grid=10)
+    assert np.isnan(result.values).any() and np.isfinite(result.values).any()
+    saved(plotting.plot_singularity_map(result), tmp_path / "3prrr-map.png")
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_maps_for_every_bundled_robot(name, tmp_path):
+    m = icrgraph.load(name)
+    fixed = plotting.singularity_map(m, grid=8)
+    best = plotting.singularity_map(m, grid=8, mode="maximize", samples=6)
+    both = np.isfinite(fixed.values) & np.isfinite(best.values)
+    assert both.any()
+    assert (best.values[both] >= fixed.values[both] - 1e-9).all()  # the file's value is a sample
+    saved(plotting.plot_singularity_map(best), tmp_path / f"{name}.png")
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_self_motion_for_every_bundled_robot(name, tmp_path):
+    m = icrgraph.load(name)
+    if not icrgraph.PositionModel(m).redundant:
+        with pytest.raises(IcrGraphError, match="no kinematic redundancy"):
+            plotting.plot_self_motion(m)
+        return
+    ax = plotting.plot_self_motion(m)
+    curve = plotting.self_motion_curve(m)
+    line = by_gid(ax, "measure")[0]
+    np.testing.assert_allclose(line.get_ydata(), np.where(np.isfinite(curve["measure"]),
+                                                          curve["measure"], np.nan))
+    twin = next(a for a in ax.figure.axes if a is not ax)
+    assert [ln for ln in twin.get_lines() if ln.get_gid() == "rcn"]
+    saved(ax, tmp_path / f"{name}-self.png")
+
+
+def test_self_motion_curve_vanishes_with_the_jacobian(robot):
+    curve = plotting.self_motion_curve(robot)
+    distance, rcn = curve["measure"], curve["rcn"]
+    lows = [i for i in range(1, len(distance) - 1)
+            if distance[i] < distance[i - 1] and distance[i] < distance[i + 1]
+            and distance[i] < 0.1]
+    assert len(lows) >= 2
+    for i in lows:   # where the centres meet, 1/cond(J) is near its own minimum
+        assert rcn[i] < 0.1 * np.nanmax(rcn)
+
+
+def test_repr_svg(robot):
+    text = robot._repr_svg_()
+    assert text.lstrip().startswith("<?xml") and "<svg" in text
+
+
+def test_cli_figures(tmp_path, capsys):
+    for args in (["plot"], ["plot", "--icr", "--without", "4"],
+                 ["plot", "--circle-diagram", "--without", "5"],
+                 ["plot", "--centres"], ["map", "--grid", "10"], ["map", "3rpr", "--grid", "8"],
+                 ["self-motion"], ["avoid", "--lambda", "3", "--plot", "PLOT"]):
+        path = tmp_path / f"{'-'.join(a.strip('-') for a in args if a != 'PLOT')}.svg"
+        args = [str(path) if a == "PLOT" else a for a in args]
+        extra = [] if "--plot" in args else ["-o", str(path)]
+        assert main([*args, *extra]) == 0, args
+        assert path.exists() and path.read_text().lstrip().startswith("<?xml")
+    capsys.readouterr()
+    plt.close("all")
+
+
+def test_cli_figure_never_overwrites(tmp_path, capsys):
+    path = tmp_path / "keep.png"
+    path.write_bytes(b"mine")
+    assert main(["plot", "-o", str(path)]) == 2
+    assert "exists" in capsys.readouterr().err and path.read_bytes() == b"mine"
+    assert main(["plot", "-o", str(tmp_path / "wrong.txt")]) == 2
+    assert ".png, .svg or .pdf" in capsys.readouterr().err
