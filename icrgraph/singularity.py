@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -96,20 +97,37 @@ class Measures:
     centre. ``distance``: the smallest distance between two of them (a length; zero at a
     singularity); ``spread``: the largest; ``content``: the simplex content (length for two
     centres, area for three); ``projective``: the smallest distance as the sine of the angle
-    between unit homogeneous vectors in a frame of the robot's size, bounded by 1 and
-    meaningful near infinity; ``relative``: ``distance`` over ``length``.
+    between unit homogeneous vectors in a frame centred on the robot's joints (in its file
+    configuration) and scaled to their size, bounded by 1 and meaningful near infinity;
+    ``relative``: ``distance`` over ``length``.
     """
 
     centres: Array
     distance: Array
     spread: Array
     content: Array
-    projective: Array
     length: float
+    frame: tuple[Array, float]
 
     @property
     def relative(self) -> Array:
         return self.distance / self.length
+
+    @cached_property
+    def projective(self) -> Array:
+        centre, scale = self.frame
+        h = canonical(self.centres)
+        w = h[..., 2]
+        local = np.stack([(h[..., 0] - centre[0] * w) / scale,
+                          (h[..., 1] - centre[1] * w) / scale, w], axis=-1)
+        groups = h.shape[-2]
+        gaps = [projective_distance(local[..., i, :], local[..., j, :])
+                for i, j in itertools.combinations(range(groups), 2)]
+        return np.min(gaps, axis=0)
+
+    def __getitem__(self, index: Any) -> Measures:
+        return Measures(self.centres[index], self.distance[index], self.spread[index],
+                        self.content[index], self.length, self.frame)
 
 
 @dataclass(frozen=True)
@@ -172,30 +190,59 @@ class SingularityModel:
 
     def measures(self, points: npt.ArrayLike | None = None,
                  axes: npt.ArrayLike | None = None, *,
-                 length: float | None = None) -> Measures:
-        """The measures over the distinct centres, for one configuration or a batch."""
+                 length: float | None = None, fast: bool | None = None) -> Measures:
+        """The measures over the distinct centres, for one configuration or a batch.
+
+        Batches of 256 or more go through the compiled fast path (:mod:`icrgraph.kernel`)
+        unless ``fast=False``; the configurations it flags (degenerate steps, centres at
+        infinity) are redone by the general path, so both give the same results.
+        """
         raw = self.mechanism.points if points is None else np.asarray(points, dtype=np.float64)
         batch = raw[None] if raw.ndim == 2 else raw
-        every = np.stack([_platform_centre(p, batch, axes) for p in self.plans], axis=1)
-        distinct = every[:, [g[0] for g in self.groups]]
-        pairs = list(itertools.combinations(range(len(self.groups)), 2))
-        gaps = np.stack([pairwise_distance(distinct[:, i], distinct[:, j]) for i, j in pairs],
-                        axis=-1)
-        local = _unit_frame(distinct, batch)
-        projective = np.stack([projective_distance(local[:, i], local[:, j]) for i, j in pairs],
-                              axis=-1)
-        result = Measures(
-            centres=distinct,
-            distance=gaps.min(axis=-1),
-            spread=gaps.max(axis=-1),
-            content=simplex_content(distinct),
-            projective=projective.min(axis=-1),
-            length=self.mechanism.size if length is None else float(length),
-        )
-        if raw.ndim == 2:
-            return Measures(*(getattr(result, f)[0] for f in
-                              ("centres", "distance", "spread", "content", "projective")),
-                            length=result.length)
+        axes_batch = None
+        if axes is not None:
+            axes_raw = np.asarray(axes, dtype=np.float64)
+            axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else (
+                axes_raw)
+        use_fast = (len(batch) >= 256 if fast is None else fast) and self.kernel is not None
+        length = self.mechanism.size if length is None else float(length)
+        result = (self._fast if use_fast else self._general)(batch, axes_batch, length)
+        return result[0] if raw.ndim == 2 else result
+
+    @cached_property
+    def frame(self) -> tuple[Array, float]:
+        """Centre and scale of the mechanism's joints in its own configuration."""
+        points = self.mechanism.points
+        centre = points.mean(axis=0)
+        return centre, float(np.sqrt(((points - centre) ** 2).sum(-1).mean())) or 1.0
+
+    def _general(self, batch: Array, axes: Array | None, length: float) -> Measures:
+        distinct = np.stack([_platform_centre(self.plans[g[0]], batch, axes)
+                             for g in self.groups], axis=1)
+        gaps = np.stack([pairwise_distance(distinct[:, i], distinct[:, j])
+                         for i, j in self.pairs], axis=-1)
+        return Measures(distinct, gaps.min(axis=-1), gaps.max(axis=-1),
+                        simplex_content(distinct), length, self.frame)
+
+    @cached_property
+    def kernel(self) -> Any:
+        """The compiled centres and measures (None where a plan cannot compile)."""
+        from .kernel import MeasureKernel
+
+        m = self.mechanism
+        try:
+            return MeasureKernel([self.plans[g[0]] for g in self.groups], m.ground, m.platform)
+        except ValueError:
+            return None
+
+    def _fast(self, batch: Array, axes: Array | None, length: float) -> Measures:
+        centres, smallest, largest, content, redo = self.kernel(batch, axes)
+        result = Measures(centres, smallest, largest, content, length, self.frame)
+        if redo.any():
+            rows = np.flatnonzero(redo)
+            slow = self._general(batch[rows], None if axes is None else axes[rows], length)
+            for name in ("centres", "distance", "spread", "content"):
+                getattr(result, name)[rows] = getattr(slow, name)
         return result
 
     @cached_property

@@ -253,3 +253,33 @@ def test_a_redundant_parameter_that_does_not_move_is_refused(robot):
         "platform: 7\n", "platform: 7\nredundant: [P1]\n"))
     with pytest.raises(icrgraph.IcrGraphError, match="do not span"):
         _ = PositionModel(named).redundant
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3rpr", "3rrr", "3prrr"])
+def test_compiled_fast_path_equals_the_general_path(name):
+    m = icrgraph.load(name)
+    model = SingularityModel.build(m)
+    rng = np.random.default_rng(5)
+    points = m.points + rng.normal(scale=0.08 * m.size, size=(3000, *m.points.shape))
+    points[:5] = m.points     # and a few exactly at the file's configuration
+    fast = model.measures(points, m.axes, fast=True)
+    slow = model.measures(points, m.axes, fast=False)
+    for field in ("distance", "spread", "content", "projective"):
+        a, b = getattr(fast, field), getattr(slow, field)
+        assert np.array_equal(np.isfinite(a), np.isfinite(b)), field
+        finite = np.isfinite(b)
+        np.testing.assert_allclose(a[finite], b[finite], rtol=1e-9, atol=1e-9 * m.size)
+
+
+def test_fast_path_sends_degenerate_configurations_to_the_general_path():
+    m = icrgraph.load("3rpr")
+    model = SingularityModel.build(m)
+    base = [np.array(m.joint(n).at) for n in ("A1", "A2", "A3")]
+    parallel = rpr_with_platform(base, [a + np.array([0.3, 3.0]) * f for a, f in
+                                        zip(base, (1.0, 1.2, -0.4), strict=True)])
+    points = np.repeat(m.points[None], 300, axis=0)
+    points[7] = parallel.points        # three parallel legs: centres at infinity
+    _, _, _, _, redo = model.kernel(points)
+    assert redo[7] and redo.sum() == 1
+    fast = model.measures(points, fast=True)
+    assert fast.distance[7] == 0 and (fast.centres[7, :, 2] == 0).all()
