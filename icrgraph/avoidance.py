@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, Literal
 
 import numpy as np
@@ -134,37 +135,37 @@ def _group_of(model: SingularityModel, removed: Iterable[str | int] | None) -> i
                         f"exactly {{{', '.join(key)}}}; they are without {names}")
 
 
-def _sensitivity(model: SingularityModel, positions: PositionModel, state: State) -> Array:
-    """Speed of each distinct centre along the self-motion (length per radian or per unit
-    length of the redundant parameters, the norm over them)."""
-    groups = [g[0] for g in model.groups]
-    speeds = np.zeros(len(groups))
-    if not positions.redundant:
-        return speeds
-    values = positions.values(state, positions.redundant)
-    here = canonical(model.centres(positions.points(state), positions.axes(state)))
-    rows = []
-    for k, parameter in enumerate(positions.redundant):
-        h = 1e-5 if parameter.angular else 1e-5 * positions.mechanism.size
-        ends = []
-        for sign in (1.0, -1.0):
-            target = values.copy()
-            target[k] += sign * h
-            try:   # at the edge of the self-motion only one side may assemble
-                moved = positions.solve(target, start=state)
-            except UnreachableError:
-                continue
-            ends.append(canonical(model.centres(positions.points(moved), positions.axes(moved))))
-        if not ends:
-            rows.append(np.full(len(here), np.nan))
-            continue
-        span = 2 * h if len(ends) == 2 else h
-        if len(ends) == 1:
-            ends.append(here)
-        with np.errstate(invalid="ignore"):
-            rows.append(np.hypot(*(ends[0][:, :2] - ends[1][:, :2]).T) / span)
-    speed = np.sqrt((np.array(rows) ** 2).sum(axis=0))
-    return np.nan_to_num(speed[groups], nan=np.inf)
+def _measures_and_speeds(model: SingularityModel, positions: PositionModel, state: State,
+                         length: float | None) -> tuple[Measures, Array]:
+    """The measures at ``state`` and the speed of each distinct centre along the
+    self-motion (length per radian or per unit length of the redundant parameters, the norm
+    over them), by central differences along its tangent: one batch of 1 + 2r."""
+    points, axes = positions.points(state), positions.axes(state)
+    if positions.redundant:
+        rates, axis_rates = positions.velocities(state)
+    else:
+        rates = axis_rates = np.zeros((*points.shape, 0))
+    h = 1e-6 * positions.mechanism.size
+    r = rates.shape[-1]
+    steps = np.concatenate([np.moveaxis(rates, -1, 0), -np.moveaxis(rates, -1, 0)]) * h
+    turns = np.concatenate([np.moveaxis(axis_rates, -1, 0),
+                            -np.moveaxis(axis_rates, -1, 0)]) * h
+    batch = np.concatenate([points[None], points + steps])
+    measures = model.measures(batch, np.concatenate([axes[None], axes + turns]),
+                              length=length, fast=False)
+    if r == 0:
+        return measures[0], np.zeros(len(model.groups))
+    moved = canonical(measures.centres[1:])
+    with np.errstate(invalid="ignore"):
+        gap = moved[:r, :, :2] - moved[r:, :, :2]
+        speed = np.sqrt((gap ** 2).sum(axis=(0, 2))) / (2 * h)
+    at_infinity = (moved[..., 2] == 0).any(axis=0)
+    return measures[0], np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
+
+
+@lru_cache(maxsize=64)
+def _models(mechanism: Mechanism) -> tuple[PositionModel, SingularityModel]:
+    return PositionModel(mechanism), SingularityModel.build(mechanism)
 
 
 def analyze(mechanism: Mechanism, *, state: State | None = None,
@@ -184,12 +185,11 @@ def analyze(mechanism: Mechanism, *, state: State | None = None,
     >>> a.d.round(2)                   # the paper's d = R - S
     array([1.33, 0.89])
     """
-    positions = positions or PositionModel(mechanism)
-    model = model or SingularityModel.build(mechanism)
+    if positions is None or model is None:
+        cached_positions, cached_model = _models(mechanism)
+        positions, model = positions or cached_positions, model or cached_model
     state = state or positions.initial
-    points, axes = positions.points(state), positions.axes(state)
-    measures = model.measures(points, axes, length=length)
-    sensitivity = _sensitivity(model, positions, state)
+    measures, sensitivity = _measures_and_speeds(model, positions, state, length)
     moving = sensitivity > 1e-6 * mechanism.size
     fixed_group = _group_of(model, fixed)
     moving_group = _group_of(model, move)

@@ -354,6 +354,29 @@ class PositionModel:
         rank = int((s > 1e-9 * max(scale, 1e-300)).sum())
         return vh[rank:].T
 
+    def velocities(self, state: State) -> tuple[Array, Array]:
+        """How the joints (``(joints, 2, r)``) and slide directions move per unit change of
+        each redundant parameter along the self-motion at ``state`` (one configuration)."""
+        basis = self.tangent(state)
+        rows = np.array([self.value(state, p)[1] for p in self.redundant])
+        if not len(rows):
+            shape = (*self.reference.shape, 0)
+            return np.zeros(shape), np.zeros(shape)
+        per_unit = basis @ np.linalg.inv(rows @ basis)          # (n, r)
+        z, platform = self._batch(state)
+        jac = np.stack([self._joint_point(z, platform, j)[1][0]
+                        for j in range(len(self.owner))])       # (joints, 2, n)
+        axes = self.axes(state)
+        turning = np.zeros((len(self.owner), self.unknowns))
+        for j, joint in enumerate(self.mechanism.joints):
+            if joint.type == "P":
+                _, _, k = self._pose(z, platform, joint.links[0])
+                if k is not None:
+                    turning[j, k + 2] = 1.0
+        spin = np.stack([-axes[:, 1], axes[:, 0]], axis=-1)     # d(axis)/d(angle)
+        axis_rates = spin[:, :, None] * (turning @ per_unit)[:, None, :]
+        return jac @ per_unit, axis_rates
+
     @cached_property
     def redundant(self) -> tuple[Parameter, ...]:
         """The redundant parameters: named in the file (``redundant:``), or else the first
