@@ -376,6 +376,26 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep import SweepSpec, executor_for, run_sweep
+
+    spec = SweepSpec.from_yaml(args.spec)
+    output = args.output or str(Path(args.spec).with_suffix("")) + "-sweep"
+    executor, closer = executor_for(args.workers, args.dask)
+    try:
+        values = run_sweep(spec, output, executor=executor)
+    finally:
+        closer.close()
+    finite = np.isfinite(values)
+    designs, poses, redundant = spec.shape()
+    print(f"sweep of {spec.mechanism}: {designs} design(s) x {poses} pose(s) x "
+          f"{redundant} redundant value(s) = {values.size} points, {finite.mean():.0%} "
+          "reachable" + (f", {spec.measure} from {np.nanmin(values):.4g} to "
+                         f"{np.nanmax(values):.4g}" if finite.any() else ""))
+    print(f"written: {Path(output) / 'result.npz'}")
+    return 0
+
+
 # -- entry point ------------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
@@ -482,6 +502,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="FILE")
     p.add_argument("--overwrite", action="store_true")
     p.set_defaults(run=cmd_self_motion)
+    p = commands.add_parser("sweep", help="a parameter study from a YAML spec, in chunks")
+    p.add_argument("spec", metavar="SPEC.yaml")
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="folder for the chunks and result.npz (default: SPEC-sweep)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="a process pool of N workers")
+    p.add_argument("--dask", metavar="ADDRESS",
+                   help="a Dask scheduler address, or 'local' for a local cluster")
+    p.set_defaults(run=cmd_sweep)
     return parser
 
 

@@ -1,0 +1,115 @@
+"""Sweeps: chunks on disk, resume, and the same numbers serially, on a process pool and on a
+local Dask cluster."""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pytest
+from conftest import meet_of_lines
+
+from icrgraph.cli import main
+from icrgraph.errors import IcrGraphError
+from icrgraph.sweep import SweepSpec, run_sweep
+
+SPEC = {
+    "mechanism": "baron2018-rpr",
+    "poses": {"x": {"from": 6, "to": 10, "count": 6}, "y": {"from": 5, "to": 9, "count": 5}},
+    "redundant": {"P3": {"from": 120, "to": 160, "count": 4}},
+    "design": {"P1.x": [-0.5, 0.0, 0.5]},
+    "measure": "distance",
+    "chunk": 50,
+}
+
+
+@pytest.fixture
+def spec():
+    return SweepSpec.from_dict(SPEC)
+
+
+def independent(offset, x, y, angle_deg):
+    """The paper's construction for one point of the sweep, written here."""
+    p = {"P1": (offset, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36),
+         "P5": (14.47, 1.70), "P6": (6, 6), "P7": (10, 6)}
+    p = {k: np.array(v, dtype=float) for k, v in p.items()}
+    shift = np.array([x, y]) - (p["P6"] + p["P7"]) / 2
+    p["P6"], p["P7"] = p["P6"] + shift, p["P7"] + shift
+    turn = math.radians(angle_deg) - math.atan2(*(p["P4"] - p["P3"])[::-1])
+    c, s = math.cos(turn), math.sin(turn)
+    for name in ("P4", "P5"):
+        p[name] = p["P3"] + np.array([[c, -s], [s, c]]) @ (p[name] - p["P3"])
+    big_s = meet_of_lines(p["P1"], p["P6"], p["P2"], p["P7"])
+    q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
+    r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
+    t = meet_of_lines(p["P3"], q, p["P2"], p["P7"])
+    return min(np.linalg.norm(big_s - r), np.linalg.norm(big_s - t), np.linalg.norm(r - t))
+
+
+def test_serial_sweep_values(spec, tmp_path):
+    values = run_sweep(spec, tmp_path / "serial", progress=False)
+    assert values.shape == (3, 30, 4)
+    xs = SPEC["poses"]["x"]
+    grid_x = np.linspace(xs["from"], xs["to"], xs["count"])
+    grid_y = np.linspace(5, 9, 5)
+    angles = np.linspace(120, 160, 4)
+    for design, pose, value in ((0, 0, 0), (2, 17, 3), (1, 29, 1)):
+        x, y = grid_x[pose // 5], grid_y[pose % 5]
+        expected = independent(SPEC["design"]["P1.x"][design], x, y, angles[value])
+        assert values[design, pose, value] == pytest.approx(expected, rel=1e-8)
+    saved = np.load(tmp_path / "serial" / "result.npz")
+    np.testing.assert_array_equal(saved["values"], values)
+    np.testing.assert_array_equal(saved["design.P1.x"], [-0.5, 0.0, 0.5])
+
+
+def test_process_pool_and_dask_give_identical_results(spec, tmp_path):
+    serial = run_sweep(spec, tmp_path / "serial", progress=False)
+    with ProcessPoolExecutor(2) as pool:
+        pooled = run_sweep(spec, tmp_path / "pool", executor=pool, progress=False)
+    np.testing.assert_array_equal(pooled, serial)
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        clustered = run_sweep(spec, tmp_path / "dask", executor=client.get_executor(),
+                              progress=False)
+    np.testing.assert_array_equal(clustered, serial)
+
+
+def test_an_interrupted_sweep_resumes_without_redoing_chunks(spec, tmp_path):
+    folder = tmp_path / "run"
+    with pytest.raises(IcrGraphError, match="still to do"):
+        run_sweep(spec, folder, max_chunks=2, progress=False)
+    first = sorted(folder.glob("chunk-*.npz"))
+    assert len(first) == 2
+    stamps = {f: f.stat().st_mtime_ns for f in first}
+    # A half-written chunk from a killed worker has a temporary name: it does not count.
+    (folder / ".chunk-000002.tmp999.npz").write_bytes(b"half")
+    assert not (folder / "result.npz").exists()
+    values = run_sweep(spec, folder, progress=False)
+    assert all(f.stat().st_mtime_ns == stamps[f] for f in first)
+    np.testing.assert_array_equal(values, run_sweep(spec, tmp_path / "fresh", progress=False))
+
+
+def test_a_folder_of_another_sweep_is_refused(spec, tmp_path):
+    run_sweep(spec, tmp_path / "run", progress=False)
+    other = SweepSpec.from_dict({**SPEC, "measure": "content"})
+    with pytest.raises(IcrGraphError, match="different sweep"):
+        run_sweep(other, tmp_path / "run", progress=False)
+
+
+def test_bad_specs_are_explained():
+    with pytest.raises(IcrGraphError, match="unknown field"):
+        SweepSpec.from_dict({**SPEC, "colour": "red"})
+    with pytest.raises(IcrGraphError, match="poses take x, y and angle"):
+        SweepSpec.from_dict({**SPEC, "poses": {"z": [1, 2]}})
+
+
+def test_cli_sweep(tmp_path, capsys):
+    spec = tmp_path / "study.yaml"
+    spec.write_text("mechanism: 3rpr\nposes:\n  x: [4, 5, 6]\n  y: [3, 4]\nchunk: 2\n")
+    assert main(["sweep", str(spec), "--workers", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "1 design(s) x 6 pose(s) x 1 redundant value(s)" in out
+    assert (tmp_path / "study-sweep" / "result.npz").exists()
