@@ -149,7 +149,7 @@ def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
     """The measure at points ``start`` to ``stop`` of the sweep (NaN where unreachable or
     outside the actuator ranges). A plain function of plain arguments, for any executor."""
     spec = SweepSpec.from_dict(json.loads(spec_json))
-    designs, poses, values = spec.shape()
+    _, poses, values = spec.shape()
     flat = np.arange(start, stop)
     design_index, rest = np.divmod(flat, poses * values)
     pose_index, value_index = np.divmod(rest, values)
