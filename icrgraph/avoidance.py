@@ -25,7 +25,8 @@ from .kinematics import Parameter, PositionModel, State, UnreachableError
 from .model import Mechanism
 from .singularity import Measures, SingularityModel
 
-__all__ = ["Analysis", "Reconfiguration", "analyze", "avoid", "sweep_self_motion"]
+__all__ = ["Analysis", "Reconfiguration", "analyze", "avoid", "lambda_step",
+           "sweep_self_motion"]
 
 Array = npt.NDArray[np.float64]
 MEASURES = ("distance", "content", "projective", "spread")
@@ -553,3 +554,64 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
     if np.isfinite(found.fun) and -found.fun >= best_score:
         best_state = positions.solve(found.x, start=best_state)
     return _finish(before, best_state, f"maximize={measure}", jacobian_length)
+
+
+def lambda_step(mechanism: Mechanism, lam: float, *, state: State | None = None,
+                d: Array | None = None, fixed: int | None = None, moving: int | None = None,
+                iterations: int = 20) -> State:
+    """One control-loop step of the λ method from a nearby configuration: the local root of
+    f = (R - S)·d / |d|² - λ by Newton's method, its derivative taken along the self-motion's
+    tangent, starting at ``state`` (no global search; use :func:`avoid` for that). ``d`` is
+    the vector to scale (default: R - S at ``state``); ``fixed`` and ``moving`` index the
+    distinct centres (default: as :func:`analyze` picks them).
+
+    Raises :class:`UnreachableError` if the iteration does not settle; the robot needs one
+    redundant parameter.
+    """
+    positions, model = _models(mechanism)
+    state = state or positions.initial
+    if len(positions.redundant) != 1:
+        raise IcrGraphError("lambda_step needs exactly one redundant parameter")
+    if fixed is None or moving is None:
+        chosen = analyze(mechanism, state=state)
+        fixed = chosen.fixed_group if fixed is None else fixed
+        moving = chosen.moving_group if moving is None else moving
+    kernel = model.kernel
+    h = 1e-6 * mechanism.size
+
+    def gaps(trial: State) -> tuple[Array, Array]:
+        """R - S at ``trial`` and a small step along the self-motion, in one batch."""
+        rates, axis_rates = positions.velocities(trial)
+        points, axes = positions.points(trial), positions.axes(trial)
+        batch = np.stack([points, points + h * rates[..., 0]])
+        turned = np.stack([axes, axes + h * axis_rates[..., 0]])
+        centres = kernel(batch, turned)[0]
+        gap = centres[:, moving, :2] - centres[:, fixed, :2]
+        return gap[0], (gap[1] - gap[0]) / h
+
+    here, slope = gaps(state)
+    if d is None:
+        d = here
+    scale = float(d @ d)
+    value = float(positions.values(state, positions.redundant)[0])
+    f1 = float(here @ d) / scale - lam
+    current = state
+    for _ in range(iterations):
+        # The centres are as accurate as the assembly, about 1e-11 of the size: f cannot be
+        # driven much below 1e-9.
+        if abs(f1) < 1e-9 * (1 + abs(lam)):
+            return current
+        derivative = float(slope @ d) / scale
+        if derivative == 0 or not math.isfinite(derivative):
+            break
+        step = f1 / derivative
+        value -= step
+        if abs(step) < 1e-13:
+            break
+        current = positions.solve([value], start=current)
+        here, slope = gaps(current)
+        f1 = float(here @ d) / scale - lam
+    if abs(f1) < 1e-8 * (1 + abs(lam)):
+        return current
+    raise UnreachableError(f"the λ step did not settle near the current configuration "
+                           f"(residual {f1:.3g}); use avoid() for a global search")

@@ -238,6 +238,13 @@ class PositionModel:
         return np.arctan2(d[:, 1], d[:, 0]), jac
 
     def _reference_direction(self, link: str, joint: Joint) -> float:
+        key = (link, joint.name)
+        cache = self.__dict__.setdefault("_directions", {})
+        if key not in cache:
+            cache[key] = self._find_reference_direction(link, joint)
+        return cache[key]
+
+    def _find_reference_direction(self, link: str, joint: Joint) -> float:
         m = self.mechanism
         if link == m.ground:
             return 0.0

@@ -131,3 +131,17 @@ def test_jacobian_indices_against_the_hand_built_jacobian(reconfigured, paper_so
     before = float(reconfigured.before.jacobian.reciprocal_condition)
     after = float(reconfigured.after.jacobian.reciprocal_condition)
     assert after > 1.5 * before
+
+
+def test_control_loop_lambda_step_from_a_nearby_configuration(robot, reconfigured):
+    from icrgraph.avoidance import _models, lambda_step
+
+    positions, _ = _models(robot)
+    solved = reconfigured.after.positions.values(reconfigured.after.state,
+                                                 reconfigured.after.redundant)
+    near = positions.solve(solved + 0.03)
+    state = lambda_step(robot, 3.0, state=near, d=reconfigured.before.d,
+                        fixed=reconfigured.before.fixed_group,
+                        moving=reconfigured.before.moving_group)
+    np.testing.assert_allclose(positions.values(state, positions.redundant), solved,
+                               atol=1e-9)
