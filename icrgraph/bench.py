@@ -181,28 +181,35 @@ def main(argv: list[str] | None = None) -> int:
         plan_time = statistics.median(_timed(lambda chain=chain: icr_plan(chain), 3))
         sub_time = statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
         growth.append((len(chain.links), plan_time, sub_time))
-    sizes = np.log([g[0] for g in growth])
-    plan_slope = float(np.polyfit(sizes, np.log([g[1] for g in growth]), 1)[0])
-    sub_slope = float(np.polyfit(sizes, np.log([g[2] for g in growth]), 1)[0])
-    rows.append(("plan construction vs links", f"~ L^{plan_slope:.1f}", "polynomial",
-                 "stated"))
-    rows.append(("sub-mechanism enumeration vs links", f"~ L^{sub_slope:.1f} here "
-                 "(2^(L-2) subsets, vectorised)", "polynomial", "exponential bound, stated"))
+    links = np.array([g[0] for g in growth], dtype=float)
+    plan_slope = float(np.polyfit(np.log(links), np.log([g[1] for g in growth]), 1)[0])
+    # Enumeration tries every subset of the L - 2 removable links: fit t ~ b^L.
+    base = float(np.exp(np.polyfit(links[-3:], np.log([g[2] for g in growth][-3:]), 1)[0]))
+    rows.append(("plan construction vs links L", f"~ L^{plan_slope:.1f}", "polynomial",
+                 "met"))
+    rows.append(("sub-mechanism enumeration vs links L", f"~ {base:.2f}^L (all 2^(L-2) "
+                 "subsets)", "polynomial", "not met: bounded, see docs"))
 
-    spec = SweepSpec.from_dict({
-        "mechanism": "baron2018-rpr",
-        "poses": {"x": {"from": 6, "to": 10, "count": 20 if quick else 60},
-                  "y": {"from": 5, "to": 9, "count": 20 if quick else 60}},
-        "redundant": {"P3": {"from": 110, "to": 170, "count": 4 if quick else 16}},
-        "chunk": 800 if quick else 6000})
+    def study(count: int, values: int, chunk: int) -> SweepSpec:
+        return SweepSpec.from_dict({
+            "mechanism": "baron2018-rpr",
+            "poses": {"x": {"from": 6, "to": 10, "count": count},
+                      "y": {"from": 5, "to": 9, "count": count}},
+            "redundant": {"P3": {"from": 110, "to": 170, "count": values}},
+            "chunk": chunk})
+
+    spec = study(30, 8, 900) if quick else study(120, 16, 12000)
     with tempfile.TemporaryDirectory() as folder:
-        one = _timed(lambda: run_sweep(spec, f"{folder}/one-{time.time_ns()}",
-                                       progress=False), 1)
         with ProcessPoolExecutor(2) as pool:
-            pool.submit(int, 0).result()   # start the workers before timing
+            # Warm the workers: each builds its models once, on its first chunk.
+            run_sweep(study(4, 2, 8), f"{folder}/warm", executor=pool, progress=False)
             two = _timed(lambda: run_sweep(spec, f"{folder}/two-{time.time_ns()}",
-                                           executor=pool, progress=False), 1)
-    rows.append(("sweep, 2 processes / 1", f"{one[0] / two[0]:.2f}×", "", ""))
+                                           executor=pool, progress=False), repeats)
+        one = _timed(lambda: run_sweep(spec, f"{folder}/one-{time.time_ns()}",
+                                       progress=False), repeats)
+    speedups = [a / b for a, b in zip(one, two, strict=True)]
+    rows.append((f"sweep of {spec.size} points, 2 processes / 1", _spread(speedups,
+                                                                          unit="×"), "", ""))
 
     print()
     width = max(len(r[0]) for r in rows)

@@ -123,17 +123,23 @@ class SweepSpec:
                 for start in range(0, self.size, self.chunk)]
 
 
+def _design(spec: SweepSpec, index: int) -> tuple[tuple[str, float], ...]:
+    keys = list(spec.design)
+    values = list(itertools.product(*spec.design.values()))[index] if keys else ()
+    return tuple(zip(keys, values, strict=True))
+
+
 @lru_cache(maxsize=16)
-def _models(spec_json: str, design_index: int) -> tuple[Any, Any, Any]:
-    """Mechanism, position model and singularity model of one design (cached per worker)."""
+def _models(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> tuple[Any, Any, Any]:
+    """Mechanism, position model and singularity model of one design, cached per worker
+    process, so that every chunk after a worker's first reuses them."""
     from .kinematics import PositionModel
     from .library import load
     from .singularity import SingularityModel
 
-    spec = SweepSpec.from_dict(json.loads(spec_json))
-    base = load(spec.mechanism)
-    keys = list(spec.design)
-    values = list(itertools.product(*spec.design.values()))[design_index] if keys else ()
+    base = load(mechanism_name)
+    keys = [key for key, _ in design]
+    values = [value for _, value in design]
     points = base.points.copy()
     for key, offset in zip(keys, values, strict=True):
         joint, _, coordinate = key.rpartition(".")
@@ -157,7 +163,7 @@ def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
     pose_grid = list(itertools.product(*spec.poses.values()))
     value_grid = list(itertools.product(*spec.redundant.values()))
     for design in np.unique(design_index):
-        _, positions, model = _models(spec_json, int(design))
+        _, positions, model = _models(spec.mechanism, _design(spec, int(design)))
         rows = np.flatnonzero(design_index == design)
         base_pose = positions.platform_pose(positions.initial)
         pose = np.repeat(base_pose[None], len(rows), axis=0)
