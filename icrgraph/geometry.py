@@ -15,6 +15,7 @@ __all__ = [
     "Frame",
     "canonical",
     "cartesian",
+    "convex_hull",
     "join",
     "meet",
     "projective_distance",
@@ -70,6 +71,24 @@ def cartesian(h: Array) -> Array:
     xy = c[..., :2].copy()
     xy[c[..., 2] == 0] = np.nan
     return xy
+
+
+def convex_hull(points: Array) -> Array:
+    """The convex hull of a few 2-D points, counter-clockwise (monotone chain)."""
+    order = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
+    if len(order) < 3:
+        return np.array(order).reshape(-1, 2)
+    hull: list[tuple[float, float]] = []
+    for sweep in (order, order[::-1]):
+        start = len(hull)
+        for p in sweep:
+            while len(hull) - start >= 2 and (
+                (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
+                - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) <= 0:
+                hull.pop()
+            hull.append(p)
+        hull.pop()
+    return np.array(hull)
 
 
 def projective_distance(p: Array, q: Array) -> Array:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from .geometry import canonical
+from .geometry import canonical, convex_hull
 from .icr import ICRPlan, icr_plan
 from .model import Mechanism
 
@@ -62,23 +62,6 @@ def _axes(ax: Axes | None) -> Axes:
     return ax
 
 
-def _hull(points: Array) -> Array:
-    order = sorted(map(tuple, points))
-    if len(order) < 3:
-        return np.array(order)
-    hull: list[tuple[float, float]] = []
-    for sweep in (order, order[::-1]):
-        start = len(hull)
-        for p in sweep:
-            while len(hull) - start >= 2 and (
-                (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
-                - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) <= 0:
-                hull.pop()
-            hull.append(p)
-        hull.pop()
-    return np.array(hull)
-
-
 def plot_mechanism(
     mechanism: Mechanism,
     ax: Axes | None = None,
@@ -119,7 +102,7 @@ def plot_mechanism(
             ax.plot(*np.array([a + 0.38 * (b - a), b]).T, color=colour, lw=2.2,
                     gid=f"link:{link.name}")
         elif len(pins) >= 3:
-            hull = _hull(pins)
+            hull = convex_hull(pins)
             ax.fill(*hull.T, color=colour, alpha=0.25, gid=f"link:{link.name}")
             ax.plot(*np.vstack([hull, hull[:1]]).T, color=colour, lw=2)
         elif len(pins) == 2:

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError
-from .geometry import canonical, projective_distance
+from .geometry import canonical, convex_hull, projective_distance
 from .icr import ICRPlan, icr_plan
 from .model import Mechanism
 from .topology import SubMechanism, submechanisms
@@ -73,18 +73,7 @@ def _hull_area(xy: Array) -> Array:
         if not np.isfinite(pts).all():
             out[n] = np.inf
             continue
-        order = sorted(map(tuple, pts))
-        hull: list[tuple[float, float]] = []
-        for sweep in (order, order[::-1]):
-            start = len(hull)
-            for p in sweep:
-                while len(hull) - start >= 2 and (
-                    (hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
-                    - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) <= 0:
-                    hull.pop()
-                hull.append(p)
-            hull.pop()
-        xs, ys = np.array(hull).T if hull else (np.zeros(1), np.zeros(1))
+        xs, ys = convex_hull(pts).T
         out[n] = 0.5 * abs(float(xs @ np.roll(ys, -1) - ys @ np.roll(xs, -1)))
     return out.reshape(xy.shape[:-2])
 

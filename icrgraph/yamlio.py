@@ -97,40 +97,20 @@ class _Walker:
         seen: dict[str, yaml.Node] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
-                self.document.problems.append(
-                    Problem(
-                        "a key must be a plain name, not a list or mapping",
-                        path,
-                        "write the key as a plain word or number",
-                        key_node.start_mark.line + 1,
-                        key_node.start_mark.column + 1,
-                    )
-                )
+                self._at(key_node, "a key must be a plain name, not a list or mapping", path,
+                         "write the key as a plain word or number")
                 continue
             if key_node.value == "<<":
-                self.document.problems.append(
-                    Problem(
-                        "YAML merge keys (<<) are not supported",
-                        path,
-                        "write the fields out in full",
-                        key_node.start_mark.line + 1,
-                        key_node.start_mark.column + 1,
-                    )
-                )
+                self._at(key_node, "YAML merge keys (<<) are not supported", path,
+                         "write the fields out in full")
                 continue
             # Keys are names: `1` and `"1"` name the same link, so compare their text.
             key = str(key_node.value)
             if key in seen:
                 first = seen[key].start_mark.line + 1
-                self.document.problems.append(
-                    Problem(
-                        f"duplicate key {key!r} (first given on line {first})",
-                        (*path, key),
-                        "give each key once; YAML would silently keep only the last",
-                        key_node.start_mark.line + 1,
-                        key_node.start_mark.column + 1,
-                    )
-                )
+                self._at(key_node, f"duplicate key {key!r} (first given on line {first})",
+                         (*path, key), "give each key once; YAML would silently keep only "
+                         "the last")
                 continue
             seen[key] = key_node
             self.document.marks[(*path, key)] = (
@@ -140,16 +120,15 @@ class _Walker:
             result[key] = self.walk(value_node, (*path, key))
         return result
 
+    def _at(self, node: yaml.Node, message: str, path: tuple[str, ...], hint: str) -> None:
+        """A problem located where ``node`` starts."""
+        self.document.problems.append(Problem(message, path, hint, node.start_mark.line + 1,
+                                              node.start_mark.column + 1))
+
     def _bad_tag(self, node: yaml.Node, path: tuple[str, ...]) -> None:
-        self.document.problems.append(
-            Problem(
-                f"the tag {node.tag!r} is not allowed; only plain YAML values are read",
-                path,
-                "remove the tag; icrgraph files hold only names, numbers, lists and mappings",
-                node.start_mark.line + 1,
-                node.start_mark.column + 1,
-            )
-        )
+        self._at(node, f"the tag {node.tag!r} is not allowed; only plain YAML values are read",
+                 path, "remove the tag; icrgraph files hold only names, numbers, lists and "
+                 "mappings")
         return None
 
 

@@ -60,6 +60,15 @@ def _well_conditioned(chain, points, axes):
     return values[:, -1] > 1e-3 * values[:, 0]
 
 
+def _conditioned(name, without, seed, count):
+    """The plan and the well-conditioned random configurations of one case."""
+    m = icrgraph.load(name)
+    plan = icr_plan(m, without=without)
+    points, axes = _configurations(m, seed, count)
+    good = _well_conditioned(plan.chain, points, axes)
+    return plan, points[good], axes[good]
+
+
 def test_every_bundled_mechanism_is_covered():
     ids = {case.id for case in CASES}
     for name in ("fourbar", "slider-crank", "offset-slider-crank", "inverted-slider-crank",
@@ -73,11 +82,7 @@ def test_every_bundled_mechanism_is_covered():
 @settings(max_examples=15, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_closure_equals_velocity_analysis(name, without, seed):
-    m = icrgraph.load(name)
-    plan = icr_plan(m, without=without)
-    points, axes = _configurations(m, seed)
-    good = _well_conditioned(plan.chain, points, axes)
-    points, axes = points[good], axes[good]
+    plan, points, axes = _conditioned(name, without, seed, 32)
     if len(points) == 0:
         return
     kennedy = plan.evaluate(points, axes)
@@ -91,11 +96,7 @@ def test_closure_equals_velocity_analysis(name, without, seed):
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_three_centres_of_three_bodies_are_collinear(name, without, seed):
-    m = icrgraph.load(name)
-    plan = icr_plan(m, without=without)
-    points, axes = _configurations(m, seed, count=8)
-    good = _well_conditioned(plan.chain, points, axes)
-    points, axes = points[good], axes[good]
+    plan, points, axes = _conditioned(name, without, seed, 8)
     if len(points) == 0:
         return
     h = plan.evaluate(points, axes).homogeneous
