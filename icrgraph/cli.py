@@ -349,7 +349,19 @@ def cmd_map(args: argparse.Namespace) -> int:
 
     m = load(args.mechanism)
     path = _figure_path(args, f"{m.name}-map.png")
-    orientation = None if args.orientation is None else math.radians(args.orientation)
+    orientation: Any = None
+    if args.orientation is not None:
+        try:
+            parts = [float(v) for v in args.orientation.split(":")]
+        except ValueError:
+            parts = []
+        if len(parts) == 1:
+            orientation = math.radians(parts[0])
+        elif len(parts) == 3 and parts[2] >= 1:
+            orientation = np.radians(np.linspace(parts[0], parts[1], int(parts[2])))
+        else:
+            raise IcrGraphError(f"--orientation {args.orientation!r}: give DEG, or FROM:TO:COUNT "
+                                "for the worst over a range of orientations")
     result = plotting.singularity_map(m, grid=args.grid, orientation=orientation,
                                       mode="maximize" if args.maximize else "fixed",
                                       measure=args.measure)
@@ -483,8 +495,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = commands.add_parser("map", help="distance to singularity over platform positions")
     p.add_argument("mechanism", nargs="?", default=DEFAULT_MECHANISM, metavar="MECH")
     p.add_argument("--grid", type=int, default=100, metavar="N")
-    p.add_argument("--orientation", type=float, default=None, metavar="DEG",
-                   help="platform orientation (default: as in the file)")
+    p.add_argument("--orientation", default=None, metavar="DEG",
+                   help="platform orientation in degrees (default: as in the file), or "
+                   "FROM:TO:COUNT for the worst over a range of orientations")
     p.add_argument("--maximize", action="store_true",
                    help="choose the redundant parameters for the largest value at each point")
     p.add_argument("--measure", default="distance",

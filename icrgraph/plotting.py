@@ -11,7 +11,7 @@ import contextlib
 import math
 import os
 import sys
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -372,11 +372,12 @@ def plot_before_after(result: Reconfiguration, axes: Any = None) -> Any:
 
 @dataclass(frozen=True)
 class SingularityMap:
-    """Distance to singularity over a grid of platform positions, at one orientation.
+    """Distance to singularity over a grid of platform positions, at one orientation or the
+    worst over several.
 
     ``values`` ``(ny, nx)`` is NaN where the platform cannot be placed (or the actuators
-    leave their ranges). ``mode`` is ``"fixed"`` (redundant parameters as they are) or
-    ``"maximize"`` (best of ``samples`` values of them at every point).
+    leave their ranges) at some orientation. ``mode`` is ``"fixed"`` (redundant parameters
+    as they are) or ``"maximize"`` (best of ``samples`` values of them at every point).
     """
 
     xs: Array
@@ -384,9 +385,13 @@ class SingularityMap:
     values: Array
     measure: str
     mode: str
-    orientation: float
+    orientations: tuple[float, ...]
     mechanism: Mechanism
     length: float
+
+    @property
+    def orientation(self) -> float:
+        return self.orientations[0]
 
 
 def _progress(done: int, total: int, label: str) -> None:
@@ -402,7 +407,7 @@ def singularity_map(
     mechanism: Mechanism,
     *,
     grid: int = 100,
-    orientation: float | None = None,
+    orientation: float | Sequence[float] | None = None,
     bounds: tuple[float, float, float, float] | None = None,
     mode: Literal["fixed", "maximize"] = "fixed",
     measure: Literal["distance", "projective", "content", "spread"] = "distance",
@@ -411,6 +416,9 @@ def singularity_map(
 ) -> SingularityMap:
     """The map of ``measure`` over platform positions (its pins' centroid) at the platform
     orientation ``orientation`` (radians; default as in the file), computed in batches.
+    Given several orientations, the value at a point is the smallest over them (the distance
+    to singularity the robot keeps whatever the orientation in that range), and a point is
+    reachable only if it is at every one.
 
     Each grid point is reached from the file's configuration along a straight path of the
     platform (the assembly branch continuous with it). With ``mode="maximize"`` the
@@ -423,7 +431,8 @@ def singularity_map(
     positions = PositionModel(mechanism)
     model = SingularityModel.build(mechanism)
     pose0 = positions.platform_pose(positions.initial)
-    phi = float(pose0[2]) if orientation is None else float(orientation)
+    angles = (float(pose0[2]),) if orientation is None else tuple(
+        float(a) for a in np.atleast_1d(np.asarray(orientation, dtype=np.float64)))
     if bounds is None:   # the joints' box, with room around it for the platform to go
         lo, hi = mechanism.points.min(axis=0), mechanism.points.max(axis=0)
         pad = 0.3 * mechanism.size
@@ -431,7 +440,6 @@ def singularity_map(
     xs = np.linspace(bounds[0], bounds[1], grid)
     ys = np.linspace(bounds[2], bounds[3], grid)
     gx, gy = np.meshgrid(xs, ys)
-    poses = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, phi)])
     current = positions.values(positions.initial, positions.redundant)
     if mode == "fixed" or not positions.redundant:
         choices = current[None]
@@ -447,37 +455,45 @@ def singularity_map(
         choices = current + rng.uniform(-1, 1, (samples, len(current))) * half
         choices[0] = current
     incremental = len(positions.redundant) == 1 and positions.redundant[0].angular
-    best = np.full(len(poses), -np.inf)
-    blocks = range(0, len(poses), chunk)
-    total, done = len(blocks) * len(choices), 0
-    for start in blocks:
-        block = poses[start:start + chunk]
-        # The platform moves with the redundancy as in the file, then the redundancy moves
-        # with the platform where it is: a path that keeps to the file's assembly branch.
-        placed, placed_ok = positions.solve_batch(current[None], poses=block)
-        previous: dict[int, tuple[Any, Array]] = {}
-        for index, choice in enumerate(choices):
-            state, ok = placed, placed_ok.copy()
-            if mode != "fixed" and positions.redundant:
-                # One angle: walk outwards from the file's value, each sample from the last
-                # one on its side, so every step of the continuation is short.
-                side = index - 2 if incremental and index >= 2 else None
-                begin, begin_ok = previous.get(side, (placed, placed_ok))
-                state, moved = positions.solve_batch(choice[None], start=begin)
-                ok = begin_ok & moved
-                previous[index] = (state, ok)
-            ok &= positions.in_range(state)
-            if ok.any():
-                rows = np.flatnonzero(ok)
-                found = getattr(model.measures(positions.points(state)[rows],
-                                               positions.axes(state)[rows]), measure)
-                found = np.where(np.isfinite(found), found, -np.inf)
-                best[start + rows] = np.maximum(best[start + rows], found)
-            done += 1
-            _progress(done, total, f"map of {mechanism.name}")
-    values = np.where(np.isfinite(best), best, np.nan).reshape(gy.shape)
+    blocks = range(0, gx.size, chunk)
+    total, done = len(angles) * len(blocks) * len(choices), 0
+
+    def best_at(phi: float) -> Array:
+        nonlocal done
+        poses = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, phi)])
+        best = np.full(len(poses), -np.inf)
+        for start in blocks:
+            block = poses[start:start + chunk]
+            # The platform moves with the redundancy as in the file, then the redundancy
+            # moves with the platform where it is: a path that keeps to the file's branch.
+            placed, placed_ok = positions.solve_batch(current[None], poses=block)
+            previous: dict[int, tuple[Any, Array]] = {}
+            for index, choice in enumerate(choices):
+                state, ok = placed, placed_ok.copy()
+                if mode != "fixed" and positions.redundant:
+                    # One angle: walk outwards from the file's value, each sample from the
+                    # last one on its side, so every step of the continuation is short.
+                    side = index - 2 if incremental and index >= 2 else None
+                    begin, begin_ok = previous.get(side, (placed, placed_ok))
+                    state, moved = positions.solve_batch(choice[None], start=begin)
+                    ok = begin_ok & moved
+                    previous[index] = (state, ok)
+                ok &= positions.in_range(state)
+                if ok.any():
+                    rows = np.flatnonzero(ok)
+                    found = getattr(model.measures(positions.points(state)[rows],
+                                                   positions.axes(state)[rows]), measure)
+                    found = np.where(np.isfinite(found), found, -np.inf)
+                    best[start + rows] = np.maximum(best[start + rows], found)
+                done += 1
+                _progress(done, total, f"map of {mechanism.name}")
+        return np.where(np.isfinite(best), best, np.nan)
+
+    # The worst over the orientations; NaN (unreachable at one of them) wins.
+    worst = np.minimum.reduce([best_at(phi) for phi in angles])
+    values = np.where(np.isfinite(worst), worst, np.nan).reshape(gy.shape)
     return SingularityMap(xs, ys, values, measure, mode if positions.redundant else "fixed",
-                          phi, mechanism, mechanism.size)
+                          angles, mechanism, mechanism.size)
 
 
 def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
@@ -508,8 +524,10 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     ax.set_ylim(result.ys[0], result.ys[-1])
     mode = ("redundancy as in the file" if result.mode == "fixed"
             else "redundancy chosen for the largest value at each point")
-    ax.set_title(f"{result.mechanism.name}: {label}\nplatform at "
-                 f"{math.degrees(result.orientation):.4g} deg, {mode}", fontsize=9)
+    turns = [math.degrees(a) for a in result.orientations]
+    where = (f"platform at {turns[0]:.4g} deg" if len(turns) == 1 else
+             f"worst over platform angles {min(turns):.4g} to {max(turns):.4g} deg")
+    ax.set_title(f"{result.mechanism.name}: {label}\n{where}, {mode}", fontsize=9)
     return ax
 
 

@@ -202,3 +202,16 @@ def test_cli_figure_never_overwrites(tmp_path, capsys):
     assert "exists" in capsys.readouterr().err and path.read_bytes() == b"mine"
     assert main(["plot", "-o", str(tmp_path / "wrong.txt")]) == 2
     assert ".png, .svg or .pdf" in capsys.readouterr().err
+
+
+def test_map_over_a_sweep_of_orientations_is_the_worst_of_them(robot, tmp_path):
+    angles = np.radians([-10.0, 0.0, 15.0])
+    sweep = plotting.singularity_map(robot, grid=9, orientation=angles)
+    each = [plotting.singularity_map(robot, grid=9, orientation=a).values for a in angles]
+    np.testing.assert_array_equal(sweep.values, np.minimum.reduce(each))
+    ax = plotting.plot_singularity_map(sweep)
+    assert "worst over platform angles -10 to 15 deg" in ax.get_title()
+    saved(ax, tmp_path / "orientations.png")
+    assert main(["map", "--grid", "6", "--orientation=-10:15:3", "-o",
+                 str(tmp_path / "cli.png")]) == 0
+    assert main(["map", "--orientation", "sideways", "-o", str(tmp_path / "x.png")]) == 2
