@@ -153,7 +153,7 @@ def _measures_and_speeds(model: SingularityModel, positions: PositionModel, stat
                             -np.moveaxis(axis_rates, -1, 0)]) * h
     batch = np.concatenate([points[None], points + steps])
     measures = model.measures(batch, np.concatenate([axes[None], axes + turns]),
-                              length=length, fast=False)
+                              length=length, fast=True)
     if r == 0:
         return measures[0], np.zeros(len(model.groups))
     moved = canonical(measures.centres[1:])
