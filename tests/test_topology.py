@@ -132,3 +132,25 @@ def test_topology_graph_counts_multiple_joints(robot):
     assert graph.number_of_edges() == 9   # P6 and P7 join three links each: two edges each
     assert graph.nodes["1"]["ground"] and graph.nodes["7"]["platform"]
     assert sorted(k for _, _, k in graph.edges("7", keys=True)) == ["P6", "P7"]
+
+
+def test_actuated_length_expands_into_two_bodies_and_a_slide(robot):
+    from icrgraph import kinematic_chain
+
+    free = kinematic_chain(robot, actuators="free")
+    assert {"3@P1", "3@P6"} <= set(free.bodies)
+    slide = next(p for p in free.pairs if p.source == "3")
+    assert slide.kind == "P"
+    assert {free.bodies[b] for b in slide.bodies} == {"3@P1", "3@P6"}
+    assert slide.axis_pins == (robot.joint_index("P1"), robot.joint_index("P6"))
+    locked = kinematic_chain(robot, actuators="locked")
+    assert "3" in locked.bodies and not any(p.kind == "P" for p in locked.pairs)
+
+
+def test_locked_actuated_joints_weld_their_links():
+    from icrgraph import kinematic_chain
+
+    m = icrgraph.load("3rrr")
+    locked = kinematic_chain(m, actuators="locked", without=["2", "5"])
+    assert locked.members[0] == ("1", "3", "4")     # the ground with its two locked cranks
+    assert locked.grubler == 1
