@@ -61,6 +61,16 @@ def _key(a: int, b: int) -> tuple[int, int]:
     return (a, b) if a < b else (b, a)
 
 
+def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) -> bool:
+    """Whether the Kennedy lines for ICR(i, j) through k and through m always coincide:
+    k and m share one pin with i, or with j."""
+    for end in (i, j):
+        a, b = pin.get(_key(end, k)), pin.get(_key(end, m))
+        if a is not None and a == b:
+            return True
+    return False
+
+
 def _closable(n: int, known: set[tuple[int, int]], pair: tuple[int, int]) -> list[int]:
     i, j = pair
     return [k for k in range(n) if k not in pair and _key(i, k) in known and _key(k, j) in known]
@@ -412,6 +422,7 @@ def icr_plan(
     steps: list[Step] = []
     # A pin shared by several bodies is the centre of every pair of them.
     pinned: dict[int, list[int]] = {}
+    pin: dict[tuple[int, int], int] = {}   # body pair -> the joint whose pin is its centre
     for index, pair in enumerate(chain.pairs):
         keys = [_key(*pair.bodies)]
         if pair.kind == "R":
@@ -419,6 +430,8 @@ def icr_plan(
             keys = [_key(other, pair.bodies[1]) for other in sharing]
             sharing.append(pair.bodies[1])
         for key in keys:
+            if pair.kind == "R":
+                pin.setdefault(key, pair.point)
             if key not in depth:
                 depth[key] = 0
                 steps.append(Step(key, "joint", source=index))
@@ -451,6 +464,12 @@ def icr_plan(
                   and order[_key(i, k)] < index and order[_key(k, j)] < index]
             ks.sort(key=lambda k: (max(depth[_key(i, k)], depth[_key(k, j)]),
                                    depth[_key(i, k)] + depth[_key(k, j)], k))
+            # Two third bodies that share one pin with i (or with j) give the same line
+            # whatever the geometry (Kennedy on i, k, l): never pair them first.
+            second = next((m for m in ks[1:] if not _same_line(pin, i, j, ks[0], m)), None)
+            if second is not None:
+                ks.remove(second)
+                ks.insert(1, second)
             step = Step(step.pair, "kennedy", tuple(ks[:MAX_ALTERNATIVES]))
         final.append(step)
     return ICRPlan(chain=chain, steps=tuple(final), stalled=stalled)

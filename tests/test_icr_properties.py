@@ -109,3 +109,31 @@ def test_three_centres_of_three_bodies_are_collinear(name, without, seed):
     for i, j, k in itertools.combinations(range(len(chain.bodies)), 3):
         triple = local[:, [chain.position(i, j), chain.position(j, k), chain.position(i, k)]]
         assert np.abs(np.linalg.det(triple)).max() < 1e-7
+
+
+@pytest.mark.parametrize(("name", "without"), CASES)
+def test_the_first_two_lines_of_every_step_are_generically_distinct(name, without):
+    # Each Kennedy step's first two lines must not coincide whatever the geometry (as the
+    # lines through two bodies that share a pin with i or j always do), or every evaluation
+    # would fall back to the alternatives. Checked at random configurations, from the
+    # centres themselves.
+    plan, points, axes = _conditioned(name, without, 11, 16)
+    if len(points) == 0:
+        return
+    h = plan.evaluate(points, axes).homogeneous
+    centre = points.mean(axis=1)[:, None, :]
+    scale = np.sqrt(((points - centre) ** 2).sum(-1).mean(-1))[:, None]
+    local = np.stack([(h[..., 0] - centre[..., 0] * h[..., 2]) / scale,
+                      (h[..., 1] - centre[..., 1] * h[..., 2]) / scale, h[..., 2]], axis=-1)
+    local /= np.linalg.norm(local, axis=-1, keepdims=True)
+    chain = plan.chain
+    for step in plan.steps:
+        if step.method != "kennedy":
+            continue
+        i, j = step.pair
+        lines = []
+        for k in step.via[:2]:
+            line = np.cross(local[:, chain.position(i, k)], local[:, chain.position(k, j)])
+            lines.append(line / np.linalg.norm(line, axis=-1, keepdims=True))
+        sine = np.linalg.norm(np.cross(*lines), axis=-1)
+        assert np.median(sine) > 1e-6, (plan.name(step.pair), step.via[:2])
