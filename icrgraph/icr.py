@@ -158,20 +158,6 @@ class ICRPlan:
         return graph
 
     # -- evaluation -------------------------------------------------------------------------
-    def _prepare(self, points: npt.ArrayLike | None,
-                 axes: npt.ArrayLike | None) -> tuple[bool, Array, Array]:
-        mechanism = self.chain.mechanism
-        raw = mechanism.points if points is None else np.asarray(points, dtype=np.float64)
-        single = raw.ndim == 2
-        batch = raw[None] if single else raw
-        if batch.shape[1:] != mechanism.points.shape:
-            raise ValueError(
-                f"points must have shape (N, {len(mechanism.joints)}, 2) or "
-                f"({len(mechanism.joints)}, 2) for {mechanism.name}, got {raw.shape}")
-        axes_raw = mechanism.axes if axes is None else np.asarray(axes, dtype=np.float64)
-        axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
-        return single, batch, axes_batch
-
     def evaluate(self, points: npt.ArrayLike | None = None,
                  axes: npt.ArrayLike | None = None) -> Centres:
         """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
@@ -179,7 +165,7 @@ class ICRPlan:
         ``axes`` gives the slide directions of P joints in the same shape (default: those of
         the mechanism's own configuration). The result keeps the batch axis of the input.
         """
-        single, batch, axes_batch = self._prepare(points, axes)
+        single, batch, axes_batch = self.chain.mechanism.batch(points, axes)
         frame = Frame(batch)
         h, methods = self._evaluate_local(frame.to_local(batch), axes_batch)
         world = canonical(frame.to_world(h))
@@ -194,7 +180,7 @@ class ICRPlan:
         evaluated (see :meth:`needed_for`)."""
         key = _key(self.chain.body_of(a), self.chain.body_of(b))
         plan = self.needed_for([key])
-        single, batch, axes_batch = plan._prepare(points, axes)
+        single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
         frame = Frame(batch)
         h, methods = plan._evaluate_local(frame.to_local(batch), axes_batch)
         at = self.chain.position(*key)
@@ -565,12 +551,7 @@ def velocity_centres(
     """The same centres from velocity analysis alone (the null space of the constraints)."""
     chain = (mechanism if isinstance(mechanism, Chain)
              else _mobility_one_chain(mechanism, without, actuators))
-    m = chain.mechanism
-    raw = m.points if points is None else np.asarray(points, dtype=np.float64)
-    single = raw.ndim == 2
-    batch = raw[None] if single else raw
-    axes_raw = m.axes if axes is None else np.asarray(axes, dtype=np.float64)
-    axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+    single, batch, axes_batch = chain.mechanism.batch(points, axes)
     frame = Frame(batch)
     local, defined = _velocity_local(chain, frame.to_local(batch), axes_batch)
     world = canonical(frame.to_world(local))

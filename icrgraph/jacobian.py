@@ -59,11 +59,7 @@ def velocity_jacobian(
     """
     m = mechanism
     chain = kinematic_chain(m, actuators="free")
-    raw = m.points if points is None else np.asarray(points, dtype=np.float64)
-    single = raw.ndim == 2
-    batch = raw[None] if single else raw
-    axes_raw = m.axes if axes is None else np.asarray(axes, dtype=np.float64)
-    axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+    single, batch, axes_batch = m.batch(points, axes)
     unit_axes = axes_batch / np.maximum(np.linalg.norm(axes_batch, axis=-1, keepdims=True),
                                         1e-300)
     frame = Frame(batch)

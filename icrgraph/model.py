@@ -179,6 +179,21 @@ class Mechanism:
         diagonal = float(np.hypot(*span))
         return diagonal if diagonal > 0 else 1.0
 
+    def batch(self, points: npt.ArrayLike | None = None, axes: npt.ArrayLike | None = None
+              ) -> tuple[bool, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Joint positions and slide directions as a batch ``(N, joints, 2)`` each (default:
+        this configuration), and whether one configuration ``(joints, 2)`` was given."""
+        raw = self.points if points is None else np.asarray(points, dtype=np.float64)
+        single = raw.ndim == 2
+        batch = raw[None] if single else raw
+        if batch.shape[1:] != self.points.shape:
+            raise ValueError(
+                f"points must have shape (N, {len(self.joints)}, 2) or "
+                f"({len(self.joints)}, 2) for {self.name}, got {raw.shape}")
+        axes_raw = self.axes if axes is None else np.asarray(axes, dtype=np.float64)
+        axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else axes_raw
+        return single, batch, axes_batch
+
     def with_configuration(
         self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None
     ) -> Mechanism:

@@ -169,10 +169,9 @@ class SingularityModel:
     def centres(self, points: npt.ArrayLike | None = None,
                 axes: npt.ArrayLike | None = None) -> Array:
         """ICR(ground, platform) of every sub-mechanism, ``(..., submechanisms, 3)``."""
-        raw = self.mechanism.points if points is None else np.asarray(points, dtype=np.float64)
-        batch = raw[None] if raw.ndim == 2 else raw
-        out = np.stack([_platform_centre(p, batch, axes) for p in self.plans], axis=1)
-        return out[0] if raw.ndim == 2 else out
+        single, batch, axes_batch = self.mechanism.batch(points, axes)
+        out = np.stack([_platform_centre(p, batch, axes_batch) for p in self.plans], axis=1)
+        return out[0] if single else out
 
     def group_label(self, group: int) -> str:
         return " = ".join(self.submechanisms[s].label for s in self.groups[group])
@@ -186,17 +185,11 @@ class SingularityModel:
         unless ``fast=False``; the configurations it flags (degenerate steps, centres at
         infinity) are redone by the general path, so both give the same results.
         """
-        raw = self.mechanism.points if points is None else np.asarray(points, dtype=np.float64)
-        batch = raw[None] if raw.ndim == 2 else raw
-        axes_batch = None
-        if axes is not None:
-            axes_raw = np.asarray(axes, dtype=np.float64)
-            axes_batch = np.broadcast_to(axes_raw, batch.shape) if axes_raw.ndim == 2 else (
-                axes_raw)
+        single, batch, axes_batch = self.mechanism.batch(points, axes)
         use_fast = (len(batch) >= 256 if fast is None else fast) and self.kernel is not None
         length = self.mechanism.size if length is None else float(length)
         result = (self._fast if use_fast else self._general)(batch, axes_batch, length)
-        return result[0] if raw.ndim == 2 else result
+        return result[0] if single else result
 
     @cached_property
     def frame(self) -> tuple[Array, float]:
@@ -205,7 +198,7 @@ class SingularityModel:
         centre = points.mean(axis=0)
         return centre, float(np.sqrt(((points - centre) ** 2).sum(-1).mean())) or 1.0
 
-    def _general(self, batch: Array, axes: Array | None, length: float) -> Measures:
+    def _general(self, batch: Array, axes: Array, length: float) -> Measures:
         distinct = np.stack([_platform_centre(self.plans[g[0]], batch, axes)
                              for g in self.groups], axis=1)
         gaps = np.stack([pairwise_distance(distinct[:, i], distinct[:, j])
@@ -224,12 +217,12 @@ class SingularityModel:
         except ValueError:
             return None
 
-    def _fast(self, batch: Array, axes: Array | None, length: float) -> Measures:
+    def _fast(self, batch: Array, axes: Array, length: float) -> Measures:
         centres, smallest, largest, content, redo = self.kernel(batch, axes)
         result = Measures(centres, smallest, largest, content, length, self.frame)
         if redo.any():
             rows = np.flatnonzero(redo)
-            slow = self._general(batch[rows], None if axes is None else axes[rows], length)
+            slow = self._general(batch[rows], axes[rows], length)
             for name in ("centres", "distance", "spread", "content"):
                 getattr(result, name)[rows] = getattr(slow, name)
         return result
