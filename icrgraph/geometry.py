@@ -117,11 +117,21 @@ class Frame:
     def to_local(self, points: Array) -> Array:
         return (points - self.centre[:, None, :]) / self.scale[:, None, None]
 
+    def _shaped(self, h: Array) -> tuple[Array, Array, Array]:
+        """Scale and centre shaped to broadcast against ``h`` ``(N, ..., 3)``."""
+        shape = (h.shape[0],) + (1,) * (h.ndim - 2)
+        return (self.scale.reshape(shape), self.centre[:, 0].reshape(shape),
+                self.centre[:, 1].reshape(shape))
+
+    def to_local_homogeneous(self, h: Array) -> Array:
+        """Homogeneous points ``(N, ..., 3)`` from world coordinates into this frame."""
+        scale, cx, cy = self._shaped(h)
+        w = h[..., 2]
+        return np.stack([(h[..., 0] - cx * w) / scale, (h[..., 1] - cy * w) / scale, w],
+                        axis=-1)
+
     def to_world(self, h: Array) -> Array:
         """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates."""
-        shape = (h.shape[0],) + (1,) * (h.ndim - 2)
-        scale = self.scale.reshape(shape)
-        cx = self.centre[:, 0].reshape(shape)
-        cy = self.centre[:, 1].reshape(shape)
+        scale, cx, cy = self._shaped(h)
         w = h[..., 2]
         return np.stack([scale * h[..., 0] + cx * w, scale * h[..., 1] + cy * w, w], axis=-1)

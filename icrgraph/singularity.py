@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError
-from .geometry import canonical, convex_hull, projective_distance
+from .geometry import Frame, canonical, convex_hull, projective_distance
 from .icr import ICRPlan, icr_plan
 from .model import Mechanism
 from .topology import SubMechanism, submechanisms
@@ -154,11 +154,12 @@ class SingularityModel:
             base + rng.uniform(-1, 1, (3, *base.shape)) * 0.1 * mechanism.size,
         ])
         centres = np.stack([_platform_centre(p, trials) for p in plans], axis=1)
+        frame = Frame(trials)
         groups: list[list[int]] = []
         for s in range(len(subs)):
             for group in groups:
-                gap = projective_distance(_unit_frame(centres[:, group[0]], trials),
-                                          _unit_frame(centres[:, s], trials))
+                gap = projective_distance(frame.to_local_homogeneous(centres[:, group[0]]),
+                                          frame.to_local_homogeneous(centres[:, s]))
                 if (gap < 1e-9).all():
                     group.append(s)
                     break
@@ -235,15 +236,3 @@ class SingularityModel:
 def _platform_centre(plan: ICRPlan, points: Array, axes: npt.ArrayLike | None = None) -> Array:
     m = plan.chain.mechanism
     return plan.centre(m.ground, m.platform, points, axes)
-
-
-def _unit_frame(h: Array, points: Array) -> Array:
-    """Homogeneous points in a frame centred on the joints and scaled to their size."""
-    centre = points.mean(axis=-2)
-    scale = np.sqrt(((points - centre[..., None, :]) ** 2).sum(-1).mean(-1))
-    shape = h.shape[:-1]
-    extra = len(shape) - centre.ndim + 1
-    c = centre.reshape(centre.shape[:-1] + (1,) * extra + (2,))
-    s = scale.reshape(scale.shape + (1,) * extra)
-    w = h[..., 2]
-    return np.stack([(h[..., 0] - c[..., 0] * w) / s, (h[..., 1] - c[..., 1] * w) / s, w], axis=-1)

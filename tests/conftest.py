@@ -20,21 +20,25 @@ def meet_of_lines(p1, p2, q1, q2):
     return p1 + s * (p2 - p1)
 
 
+def local_unit(h, points):
+    """Homogeneous points ``(N, ..., 3)`` in a frame where the joints ``points``
+    (``(N, J, 2)``) have size about 1, as unit 3-vectors (written here, not icrgraph's)."""
+    points = np.asarray(points, dtype=float)
+    h = np.asarray(h, dtype=float)
+    shape = (len(points),) + (1,) * (h.ndim - 2)
+    centre = points.mean(axis=1)
+    scale = np.sqrt(((points - centre[:, None, :]) ** 2).sum(-1).mean(-1)).reshape(shape)
+    cx, cy = centre[:, 0].reshape(shape), centre[:, 1].reshape(shape)
+    out = np.stack([(h[..., 0] - cx * h[..., 2]) / scale,
+                    (h[..., 1] - cy * h[..., 2]) / scale, h[..., 2]], axis=-1)
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
 def local_distance(a, b, points):
     """Distance of homogeneous points ``a``, ``b`` (``(N, P, 3)``) in a frame where the joints
-    ``points`` (``(N, J, 2)``) have size about 1, comparing points at infinity by direction:
-    the sine of the angle between the two as unit 3-vectors."""
-    points = np.asarray(points, dtype=float)
-    centre = points.mean(axis=1)[:, None, :]
-    scale = np.sqrt(((points - centre) ** 2).sum(-1).mean(-1))[:, None]
-
-    def local(h):
-        h = np.asarray(h, dtype=float)
-        out = np.stack([(h[..., 0] - centre[..., 0] * h[..., 2]) / scale,
-                        (h[..., 1] - centre[..., 1] * h[..., 2]) / scale, h[..., 2]], axis=-1)
-        return out / np.linalg.norm(out, axis=-1, keepdims=True)
-
-    return np.linalg.norm(np.cross(local(a), local(b)), axis=-1)
+    have size about 1, comparing points at infinity by direction: the sine of the angle
+    between the two as unit 3-vectors."""
+    return np.linalg.norm(np.cross(local_unit(a, points), local_unit(b, points)), axis=-1)
 
 
 @pytest.fixture(scope="session")

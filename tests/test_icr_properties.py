@@ -12,7 +12,7 @@ import itertools
 
 import numpy as np
 import pytest
-from conftest import local_distance
+from conftest import local_distance, local_unit
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -99,12 +99,7 @@ def test_three_centres_of_three_bodies_are_collinear(name, without, seed):
     plan, points, axes = _conditioned(name, without, seed, 8)
     if len(points) == 0:
         return
-    h = plan.evaluate(points, axes).homogeneous
-    centre = points.mean(axis=1)[:, None, :]
-    scale = np.sqrt(((points - centre) ** 2).sum(-1).mean(-1))[:, None]
-    local = np.stack([(h[..., 0] - centre[..., 0] * h[..., 2]) / scale,
-                      (h[..., 1] - centre[..., 1] * h[..., 2]) / scale, h[..., 2]], axis=-1)
-    local /= np.linalg.norm(local, axis=-1, keepdims=True)
+    local = local_unit(plan.evaluate(points, axes).homogeneous, points)
     chain = plan.chain
     for i, j, k in itertools.combinations(range(len(chain.bodies)), 3):
         triple = local[:, [chain.position(i, j), chain.position(j, k), chain.position(i, k)]]
@@ -120,12 +115,7 @@ def test_the_first_two_lines_of_every_step_are_generically_distinct(name, withou
     plan, points, axes = _conditioned(name, without, 11, 16)
     if len(points) == 0:
         return
-    h = plan.evaluate(points, axes).homogeneous
-    centre = points.mean(axis=1)[:, None, :]
-    scale = np.sqrt(((points - centre) ** 2).sum(-1).mean(-1))[:, None]
-    local = np.stack([(h[..., 0] - centre[..., 0] * h[..., 2]) / scale,
-                      (h[..., 1] - centre[..., 1] * h[..., 2]) / scale, h[..., 2]], axis=-1)
-    local /= np.linalg.norm(local, axis=-1, keepdims=True)
+    local = local_unit(plan.evaluate(points, axes).homogeneous, points)
     chain = plan.chain
     for step in plan.steps:
         if step.method != "kennedy":
