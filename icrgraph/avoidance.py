@@ -521,10 +521,9 @@ def _maximize(before: Analysis, measure: str, jacobian_length: float) -> Reconfi
     half = np.array([math.pi if p.angular else 0.5 * size for p in parameters])
     lows, highs = start - half, start + half
     for k, p in enumerate(parameters):
-        holder = (positions.mechanism.link(p.name) if p.kind == "length"
-                  else positions.mechanism.joint(p.name))
-        if holder.range is not None:
-            lows[k], highs[k] = holder.range
+        bounds = positions.range_of(p)
+        if bounds is not None:
+            lows[k], highs[k] = bounds
     rng = np.random.default_rng(0)
     samples = lows + rng.random((256, len(start))) * (highs - lows)
     batch, ok = positions.solve_batch(samples, start=before.state)

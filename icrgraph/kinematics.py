@@ -580,39 +580,45 @@ class PositionModel:
             fraction = min(1.0 / steps, fraction * 2)
         return state
 
-    def in_range(self, state: State) -> Array:
-        """Whether every actuator is inside its range, per element of a batch (or one)."""
+    def range_of(self, parameter: Parameter) -> tuple[float, float] | None:
+        """The range the file gives the link or joint behind ``parameter`` (or None)."""
+        m = self.mechanism
+        holder = m.link(parameter.name) if parameter.kind == "length" else (
+            m.joint(parameter.name))
+        return holder.range
+
+    def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Array]]:
+        """For each ranged actuator: its range, its values (angles brought into the range's
+        turn) ``(N,)`` and whether each is inside."""
         values = self.actuator_values(state)
         batch = values if values.ndim == 2 else values[None]
-        ok = np.ones(len(batch), dtype=bool)
-        m = self.mechanism
+        out = []
         for k, parameter in enumerate(self.actuators):
-            holder = m.link(parameter.name) if parameter.kind == "length" else (
-                m.joint(parameter.name))
-            if holder.range is None:
+            bounds = self.range_of(parameter)
+            if bounds is None:
                 continue
-            low, high = holder.range
+            low, high = bounds
             value = batch[:, k]
             if parameter.angular:
                 value = low + (value - low) % (2 * math.pi)
-            ok &= (value >= low - 1e-9) & (value <= high + 1e-9)
-        return ok if values.ndim == 2 else ok[0]
+            out.append((parameter, bounds, value,
+                        (value >= low - 1e-9) & (value <= high + 1e-9)))
+        return out
+
+    def in_range(self, state: State) -> Array:
+        """Whether every actuator is inside its range, per element of a batch (or one)."""
+        ok = np.ones(len(self._batch(state)[0]), dtype=bool)
+        for _, _, _, inside in self._checked(state):
+            ok &= inside
+        return ok if state.z.ndim == 2 else bool(ok[0])
 
     def out_of_range(self, state: State) -> list[str]:
-        """Why ``state`` leaves an actuator range (empty if it does not)."""
-        m = self.mechanism
+        """Why ``state`` (one configuration) leaves an actuator range (empty if it does not)."""
         reasons = []
-        for parameter, value in zip(self.actuators, self.actuator_values(state), strict=True):
-            holder = m.link(parameter.name) if parameter.kind == "length" else (
-                m.joint(parameter.name))
-            if holder.range is None:
-                continue
-            low, high = holder.range
-            if parameter.angular:
-                value = low + (value - low) % (2 * math.pi)
-            if not low - 1e-9 <= value <= high + 1e-9:
+        for parameter, (low, high), value, inside in self._checked(state):
+            if not inside[0]:
                 what = "length" if parameter.kind == "length" else parameter.kind
                 reasons.append(
-                    f"{parameter.name} {what} {parameter.format(value)} is outside its range "
-                    f"[{parameter.format(low)}, {parameter.format(high)}]")
+                    f"{parameter.name} {what} {parameter.format(float(value[0]))} is outside "
+                    f"its range [{parameter.format(low)}, {parameter.format(high)}]")
         return reasons
