@@ -425,11 +425,9 @@ def singularity_map(
     redundant parameters take ``samples`` values (evenly over a turn for one angle, at random
     over their box for several) and the best is kept at each point.
     """
-    from .kinematics import PositionModel
-    from .singularity import SingularityModel
+    from .avoidance import _models
 
-    positions = PositionModel(mechanism)
-    model = SingularityModel.build(mechanism)
+    positions, model = _models(mechanism)   # the models analyze and avoid use, cached
     pose0 = positions.platform_pose(positions.initial)
     angles = (float(pose0[2]),) if orientation is None else tuple(
         float(a) for a in np.atleast_1d(np.asarray(orientation, dtype=np.float64)))
