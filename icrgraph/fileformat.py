@@ -66,13 +66,6 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
 
 # -- checking -----------------------------------------------------------------------------------
 
-_FIELD_HELP = {
-    (): "name, title, description, source, units, ground, platform, redundant, links, joints",
-    ("links", "*"): "label, description, actuated, range",
-    ("joints", "*"): "type, links, at, axis, actuated, range, label, description",
-}
-
-
 def _schema_problems(document: Document) -> list[Problem]:
     from jsonschema import Draft202012Validator
 
