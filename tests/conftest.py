@@ -41,6 +41,25 @@ def local_distance(a, b, points):
     return np.linalg.norm(np.cross(local_unit(a, points), local_unit(b, points)), axis=-1)
 
 
+PAPER_JOINTS = {"P1": (0, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36),
+                "P5": (14.47, 1.70), "P6": (6, 6), "P7": (10, 6)}
+
+
+def paper_s_q_r(joints=None):
+    """S, Q and R of the paper's section 3 by line meets, at its section-4 joint coordinates
+    or at ``joints`` (a name -> (x, y) mapping)."""
+    p = {k: np.array(v, dtype=float) for k, v in (joints or PAPER_JOINTS).items()}
+    s = meet_of_lines(p["P1"], p["P6"], p["P2"], p["P7"])
+    q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
+    r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
+    return s, q, r
+
+
+def six(value):
+    """A number as the command line prints it: six decimals, trailing zeros dropped."""
+    return f"{value:.6f}".rstrip("0").rstrip(".")
+
+
 @pytest.fixture(scope="session")
 def robot():
     return icrgraph.load("baron2018-rpr")

@@ -8,6 +8,7 @@ import subprocess
 import sys
 
 import pytest
+from conftest import paper_s_q_r, six
 
 import icrgraph
 from icrgraph.cli import main
@@ -44,8 +45,9 @@ def test_icr_default_is_the_papers_sm_b(capsys):
     assert code == 0
     assert "baron2018-rpr without 4" in out
     rows = {line.split()[0]: line.split()[1:] for line in out.splitlines()[2:]}
-    assert rows["1,7"][:2] == ["9.333925", "8.222617"]   # R
-    assert rows["2,7"][:2] == ["9.263904", "6.708101"]   # Q
+    _, q, r = paper_s_q_r()
+    assert rows["1,7"][:2] == [six(r[0]), six(r[1])]   # R
+    assert rows["2,7"][:2] == [six(q[0]), six(q[1])]   # Q
     assert rows["1,2"][2:] == ["joint", "P3"]
     assert len(rows) == 15
 

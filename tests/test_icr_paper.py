@@ -6,12 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy
-from conftest import meet_of_lines
+from conftest import PAPER_JOINTS, meet_of_lines
 
 from icrgraph.icr import closed_form, icr_plan, instant_centres
 
-P = {"P1": (0, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36), "P5": (14.47, 1.70),
-     "P6": (6, 6), "P7": (10, 6)}
+P = PAPER_JOINTS
 
 
 def test_paper_s_q_r_to_printed_precision(robot):

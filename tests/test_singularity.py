@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import meet_of_lines
+from conftest import meet_of_lines, paper_s_q_r, six
 from scipy.optimize import brentq
 
 import icrgraph
@@ -226,9 +226,12 @@ def test_existing_output_is_not_overwritten(tmp_path, capsys):
 def test_analyze_command(capsys):
     assert main(["analyze"]) == 0
     out = capsys.readouterr().out
-    assert "without 4 (moving)" in out and "(9.333925, 8.222617)" in out
-    assert "without 5 = without 6 = without 2, 5, 6 (fixed)" in out and "(8, 7.333333)" in out
-    assert "(1.333925, 0.889283)" in out
+    s, _, r = paper_s_q_r()
+    d = r - s
+    assert "without 4 (moving)" in out and f"({six(r[0])}, {six(r[1])})" in out
+    assert "without 5 = without 6 = without 2, 5, 6 (fixed)" in out
+    assert f"({six(s[0])}, {six(s[1])})" in out
+    assert f"({six(d[0])}, {six(d[1])})" in out
 
 
 def test_analysis_relative_measures(robot):

@@ -7,14 +7,12 @@ import math
 
 import numpy as np
 import pytest
-from conftest import meet_of_lines
+from conftest import PAPER_JOINTS, meet_of_lines, paper_s_q_r
 from scipy.optimize import brentq
 
 from icrgraph.avoidance import analyze, avoid
 
-P = {"P1": (0, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36), "P5": (14.47, 1.70),
-     "P6": (6, 6), "P7": (10, 6)}
-P = {k: np.array(v, dtype=float) for k, v in P.items()}
+P = {k: np.array(v, dtype=float) for k, v in PAPER_JOINTS.items()}
 
 
 def turned(angle):
@@ -27,25 +25,18 @@ def turned(angle):
     return out
 
 
-def s_q_r(q):
-    s = meet_of_lines(q["P1"], q["P6"], q["P2"], q["P7"])
-    qq = meet_of_lines(q["P4"], q["P6"], q["P5"], q["P7"])
-    r = meet_of_lines(q["P3"], qq, q["P1"], q["P6"])
-    return s, qq, r
-
-
 @pytest.fixture(scope="module")
 def paper_solution():
     """λ = 3 solved here: the turn of the moving base that puts R at S + 3 d (eq. 5-8)."""
-    s, _, r = s_q_r(P)
+    s, _, r = paper_s_q_r(P)
     d = r - s
 
     def f(angle):
-        return (s_q_r(turned(angle))[2] - s) @ d / (d @ d) - 3
+        return (paper_s_q_r(turned(angle))[2] - s) @ d / (d @ d) - 3
 
     angle = brentq(f, math.radians(-12), 0.0, xtol=1e-15)   # a pole lies near -14.9 deg
     q = turned(angle)
-    _, q_star, r_star = s_q_r(q)
+    _, q_star, r_star = paper_s_q_r(q)
     return {"angle": angle, "joints": q, "Q": q_star, "R": r_star, "S": s, "d": d,
             "m46": (q["P6"][1] - q["P4"][1]) / (q["P6"][0] - q["P4"][0])}
 
@@ -58,7 +49,7 @@ def reconfigured(robot):
 def test_d_matches_the_paper(robot):
     a = analyze(robot)
     np.testing.assert_allclose(a.d, [1.33, 0.89], atol=0.006)
-    s, _, r = s_q_r(P)
+    s, _, r = paper_s_q_r(P)
     np.testing.assert_allclose(a.d, r - s, rtol=1e-12)
 
 
