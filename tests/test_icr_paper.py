@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy
-from conftest import PAPER_JOINTS, meet_of_lines
+from conftest import PAPER_JOINTS, paper_s_q_r
 
 from icrgraph.icr import closed_form, icr_plan, instant_centres
 
@@ -27,9 +27,7 @@ def test_paper_s_q_r_to_printed_precision(robot):
 def test_paper_s_q_r_full_precision(robot):
     # S: lines along links 3 (P1-P6) and 4 (P2-P7); Q: links 5 (P4-P6) and 6 (P5-P7);
     # R: line P3-Q and link 3 (the paper's section 3).
-    s = meet_of_lines(P["P1"], P["P6"], P["P2"], P["P7"])
-    q = meet_of_lines(P["P4"], P["P6"], P["P5"], P["P7"])
-    r = meet_of_lines(P["P3"], q, P["P1"], P["P6"])
+    s, q, r = paper_s_q_r()
     np.testing.assert_allclose(instant_centres(robot, without=[5]).xy(1, 7), s, rtol=1e-12)
     sm_b = instant_centres(robot, without=[4])
     np.testing.assert_allclose(sm_b.xy(2, 7), q, rtol=1e-12)
@@ -41,7 +39,7 @@ def test_paper_s_q_r_full_precision(robot):
 def test_every_submechanism_sees_s_or_its_own_centre(robot):
     # Removing 6 leaves legs 3 and 4 as in SM-A: ICR(1,7) is S again; so does the four-bar
     # 1-3-7-4 left without {2, 5, 6}.
-    s = meet_of_lines(P["P1"], P["P6"], P["P2"], P["P7"])
+    s, _, _ = paper_s_q_r()
     for without in ([6], [2, 5, 6]):
         np.testing.assert_allclose(instant_centres(robot, without=without).xy(1, 7), s,
                                    rtol=1e-12)
@@ -83,7 +81,6 @@ def test_closed_form_numbers_match_the_numeric_plan(robot):
     plan = icr_plan(robot, without=[4])
     values = {plan.symbols[f"x_{k}"]: v[0] for k, v in P.items()}
     values.update({plan.symbols[f"y_{k}"]: v[1] for k, v in P.items()})
-    q = meet_of_lines(P["P4"], P["P6"], P["P5"], P["P7"])
-    r = meet_of_lines(P["P3"], q, P["P1"], P["P6"])
+    _, _, r = paper_s_q_r()
     assert float(x.subs(values)) == pytest.approx(r[0], rel=1e-12)
     assert float(y.subs(values)) == pytest.approx(r[1], rel=1e-12)
