@@ -1,8 +1,11 @@
 """icrgraph: instantaneous kinematics of planar mechanisms.
 
-Describe a mechanism in YAML, then ask for its topology (mobility, redundancy, mobility-1
+Describe a mechanism in YAML, then ask for its structure (mobility, redundancy, mobility-1
 sub-mechanisms), its instantaneous centres of rotation, its geometric distance to
 singularity, and a reconfiguration through its redundancy that moves it away.
+
+Names are imported on first use (PEP 562), so ``import icrgraph`` and the command line's
+``--help`` stay cheap.
 
 Examples
 --------
@@ -14,87 +17,88 @@ Examples
 array([9.33, 8.22])
 """
 
-from .avoidance import Analysis, Reconfiguration, analyze, avoid
-from .chain import Chain, Pair, kinematic_chain
-from .errors import (
-    IcrGraphError,
-    MechanismFileError,
-    MobilityError,
-    Problem,
-    TooLargeError,
-    UnknownMechanismError,
-)
-from .fileformat import schema
-from .icr import (
-    METHODS,
-    Centres,
-    ICRPlan,
-    Step,
-    closed_form,
-    icr_plan,
-    instant_centres,
-    velocity_centres,
-)
-from .jacobian import JacobianIndices, jacobian_indices, velocity_jacobian
-from .kinematics import Parameter, PositionModel, State, UnreachableError
-from .library import bundled_names, bundled_path, load
-from .model import Joint, Link, Mechanism
-from .singularity import Measures, SingularityModel
-from .topology import (
-    SubMechanism,
-    Topology,
-    instantaneous_mobility,
-    mobility,
-    submechanisms,
-    topology,
-    topology_graph,
-)
+from __future__ import annotations
 
-__version__ = "0.1.0"
+import importlib
+from typing import Any
 
-__all__ = [
-    "METHODS",
-    "Analysis",
-    "Centres",
-    "Chain",
-    "ICRPlan",
-    "IcrGraphError",
-    "JacobianIndices",
-    "Joint",
-    "Link",
-    "Measures",
-    "Mechanism",
-    "MechanismFileError",
-    "MobilityError",
-    "Pair",
-    "Parameter",
-    "PositionModel",
-    "Problem",
-    "Reconfiguration",
-    "SingularityModel",
-    "State",
-    "Step",
-    "SubMechanism",
-    "TooLargeError",
-    "Topology",
-    "UnknownMechanismError",
-    "UnreachableError",
-    "analyze",
-    "avoid",
-    "bundled_names",
-    "bundled_path",
-    "closed_form",
-    "icr_plan",
-    "instant_centres",
-    "instantaneous_mobility",
-    "jacobian_indices",
-    "kinematic_chain",
-    "load",
-    "mobility",
-    "schema",
-    "submechanisms",
-    "topology",
-    "topology_graph",
-    "velocity_centres",
-    "velocity_jacobian",
-]
+__version__ = "0.2.0"
+
+# Public name -> the module that holds it.
+_HOMES = {
+    "Analysis": "avoidance",
+    "Reconfiguration": "avoidance",
+    "analyze": "avoidance",
+    "avoid": "avoidance",
+    "lambda_step": "avoidance",
+    "Chain": "chain",
+    "Pair": "chain",
+    "kinematic_chain": "chain",
+    "locked_actuators": "chain",
+    "IcrGraphError": "errors",
+    "IndeterminateCentreError": "errors",
+    "MechanismFileError": "errors",
+    "MobilityError": "errors",
+    "NoPlatformError": "errors",
+    "NoRedundancyError": "errors",
+    "OutputPathError": "errors",
+    "Problem": "errors",
+    "TooLargeError": "errors",
+    "UnknownMechanismError": "errors",
+    "UnknownNameError": "errors",
+    "UnreachableError": "errors",
+    "schema": "fileformat",
+    "METHODS": "icr",
+    "Centres": "icr",
+    "ICRPlan": "icr",
+    "PointAtInfinity": "icr",
+    "Step": "icr",
+    "closed_form": "icr",
+    "icr_plan": "icr",
+    "instant_centres": "icr",
+    "velocity_centres": "icr",
+    "JacobianIndices": "jacobian",
+    "jacobian_indices": "jacobian",
+    "velocity_jacobian": "jacobian",
+    "Parameter": "kinematics",
+    "PositionModel": "kinematics",
+    "State": "kinematics",
+    "bundled_names": "library",
+    "bundled_path": "library",
+    "load": "library",
+    "SingularityMap": "maps",
+    "SelfMotionCurve": "maps",
+    "self_motion_curve": "maps",
+    "singularity_map": "maps",
+    "Measure": "measures",
+    "Joint": "model",
+    "Link": "model",
+    "Mechanism": "model",
+    "Evaluation": "robot",
+    "Robot": "robot",
+    "RobotFrame": "robot",
+    "SelfMotion": "robot",
+    "SingularityModel": "singularity",
+    "SubMechanism": "structure",
+    "Topology": "structure",
+    "instantaneous_mobility": "structure",
+    "mobility": "structure",
+    "submechanisms": "structure",
+    "topology": "structure",
+    "topology_graph": "structure",
+}
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str) -> Any:
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module 'icrgraph' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{home}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_HOMES])

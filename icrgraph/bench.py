@@ -39,52 +39,78 @@ def _spread(values: list[float], scale: float = 1.0, unit: str = "", digits: int
             f"({min(v):.{digits}g}–{max(v):.{digits}g})")
 
 
-def assembled(n: int, seed: int = 1) -> tuple[Any, Any, np.ndarray, np.ndarray]:
+def assembled(n: int, seed: int = 1) -> tuple[Any, np.ndarray, np.ndarray]:
     """``n`` random assembled configurations of the paper's robot: platform poses near the
-    file's and random turns of the moving base, solved by the position kinematics."""
-    from .avoidance import _models
+    file's and random turns of the moving base, placed by the robot's pipeline."""
     from .library import load
+    from .robot import Robot
 
-    robot = load("baron2018-rpr")
-    positions, model = _models(robot)
+    robot = Robot.of(load("baron2018-rpr"))
     rng = np.random.default_rng(seed)
-    base = positions.platform_pose(positions.initial)
+    base = robot.positions.platform_pose(robot.initial)
     poses = base + rng.uniform(-1, 1, (n, 3)) * [2.0, 2.0, math.radians(20)]
-    turns = positions.values(positions.initial, positions.redundant) + rng.uniform(
+    turns = robot.positions.values(robot.initial, robot.redundant) + rng.uniform(
         -math.radians(40), math.radians(40), (n, 1))
-    placed, ok = positions.solve_batch(positions.values(positions.initial,
-                                                        positions.redundant)[None], poses=poses)
-    state, moved = positions.solve_batch(turns, start=placed)
-    ok &= moved
-    points = positions.points(state)[ok]
-    return robot, (positions, model), points, positions.axes(state)[ok]
+    states, codes = robot.place(poses, turns)
+    ok = codes == 0
+    return robot, robot.positions.points(states)[ok], robot.positions.axes(states)[ok]
 
 
-def check_fast_paths(robot: Any, models: Any, points: np.ndarray, axes: np.ndarray) -> str:
+def _general(robot: Any, points: np.ndarray, axes: np.ndarray) -> Any:
+    """The measures by the general path alone (plans with every alternative), for checks."""
+    from .geometry import canonical
+    from .measures import REGISTRY
+
+    local = robot.frame.to_local_homogeneous(canonical(robot.singularity.distinct(points, axes)))
+    local = local / np.linalg.norm(local, axis=-1, keepdims=True)
+    return {name: m(local, robot.scale) for name, m in REGISTRY.items()}
+
+
+def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
+    """Check the compiled path against the general path, and the batched Jacobian against
+    one configuration at a time, on a sample; raise if they differ."""
     from .jacobian import jacobian_indices
 
-    positions, model = models
     sample = np.random.default_rng(7).choice(len(points), size=min(200, len(points)),
                                              replace=False)
-    fast = model.measures(points[sample], axes[sample], fast=True)
+    fast = robot.measure(points[sample], axes[sample]).values
+    slow = _general(robot, points[sample], axes[sample])
     worst = 0.0
-    for k, i in enumerate(sample[:60]):
-        one = model.measures(points[i], axes[i], fast=False)
-        for name in ("distance", "content"):
-            a, b = float(getattr(fast, name)[k]), float(getattr(one, name))
-            if not (math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9 * robot.size)):
-                raise AssertionError(f"fast path differs from the scalar path: {name} "
-                                     f"{a} != {b} at configuration {i}")
-            worst = max(worst, abs(a - b))
-    batch = jacobian_indices(robot, points[sample[:20]], axes[sample[:20]],
-                             redundant=positions.redundant).reciprocal_condition
+    for name, values in slow.items():
+        if not np.allclose(fast[name], values, rtol=1e-9, atol=1e-9 * robot.mechanism.size):
+            raise AssertionError(f"the compiled path differs from the general path on {name}")
+        worst = max(worst, float(np.max(np.abs(fast[name] - values))))
+    batch = jacobian_indices(robot.mechanism, points[sample[:20]], axes[sample[:20]],
+                             redundant=robot.redundant).reciprocal_condition
     for k, i in enumerate(sample[:20]):
-        one = float(jacobian_indices(robot, points[i], axes[i],
-                                     redundant=positions.redundant).reciprocal_condition)
+        one = float(jacobian_indices(robot.mechanism, points[i], axes[i],
+                                     redundant=robot.redundant).reciprocal_condition)
         if not math.isclose(float(batch[k]), one, rel_tol=1e-9, abs_tol=1e-12):
             raise AssertionError(f"batched 1/cond(J) differs at configuration {i}")
-    return f"checked: fast = scalar path on {len(sample[:60])} configurations (max |diff| " \
-           f"{worst:.1e}), batched = one-at-a-time 1/cond(J) on 20"
+    return (f"checked: compiled = general path on {len(sample)} configurations (max |diff| "
+            f"{worst:.1e}), batched = one-at-a-time 1/cond(J) on 20")
+
+
+def k_rpr(k: int, seed: int = 0) -> Any:
+    """A k-RPR planar parallel robot: k actuated legs from a base circle to a platform,
+    generic (no two legs parallel or three concurrent). For k > 3 it is actuation-redundant;
+    its C(k, 2) sub-mechanisms keep two legs each and have C(k, 2) distinct centres."""
+    from .model import Mechanism
+
+    rng = np.random.default_rng(seed + k)
+    turn = np.sort(rng.uniform(0, 2 * math.pi, k))
+    base = np.column_stack([10 * np.cos(turn), 10 * np.sin(turn)])
+    tips = [*np.column_stack([3 * np.cos(turn + 0.4), 3 * np.sin(turn + 0.4)]), 0.5, 0.3]
+    lines = [f"name: {k}rpr", f"title: {k}-RPR planar parallel robot", "ground: base",
+             "platform: top", "links:", "  base: {}", "  top: {}"]
+    lines += [f"  L{i}: {{actuated: length}}" for i in range(k)]
+    lines.append("joints:")
+    for i in range(k):
+        lines.append(f"  A{i}: {{type: R, links: [base, L{i}], at: [{base[i, 0]!r}, "
+                     f"{base[i, 1]!r}]}}")
+        lines.append(f"  B{i}: {{type: R, links: [L{i}, top], at: [{tips[i, 0]!r}, "
+                     f"{tips[i, 1]!r}]}}")
+    return Mechanism.from_yaml("\n".join(lines) + "\n")
 
 
 def chain_of_dyads(dyads: int) -> Any:
@@ -125,28 +151,47 @@ def main(argv: list[str] | None = None) -> int:
     from .avoidance import analyze, avoid, lambda_step
     from .icr import icr_plan
     from .jacobian import jacobian_indices
-    from .plotting import singularity_map
+    from .maps import singularity_map
+    from .robot import Robot
+    from .structure import submechanisms
     from .sweep import SweepSpec, run_sweep
-    from .topology import submechanisms
 
-    robot, models, points, axes = assembled(n)
-    positions, model = models
-    print(f"{len(points)} assembled configurations of {robot.name}")
-    print(check_fast_paths(robot, models, points, axes))
+    robot, points, axes = assembled(n)
+    mechanism = robot.mechanism
+    print(f"{len(points)} assembled configurations of {mechanism.name}")
+    print(check_fast_paths(robot, points, axes))
 
-    icr_times = _timed(lambda: model.measures(points, axes), repeats)
+    icr_times = _timed(lambda: robot.measure(points, axes), repeats)
     icr_rates = [len(points) / t for t in icr_times]
     rows.append(("singularity measures, configurations/s", _spread(icr_rates), "≥ 1e7",
                  "met" if statistics.median(icr_rates) >= 1e7 else "not met"))
     subset = points[: max(2000, len(points) // 50)]
     sub_axes = axes[: len(subset)]
-    jac_times = _timed(lambda: jacobian_indices(robot, subset, sub_axes,
-                                                redundant=positions.redundant), repeats)
+    jac_times = _timed(lambda: jacobian_indices(mechanism, subset, sub_axes,
+                                                redundant=robot.redundant), repeats)
     jac_rates = [len(subset) / t for t in jac_times]
     ratios = [a / b for a, b in zip(icr_rates, jac_rates, strict=True)]
     rows.append(("1/cond(J) by batched SVD, configurations/s", _spread(jac_rates), "", ""))
     rows.append(("ICR path / Jacobian path", _spread(ratios, unit="×"), "≥ 20×",
                  "met" if statistics.median(ratios) >= 20 else "not met"))
+
+    # The cost per configuration as the number of distinct centres G grows: k-RPR robots,
+    # G = C(k, 2). No cliff: from 3 to 6 centres the cost grows like the pairs compared.
+    costs = {}
+    for k in (3, 4, 5, 10):
+        krpr = Robot(k_rpr(k))
+        size = 4000 if quick else 40000
+        rng = np.random.default_rng(k)
+        batch = krpr.mechanism.points + rng.normal(scale=0.02 * krpr.mechanism.size,
+                                                   size=(size, *krpr.mechanism.points.shape))
+        krpr.measure(batch[:10])
+        per = [t / size for t in _timed(lambda r=krpr, b=batch: r.measure(b), repeats)]
+        costs[krpr.groups] = statistics.median(per)
+        rows.append((f"measures of a {k}-RPR, G = {krpr.groups} centres, per configuration",
+                     _spread(per, 1e6, " µs"), "", ""))
+    cliff = costs[6] / costs[3]
+    rows.append(("cost at G = 6 / cost at G = 3", f"{cliff:.2f}×",
+                 "≤ 5× (15 pairs / 3: no cliff)", "met" if cliff <= 5 else "not met"))
 
     analyze(robot)
     times = _timed(lambda: analyze(robot), 10 if quick else 50)
@@ -158,13 +203,13 @@ def main(argv: list[str] | None = None) -> int:
                  "met" if statistics.median(cli) <= 1.0 else "not met"))
 
     reference = avoid(robot, lam=3)
-    solved = reference.after.positions.values(reference.after.state,
-                                              reference.after.positions.redundant)
-    near = positions.solve(solved + 0.02)
+    solved = robot.positions.values(reference.after.state, robot.redundant)
+    near = robot.positions.solve(solved + 0.02)
+    groups, subs = robot.singularity.groups, robot.singularity.submechanisms
+    fixed = subs[groups[reference.before.fixed_group][0]].removed
+    move = subs[groups[reference.before.moving_group][0]].removed
     steps = _timed(lambda: lambda_step(robot, 3.0, state=near, d=reference.before.d,
-                                       fixed=reference.before.fixed_group,
-                                       moving=reference.before.moving_group),
-                   10 if quick else 50)
+                                       fixed=fixed, move=move), 10 if quick else 50)
     rows.append(("one λ step from a nearby configuration", _spread(steps, 1e3, " ms"),
                  "≤ 1 ms", "met" if statistics.median(steps) <= 1e-3 else "not met"))
 

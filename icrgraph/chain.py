@@ -1,9 +1,10 @@
 """The kinematic chain of a mechanism: rigid bodies joined by one-freedom pairs.
 
 This is the form every computation works on. A multiple joint of k links becomes k - 1
-pairs at one point. With actuators *free*, an actuated-length link becomes two bodies joined
-by a slide along the line of its two pins; with actuators *locked*, it is one rigid body and
-an actuated joint welds its two links into one body.
+pairs at one point. A *free* actuated-length link becomes two bodies joined by a slide along
+the line of its two pins; a *locked* one is one rigid body, and a locked actuated joint welds
+its two links into one body. Which actuators are locked is chosen per call, for all of them
+at once or one by one (:func:`locked_actuators`).
 """
 
 from __future__ import annotations
@@ -16,12 +17,12 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError
+from .errors import IcrGraphError, UnknownNameError
 from .model import Mechanism
 
-__all__ = ["Chain", "Pair", "kinematic_chain"]
+__all__ = ["ActuatorChoice", "Chain", "Pair", "kinematic_chain", "locked_actuators"]
 
-Actuators = Literal["free", "locked"]
+ActuatorChoice = Literal["auto", "free", "locked"] | Iterable[str]
 
 
 @dataclass(frozen=True)
@@ -43,17 +44,29 @@ class Pair:
 
 @dataclass(frozen=True)
 class Chain:
-    """Bodies and pairs of a mechanism, with actuators free or locked and some links removed.
+    """Bodies and pairs of a mechanism, with some actuators locked and some links removed.
 
     ``bodies[0]`` is the ground. ``members[b]`` lists the mechanism links in body ``b``.
+    ``locked`` names the locked actuators (rigid lengths, welded joints); the others are
+    free, like any joint.
     """
 
     mechanism: Mechanism
     bodies: tuple[str, ...]
     members: tuple[tuple[str, ...], ...]
     pairs: tuple[Pair, ...]
-    actuators: Actuators
+    locked: frozenset[str]
     removed: tuple[str, ...] = ()
+
+    @property
+    def actuators(self) -> str:
+        """How the actuators are held: ``"free"``, ``"locked"``, or which are locked."""
+        names = [a.name for a in self.mechanism.actuators]
+        if not self.locked:
+            return "free"
+        if self.locked == set(names):
+            return "locked"
+        return ", ".join(f"{n} {'locked' if n in self.locked else 'free'}" for n in names)
 
     @property
     def grubler(self) -> int:
@@ -70,14 +83,42 @@ class Chain:
 
     def body_of(self, link: str | int) -> int:
         """The body named ``link``, or the body holding that link (for a split actuated
-        link, its first end)."""
+        link, its first end).
+
+        Raises
+        ------
+        UnknownNameError
+            If the link is not in the chain (removed, or not a link of the mechanism).
+        """
         name = str(link)
         if name in self.body_index:
             return self.body_index[name]
         for index, members in enumerate(self.members):
             if name in members:
                 return index
-        raise KeyError(f"link {name!r} is not in this chain (removed: {list(self.removed)})")
+        if name in self.removed:
+            raise UnknownNameError(f"link {name!r} is removed from {self.describe()}")
+        self.mechanism.link(name)   # names the links if there is no such link
+        raise UnknownNameError(f"link {name!r} is not in {self.describe()}")
+
+    def pair_of(self, a: str | int, b: str | int) -> tuple[int, int]:
+        """The bodies ``(i, j)``, ``i < j``, of links ``a`` and ``b``.
+
+        Raises
+        ------
+        IcrGraphError
+            If ``a`` and ``b`` are the same link, or lie in one body (welded by a locked
+            actuator): they have no relative motion, hence no centre.
+        """
+        i, j = self.body_of(a), self.body_of(b)
+        if i == j:
+            if str(a) == str(b):
+                raise IcrGraphError(f"ICR({a},{b}): a centre is of two different links")
+            raise IcrGraphError(
+                f"links {a} and {b} are one body in {self.describe()} (welded by a locked "
+                f"actuator: {self.bodies[i]}), so they have no relative motion and no centre; "
+                "free the actuator (actuators='free', or --free on the command line)")
+        return (i, j) if i < j else (j, i)
 
     @cached_property
     def body_pairs(self) -> tuple[tuple[int, int], ...]:
@@ -94,6 +135,7 @@ class Chain:
         return self.pair_position[(a, b) if a < b else (b, a)]
 
     def describe(self) -> str:
+        """``NAME without LINKS (actuators ...)``, for messages and titles."""
         what = f"{self.mechanism.name}"
         if self.removed:
             what += f" without {', '.join(self.removed)}"
@@ -147,31 +189,92 @@ class Chain:
         return vector / np.where(norm > 0, norm, 1.0), anchor
 
 
+def locked_actuators(mechanism: Mechanism, actuators: ActuatorChoice = "auto",
+                     without: Iterable[str | int] = ()) -> frozenset[str]:
+    """The names of the actuators that ``actuators`` locks.
+
+    ``"auto"`` locks them all when links are removed (a sub-mechanism of a robot, as Baron et
+    al. define it: links removed, actuators locked) and none otherwise; ``"free"`` locks none,
+    ``"locked"`` all, and a collection of actuator names locks those and frees the others.
+
+    Raises
+    ------
+    UnknownNameError
+        If a name is not one of the mechanism's actuators.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> sorted(locked_actuators(icrgraph.load("baron2018-rpr"), without=[4]))
+    ['3', '4', '5', '6']
+    >>> sorted(locked_actuators(icrgraph.load("3rrr"), ["A1"]))
+    ['A1']
+    """
+    names = [a.name for a in mechanism.actuators]
+    if isinstance(actuators, str):
+        if actuators == "auto":
+            return frozenset(names) if tuple(without) else frozenset()
+        if actuators in ("free", "locked"):
+            return frozenset(names if actuators == "locked" else ())
+        raise ValueError(f"actuators={actuators!r}: give 'auto', 'free', 'locked' or a "
+                         "collection of actuator names to lock, such as ['A1']")
+    chosen = frozenset(str(a) for a in actuators)
+    unknown = sorted(chosen - set(names))
+    if unknown:
+        raise UnknownNameError(
+            f"{', '.join(map(repr, unknown))} {'is' if len(unknown) == 1 else 'are'} not "
+            f"an actuator of {mechanism.name}; its actuators: {', '.join(names) or 'none'}")
+    return chosen
+
+
 def kinematic_chain(
     mechanism: Mechanism,
     *,
-    actuators: Actuators = "locked",
-    without: Iterable[str | int] = (),
+    actuators: ActuatorChoice = "auto",
+    without: Iterable[str | int] | None = (),
 ) -> Chain:
-    """The chain of ``mechanism`` with its actuators free or locked and links ``without``.
+    """The chain of ``mechanism`` without links ``without``, actuators held as ``actuators``
+    says (see :func:`locked_actuators`).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked (default: all of them when links are removed, else none).
+    without : collection of str or int, optional
+        Links removed.
+
+    Returns
+    -------
+    Chain
+        Its bodies and one-freedom pairs.
+
+    Raises
+    ------
+    UnknownNameError
+        If a removed link or a named actuator does not exist.
+    IcrGraphError
+        If the ground or the platform is removed.
 
     Examples
     --------
     >>> import icrgraph
     >>> robot = icrgraph.load("baron2018-rpr")
-    >>> kinematic_chain(robot, actuators="free").grubler
+    >>> kinematic_chain(robot).grubler                    # actuators free
     4
     >>> kinematic_chain(robot, actuators="locked").grubler
     0
-    >>> kinematic_chain(robot, without=[4]).grubler
+    >>> kinematic_chain(robot, without=[4]).grubler       # a sub-mechanism: locked
     1
     """
-    removed = tuple(dict.fromkeys(str(name) for name in without))
+    removed = tuple(dict.fromkeys(str(name) for name in (without or ())))
     for name in removed:
-        mechanism.link(name)  # raises a KeyError naming the links
+        mechanism.link(name)  # raises naming the links
         if name in (mechanism.ground, mechanism.platform):
             role = "ground" if name == mechanism.ground else "platform"
             raise IcrGraphError(f"link {name!r} is the {role}; it cannot be removed")
+    locked = locked_actuators(mechanism, actuators, removed)
     active = [link.name for link in mechanism.links if link.name not in removed]
     is_active = set(active)
 
@@ -184,18 +287,16 @@ def kinematic_chain(
             name = parent[name]
         return name
 
-    if actuators == "locked":
-        for joint in mechanism.joints:
-            if joint.actuated and all(m in is_active for m in joint.links):
-                a, b = (root(m) for m in joint.links)
-                if a != b:
-                    parent[b] = a
+    for joint in mechanism.joints:
+        if joint.name in locked and all(m in is_active for m in joint.links):
+            a, b = (root(m) for m in joint.links)
+            if a != b:
+                parent[b] = a
     split = {
         link.name
         for link in mechanism.links
-        if actuators == "free" and link.actuated == "length" and link.name in is_active
+        if link.actuated == "length" and link.name not in locked and link.name in is_active
     }
-
     groups: dict[str, list[str]] = {}
     for name in active:
         groups.setdefault(root(name), []).append(name)
@@ -244,6 +345,6 @@ def kinematic_chain(
         bodies=tuple(bodies),
         members=tuple(members),
         pairs=tuple(pairs),
-        actuators=actuators,
+        locked=locked,
         removed=removed,
     )

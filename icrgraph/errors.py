@@ -1,4 +1,18 @@
-"""The exception tree of icrgraph: every error it raises derives from :class:`IcrGraphError`."""
+"""The exception tree of icrgraph: every error it raises for a user's mistake or an impossible
+request derives from :class:`IcrGraphError`.
+
+The command line turns exactly these into a message and exit status 2; anything else that
+escapes is a bug in icrgraph and keeps its traceback.
+
+Examples
+--------
+>>> import icrgraph
+>>> try:
+...     icrgraph.load("fourbar").link("9")
+... except icrgraph.UnknownNameError as error:
+...     print(error)
+fourbar has no link '9'; links: 1, 2, 3, 4
+"""
 
 from __future__ import annotations
 
@@ -6,11 +20,17 @@ from dataclasses import dataclass
 
 __all__ = [
     "IcrGraphError",
+    "IndeterminateCentreError",
     "MechanismFileError",
     "MobilityError",
+    "NoPlatformError",
+    "NoRedundancyError",
+    "OutputPathError",
     "Problem",
     "TooLargeError",
     "UnknownMechanismError",
+    "UnknownNameError",
+    "UnreachableError",
 ]
 
 
@@ -22,8 +42,16 @@ class IcrGraphError(Exception):
 class Problem:
     """One problem found in a mechanism description.
 
-    ``path`` names the place in the document (``("joints", "P1", "at")``); ``line`` and
-    ``column`` are 1-based and point at it in the file when the description came from one.
+    Parameters
+    ----------
+    message : str
+        What is wrong.
+    path : tuple of str
+        The place in the document, such as ``("joints", "P1", "at")``.
+    hint : str
+        How to fix it.
+    line, column : int or None
+        1-based position in the file, when the description came from one.
     """
 
     message: str
@@ -33,6 +61,7 @@ class Problem:
     column: int | None = None
 
     def format(self, filename: str | None = None) -> str:
+        """The problem as one located message, ``file:line:column: message``, and its fix."""
         where = filename or "<mechanism>"
         if self.line is not None:
             where += f":{self.line}:{self.column or 1}"
@@ -59,8 +88,39 @@ class UnknownMechanismError(IcrGraphError, LookupError):
     """A name is neither a file nor a bundled mechanism."""
 
 
+class UnknownNameError(IcrGraphError, KeyError):
+    """A link, joint, actuator, body, measure or parameter that does not exist.
+
+    It is also a :class:`KeyError`, so ``except KeyError`` keeps working; its text is the
+    message itself, without the quotes :class:`KeyError` adds.
+    """
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
+
+
 class MobilityError(IcrGraphError, ValueError):
     """An operation needs a mobility-1 mechanism and was given another."""
+
+
+class IndeterminateCentreError(IcrGraphError, ValueError):
+    """A centre has no closed form: closure cannot reach it, only velocity analysis can."""
+
+
+class NoPlatformError(IcrGraphError, ValueError):
+    """A robot analysis needs a platform (``platform: LINK`` in the file) or a usable one."""
+
+
+class NoRedundancyError(IcrGraphError, ValueError):
+    """A reconfiguration or self-motion needs kinematic redundancy, which the robot lacks."""
+
+
+class UnreachableError(IcrGraphError, ValueError):
+    """A pose or parameter value that the mechanism cannot reach; the message says why."""
+
+
+class OutputPathError(IcrGraphError, OSError):
+    """An output file cannot be written where asked; checked before any long computation."""
 
 
 class TooLargeError(IcrGraphError, ValueError):

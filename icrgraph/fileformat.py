@@ -11,7 +11,6 @@ from __future__ import annotations
 import difflib
 import json
 import math
-import os
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -479,15 +478,18 @@ def write_mechanism(mechanism: Mechanism, path: str | Path | None = None, *,
     """Write the mechanism as YAML; an existing file is kept unless ``overwrite=True``.
 
     The text is written to a temporary file beside the target and moved into place, so a
-    reader never sees a half-written file.
+    reader never sees a half-written file (see :mod:`icrgraph.outputs`).
+
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there.
     """
+    from .outputs import check_outputs, write_atomic
+
     text = dump_mechanism(mechanism)
     if path is None:
         return text
-    target = Path(path)
-    if target.exists() and not overwrite:
-        raise FileExistsError(f"{target} exists; choose another name or pass overwrite=True")
-    temporary = target.with_name(f".{target.name}.tmp{os.getpid()}")
-    temporary.write_text(text, encoding="utf-8")
-    os.replace(temporary, target)
+    check_outputs([path], overwrite=overwrite)
+    write_atomic(path, text)
     return text

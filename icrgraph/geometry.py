@@ -106,7 +106,9 @@ class Frame:
     """A similarity that maps a batch of mechanisms to size about 1 around the origin.
 
     Working in this frame makes every tolerance relative to the mechanism's size. ``points``
-    has shape ``(N, joints, 2)``.
+    has shape ``(N, joints, 2)``: one frame per configuration, centred on its joints and
+    scaled by their root-mean-square distance from that centre. A frame built from one
+    configuration ``(1, joints, 2)`` applies to a whole batch (:meth:`of`).
     """
 
     def __init__(self, points: Array) -> None:
@@ -114,12 +116,18 @@ class Frame:
         spread = np.sqrt(((points - self.centre[:, None, :]) ** 2).sum(axis=-1).mean(axis=1))
         self.scale = np.where(spread > 0, spread, 1.0)
 
+    @classmethod
+    def of(cls, points: Array) -> Frame:
+        """One frame, from one configuration ``(joints, 2)``, for any batch."""
+        return cls(np.asarray(points, dtype=np.float64)[None])
+
     def to_local(self, points: Array) -> Array:
+        """Points ``(N, joints, 2)`` in this frame."""
         return (points - self.centre[:, None, :]) / self.scale[:, None, None]
 
     def _shaped(self, h: Array) -> tuple[Array, Array, Array]:
         """Scale and centre shaped to broadcast against ``h`` ``(N, ..., 3)``."""
-        shape = (h.shape[0],) + (1,) * (h.ndim - 2)
+        shape = (len(self.scale),) + (1,) * (h.ndim - 2)
         return (self.scale.reshape(shape), self.centre[:, 0].reshape(shape),
                 self.centre[:, 1].reshape(shape))
 

@@ -13,14 +13,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import networkx as nx
 import numpy as np
 import numpy.typing as npt
 
-from .chain import Chain, kinematic_chain
-from .errors import MobilityError
+from .chain import ActuatorChoice, Chain, kinematic_chain
+from .errors import IndeterminateCentreError, MobilityError
 from .geometry import Frame, canonical, cartesian, join, unit
 from .model import Mechanism
 from .velocity import body_twists, centres_from_twists, null_space
@@ -29,6 +29,7 @@ __all__ = [
     "METHODS",
     "Centres",
     "ICRPlan",
+    "PointAtInfinity",
     "Step",
     "closed_form",
     "icr_plan",
@@ -57,7 +58,8 @@ class Step:
     source: int | None = None
 
 
-def _key(a: int, b: int) -> tuple[int, int]:
+def ordered_pair(a: int, b: int) -> tuple[int, int]:
+    """The body pair ``{a, b}`` as its key ``(i, j)``, ``i < j``."""
     return (a, b) if a < b else (b, a)
 
 
@@ -65,7 +67,7 @@ def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) 
     """Whether the Kennedy lines for ICR(i, j) through k and through m always coincide:
     k and m share one pin with i, or with j."""
     for end in (i, j):
-        a, b = pin.get(_key(end, k)), pin.get(_key(end, m))
+        a, b = pin.get(ordered_pair(end, k)), pin.get(ordered_pair(end, m))
         if a is not None and a == b:
             return True
     return False
@@ -73,7 +75,8 @@ def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) 
 
 def _closable(n: int, known: set[tuple[int, int]], pair: tuple[int, int]) -> list[int]:
     i, j = pair
-    return [k for k in range(n) if k not in pair and _key(i, k) in known and _key(k, j) in known]
+    return [k for k in range(n)
+            if k not in pair and ordered_pair(i, k) in known and ordered_pair(k, j) in known]
 
 
 def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]]) -> int:
@@ -113,7 +116,8 @@ class ICRPlan:
         return f"ICR({a},{b})"
 
     def step_for(self, a: str | int, b: str | int) -> Step:
-        key = _key(self.chain.body_of(a), self.chain.body_of(b))
+        """The step that finds ICR(a, b)."""
+        key = self.chain.pair_of(a, b)
         return next(step for step in self.steps if step.pair == key)
 
     def explain(self, a: str | int, b: str | int) -> str:
@@ -126,8 +130,8 @@ class ICRPlan:
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
         if step.method == "velocity":
             return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
-        first, second = (
-            f"line {self.name(_key(i, k))}–{self.name(_key(k, j))}" for k in step.via[:2])
+        first, second = (f"line {self.name(ordered_pair(i, k))}–{self.name(ordered_pair(k, j))}"
+                         for k in step.via[:2])
         return f"{self.name(step.pair)} = meet of {first} and {second}"
 
     def __str__(self) -> str:
@@ -178,7 +182,7 @@ class ICRPlan:
                axes: npt.ArrayLike | None = None) -> Array:
         """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
         evaluated (see :meth:`needed_for`)."""
-        key = _key(self.chain.body_of(a), self.chain.body_of(b))
+        key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
         single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
         frame = Frame(batch)
@@ -206,7 +210,7 @@ class ICRPlan:
             if step.method == "kennedy":
                 i, j = step.pair
                 for k in step.via[:2]:
-                    todo += [_key(i, k), _key(k, j)]
+                    todo += [ordered_pair(i, k), ordered_pair(k, j)]
         steps = []
         for step in self.steps:
             if step.pair not in keep:
@@ -214,7 +218,7 @@ class ICRPlan:
             if step.method == "kennedy":
                 i, j = step.pair
                 via = tuple(k for k in step.via
-                            if _key(i, k) in keep and _key(k, j) in keep)
+                            if ordered_pair(i, k) in keep and ordered_pair(k, j) in keep)
                 step = Step(step.pair, "kennedy", via)
             steps.append(step)
         cache[key] = ICRPlan(self.chain, tuple(steps), self.stalled)
@@ -298,7 +302,7 @@ class ICRPlan:
                 i, j = step.pair
                 lines = []
                 for k in step.via[:2]:
-                    p, q = h.get(_key(i, k)), h.get(_key(k, j))
+                    p, q = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
                     lines.append(None if p is None or q is None else p.cross(q))
                 if None not in lines:
                     h[step.pair] = lines[0].cross(lines[1])
@@ -363,34 +367,53 @@ def _velocity_local(chain: Chain, local: Array, axes: Array) -> tuple[Array, npt
 
 # -- public functions -----------------------------------------------------------------------
 
-def _mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int],
-                        actuators: Literal["auto", "free", "locked"]) -> Chain:
-    without = tuple(without)
-    tries = ("locked", "free") if actuators == "auto" else (actuators,)
-    chains = [kinematic_chain(mechanism, actuators=a, without=without) for a in tries]
-    for chain in chains:
-        if chain.grubler == 1:
-            return chain
-    found = ", ".join(f"{c.grubler} with actuators {c.actuators}" for c in chains)
-    what = mechanism.name + (f" without {', '.join(map(str, without))}" if without else "")
+def _mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int] | None,
+                        actuators: ActuatorChoice) -> Chain:
+    chain = kinematic_chain(mechanism, actuators=actuators, without=without)
+    if chain.grubler == 1:
+        return chain
+    what = chain.describe()
+    fixes = ["remove links (--without)"]
+    if mechanism.actuators:
+        fixes.append("lock some actuators (--lock NAMES) or free them (--free NAMES)")
+    if mechanism.platform is not None:
+        fixes.append(f"pick one of its mobility-1 sub-mechanisms (`icrgraph info "
+                     f"{mechanism.name}` lists them)")
     raise MobilityError(
-        f"{what} has mobility {found}; instantaneous centres need a mobility-1 mechanism. "
-        "Lock its actuators, remove links (--without), or pick one of its mobility-1 "
-        f"sub-mechanisms (`icrgraph info {mechanism.name}` lists them)."
-    )
+        f"{what} has mobility {chain.grubler}; instantaneous centres need a mobility-1 "
+        f"mechanism: {'; '.join(fixes)}")
 
 
 def icr_plan(
     mechanism: Mechanism | Chain,
     *,
-    without: Iterable[str | int] = (),
-    actuators: Literal["auto", "free", "locked"] = "auto",
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
 ) -> ICRPlan:
     """The closure plan of a mobility-1 mechanism, or of ``mechanism`` without some links.
 
-    With ``actuators="auto"`` the actuators are locked if that gives mobility 1 (a robot's
-    sub-mechanism), else left free (a driven linkage). Raises
-    :class:`~icrgraph.errors.MobilityError` if neither does.
+    The plan depends on the topology only: build it once, evaluate it on any configuration.
+
+    Parameters
+    ----------
+    mechanism : Mechanism or Chain
+        The mechanism (or a chain already built from it).
+    without : collection of str or int, optional
+        Links removed: a sub-mechanism.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked. The default locks them all when links are removed (the
+        sub-mechanism of a robot) and frees them otherwise (a driven linkage); a collection
+        of names locks those only (see :func:`~icrgraph.chain.locked_actuators`).
+
+    Returns
+    -------
+    ICRPlan
+        The steps that find every centre.
+
+    Raises
+    ------
+    MobilityError
+        If the chain does not have mobility 1; the message says what to change.
 
     Examples
     --------
@@ -410,10 +433,10 @@ def icr_plan(
     pinned: dict[int, list[int]] = {}
     pin: dict[tuple[int, int], int] = {}   # body pair -> the joint whose pin is its centre
     for index, pair in enumerate(chain.pairs):
-        keys = [_key(*pair.bodies)]
+        keys = [ordered_pair(*pair.bodies)]
         if pair.kind == "R":
             sharing = pinned.setdefault(pair.point, [pair.bodies[0]])
-            keys = [_key(other, pair.bodies[1]) for other in sharing]
+            keys = [ordered_pair(other, pair.bodies[1]) for other in sharing]
             sharing.append(pair.bodies[1])
         for key in keys:
             if pair.kind == "R":
@@ -429,7 +452,7 @@ def icr_plan(
         new = {u: ks for u, ks in new.items() if len(ks) >= 2}
         if new:
             for (i, j), ks in new.items():
-                cost = sorted(max(depth[_key(i, k)], depth[_key(k, j)]) for k in ks)
+                cost = sorted(max(depth[ordered_pair(i, k)], depth[ordered_pair(k, j)]) for k in ks)
                 depth[(i, j)] = 1 + cost[1]
                 steps.append(Step((i, j), "kennedy", tuple(ks)))
             unknown = [u for u in unknown if u not in new]
@@ -447,9 +470,9 @@ def icr_plan(
         if step.method == "kennedy":
             i, j = step.pair
             ks = [k for k in range(n) if k not in step.pair
-                  and order[_key(i, k)] < index and order[_key(k, j)] < index]
-            ks.sort(key=lambda k: (max(depth[_key(i, k)], depth[_key(k, j)]),
-                                   depth[_key(i, k)] + depth[_key(k, j)], k))
+                  and order[ordered_pair(i, k)] < index and order[ordered_pair(k, j)] < index]
+            ks.sort(key=lambda k: (max(depth[ordered_pair(i, k)], depth[ordered_pair(k, j)]),
+                                   depth[ordered_pair(i, k)] + depth[ordered_pair(k, j)], k))
             # Two third bodies that share one pin with i (or with j) give the same line
             # whatever the geometry (Kennedy on i, k, l): never pair them first.
             second = next((m for m in ks[1:] if not _same_line(pin, i, j, ks[0], m)), None)
@@ -480,7 +503,7 @@ class Centres:
         return tuple((names[i], names[j]) for i, j in self.chain.body_pairs)
 
     def _position(self, a: str | int, b: str | int) -> int:
-        return self.chain.position(self.chain.body_of(a), self.chain.body_of(b))
+        return self.chain.position(*self.chain.pair_of(a, b))
 
     def __getitem__(self, pair: tuple[str | int, str | int]) -> Array:
         """Homogeneous centre of two bodies (or links) by name: ``centres["1", "7"]``."""
@@ -521,8 +544,8 @@ def instant_centres(
     points: npt.ArrayLike | None = None,
     axes: npt.ArrayLike | None = None,
     *,
-    without: Iterable[str | int] = (),
-    actuators: Literal["auto", "free", "locked"] = "auto",
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
 ) -> Centres:
     """All instantaneous centres of a mobility-1 mechanism (or sub-mechanism ``without``
     some links) at its own configuration, at ``points`` ``(joints, 2)``, or at a batch
@@ -545,8 +568,8 @@ def velocity_centres(
     points: npt.ArrayLike | None = None,
     axes: npt.ArrayLike | None = None,
     *,
-    without: Iterable[str | int] = (),
-    actuators: Literal["auto", "free", "locked"] = "auto",
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
 ) -> Centres:
     """The same centres from velocity analysis alone (the null space of the constraints)."""
     chain = (mechanism if isinstance(mechanism, Chain)
@@ -562,17 +585,49 @@ def velocity_centres(
     return Centres(chain, world, methods)
 
 
+class PointAtInfinity(NamedTuple):
+    """A closed form at infinity: the homogeneous triple ``(x, y, 0)``, the centre being
+    the point at infinity in the direction ``(x, y)`` (the normal of a slide, say)."""
+
+    x: Any
+    y: Any
+    w: Any
+
+
 def closed_form(
     mechanism: Mechanism,
     a: str | int,
     b: str | int,
     *,
-    without: Iterable[str | int] = (),
-    actuators: Literal["auto", "free", "locked"] = "auto",
-) -> tuple[Any, Any]:
-    """The centre ICR(a, b) as sympy expressions ``(x, y)`` of the joint coordinates.
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
+) -> tuple[Any, Any] | PointAtInfinity:
+    """The centre ICR(a, b) as sympy expressions of the joint coordinates.
 
-    The symbols are ``x_J``, ``y_J`` for joint J (see :attr:`ICRPlan.symbols`).
+    The symbols are ``x_J``, ``y_J`` for joint J and ``u_J``, ``v_J`` for the direction of
+    a P joint's slide (see :attr:`ICRPlan.symbols`).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A mobility-1 mechanism, or one whose links ``without`` removed leave one.
+    a, b : str or int
+        The two links.
+    without, actuators
+        As for :func:`icr_plan`.
+
+    Returns
+    -------
+    tuple of sympy expressions, or PointAtInfinity
+        ``(x, y)`` of a finite centre; a :class:`PointAtInfinity` ``(x, y, 0)`` for a centre
+        that is at infinity whatever the configuration.
+
+    Raises
+    ------
+    IndeterminateCentreError
+        If closure cannot reach the centre (only velocity analysis finds it).
+    IcrGraphError
+        If ``a`` and ``b`` are one body, or the chain does not have mobility 1.
 
     Examples
     --------
@@ -580,6 +635,8 @@ def closed_form(
     >>> x, y = closed_form(icrgraph.load("fourbar"), 1, 3)
     >>> sorted(str(s) for s in x.free_symbols)[:4]
     ['x_A', 'x_B', 'x_O2', 'x_O4']
+    >>> closed_form(icrgraph.load("slider-crank"), 1, 4)
+    PointAtInfinity(x=-v_S, y=u_S, w=0)
     """
     import sympy
 
@@ -587,9 +644,9 @@ def closed_form(
     step = plan.step_for(a, b)
     h = plan.symbolic().get(step.pair)
     if h is None:
-        raise MobilityError(
+        raise IndeterminateCentreError(
             f"{plan.name(step.pair)} of {plan.chain.describe()} is found by velocity analysis "
             "(closure stalls): it has no closed form by Kennedy closure")
-    if h[2] == 0:
-        return sympy.cancel(h[0]), sympy.cancel(h[1])
+    if sympy.expand(h[2]) == 0:
+        return PointAtInfinity(sympy.cancel(h[0]), sympy.cancel(h[1]), sympy.Integer(0))
     return sympy.cancel(h[0] / h[2]), sympy.cancel(h[1] / h[2])

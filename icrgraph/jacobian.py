@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -101,12 +102,18 @@ def velocity_jacobian(
     rows = [rate(p) * (length if p.angular else 1.0) for p in actuators]
     q = np.stack(rows, axis=1)       # (N, actuators, k)
     x = np.stack(outputs, axis=1)    # (N, outputs, k)
-    with np.errstate(all="ignore"):
-        try:
-            jac = q @ np.linalg.pinv(x) if x.shape[1] != x.shape[2] else (
-                np.linalg.solve(np.swapaxes(x, 1, 2), np.swapaxes(q, 1, 2)).swapaxes(1, 2))
-        except np.linalg.LinAlgError:
-            jac = np.full((len(batch), q.shape[1], x.shape[1]), np.inf)
+    # J = Q X^+, row by row. Where X has not full column rank the outputs do not determine
+    # the motion (an inverse-kinematic singularity, or too few outputs) and J does not
+    # exist: NaN there.
+    if x.shape[1] < x.shape[2] or x.shape[2] == 0:
+        jac = np.full((len(batch), q.shape[1], x.shape[1]), np.nan)
+        return jac[0] if single else jac
+    u, sigma, vt = np.linalg.svd(x, full_matrices=False)
+    lost = sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
+        jac = q @ inverse
+    jac[lost] = np.nan
     return jac[0] if single else jac
 
 
@@ -119,38 +126,115 @@ def body_twists_batch(chain: object, basis: Array) -> Array:
 
 @dataclass(frozen=True)
 class JacobianIndices:
-    """Determinant and reciprocal condition number of :func:`velocity_jacobian`."""
+    """Indices of :func:`velocity_jacobian` at one configuration or a batch.
+
+    Attributes
+    ----------
+    determinant : ndarray
+        det J, for a square J (NaN where J is not square or does not exist: see
+        :meth:`undefined`).
+    reciprocal_condition : ndarray
+        1/cond(J) = σ_min / σ_max of the 2-norm singular values: defined for any shape.
+    volume : ndarray
+        √det(JᵀJ), the product of the singular values: |det J| for a square J, and the
+        index that vanishes with rank for a tall one (an actuation-redundant robot).
+    shape : tuple of int
+        The shape of J: (actuators, platform freedoms + redundant parameters).
+    length : float
+        The characteristic length of the angular entries.
+    reference : str
+        The platform point whose velocity is the first output.
+    """
 
     determinant: Array
     reciprocal_condition: Array
+    volume: Array
+    shape: tuple[int, int]
     length: float
     reference: str
+
+    @property
+    def square(self) -> bool:
+        """Whether J is square (so that det J exists)."""
+        return self.shape[0] == self.shape[1]
+
+    def undefined(self, name: str, index: int = 0) -> str:
+        """Why index ``name`` has no finite value at configuration ``index`` ('' if it
+        has one)."""
+        value = np.atleast_1d(getattr(self, name))[index]
+        if np.isfinite(value):
+            return ""
+        if name == "determinant" and not self.square:
+            return (f"J is {self.shape[0]}×{self.shape[1]}, not square (more actuators than "
+                    "outputs: actuation redundancy); use volume = √det(JᵀJ) or 1/cond(J)")
+        return ("the outputs do not determine the motion here (an inverse-kinematic "
+                "singularity, or redundant parameters that do not parametrise the "
+                "self-motion): J does not exist")
+
+    def to_dict(self, undefined: dict[str, str] | None = None,
+                prefix: str = "jacobian") -> dict[str, Any]:
+        """Plain data for one configuration; reasons for missing values go to
+        ``undefined``."""
+        from .report import number
+
+        undefined = {} if undefined is None else undefined
+        out: dict[str, Any] = {}
+        for name in ("determinant", "reciprocal_condition", "volume"):
+            out[name] = number(np.atleast_1d(getattr(self, name))[0], f"{prefix}.{name}",
+                               self.undefined(name), undefined)
+        out.update(shape=list(self.shape), length=self.length, reference_point=self.reference)
+        return out
 
 
 def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
                      axes: npt.ArrayLike | None = None, *,
-                     redundant: Sequence[Parameter] = (), length: float = 1.0) -> JacobianIndices:
-    """det J and 1/cond(J) = σ_min/σ_max (2-norm), for one configuration or a batch.
+                     redundant: Sequence[Parameter] | None = None,
+                     length: float = 1.0) -> JacobianIndices:
+    """det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ), for one configuration or a
+    batch.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot.
+    points, axes : array_like, optional
+        Joint positions and slide directions ``(joints, 2)`` or ``(N, joints, 2)`` (default:
+        the mechanism's own).
+    redundant : sequence of Parameter, optional
+        The redundant parameters taken as outputs (default: the robot's, from its position
+        model).
+    length : float
+        The characteristic length of the angular entries.
+
+    Returns
+    -------
+    JacobianIndices
+        The indices; a value that does not exist is NaN, and
+        :meth:`JacobianIndices.undefined` says why.
 
     Examples
     --------
     >>> import icrgraph
-    >>> from icrgraph.kinematics import PositionModel
-    >>> robot = icrgraph.load("baron2018-rpr")
-    >>> indices = jacobian_indices(robot, redundant=PositionModel(robot).redundant)
-    >>> bool(indices.reciprocal_condition > 0)
-    True
+    >>> indices = jacobian_indices(icrgraph.load("baron2018-rpr"))
+    >>> indices.shape, bool(indices.reciprocal_condition > 0)
+    ((4, 4), True)
     """
+    if redundant is None:
+        from .kinematics import PositionModel
+
+        redundant = PositionModel(mechanism).redundant
     jac = velocity_jacobian(mechanism, points, axes, redundant=redundant, length=length)
     batch = jac[None] if jac.ndim == 2 else jac
-    with np.errstate(all="ignore"):
-        finite = np.isfinite(batch).all(axis=(-2, -1))
-        safe = np.where(finite[:, None, None], batch, 0.0)
-        values = np.linalg.svd(safe, compute_uv=False)
-        rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), 0.0)
-        square = batch.shape[-1] == batch.shape[-2]
-        det = np.where(finite, np.linalg.det(safe), np.inf) if square else np.full(
-            len(batch), np.nan)
+    finite = np.isfinite(batch).all(axis=(-2, -1))
+    safe = np.where(finite[:, None, None], batch, 0.0)
+    values = np.linalg.svd(safe, compute_uv=False)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
+        volume = np.where(finite, np.prod(values, axis=-1), np.nan)
+    rows, cols = batch.shape[-2:]
+    det = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
+           else np.full(len(batch), np.nan))
     if jac.ndim == 2:
-        det, rcn = det[0], rcn[0]
-    return JacobianIndices(det, rcn, length, "centroid of the platform's pins")
+        det, rcn, volume = det[0], rcn[0], volume[0]
+    return JacobianIndices(det, rcn, volume, (rows, cols), length,
+                           "centroid of the platform's pins")

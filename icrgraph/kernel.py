@@ -4,10 +4,10 @@ The plans of a robot's distinct platform centres (each cut to the steps it needs
 once into one list of multiplications and subtractions on coordinate arrays: constants of
 primary centres (``w = 1`` for a pin, ``w = 0`` for a slide) are folded away, and a line or
 meet shared by several centres is computed once. Running the list on chunks of a few
-thousand configurations keeps every array in cache, and the measures are finished in the
-same pass. Each Kennedy step also yields a degeneracy test; configurations that fail one, or
-whose centres are (nearly) at infinity, are flagged for the general path, which has the
-alternatives and the exact treatment of infinity.
+thousand configurations keeps every array in cache. The centres come out homogeneous, so a
+centre at infinity needs no special case; each Kennedy step also yields a degeneracy test,
+and the configurations that fail one are flagged for the general path, which has the
+alternatives.
 """
 
 from __future__ import annotations
@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .icr import DEGENERATE, ICRPlan, _key
+from .geometry import Frame
+from .icr import DEGENERATE, ICRPlan, ordered_pair
 
-__all__ = ["MeasureKernel"]
+__all__ = ["CentreKernel"]
 
 Array = npt.NDArray[np.float64]
 
@@ -94,21 +95,38 @@ def _primary(point: tuple) -> bool:
     return isinstance(point[2], _Const) and point[2].value == 1.0
 
 
-class MeasureKernel:
+class CentreKernel:
     """The platform centres of a robot's distinct sub-mechanism groups, compiled.
 
-    ``kernel(points, axes)`` returns the centres ``(N, groups, 3)`` (finite ones as
-    ``(x, y, 1)``), the smallest and largest distances, the simplex content, and a mask of
-    the configurations the general path must redo. Coordinates are shifted and scaled by the
-    mechanism's own configuration (its joints' centroid and size) before the arithmetic, so
-    the degeneracy tests are relative to its size.
+    Parameters
+    ----------
+    plans : sequence of ICRPlan
+        One plan per distinct centre.
+    a, b : str or int
+        The two links whose centre is wanted (the ground and the platform).
+    frame : Frame
+        The robot's own frame (one configuration): coordinates are shifted and scaled into it
+        before the arithmetic, so that the degeneracy tests are relative to the robot's size
+        and the centres come out in the frame every measure is taken in.
+
+    Raises
+    ------
+    ValueError
+        If a plan needs velocity analysis for a step (it then has no compiled form).
+
+    Notes
+    -----
+    ``kernel(points, axes)`` returns the centres ``(N, G, 3)`` as unit homogeneous vectors in
+    the frame, and a mask of the configurations the general path must redo (a degenerate
+    Kennedy step, a centre that vanished or overflowed). Its inputs are never written.
     """
 
-    def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int) -> None:
+    def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int,
+                 frame: Frame) -> None:
         m = plans[0].chain.mechanism
         self.joints = len(m.joints)
-        self.centre = m.points.mean(axis=0)
-        self.scale = float(np.sqrt(((m.points - self.centre) ** 2).sum(-1).mean())) or 1.0
+        self.centre = np.array(frame.centre[0])
+        self.scale = float(frame.scale[0])
         self.slides = any(j.type == "P" for j in m.joints)
         t = _Tracer()
         inputs = [t.new() for _ in range(4 * self.joints)]   # x, y, ux, uy of every joint
@@ -118,7 +136,7 @@ class MeasureKernel:
         results, checks = [], []
         for plan in plans:
             chain = plan.chain
-            key = _key(chain.body_of(a), chain.body_of(b))
+            key = chain.pair_of(a, b)
             value: dict[tuple[int, int], tuple] = {}
             for step in plan.needed_for([key]).steps:
                 if step.method == "joint":
@@ -135,7 +153,8 @@ class MeasureKernel:
                 if step.method != "kennedy":
                     raise ValueError("a plan with velocity steps has no compiled form")
                 i, j = step.pair
-                ends = [(value[_key(i, k)], value[_key(k, j)]) for k in step.via[:2]]
+                ends = [(value[ordered_pair(i, k)], value[ordered_pair(k, j)])
+                        for k in step.via[:2]]
                 lines = [t.cross(p, q) for p, q in ends]
                 meet = t.cross(*lines)
                 norms = [t.norm2(line) for line in lines]
@@ -153,6 +172,11 @@ class MeasureKernel:
         self.registers = t.count
         self.results = tuple(results)
         self.checks = tuple(dict.fromkeys(checks))
+
+    @property
+    def groups(self) -> int:
+        """The number of centres computed."""
+        return len(self.results)
 
     def _run(self, registers: list[object], size: int) -> tuple[list[tuple[Array, ...]], Array]:
         for op, dst, a, b in self.ops:
@@ -179,68 +203,36 @@ class MeasureKernel:
                 bad |= ~(get(num) > limit * get(den))
         return [tuple(get(c) for c in r) for r in self.results], bad
 
-    def __call__(self, points: Array, axes: Array | None = None, chunk: int = 4096) -> tuple[
-            Array, Array, Array, Array, npt.NDArray[np.bool_]]:
+    def __call__(self, points: Array, axes: Array | None = None,
+                 chunk: int = 4096) -> tuple[Array, npt.NDArray[np.bool_]]:
+        """Centres ``(N, G, 3)`` (unit homogeneous, in the frame) and the redo mask ``(N,)``
+        of the configurations ``points`` ``(N, joints, 2)`` with slide directions ``axes``."""
         points = np.asarray(points, dtype=np.float64)
         n, groups = len(points), len(self.results)
         centres = np.empty((n, groups, 3))
-        smallest, largest, content = np.empty(n), np.empty(n), np.empty(n)
         redo = np.zeros(n, dtype=bool)
-        sx, cx, cy = self.scale, self.centre[0], self.centre[1]
-        shift = np.tile([cx, cy], self.joints)[:, None]
+        shift = np.tile(self.centre, self.joints)[:, None]
         for start in range(0, n, chunk):
             stop = min(n, start + chunk)
             size = stop - start
             # The chunk to coordinates-first layout (small enough to stay in cache), shifted
-            # and scaled: each coordinate is then one contiguous row.
-            rows = np.ascontiguousarray(points[start:stop].reshape(size, 2 * self.joints).T)
-            rows -= shift
-            rows /= sx
+            # and scaled, in a new array: each coordinate is then one contiguous row.
+            rows = (points[start:stop].reshape(size, 2 * self.joints).T - shift) / self.scale
             registers: list[object] = [None] * self.registers
             registers[: self.joints] = rows[0::2]
             registers[self.joints: 2 * self.joints] = rows[1::2]
             if self.slides and axes is not None:
-                turned = np.asarray(axes[start:stop], dtype=float).reshape(
-                    size, 2 * self.joints).T.copy()
+                turned = np.array(axes[start:stop], dtype=float).reshape(
+                    size, 2 * self.joints).T
                 registers[2 * self.joints: 3 * self.joints] = turned[0::2]
                 registers[3 * self.joints: 4 * self.joints] = turned[1::2]
             outputs, bad = self._run(registers, size)
-            block = np.empty((size, groups, 3))
-            block[:, :, 2] = 1.0
-            xy = []
-            with np.errstate(invalid="ignore", divide="ignore"):
-                for g, (X, Y, W) in enumerate(outputs):
-                    bad |= ~(np.abs(W) > 1e-9 * (np.abs(X) + np.abs(Y)))   # near infinity
-                    inverse = 1.0 / W
-                    px, py = X * inverse, Y * inverse
-                    xy.append((px, py))
-                    block[:, g, 0] = px
-                    block[:, g, 1] = py
-                block[:, :, :2] *= sx
-                block[:, :, 0] += cx
-                block[:, :, 1] += cy
-                centres[start:stop] = block
-                low = np.full(size, np.inf)
-                high = np.zeros(size)
-                for i in range(groups):
-                    for k in range(i + 1, groups):
-                        dx, dy = xy[i][0] - xy[k][0], xy[i][1] - xy[k][1]
-                        d = dx * dx + dy * dy
-                        np.minimum(low, d, out=low)
-                        np.maximum(high, d, out=high)
-                smallest[start:stop] = np.sqrt(low)
-                largest[start:stop] = np.sqrt(high)
-                if groups == 2:
-                    content[start:stop] = smallest[start:stop]
-                elif groups == 3:
-                    (ax_, ay_), (bx_, by_), (qx, qy) = xy
-                    area = np.abs((bx_ - ax_) * (qy - ay_) - (by_ - ay_) * (qx - ax_))
-                    content[start:stop] = (0.5 * sx * sx) * area
-                else:
-                    bad[:] = True   # the hull of more centres: the general path
+            block = centres[start:stop]
+            for g, output in enumerate(outputs):
+                block[:, g] = np.stack(output, axis=-1)
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                norm = np.sqrt(np.einsum("ngi,ngi->ng", block, block))
+                block /= norm[..., None]
+            bad |= ~(np.isfinite(norm) & (norm > 0)).all(axis=-1)
             redo[start:stop] = bad
-        smallest *= sx
-        largest *= sx
-        if groups == 2:
-            content *= sx
-        return centres, smallest, largest, content, redo
+        return centres, redo

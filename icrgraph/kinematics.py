@@ -22,21 +22,16 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError
+from .errors import IcrGraphError, NoPlatformError, UnreachableError
 from .model import Joint, Mechanism
 
 __all__ = [
     "Parameter",
     "PositionModel",
     "State",
-    "UnreachableError",
 ]
 
 Array = npt.NDArray[np.float64]
-
-
-class UnreachableError(IcrGraphError, ValueError):
-    """A pose or parameter value that the mechanism cannot reach; the message says why."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +63,25 @@ class State:
     z: Array
     platform: Array
 
+    @property
+    def batched(self) -> bool:
+        """Whether this holds a batch ``(N, ...)`` rather than one configuration."""
+        return self.z.ndim == 2
+
+    def __len__(self) -> int:
+        return len(self.z) if self.batched else 1
+
+    def __getitem__(self, index: Any) -> State:
+        """One configuration (an integer) or a sub-batch (a slice, mask or index array)."""
+        if not self.batched:
+            raise TypeError("a single State cannot be indexed")
+        return State(self.z[index], self.platform[index])
+
+    @classmethod
+    def stack(cls, states: Sequence[State]) -> State:
+        """One batch from single states."""
+        return cls(np.stack([s.z for s in states]), np.stack([s.platform for s in states]))
+
 
 def _rotate(theta: float, p: Array) -> Array:
     c, s = math.cos(theta), math.sin(theta)
@@ -95,7 +109,7 @@ class PositionModel:
 
     def __init__(self, mechanism: Mechanism) -> None:
         if mechanism.platform is None:
-            raise IcrGraphError(f"{mechanism.name} names no platform: position kinematics "
+            raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
                                 "with the platform pose given need one (add platform: LINK)")
         self.mechanism = mechanism
         m = mechanism
@@ -133,7 +147,8 @@ class PositionModel:
 
     # -- bodies and points (batched: a state holds one configuration or a batch) ---------
     @staticmethod
-    def _batch(state: State) -> tuple[Array, Array]:
+    def as_batch(state: State) -> tuple[Array, Array]:
+        """The unknowns ``(N, n)`` and platform poses ``(N, 3)`` of a state, as a batch."""
         z = state.z if state.z.ndim == 2 else state.z[None]
         platform = state.platform if state.platform.ndim == 2 else state.platform[None]
         if platform.shape[0] != z.shape[0]:
@@ -174,14 +189,14 @@ class PositionModel:
 
     def points(self, state: State) -> Array:
         """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         out = np.stack([self._joint_point(z, platform, j)[0] for j in range(len(self.owner))],
                        axis=1)
         return out if state.z.ndim == 2 else out[0]
 
     def axes(self, state: State) -> Array:
         """Slide directions ``(joints, 2)`` (zero rows for R joints), batched like points."""
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         out = np.zeros((len(z), *self.reference.shape))
         for j, joint in enumerate(self.mechanism.joints):
             if joint.type == "P":
@@ -291,12 +306,12 @@ class PositionModel:
     def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
         """A joint variable's value and its Jacobian with respect to ``z`` (batched like
         the state)."""
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         value, jac = self._value(z, platform, parameter)
         return (value, jac) if state.z.ndim == 2 else (float(value[0]), jac[0])
 
     def values(self, state: State, parameters: Sequence[Parameter]) -> Array:
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         out = np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
             parameters) else np.zeros((len(z), 0))
         return out if state.z.ndim == 2 else out[0]
@@ -347,7 +362,7 @@ class PositionModel:
 
     def constraints(self, state: State) -> tuple[Array, Array]:
         """Residuals of the joint equations and their Jacobian with respect to ``z``."""
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         residual, jac = self._constraints(z, platform)
         return (residual, jac) if state.z.ndim == 2 else (residual[0], jac[0])
 
@@ -370,7 +385,7 @@ class PositionModel:
             shape = (*self.reference.shape, 0)
             return np.zeros(shape), np.zeros(shape)
         per_unit = basis @ np.linalg.inv(rows @ basis)          # (n, r)
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         jac = np.stack([self._joint_point(z, platform, j)[1][0]
                         for j in range(len(self.owner))])       # (joints, 2, n)
         axes = self.axes(state)
@@ -466,7 +481,7 @@ class PositionModel:
 
     def _newton(self, state: State, parameters: Sequence[Parameter], targets: Array,
                 iterations: int = 15) -> State | None:
-        z, platform = self._batch(state)
+        z, platform = self.as_batch(state)
         z, ok = self._newton_batch(z, platform, parameters, np.atleast_2d(targets), iterations)
         return State(z[0], platform[0]) if ok[0] else None
 
@@ -481,7 +496,7 @@ class PositionModel:
         start = self.initial if start is None else start
         targets = (np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
                    if parameters else np.zeros((1, 0)))
-        z0, p0 = self._batch(start)
+        z0, p0 = self.as_batch(start)
         count = max(len(targets), len(z0),
                     0 if poses is None else len(np.asarray(poses).reshape(-1, 3)))
         targets = np.broadcast_to(targets, (count, len(parameters)))
@@ -524,7 +539,7 @@ class PositionModel:
 
     def platform_pose(self, state: State) -> Array:
         """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch)."""
-        _, platform = self._batch(state)
+        _, platform = self.as_batch(state)
         theta = platform[:, 2]
         c, s = np.cos(theta), np.sin(theta)
         p = self.platform_reference
@@ -607,7 +622,7 @@ class PositionModel:
 
     def in_range(self, state: State) -> Array:
         """Whether every actuator is inside its range, per element of a batch (or one)."""
-        ok = np.ones(len(self._batch(state)[0]), dtype=bool)
+        ok = np.ones(len(self.as_batch(state)[0]), dtype=bool)
         for _, _, _, inside in self._checked(state):
             ok &= inside
         return ok if state.z.ndim == 2 else bool(ok[0])

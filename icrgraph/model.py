@@ -16,6 +16,8 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from .errors import UnknownNameError
+
 __all__ = ["Joint", "Link", "Mechanism"]
 
 
@@ -130,18 +132,32 @@ class Mechanism:
         return self.joints[self.joint_index(name)]
 
     def link_index(self, name: str | int) -> int:
+        """Position of link ``name`` in :attr:`links`.
+
+        Raises
+        ------
+        UnknownNameError
+            If there is no such link; the message lists the links.
+        """
         try:
             return self._link_index[str(name)]
         except KeyError:
-            raise KeyError(f"{self.name} has no link {name!r}; links: {self.link_names}") from None
+            raise UnknownNameError(f"{self.name} has no link {str(name)!r}; links: "
+                                   f"{', '.join(self.link_names)}") from None
 
     def joint_index(self, name: str | int) -> int:
+        """Position of joint ``name`` in :attr:`joints`.
+
+        Raises
+        ------
+        UnknownNameError
+            If there is no such joint; the message lists the joints.
+        """
         try:
             return self._joint_index[str(name)]
         except KeyError:
-            raise KeyError(
-                f"{self.name} has no joint {name!r}; joints: {self.joint_names}"
-            ) from None
+            raise UnknownNameError(f"{self.name} has no joint {str(name)!r}; joints: "
+                                   f"{', '.join(self.joint_names)}") from None
 
     def joints_of(self, link: str | int) -> tuple[Joint, ...]:
         """The joints that touch ``link``, in file order."""

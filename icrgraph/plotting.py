@@ -1,8 +1,9 @@
 """Pictures: the mechanism with its centres, circle diagrams, before/after, singularity maps.
 
 Every ``plot_*`` function draws on ``ax`` (a new figure if none) and returns the Axes, so
-figures compose. matplotlib is imported only here, and the Agg backend is used when no
-display is available.
+figures compose. Plotting draws; it does not compute: maps and curves come from
+:mod:`icrgraph.maps`, analyses from :mod:`icrgraph.avoidance`. matplotlib is imported only
+here, and the Agg backend is used when no display is available.
 """
 
 from __future__ import annotations
@@ -11,36 +12,35 @@ import contextlib
 import math
 import os
 import sys
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from .geometry import canonical, convex_hull
 from .icr import ICRPlan, icr_plan
+from .measures import measure
 from .model import Mechanism
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
     from .avoidance import Analysis, Reconfiguration
+    from .maps import SelfMotionCurve, SingularityMap
 
 __all__ = [
-    "SingularityMap",
     "plot_before_after",
     "plot_circle_diagram",
     "plot_mechanism",
     "plot_self_motion",
     "plot_singularity_map",
     "save",
-    "self_motion_curve",
-    "singularity_map",
     "svg",
 ]
 
 Array = npt.NDArray[np.float64]
+FIGURE_SUFFIXES = (".png", ".svg", ".pdf")
 LINK_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
                 "#7f7f7f", "#bcbd22", "#17becf"]
 
@@ -73,6 +73,7 @@ def plot_mechanism(
     analysis: Analysis | None = None,
     labels: bool = True,
     title: str | None = None,
+    actuators: Any = "auto",
 ) -> Axes:
     """Draw the mechanism: bars, plates for links of three or more pins, actuated lengths as
     cylinder and rod, pins as circles, slides as blocks on their guides, the ground hatched.
@@ -128,7 +129,7 @@ def plot_mechanism(
                         fontsize=8, color="0.25")
     infinite: list[tuple[Array, str]] = []
     if centres:
-        plan = icr_plan(m, without=tuple(removed))
+        plan = icr_plan(m, without=tuple(removed), actuators=actuators)
         infinite += _draw_centres(ax, plan, kennedy_lines)
     if platform_centres:
         infinite += _draw_platform_centres(ax, m, analysis)
@@ -239,10 +240,10 @@ def _draw_platform_centres(ax: Axes, m: Mechanism,
         from .avoidance import analyze
 
         analysis = analyze(m)
-    centres = canonical(analysis.measures.centres)
+    centres = canonical(analysis.centres)
     infinite = []
     for g, h in enumerate(centres):
-        label = analysis.model.group_label(g)
+        label = analysis.robot.singularity.group_label(g)
         role = " (fixed)" if g == analysis.fixed_group else (
             " (moving)" if g == analysis.moving_group else "")
         if h[2] == 0:
@@ -337,25 +338,35 @@ def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
 
 
 def _summary(analysis: Analysis) -> str:
-    m = analysis.measures
+    from .report import text
+
+    length = analysis.robot.mechanism.size
+    distance = analysis.value("distance")
+    lines = [f"smallest distance {text(distance, digits=4)} "
+             f"({text(distance / length, digits=3)} of {text(length, digits=4)})"]
     d = analysis.d
-    lines = [f"smallest distance {float(m.distance):.4g} ({float(m.relative):.3g} of "
-             f"{m.length:.4g})"]
-    if np.isfinite(d).all():
-        lines.append(f"|d| = {float(np.hypot(*d)):.4g}, d = ({d[0]:.3g}, {d[1]:.3g})")
-    lines.append(f"1/cond(J) = {float(analysis.jacobian.reciprocal_condition):.4g}, "
-                 f"det J = {float(analysis.jacobian.determinant):.4g}")
+    if d is not None:
+        lines.append(f"|d| = {text(np.hypot(*d), digits=4)}, d = ({text(d[0], digits=3)}, "
+                     f"{text(d[1], digits=3)})")
+    jac = analysis.jacobian
+    line = f"1/cond(J) = {text(jac.reciprocal_condition, digits=4)}"
+    if jac.square:
+        line += f", det J = {float(jac.determinant):.4g}"
+    lines.append(line)
     return "\n".join(lines)
 
 
-def plot_before_after(result: Reconfiguration, axes: Any = None) -> Any:
+def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
     """The original and reconfigured robot side by side (the paper's Fig. 3), with the
-    sub-mechanisms' platform centres, d and the measures on each panel."""
+    sub-mechanisms' platform centres, d and the measures on each panel.
+
+    ``ax`` is a pair of Axes (default: a new figure of two); the pair is returned."""
+    axes = ax
     if axes is None:
         _, axes = _pyplot().subplots(1, 2, figsize=(12, 5.2))
     for ax, analysis, name in ((axes[0], result.before, "original"),
                                (axes[1], result.after, f"after {result.method}")):
-        plot_mechanism(analysis.mechanism if name == "original" else result.mechanism, ax,
+        plot_mechanism(analysis.mechanism, ax,
                        platform_centres=True, analysis=analysis,
                        title=f"{result.before.mechanism.name}: {name}")
         ax.text(0.02, 0.02, _summary(analysis), transform=ax.transAxes, fontsize=8,
@@ -370,134 +381,11 @@ def plot_before_after(result: Reconfiguration, axes: Any = None) -> Any:
 
 # -- singularity maps ---------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class SingularityMap:
-    """Distance to singularity over a grid of platform positions, at one orientation or the
-    worst over several.
-
-    ``values`` ``(ny, nx)`` is NaN where the platform cannot be placed (or the actuators
-    leave their ranges) at some orientation. ``mode`` is ``"fixed"`` (redundant parameters
-    as they are) or ``"maximize"`` (best of ``samples`` values of them at every point).
-    """
-
-    xs: Array
-    ys: Array
-    values: Array
-    measure: str
-    mode: str
-    orientations: tuple[float, ...]
-    mechanism: Mechanism
-    length: float
-
-    @property
-    def orientation(self) -> float:
-        return self.orientations[0]
-
-
-def _progress(done: int, total: int, label: str) -> None:
-    if sys.stderr.isatty():
-        bar = "#" * int(30 * done / total)
-        sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-
-def singularity_map(
-    mechanism: Mechanism,
-    *,
-    grid: int = 100,
-    orientation: float | Sequence[float] | None = None,
-    bounds: tuple[float, float, float, float] | None = None,
-    mode: Literal["fixed", "maximize"] = "fixed",
-    measure: Literal["distance", "projective", "content", "spread"] = "distance",
-    samples: int = 24,
-    chunk: int = 20000,
-) -> SingularityMap:
-    """The map of ``measure`` over platform positions (its pins' centroid) at the platform
-    orientation ``orientation`` (radians; default as in the file), computed in batches.
-    Given several orientations, the value at a point is the smallest over them (the distance
-    to singularity the robot keeps whatever the orientation in that range), and a point is
-    reachable only if it is at every one.
-
-    Each grid point is reached from the file's configuration along a straight path of the
-    platform (the assembly branch continuous with it). With ``mode="maximize"`` the
-    redundant parameters take ``samples`` values (evenly over a turn for one angle, at random
-    over their box for several) and the best is kept at each point.
-    """
-    from .avoidance import _models
-
-    positions, model = _models(mechanism)   # the models analyze and avoid use, cached
-    pose0 = positions.platform_pose(positions.initial)
-    angles = (float(pose0[2]),) if orientation is None else tuple(
-        float(a) for a in np.atleast_1d(np.asarray(orientation, dtype=np.float64)))
-    if bounds is None:   # the joints' box, with room around it for the platform to go
-        lo, hi = mechanism.points.min(axis=0), mechanism.points.max(axis=0)
-        pad = 0.3 * mechanism.size
-        bounds = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
-    xs = np.linspace(bounds[0], bounds[1], grid)
-    ys = np.linspace(bounds[2], bounds[3], grid)
-    gx, gy = np.meshgrid(xs, ys)
-    current = positions.values(positions.initial, positions.redundant)
-    if mode == "fixed" or not positions.redundant:
-        choices = current[None]
-    elif len(positions.redundant) == 1 and positions.redundant[0].angular:
-        steps = np.arange(1, samples // 2 + 1) * (2 * np.pi / samples)
-        # Alternating +, -, +, -, ... so that sample i continues from sample i - 2.
-        offsets = np.ravel(np.column_stack([steps, -steps]))[: samples - 1]
-        choices = (current[0] + np.concatenate([[0.0], offsets]))[:, None]
-    else:
-        rng = np.random.default_rng(0)
-        half = np.array([np.pi if p.angular else 0.3 * mechanism.size
-                         for p in positions.redundant])
-        choices = current + rng.uniform(-1, 1, (samples, len(current))) * half
-        choices[0] = current
-    incremental = len(positions.redundant) == 1 and positions.redundant[0].angular
-    blocks = range(0, gx.size, chunk)
-    total, done = len(angles) * len(blocks) * len(choices), 0
-
-    def best_at(phi: float) -> Array:
-        nonlocal done
-        poses = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, phi)])
-        best = np.full(len(poses), -np.inf)
-        for start in blocks:
-            block = poses[start:start + chunk]
-            # The platform moves with the redundancy as in the file, then the redundancy
-            # moves with the platform where it is: a path that keeps to the file's branch.
-            placed, placed_ok = positions.solve_batch(current[None], poses=block)
-            previous: dict[int, tuple[Any, Array]] = {}
-            for index, choice in enumerate(choices):
-                state, ok = placed, placed_ok.copy()
-                if mode != "fixed" and positions.redundant:
-                    # One angle: walk outwards from the file's value, each sample from the
-                    # last one on its side, so every step of the continuation is short.
-                    side = index - 2 if incremental and index >= 2 else None
-                    begin, begin_ok = previous.get(side, (placed, placed_ok))
-                    state, moved = positions.solve_batch(choice[None], start=begin)
-                    ok = begin_ok & moved
-                    previous[index] = (state, ok)
-                ok &= positions.in_range(state)
-                if ok.any():
-                    rows = np.flatnonzero(ok)
-                    found = getattr(model.measures(positions.points(state)[rows],
-                                                   positions.axes(state)[rows]), measure)
-                    found = np.where(np.isfinite(found), found, -np.inf)
-                    best[start + rows] = np.maximum(best[start + rows], found)
-                done += 1
-                _progress(done, total, f"map of {mechanism.name}")
-        return np.where(np.isfinite(best), best, np.nan)
-
-    # The worst over the orientations; NaN (unreachable at one of them) wins.
-    worst = np.minimum.reduce([best_at(phi) for phi in angles])
-    values = np.where(np.isfinite(worst), worst, np.nan).reshape(gy.shape)
-    return SingularityMap(xs, ys, values, measure, mode if positions.redundant else "fixed",
-                          angles, mechanism, mechanism.size)
-
-
 def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
                          draw_mechanism: bool = True) -> Axes:
-    """The map as colours with a colour bar in length units, unreachable points left blank,
-    and the near-singular curves as a contour."""
+    """Draw a map of :func:`~icrgraph.maps.singularity_map`: colours with a colour bar in
+    the measure's unit, unreachable points left blank, and the near-singular curves as a
+    contour."""
     ax = _axes(ax)
     plt = _pyplot()
     masked = np.ma.masked_invalid(result.values)
@@ -505,12 +393,10 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     top = float(np.percentile(finite, 98)) if finite.size else 1.0
     mesh = ax.pcolormesh(result.xs, result.ys, masked, shading="auto", cmap="viridis",
                          vmin=0.0, vmax=top)
-    label = {"distance": "smallest distance between centres",
-             "projective": "projective distance (sine)", "content": "simplex content",
-             "spread": "largest distance between centres"}[result.measure]
-    unit = f" ({result.mechanism.units})" if result.mechanism.units else " (length)"
+    entry = measure(result.measure)
+    label = entry.meaning
     bar = plt.colorbar(mesh, ax=ax)
-    bar.set_label(label + (unit if result.measure in ("distance", "spread") else ""))
+    bar.set_label(entry.label(result.robot.groups, result.mechanism.units))
     if finite.size:
         level = 0.02 * top
         with contextlib.suppress(ValueError):   # no contour at this level
@@ -529,81 +415,56 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     return ax
 
 
-def self_motion_curve(mechanism: Mechanism, *, measure: str = "distance",
-                      jacobian_length: float = 1.0) -> dict[str, Array]:
-    """A measure and 1/cond(J) along the self-motion of a redundancy-1 robot (the first
-    redundant parameter for more): ``{"values", "measure", "rcn", "in_range"}``."""
-    from .avoidance import sweep_self_motion
-    from .errors import IcrGraphError
-    from .jacobian import jacobian_indices
-    from .kinematics import PositionModel, State
-    from .singularity import SingularityModel
-
-    positions = PositionModel(mechanism)
-    if not positions.redundant:
-        raise IcrGraphError(f"{mechanism.name} has no kinematic redundancy: it has no "
-                            "self-motion to plot (`icrgraph map` still works)")
-    sweep = sweep_self_motion(positions, positions.initial)
-    model = SingularityModel.build(mechanism)
-    batch = State(np.stack([s.z for s in sweep.states]),
-                  np.stack([s.platform for s in sweep.states]))
-    points, axes = positions.points(batch), positions.axes(batch)
-    values = getattr(model.measures(points, axes), measure)
-    rcn = jacobian_indices(mechanism, points, axes, redundant=positions.redundant,
-                           length=jacobian_length).reciprocal_condition
-    return {"values": sweep.values, "measure": values, "rcn": rcn, "in_range": sweep.in_range,
-            "start": np.array(sweep.start), "parameter": positions.redundant[0]}
-
-
-def plot_self_motion(mechanism: Mechanism, ax: Axes | None = None, *,
-                     measure: str = "distance", jacobian_length: float = 1.0) -> Axes:
-    """The distance to singularity along the self-motion, with 1/cond(J) on a second axis:
-    the two indices side by side."""
+def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
+    """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`: the measure along the
+    self-motion, with 1/cond(J) on a second axis, the two indices side by side."""
     ax = _axes(ax)
-    curve = self_motion_curve(mechanism, measure=measure, jacobian_length=jacobian_length)
-    parameter = curve["parameter"]
-    xs = np.degrees(curve["values"]) if parameter.angular else curve["values"]
-    ys = np.where(np.isfinite(curve["measure"]), curve["measure"], np.nan)
-    ax.plot(xs, ys, color="#1f77b4", lw=1.6, label=measure, gid="measure")
-    outside = ~curve["in_range"]
+    parameter = curve.parameter
+    xs = np.degrees(curve.values) if parameter.angular else curve.values
+    ys = np.where(np.isfinite(curve.measured), curve.measured, np.nan)
+    entry = measure(curve.measure)
+    ax.plot(xs, ys, color="#1f77b4", lw=1.6, label=curve.measure, gid="measure")
+    outside = ~curve.in_range
     if outside.any():
         ax.plot(xs[outside], ys[outside], ".", color="0.6", ms=3, label="actuators out of range")
-    start = int(curve["start"])
-    ax.axvline(xs[start], color="0.3", lw=0.8, ls="--")
+    ax.axvline(xs[curve.start], color="0.3", lw=0.8, ls="--")
     finite = ys[np.isfinite(ys)]
     if finite.size:
         ax.set_ylim(0, float(np.percentile(finite, 97)) * 1.1)
     ax.set_xlabel(f"{parameter.name} ({'deg' if parameter.angular else 'length'})")
-    ax.set_ylabel(f"{measure} (length)", color="#1f77b4")
+    ax.set_ylabel(entry.label(curve.robot.groups, curve.robot.mechanism.units),
+                  color="#1f77b4")
     twin = ax.twinx()
-    twin.plot(xs, curve["rcn"], color="#d62728", lw=1.2, gid="rcn")
+    twin.plot(xs, curve.rcn, color="#d62728", lw=1.2, gid="rcn")
     twin.set_ylabel("1/cond(J)", color="#d62728")
     twin.set_ylim(0, None)
-    ax.set_title(f"{mechanism.name}: along the self-motion (dashed: the file's configuration)",
-                 fontsize=9)
+    ax.set_title(f"{curve.robot.mechanism.name}: along the self-motion (dashed: the file's "
+                 "configuration)", fontsize=9)
     return ax
 
 
-def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False) -> None:
+def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False,
+         dpi: int = 130) -> None:
     """Save the figure holding ``ax_or_axes`` (PNG, SVG or PDF by the file's suffix).
 
-    An existing file is kept unless ``overwrite``; the image is written beside it first and
-    moved into place, so no half-written file is left.
-    """
-    from pathlib import Path
+    The path is checked first (:func:`~icrgraph.outputs.check_outputs`): an existing file is
+    kept unless ``overwrite``. The image is written to a temporary file beside it and moved
+    into place, so no half-written file is left.
 
-    target = Path(path)
-    if target.suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise ValueError(f"{target}: choose a .png, .svg or .pdf file")
-    if target.exists() and not overwrite:
-        raise FileExistsError(f"{target} exists; choose another name or pass --overwrite")
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there.
+    """
+    from .outputs import check_outputs, write_with
+
+    check_outputs([path], overwrite=overwrite, suffixes=[FIGURE_SUFFIXES])
     first = np.ravel(ax_or_axes)[0] if isinstance(ax_or_axes, (list, tuple, np.ndarray)) else (
         ax_or_axes)
     figure = first.figure
     figure.tight_layout()
-    temporary = target.with_name(f".{target.stem}.tmp{os.getpid()}{target.suffix}")
-    figure.savefig(temporary, dpi=130)
-    os.replace(temporary, target)
+    fmt = os.path.splitext(str(path))[1].lower().lstrip(".")
+    write_with(path, lambda temporary: figure.savefig(temporary, dpi=dpi, format=fmt))
     _pyplot().close(figure)
 
 

@@ -14,7 +14,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import os
 import sys
 from collections.abc import Mapping
 from concurrent.futures import Executor
@@ -27,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError
+from .measures import REGISTRY
 
 __all__ = ["SweepSpec", "run_sweep"]
 
@@ -73,9 +73,9 @@ class SweepSpec:
         if bad:
             raise IcrGraphError(f"{where}: poses take x, y and angle, not {sorted(bad)}")
         measure = str(data.get("measure", "distance"))
-        if measure not in ("distance", "spread", "content", "projective"):
-            raise IcrGraphError(f"{where}: measure must be distance, spread, content or "
-                                f"projective, not {measure!r}")
+        if measure not in REGISTRY:
+            raise IcrGraphError(f"{where}: measure must be one of {', '.join(REGISTRY)}, "
+                                f"not {measure!r}")
         return cls(
             mechanism=str(data["mechanism"]),
             poses=poses,
@@ -130,25 +130,23 @@ def _design(spec: SweepSpec, index: int) -> tuple[tuple[str, float], ...]:
 
 
 @lru_cache(maxsize=16)
-def _models(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> tuple[Any, Any, Any]:
-    """Mechanism, position model and singularity model of one design, cached per worker
-    process, so that every chunk after a worker's first reuses them."""
-    from .kinematics import PositionModel
+def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
+    """The robot of one design variant, cached per worker process so that every chunk after
+    a worker's first reuses it. Variants are measured in the frame of the original robot,
+    so that their values compare."""
     from .library import load
-    from .singularity import SingularityModel
+    from .robot import Robot
 
-    base = load(mechanism_name)
-    keys = [key for key, _ in design]
-    values = [value for _, value in design]
-    points = base.points.copy()
-    for key, offset in zip(keys, values, strict=True):
+    base = Robot.of(load(mechanism_name))
+    if not design:
+        return base
+    points = base.mechanism.points.copy()
+    for key, offset in design:
         joint, _, coordinate = key.rpartition(".")
         if coordinate not in ("x", "y"):
             raise IcrGraphError(f"design variable {key!r}: write JOINT.x or JOINT.y")
-        points[base.joint_index(joint), "xy".index(coordinate)] += offset
-    mechanism = base.with_configuration(points) if keys else base
-    positions = PositionModel(mechanism)
-    return mechanism, positions, SingularityModel.build(mechanism)
+        points[base.mechanism.joint_index(joint), "xy".index(coordinate)] += offset
+    return base.variant(base.mechanism.with_configuration(points))
 
 
 def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
@@ -163,42 +161,36 @@ def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
     pose_grid = list(itertools.product(*spec.poses.values()))
     value_grid = list(itertools.product(*spec.redundant.values()))
     for design in np.unique(design_index):
-        _, positions, model = _models(spec.mechanism, _design(spec, int(design)))
+        robot = _robot(spec.mechanism, _design(spec, int(design)))
+        positions = robot.positions
         rows = np.flatnonzero(design_index == design)
-        base_pose = positions.platform_pose(positions.initial)
-        pose = np.repeat(base_pose[None], len(rows), axis=0)
+        pose = np.repeat(positions.platform_pose(robot.initial)[None], len(rows), axis=0)
         for k, name in enumerate(spec.poses):
             column = {"x": 0, "y": 1, "angle": 2}[name]
             chosen = np.array([pose_grid[i][k] for i in pose_index[rows]])
             pose[:, column] = np.radians(chosen) if name == "angle" else chosen
-        current = positions.values(positions.initial, positions.redundant)
-        targets = np.repeat(current[None], len(rows), axis=0)
-        names = [p.name for p in positions.redundant]
-        for k, name in enumerate(spec.redundant):
-            if name not in names:
-                raise IcrGraphError(f"{name!r} is not a redundant parameter of "
-                                    f"{positions.mechanism.name} (they are: {names})")
-            column = names.index(name)
-            chosen = np.array([value_grid[i][k] for i in value_index[rows]])
-            targets[:, column] = (np.radians(chosen) if positions.redundant[column].angular
-                                  else chosen)
-        placed, ok = positions.solve_batch(current[None], poses=pose)
+        names = [p.name for p in robot.redundant]
+        targets = None
         if spec.redundant:
-            placed, moved = positions.solve_batch(targets, start=placed)
-            ok &= moved
-        ok &= positions.in_range(placed)
-        if ok.any():
-            good = np.flatnonzero(ok)
-            measures = model.measures(positions.points(placed)[good],
-                                      positions.axes(placed)[good])
-            out[rows[good]] = getattr(measures, spec.measure)
+            targets = np.repeat(positions.values(robot.initial, robot.redundant)[None],
+                                len(rows), axis=0)
+            for k, name in enumerate(spec.redundant):
+                if name not in names:
+                    raise IcrGraphError(f"{name!r} is not a redundant parameter of "
+                                        f"{robot.mechanism.name} (they are: {names})")
+                column = names.index(name)
+                chosen = np.array([value_grid[i][k] for i in value_index[rows]])
+                targets[:, column] = (np.radians(chosen) if robot.redundant[column].angular
+                                      else chosen)
+        result = robot.evaluate(pose, targets, measures=[spec.measure])
+        out[rows] = result.values[spec.measure]
     return out
 
 
 def _write_atomically(path: Path, **arrays: Any) -> None:
-    temporary = path.with_name(f".{path.stem}.tmp{os.getpid()}.npz")
-    np.savez(temporary, **arrays)
-    os.replace(temporary, path)
+    from .outputs import write_with
+
+    write_with(path, lambda temporary: np.savez(temporary, **arrays))
 
 
 def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any = None,
@@ -220,9 +212,9 @@ def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any =
         raise IcrGraphError(f"{folder} holds a different sweep (see {manifest}); "
                             "choose another output folder")
     if not manifest.exists():
-        temporary = manifest.with_name(".spec.json.tmp")
-        temporary.write_text(text)
-        os.replace(temporary, manifest)
+        from .outputs import write_atomic
+
+        write_atomic(manifest, text)
     show = sys.stderr.isatty() if progress is None else progress
     chunks = spec.chunks()
     files = [folder / f"chunk-{i:06d}.npz" for i in range(len(chunks))]

@@ -23,9 +23,10 @@ def run(capsys, *args):
 def test_info_on_the_paper_robot(capsys):
     code, out, _ = run(capsys, "info")
     assert code == 0
-    assert "actuators free:   M = F - 3(J - L + 1) = 13 - 3(13 - 11 + 1) = 4" in out
-    assert "actuators locked: M = F - 3(J - L + 1) = 9 - 3(9 - 7 + 1) = 0" in out
+    assert "actuators free:    M = F - 3(J - L + 1) = 13 - 3(13 - 11 + 1) = 4" in out
+    assert "actuators locked:  M = F - 3(J - L + 1) = 9 - 3(9 - 7 + 1) = 0" in out
     assert "degree of kinematic redundancy: 1" in out
+    assert "degree of actuation redundancy: 0" in out
     assert "mobility-1 sub-mechanisms (5):" in out
     for removed in ("3", "4", "5", "6", "2, 5, 6"):
         assert f"  without {removed} " in out
@@ -63,13 +64,16 @@ def test_icr_json_without_link_5_gives_s(capsys):
 def test_icr_slider_at_infinity(capsys):
     _, out, _ = run(capsys, "icr", "slider-crank")
     line = next(row for row in out.splitlines() if row.strip().startswith("1,4"))
-    assert "at infinity, direction (0, 1)" in line
+    # the slide is along x: its centre is at infinity along the normal, y
+    assert line.split()[1:6] == ["at", "infinity", "direction", "(0,", "1)"]
 
 
 def test_icr_of_a_robot_explains_mobility(capsys):
     code, _, err = run(capsys, "icr", "3rpr")
     assert code == 2
-    assert "mobility 0" in err and "sub-mechanisms" in err and "Traceback" not in err
+    assert "mobility 3" in err and "sub-mechanisms" in err and "Traceback" not in err
+    code, _, err = run(capsys, "icr", "3rpr", "--lock", "2,3,4")
+    assert code == 2 and "mobility 0" in err
 
 
 def test_derive_prints_plain_and_latex(capsys):

@@ -201,7 +201,7 @@ def test_bundled_mechanisms_round_trip(name, tmp_path):
     assert again == m
     path = tmp_path / "copy.yaml"
     m.to_yaml(path)
-    with pytest.raises(FileExistsError):
+    with pytest.raises(icrgraph.OutputPathError, match="exists"):
         m.to_yaml(path)
     assert Mechanism.from_yaml(path) == m
 

@@ -114,10 +114,13 @@ def test_scalar_in_scalar_out(robot):
     assert isinstance(centres.method(1, 7), str)
 
 
-def test_robot_with_mobility_zero_gets_a_clear_error():
-    with pytest.raises(MobilityError, match=r"mobility 0 with actuators locked, 3 .*free.*"
-                                            r"sub-mechanisms"):
+def test_robot_with_mobility_other_than_one_gets_a_clear_error():
+    # Actuators free (no links removed): the 3-RPR moves with three freedoms.
+    with pytest.raises(MobilityError, match=r"3rpr \(actuators free\) has mobility 3.*--lock"
+                                            r".*sub-mechanisms"):
         icr_plan(icrgraph.load("3rpr"))
+    with pytest.raises(MobilityError, match=r"actuators locked\) has mobility 0"):
+        icr_plan(icrgraph.load("3rpr"), actuators="locked")
 
 
 def test_circle_diagram_records_the_triangles(robot):

@@ -20,7 +20,7 @@ import icrgraph
 from icrgraph.errors import MobilityError
 from icrgraph.geometry import Frame
 from icrgraph.icr import icr_plan, velocity_centres
-from icrgraph.topology import submechanisms
+from icrgraph.structure import submechanisms
 
 
 def _cases():

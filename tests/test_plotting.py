@@ -9,7 +9,7 @@ import pytest
 from conftest import meet_of_lines
 
 import icrgraph
-from icrgraph import plotting
+from icrgraph import maps, plotting
 from icrgraph.avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.errors import IcrGraphError, MobilityError
@@ -100,14 +100,14 @@ def test_before_and_after(robot, tmp_path):
         assert len(stars) == 3
         drawn = np.array([[s.get_xdata()[0], s.get_ydata()[0]] for s in stars])
         np.testing.assert_allclose(np.sort(drawn, axis=0),
-                                   np.sort(analysis.measures.centres[:, :2], axis=0))
+                                   np.sort(analysis.centres[:, :2], axis=0))
         assert by_gid(ax, "vector-d")
         assert any("1/cond(J)" in t.get_text() for t in ax.texts)
     saved(axes, tmp_path / "before-after.png")
 
 
 def test_map_values_and_colour_bar(robot, tmp_path):
-    result = plotting.singularity_map(robot, grid=15)
+    result = maps.singularity_map(robot, grid=15)
     assert result.values.shape == (15, 15)
     # One grid point against the paper's construction: the platform moved to (x, y), the
     # moving base as in the file; S, R and T from line intersections.
@@ -132,7 +132,7 @@ def test_map_values_and_colour_bar(robot, tmp_path):
 
 def test_map_masks_the_unreachable(tmp_path):
     m = icrgraph.load("3prrr")
-    result = plotting.singularity_map(m, grid=10)
+    result = maps.singularity_map(m, grid=10)
     assert np.isnan(result.values).any() and np.isfinite(result.values).any()
     saved(plotting.plot_singularity_map(result), tmp_path / "3prrr-map.png")
 
@@ -140,8 +140,8 @@ def test_map_masks_the_unreachable(tmp_path):
 @pytest.mark.parametrize("name", ROBOTS)
 def test_maps_for_every_bundled_robot(name, tmp_path):
     m = icrgraph.load(name)
-    fixed = plotting.singularity_map(m, grid=8)
-    best = plotting.singularity_map(m, grid=8, mode="maximize", samples=6)
+    fixed = maps.singularity_map(m, grid=8)
+    best = maps.singularity_map(m, grid=8, mode="maximize", samples=6)
     both = np.isfinite(fixed.values) & np.isfinite(best.values)
     assert both.any()
     assert (best.values[both] >= fixed.values[both] - 1e-9).all()  # the file's value is a sample
@@ -153,21 +153,21 @@ def test_self_motion_for_every_bundled_robot(name, tmp_path):
     m = icrgraph.load(name)
     if not icrgraph.PositionModel(m).redundant:
         with pytest.raises(IcrGraphError, match="no kinematic redundancy"):
-            plotting.plot_self_motion(m)
+            maps.self_motion_curve(m)
         return
-    ax = plotting.plot_self_motion(m)
-    curve = plotting.self_motion_curve(m)
+    curve = maps.self_motion_curve(m)
+    ax = plotting.plot_self_motion(curve)
     line = by_gid(ax, "measure")[0]
-    np.testing.assert_allclose(line.get_ydata(), np.where(np.isfinite(curve["measure"]),
-                                                          curve["measure"], np.nan))
+    np.testing.assert_allclose(line.get_ydata(), np.where(np.isfinite(curve.measured),
+                                                          curve.measured, np.nan))
     twin = next(a for a in ax.figure.axes if a is not ax)
     assert [ln for ln in twin.get_lines() if ln.get_gid() == "rcn"]
     saved(ax, tmp_path / f"{name}-self.png")
 
 
 def test_self_motion_curve_vanishes_with_the_jacobian(robot):
-    curve = plotting.self_motion_curve(robot)
-    distance, rcn = curve["measure"], curve["rcn"]
+    curve = maps.self_motion_curve(robot)
+    distance, rcn = curve.measured, curve.rcn
     lows = [i for i in range(1, len(distance) - 1)
             if distance[i] < distance[i - 1] and distance[i] < distance[i + 1]
             and distance[i] < 0.1]
@@ -201,16 +201,18 @@ def test_cli_figure_never_overwrites(tmp_path, capsys):
     assert main(["plot", "-o", str(path)]) == 2
     assert "exists" in capsys.readouterr().err and path.read_bytes() == b"mine"
     assert main(["plot", "-o", str(tmp_path / "wrong.txt")]) == 2
-    assert ".png, .svg or .pdf" in capsys.readouterr().err
+    assert "must end in .png, .svg, .pdf" in capsys.readouterr().err
 
 
 def test_map_over_a_sweep_of_orientations_is_the_worst_of_them(robot, tmp_path):
     angles = np.radians([-10.0, 0.0, 15.0])
-    sweep = plotting.singularity_map(robot, grid=9, orientation=angles)
-    each = [plotting.singularity_map(robot, grid=9, orientation=a).values for a in angles]
+    sweep = maps.singularity_map(robot, grid=9, orientation=angles)
+    each = [maps.singularity_map(robot, grid=9, orientation=a).values for a in angles]
     np.testing.assert_array_equal(sweep.values, np.minimum.reduce(each))
     ax = plotting.plot_singularity_map(sweep)
     assert "worst over platform angles -10 to 15 deg" in ax.get_title()
+    assert main(["map", "--grid", "6", "--orientation", "-10:15:3", "-o",
+                 str(tmp_path / "negative.png")]) == 0
     saved(ax, tmp_path / "orientations.png")
     assert main(["map", "--grid", "6", "--orientation=-10:15:3", "-o",
                  str(tmp_path / "cli.png")]) == 0

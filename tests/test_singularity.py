@@ -14,9 +14,10 @@ from scipy.optimize import brentq
 import icrgraph
 from icrgraph.avoidance import analyze, avoid
 from icrgraph.cli import main
+from icrgraph.errors import UnreachableError
 from icrgraph.jacobian import jacobian_indices
-from icrgraph.kinematics import PositionModel, UnreachableError
-from icrgraph.singularity import SingularityModel
+from icrgraph.kinematics import PositionModel
+from icrgraph.robot import Robot
 
 
 def pin_distances(m, points):
@@ -92,16 +93,17 @@ def test_paper_robot_singular_where_s_q_and_p3_are_collinear(robot):
             if abs(collinearity(robot, root)) < 1e-9:    # not a pole of Q
                 singular.append(root)
     assert singular
-    model = SingularityModel.build(robot)
+    model = Robot.of(robot)
     redundant = PositionModel(robot).redundant
     regular = jacobian_indices(robot, redundant=redundant)
-    assert float(model.measures().distance) > 1.0
+    assert model.measure(robot.points)["distance"] > 1.0
     assert abs(float(regular.determinant)) > 1.0
     for angle in singular:
         points = turned(robot, angle)
-        measures = model.measures(points)
-        assert float(measures.distance) < 1e-6 * robot.size
-        assert float(measures.spread) < 1e-6 * robot.size     # all three centres coincide
+        measures = model.measure(points)
+        assert measures["distance"] < 1e-6 * robot.size
+        assert measures["spread"] < 1e-6 * robot.size     # all three centres coincide
+        assert measures["projective_spread"] < 1e-6
         det = float(jacobian_indices(robot, points, redundant=redundant).determinant)
         assert abs(det) < 1e-6 * abs(float(regular.determinant))
 
@@ -117,21 +119,21 @@ def rpr_with_platform(base, pins):
 def test_3rpr_concurrent_and_parallel_legs_are_singular():
     m = icrgraph.load("3rpr")
     base = [np.array(m.joint(n).at) for n in ("A1", "A2", "A3")]
-    model = SingularityModel.build(m)
-    regular = model.measures()
+    model = Robot.of(m)
+    regular = model.measure(m.points)
     det = float(jacobian_indices(m).determinant)
-    assert float(regular.distance) > 0.5 and abs(det) > 1e-2
+    assert regular["distance"] > 0.5 and abs(det) > 1e-2
     meet = np.array([5.2, 3.1])
     concurrent = rpr_with_platform(base, [a + f * (meet - a) for a, f in
                                           zip(base, (0.55, 0.6, 0.7), strict=True)])
     parallel = rpr_with_platform(base, [a + np.array([0.3, 3.0]) * f for a, f in
                                         zip(base, (1.0, 1.2, -0.4), strict=True)])
     for singular in (concurrent, parallel):
-        measures = model.measures(singular.points)
-        assert float(measures.distance) < 1e-9 * m.size
-        assert float(measures.projective) < 1e-9
+        measures = model.measure(singular.points)
+        assert measures["distance"] < 1e-9 * m.size
+        assert measures["projective"] < 1e-9
         assert abs(float(jacobian_indices(singular).determinant)) < 1e-9 * abs(det)
-    centres = model.measures(parallel.points).centres
+    centres = model.measure(parallel.points).centres
     assert (centres[:, 2] == 0).all()     # all three at infinity, in one direction
 
 
@@ -141,8 +143,8 @@ def test_points_at_infinity_with_two_parallel_legs_are_not_singular():
     pins = [base[0] + [0.5, 3.0], base[1] + [-1.0, 6.0], base[2] + [0.0, -3.0]]
     pins[1] = base[1] + np.array([0.5, 3.0]) * 1.3       # legs 1 and 2 parallel, 3 not
     mech = rpr_with_platform(base, pins)
-    measures = SingularityModel.build(m).measures(mech.points)
-    assert np.isfinite(float(measures.distance)) and float(measures.distance) > 0.1
+    measures = Robot.of(m).measure(mech.points)
+    assert np.isfinite(measures["distance"]) and measures["distance"] > 0.1
     assert abs(float(jacobian_indices(mech).determinant)) > 1e-3
 
 
@@ -153,7 +155,7 @@ def test_lambda_on_the_3prrr_doubles_the_gap_and_keeps_the_pose():
     result = avoid(m, lam=2)
     np.testing.assert_allclose(result.after.d, 2 * result.before.d, atol=1e-7 * m.size)
     assert result.pose_change < 1e-9 * m.size
-    assert not result.after.positions.out_of_range(result.after.state)
+    assert not result.after.out_of_range
     for name in ("C1", "C2", "C3"):
         np.testing.assert_allclose(result.mechanism.joint(name).at, m.joint(name).at,
                                    atol=1e-9 * m.size)
@@ -162,9 +164,9 @@ def test_lambda_on_the_3prrr_doubles_the_gap_and_keeps_the_pose():
 def test_maximize_on_the_3prrr_improves_within_ranges():
     m = icrgraph.load("3prrr")
     result = avoid(m, maximize="projective")
-    assert float(result.after.measures.projective) > float(result.before.measures.projective)
+    assert result.after.value("projective") > result.before.value("projective")
     assert result.pose_change < 1e-9 * m.size
-    assert not result.after.positions.out_of_range(result.after.state)
+    assert not result.after.out_of_range
 
 
 def smallest_gap(robot, angle):
@@ -181,12 +183,11 @@ def test_maximize_on_the_paper_robot_finds_the_global_best(robot):
     angles = np.radians(np.arange(-180, 180, 0.25))
     best = max(smallest_gap(robot, a) for a in angles)
     result = avoid(robot, maximize="distance")
-    assert float(result.after.measures.distance) >= best - 1e-6
-    turn = (float(result.after.positions.values(result.after.state, result.after.redundant)[0])
-            - float(result.before.positions.values(result.before.state,
-                                                   result.before.redundant)[0]))
-    assert smallest_gap(robot, turn) == pytest.approx(float(result.after.measures.distance),
-                                                      rel=1e-9)
+    assert result.after.value("distance") >= best - 1e-6
+    positions = result.before.robot.positions
+    turn = (float(positions.values(result.after.state, result.after.redundant)[0])
+            - float(positions.values(result.before.state, result.before.redundant)[0]))
+    assert smallest_gap(robot, turn) == pytest.approx(result.after.value("distance"), rel=1e-9)
 
 
 # -- bad requests ---------------------------------------------------------------------------------
@@ -235,8 +236,14 @@ def test_analyze_command(capsys):
 
 
 def test_analysis_relative_measures(robot):
-    a = analyze(robot)
-    assert float(a.measures.relative) == pytest.approx(float(a.measures.distance) / robot.size)
+    data = analyze(robot).to_dict()
+    s, _, r = paper_s_q_r()
+    assert data["relative"]["distance"] == pytest.approx(data["measures"]["distance"]
+                                                         / robot.size)
+    # content of three centres is an area: relative to the size squared
+    assert data["relative"]["content"] == pytest.approx(data["measures"]["content"]
+                                                        / robot.size ** 2)
+    assert data["d"] == pytest.approx(list(r - s), rel=1e-12)
 
 
 def test_redundant_parameter_named_in_the_file_gives_the_same_reconfiguration(robot):
@@ -258,31 +265,3 @@ def test_a_redundant_parameter_that_does_not_move_is_refused(robot):
         _ = PositionModel(named).redundant
 
 
-@pytest.mark.parametrize("name", ["baron2018-rpr", "3rpr", "3rrr", "3prrr"])
-def test_compiled_fast_path_equals_the_general_path(name):
-    m = icrgraph.load(name)
-    model = SingularityModel.build(m)
-    rng = np.random.default_rng(5)
-    points = m.points + rng.normal(scale=0.08 * m.size, size=(3000, *m.points.shape))
-    points[:5] = m.points     # and a few exactly at the file's configuration
-    fast = model.measures(points, m.axes, fast=True)
-    slow = model.measures(points, m.axes, fast=False)
-    for field in ("distance", "spread", "content", "projective"):
-        a, b = getattr(fast, field), getattr(slow, field)
-        assert np.array_equal(np.isfinite(a), np.isfinite(b)), field
-        finite = np.isfinite(b)
-        np.testing.assert_allclose(a[finite], b[finite], rtol=1e-9, atol=1e-9 * m.size)
-
-
-def test_fast_path_sends_degenerate_configurations_to_the_general_path():
-    m = icrgraph.load("3rpr")
-    model = SingularityModel.build(m)
-    base = [np.array(m.joint(n).at) for n in ("A1", "A2", "A3")]
-    parallel = rpr_with_platform(base, [a + np.array([0.3, 3.0]) * f for a, f in
-                                        zip(base, (1.0, 1.2, -0.4), strict=True)])
-    points = np.repeat(m.points[None], 300, axis=0)
-    points[7] = parallel.points        # three parallel legs: centres at infinity
-    _, _, _, _, redo = model.kernel(points)
-    assert redo[7] and redo.sum() == 1
-    fast = model.measures(points, fast=True)
-    assert fast.distance[7] == 0 and (fast.centres[7, :, 2] == 0).all()

@@ -10,6 +10,7 @@ import pytest
 from conftest import PAPER_JOINTS, meet_of_lines, paper_s_q_r
 from scipy.optimize import brentq
 
+import icrgraph
 from icrgraph.avoidance import analyze, avoid
 
 P = {k: np.array(v, dtype=float) for k, v in PAPER_JOINTS.items()}
@@ -59,7 +60,7 @@ def test_lambda_3_matches_the_papers_numbers(reconfigured):
     p4, p6 = np.array(joints.joint("P4").at), np.array(joints.joint("P6").at)
     m46 = (p6[1] - p4[1]) / (p6[0] - p4[0])
     assert m46 == pytest.approx(-0.124, abs=5e-4)                       # paper: -0.124
-    q_star = after.model.plans[1].evaluate(joints.points).xy(2, 7)
+    q_star = icrgraph.instant_centres(joints, without=[4]).xy(2, 7)
     np.testing.assert_allclose(q_star, [10.48, 5.44], atol=0.005)       # paper: (10.48, 5.44)
     np.testing.assert_allclose(after.d, [4, 2.67], atol=0.005)          # paper: (4, 2.67)
     np.testing.assert_allclose(reconfigured.target, [12, 10], atol=0.005)  # paper: (12, 10)
@@ -125,14 +126,12 @@ def test_jacobian_indices_against_the_hand_built_jacobian(reconfigured, paper_so
 
 
 def test_control_loop_lambda_step_from_a_nearby_configuration(robot, reconfigured):
-    from icrgraph.avoidance import _models, lambda_step
+    from icrgraph.avoidance import lambda_step
 
-    positions, _ = _models(robot)
-    solved = reconfigured.after.positions.values(reconfigured.after.state,
-                                                 reconfigured.after.redundant)
+    positions = icrgraph.Robot.of(robot).positions
+    solved = positions.values(reconfigured.after.state, reconfigured.after.redundant)
     near = positions.solve(solved + 0.03)
-    state = lambda_step(robot, 3.0, state=near, d=reconfigured.before.d,
-                        fixed=reconfigured.before.fixed_group,
-                        moving=reconfigured.before.moving_group)
+    # S (without 5) fixed, R (without 4) moving, named by their removed links.
+    state = lambda_step(robot, 3.0, state=near, d=reconfigured.before.d, fixed=[5], move=[4])
     np.testing.assert_allclose(positions.values(state, positions.redundant), solved,
                                atol=1e-9)

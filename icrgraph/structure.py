@@ -1,4 +1,11 @@
-"""Topology of a mechanism: its graph, mobility, actuators, redundancy and sub-mechanisms."""
+"""Structure of a mechanism: its graph, mobility, actuators, redundancy and sub-mechanisms.
+
+Two kinds of redundancy are told apart. *Kinematic* redundancy is the mobility with the
+actuators free less the platform's task freedom: the robot can move without moving its
+platform (a self-motion), which the singularity avoidance uses. *Actuation* redundancy is
+the number of actuators less the mobility with them free: more actuators than freedoms, so
+the locked robot is over-constrained (a 4-RPR has one).
+"""
 
 from __future__ import annotations
 
@@ -10,7 +17,7 @@ from math import comb
 import networkx as nx
 import numpy as np
 
-from .chain import Actuators, Chain, kinematic_chain
+from .chain import ActuatorChoice, Chain, kinematic_chain
 from .errors import TooLargeError
 from .geometry import Frame
 from .model import Mechanism
@@ -64,30 +71,65 @@ def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
 
 
 def mobility(
-    mechanism: Mechanism, *, actuators: Actuators = "free", without: Iterable[str | int] = ()
+    mechanism: Mechanism, *, actuators: ActuatorChoice = "auto",
+    without: Iterable[str | int] = ()
 ) -> int:
     """Mobility by the extended Chebyshev–Kutzbach–Grübler formula, M = F - 3 (J - L + 1).
 
-    A k-link multiple joint counts as k - 1 joints. With ``actuators="free"`` every
-    actuated length is a slide; with ``"locked"`` actuated lengths are rigid and actuated
-    joints are welded.
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Free actuated lengths are slides; locked ones are rigid and locked actuated joints
+        welded. The default locks them all when links are removed (a sub-mechanism) and
+        none otherwise (see :func:`~icrgraph.chain.locked_actuators`).
+    without : collection of str or int
+        Links removed.
+
+    Returns
+    -------
+    int
+        The mobility; a k-link multiple joint counts as k - 1 joints.
 
     Examples
     --------
     >>> import icrgraph
     >>> robot = icrgraph.load("baron2018-rpr")
-    >>> mobility(robot), mobility(robot, actuators="locked")
-    (4, 0)
+    >>> mobility(robot), mobility(robot, actuators="locked"), mobility(robot, without=[4])
+    (4, 0, 1)
     """
     return kinematic_chain(mechanism, actuators=actuators, without=without).grubler
 
 
 def instantaneous_mobility(
-    mechanism: Mechanism, *, actuators: Actuators = "free", without: Iterable[str | int] = ()
+    mechanism: Mechanism, *, actuators: ActuatorChoice = "auto",
+    without: Iterable[str | int] = ()
 ) -> int:
-    """Mobility at the given configuration: the dimension of the velocity constraints' null
-    space. It exceeds Grübler's count where the geometry is special (parallelograms,
-    singular configurations)."""
+    """Mobility at the mechanism's configuration: the dimension of the null space of its
+    velocity constraints.
+
+    It exceeds Grübler's count where the geometry is special (parallelograms, singular
+    configurations), and is never negative where the count is (an over-constrained chain).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism, at its own configuration.
+    actuators, without
+        As for :func:`mobility`.
+
+    Returns
+    -------
+    int
+        The instantaneous mobility.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> instantaneous_mobility(icrgraph.load("baron2018-rpr"), actuators="locked")
+    0
+    """
     chain = kinematic_chain(mechanism, actuators=actuators, without=without)
     points = mechanism.points[None]
     frame = Frame(points)
@@ -194,7 +236,8 @@ class Topology:
     """What a mechanism is: the summary printed by ``icrgraph info``.
 
     ``free`` and ``locked`` are its kinematic chains with actuators free and locked; the
-    mobility counts come from them.
+    mobility counts come from them, the instantaneous ones from the rank of their velocity
+    constraints at the file's configuration.
     """
 
     mechanism: Mechanism
@@ -203,23 +246,45 @@ class Topology:
     instantaneous_free: int
     instantaneous_locked: int
     task_freedom: int
-    redundancy: int
     submechanisms: tuple[SubMechanism, ...]
     warnings: tuple[str, ...]
 
     @property
     def mobility_free(self) -> int:
+        """Grübler's mobility with the actuators free."""
         return self.free.grubler
 
     @property
     def mobility_locked(self) -> int:
+        """Grübler's mobility with the actuators locked (negative: over-constrained)."""
         return self.locked.grubler
 
     @property
     def actuators(self) -> tuple[str, ...]:
+        """Names of the actuators, links first."""
         return tuple(a.name for a in self.mechanism.actuators)
 
+    @property
+    def kinematic_redundancy(self) -> int:
+        """Mobility with the actuators free less the task freedom: the dimension of the
+        self-motion with the platform held (0 without a platform)."""
+        if self.mechanism.platform is None:
+            return 0
+        return max(self.instantaneous_free - self.task_freedom, 0)
+
+    @property
+    def actuation_redundancy(self) -> int:
+        """Actuators less the mobility with them free, where positive: how many more
+        actuators than freedoms."""
+        return max(len(self.actuators) - self.instantaneous_free, 0)
+
+    @property
+    def redundancy(self) -> int:
+        """The degree of kinematic redundancy (:attr:`kinematic_redundancy`)."""
+        return self.kinematic_redundancy
+
     def to_dict(self) -> dict[str, object]:
+        """The summary as plain data (what ``icrgraph info --json`` prints)."""
         m = self.mechanism
 
         def count(chain: Chain, instantaneous: int) -> dict[str, int]:
@@ -249,7 +314,8 @@ class Topology:
                 "actuators_locked": count(self.locked, self.instantaneous_locked),
             },
             "task_freedom": self.task_freedom,
-            "redundancy": self.redundancy,
+            "redundancy": {"kinematic": self.kinematic_redundancy,
+                           "actuation": self.actuation_redundancy},
             "submechanisms": [
                 {"removed": list(s.removed), "links": list(s.links)} for s in self.submechanisms
             ],
@@ -258,18 +324,36 @@ class Topology:
 
 
 def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topology:
-    """Mobility both ways (formula and rank), actuators, task freedom, redundancy and the
-    mobility-1 sub-mechanisms of ``mechanism``.
+    """Mobility both ways (formula and rank), actuators, task freedom, both redundancies and
+    the mobility-1 sub-mechanisms of ``mechanism``.
 
     The task freedom is the number of independent platform twists the mechanism allows at
-    its configuration (at most 3); the degree of kinematic redundancy is the number of
-    actuators less the task freedom, for a robot whose locked mobility is zero.
+    its configuration (at most 3). A warning is given where the rank of the velocity
+    constraints allows more freedom than the formula counts (special geometry); a negative
+    count with a rigid chain is over-constraint, not a failure of the formula.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism, at its own configuration.
+    max_removed : int, optional
+        Bound on the number of links a sub-mechanism removes (see :func:`submechanisms`).
+
+    Returns
+    -------
+    Topology
+        The summary.
+
+    Raises
+    ------
+    TooLargeError
+        If the sub-mechanism enumeration would exceed its bound.
 
     Examples
     --------
     >>> import icrgraph
     >>> t = topology(icrgraph.load("baron2018-rpr"))
-    >>> t.mobility_free, t.mobility_locked, t.task_freedom, t.redundancy
+    >>> t.mobility_free, t.mobility_locked, t.task_freedom, t.kinematic_redundancy
     (4, 0, 3, 1)
     """
     free = kinematic_chain(mechanism, actuators="free")
@@ -282,17 +366,15 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
     warnings = []
     for label, formula, rank in (("free", free.grubler, inst_free),
                                  ("locked", locked.grubler, inst_locked)):
-        if formula != rank:
+        if rank > max(formula, 0):
             warnings.append(
                 f"with actuators {label}, the mobility formula gives {formula} but the velocity "
                 f"constraints at this configuration allow {rank} freedom(s): special geometry "
                 "(parallel or equal links, a singular configuration) where the formula fails"
             )
-    names = tuple(a.name for a in mechanism.actuators)
     task = 0
     if mechanism.platform is not None:
         task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform))[0])
-    redundancy = max(len(names) - task, 0) if mechanism.platform is not None else 0
     subs: tuple[SubMechanism, ...] = ()
     if mechanism.platform is not None:
         subs = submechanisms(mechanism, max_removed=max_removed)
@@ -303,7 +385,6 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
         instantaneous_free=inst_free,
         instantaneous_locked=inst_locked,
         task_freedom=task,
-        redundancy=redundancy,
         submechanisms=subs,
         warnings=tuple(warnings),
     )

@@ -6,7 +6,7 @@ import pytest
 
 import icrgraph
 from icrgraph import Mechanism, TooLargeError
-from icrgraph.topology import submechanisms, topology, topology_graph
+from icrgraph.structure import submechanisms, topology, topology_graph
 
 # Grübler, M = F - 3 (J - L + 1), a k-link joint counting as k - 1 joints, F = J (one freedom
 # each). Free: every actuated length is a slide between two bodies (one more link and one
@@ -32,7 +32,12 @@ BY_HAND = {
     "3rrr": (9 - 3 * (9 - 8 + 1), 6 - 3 * (6 - 5 + 1), 3, 3, 0),
     # 3-PRRR: L = 11, J = 12 -> 6; six welds: L = 5, J = 6 -> 0; six actuators, task 3
     "3prrr": (12 - 3 * (12 - 11 + 1), 6 - 3 * (6 - 5 + 1), 6, 3, 3),
+    # 4-RPR: L = 6 + 4, J = 8 + 4 -> 3; locked L = 6, J = 8 -> -1 (over-constrained by one)
+    "4rpr": (12 - 3 * (12 - 10 + 1), 8 - 3 * (8 - 6 + 1), 4, 3, 0),
 }
+
+# Actuation redundancy by hand: actuators less the mobility with them free, where positive.
+ACTUATION = {"4rpr": 4 - 3}
 
 
 def test_every_bundled_mechanism_is_counted_here():
@@ -44,11 +49,13 @@ def test_mobility_matches_hand_count(name):
     free, locked, actuators, task, redundancy = BY_HAND[name]
     t = topology(icrgraph.load(name))
     assert (t.mobility_free, t.mobility_locked) == (free, locked)
-    assert (t.instantaneous_free, t.instantaneous_locked) == (free, locked)
+    # The rank never goes below zero: a negative count is over-constraint, not a freedom.
+    assert (t.instantaneous_free, t.instantaneous_locked) == (free, max(locked, 0))
     assert len(t.actuators) == actuators
     assert t.task_freedom == task
-    assert t.redundancy == redundancy
-    assert not t.warnings
+    assert t.kinematic_redundancy == t.redundancy == redundancy
+    assert t.actuation_redundancy == ACTUATION.get(name, 0)
+    assert not t.warnings      # the formula fails nowhere here: no special geometry
 
 
 def test_paper_robot_has_exactly_the_five_submechanisms(robot):

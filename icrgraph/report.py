@@ -1,0 +1,94 @@
+"""Reporting numbers: never NaN or Infinity, in text or in JSON.
+
+A quantity that is undefined (or infinite) is reported in words in text output and as
+``null`` in JSON, with the reason beside it in an ``"undefined"`` mapping from the key's path
+to the reason. :func:`dumps` is the one way JSON leaves icrgraph: it refuses to write a bare
+``NaN`` or ``Infinity``; any that a caller missed is written as ``null`` and its path listed
+under ``"undefined"`` with what it was.
+
+Examples
+--------
+>>> undefined = {}
+>>> number(float("nan"), "d", "no centre moves", undefined)
+>>> undefined
+{'d': 'no centre moves'}
+>>> print(dumps({"a": 1.5, "b": float("inf")}))
+{
+  "a": 1.5,
+  "b": null,
+  "undefined": {
+    "b": "infinite"
+  }
+}
+>>> text(-0.0), text(2.50000001), text(float("nan"), "no centre moves")
+('0', '2.5', 'undefined (no centre moves)')
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+__all__ = ["clean", "dumps", "number", "text"]
+
+
+def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
+    """``value`` as a float, or None with ``reason`` recorded under ``key`` in
+    ``undefined`` when it is not a finite number."""
+    value = float(value)
+    if math.isfinite(value):
+        return value
+    undefined[key] = reason or ("infinite" if math.isinf(value) else "undefined")
+    return None
+
+
+def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") -> Any:
+    """Plain JSON-able data from ``data`` (numpy scalars and arrays included), with every
+    non-finite float replaced by None and its path recorded in ``undefined``."""
+    undefined = {} if undefined is None else undefined
+    if isinstance(data, Mapping):
+        return {str(k): clean(v, undefined, f"{path}.{k}" if path else str(k))
+                for k, v in data.items()}
+    if isinstance(data, list | tuple | np.ndarray):
+        return [clean(v, undefined, f"{path}[{i}]") for i, v in enumerate(list(data))]
+    if isinstance(data, bool | np.bool_):
+        return bool(data)
+    if isinstance(data, int | np.integer):
+        return int(data)
+    if isinstance(data, float | np.floating):
+        value = float(data)
+        if math.isfinite(value):
+            return value
+        undefined.setdefault(path, "infinite" if math.isinf(value) else "not a number")
+        return None
+    return data
+
+
+def dumps(data: Any) -> str:
+    """``data`` as strict JSON (two-space indent): no NaN, no Infinity. Non-finite values a
+    caller left in become null, their paths listed under ``"undefined"``."""
+    found: dict[str, str] = {}
+    cleaned = clean(data, found)
+    if found:
+        if not isinstance(cleaned, dict):
+            cleaned = {"value": cleaned}
+        given = dict(cleaned.get("undefined") or {})
+        given.update({k: v for k, v in found.items() if k not in given})
+        cleaned["undefined"] = given
+    return json.dumps(cleaned, indent=2, allow_nan=False)
+
+
+def text(value: Any, reason: str = "", digits: int = 6) -> str:
+    """A number as the command line prints it: ``digits`` decimals with trailing zeros
+    dropped, never ``-0``; an undefined or infinite value in words, with ``reason``."""
+    value = float(value)
+    if math.isnan(value):
+        return "undefined" + (f" ({reason})" if reason else "")
+    if math.isinf(value):
+        return ("infinite" if value > 0 else "-infinite") + (f" ({reason})" if reason else "")
+    out = f"{value:.{digits}f}".rstrip("0").rstrip(".")
+    return "0" if out in ("-0", "") else out

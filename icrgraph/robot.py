@@ -1,0 +1,583 @@
+"""The robot model: one immutable object holding what every analysis of a robot needs, and
+the one pipeline that places, reconfigures and measures it.
+
+A :class:`Robot` is built once from a :class:`~icrgraph.model.Mechanism` (in the manner of
+pinocchio's Model, kept apart from the states and results computed on it). It holds the
+position model, the sub-mechanisms with their closure plans and centre groups, the compiled
+centre kernel, the actuator ranges and one **reference frame**, the robot's own, from its
+file's configuration. Every measure of every configuration, before and after a
+reconfiguration, across a map or the design variants of a sweep, is taken in that frame, so
+that values compare.
+
+:meth:`Robot.evaluate` is the pipeline: platform poses and redundant parameters in, an
+:class:`Evaluation` out, with the centres, every measure, a validity mask and the reason for
+each invalid configuration. ``analyze``, ``avoid``, maps, the self-motion, sweeps and the
+benchmark all go through it.
+
+Examples
+--------
+>>> import icrgraph
+>>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+>>> robot.groups, robot.kinematic_redundancy, robot.actuation_redundancy
+(3, 1, 0)
+>>> result = robot.evaluate()                       # the file's configuration
+>>> round(float(result["distance"]), 4)
+1.5073
+>>> batch = robot.evaluate([[8, 6, 0], [8.5, 6, 0]], [[140], [150]], degrees=True)
+>>> batch.valid
+array([ True,  True])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import NoPlatformError, NoRedundancyError
+from .geometry import Frame, canonical
+from .kinematics import Parameter, PositionModel, State
+from .measures import REGISTRY, measure
+from .model import Mechanism
+from .singularity import SingularityModel
+from .structure import Topology, topology
+
+__all__ = ["Evaluation", "Robot", "SelfMotion"]
+
+Array = npt.NDArray[np.float64]
+
+# Reasons a configuration is invalid, by code (0: valid).
+VALID, NOT_FINITE, NOT_PLACED, NOT_RECONFIGURED, OUT_OF_RANGE = range(5)
+REASONS = (
+    "",
+    "the pose or the redundant parameters are not finite numbers",
+    "the platform cannot be placed at this pose: the path from the start leaves the "
+    "reachable set (a leg would have to stretch, or it crosses a singularity)",
+    "the redundant parameters cannot be brought to these values at this pose",
+    "an actuator is outside its range",
+)
+
+
+def _unit(h: Array) -> Array:
+    """Homogeneous points as unit 3-vectors (zero vectors become NaN)."""
+    norm = np.sqrt(np.einsum("...i,...i->...", h, h))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(norm[..., None] > 0, h / norm[..., None], np.nan)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Centres and measures of a robot at one configuration or a batch.
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot evaluated.
+    local : ndarray, shape (N, G, 3)
+        Its distinct centres ICR(ground, platform) in the robot's frame, as unit homogeneous
+        vectors (NaN where the configuration is invalid).
+    values : mapping of str to ndarray, shape (N,)
+        Every measure asked for, by name (NaN where undefined or invalid).
+    valid : ndarray of bool, shape (N,)
+        Whether the configuration could be assembled, with every actuator in range.
+    codes : ndarray of int, shape (N,)
+        Why a configuration is invalid, as an index into :data:`REASONS` (0: valid).
+    points, axes : ndarray, shape (N, joints, 2)
+        Joint positions and slide directions.
+    states : State or None
+        The position model's states, when the configurations were placed by it.
+    single : bool
+        Whether one configuration was asked for: then indexing gives scalars.
+    """
+
+    robot: Robot
+    local: Array
+    values: Mapping[str, Array]
+    valid: npt.NDArray[np.bool_]
+    codes: npt.NDArray[np.int8]
+    points: Array
+    axes: Array
+    states: State | None
+    single: bool
+
+    def __len__(self) -> int:
+        return len(self.valid)
+
+    def _out(self, array: Array) -> Any:
+        return array[0] if self.single else array
+
+    def __getitem__(self, name: str) -> Any:
+        """The values of measure ``name``: a float for one configuration, else ``(N,)``."""
+        if name not in self.values:
+            measure(name)   # an unknown name raises, listing the measures
+            raise KeyError(f"{name!r} was not asked for; asked: {', '.join(self.values)}")
+        value = self._out(self.values[name])
+        return float(value) if self.single else value
+
+    @property
+    def centres(self) -> Array:
+        """The distinct centres in world coordinates, canonical: ``(x, y, 1)``, or a unit
+        direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``."""
+        return self._out(canonical(self.robot.frame.to_world(self.local)))
+
+    @property
+    def valid_mask(self) -> Any:
+        """:attr:`valid`, as a bool for one configuration."""
+        return bool(self.valid[0]) if self.single else self.valid
+
+    def reason(self, index: int = 0) -> str:
+        """Why configuration ``index`` is invalid ('' if it is valid)."""
+        return REASONS[int(self.codes[index])]
+
+    def undefined(self, name: str, index: int = 0) -> str:
+        """Why measure ``name`` has no finite value at configuration ``index`` ('' if it
+        has one)."""
+        value = float(self.values[name][index])
+        if math.isfinite(value):
+            return ""
+        if not self.valid[index]:
+            return self.reason(index)
+        groups = self.local.shape[1]
+        if groups < 2:
+            return (f"the robot has {groups} distinct platform centre(s); the measures "
+                    "compare two or more")
+        if np.isnan(self.local[index]).any():
+            return ("a sub-mechanism's centre is undefined at this configuration (its "
+                    "platform does not move relative to the ground)")
+        if math.isinf(value):
+            return ("a centre is at infinity: the Euclidean measures are infinite there "
+                    "(see projective)")
+        return "undefined at this configuration"
+
+    def row(self, index: int) -> Evaluation:
+        """Configuration ``index`` alone, as a single evaluation."""
+        states = None if self.states is None else self.states[index : index + 1]
+        return Evaluation(self.robot, self.local[index : index + 1],
+                          {k: v[index : index + 1] for k, v in self.values.items()},
+                          self.valid[index : index + 1], self.codes[index : index + 1],
+                          self.points[index : index + 1], self.axes[index : index + 1],
+                          states, True)
+
+    def state(self, index: int = 0) -> State:
+        """The position model's state of configuration ``index``."""
+        if self.states is None:
+            raise ValueError("these configurations were given as joint positions, not placed")
+        return State(self.states.z[index], self.states.platform[index])
+
+
+@dataclass(frozen=True)
+class SelfMotion:
+    """Configurations along a one-parameter self-motion, continuous with the start.
+
+    ``values`` ``(K,)`` are the redundant parameter's values, ``states`` the batch of
+    configurations, ``in_range`` whether every actuator is in range, and ``start`` the index
+    of the starting configuration.
+    """
+
+    parameter: Parameter
+    values: Array
+    states: State
+    in_range: npt.NDArray[np.bool_]
+    start: int
+
+
+class Robot:
+    """A robot's model: built once from a mechanism, immutable, evaluated on any batch.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot at its reference configuration. It needs a platform held by two or more
+        joints.
+    frame : Frame, optional
+        The reference frame of the measures (default: the robot's own, from the joints of
+        ``mechanism``). Design variants of one robot share the frame of the original.
+    max_removed : int, optional
+        Bound on the links a sub-mechanism removes.
+
+    Raises
+    ------
+    NoPlatformError
+        If the mechanism has no platform, a platform held by a single joint, or no
+        mobility-1 sub-mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = Robot(icrgraph.load("3rpr"))
+    >>> [robot.singularity.group_label(g) for g in range(robot.groups)]
+    ['without 2', 'without 3', 'without 4']
+    """
+
+    def __init__(self, mechanism: Mechanism, *, frame: Frame | None = None,
+                 max_removed: int | None = None) -> None:
+        m = mechanism
+        if m.platform is None:
+            raise NoPlatformError(
+                f"{m.name} names no platform: a robot's analysis compares the centres of its "
+                "platform (add platform: LINK to the file)")
+        held = m.joints_of(m.platform)
+        if len(held) < 2:
+            raise NoPlatformError(
+                f"{m.name}: the platform {m.platform!r} is held by "
+                f"{'one joint, ' + held[0].name if held else 'no joint'}: a point "
+                "end-effector, free to turn about it, so its orientation is no task freedom "
+                "and no sub-mechanism moves it. icrgraph analyses a platform link held by two "
+                "or more joints: make the platform a link that carries the end-effector's "
+                "joints (for a five-bar, one of the two distal links)")
+        structure = topology(m, max_removed=max_removed)
+        values = {
+            "mechanism": m,
+            "structure": structure,
+            "positions": PositionModel(m),
+            "singularity": SingularityModel.build(m, found=structure.submechanisms),
+            "frame": frame if frame is not None else Frame.of(m.points),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    mechanism: Mechanism
+    structure: Topology
+    positions: PositionModel
+    singularity: SingularityModel
+    frame: Frame
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("a Robot is immutable; build another one")
+
+    def __repr__(self) -> str:
+        return (f"<Robot {self.mechanism.name!r}: {len(self.singularity.submechanisms)} "
+                f"sub-mechanisms, {self.groups} distinct centres, kinematic redundancy "
+                f"{self.kinematic_redundancy}, actuation redundancy "
+                f"{self.actuation_redundancy}>")
+
+    @classmethod
+    def of(cls, mechanism: Mechanism) -> Robot:
+        """The robot of ``mechanism``, built once and reused (cached per mechanism)."""
+        return _cached(mechanism)
+
+    def variant(self, mechanism: Mechanism) -> Robot:
+        """A design variant (the same topology, other joint positions), measured in this
+        robot's frame."""
+        return Robot(mechanism, frame=self.frame)
+
+    # -- what it is ----------------------------------------------------------------------------
+    @property
+    def groups(self) -> int:
+        """The number of distinct platform centres."""
+        return len(self.singularity.groups)
+
+    @property
+    def redundant(self) -> tuple[Parameter, ...]:
+        """The redundant parameters: one per freedom of the self-motion."""
+        return self.positions.redundant
+
+    @property
+    def actuators(self) -> tuple[Parameter, ...]:
+        """The actuated joint variables."""
+        return self.positions.actuators
+
+    @property
+    def kinematic_redundancy(self) -> int:
+        """The dimension of the self-motion with the platform held."""
+        return self.structure.kinematic_redundancy
+
+    @property
+    def actuation_redundancy(self) -> int:
+        """How many more actuators than freedoms."""
+        return self.structure.actuation_redundancy
+
+    @property
+    def initial(self) -> State:
+        """The state of the file's configuration."""
+        return self.positions.initial
+
+    @property
+    def scale(self) -> float:
+        """The length unit of the robot's frame (its joints' root-mean-square spread)."""
+        return float(self.frame.scale[0])
+
+    @cached_property
+    def kernel(self) -> Any:
+        """The compiled centres (:class:`~icrgraph.kernel.CentreKernel`), or None where a
+        plan cannot compile."""
+        from .kernel import CentreKernel
+
+        m = self.mechanism
+        plans = [self.singularity.plans[g[0]] for g in self.singularity.groups]
+        try:
+            return CentreKernel(plans, m.ground, m.platform, self.frame)
+        except ValueError:
+            return None
+
+    # -- the pipeline ------------------------------------------------------------------------
+    def _targets(self, values: npt.ArrayLike | None, width: int, degrees: bool,
+                 angular: Sequence[bool]) -> Array | None:
+        if values is None:
+            return None
+        out = np.array(values, dtype=np.float64)
+        out = out.reshape(-1, width) if width else out.reshape(-1, 0)
+        if degrees:
+            out[:, np.asarray(angular, dtype=bool)] = np.radians(
+                out[:, np.asarray(angular, dtype=bool)])
+        return out
+
+    def place(self, poses: npt.ArrayLike | None = None, redundant: npt.ArrayLike | None = None,
+              *, start: State | None = None, degrees: bool = False
+              ) -> tuple[State, npt.NDArray[np.int8]]:
+        """Place the platform and set the redundancy: states and reason codes.
+
+        The platform is moved from ``start`` (default: the file's configuration) to each
+        pose along a straight path, its redundant parameters held; then the redundant
+        parameters go to their targets with the platform held. The assembly branch is the
+        one continuous with the start.
+
+        Parameters
+        ----------
+        poses : array_like, shape (N, 3) or (3,), optional
+            Platform poses ``(x, y, φ)``: the centroid of its pins and the direction from its
+            first pin to its second (default: where it is).
+        redundant : array_like, shape (N, r) or (r,), optional
+            Values of the redundant parameters (default: as they are).
+        start : State, optional
+            Where to start from, one state or a batch.
+        degrees : bool
+            Whether the angles given (φ and angular redundant parameters) are in degrees.
+
+        Returns
+        -------
+        states : State
+            A batch of states (NaN where not placed).
+        codes : ndarray of int8, shape (N,)
+            Why each configuration is invalid, as an index into :data:`REASONS` (0: valid).
+        """
+        positions = self.positions
+        parameters = self.redundant
+        angular = [p.angular for p in parameters]
+        pose_rows = self._targets(poses, 3, degrees, [False, False, True])
+        targets = self._targets(redundant, len(parameters), degrees, angular)
+        start = start if start is not None else self.initial
+        count = max(len(start), len(pose_rows) if pose_rows is not None else 1,
+                    len(targets) if targets is not None else 1)
+        z0, p0 = positions.as_batch(start)
+        state = State(np.broadcast_to(z0, (count, z0.shape[1])).copy(),
+                      np.broadcast_to(p0, (count, 3)).copy())
+        codes = np.zeros(count, dtype=np.int8)
+        for given in (pose_rows, targets):
+            if given is not None:
+                bad = ~np.isfinite(np.broadcast_to(given, (count, given.shape[1]))).all(axis=1)
+                codes[bad] = NOT_FINITE
+        if pose_rows is not None:
+            current = positions.values(state, parameters)
+            ok = codes == VALID
+            rows = np.flatnonzero(ok)
+            placed, done = positions.solve_batch(
+                current[rows], poses=np.broadcast_to(pose_rows, (count, 3))[rows],
+                start=state[rows])
+            state.z[rows], state.platform[rows] = placed.z, placed.platform
+            codes[rows[~done]] = NOT_PLACED
+        if targets is not None and parameters:
+            rows = np.flatnonzero(codes == VALID)
+            moved, done = positions.solve_batch(
+                np.broadcast_to(targets, (count, len(parameters)))[rows], start=state[rows])
+            state.z[rows], state.platform[rows] = moved.z, moved.platform
+            codes[rows[~done]] = NOT_RECONFIGURED
+        rows = np.flatnonzero(codes == VALID)
+        if rows.size:
+            inside = positions.in_range(state[rows])
+            codes[rows[~inside]] = OUT_OF_RANGE
+        invalid = codes != VALID
+        state.z[invalid] = np.nan
+        state.platform[invalid] = np.nan
+        return state, codes
+
+    def evaluate(self, poses: npt.ArrayLike | None = None,
+                 redundant: npt.ArrayLike | None = None, *,
+                 measures: Iterable[str] | None = None, start: State | None = None,
+                 degrees: bool = False) -> Evaluation:
+        """Place, reconfigure, mask and measure: the robot's one pipeline.
+
+        Parameters
+        ----------
+        poses, redundant, start, degrees
+            As for :meth:`place`; with neither poses nor redundant parameters, the
+            configuration of ``start`` (default: the file's) is measured.
+        measures : iterable of str, optional
+            Names in :data:`~icrgraph.measures.REGISTRY` (default: all).
+
+        Returns
+        -------
+        Evaluation
+            One configuration if ``poses`` and ``redundant`` are single (or absent), else a
+            batch.
+
+        Raises
+        ------
+        UnknownNameError
+            If a measure is unknown.
+        """
+        single = all(v is None or np.ndim(v) <= 1 for v in (poses, redundant)) and (
+            start is None or not start.batched)
+        state, codes = self.place(poses, redundant, start=start, degrees=degrees)
+        return self._measured(state, codes, measures, single)
+
+    def evaluate_states(self, states: State, *,
+                        measures: Iterable[str] | None = None) -> Evaluation:
+        """Measure configurations already placed by the position model (one or a batch),
+        masking those outside the actuator ranges."""
+        single = not states.batched
+        batch = states if states.batched else State(states.z[None], states.platform[None])
+        codes = np.zeros(len(batch), dtype=np.int8)
+        finite = np.isfinite(batch.z).all(axis=1) & np.isfinite(batch.platform).all(axis=1)
+        codes[~finite] = NOT_PLACED
+        rows = np.flatnonzero(finite)
+        if rows.size:
+            codes[rows[~self.positions.in_range(batch[rows])]] = OUT_OF_RANGE
+        return self._measured(batch, codes, measures, single)
+
+    def measure(self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None, *,
+                measures: Iterable[str] | None = None) -> Evaluation:
+        """Measure joint positions ``(joints, 2)`` or ``(N, joints, 2)`` given directly (no
+        placement and no range check: any geometry with the robot's topology)."""
+        single, batch, axes_batch = self.mechanism.batch(points, axes)
+        codes = np.where(np.isfinite(batch).all(axis=(1, 2)), VALID, NOT_FINITE).astype(np.int8)
+        return self._evaluate(batch, np.array(axes_batch), codes, None, measures, single)
+
+    def _measured(self, states: State, codes: npt.NDArray[np.int8],
+                  measures: Iterable[str] | None, single: bool) -> Evaluation:
+        points = self.positions.points(states)
+        axes = self.positions.axes(states)
+        return self._evaluate(points, axes, codes, states, measures, single)
+
+    def _evaluate(self, points: Array, axes: Array, codes: npt.NDArray[np.int8],
+                  states: State | None, measures: Iterable[str] | None,
+                  single: bool) -> Evaluation:
+        names = list(REGISTRY) if measures is None else list(dict.fromkeys(measures))
+        chosen = [measure(name) for name in names]
+        valid = codes == VALID
+        local = np.full((len(points), self.groups, 3), np.nan)
+        rows = np.flatnonzero(valid)
+        if rows.size:
+            local[rows] = self.centres_local(points[rows], axes[rows])
+        values = {}
+        with np.errstate(invalid="ignore"):
+            for m in chosen:
+                values[m.name] = np.full(len(points), np.nan)
+                if rows.size:
+                    values[m.name][rows] = m(local[rows], self.scale)
+        return Evaluation(self, local, values, valid, codes, points, axes, states, single)
+
+    def centres_local(self, points: Array, axes: Array) -> Array:
+        """The distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``, as unit
+        homogeneous vectors in the robot's frame: by the compiled kernel, with the
+        configurations it flags redone by the general path."""
+        kernel = self.kernel
+        if kernel is not None:
+            local, redo = kernel(points, axes)
+        else:
+            local, redo = np.empty((len(points), self.groups, 3)), np.ones(len(points), bool)
+        if redo.any():
+            rows = np.flatnonzero(redo)
+            world = self.singularity.distinct(points[rows], axes[rows])
+            local[rows] = _unit(self.frame.to_local_homogeneous(world))
+        return local
+
+    # -- along the self-motion ------------------------------------------------------------
+    def self_motion(self, state: State | None = None, *, which: int = 0,
+                    step: float | None = None, span: float | None = None) -> SelfMotion:
+        """Follow the self-motion both ways from ``state`` along redundant parameter
+        ``which`` (any others held), until it cannot be assembled, or half a turn each way
+        (angles), or ``span`` each way (lengths and slides, default twice the size).
+
+        Raises
+        ------
+        NoRedundancyError
+            If the robot has no kinematic redundancy.
+        """
+        positions = self.positions
+        if not self.redundant:
+            raise NoRedundancyError(self.no_redundancy())
+        state = self.initial if state is None else state
+        parameter = self.redundant[which]
+        size = self.mechanism.size
+        if step is None:
+            step = math.radians(1.0) if parameter.angular else 0.01 * size
+        if span is None:
+            span = math.pi if parameter.angular else 2.0 * size
+        here = positions.values(state, self.redundant)
+        start_value = float(here[which])
+        count = int(span / step)
+        offsets = np.arange(1, count + 1) * step
+        line = np.concatenate([start_value - offsets, start_value + offsets])
+        targets = np.repeat(here[None], len(line), axis=0)
+        targets[:, which] = line
+        # Every sample follows the straight path from the start: the same branch a
+        # step-by-step sweep would follow, computed for all samples at once.
+        batch, ok = positions.solve_batch(
+            targets, start=state,
+            max_step=min(step, math.radians(5)) if parameter.angular else min(step, 0.05 * size))
+        reach = [int(np.argmin(ok[side])) if not ok[side].all() else count
+                 for side in (slice(0, count), slice(count, 2 * count))]
+        order = np.concatenate([np.arange(reach[0])[::-1], [-1], count + np.arange(reach[1])])
+        z = np.where(order[:, None] >= 0, batch.z[np.maximum(order, 0)], state.z)
+        platform = np.where(order[:, None] >= 0, batch.platform[np.maximum(order, 0)],
+                            state.platform)
+        values = np.where(order >= 0, line[np.maximum(order, 0)], start_value)
+        states = State(z, platform)
+        return SelfMotion(parameter, values, states, positions.in_range(states), reach[0])
+
+    def centre_speeds(self, state: State | None = None) -> Array:
+        """How fast each distinct centre moves along the self-motion at ``state``: length
+        per radian (or per unit length) of the redundant parameters, the norm over them;
+        infinite for a centre at infinity, zero without redundancy. By central differences
+        along the self-motion's tangent, in one batch of 1 + 2r configurations."""
+        positions = self.positions
+        state = self.initial if state is None else state
+        if not self.redundant:
+            return np.zeros(self.groups)
+        points, axes = positions.points(state), positions.axes(state)
+        rates, axis_rates = positions.velocities(state)
+        h = 1e-6 * self.mechanism.size
+        steps = np.concatenate([np.moveaxis(rates, -1, 0), -np.moveaxis(rates, -1, 0)]) * h
+        turns = np.concatenate([np.moveaxis(axis_rates, -1, 0),
+                                -np.moveaxis(axis_rates, -1, 0)]) * h
+        local = self.centres_local(points + steps, axes + turns)
+        moved = canonical(self.frame.to_world(local))
+        r = rates.shape[-1]
+        with np.errstate(invalid="ignore"):
+            gap = moved[:r, :, :2] - moved[r:, :, :2]
+            speed = np.sqrt((gap ** 2).sum(axis=(0, 2))) / (2 * h)
+        at_infinity = (moved[..., 2] == 0).any(axis=0)
+        return np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
+
+    def no_redundancy(self) -> str:
+        """Why the robot has no self-motion, in words (for messages)."""
+        m = self.mechanism
+        text = (f"{m.name} has no kinematic redundancy: with its platform held it cannot "
+                "move (its self-motion is a single configuration), so there is nothing to "
+                "reconfigure")
+        if self.actuation_redundancy:
+            text += (f". It is actuation-redundant instead ({len(self.actuators)} actuators "
+                     f"for {self.structure.instantaneous_free} freedoms): the extra actuators "
+                     "over-constrain it, they do not add a motion")
+        return text + f"; `icrgraph analyze {m.name}` still gives its distance to singularity"
+
+    def jacobian(self, states: State | None = None, *, length: float = 1.0) -> Any:
+        """Jacobian indices at ``states`` (one or a batch; default the file's), with the
+        robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`)."""
+        from .jacobian import jacobian_indices
+
+        state = self.initial if states is None else states
+        return jacobian_indices(self.mechanism, self.positions.points(state),
+                                self.positions.axes(state), redundant=self.redundant,
+                                length=length)
+
+
+@lru_cache(maxsize=64)
+def _cached(mechanism: Mechanism) -> Robot:
+    return Robot(mechanism)
