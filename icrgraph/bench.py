@@ -100,16 +100,16 @@ def k_rpr(k: int, seed: int = 0) -> Any:
     rng = np.random.default_rng(seed + k)
     turn = np.sort(rng.uniform(0, 2 * math.pi, k))
     base = np.column_stack([10 * np.cos(turn), 10 * np.sin(turn)])
-    tips = [*np.column_stack([3 * np.cos(turn + 0.4), 3 * np.sin(turn + 0.4)]), 0.5, 0.3]
+    tips = np.column_stack([3 * np.cos(turn + 0.4), 3 * np.sin(turn + 0.4)]) + np.array([0.5, 0.3])
     lines = [f"name: {k}rpr", f"title: {k}-RPR planar parallel robot", "ground: base",
              "platform: top", "links:", "  base: {}", "  top: {}"]
     lines += [f"  L{i}: {{actuated: length}}" for i in range(k)]
     lines.append("joints:")
     for i in range(k):
-        lines.append(f"  A{i}: {{type: R, links: [base, L{i}], at: [{base[i, 0]!r}, "
-                     f"{base[i, 1]!r}]}}")
-        lines.append(f"  B{i}: {{type: R, links: [L{i}, top], at: [{tips[i, 0]!r}, "
-                     f"{tips[i, 1]!r}]}}")
+        lines.append(f"  A{i}: {{type: R, links: [base, L{i}], at: [{float(base[i, 0])!r}, "
+                     f"{float(base[i, 1])!r}]}}")
+        lines.append(f"  B{i}: {{type: R, links: [L{i}, top], at: [{float(tips[i, 0])!r}, "
+                     f"{float(tips[i, 1])!r}]}}")
     return Mechanism.from_yaml("\n".join(lines) + "\n")
 
 

@@ -113,7 +113,7 @@ class Chain:
         i, j = self.body_of(a), self.body_of(b)
         if i == j:
             if str(a) == str(b):
-                raise IcrGraphError(f"ICR({a},{b}): a centre is of two different links")
+                raise IcrGraphError(f"ICR({a},{b}): a centre needs two different links")
             raise IcrGraphError(
                 f"links {a} and {b} are one body in {self.describe()} (welded by a locked "
                 f"actuator: {self.bodies[i]}), so they have no relative motion and no centre; "

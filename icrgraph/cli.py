@@ -193,7 +193,8 @@ def cmd_icr(args: argparse.Namespace) -> int:
     table = [("pair", "x", "y", "how")]
     for row, pair in zip(rows, plan.chain.body_pairs, strict=True):
         step = by_pair[pair]
-        how = row["method"]
+        step = by_pair[step.same] if step.method == "same" else step
+        how = row["method"] if step.method != "rest" else "no relative motion"
         if how == "joint":
             how += " " + plan.chain.pairs[step.source].source
         if row.get("at_infinity"):

@@ -26,10 +26,27 @@ __all__ = ["read_mechanism", "schema", "write_mechanism"]
 
 
 @cache
+def _schema_text() -> str:
+    return resources.files("icrgraph").joinpath("schema/mechanism.schema.json").read_text()
+
+
 def schema() -> dict[str, Any]:
-    """The JSON Schema of the mechanism format (a dict)."""
-    text = resources.files("icrgraph").joinpath("schema/mechanism.schema.json").read_text()
-    return json.loads(text)
+    """The JSON Schema of the mechanism format, as a new dict on every call (editing it
+    changes nothing in icrgraph).
+
+    Examples
+    --------
+    >>> schema()["properties"]["ground"]["description"]
+    'The fixed link.'
+    """
+    return json.loads(_schema_text())
+
+
+@cache
+def _validator() -> Any:
+    from jsonschema import Draft202012Validator
+
+    return Draft202012Validator(json.loads(_schema_text()))
 
 
 def _looks_like_path(source: str | Path) -> bool:
@@ -66,11 +83,8 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
 # -- checking -----------------------------------------------------------------------------------
 
 def _schema_problems(document: Document) -> list[Problem]:
-    from jsonschema import Draft202012Validator
-
-    validator = Draft202012Validator(schema())
     problems = []
-    for error in validator.iter_errors(document.data):
+    for error in _validator().iter_errors(document.data):
         path = tuple(str(p) for p in error.absolute_path)
         problems.append(_explain(document, error, path))
     return problems

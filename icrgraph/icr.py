@@ -50,12 +50,15 @@ MAX_ALTERNATIVES = 6
 @dataclass(frozen=True)
 class Step:
     """How one centre is found: from a joint, by Kennedy closure through third bodies
-    ``via`` (best first; the first two are used unless degenerate), or by velocity analysis."""
+    ``via`` (best first; the first two are used unless degenerate), by velocity analysis,
+    as the centre of another pair ``same`` (two bodies at relative rest share every centre),
+    or not at all (``"rest"``: the two bodies never move relative to each other)."""
 
     pair: tuple[int, int]
-    method: Literal["joint", "kennedy", "velocity"]
+    method: Literal["joint", "kennedy", "velocity", "same", "rest"]
     via: tuple[int, ...] = ()
     source: int | None = None
+    same: tuple[int, int] | None = None
 
 
 def ordered_pair(a: int, b: int) -> tuple[int, int]:
@@ -71,6 +74,29 @@ def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) 
         if a is not None and a == b:
             return True
     return False
+
+
+def _rest_clusters(chain: Chain) -> list[int]:
+    """For every body, the representative (lowest-numbered) body of its cluster of bodies at
+    relative rest, found by velocity analysis at two generic configurations (random
+    displacements of the mechanism's own): a property of the topology, not a coincidence."""
+    m = chain.mechanism
+    n = len(chain.bodies)
+    rest = np.ones((n, n), dtype=bool)
+    rng = np.random.default_rng(1987)
+    for _ in range(2):
+        points = m.points + rng.uniform(-0.1, 0.1, (1, *m.points.shape)) * m.size
+        turn = rng.uniform(-0.3, 0.3, len(m.joints))
+        c, s = np.cos(turn), np.sin(turn)
+        axes = np.stack([c * m.axes[:, 0] - s * m.axes[:, 1],
+                         s * m.axes[:, 0] + c * m.axes[:, 1]], axis=-1)[None]
+        vh, dimension = null_space(chain, Frame(points).to_local(points), axes)
+        if dimension[0] != 1:
+            return list(range(n))   # not generically mobility 1: no clusters to trust
+        twists = body_twists(chain, vh[:, -1, :])[0]
+        gap = np.linalg.norm(twists[:, None, :] - twists[None, :, :], axis=-1)
+        rest &= gap <= 1e-9 * max(float(gap.max()), 1e-300)
+    return [int(np.flatnonzero(rest[b])[0]) for b in range(n)]
 
 
 def _closable(n: int, known: set[tuple[int, int]], pair: tuple[int, int]) -> list[int]:
@@ -110,6 +136,11 @@ class ICRPlan:
     steps: tuple[Step, ...]
     stalled: tuple[tuple[int, int], ...]
 
+    @cached_property
+    def rest(self) -> frozenset[tuple[int, int]]:
+        """The body pairs that never move relative to each other (no centre)."""
+        return frozenset(step.pair for step in self.steps if step.method == "rest")
+
     # -- reading the plan -------------------------------------------------------------------
     def name(self, pair: tuple[int, int]) -> str:
         a, b = (self.chain.bodies[i] for i in pair)
@@ -130,6 +161,12 @@ class ICRPlan:
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
         if step.method == "velocity":
             return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
+        if step.method == "rest":
+            return (f"{self.name(step.pair)}: none (the two bodies never move relative to each "
+                    "other)")
+        if step.method == "same":
+            return (f"{self.name(step.pair)} = {self.name(step.same)} (bodies at relative rest "
+                    "share their centres)")
         first, second = (f"line {self.name(ordered_pair(i, k))}–{self.name(ordered_pair(k, j))}"
                          for k in step.via[:2])
         return f"{self.name(step.pair)} = meet of {first} and {second}"
@@ -175,8 +212,8 @@ class ICRPlan:
         world = canonical(frame.to_world(h))
         world[methods == UNDEFINED] = np.nan
         if single:
-            return Centres(self.chain, world[0], methods[0])
-        return Centres(self.chain, world, methods)
+            return Centres(self.chain, world[0], methods[0], self.rest)
+        return Centres(self.chain, world, methods, self.rest)
 
     def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
                axes: npt.ArrayLike | None = None) -> Array:
@@ -211,6 +248,8 @@ class ICRPlan:
                 i, j = step.pair
                 for k in step.via[:2]:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
+            if step.method == "same":
+                todo.append(step.same)
         steps = []
         for step in self.steps:
             if step.pair not in keep:
@@ -242,6 +281,13 @@ class ICRPlan:
             at = chain.position(*step.pair)
             if step.method == "joint":
                 h[:, at] = _primary(chain, step.source, local, axes)
+                continue
+            if step.method == "same":
+                other = chain.position(*step.same)
+                h[:, at], methods[:, at] = h[:, other], methods[:, other]
+                continue
+            if step.method == "rest":
+                methods[:, at] = UNDEFINED
                 continue
             if step.method == "velocity":
                 centres, defined = velocity(None)
@@ -306,6 +352,8 @@ class ICRPlan:
                     lines.append(None if p is None or q is None else p.cross(q))
                 if None not in lines:
                     h[step.pair] = lines[0].cross(lines[1])
+            elif step.method == "same" and step.same in h:
+                h[step.pair] = h[step.same]
         return h
 
 
@@ -427,24 +475,33 @@ def icr_plan(
     if chain.grubler != 1:
         raise MobilityError(f"{chain.describe()} has mobility {chain.grubler}, not 1")
     n = len(chain.bodies)
+    # Bodies that never move relative to each other (a rigid sub-structure, such as a
+    # triangle of links) form one cluster, and share every centre: closure works on one
+    # representative body of each cluster.
+    rep = _rest_clusters(chain)
+    reps = sorted(set(rep))
     depth: dict[tuple[int, int], int] = {}
     steps: list[Step] = []
     # A pin shared by several bodies is the centre of every pair of them.
     pinned: dict[int, list[int]] = {}
     pin: dict[tuple[int, int], int] = {}   # body pair -> the joint whose pin is its centre
     for index, pair in enumerate(chain.pairs):
-        keys = [ordered_pair(*pair.bodies)]
+        a, b = (rep[body] for body in pair.bodies)
+        if a == b:
+            continue
+        keys = [ordered_pair(a, b)]
         if pair.kind == "R":
-            sharing = pinned.setdefault(pair.point, [pair.bodies[0]])
-            keys = [ordered_pair(other, pair.bodies[1]) for other in sharing]
-            sharing.append(pair.bodies[1])
+            sharing = pinned.setdefault(pair.point, [a])
+            keys = [ordered_pair(other, b) for other in sharing if other != b]
+            sharing.append(b)
         for key in keys:
             if pair.kind == "R":
                 pin.setdefault(key, pair.point)
             if key not in depth:
                 depth[key] = 0
                 steps.append(Step(key, "joint", source=index))
-    unknown = [p for p in chain.body_pairs if p not in depth]
+    unknown = [(i, j) for i, j in chain.body_pairs
+               if i in reps and j in reps and (i, j) not in depth]
     stalled: tuple[tuple[int, int], ...] = ()
     while unknown:
         known = set(depth)
@@ -463,6 +520,11 @@ def icr_plan(
         depth[seed] = 0
         steps.append(Step(seed, "velocity"))
         unknown.remove(seed)
+    for i, j in chain.body_pairs:   # pairs across clusters take their representatives' centre
+        if rep[i] == rep[j]:
+            steps.append(Step((i, j), "rest"))
+        elif (i, j) not in depth:
+            steps.append(Step((i, j), "same", same=ordered_pair(rep[i], rep[j])))
     # Every third body whose two centres come earlier is an alternative, shallowest first.
     order = {step.pair: index for index, step in enumerate(steps)}
     final = []
@@ -496,9 +558,11 @@ class Centres:
     chain: Chain
     homogeneous: Array
     methods: npt.NDArray[np.int8]
+    rest: frozenset[tuple[int, int]] = frozenset()
 
     @property
     def pairs(self) -> tuple[tuple[str, str], ...]:
+        """The body pairs, by name, in the order of :attr:`homogeneous`."""
         names = self.chain.bodies
         return tuple((names[i], names[j]) for i, j in self.chain.body_pairs)
 
@@ -530,7 +594,11 @@ class Centres:
         for (a, b), h, code in zip(self.pairs, self.homogeneous, self.methods, strict=True):
             row: dict[str, Any] = {"pair": [a, b], "method": METHODS[code]}
             if np.isnan(h).any():
-                row.update(x=None, y=None, at_infinity=False)
+                key = (self.chain.body_index[a], self.chain.body_index[b])
+                why = ("no relative motion: the two bodies never move relative to each other"
+                       if ordered_pair(*key) in self.rest else
+                       "undefined at this configuration: the chain's motion does not fix it")
+                row.update(x=None, y=None, at_infinity=False, undefined={"x": why, "y": why})
             elif h[2] == 0:
                 row.update(direction=[float(h[0]), float(h[1])], at_infinity=True)
             else:

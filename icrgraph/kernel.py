@@ -150,8 +150,11 @@ class CentreKernel:
                         j = pair.axis_joint
                         value[step.pair] = (t.sub(zero, uy[j]), ux[j], zero)
                     continue
+                if step.method == "same":
+                    value[step.pair] = value[step.same]
+                    continue
                 if step.method != "kennedy":
-                    raise ValueError("a plan with velocity steps has no compiled form")
+                    raise ValueError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
                 ends = [(value[ordered_pair(i, k)], value[ordered_pair(k, j)])
                         for k in step.via[:2]]

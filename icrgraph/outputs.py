@@ -70,8 +70,8 @@ def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: 
             continue
         path = Path(raw)
         text = str(path)
-        if not text or text.endswith(os.sep):
-            raise OutputPathError(f"{text!r}: name a file, not a folder")
+        if not text or text.endswith(os.sep) or path.is_dir():
+            raise OutputPathError(f"{text or repr(text)} is a folder: name a file inside it")
         if kinds and path.suffix.lower() not in kinds:
             raise OutputPathError(f"{path}: the file must end in {', '.join(kinds)}")
         if len(path.name.encode()) > 255:
@@ -84,8 +84,6 @@ def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: 
         if not os.access(folder, os.W_OK | os.X_OK):
             raise OutputPathError(f"{path}: the folder {folder} is not writable: choose "
                                   "another place")
-        if path.is_dir():
-            raise OutputPathError(f"{path} is a folder: name a file inside it")
         if path.exists() and not overwrite:
             raise OutputPathError(f"{path} exists: choose another name, or pass --overwrite "
                                   "to replace it")

@@ -158,7 +158,9 @@ def submechanisms(
     mechanism: Mechanism, *, max_removed: int | None = None, limit: int = MAX_SUBSETS
 ) -> tuple[SubMechanism, ...]:
     """The mobility-1 sub-mechanisms: links removed so that the rest, actuators locked, has
-    mobility 1, is connected and has no dangling link (a link held by a single joint).
+    mobility 1, is connected and has no dangling link (a link held by a single joint, which
+    would turn about it without moving the rest). The platform may hang from a single joint:
+    it then turns about it, a legitimate sub-mechanism whose centre is that joint.
 
     The ground and the platform are never removed. Every subset of the r removable links of
     at most ``max_removed`` links is tried: sum over k <= max_removed of C(r, k) subsets,
@@ -194,6 +196,7 @@ def submechanisms(
     for j, m in enumerate(members):
         table[j, : len(m)] = m
     welded = np.array([joint.actuated for joint in mechanism.joints])
+    held = np.array([name in (mechanism.platform, mechanism.ground) for name in names])
     incidence = np.zeros((len(names), len(members)), dtype=bool)
     for j, m in enumerate(members):
         incidence[m, j] = True
@@ -216,7 +219,7 @@ def submechanisms(
         welds = (live & welded).sum(axis=-1)
         m = 3 * (links_left - 1) - 2 * pairs - 3 * welds
         degree = (live[:, None, :] & incidence[None]).sum(axis=-1)  # joints held by each link
-        dangling = (active[:, :-1] & (degree < 2)).any(axis=-1)
+        dangling = (active[:, :-1] & (degree < 2) & ~held).any(axis=-1)
         for row in np.flatnonzero((m == 1) & ~dangling):
             removed = tuple(names[removable[i]] for i in chunk[row])
             if _connected(mechanism, removed):
@@ -299,7 +302,7 @@ class Topology:
             "ground": m.ground,
             "platform": m.platform,
             "links": [
-                {"name": link.name, "label": link.label, "actuated": link.actuated,
+                {"name": link.name, "label": link.label, "actuated": link.actuated or False,
                  "joints": [j.name for j in m.joints_of(link.name)]}
                 for link in m.links
             ],

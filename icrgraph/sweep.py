@@ -91,7 +91,13 @@ class SweepSpec:
     def from_yaml(cls, path: str | Path) -> SweepSpec:
         from .yamlio import compose_document
 
-        document = compose_document(Path(path).read_text(encoding="utf-8"))
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise IcrGraphError(f"{path}: no such sweep spec; check the path") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise IcrGraphError(f"{path}: cannot read the sweep spec: {exc}") from None
+        document = compose_document(text)
         if document.problems:
             raise IcrGraphError("\n".join(p.format(str(path)) for p in document.problems))
         if not isinstance(document.data, dict):

@@ -87,8 +87,11 @@ def test_closure_equals_velocity_analysis(name, without, seed):
         return
     kennedy = plan.evaluate(points, axes)
     velocity = velocity_centres(plan.chain, points, axes)
-    assert not np.isnan(kennedy.homogeneous).any()
-    error = local_distance(kennedy.homogeneous, velocity.homogeneous, points)
+    # Bodies at relative rest have no centre: both say so, for the same pairs.
+    rest = np.isnan(velocity.homogeneous).any(-1)
+    np.testing.assert_array_equal(np.isnan(kennedy.homogeneous).any(-1), rest)
+    error = np.where(rest, 0.0, local_distance(kennedy.homogeneous, velocity.homogeneous,
+                                               points))
     assert error.max() < 1e-7, (error.max(), np.unravel_index(error.argmax(), error.shape))
 
 
@@ -103,6 +106,8 @@ def test_three_centres_of_three_bodies_are_collinear(name, without, seed):
     chain = plan.chain
     for i, j, k in itertools.combinations(range(len(chain.bodies)), 3):
         triple = local[:, [chain.position(i, j), chain.position(j, k), chain.position(i, k)]]
+        if np.isnan(triple).any():
+            continue    # two of the bodies at relative rest: no centre to line up
         assert np.abs(np.linalg.det(triple)).max() < 1e-7
 
 

@@ -1,0 +1,152 @@
+"""Mistakes a new user makes: each gets a message that says what is wrong and exit status 2,
+never a traceback, and nothing is written or computed before the outputs are checked."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import icrgraph
+from icrgraph.cli import main
+
+
+def strict(text):
+    """JSON as a strict parser reads it: NaN and Infinity are refused."""
+    def refuse(constant):
+        raise ValueError(f"{constant} is not JSON")
+    return json.loads(text, parse_constant=refuse)
+
+
+FIVEBAR_POINT = """name: fivebar-point
+ground: 1
+platform: 6
+links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}, 6: {}}
+joints:
+  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
+  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
+  B1: {type: R, links: [2, 4], at: [0.5, 2]}
+  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
+  C: {type: R, links: [4, 5, 6], at: [2.1, 3.9]}
+"""
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["derive", "fourbar", "1,1"], "two different links"),
+    (["derive", "3rrr", "1,2", "--without", "4,7"], "welded by a locked actuator"),
+    (["plot", "-o", "NOFOLDER/x.png"], "does not exist"),
+    (["plot", "-o", "FOLDER"], "is a folder"),
+    (["avoid", "--lambda", "3", "-o", "FOLDER"], "is a folder"),
+    (["map", "--grid", "1"], "at least 2 points"),
+    (["map", "--grid", "0"], "at least 2 points"),
+    (["map", "--grid", "-3"], "at least 2 points"),
+    (["map", "--orientation", "0:360:1e12"], "COUNT a whole number"),
+    (["sweep", "MISSING.yaml"], "no such sweep spec"),
+    (["icr", "3rrr", "--lock", "Z9"], "'Z9' is not an actuator of 3rrr"),
+    (["icr", "3rrr", "--lock", "A1", "--free", "A2"], "not both"),
+    (["analyze", "--fixed", "7"], "no mobility-1 sub-mechanism"),
+    (["avoid", "3rpr", "--lambda", "2"], "no kinematic redundancy"),
+    (["avoid", "4rpr", "--lambda", "2"], "actuation-redundant instead"),
+    (["analyze", "NOPLATFORM"], "names no platform"),
+    (["analyze", "POINT"], "point end-effector"),
+])
+def test_mistakes_get_a_message_and_status_2(args, message, tmp_path, capsys):
+    (tmp_path / "folder").mkdir()
+    fourbar = icrgraph.load("fourbar").to_yaml()
+    (tmp_path / "noplatform.yaml").write_text(fourbar.replace("platform: 3\n", ""))
+    # a five-bar whose end-effector is a link hanging from the tip pin alone
+    (tmp_path / "point.yaml").write_text(FIVEBAR_POINT)
+    args = [str(tmp_path / "noplatform.yaml") if a == "NOPLATFORM" else
+            str(tmp_path / "point.yaml") if a == "POINT" else a for a in args]
+    args = [str(tmp_path / "folder") if a == "FOLDER" else
+            str(tmp_path / "nofolder" / "x.png") if a == "NOFOLDER/x.png" else
+            str(tmp_path / "missing.yaml") if a == "MISSING.yaml" else a for a in args]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_outputs_are_checked_before_the_computation(tmp_path, capsys, monkeypatch):
+    import icrgraph.avoidance as avoidance
+    import icrgraph.maps as maps
+
+    def fail(*args, **kwargs):
+        raise AssertionError("computed before the output was checked")
+
+    monkeypatch.setattr(avoidance, "avoid", fail)
+    monkeypatch.setattr(maps, "singularity_map", fail)
+    missing = tmp_path / "missing" / "out.yaml"
+    assert main(["avoid", "--lambda", "3", "-o", str(missing)]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["avoid", "--lambda", "3", "--plot", str(tmp_path / "figure.txt")]) == 2
+    assert ".png, .svg, .pdf" in capsys.readouterr().err
+    same = tmp_path / "same.png"
+    assert main(["avoid", "--lambda", "3", "-o", str(tmp_path / "a.yaml"), "--plot",
+                 str(tmp_path / "a.yaml")]) == 2
+    assert not same.exists()
+    assert main(["map", "-o", str(tmp_path / "missing" / "map.png")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_an_input_file_is_never_an_output(tmp_path, capsys):
+    path = tmp_path / "robot.yaml"
+    path.write_text(icrgraph.load("baron2018-rpr").to_yaml())
+    before = path.read_text()
+    assert main(["avoid", str(path), "--lambda", "3", "-o", str(path), "--overwrite"]) == 2
+    assert "also an input" in capsys.readouterr().err
+    assert path.read_text() == before
+
+
+def test_api_mistakes_raise_icrgraph_errors(robot):
+    fourbar = icrgraph.load("fourbar")
+    assert icrgraph.icr_plan(fourbar, without=None).chain.removed == ()
+    with pytest.raises(icrgraph.IcrGraphError, match="two different links"):
+        icrgraph.closed_form(fourbar, 1, 1)
+    rrr = icrgraph.load("3rrr")
+    centres = icrgraph.instant_centres(rrr, without=[4, 7])
+    with pytest.raises(icrgraph.IcrGraphError, match="welded"):
+        centres.xy(1, 2)
+    with pytest.raises(icrgraph.UnknownNameError, match="no link '9'") as caught:
+        robot.link(9)
+    assert isinstance(caught.value, KeyError)        # still a KeyError, for dict-like use
+    with pytest.raises(icrgraph.UnknownNameError, match="unknown measure"):
+        icrgraph.Robot.of(robot).evaluate(measures=["closeness"])
+
+
+def test_a_centre_at_infinity_has_a_marked_closed_form():
+    form = icrgraph.closed_form(icrgraph.load("slider-crank"), 1, 4)
+    assert isinstance(form, icrgraph.PointAtInfinity) and form.w == 0
+    assert str(form.x) == "-v_S" and str(form.y) == "u_S"   # normal to the slide (u, v)
+
+
+def test_schema_is_a_copy():
+    schema = icrgraph.schema()
+    schema["properties"].clear()
+    assert icrgraph.schema()["properties"]
+
+
+def test_jacobian_takes_the_redundancy_from_the_model(robot):
+    indices = icrgraph.jacobian_indices(robot)
+    assert indices.shape == (4, 4) and math.isfinite(float(indices.determinant))
+    tall = icrgraph.jacobian_indices(icrgraph.load("4rpr"))
+    assert tall.shape == (4, 3) and np.isnan(tall.determinant)
+    assert "not square" in tall.undefined("determinant")
+    assert float(tall.volume) > 0 and float(tall.reciprocal_condition) > 0
+
+
+def test_no_nan_in_text_output(capsys):
+    for args in (["analyze", "4rpr"], ["analyze", "3rpr"], ["analyze", "fourbar"],
+                 ["analyze", "baron2018-rpr"], ["info", "4rpr"], ["icr", "double-butterfly"]):
+        assert main(args) == 0, args
+        out = capsys.readouterr().out
+        assert "nan" not in out.lower().replace("nance", "") and "inf " not in out, args
+        assert " -0 " not in out and "(-0," not in out, args
+
+
+def test_strict_json_of_a_non_redundant_robot(capsys):
+    assert main(["analyze", "3rpr", "--json"]) == 0
+    data = strict(capsys.readouterr().out)
+    assert data["d"] is None and "no kinematic redundancy" in data["undefined"]["d"]
+    assert data["redundancy"] == {"kinematic": 0, "actuation": 0}
