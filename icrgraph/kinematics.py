@@ -549,17 +549,48 @@ class PositionModel:
 
     def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,
               start: State | None = None, parameters: Sequence[Parameter] | None = None,
-              max_step: float = math.radians(5)) -> State:
+              max_step: float = math.radians(5), degrees: bool = False) -> State:
         """Inverse kinematics: the state with the platform at ``pose`` (default: where it is)
         and the redundant ``parameters`` at ``targets``, continuous with ``start``.
 
         The path from ``start`` is followed in steps (at most ``max_step`` radians, or as
         much of the mechanism's size for lengths), each corrected by Newton's method; a step
-        that fails is halved. Raises :class:`UnreachableError` where the path cannot go on.
+        that fails is halved.
+
+        Parameters
+        ----------
+        targets : sequence of float
+            Values of ``parameters`` (default: the redundant parameters).
+        pose : (x, y, φ), optional
+            The platform pose (see :meth:`platform_state`).
+        start : State, optional
+            Where to start (default: the model's reference configuration).
+        parameters : sequence of Parameter, optional
+            The joint variables ``targets`` are for.
+        max_step : float
+            The largest step of the continuation, radians.
+        degrees : bool
+            Whether the angles in ``targets`` and ``pose`` are in degrees.
+
+        Returns
+        -------
+        State
+            The configuration reached.
+
+        Raises
+        ------
+        UnreachableError
+            Where the path cannot go on.
         """
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
-        targets = np.asarray(targets, dtype=np.float64)
+        targets = np.array(targets, dtype=np.float64)
+        if degrees:
+            angular = np.array([p.angular for p in parameters], dtype=bool)
+            if targets.shape == angular.shape:
+                targets[angular] = np.radians(targets[angular])
+            if pose is not None:
+                pose = (pose[0], pose[1], math.radians(pose[2]))
         if targets.shape != (len(parameters),):
             raise ValueError(f"expected {len(parameters)} target(s) for "
                              f"{[p.name for p in parameters]}, got {targets.shape}")

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
@@ -30,8 +31,8 @@ import numpy.typing as npt
 from .errors import UnknownNameError
 from .geometry import AT_INFINITY
 
-__all__ = ["DEFAULT_MAXIMISE", "REGISTRY", "Measure", "fit_for_maximising", "hull_area",
-           "measure"]
+__all__ = ["DEFAULT_MAXIMISE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximising",
+           "hull_area", "markdown_table", "measure"]
 
 Array = npt.NDArray[np.float64]
 
@@ -80,6 +81,25 @@ def _sine_gaps(local: Array) -> Array:
     with np.errstate(invalid="ignore", divide="ignore"):
         u = local / norm
     return np.linalg.norm(np.cross(u[:, i], u[:, j]), axis=-1)
+
+
+class CentreSet:
+    """Distinct centres ``(N, G, 3)`` in a robot's frame of unit ``scale``, with the pairwise
+    gaps every measure shares computed once, on first use."""
+
+    def __init__(self, local: Array, scale: float) -> None:
+        self.local = local
+        self.scale = scale
+
+    @cached_property
+    def euclidean(self) -> Array:
+        """Pairwise Euclidean distances ``(N, pairs)``, in the frame's unit."""
+        return _euclidean_gaps(self.local)
+
+    @cached_property
+    def sine(self) -> Array:
+        """Pairwise projective distances ``(N, pairs)``."""
+        return _sine_gaps(self.local)
 
 
 def _reduce(gaps: Array, how: Callable[..., Array]) -> Array:
@@ -131,12 +151,13 @@ def hull_area(xy: Array) -> Array:
     return 0.5 * np.abs(twice)
 
 
-def _content(local: Array, scale: float) -> Array:
+def _content(centres: CentreSet) -> Array:
+    local, scale = centres.local, centres.scale
     groups = local.shape[-2]
     if groups < 2:
         return np.full(local.shape[0], np.nan)
     if groups == 2:
-        return _euclidean_gaps(local)[:, 0] * scale
+        return centres.euclidean[:, 0] * scale
     finite, xy, _ = _split(local)
     all_finite = finite.all(axis=-1)
     area = np.full(local.shape[0], np.inf)
@@ -146,7 +167,7 @@ def _content(local: Array, scale: float) -> Array:
         area[rows] = 0.5 * np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
     elif rows.size:
         area[rows] = hull_area(xy[rows])
-    together = (_euclidean_gaps(local) == 0).all(axis=-1)
+    together = (centres.euclidean == 0).all(axis=-1)
     area = np.where(together, 0.0, area)
     return np.where(np.isnan(local).any(axis=(-2, -1)), np.nan, area * scale * scale)
 
@@ -171,8 +192,8 @@ class Measure:
     note : str
         Where it misleads.
     function : callable
-        ``function(local, scale)``: the values ``(N,)`` from the centres ``(N, G, 3)`` in the
-        robot's frame, whose unit is ``scale`` lengths.
+        ``function(centres)``: the values ``(N,)`` from :class:`CentreSet`, the centres
+        ``(N, G, 3)`` in the robot's frame with their shared pairwise gaps.
     """
 
     name: str
@@ -180,12 +201,14 @@ class Measure:
     power: Callable[[int], int]
     at_every_singularity: bool
     note: str
-    function: Callable[[Array, float], Array]
+    function: Callable[[CentreSet], Array]
 
-    def __call__(self, local: Array, scale: float) -> Array:
-        """The values ``(N,)`` of centres ``local`` ``(N, G, 3)`` in a frame of unit
-        ``scale``."""
-        return self.function(local, scale)
+    def __call__(self, centres: CentreSet | Array, scale: float = 1.0) -> Array:
+        """The values ``(N,)`` of :class:`CentreSet`, or of centres ``(N, G, 3)`` in a frame
+        of unit ``scale``."""
+        if not isinstance(centres, CentreSet):
+            centres = CentreSet(np.asarray(centres, dtype=np.float64), scale)
+        return self.function(centres)
 
     def unit(self, groups: int, length: str = "length") -> str:
         """The unit of the measure for ``groups`` distinct centres, given the length unit."""
@@ -204,12 +227,12 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
         "zero at every singularity at a finite point, but it grows without bound as all the "
         "centres run to infinity together (legs turning parallel): it cannot see a "
         "singularity at infinity, and maximising it can drive the robot into one",
-        lambda local, scale: _reduce(_euclidean_gaps(local), np.min) * scale),
+        lambda c: _reduce(c.euclidean, np.min) * c.scale),
     Measure(
         "spread", "largest distance between two distinct centres", lambda g: 1, False,
         "zero only where all the centres coincide; like distance, blind to singularities at "
         "infinity",
-        lambda local, scale: _reduce(_euclidean_gaps(local), np.max) * scale),
+        lambda c: _reduce(c.euclidean, np.max) * c.scale),
     Measure(
         "content", "content of the centres' convex hull (length for two, area for more)",
         lambda g: 1 if g == 2 else 2, False,
@@ -223,13 +246,13 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
         "robot's frame: close to distance / size near the robot, bounded by 1, and zero at "
         "singularities at infinity too; for an actuation-redundant robot it also vanishes "
         "where only some sub-mechanisms' centres meet",
-        lambda local, scale: _reduce(_sine_gaps(local), np.min)),
+        lambda c: _reduce(c.sine, np.min)),
     Measure(
         "projective_spread", "largest projective distance between two distinct centres",
         lambda g: 0, True,
         "zero exactly where all the centres coincide, at infinity included: the measure for "
         "actuation-redundant robots, whose singularities need every centre to meet",
-        lambda local, scale: _reduce(_sine_gaps(local), np.max)),
+        lambda c: _reduce(c.sine, np.max)),
 )}
 
 DEFAULT_MAXIMISE = "projective"
@@ -248,6 +271,19 @@ def measure(name: str) -> Measure:
     except KeyError:
         raise UnknownNameError(f"unknown measure {name!r}; the measures are: "
                                f"{', '.join(REGISTRY)}") from None
+
+
+def markdown_table() -> str:
+    """The registry as the Markdown table of the documentation (docs/singularity.md)."""
+    rows = ["| measure | meaning | unit | vanishes at every singularity, at infinity too | "
+            "where it misleads |", "|---|---|---|---|---|"]
+    for m in REGISTRY.values():
+        unit = {0: "1", 1: "length"}.get(m.power(3), "area")
+        if m.power(2) != m.power(3):
+            unit = "length (2 centres), area (more)"
+        rows.append(f"| `{m.name}` | {m.meaning} | {unit} | "
+                    f"{'yes' if m.at_every_singularity else 'no'} | {m.note} |")
+    return "\n".join(rows)
 
 
 def fit_for_maximising() -> tuple[Measure, ...]:

@@ -42,7 +42,7 @@ import numpy.typing as npt
 from .errors import NoPlatformError, NoRedundancyError
 from .geometry import Frame, canonical
 from .kinematics import Parameter, PositionModel, State
-from .measures import REGISTRY, measure
+from .measures import REGISTRY, CentreSet, measure
 from .model import Mechanism
 from .singularity import SingularityModel
 from .structure import Topology, topology
@@ -460,16 +460,21 @@ class Robot:
         names = list(REGISTRY) if measures is None else list(dict.fromkeys(measures))
         chosen = [measure(name) for name in names]
         valid = codes == VALID
+        if valid.all():
+            local = self.centres_local(points, axes)
+            shared = CentreSet(local, self.scale)
+            with np.errstate(invalid="ignore"):
+                values = {m.name: m(shared) for m in chosen}
+            return Evaluation(self, local, values, valid, codes, points, axes, states, single)
         local = np.full((len(points), self.groups, 3), np.nan)
         rows = np.flatnonzero(valid)
+        values = {m.name: np.full(len(points), np.nan) for m in chosen}
         if rows.size:
             local[rows] = self.centres_local(points[rows], axes[rows])
-        values = {}
-        with np.errstate(invalid="ignore"):
-            for m in chosen:
-                values[m.name] = np.full(len(points), np.nan)
-                if rows.size:
-                    values[m.name][rows] = m(local[rows], self.scale)
+            shared = CentreSet(local[rows], self.scale)
+            with np.errstate(invalid="ignore"):
+                for m in chosen:
+                    values[m.name][rows] = m(shared)
         return Evaluation(self, local, values, valid, codes, points, axes, states, single)
 
     def centres_local(self, points: Array, axes: Array) -> Array:

@@ -298,3 +298,100 @@ def test_measures_use_the_robots_frame_whatever_the_configuration():
         assert result["projective"][k] == pytest.approx(expected["projective"], rel=1e-9)
         alone = robot.measure(result.points[k])
         assert alone["projective"] == pytest.approx(expected["projective"], rel=1e-9)
+
+
+# -- an actuation-redundant robot ---------------------------------------------------------------
+
+def test_the_4rpr_is_actuation_redundant_and_singular_where_its_legs_meet():
+    m = icrgraph.load("4rpr")
+    robot = Robot(m)
+    assert (robot.kinematic_redundancy, robot.actuation_redundancy) == (0, 1)
+    assert not robot.redundant and not robot.structure.warnings
+    # Built to be singular: every leg line through one point X (the platform pins moved
+    # along the lines from the base pins to X).
+    x = np.array([5.2, 4.1])
+    points = m.points.copy()
+    for i, t in zip(range(1, 5), (0.45, 0.55, 0.5, 0.6), strict=True):
+        a = m.points[m.joint_index(f"A{i}")]
+        points[m.joint_index(f"B{i}")] = a + t * (x - a)
+    singular = m.with_configuration(points)
+    measured = robot.measure(points)
+    for name in ("distance", "spread", "projective", "projective_spread"):
+        assert measured[name] < 1e-9 * max(1.0, m.size), name
+    np.testing.assert_allclose(measured.centres[:, :2], np.repeat(x[None], 6, axis=0),
+                               atol=1e-9 * m.size)
+    indices = icrgraph.jacobian_indices(singular)
+    assert float(indices.reciprocal_condition) < 1e-9 and float(indices.volume) < 1e-9
+    # The locked robot moves there (about X): the formula's -1 disagrees with the rank.
+    t = icrgraph.topology(singular)
+    assert t.mobility_locked == -1 and t.instantaneous_locked == 1
+    assert any("formula gives -1" in w for w in t.warnings)
+    # A little away from it, the spread grows with the distance of one leg from X.
+    spreads = []
+    for shift in (1e-3, 1e-2, 1e-1):
+        moved = points.copy()
+        moved[m.joint_index("B4")] += [shift, 0.0]
+        spreads.append(robot.measure(moved)["spread"])
+    assert 0 < spreads[0] < spreads[1] < spreads[2]
+
+
+def test_three_legs_of_the_4rpr_meeting_are_not_its_singularity():
+    # Three leg lines concurrent: the smallest projective distance vanishes (two leg-pair
+    # centres meet), but the robot is not singular, and the spread says so.
+    m = icrgraph.load("4rpr")
+    x = np.array([5.2, 4.1])
+    points = m.points.copy()
+    for i, t in zip(range(1, 4), (0.45, 0.55, 0.5), strict=True):
+        a = m.points[m.joint_index(f"A{i}")]
+        points[m.joint_index(f"B{i}")] = a + t * (x - a)
+    measured = Robot(m).measure(points)
+    assert measured["projective"] < 1e-9 and measured["projective_spread"] > 0.1
+    assert float(icrgraph.jacobian_indices(m.with_configuration(points)).volume) > 1e-3
+
+
+# -- one frame before and after, and across design variants ----------------------------------------
+
+def test_measures_after_avoid_are_in_the_robots_frame(robot):
+    result = icrgraph.avoid(robot, maximize="projective")
+    after = result.after
+    expected = oracle(robot, after.evaluation.points[0], after.evaluation.axes[0])
+    assert after.value("projective") == pytest.approx(expected["projective"], rel=1e-9)
+    assert after.value("distance") == pytest.approx(expected["distance"], rel=1e-9)
+    before = oracle(robot, robot.points, robot.axes)
+    assert result.before.value("projective") == pytest.approx(before["projective"], rel=1e-9)
+    assert after.robot is result.before.robot     # one robot, one frame
+
+
+def test_every_sub_mechanism_centre_agrees_with_icr_without():
+    # analyze against `icrgraph icr --without` for every sub-mechanism of every bundled
+    # robot, at configurations away from the file's.
+    for name in ("baron2018-rpr", "3rpr", "3rrr", "3prrr", "4rpr"):
+        m = icrgraph.load(name)
+        robot = Robot.of(m)
+        result = configurations(robot, 6, seed=11)
+        for k in np.flatnonzero(result.valid):
+            analysis = icrgraph.analyze(robot, state=result.state(k))
+            config = analysis.mechanism
+            for s, sub in enumerate(robot.singularity.submechanisms):
+                group = next(g for g, members in enumerate(robot.singularity.groups)
+                             if s in members)
+                alone = icrgraph.instant_centres(config, without=sub.removed)[
+                    m.ground, m.platform]
+                a, b = local(alone, m), local(analysis.centres[group], m)
+                assert np.linalg.norm(np.cross(a, b)) < 1e-9, (name, sub.removed)
+
+
+def test_a_map_of_the_4rpr_against_the_oracle():
+    from icrgraph.maps import singularity_map
+
+    m = icrgraph.load("4rpr")
+    result = singularity_map(m, grid=7, measure="spread")
+    reached = np.argwhere(np.isfinite(result.values))
+    assert len(reached) > 10
+    pose = Robot.of(m).positions.platform_pose(Robot.of(m).initial)
+    tips = [m.joint_index(f"B{i}") for i in range(1, 5)]
+    for i, j in reached[::3]:
+        points = m.points.copy()    # the platform translated to the grid point
+        points[tips] += np.array([result.xs[j], result.ys[i]]) - pose[:2]
+        assert result.values[i, j] == pytest.approx(oracle(m, points, m.axes)["spread"],
+                                                    rel=1e-8)

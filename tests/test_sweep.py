@@ -29,8 +29,10 @@ def spec():
     return SweepSpec.from_dict(SPEC)
 
 
-def independent(offset, x, y, angle_deg):
-    """The paper's construction for one point of the sweep, written here."""
+def independent(offset, x, y, angle_deg, measure="distance"):
+    """The paper's construction for one point of the sweep, written here: the smallest
+    distance of S, R and T, or their smallest projective distance in the frame of the
+    paper's configuration (the file's joints, whatever the design variant)."""
     p = {"P1": (offset, 2), "P2": (16, 2), "P3": (9, 1), "P4": (3.05, 5.36),
          "P5": (14.47, 1.70), "P6": (6, 6), "P7": (10, 6)}
     p = {k: np.array(v, dtype=float) for k, v in p.items()}
@@ -44,6 +46,14 @@ def independent(offset, x, y, angle_deg):
     q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
     r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
     t = meet_of_lines(p["P3"], q, p["P2"], p["P7"])
+    if measure == "projective":
+        file = np.array([(0, 2), (16, 2), (9, 1), (3.05, 5.36), (14.47, 1.70), (6, 6), (10, 6)])
+        centre = file.mean(axis=0)
+        scale = np.sqrt(((file - centre) ** 2).sum(-1).mean())
+        units = [np.append((c - centre) / scale, 1.0) for c in (big_s, r, t)]
+        units = [u / np.linalg.norm(u) for u in units]
+        return min(np.linalg.norm(np.cross(a, b)) for a, b in
+                   ((units[0], units[1]), (units[0], units[2]), (units[1], units[2])))
     return min(np.linalg.norm(big_s - r), np.linalg.norm(big_s - t), np.linalg.norm(r - t))
 
 
@@ -61,6 +71,19 @@ def test_serial_sweep_values(spec, tmp_path):
     saved = np.load(tmp_path / "serial" / "result.npz")
     np.testing.assert_array_equal(saved["values"], values)
     np.testing.assert_array_equal(saved["design.P1.x"], [-0.5, 0.0, 0.5])
+
+
+def test_design_variants_are_measured_in_the_original_frame(tmp_path):
+    spec = SweepSpec.from_dict({**SPEC, "measure": "projective"})
+    values = run_sweep(spec, tmp_path / "projective", progress=False)
+    grid_x = np.linspace(6, 10, 6)
+    grid_y = np.linspace(5, 9, 5)
+    angles = np.linspace(120, 160, 4)
+    for design, pose, value in ((0, 3, 0), (2, 17, 3), (1, 29, 1), (2, 8, 2)):
+        x, y = grid_x[pose // 5], grid_y[pose % 5]
+        expected = independent(SPEC["design"]["P1.x"][design], x, y, angles[value],
+                               "projective")
+        assert values[design, pose, value] == pytest.approx(expected, rel=1e-8)
 
 
 def test_process_pool_and_dask_give_identical_results(spec, tmp_path):
