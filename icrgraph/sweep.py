@@ -213,7 +213,9 @@ def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any =
     folder = Path(output)
     folder.mkdir(parents=True, exist_ok=True)
     manifest = folder / "spec.json"
-    text = json.dumps(spec.to_dict(), sort_keys=True)
+    # The axes keep the spec's order: it is the order of the result's dimensions, so it is
+    # part of what the sweep is (sorting the keys would mislabel every value).
+    text = json.dumps(spec.to_dict())
     if manifest.exists() and manifest.read_text() != text:
         raise IcrGraphError(f"{folder} holds a different sweep (see {manifest}); "
                             "choose another output folder")

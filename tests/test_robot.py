@@ -395,3 +395,72 @@ def test_a_map_of_the_4rpr_against_the_oracle():
         points[tips] += np.array([result.xs[j], result.ys[i]]) - pose[:2]
         assert result.values[i, j] == pytest.approx(oracle(m, points, m.axes)["spread"],
                                                     rel=1e-8)
+
+
+FIVEBAR = """name: fivebar
+ground: 1
+platform: 4
+links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}}
+joints:
+  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
+  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
+  B1: {type: R, links: [2, 4], at: [0.5, 2]}
+  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
+  C: {type: R, links: [4, 5], at: [2.1, 3.9]}
+"""
+
+
+def test_a_fivebar_with_one_crank_locked_needs_no_edited_file(capsys):
+    from icrgraph.cli import main
+
+    m = icrgraph.Mechanism.from_yaml(FIVEBAR)
+    centres = icrgraph.instant_centres(m, actuators=["A1"])   # A1 locked, A2 free
+    assert centres.chain.grubler == 1 and centres.chain.actuators == "A1 locked, A2 free"
+    # The oracle locks the actuated joints of a file: write one where only A1 is actuated.
+    only_a1 = icrgraph.Mechanism.from_yaml(FIVEBAR.replace(
+        "at: [4, 0], actuated: true", "at: [4, 0]"))
+    expected = local(oracle_centre(only_a1, (), m.points, m.axes), m)
+    assert np.linalg.norm(np.cross(local(centres["1", "4"], m), expected)) < 1e-12
+    path = "fivebar.yaml"
+    import pathlib
+    import tempfile
+    folder = pathlib.Path(tempfile.mkdtemp())
+    (folder / path).write_text(FIVEBAR)
+    assert main(["icr", str(folder / path), "--free", "A2"]) == 0
+    assert "A1 locked, A2 free" in capsys.readouterr().out
+
+
+def test_drawn_platform_centres_are_the_sub_mechanisms_centres():
+    from icrgraph import plotting
+
+    m = icrgraph.load("4rpr")
+    ax = plotting.plot_mechanism(m, platform_centres=True)
+    stars = [a for a in ax.get_children() if a.get_gid() == "platform-centre"]
+    drawn = np.array([[s.get_xdata()[0], s.get_ydata()[0]] for s in stars])
+    assert len(drawn) == 6
+    for sub in icrgraph.submechanisms(m):
+        alone = icrgraph.instant_centres(m, without=sub.removed).xy(m.ground, m.platform)
+        assert np.min(np.linalg.norm(drawn - alone, axis=1)) < 1e-9 * m.size
+    import matplotlib.pyplot as plt
+    plt.close("all")
+
+
+def test_a_sweep_of_the_4rpr_against_the_oracle(tmp_path):
+    from icrgraph.sweep import SweepSpec, run_sweep
+
+    m = icrgraph.load("4rpr")
+    spec = SweepSpec.from_dict({"mechanism": "4rpr", "measure": "spread", "chunk": 4,
+                                "poses": {"x": [4.8, 5.125, 5.6], "y": [3.6, 4.0],
+                                          "angle": [-10, -6.340192]}})
+    values = run_sweep(spec, tmp_path / "run", progress=False)
+    tips = [m.joint_index(f"B{i}") for i in range(1, 5)]
+    centre = m.points[tips].mean(axis=0)
+    direction = m.points[tips[1]] - m.points[tips[0]]
+    file_angle = np.degrees(np.arctan2(direction[1], direction[0]))
+    for index, (x, y, angle) in enumerate(itertools.product(*spec.poses.values())):
+        turn = np.radians(angle - file_angle)
+        rotation = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+        points = m.points.copy()
+        points[tips] = (m.points[tips] - centre) @ rotation.T + [x, y]
+        assert values[0, index, 0] == pytest.approx(oracle(m, points, m.axes)["spread"],
+                                                    rel=1e-8)
