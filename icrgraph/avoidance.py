@@ -23,7 +23,6 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, NoRedundancyError, UnreachableError
-from .geometry import canonical
 from .jacobian import JacobianIndices
 from .kinematics import Parameter, State
 from .measures import REGISTRY, measure
@@ -116,7 +115,7 @@ class Analysis:
             if self.robot.groups < 2:
                 return "the robot has fewer than two distinct platform centres"
             return "no centre moves with the redundancy (the robot has no kinematic redundancy)"
-        ends = canonical(self.centres[[self.fixed_group, self.moving_group]])
+        ends = self.centres[[self.fixed_group, self.moving_group]]
         if np.isnan(ends).any():
             return "a centre is undefined at this configuration"
         if (ends[:, 2] == 0).any():
@@ -129,7 +128,7 @@ class Analysis:
         it does not exist (see :attr:`d_undefined`)."""
         if self.d_undefined:
             return None
-        a, b = canonical(self.centres[[self.fixed_group, self.moving_group]])
+        a, b = self.centres[[self.fixed_group, self.moving_group]]
         return b[:2] - a[:2]
 
     def role(self, group: int) -> str:
@@ -144,7 +143,7 @@ class Analysis:
         undefined: dict[str, str] = {}
         groups = []
         for g, members in enumerate(robot.singularity.groups):
-            h = canonical(self.centres[g])
+            h = self.centres[g]
             entry: dict[str, Any] = {
                 "submechanisms": [list(robot.singularity.submechanisms[s].removed)
                                   for s in members],
@@ -258,7 +257,7 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
     if fixed_group is None and moving_group is not None:
         # Nothing stays put: measure from the nearest other centre.
-        centres = canonical(evaluation.centres)
+        centres = evaluation.centres
         others = [g for g in range(robot.groups) if g != moving_group]
         fixed_group = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
             *(centres[g, :2] - centres[moving_group, :2])), nan=np.inf)))
@@ -385,7 +384,7 @@ def _gap(robot: Robot, fixed: int, moving: int, states: State) -> Array:
     points, axes = positions.points(states), positions.axes(states)
     if single:
         points, axes = points[None], axes[None]
-    centres = canonical(robot.frame.to_world(robot.centres_local(points, axes)))
+    centres = robot.frame.canonical_world(robot.centres_local(points, axes))
     a, b = centres[:, fixed], centres[:, moving]
     gap = np.where(((a[:, 2] == 0) | (b[:, 2] == 0))[:, None], np.inf, b[:, :2] - a[:, :2])
     return gap[0] if single else gap
@@ -403,7 +402,7 @@ def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float) -> Recon
                             " (the robot is at a singularity, or a centre is at infinity)")
     robot = before.robot
     positions = robot.positions
-    fixed_centre = canonical(before.centres[before.fixed_group])[:2]
+    fixed_centre = before.centres[before.fixed_group][:2]
     target = fixed_centre + lam * d0
     if len(robot.redundant) > 1:
         return _lambda_newton(before, lam, d0, target, jacobian_length)
@@ -641,7 +640,7 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
         points, axes = positions.points(trial), positions.axes(trial)
         batch = np.stack([points, points + h * rates[..., 0]])
         turned = np.stack([axes, axes + h * axis_rates[..., 0]])
-        centres = canonical(robot.frame.to_world(robot.centres_local(batch, turned)))
+        centres = robot.frame.canonical_world(robot.centres_local(batch, turned))
         gap = centres[:, moving_group, :2] - centres[:, fixed_group, :2]
         return gap[0], (gap[1] - gap[0]) / h
 

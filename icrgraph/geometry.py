@@ -113,8 +113,13 @@ class Frame:
 
     def __init__(self, points: Array) -> None:
         self.centre = points.mean(axis=1)
-        spread = np.sqrt(((points - self.centre[:, None, :]) ** 2).sum(axis=-1).mean(axis=1))
-        self.scale = np.where(spread > 0, spread, 1.0)
+        offsets = points - self.centre[:, None, :]
+        # The root-mean-square distance, scaled first so that it neither overflows at 1e300
+        # nor underflows at 1e-300.
+        largest = np.abs(offsets).max(axis=(1, 2)) if offsets.size else np.zeros(len(points))
+        safe = np.where(largest > 0, largest, 1.0)
+        spread = safe * np.sqrt(((offsets / safe[:, None, None]) ** 2).sum(axis=-1).mean(axis=1))
+        self.scale = np.where((largest > 0) & np.isfinite(spread), spread, 1.0)
 
     @classmethod
     def of(cls, points: Array) -> Frame:
@@ -137,6 +142,21 @@ class Frame:
         w = h[..., 2]
         return np.stack([(h[..., 0] - cx * w) / scale, (h[..., 1] - cy * w) / scale, w],
                         axis=-1)
+
+    def canonical_world(self, h: Array) -> Array:
+        """Homogeneous points ``(N, ..., 3)`` of this frame as canonical world points:
+        ``(x, y, 1)`` or a unit direction ``(dx, dy, 0)``.
+
+        Whether a point is at infinity is decided here, in the frame, where the mechanism has
+        size about 1: the test does not depend on the mechanism's scale or position.
+        """
+        local = canonical(h)     # the infinity test, in the frame
+        scale, cx, cy = self._shaped(local)
+        finite = local[..., 2] != 0
+        out = local.copy()
+        out[..., 0] = np.where(finite, scale * local[..., 0] + cx, local[..., 0])
+        out[..., 1] = np.where(finite, scale * local[..., 1] + cy, local[..., 1])
+        return out
 
     def to_world(self, h: Array) -> Array:
         """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates."""

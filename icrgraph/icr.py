@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from .chain import ActuatorChoice, Chain, kinematic_chain
 from .errors import IndeterminateCentreError, MobilityError
-from .geometry import Frame, canonical, cartesian, join, unit
+from .geometry import Frame, cartesian, join, unit
 from .model import Mechanism
 from .velocity import body_twists, centres_from_twists, null_space
 
@@ -209,7 +209,7 @@ class ICRPlan:
         single, batch, axes_batch = self.chain.mechanism.batch(points, axes)
         frame = Frame(batch)
         h, methods = self._evaluate_local(frame.to_local(batch), axes_batch)
-        world = canonical(frame.to_world(h))
+        world = frame.canonical_world(h)
         world[methods == UNDEFINED] = np.nan
         if single:
             return Centres(self.chain, world[0], methods[0], self.rest)
@@ -225,7 +225,7 @@ class ICRPlan:
         frame = Frame(batch)
         h, methods = plan._evaluate_local(frame.to_local(batch), axes_batch)
         at = self.chain.position(*key)
-        world = canonical(frame.to_world(h[:, at : at + 1]))[:, 0]
+        world = frame.canonical_world(h[:, at : at + 1])[:, 0]
         world[methods[:, at] == UNDEFINED] = np.nan
         return world[0] if single else world
 
@@ -645,7 +645,7 @@ def velocity_centres(
     single, batch, axes_batch = chain.mechanism.batch(points, axes)
     frame = Frame(batch)
     local, defined = _velocity_local(chain, frame.to_local(batch), axes_batch)
-    world = canonical(frame.to_world(local))
+    world = frame.canonical_world(local)
     methods = np.where(defined, VELOCITY, UNDEFINED).astype(np.int8)
     world[~defined] = np.nan
     if single:

@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, NoPlatformError, UnreachableError
+from .geometry import Frame
 from .model import Joint, Mechanism
 
 __all__ = [
@@ -133,7 +134,15 @@ class PositionModel:
                 self.free_slot[j] = offset
                 offset += 2
         self.unknowns = offset
-        self.reference = np.array(m.points)
+        # Everything inside is in the mechanism's own frame (centred on its joints, scaled to
+        # their spread), so that every tolerance is relative to its size and position: the
+        # same robot scaled by 1e12 or moved by 1e9 solves alike. Values cross into and out
+        # of that frame only at the public methods.
+        frame = Frame.of(m.points)
+        self.centre, self.scale = np.array(frame.centre[0]), float(frame.scale[0])
+        self.reference = (np.array(m.points) - self.centre) / self.scale
+        self.origin = -self.centre / self.scale   # the world origin, where slides measure from
+        self.size = m.size / self.scale
         self.reference_axes = np.array(m.axes)
         pins = m.pins_of(m.platform)
         self._platform_pins = [m.joint_index(p.name) for p in pins]
@@ -192,6 +201,7 @@ class PositionModel:
         z, platform = self.as_batch(state)
         out = np.stack([self._joint_point(z, platform, j)[0] for j in range(len(self.owner))],
                        axis=1)
+        out = self.centre + self.scale * out
         return out if state.z.ndim == 2 else out[0]
 
     def axes(self, state: State) -> Array:
@@ -292,7 +302,7 @@ class PositionModel:
         guide, slider = joint.links
         j = m.joint_index(joint.name)
         ps, jps = self._body_point(z, platform, slider, self.reference[j])
-        origin, jo = self._body_point(z, platform, guide, np.zeros(2))
+        origin, jo = self._body_point(z, platform, guide, self.origin)
         _, theta, k = self._pose(z, platform, guide)
         u0 = self.reference_axes[j]
         u = np.stack([np.cos(theta) * u0[0] - np.sin(theta) * u0[1],
@@ -303,20 +313,35 @@ class PositionModel:
             jac[:, k + 2] += w[:, 0] * -u[:, 1] + w[:, 1] * u[:, 0]
         return (w * u).sum(-1), jac
 
+    def _unit(self, parameters: Sequence[Parameter]) -> Array:
+        """The world value of one model unit of each parameter: the scale for lengths and
+        slides, 1 for angles."""
+        return np.array([1.0 if p.angular else self.scale for p in parameters])
+
     def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
-        """A joint variable's value and its Jacobian with respect to ``z`` (batched like
-        the state)."""
+        """A joint variable's value (radians, or file units) and its Jacobian with respect
+        to ``z`` (batched like the state)."""
         z, platform = self.as_batch(state)
         value, jac = self._value(z, platform, parameter)
+        unit = self._unit([parameter])[0]
+        value, jac = unit * value, unit * jac
         return (value, jac) if state.z.ndim == 2 else (float(value[0]), jac[0])
 
     def values(self, state: State, parameters: Sequence[Parameter]) -> Array:
+        """Joint variables ``(len(parameters),)``, or ``(N, len(parameters))`` for a batch."""
         z, platform = self.as_batch(state)
         out = np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
             parameters) else np.zeros((len(z), 0))
+        out = out * self._unit(parameters)
         return out if state.z.ndim == 2 else out[0]
 
+    def _local_values(self, z: Array, platform: Array,
+                      parameters: Sequence[Parameter]) -> Array:
+        return np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
+            parameters) else np.zeros((len(z), 0))
+
     def actuator_values(self, state: State) -> Array:
+        """The actuated joint variables, as :meth:`values`."""
         return self.values(state, self.actuators)
 
     # -- constraints ------------------------------------------------------------------------
@@ -380,11 +405,13 @@ class PositionModel:
         """How the joints (``(joints, 2, r)``) and slide directions move per unit change of
         each redundant parameter along the self-motion at ``state`` (one configuration)."""
         basis = self.tangent(state)
-        rows = np.array([self.value(state, p)[1] for p in self.redundant])
+        z, platform = self.as_batch(state)
+        rows = np.array([self._value(z, platform, p)[1][0] for p in self.redundant])
         if not len(rows):
             shape = (*self.reference.shape, 0)
             return np.zeros(shape), np.zeros(shape)
-        per_unit = basis @ np.linalg.inv(rows @ basis)          # (n, r)
+        # per unit of the world value of each parameter (a length in file units)
+        per_unit = basis @ np.linalg.inv(rows @ basis) / self._unit(self.redundant)  # (n, r)
         z, platform = self.as_batch(state)
         jac = np.stack([self._joint_point(z, platform, j)[1][0]
                         for j in range(len(self.owner))])       # (joints, 2, n)
@@ -397,7 +424,7 @@ class PositionModel:
                     turning[j, k + 2] = 1.0
         spin = np.stack([-axes[:, 1], axes[:, 0]], axis=-1)     # d(axis)/d(angle)
         axis_rates = spin[:, :, None] * (turning @ per_unit)[:, None, :]
-        return jac @ per_unit, axis_rates
+        return self.scale * (jac @ per_unit), axis_rates
 
     @cached_property
     def redundant(self) -> tuple[Parameter, ...]:
@@ -412,7 +439,8 @@ class PositionModel:
             for name in m.redundant:
                 match = [p for p in self.parameters if p.name == name]
                 named.append(match[0])
-            rows = np.array([self.value(self.initial, p)[1] for p in named]) @ basis
+            rows = np.array([self._value(*self.as_batch(self.initial), p)[1][0]
+                             for p in named]) @ basis
             if len(named) != r or (r and np.linalg.matrix_rank(rows, tol=1e-9) < r):
                 raise IcrGraphError(
                     f"{m.name}: the file names redundant parameters {list(m.redundant)}, but "
@@ -424,7 +452,7 @@ class PositionModel:
         for parameter in self.parameters:
             if len(chosen) == r:
                 break
-            row = self.value(self.initial, parameter)[1] @ basis
+            row = self._value(*self.as_batch(self.initial), parameter)[1][0] @ basis
             trial = np.array([*rows, row])
             if np.linalg.matrix_rank(trial, tol=1e-7 * max(1.0, np.abs(trial).max())) > len(rows):
                 chosen.append(parameter)
@@ -436,7 +464,7 @@ class PositionModel:
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
         """Newton's method on every element at once; returns ``z`` and which converged."""
         z = z.copy()
-        tolerance = 1e-11 * self.mechanism.size
+        tolerance = 1e-11 * self.size
         active = np.ones(len(z), dtype=bool)
         done = np.zeros(len(z), dtype=bool)
         angular = np.array([p.angular for p in parameters], dtype=bool)
@@ -495,7 +523,7 @@ class PositionModel:
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
         targets = (np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
-                   if parameters else np.zeros((1, 0)))
+                   / self._unit(parameters) if parameters else np.zeros((1, 0)))
         z0, p0 = self.as_batch(start)
         count = max(len(targets), len(z0),
                     0 if poses is None else len(np.asarray(poses).reshape(-1, 3)))
@@ -504,11 +532,11 @@ class PositionModel:
         p0 = np.broadcast_to(p0, (count, 3)).copy()
         end_pose = p0 if poses is None else np.stack(
             [self.platform_state(pose) for pose in np.asarray(poses, dtype=float).reshape(-1, 3)])
-        begin = self.values(State(z0, p0), parameters)
+        begin = self._local_values(z0, p0, parameters)
         angular = np.array([p.angular for p in parameters], dtype=bool)
         gaps = targets - begin
         gaps = np.where(angular, (gaps + math.pi) % (2 * math.pi) - math.pi, gaps)
-        size = self.mechanism.size
+        size = self.size
         scales = np.where(angular, max_step, max_step * size)
         pose_gap = end_pose - p0
         spans = [np.abs(gaps) / scales if gaps.size else np.zeros((count, 1)),
@@ -534,7 +562,8 @@ class PositionModel:
         of the platform's pins and the direction from its first pin to its second."""
         x, y, phi = pose
         theta = phi - self.platform_angle
-        t = np.array([x, y]) - _rotate(theta, self.platform_reference)
+        here = (np.array([x, y], dtype=np.float64) - self.centre) / self.scale
+        t = here - _rotate(theta, self.platform_reference)
         return np.array([t[0], t[1], theta])
 
     def platform_pose(self, state: State) -> Array:
@@ -544,7 +573,7 @@ class PositionModel:
         c, s = np.cos(theta), np.sin(theta)
         p = self.platform_reference
         centre = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1) + platform[:, :2]
-        out = np.column_stack([centre, self.platform_angle + theta])
+        out = np.column_stack([self.centre + self.scale * centre, self.platform_angle + theta])
         return out if state.z.ndim == 2 else out[0]
 
     def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,
@@ -594,12 +623,13 @@ class PositionModel:
         if targets.shape != (len(parameters),):
             raise ValueError(f"expected {len(parameters)} target(s) for "
                              f"{[p.name for p in parameters]}, got {targets.shape}")
-        begin_values = self.values(start, parameters)
+        targets = targets / self._unit(parameters)
+        begin_values = self._local_values(*self.as_batch(start), parameters)[0]
         begin_pose = start.platform
         end_pose = begin_pose if pose is None else self.platform_state(pose)
         gaps = np.array([_wrap(t - v) if p.angular else t - v
                          for t, v, p in zip(targets, begin_values, parameters, strict=True)])
-        size = self.mechanism.size
+        size = self.size
         scales = np.array([max_step if p.angular else max_step * size for p in parameters])
         pose_gap = end_pose - begin_pose
         spans = [*(np.abs(gaps) / scales), *(np.abs(pose_gap[:2]) / (max_step * size)),
@@ -614,8 +644,9 @@ class PositionModel:
                 fraction /= 2
                 if fraction < 1e-2 / steps:
                     reached = ", ".join(
-                        f"{p.name} = {p.format(v)}" for p, v in
-                        zip(parameters, begin_values + done * gaps, strict=True))
+                        f"{p.name} = {p.format(v)}" for p, v in zip(
+                            parameters, (begin_values + done * gaps) * self._unit(parameters),
+                            strict=True))
                     raise UnreachableError(
                         f"{self.mechanism.name} cannot be assembled past {reached}"
                         + (" with the platform moved" if pose is not None else "")

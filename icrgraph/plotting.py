@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from .geometry import canonical, convex_hull
+from .geometry import convex_hull
 from .icr import ICRPlan, icr_plan
 from .measures import measure
 from .model import Mechanism
@@ -240,7 +240,7 @@ def _draw_platform_centres(ax: Axes, m: Mechanism,
         from .avoidance import analyze
 
         analysis = analyze(m)
-    centres = canonical(analysis.centres)
+    centres = analysis.centres
     infinite = []
     for g, h in enumerate(centres):
         label = analysis.robot.singularity.group_label(g)

@@ -40,7 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import NoPlatformError, NoRedundancyError
-from .geometry import Frame, canonical
+from .geometry import Frame
 from .kinematics import Parameter, PositionModel, State
 from .measures import REGISTRY, CentreSet, measure
 from .model import Mechanism
@@ -123,7 +123,7 @@ class Evaluation:
     def centres(self) -> Array:
         """The distinct centres in world coordinates, canonical: ``(x, y, 1)``, or a unit
         direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``."""
-        return self._out(canonical(self.robot.frame.to_world(self.local)))
+        return self._out(self.robot.frame.canonical_world(self.local))
 
     @property
     def valid_mask(self) -> Any:
@@ -552,7 +552,7 @@ class Robot:
         turns = np.concatenate([np.moveaxis(axis_rates, -1, 0),
                                 -np.moveaxis(axis_rates, -1, 0)]) * h
         local = self.centres_local(points + steps, axes + turns)
-        moved = canonical(self.frame.to_world(local))
+        moved = self.frame.canonical_world(local)
         r = rates.shape[-1]
         with np.errstate(invalid="ignore"):
             gap = moved[:r, :, :2] - moved[r:, :, :2]
