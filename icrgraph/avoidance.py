@@ -632,7 +632,7 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
     if chosen.fixed_group is None or chosen.moving_group is None:
         raise NoRedundancyError(f"no centre to move: {chosen.d_undefined}")
     fixed_group, moving_group = chosen.fixed_group, chosen.moving_group
-    h = 1e-6 * robot.mechanism.size
+    h = 1e-6 if robot.redundant[0].angular else 1e-6 * robot.mechanism.size
 
     def gaps(trial: State) -> tuple[Array, Array]:
         """R - S at ``trial`` and its rate along the self-motion, in one batch."""

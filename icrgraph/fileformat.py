@@ -20,9 +20,14 @@ import yaml
 
 from .errors import MechanismFileError, Problem
 from .model import Joint, Link, Mechanism
-from .yamlio import Document, compose_document
+from .yamlio import Document, compose_document, read_text
 
-__all__ = ["read_mechanism", "schema", "write_mechanism"]
+__all__ = ["MAX_COORDINATE", "MIN_SPAN", "read_mechanism", "schema", "write_mechanism"]
+
+# Coordinates are refused beyond this, and a mechanism smaller than MIN_SPAN (absolutely, or
+# relative to its distance from the origin): past them float64 arithmetic fails.
+MAX_COORDINATE = 1e100
+MIN_SPAN = 1e-100
 
 
 @cache
@@ -56,16 +61,10 @@ def _looks_like_path(source: str | Path) -> bool:
 def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechanism:
     """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`."""
     if _looks_like_path(source):
-        path = Path(source)
-        filename = filename or str(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise MechanismFileError(
-                [Problem("no such file", (), "check the path, or run `icrgraph list`")], filename
-            ) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise MechanismFileError([Problem(f"cannot read the file: {exc}")], filename) from None
+        filename = filename or str(source)
+        text, problem = read_text(source, "mechanism file")
+        if problem is not None:
+            raise MechanismFileError([problem], filename)
     else:
         text = str(source)
     document = compose_document(text)
@@ -74,9 +73,10 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
     # a syntax error or an explosion leaves nothing sound to check.
     if document.data is not None and not document.exploded:
         mechanism = _build(document, origin=filename)
-    if document.problems:
-        raise MechanismFileError(document.problems, filename)
-    assert mechanism is not None
+    if document.problems or mechanism is None:
+        raise MechanismFileError(document.problems or [Problem(
+            "the document holds no mechanism", (), "start from a bundled file: icrgraph "
+            "show fourbar", 1, 1)], filename)
     return mechanism
 
 
@@ -255,11 +255,17 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
         if kind not in ("R", "P") or not _finite_pair(at) or not all(map(math.isfinite, at)):
             unplaced.add(name)  # its position means nothing: keep it out of geometric checks
         if _finite_pair(at):
-            if all(math.isfinite(v) for v in at):
-                point = (float(at[0]), float(at[1]))
-            else:
+            if not all(math.isfinite(v) for v in at):
                 add(document.problem(f"joint {name!r} has a non-finite position {at!r}",
                                      (*path, "at"), "give finite numbers: at: [x, y]"))
+            elif max(abs(float(v)) for v in at) > MAX_COORDINATE:
+                unplaced.add(name)
+                add(document.problem(
+                    f"joint {name!r} is at {at!r}, beyond ±{MAX_COORDINATE:g}: icrgraph's "
+                    "arithmetic squares lengths, which would overflow", (*path, "at"),
+                    "give the coordinates in a larger unit (metres instead of micrometres)"))
+            else:
+                point = (float(at[0]), float(at[1]))
         axis = None
         if kind == "P":
             raw_axis = fields.get("axis")
@@ -366,7 +372,17 @@ def _check_graph(document: Document, links: list[Link], joints: list[Joint],
             f"the mechanism is not connected: links {', '.join(apart)} are cut off from "
             f"{'the ground' if anchor else 'the rest'}", ("links", apart[0]),
             "add the joint that connects them, or remove them"))
-    scale = max(_span([j for j in joints if j.name not in unplaced]), 1e-300)
+    placed = [j for j in joints if j.name not in unplaced]
+    span = _span(placed) if len(placed) > 1 else 1.0
+    largest = max((max(abs(j.at[0]), abs(j.at[1])) for j in placed), default=0.0)
+    if 0 < span < MIN_SPAN * max(largest, 1.0) or (0 < span < MIN_SPAN):
+        add(document.problem(
+            f"the joints span {span:.3g}, too small to compute with (below {MIN_SPAN:g}, or "
+            f"{MIN_SPAN:g} of their distance from the origin): differences of coordinates "
+            "would underflow or lose every digit", ("joints",),
+            "give the coordinates in a smaller unit (micrometres instead of metres), or "
+            "nearer the origin"))
+    scale = max(span, 1e-300)
     for link in links:
         pins = [j for j in joints_of[link.name] if j.type == "R"]
         if link.actuated == "length":

@@ -66,11 +66,12 @@ def canonical(h: Array) -> Array:
 
 
 def cartesian(h: Array) -> Array:
-    """``(x, y)`` of homogeneous points; NaN for points at infinity."""
-    c = canonical(h)
-    xy = c[..., :2].copy()
-    xy[c[..., 2] == 0] = np.nan
-    return xy
+    """``(x, y)`` of homogeneous points; NaN for points at infinity (``w = 0`` exactly: the
+    points are expected canonical, already decided finite or not in their frame)."""
+    h = np.asarray(h, dtype=np.float64)
+    w = h[..., 2:3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(w != 0, h[..., :2] / w, np.nan)
 
 
 def convex_hull(points: Array) -> Array:

@@ -108,11 +108,15 @@ def velocity_jacobian(
     if x.shape[1] < x.shape[2] or x.shape[2] == 0:
         jac = np.full((len(batch), q.shape[1], x.shape[1]), np.nan)
         return jac[0] if single else jac
-    u, sigma, vt = np.linalg.svd(x, full_matrices=False)
+    # Rows equilibrated first: lengths and angles differ in scale by the mechanism's size,
+    # which must not read as a loss of rank (X = D X~, and X~+ D^-1 is a left inverse of X).
+    rows = np.linalg.norm(x, axis=2, keepdims=True)
+    rows = np.where(rows > 0, rows, 1.0)
+    u, sigma, vt = np.linalg.svd(x / rows, full_matrices=False)
     lost = sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
-        jac = q @ inverse
+        jac = q @ (inverse / np.swapaxes(rows, 1, 2))
     jac[lost] = np.nan
     return jac[0] if single else jac
 

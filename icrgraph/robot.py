@@ -547,16 +547,18 @@ class Robot:
             return np.zeros(self.groups)
         points, axes = positions.points(state), positions.axes(state)
         rates, axis_rates = positions.velocities(state)
-        h = 1e-6 * self.mechanism.size
-        steps = np.concatenate([np.moveaxis(rates, -1, 0), -np.moveaxis(rates, -1, 0)]) * h
-        turns = np.concatenate([np.moveaxis(axis_rates, -1, 0),
-                                -np.moveaxis(axis_rates, -1, 0)]) * h
+        # A small step of each parameter: 1e-6 radians, or 1e-6 of the size for a length.
+        h = np.array([1e-6 if p.angular else 1e-6 * self.mechanism.size
+                      for p in self.redundant])
+        rates, axis_rates = rates * h, axis_rates * h
+        steps = np.concatenate([np.moveaxis(rates, -1, 0), -np.moveaxis(rates, -1, 0)])
+        turns = np.concatenate([np.moveaxis(axis_rates, -1, 0), -np.moveaxis(axis_rates, -1, 0)])
         local = self.centres_local(points + steps, axes + turns)
         moved = self.frame.canonical_world(local)
         r = rates.shape[-1]
         with np.errstate(invalid="ignore"):
-            gap = moved[:r, :, :2] - moved[r:, :, :2]
-            speed = np.sqrt((gap ** 2).sum(axis=(0, 2))) / (2 * h)
+            gap = (moved[:r, :, :2] - moved[r:, :, :2]) / (2 * h[:, None, None])
+            speed = np.sqrt((gap ** 2).sum(axis=(0, 2)))
         at_infinity = (moved[..., 2] == 0).any(axis=0)
         return np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
 

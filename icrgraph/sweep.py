@@ -89,14 +89,11 @@ class SweepSpec:
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SweepSpec:
-        from .yamlio import compose_document
+        from .yamlio import compose_document, read_text
 
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise IcrGraphError(f"{path}: no such sweep spec; check the path") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise IcrGraphError(f"{path}: cannot read the sweep spec: {exc}") from None
+        text, problem = read_text(path, "sweep spec")
+        if problem is not None:
+            raise IcrGraphError(problem.format(str(path)))
         document = compose_document(text)
         if document.problems:
             raise IcrGraphError("\n".join(p.format(str(path)) for p in document.problems))

@@ -1,24 +1,39 @@
 """Reading YAML safely, with the location of every value kept for error messages.
 
-PyYAML's loaders silently keep the last of two duplicate keys and expand aliases without
-limit. Here the document is only *composed* into nodes by the safe loader, then walked by
-hand: duplicate keys are reported, tags other than the plain YAML scalars, lists and
-mappings are refused, and the walk stops after a fixed number of nodes, so a file built to
-explode through aliases is refused at once instead of expanded.
+A file is read only if it is a regular file no larger than :data:`MAX_BYTES` (so a FIFO, a
+device or a huge file is refused before anything blocks or is allocated), and decoded as
+UTF-8 with a bad byte located. Its event stream is then scanned, without recursion, for
+nesting deeper than :data:`MAX_DEPTH`, more than :data:`MAX_NODES` values, and aliases to
+a node that is still open (a recursive alias); only then is it *composed* into nodes, and
+walked by hand: duplicate keys are reported, tags other than the plain YAML scalars, lists
+and mappings are refused, and the walk stops after :data:`MAX_NODES` values, so a file built
+to explode through aliases is refused at once instead of expanded.
+
+Scalars are resolved by the YAML 1.2 core schema, as JSON would read them: ``1:30`` is text,
+not 90 (YAML 1.1's base 60), ``2001-12-14`` is text, not a date, ``yes`` is text, ``010`` is
+ten, and ``1e-05`` is a number. A number of more than :data:`MAX_NUMBER_DIGITS` characters
+is refused.
 """
 
 from __future__ import annotations
 
+import os
+import re
+import stat
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .errors import Problem
 
-__all__ = ["Document", "compose_document"]
+__all__ = ["MAX_BYTES", "MAX_DEPTH", "MAX_NODES", "Document", "compose_document", "read_text"]
 
 MAX_NODES = 100_000
+MAX_DEPTH = 64
+MAX_BYTES = 4 * 1024 * 1024
+MAX_NUMBER_DIGITS = 64
 
 _PLAIN_TAGS = {
     "tag:yaml.org,2002:null",
@@ -29,6 +44,32 @@ _PLAIN_TAGS = {
 }
 _MAP = "tag:yaml.org,2002:map"
 _SEQ = "tag:yaml.org,2002:seq"
+
+
+class _Loader(yaml.SafeLoader):
+    """The safe loader with the YAML 1.2 core schema's implicit resolvers."""
+
+
+_Loader.yaml_implicit_resolvers = {}
+for _tag, _pattern, _first in (
+    ("tag:yaml.org,2002:bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+    ("tag:yaml.org,2002:null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ("tag:yaml.org,2002:int", r"^[-+]?[0-9]+$", "-+0123456789"),
+    ("tag:yaml.org,2002:float",
+     r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+     r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$", "-+.0123456789"),
+):
+    _Loader.add_implicit_resolver(_tag, re.compile(_pattern), list(_first))
+
+
+class _Constructor(yaml.constructor.SafeConstructor):
+    """Plain values, integers in base 10 whatever their leading zeros."""
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        return int(self.construct_scalar(node))
+
+
+_Constructor.add_constructor("tag:yaml.org,2002:int", _Constructor.construct_yaml_int)
 
 
 @dataclass
@@ -53,6 +94,7 @@ class Document:
         return None, None
 
     def problem(self, message: str, path: tuple[str, ...] = (), hint: str = "") -> Problem:
+        """A problem located at ``path`` in the document."""
         line, column = self.locate(path)
         return Problem(message, path, hint, line, column)
 
@@ -61,7 +103,7 @@ class _Walker:
     def __init__(self, document: Document) -> None:
         self.document = document
         self.count = 0
-        self._scalars = yaml.constructor.SafeConstructor()
+        self._scalars = _Constructor()
 
     def walk(self, node: yaml.Node, path: tuple[str, ...]) -> Any:
         self.count += 1
@@ -88,6 +130,12 @@ class _Walker:
             return self._bad_tag(node, path)
         # The text as written: names such as `01` or `on` are names, not numbers or booleans.
         self.document.texts[path] = str(node.value)
+        if node.tag in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float") and len(
+                str(node.value)) > MAX_NUMBER_DIGITS:
+            self._at(node, f"a number of {len(str(node.value))} characters is too long to be "
+                     "a coordinate", path, f"write it with at most {MAX_NUMBER_DIGITS} "
+                     "characters, in exponent form if need be (1.5e30)")
+            return None
         return self._scalars.construct_object(node)
 
     def _mapping(self, node: yaml.MappingNode, path: tuple[str, ...]) -> Any:
@@ -132,15 +180,60 @@ class _Walker:
         return None
 
 
+def _scan(text: str) -> Problem | None:
+    """The first structural problem of the event stream (too deep, too many values, a
+    recursive alias), found without recursion, before anything is composed."""
+    depth, count = 0, 0
+    open_anchors: list[str | None] = []
+    try:
+        for event in yaml.parse(text, Loader=_Loader):
+            mark = event.start_mark
+            where = (mark.line + 1, mark.column + 1) if mark else (None, None)
+            if isinstance(event, yaml.CollectionStartEvent):
+                depth += 1
+                open_anchors.append(event.anchor)
+                if depth > MAX_DEPTH:
+                    return Problem(f"the document nests more than {MAX_DEPTH} levels deep; it "
+                                   "is refused", (), "a mechanism file nests four levels: "
+                                   "joints, a joint, its fields, a list", *where)
+            elif isinstance(event, yaml.CollectionEndEvent):
+                depth -= 1
+                open_anchors.pop()
+            elif isinstance(event, yaml.AliasEvent) and event.anchor in open_anchors:
+                return Problem(f"the alias *{event.anchor} refers to a node that contains it "
+                               "(a recursive alias); it is refused", (),
+                               "write the values out instead of the alias", *where)
+            if isinstance(event, yaml.NodeEvent):
+                count += 1
+                if count > MAX_NODES:
+                    return Problem(f"the document holds more than {MAX_NODES} values; it is "
+                                   "refused", (), "a mechanism of a thousand links holds "
+                                   "about 20,000", *where)
+    except yaml.YAMLError:
+        return None   # composing reports the syntax error, located
+    return None
+
+
 def compose_document(text: str) -> Document:
     """Read ``text`` as one YAML document without constructing anything but plain values.
 
-    Problems (syntax errors, duplicate keys, refused tags, alias explosions) are collected in
+    Problems (syntax errors, duplicate keys, refused tags, nesting too deep, recursive or
+    exploding aliases, an empty or null document) are collected in
     :attr:`Document.problems` rather than raised.
+
+    Examples
+    --------
+    >>> compose_document("at: [1:30, 1e-05]\\nname: 2001-12-14\\n").data
+    {'at': ['1:30', 1e-05], 'name': '2001-12-14'}
     """
     document = Document(data=None)
+    found = _scan(text)
+    if found is not None:
+        document.problems.append(found)
+        document.exploded = True
+        return document
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         message = " ".join(filter(None, [exc.context, exc.problem])) or "YAML syntax error"
@@ -159,10 +252,60 @@ def compose_document(text: str) -> Document:
         )
         return document
     except yaml.YAMLError as exc:
-        document.problems.append(Problem(f"YAML error: {exc}", ()))
+        document.problems.append(Problem(f"YAML error: {exc}", (),
+                                         "check the file is one YAML document", 1, 1))
         return document
     if node is None:
-        document.problems.append(Problem("the file is empty", (), "describe a mechanism", 1, 1))
+        document.problems.append(Problem("the file is empty", (),
+                                         "describe a mechanism: icrgraph show fourbar", 1, 1))
         return document
     document.data = _Walker(document).walk(node, ())
+    if document.data is None and not document.problems:
+        document.problems.append(Problem("the document is null: it holds no mechanism", (),
+                                         "describe a mechanism: icrgraph show fourbar",
+                                         node.start_mark.line + 1, node.start_mark.column + 1))
     return document
+
+
+def read_text(path: str | os.PathLike[str],
+              what: str = "file") -> tuple[str | None, Problem | None]:
+    """The text of ``path``, or the problem that stops it being read.
+
+    Only a regular file of at most :data:`MAX_BYTES` is read (a FIFO or a device would block
+    or never end); it must be UTF-8, and a bad byte is located by line and column.
+    """
+    target = Path(path)
+    try:
+        info = os.stat(target)
+    except FileNotFoundError:
+        return None, Problem(f"no such {what}", (), "check the path (`icrgraph list` shows "
+                             "the bundled mechanisms)")
+    except OSError as exc:
+        return None, Problem(f"cannot read the {what}: {exc.strerror}", (),
+                             "check the path and its permissions")
+    if stat.S_ISDIR(info.st_mode):
+        return None, Problem(f"is a folder, not a {what}", (), "name a YAML file inside it")
+    if not stat.S_ISREG(info.st_mode):
+        return None, Problem("is not a regular file (a pipe, a device or a socket): it is not "
+                             "read", (), f"save the {what} as a file and give its path")
+    if info.st_size > MAX_BYTES:
+        return None, Problem(f"is {info.st_size:,} bytes, more than the limit of "
+                             f"{MAX_BYTES:,}", (), "a mechanism of a thousand links takes "
+                             "about 100 kB; check this is the right file")
+    try:
+        with open(target, "rb") as handle:
+            data = handle.read(MAX_BYTES + 1)
+    except OSError as exc:
+        return None, Problem(f"cannot read the {what}: {exc.strerror}", (),
+                             "check the path and its permissions")
+    if len(data) > MAX_BYTES:
+        return None, Problem(f"is more than {MAX_BYTES:,} bytes", (),
+                             "check this is the right file")
+    try:
+        return data.decode("utf-8"), None
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start]
+        line = before.count(b"\n") + 1
+        column = exc.start - (before.rfind(b"\n") + 1) + 1
+        return None, Problem(f"byte {exc.start} (0x{data[exc.start]:02x}) is not UTF-8 text",
+                             (), f"save the {what} as UTF-8", line, column)

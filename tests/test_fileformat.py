@@ -186,7 +186,7 @@ def test_cli_validate_names_file_line_and_column(tmp_path, capsys):
 
 def test_cli_missing_file(capsys):
     assert main(["info", "no-such-file.yaml"]) == 2
-    assert "no such file" in capsys.readouterr().err
+    assert "no such mechanism file" in capsys.readouterr().err
 
 
 def test_cli_unknown_bundled_name(capsys):
