@@ -10,6 +10,7 @@ configurations at once) or on sympy symbols (closed forms).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
@@ -23,9 +24,11 @@ from .chain import ActuatorChoice, Chain, kinematic_chain
 from .errors import IndeterminateCentreError, MobilityError
 from .geometry import Frame, cartesian, join, unit
 from .model import Mechanism
-from .velocity import body_twists, centres_from_twists, null_space
+from .velocity import RANK_TOLERANCE, body_twists, centres_from_twists, null_space
 
 __all__ = [
+    "BOUND",
+    "FLAGS",
     "METHODS",
     "Centres",
     "ICRPlan",
@@ -41,16 +44,37 @@ Array = npt.NDArray[np.float64]
 METHODS = ("joint", "kennedy", "velocity", "undefined")
 JOINT, KENNEDY, VELOCITY, UNDEFINED = range(4)
 
-# A Kennedy step whose lines or meet are closer than this to coincident (as unit projective
-# vectors, in a frame of mechanism size 1) is degenerate: another pair of triangles is used.
-DEGENERATE = 1e-8
 MAX_ALTERNATIVES = 6
+
+# The stated accuracy: an unflagged centre is within BOUND of the exact centre of the given
+# coordinates, as the sine of the angle between the two as unit homogeneous vectors in the
+# mechanism's frame (close to the distance as a fraction of its size, near it). Each centre
+# carries an estimate of its error, propagated from rounding through every line and meet
+# (or through the velocity null space's gap), times SAFETY; a Kennedy meet whose estimate
+# passes TRY tries the other triangles, one that passes BOUND the velocity analysis, and a
+# centre still above BOUND is flagged.
+BOUND = 1e-8
+TRY = 1e-11
+SAFETY = 10.0
+EPS = float(np.finfo(np.float64).eps)
+
+# Why a centre is not a plain result (Centres.flags).
+OK, INACCURATE, SINGULAR, REST, STILL, INVALID = range(6)
+FLAGS = (
+    "",
+    f"ill-conditioned: its error may exceed {BOUND:g} of the mechanism's size",
+    "the configuration is singular: the chain has more than one instantaneous motion, so "
+    "this centre is not determined",
+    "no relative motion: the two bodies never move relative to each other",
+    "no relative motion at this instant",
+    "the configuration is not valid: a coordinate is not finite, or a slide has no direction",
+)
 
 
 @dataclass(frozen=True)
 class Step:
     """How one centre is found: from a joint, by Kennedy closure through third bodies
-    ``via`` (best first; the first two are used unless degenerate), by velocity analysis,
+    ``via`` (best first; the first two are used unless ill-conditioned), by velocity analysis,
     as the centre of another pair ``same`` (two bodies at relative rest share every centre),
     or not at all (``"rest"``: the two bodies never move relative to each other)."""
 
@@ -200,34 +224,82 @@ class ICRPlan:
 
     # -- evaluation -------------------------------------------------------------------------
     def evaluate(self, points: npt.ArrayLike | None = None,
-                 axes: npt.ArrayLike | None = None) -> Centres:
+                 axes: npt.ArrayLike | None = None, *, check: bool = True) -> Centres:
         """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
 
-        ``axes`` gives the slide directions of P joints in the same shape (default: those of
-        the mechanism's own configuration). The result keeps the batch axis of the input.
+        Parameters
+        ----------
+        points, axes : array_like, optional
+            Joint positions and slide directions (default: the mechanism's own).
+        check : bool
+            Also run the velocity analysis of every configuration (one batched SVD), to flag
+            singular configurations (more than one instantaneous motion) and bodies at rest
+            relative to each other at that instant. Without it only ill-conditioned steps
+            use velocity analysis.
+
+        Returns
+        -------
+        Centres
+            The centres, how each was found, its estimated error and flags; the batch axis
+            of the input is kept. Invalid rows (NaN, inf, a zero slide axis) are flagged,
+            never raised.
         """
         single, batch, axes_batch = self.chain.mechanism.batch(points, axes)
-        frame = Frame(batch)
-        h, methods = self._evaluate_local(frame.to_local(batch), axes_batch)
-        world = frame.canonical_world(h)
-        world[methods == UNDEFINED] = np.nan
+        world, methods, error, flags, singular = self._evaluate(batch, axes_batch, check)
         if single:
-            return Centres(self.chain, world[0], methods[0], self.rest)
-        return Centres(self.chain, world, methods, self.rest)
+            return Centres(self.chain, world[0], methods[0], self.rest, error[0], flags[0],
+                           singular[0])
+        return Centres(self.chain, world, methods, self.rest, error, flags, singular)
 
     def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
-               axes: npt.ArrayLike | None = None) -> Array:
+               axes: npt.ArrayLike | None = None, *, flags: bool = False) -> Any:
         """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
-        evaluated (see :meth:`needed_for`)."""
+        evaluated (see :meth:`needed_for`). With ``flags=True``, also its flags (see
+        :data:`FLAGS`), ``()`` or ``(N,)``."""
         key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
         single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
-        frame = Frame(batch)
-        h, methods = plan._evaluate_local(frame.to_local(batch), axes_batch)
+        world, _, _, found, _ = plan._evaluate(batch, axes_batch, False)
         at = self.chain.position(*key)
-        world = frame.canonical_world(h[:, at : at + 1])[:, 0]
-        world[methods[:, at] == UNDEFINED] = np.nan
-        return world[0] if single else world
+        world, found = world[:, at], found[:, at]
+        if single:
+            world, found = world[0], found[0]
+        return (world, found) if flags else world
+
+    def _evaluate(self, batch: Array, axes: Array, check: bool) -> tuple[Array, ...]:
+        """World centres, methods, error estimates, flags and the singular mask."""
+        pairs = len(self.chain.body_pairs)
+        n = len(batch)
+        world = np.full((n, pairs, 3), np.nan)
+        methods = np.full((n, pairs), UNDEFINED, dtype=np.int8)
+        error = np.full((n, pairs), np.inf)
+        flags = np.full((n, pairs), INVALID, dtype=np.int8)
+        singular = np.zeros(n, dtype=bool)
+        valid = self._valid_rows(batch, axes)
+        rows = np.flatnonzero(valid)
+        if rows.size:
+            frame = Frame(batch[rows])
+            h, m, e, f, sing = self._evaluate_local(frame.to_local(batch[rows]), axes[rows],
+                                                    check)
+            found = frame.canonical_world(h)
+            found[m == UNDEFINED] = np.nan
+            world[rows], methods[rows], error[rows], flags[rows] = found, m, e, f
+            singular[rows] = sing
+        return world, methods, error, flags, singular
+
+    def _valid_rows(self, batch: Array, axes: Array) -> npt.NDArray[np.bool_]:
+        """Configurations that can be evaluated: finite, with every slide used a direction."""
+        ok = np.isfinite(batch).all(axis=(1, 2))
+        slides = [p.axis_joint for p in self.chain.pairs if p.axis_joint is not None]
+        if slides:
+            turned = axes[:, slides]
+            ok &= np.isfinite(turned).all(axis=(1, 2)) & (np.hypot(
+                turned[..., 0], turned[..., 1]) > 0).all(axis=1)
+        for pair in self.chain.pairs:   # a slide along two pins needs them apart
+            if pair.axis_pins is not None:
+                gap = batch[:, pair.axis_pins[1]] - batch[:, pair.axis_pins[0]]
+                ok &= np.hypot(gap[:, 0], gap[:, 1]) > 0
+        return ok
 
     def needed_for(self, pairs: Iterable[tuple[int, int]]) -> ICRPlan:
         """The plan cut down to the steps that ``pairs`` depend on (cached)."""
@@ -244,9 +316,9 @@ class ICRPlan:
                 continue
             keep.add(pair)
             step = by_pair[pair]
-            if step.method == "kennedy":
+            if step.method == "kennedy":   # every alternative: it may be the better one
                 i, j = step.pair
-                for k in step.via[:2]:
+                for k in step.via:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
             if step.method == "same":
                 todo.append(step.same)
@@ -263,46 +335,54 @@ class ICRPlan:
         cache[key] = ICRPlan(self.chain, tuple(steps), self.stalled)
         return cache[key]
 
-    def _evaluate_local(self, local: Array, axes: Array) -> tuple[Array, npt.NDArray[np.int8]]:
+    def _evaluate_local(self, local: Array, axes: Array, check: bool) -> tuple[Array, ...]:
+        """Unit homogeneous centres in the local frame, methods, error estimates, flags and
+        the singular mask, of valid configurations."""
         chain = self.chain
         batch = local.shape[0]
-        h = np.zeros((batch, len(chain.body_pairs), 3))
-        methods = np.zeros((batch, len(chain.body_pairs)), dtype=np.int8)
-        by_velocity: dict[str, Any] = {}
-
-        def velocity(rows: npt.NDArray[np.intp] | None) -> tuple[Array, npt.NDArray[np.bool_]]:
-            if rows is None:
-                if "all" not in by_velocity:
-                    by_velocity["all"] = _velocity_local(chain, local, axes)
-                return by_velocity["all"]
-            return _velocity_local(chain, local[rows], axes[rows])
-
+        pairs = len(chain.body_pairs)
+        h = np.zeros((batch, pairs, 3))
+        methods = np.zeros((batch, pairs), dtype=np.int8)
+        error = np.zeros((batch, pairs))
+        flags = np.zeros((batch, pairs), dtype=np.int8)
+        velocity = _Velocity(chain, local, axes)
+        singular = velocity.all().singular if check else np.zeros(batch, dtype=bool)
         for step in self.steps:
             at = chain.position(*step.pair)
             if step.method == "joint":
-                h[:, at] = _primary(chain, step.source, local, axes)
+                h[:, at], _ = unit(_primary(chain, step.source, local, axes))
+                error[:, at] = SAFETY * EPS
                 continue
             if step.method == "same":
                 other = chain.position(*step.same)
                 h[:, at], methods[:, at] = h[:, other], methods[:, other]
+                error[:, at], flags[:, at] = error[:, other], flags[:, other]
                 continue
             if step.method == "rest":
-                methods[:, at] = UNDEFINED
+                methods[:, at], flags[:, at], error[:, at] = UNDEFINED, REST, 0.0
                 continue
             if step.method == "velocity":
-                centres, defined = velocity(None)
-                h[:, at] = centres[:, at]
-                methods[:, at] = np.where(defined[:, at], VELOCITY, UNDEFINED)
-                continue
-            result, good = _kennedy(chain, h, step)
-            h[:, at] = result
-            methods[:, at] = KENNEDY
-            if not good.all():
-                rows = np.flatnonzero(~good)
-                centres, defined = velocity(rows)
-                h[rows, at] = centres[:, at]
-                methods[rows, at] = np.where(defined[:, at], VELOCITY, UNDEFINED)
-        return h, methods
+                found = velocity.all()
+                h[:, at], error[:, at] = found.centres[:, at], found.error[:, at]
+                methods[:, at] = VELOCITY
+            else:
+                h[:, at], error[:, at] = _kennedy(chain, h, error, step)
+                methods[:, at] = KENNEDY
+                rows = np.flatnonzero(~(error[:, at] <= BOUND))
+                if rows.size:   # no triangle is well conditioned: velocity analysis
+                    found = velocity.rows(rows)
+                    better = found.error[:, at] < error[rows, at]
+                    chosen = rows[better]
+                    h[chosen, at] = found.centres[better, at]
+                    error[chosen, at] = found.error[better, at]
+                    methods[chosen, at] = VELOCITY
+            flags[:, at] = np.where(error[:, at] <= BOUND, OK, INACCURATE)
+            if check:
+                found = velocity.all()
+                flags[found.still[:, at], at] = STILL
+                flags[singular, at] = SINGULAR
+        methods[(flags == STILL) | (flags == SINGULAR)] = UNDEFINED
+        return h, methods, error, flags, singular
 
     # -- closed forms -----------------------------------------------------------------------
     @cached_property
@@ -366,51 +446,104 @@ def _primary(chain: Chain, source: int, local: Array, axes: Array) -> Array:
     return np.stack([-direction[:, 1], direction[:, 0], np.zeros(direction.shape[0])], axis=-1)
 
 
-def _line(chain: Chain, h: Array, i: int, k: int, j: int) -> tuple[Array, Array]:
-    p, _ = unit(h[..., chain.position(i, k), :])
-    q, _ = unit(h[..., chain.position(k, j), :])
-    line, quality = unit(join(p, q))
-    return line, quality
+def _line(chain: Chain, h: Array, error: Array, i: int, k: int,
+          j: int) -> tuple[Array, Array]:
+    """The Kennedy line ICR(i, k)–ICR(k, j) as a unit vector, and its error estimate: the
+    ends' errors over the sine of the angle between them (their separation, near the
+    mechanism), plus its own rounding."""
+    a, b = chain.position(i, k), chain.position(k, j)
+    line, sine = unit(join(h[:, a], h[:, b]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return line, (error[:, a] + error[:, b]) / sine + SAFETY * EPS
 
 
-def _kennedy(chain: Chain, h: Array, step: Step) -> tuple[Array, npt.NDArray[np.bool_]]:
-    """The meet of the first two Kennedy lines; where that is degenerate, the best pair of
-    all the alternatives. Returns the centres and which are well defined."""
+def _meet(first: tuple[Array, Array], second: tuple[Array, Array]) -> tuple[Array, Array]:
+    """The meet of two lines with their error estimates, and its own."""
+    point, sine = unit(join(first[0], second[0]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        estimate = (first[1] + second[1]) / sine + SAFETY * EPS
+    return point, np.where(np.isfinite(estimate), estimate, np.inf)
+
+
+def _kennedy(chain: Chain, h: Array, error: Array, step: Step) -> tuple[Array, Array]:
+    """The meet of the first two Kennedy lines of ``step``; where its error estimate passes
+    :data:`TRY`, the best-conditioned pair of all the alternatives. Returns the unit centres
+    and their error estimates."""
     i, j = step.pair
-    first, q1 = _line(chain, h, i, step.via[0], j)
-    second, q2 = _line(chain, h, i, step.via[1], j)
-    point, strength = unit(join(first, second))
-    score = np.minimum(np.minimum(q1, q2), strength)
-    good = score > DEGENERATE
-    if good.all() or len(step.via) == 2:
-        return point, good
-    rows = np.flatnonzero(~good)
-    sub = h[rows]
-    lines, qualities = zip(*(_line(chain, sub, i, k, j) for k in step.via), strict=True)
-    best_point = point[rows]
-    best_score = score[rows]
-    for a in range(len(lines)):
-        for b in range(a + 1, len(lines)):
-            candidate, meet_strength = unit(join(lines[a], lines[b]))
-            candidate_score = np.minimum(np.minimum(qualities[a], qualities[b]), meet_strength)
-            better = candidate_score > best_score
-            best_point = np.where(better[:, None], candidate, best_point)
-            best_score = np.where(better, candidate_score, best_score)
-    point[rows] = best_point
-    good[rows] = best_score > DEGENERATE
-    return point, good
+    point, estimate = _meet(_line(chain, h, error, i, step.via[0], j),
+                            _line(chain, h, error, i, step.via[1], j))
+    rows = np.flatnonzero(~(estimate <= TRY))
+    if not rows.size or len(step.via) == 2:
+        return point, estimate
+    sub_h, sub_error = h[rows], error[rows]
+    lines = [_line(chain, sub_h, sub_error, i, k, j) for k in step.via]
+    best_point, best_estimate = point[rows], estimate[rows]
+    for a, b in itertools.combinations(range(len(lines)), 2):
+        candidate, candidate_estimate = _meet(lines[a], lines[b])
+        better = candidate_estimate < best_estimate
+        best_point = np.where(better[:, None], candidate, best_point)
+        best_estimate = np.where(better, candidate_estimate, best_estimate)
+    point[rows], estimate[rows] = best_point, best_estimate
+    return point, estimate
 
 
-def _velocity_local(chain: Chain, local: Array, axes: Array) -> tuple[Array, npt.NDArray[np.bool_]]:
-    """Velocity-analysis centres in the local frame, and where the null space is 1-D."""
-    vh, dimension = null_space(chain, local, axes)
+@dataclass(frozen=True)
+class _Found:
+    """Velocity analysis of a batch: unit centres, their error estimates, which pairs are at
+    rest at that instant, and which configurations are singular."""
+
+    centres: Array
+    error: Array
+    still: npt.NDArray[np.bool_]
+    singular: npt.NDArray[np.bool_]
+
+
+class _Velocity:
+    """Velocity analysis on demand: of every configuration (once), or of some rows."""
+
+    def __init__(self, chain: Chain, local: Array, axes: Array) -> None:
+        self.chain, self.local, self.axes = chain, local, axes
+        self._all: _Found | None = None
+
+    def all(self) -> _Found:
+        if self._all is None:
+            self._all = _velocity_local(self.chain, self.local, self.axes)
+        return self._all
+
+    def rows(self, rows: npt.NDArray[np.intp]) -> _Found:
+        if self._all is not None:
+            a = self._all
+            return _Found(a.centres[rows], a.error[rows], a.still[rows], a.singular[rows])
+        return _velocity_local(self.chain, self.local[rows], self.axes[rows])
+
+
+def _velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
+    """Velocity-analysis centres in the local frame, with error estimates: the rounding of
+    the null vector grows as the gap between the zero singular value and the next closes,
+    and a centre's relative error as its bodies' relative twist is small."""
+    matrix = chain.constraint_matrix(local, axes)
+    n = len(local)
+    if matrix.shape[-1] == 0:
+        empty = np.zeros((n, len(chain.body_pairs), 3))
+        return _Found(empty, np.zeros(empty.shape[:2]), np.zeros(empty.shape[:2], bool),
+                      np.zeros(n, bool))
+    _, values, vh = np.linalg.svd(matrix, full_matrices=True)
+    unknowns = matrix.shape[-1]
+    largest = np.maximum(values[:, :1], 1e-300)
+    rank = (values > RANK_TOLERANCE * largest).sum(axis=-1)
+    singular = unknowns - rank > 1
+    # the smallest singular value of the constraints on the motion (the gap)
+    gap = np.take_along_axis(values, np.clip(unknowns - 2, 0, values.shape[1] - 1)
+                             * np.ones((n, 1), dtype=int), axis=1)[:, 0] / largest[:, 0]
     twists = body_twists(chain, vh[:, -1, :])
     centres = centres_from_twists(chain, twists)
-    # Two bodies with no relative motion (one at rest relative to the other at this instant)
-    # have no centre: their relative twist is rounding noise.
     size = np.linalg.norm(centres, axis=-1)
-    moving = size > 1e-9 * size.max(axis=-1, keepdims=True)
-    return centres, (dimension == 1)[:, None] & moving
+    still = size <= 1e-9 * size.max(axis=-1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        error = SAFETY * EPS * unknowns / (gap[:, None] * size)
+        unit_centres = centres / size[..., None]
+    error = np.where(still | singular[:, None], np.inf, error)
+    return _Found(np.where(still[..., None], 0.0, unit_centres), error, still, singular)
 
 
 # -- public functions -----------------------------------------------------------------------
@@ -550,15 +683,35 @@ def icr_plan(
 class Centres:
     """Instantaneous centres of every body pair of a chain, for one configuration or a batch.
 
-    ``homogeneous`` has shape ``(..., pairs, 3)``: ``(x, y, 1)`` for a finite centre, a unit
-    direction ``(dx, dy, 0)`` for a centre at infinity. ``methods`` holds indices into
-    :data:`METHODS` saying how each was found.
+    Attributes
+    ----------
+    chain : Chain
+        The chain.
+    homogeneous : ndarray, shape (..., pairs, 3)
+        ``(x, y, 1)`` for a finite centre, a unit direction ``(dx, dy, 0)`` for a centre at
+        infinity, NaN where there is none.
+    methods : ndarray of int8, shape (..., pairs)
+        Indices into :data:`METHODS`: how each was found.
+    rest : frozenset of (int, int)
+        The body pairs that never move relative to each other.
+    error : ndarray, shape (..., pairs)
+        Each centre's estimated error, as the sine of the angle to the exact centre (unit
+        homogeneous vectors in the mechanism's frame; about the distance as a fraction of its
+        size, near it). A centre is within :data:`BOUND` of the exact one or flagged.
+    flags : ndarray of int8, shape (..., pairs)
+        Indices into :data:`FLAGS`: 0 for a plain result, else why it is not.
+    singular : ndarray of bool, shape (...)
+        Configurations with more than one instantaneous motion (found only with
+        ``check=True``).
     """
 
     chain: Chain
     homogeneous: Array
     methods: npt.NDArray[np.int8]
     rest: frozenset[tuple[int, int]] = frozenset()
+    error: Array | None = None
+    flags: npt.NDArray[np.int8] | None = None
+    singular: Any = False
 
     @property
     def pairs(self) -> tuple[tuple[str, str], ...]:
@@ -578,31 +731,51 @@ class Centres:
         return cartesian(self.homogeneous[..., self._position(a, b), :])
 
     def at_infinity(self, a: str | int, b: str | int) -> npt.NDArray[np.bool_] | bool:
+        """Whether ICR(a, b) is at infinity."""
         w = self.homogeneous[..., self._position(a, b), 2]
         return w == 0 if np.ndim(w) else bool(w == 0)
 
     def method(self, a: str | int, b: str | int) -> str | npt.NDArray[np.str_]:
+        """How ICR(a, b) was found: ``joint``, ``kennedy``, ``velocity`` or ``undefined``."""
         codes = self.methods[..., self._position(a, b)]
         names = np.array(METHODS)[codes]
         return str(names) if names.ndim == 0 else names
 
+    def flag(self, a: str | int, b: str | int) -> str | npt.NDArray[np.str_]:
+        """Why ICR(a, b) is not a plain result ('' where it is): see :data:`FLAGS`."""
+        if self.flags is None:
+            return ""
+        names = np.array(FLAGS)[self.flags[..., self._position(a, b)]]
+        return str(names) if names.ndim == 0 else names
+
     def rows(self) -> list[dict[str, Any]]:
-        """One dict per centre of a single configuration, for tables and JSON."""
+        """One dict per centre of a single configuration, for tables and JSON: where it is,
+        how it was found, its estimated error, and why it is undefined or flagged."""
         if self.homogeneous.ndim != 2:
             raise ValueError("rows() needs the centres of a single configuration")
         out = []
-        for (a, b), h, code in zip(self.pairs, self.homogeneous, self.methods, strict=True):
+        count = len(self.pairs)
+        flags = self.flags if self.flags is not None else np.zeros(count, dtype=np.int8)
+        error = self.error if self.error is not None else np.zeros(count)
+        for (a, b), h, code, flag, estimate in zip(self.pairs, self.homogeneous,
+                                                   self.methods, flags, error, strict=True):
             row: dict[str, Any] = {"pair": [a, b], "method": METHODS[code]}
             if np.isnan(h).any():
-                key = (self.chain.body_index[a], self.chain.body_index[b])
-                why = ("no relative motion: the two bodies never move relative to each other"
-                       if ordered_pair(*key) in self.rest else
-                       "undefined at this configuration: the chain's motion does not fix it")
+                key = ordered_pair(self.chain.body_index[a], self.chain.body_index[b])
+                why = FLAGS[flag] or ("no relative motion: the two bodies never move relative "
+                                      "to each other" if key in self.rest else
+                                      "undefined at this configuration")
                 row.update(x=None, y=None, at_infinity=False, undefined={"x": why, "y": why})
             elif h[2] == 0:
                 row.update(direction=[float(h[0]), float(h[1])], at_infinity=True)
             else:
                 row.update(x=float(h[0]), y=float(h[1]), at_infinity=False)
+            if not np.isnan(h).any():
+                row["error"] = float(estimate) if np.isfinite(estimate) else None
+                if row["error"] is None:
+                    row.setdefault("undefined", {})["error"] = "no estimate"
+            if flag == INACCURATE:
+                row["flagged"] = FLAGS[flag]
             out.append(row)
         return out
 
@@ -639,18 +812,23 @@ def velocity_centres(
     without: Iterable[str | int] | None = (),
     actuators: ActuatorChoice = "auto",
 ) -> Centres:
-    """The same centres from velocity analysis alone (the null space of the constraints)."""
+    """The same centres from velocity analysis alone (the null space of the constraints),
+    with their error estimates; singular configurations and bodies at rest flagged."""
     chain = (mechanism if isinstance(mechanism, Chain)
              else _mobility_one_chain(mechanism, without, actuators))
     single, batch, axes_batch = chain.mechanism.batch(points, axes)
     frame = Frame(batch)
-    local, defined = _velocity_local(chain, frame.to_local(batch), axes_batch)
-    world = frame.canonical_world(local)
+    found = _velocity_local(chain, frame.to_local(batch), axes_batch)
+    world = frame.canonical_world(found.centres)
+    defined = ~found.still & ~found.singular[:, None]
     methods = np.where(defined, VELOCITY, UNDEFINED).astype(np.int8)
+    flags = np.where(found.singular[:, None], SINGULAR, np.where(found.still, STILL, np.where(
+        found.error <= BOUND, OK, INACCURATE))).astype(np.int8)
     world[~defined] = np.nan
     if single:
-        return Centres(chain, world[0], methods[0])
-    return Centres(chain, world, methods)
+        return Centres(chain, world[0], methods[0], frozenset(), found.error[0], flags[0],
+                       found.singular[0])
+    return Centres(chain, world, methods, frozenset(), found.error, flags, found.singular)
 
 
 class PointAtInfinity(NamedTuple):

@@ -5,9 +5,10 @@ once into one list of multiplications and subtractions on coordinate arrays: con
 primary centres (``w = 1`` for a pin, ``w = 0`` for a slide) are folded away, and a line or
 meet shared by several centres is computed once. Running the list on chunks of a few
 thousand configurations keeps every array in cache. The centres come out homogeneous, so a
-centre at infinity needs no special case; each Kennedy step also yields a degeneracy test,
-and the configurations that fail one are flagged for the general path, which has the
-alternatives.
+centre at infinity needs no special case. Each centre also carries an estimate of its error,
+propagated through every line and meet as the general path does; the configurations where
+one passes the stated bound go to the general path, which has the alternatives and the
+velocity analysis.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .geometry import Frame
-from .icr import DEGENERATE, ICRPlan, ordered_pair
+from .icr import BOUND, EPS, SAFETY, ICRPlan, ordered_pair
 
 __all__ = ["CentreKernel"]
 
@@ -74,11 +75,25 @@ class _Tracer:
         return self._emit("sub", a, b)
 
     def add(self, a: object, b: object) -> object:
+        if isinstance(a, _Const) and isinstance(b, _Const):
+            return _Const(a.value + b.value)
         if isinstance(a, _Const) and a.value == 0.0:
             return b
         if isinstance(b, _Const) and b.value == 0.0:
             return a
         return self._emit("add", a, b)
+
+    def div(self, a: object, b: object) -> object:
+        if isinstance(a, _Const) and isinstance(b, _Const):
+            return _Const(a.value / b.value)
+        if isinstance(b, _Const) and b.value == 1.0:
+            return a
+        return self._emit("div", a, b)
+
+    def sqrt(self, a: object) -> object:
+        if isinstance(a, _Const):
+            return _Const(float(np.sqrt(a.value)))
+        return self._emit("sqrt", a, None)
 
     def cross(self, p: tuple, q: tuple) -> tuple:
         return (self.sub(self.mul(p[1], q[2]), self.mul(p[2], q[1])),
@@ -106,7 +121,7 @@ class CentreKernel:
         The two links whose centre is wanted (the ground and the platform).
     frame : Frame
         The robot's own frame (one configuration): coordinates are shifted and scaled into it
-        before the arithmetic, so that the degeneracy tests are relative to the robot's size
+        before the arithmetic, so that the error estimates are relative to the robot's size
         and the centres come out in the frame every measure is taken in.
 
     Raises
@@ -117,8 +132,10 @@ class CentreKernel:
     Notes
     -----
     ``kernel(points, axes)`` returns the centres ``(N, G, 3)`` as unit homogeneous vectors in
-    the frame, and a mask of the configurations the general path must redo (a degenerate
-    Kennedy step, a centre that vanished or overflowed). Its inputs are never written.
+    the frame, and a mask of the configurations the general path must redo: those where a
+    centre's error estimate (rounding propagated through every line and meet, as the general
+    path does) passes :data:`~icrgraph.icr.BOUND`, or is not a number. Its inputs are never
+    written.
     """
 
     def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int,
@@ -133,22 +150,24 @@ class CentreKernel:
         x, y = inputs[: self.joints], inputs[self.joints: 2 * self.joints]
         ux, uy = inputs[2 * self.joints: 3 * self.joints], inputs[3 * self.joints:]
         one, zero = _Const(1.0), _Const(0.0)
-        results, checks = [], []
+        rounding = _Const(SAFETY * EPS)
+        results, errors = [], []
         for plan in plans:
             chain = plan.chain
             key = chain.pair_of(a, b)
-            value: dict[tuple[int, int], tuple] = {}
+            value: dict[tuple[int, int], tuple] = {}   # pair -> (vector, its norm, error)
             for step in plan.needed_for([key]).steps:
                 if step.method == "joint":
                     pair = chain.pairs[step.source]
                     if pair.kind == "R":
-                        value[step.pair] = (x[pair.point], y[pair.point], one)
+                        vector = (x[pair.point], y[pair.point], one)
                     elif pair.axis_pins is not None:
                         s, e = pair.axis_pins
-                        value[step.pair] = (t.sub(y[s], y[e]), t.sub(x[e], x[s]), zero)
+                        vector = (t.sub(y[s], y[e]), t.sub(x[e], x[s]), zero)
                     else:
                         j = pair.axis_joint
-                        value[step.pair] = (t.sub(zero, uy[j]), ux[j], zero)
+                        vector = (t.sub(zero, uy[j]), ux[j], zero)
+                    value[step.pair] = (vector, t.sqrt(t.norm2(vector)), rounding)
                     continue
                 if step.method == "same":
                     value[step.pair] = value[step.same]
@@ -156,25 +175,28 @@ class CentreKernel:
                 if step.method != "kennedy":
                     raise ValueError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
-                ends = [(value[ordered_pair(i, k)], value[ordered_pair(k, j)])
-                        for k in step.via[:2]]
-                lines = [t.cross(p, q) for p, q in ends]
-                meet = t.cross(*lines)
-                norms = [t.norm2(line) for line in lines]
-                # Coordinates are of size about 1 here, so a line through two points that
-                # nearly coincide has a small norm; two nearly coincident lines, a small meet.
-                # Two pins of one link are apart (the file is checked), so a line through two
-                # joints needs no test.
-                for (p, q), norm in zip(ends, norms, strict=True):
-                    if not (_primary(p) and _primary(q)):
-                        checks.append((norm, one))
-                checks.append((t.norm2(meet), t.mul(norms[0], norms[1])))
-                value[step.pair] = meet
-            results.append(value[key])
+                lines = []
+                for k in step.via[:2]:
+                    (p, pn, pe), (q, qn, qe) = value[ordered_pair(i, k)], value[ordered_pair(k, j)]
+                    line = t.cross(p, q)
+                    norm = t.sqrt(t.norm2(line))
+                    # the ends' errors over the sine of their angle, plus its own rounding
+                    sine = t.div(norm, t.mul(pn, qn))
+                    lines.append((line, norm, t.add(t.div(t.add(pe, qe), sine), rounding)))
+                (l1, n1, e1), (l2, n2, e2) = lines
+                meet = t.cross(l1, l2)
+                norm = t.sqrt(t.norm2(meet))
+                sine = t.div(norm, t.mul(n1, n2))
+                estimate = t.add(t.div(t.add(e1, e2), sine), rounding)
+                unit_meet = tuple(t.div(c, norm) for c in meet)
+                value[step.pair] = (unit_meet, one, estimate)
+            vector, norm, estimate = value[key]
+            results.append(tuple(t.div(c, norm) for c in vector))
+            errors.append(estimate)
         self.ops = tuple(t.ops)
         self.registers = t.count
         self.results = tuple(results)
-        self.checks = tuple(dict.fromkeys(checks))
+        self.errors = tuple(errors)
 
     @property
     def groups(self) -> int:
@@ -182,28 +204,32 @@ class CentreKernel:
         return len(self.results)
 
     def _run(self, registers: list[object], size: int) -> tuple[list[tuple[Array, ...]], Array]:
-        for op, dst, a, b in self.ops:
-            left = a.value if isinstance(a, _Const) else registers[a]
-            if op == "neg":
-                registers[dst] = -left
-                continue
-            right = b.value if isinstance(b, _Const) else registers[b]
-            if op == "mul":
-                registers[dst] = left * right
-            elif op == "sub":
-                registers[dst] = left - right
-            else:
-                registers[dst] = left + right
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for op, dst, a, b in self.ops:
+                left = a.value if isinstance(a, _Const) else registers[a]
+                if op == "neg":
+                    registers[dst] = -left
+                    continue
+                if op == "sqrt":
+                    registers[dst] = np.sqrt(left)
+                    continue
+                right = b.value if isinstance(b, _Const) else registers[b]
+                if op == "mul":
+                    registers[dst] = left * right
+                elif op == "sub":
+                    registers[dst] = left - right
+                elif op == "div":
+                    registers[dst] = left / right
+                else:
+                    registers[dst] = left + right
 
         def get(c: object) -> Array:
             value = c.value if isinstance(c, _Const) else registers[c]
             return np.broadcast_to(value, (size,))
 
         bad = np.zeros(size, dtype=bool)
-        limit = DEGENERATE * DEGENERATE
-        with np.errstate(invalid="ignore"):
-            for num, den in self.checks:
-                bad |= ~(get(num) > limit * get(den))
+        for estimate in self.errors:   # above the bound, or not a number: the general path
+            bad |= ~(get(estimate) <= BOUND)
         return [tuple(get(c) for c in r) for r in self.results], bad
 
     def __call__(self, points: Array, axes: Array | None = None,
@@ -233,9 +259,6 @@ class CentreKernel:
             block = centres[start:stop]
             for g, output in enumerate(outputs):
                 block[:, g] = np.stack(output, axis=-1)
-            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                norm = np.sqrt(np.einsum("ngi,ngi->ng", block, block))
-                block /= norm[..., None]
-            bad |= ~(np.isfinite(norm) & (norm > 0)).all(axis=-1)
+            bad |= ~np.isfinite(block).all(axis=(1, 2))
             redo[start:stop] = bad
         return centres, redo

@@ -52,14 +52,16 @@ __all__ = ["Evaluation", "Robot", "SelfMotion"]
 Array = npt.NDArray[np.float64]
 
 # Reasons a configuration is invalid, by code (0: valid).
-VALID, NOT_FINITE, NOT_PLACED, NOT_RECONFIGURED, OUT_OF_RANGE = range(5)
+VALID, NOT_FINITE, NOT_PLACED, NOT_RECONFIGURED, OUT_OF_RANGE, ILL_CONDITIONED = range(6)
 REASONS = (
     "",
-    "the pose or the redundant parameters are not finite numbers",
+    "the pose, the redundant parameters or the joint positions are not finite numbers",
     "the platform cannot be placed at this pose: the path from the start leaves the "
     "reachable set (a leg would have to stretch, or it crosses a singularity)",
     "the redundant parameters cannot be brought to these values at this pose",
     "an actuator is outside its range",
+    "a sub-mechanism's centre is ill-conditioned here (its error may exceed the stated "
+    "bound): the measures are not given rather than guessed",
 )
 
 
@@ -461,36 +463,49 @@ class Robot:
         chosen = [measure(name) for name in names]
         valid = codes == VALID
         if valid.all():
-            local = self.centres_local(points, axes)
-            shared = CentreSet(local, self.scale)
-            with np.errstate(invalid="ignore"):
-                values = {m.name: m(shared) for m in chosen}
-            return Evaluation(self, local, values, valid, codes, points, axes, states, single)
-        local = np.full((len(points), self.groups, 3), np.nan)
+            local, flagged = self.centres_local(points, axes, flags=True)
+            if not flagged.any():
+                shared = CentreSet(local, self.scale)
+                with np.errstate(invalid="ignore"):
+                    values = {m.name: m(shared) for m in chosen}
+                return Evaluation(self, local, values, valid, codes, points, axes, states,
+                                  single)
+        else:
+            local = np.full((len(points), self.groups, 3), np.nan)
+            rows = np.flatnonzero(valid)
+            flagged = np.zeros(len(points), dtype=bool)
+            if rows.size:
+                local[rows], flagged[rows] = self.centres_local(points[rows], axes[rows],
+                                                                flags=True)
+        codes = codes.copy()
+        codes[valid & flagged] = ILL_CONDITIONED
+        valid = codes == VALID
         rows = np.flatnonzero(valid)
         values = {m.name: np.full(len(points), np.nan) for m in chosen}
         if rows.size:
-            local[rows] = self.centres_local(points[rows], axes[rows])
             shared = CentreSet(local[rows], self.scale)
             with np.errstate(invalid="ignore"):
                 for m in chosen:
                     values[m.name][rows] = m(shared)
         return Evaluation(self, local, values, valid, codes, points, axes, states, single)
 
-    def centres_local(self, points: Array, axes: Array) -> Array:
+    def centres_local(self, points: Array, axes: Array, *, flags: bool = False) -> Any:
         """The distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``, as unit
         homogeneous vectors in the robot's frame: by the compiled kernel, with the
-        configurations it flags redone by the general path."""
+        configurations it flags redone by the general path. With ``flags=True``, also which
+        configurations have a centre that is ill-conditioned even there ``(N,)``."""
         kernel = self.kernel
         if kernel is not None:
             local, redo = kernel(points, axes)
         else:
             local, redo = np.empty((len(points), self.groups, 3)), np.ones(len(points), bool)
+        flagged = np.zeros(len(points), dtype=bool)
         if redo.any():
             rows = np.flatnonzero(redo)
-            world = self.singularity.distinct(points[rows], axes[rows])
+            world, marks = self.singularity.distinct(points[rows], axes[rows], flags=True)
             local[rows] = _unit(self.frame.to_local_homogeneous(world))
-        return local
+            flagged[rows] = (marks != 0).any(axis=-1) if marks.size else False
+        return (local, flagged) if flags else local
 
     # -- along the self-motion ------------------------------------------------------------
     def self_motion(self, state: State | None = None, *, which: int = 0,

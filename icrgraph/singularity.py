@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -105,17 +106,23 @@ class SingularityModel:
         return " = ".join(self.submechanisms[s].label for s in self.groups[group])
 
     def distinct(self, points: npt.ArrayLike | None = None,
-                 axes: npt.ArrayLike | None = None) -> Array:
+                 axes: npt.ArrayLike | None = None, *, flags: bool = False) -> Any:
         """ICR(ground, platform) of each distinct centre (group), ``(..., groups, 3)``, by
         the general path (every alternative of every Kennedy step, velocity analysis where
-        none is well conditioned), in world coordinates."""
+        none is well conditioned), in world coordinates. With ``flags=True``, also each
+        centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`)."""
         single, batch, axes_batch = self.mechanism.batch(points, axes)
-        if not self.groups:
-            out = np.zeros((len(batch), 0, 3))
+        m = self.mechanism
+        found = [self.plans[g[0]].centre(m.ground, m.platform, batch, axes_batch, flags=True)
+                 for g in self.groups]
+        if found:
+            out = np.stack([f[0] for f in found], axis=1)
+            marks = np.stack([f[1] for f in found], axis=1)
         else:
-            out = np.stack([_platform_centre(self.plans[g[0]], batch, axes_batch)
-                            for g in self.groups], axis=1)
-        return out[0] if single else out
+            out, marks = np.zeros((len(batch), 0, 3)), np.zeros((len(batch), 0), np.int8)
+        if single:
+            out, marks = out[0], marks[0]
+        return (out, marks) if flags else out
 
     def group_of(self, removed: Iterable[str | int]) -> int:
         """The group holding the sub-mechanism without exactly the links ``removed``.
