@@ -538,9 +538,11 @@ def _velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
     twists = body_twists(chain, vh[:, -1, :])
     centres = centres_from_twists(chain, twists)
     size = np.linalg.norm(centres, axis=-1)
-    still = size <= 1e-9 * size.max(axis=-1, keepdims=True)
+    # At rest at this instant: a relative twist at the level of rounding. (A small but
+    # real one gives a centre whose error estimate says how far to trust it.)
+    still = size <= 1e3 * EPS * size.max(axis=-1, keepdims=True)
     with np.errstate(divide="ignore", invalid="ignore"):
-        error = SAFETY * EPS * unknowns / (gap[:, None] * size)
+        error = SAFETY * EPS / (gap[:, None] * size)
         unit_centres = centres / size[..., None]
     error = np.where(still | singular[:, None], np.inf, error)
     return _Found(np.where(still[..., None], 0.0, unit_centres), error, still, singular)

@@ -1,0 +1,227 @@
+"""Trustworthy numbers: every centre is within the stated bound of the exact centre, or
+flagged, on configurations built to be nearly degenerate; singular and resting
+configurations are flagged; results do not depend on the mechanism's scale or position.
+
+The exact centres come from a velocity analysis written here in 60-digit arithmetic
+(mpmath): the constraints of the chain's pairs, built from the float coordinates (exactly
+representable), and their null vector by an LU solve with one component fixed.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import mpmath
+import numpy as np
+import pytest
+from conftest import local_unit
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import icrgraph
+from icrgraph.icr import BOUND, INVALID, OK, REST, SINGULAR, icr_plan
+
+mpmath.mp.dps = 60
+
+
+def exact_centres(chain, points, axes):
+    """Homogeneous centres ``(pairs, 3)`` of every body pair, by a null vector of the
+    velocity constraints computed in 60 digits; None where the chain is singular."""
+    n = 3 * (len(chain.bodies) - 1)
+    rows = []
+    for pair in chain.pairs:
+        a, b = pair.bodies
+        if pair.kind == "R":
+            x, y = (mpmath.mpf(float(v)) for v in points[pair.point])
+            equations = [(-y, 1, 0), (x, 0, 1)]       # the pin moves alike in both bodies
+        else:
+            if pair.axis_pins is not None:
+                s, e = pair.axis_pins
+                d = [mpmath.mpf(float(points[e][k])) - mpmath.mpf(float(points[s][k]))
+                     for k in range(2)]
+                anchor = [mpmath.mpf(float(v)) for v in points[s]]
+            else:
+                d = [mpmath.mpf(float(v)) for v in axes[pair.axis_joint]]
+                anchor = [mpmath.mpf(float(v)) for v in points[pair.axis_joint]]
+            nx, ny = -d[1], d[0]
+            x, y = anchor
+            equations = [(1, 0, 0), (nx * -y + ny * x, nx, ny)]   # same angle, no normal slip
+        for coefficients in equations:
+            row = [mpmath.mpf(0)] * (3 * len(chain.bodies))
+            for body, sign in ((b, 1), (a, -1)):
+                for k in range(3):
+                    row[3 * body + k] += sign * coefficients[k]
+            rows.append(row[3:])
+    matrix = np.array([[float(v) for v in row] for row in rows])
+    values, vh = np.linalg.svd(matrix)[1:]
+    if len(values) >= n - 1 and values[n - 2] < 1e-6 * values[0]:
+        return None   # singular, or nearly: icrgraph must flag it
+    pivot = int(np.argmax(np.abs(vh[-1])))
+    others = [k for k in range(n) if k != pivot]
+    a = mpmath.matrix([[rows[r][k] for k in others] for r in range(len(rows))])
+    rhs = mpmath.matrix([-rows[r][pivot] for r in range(len(rows))])
+    if len(rows) > n - 1:   # redundant rows: least squares in the exact arithmetic
+        solution = mpmath.qr_solve(a, rhs)[0]
+    else:
+        solution = mpmath.lu_solve(a, rhs)
+    twist = [mpmath.mpf(0)] * 3
+    for k in others:
+        twist.append(solution[others.index(k)])
+    twist.insert(3 + pivot, mpmath.mpf(1))
+    twist = twist[: 3 * len(chain.bodies)]
+    out = []
+    for i, j in chain.body_pairs:
+        w = twist[3 * j] - twist[3 * i]
+        vx = twist[3 * j + 1] - twist[3 * i + 1]
+        vy = twist[3 * j + 2] - twist[3 * i + 2]
+        out.append([float(-vy), float(vx), float(w)])
+    return np.array(out)
+
+
+CASES = [("fourbar", ()), ("slider-crank", ()), ("offset-slider-crank", ()),
+         ("inverted-slider-crank", ()), ("watt-sixbar", ()), ("stephenson-sixbar", ()),
+         ("double-butterfly", ()), ("baron2018-rpr", ("4",)), ("baron2018-rpr", ("5",)),
+         ("baron2018-rpr", ("2", "5", "6")), ("3rrr", ("2", "5")), ("3prrr", ("2", "5", "8"))]
+
+
+def near_degenerate(m, seed, gap, kind):
+    """A configuration of ``m`` built to be nearly degenerate: two pins of different links
+    ``gap`` of the size apart, or three pins nearly on one line, or all displaced at random."""
+    rng = np.random.default_rng(seed)
+    points = m.points + rng.uniform(-1, 1, m.points.shape) * m.size / 6
+    pins = [j for j, joint in enumerate(m.joints) if joint.type == "R"]
+    a, b, c = rng.choice(pins, 3, replace=False)
+    direction = rng.normal(size=2)
+    direction /= np.linalg.norm(direction)
+    if kind == "coincident":
+        points[b] = points[a] + gap * m.size * direction
+    elif kind == "collinear":
+        t = rng.uniform(0.2, 0.8)
+        normal = np.array([-direction[1], direction[0]])
+        points[c] = points[a] + t * (points[b] - points[a]) + gap * m.size * normal
+    return points
+
+
+@pytest.mark.parametrize(("name", "without"), CASES)
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), exponent=st.floats(3, 10),
+       kind=st.sampled_from(["coincident", "collinear", "random"]))
+def test_every_centre_is_within_the_bound_or_flagged(name, without, seed, exponent, kind):
+    m = icrgraph.load(name)
+    plan = icr_plan(m, without=without)
+    points = near_degenerate(m, seed, 10.0 ** -exponent, kind)
+    axes = m.axes
+    centres = plan.evaluate(points, axes)
+    exact = exact_centres(plan.chain, points, axes)
+    if exact is None:
+        # the chain is singular there, or nearly: every motion-dependent centre is flagged
+        assert centres.singular or (centres.flags != OK).any()
+        return
+    got = local_unit(centres.homogeneous[None], points[None])[0]
+    want = local_unit(exact[None], points[None])[0]
+    error = np.linalg.norm(np.cross(got, want), axis=-1)
+    plain = centres.flags == OK
+    assert not np.isnan(got[plain]).any()
+    assert (error[plain] <= BOUND).all(), (error[plain].max(), np.argmax(error * plain))
+    # and the error estimate is honest: never far below the true error
+    assert (error[plain] <= 10 * centres.error[plain] + 1e-14).all()
+
+
+def test_singular_and_resting_configurations_are_flagged():
+    # A parallelogram four-bar folding at its change point: all four pins on one line. The
+    # chain then has two instantaneous motions; no motion-dependent centre is defined.
+    text = icrgraph.load("fourbar").to_yaml()
+    fourbar = icrgraph.Mechanism.from_yaml(text)
+    points = np.array([[0, 0], [2, 0], [6, 0], [4, 0]], dtype=float)   # O2, A, B, O4
+    centres = icr_plan(fourbar).evaluate(points)
+    assert centres.singular
+    assert centres.flag(1, 3) and np.isnan(centres.xy(1, 3)).all()
+    # A Watt six-bar without link 5: links 1, 2 and 4 make a rigid triangle (no relative
+    # motion ever), and the platform turns about its one pin D.
+    watt = icrgraph.load("watt-sixbar")
+    centres = icr_plan(watt, without=[5]).evaluate()
+    assert centres.method(1, 2) == "undefined" and centres.flags[0] == REST
+    assert "no relative motion" in centres.flag(1, 2)
+    np.testing.assert_allclose(centres.xy(1, 6), watt.joint("D").at)
+
+
+def test_a_four_bar_at_toggle_has_a_resting_pair():
+    # Crank and coupler in line: the rocker stops for an instant. ICR(1,4) is the rocker's
+    # pivot; the rocker is at rest relative to the ground at this instant.
+    m = icrgraph.load("fourbar")
+    o2, o4 = np.array([0.0, 0.0]), np.array([4.0, 0.0])
+    crank, coupler, rocker = 2.0, 4.0, 3.0
+    # B at distance crank + coupler from O2 and rocker from O4
+    d = np.linalg.norm(o4 - o2)
+    r = crank + coupler
+    x = (r * r - rocker * rocker + d * d) / (2 * d)
+    b = np.array([x, math.sqrt(r * r - x * x)])
+    a = o2 + crank * b / np.linalg.norm(b)
+    points = np.array([o2, a, b, o4])
+    centres = icr_plan(m).evaluate(points)
+    velocity = icrgraph.velocity_centres(m, points)
+    assert "at this instant" in velocity.flag(1, 4) or not np.isfinite(velocity.xy(1, 4)).all()
+    np.testing.assert_allclose(centres.xy(1, 3), b, atol=1e-9)   # the coupler turns about B
+
+
+def test_invalid_rows_are_masked_not_raised():
+    m = icrgraph.load("slider-crank")
+    plan = icr_plan(m)
+    points = np.repeat(m.points[None], 4, axis=0)
+    axes = np.repeat(m.axes[None], 4, axis=0)
+    points[1, 0, 0] = np.nan
+    points[2, 2, 1] = np.inf
+    axes[3, 3] = 0.0                       # the slide S has no direction
+    centres = plan.evaluate(points, axes)
+    assert (centres.flags[1:] == INVALID).all() and (centres.flags[0] != INVALID).all()
+    assert np.isfinite(centres.homogeneous[0]).all()
+    assert np.isnan(centres.homogeneous[1:]).all()
+
+
+SCALES = [(1e-9, 0.0), (1e-3, 0.0), (1e3, 0.0), (1e9, 0.0), (1e12, 0.0), (1.0, 1e9),
+          (1e6, -1e9)]
+
+
+@pytest.mark.parametrize(("scale", "shift"), SCALES)
+def test_scale_and_translation_give_the_same_results(scale, shift, robot):
+    base = icrgraph.analyze(robot)
+    moved = robot.with_configuration(robot.points * scale + shift)
+    # the file round trip too: every coordinate written is read back exactly
+    moved = icrgraph.Mechanism.from_yaml(moved.to_yaml())
+    np.testing.assert_array_equal(moved.points, robot.points * scale + shift)
+    tolerance = 1e-9 if shift == 0 else 1e-6   # 1e9 away, coordinates keep 7 digits of 16
+    a = icrgraph.analyze(moved)
+    assert [p.name for p in a.redundant] == [p.name for p in base.redundant] == ["P3"]
+    np.testing.assert_allclose(a.d / scale, base.d, rtol=tolerance)
+    for name in ("projective", "projective_spread"):
+        assert a.value(name) == pytest.approx(base.value(name), rel=tolerance)
+    assert a.value("distance") / scale == pytest.approx(base.value("distance"), rel=tolerance)
+    indices = icrgraph.jacobian_indices(moved, length=moved.size)
+    reference = icrgraph.jacobian_indices(robot, length=robot.size)
+    assert float(indices.reciprocal_condition) == pytest.approx(
+        float(reference.reciprocal_condition), rel=tolerance)
+    r = icrgraph.instant_centres(moved, without=[4]).xy(1, 7)
+    np.testing.assert_allclose((r - shift) / scale, icrgraph.instant_centres(
+        robot, without=[4]).xy(1, 7), rtol=tolerance)
+    after = icrgraph.avoid(moved, lam=3).after
+    np.testing.assert_allclose(after.d / scale, 3 * base.d, rtol=max(tolerance, 1e-8))
+
+
+@pytest.mark.parametrize("scale", [1e11, 1e12])
+def test_a_scaled_four_bar_keeps_its_centres_finite(scale):
+    m = icrgraph.load("fourbar")
+    scaled = m.with_configuration(m.points * scale)
+    for pair in itertools.combinations(m.link_names, 2):
+        a = icrgraph.instant_centres(m).xy(*pair)
+        b = icrgraph.instant_centres(scaled).xy(*pair) / scale
+        np.testing.assert_allclose(b, a, rtol=1e-9, atol=1e-12 * m.size)
+
+
+def test_extreme_scales_are_refused_with_a_message():
+    m = icrgraph.load("fourbar")
+    for scale in (1e-300, 1e300):
+        text = m.with_configuration(m.points * scale).to_yaml()
+        with pytest.raises(icrgraph.MechanismFileError) as caught:
+            icrgraph.Mechanism.from_yaml(text)
+        assert "unit" in str(caught.value)
