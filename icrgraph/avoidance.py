@@ -15,7 +15,7 @@ removes (``fixed=[5], move=[4]`` for the paper's S and R).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -255,10 +255,10 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     fixed_group = None if fixed is None else robot.singularity.group_of(fixed)
     moving_group = None if move is None else robot.singularity.group_of(move)
     fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
-    if fixed_group is None and moving_group is not None:
+    others = [g for g in range(robot.groups) if g != moving_group]
+    if fixed_group is None and moving_group is not None and others:
         # Nothing stays put: measure from the nearest other centre.
         centres = evaluation.centres
-        others = [g for g in range(robot.groups) if g != moving_group]
         fixed_group = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
             *(centres[g, :2] - centres[moving_group, :2])), nan=np.inf)))
     return Analysis(robot, state, evaluation, speeds, fixed_group, moving_group,
@@ -523,7 +523,7 @@ def _score(robot: Robot, name: str, states: State) -> Array | float:
 
 
 def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfiguration:
-    from scipy.optimize import minimize, minimize_scalar
+    from scipy.optimize import minimize_scalar
 
     robot = before.robot
     positions = robot.positions
@@ -531,6 +531,11 @@ def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfigur
         sweep = robot.self_motion(before.state)
         low, high = _reachable_interval(sweep)
         candidates = np.flatnonzero((sweep.values >= low) & (sweep.values <= high))
+        if not candidates.size:
+            raise UnreachableError(
+                "the configuration to start from has an actuator outside its range ("
+                + "; ".join(before.out_of_range) + "): there is no reachable stretch of the "
+                "self-motion to maximise over")
         scores = _score(robot, name, sweep.states[candidates])
         best = int(candidates[int(np.argmax(scores))])
         lo = sweep.values[max(best - 1, int(candidates[0]))]
@@ -557,31 +562,31 @@ def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfigur
     size = robot.mechanism.size
     half = np.array([math.pi if p.angular else 0.5 * size for p in parameters])
     lows, highs = start - half, start + half
-    for k, p in enumerate(parameters):
+    for k, p in enumerate(parameters):   # within the range, and near enough to reach
         bounds = positions.range_of(p)
-        if bounds is not None:
-            lows[k], highs[k] = bounds
+        if bounds is not None and not p.angular:
+            lows[k], highs[k] = max(lows[k], bounds[0]), min(highs[k], bounds[1])
+            if lows[k] > highs[k]:
+                raise UnreachableError(
+                    f"{p.name} is {p.format(start[k])}, and its range "
+                    f"[{p.format(bounds[0])}, {p.format(bounds[1])}] lies beyond what the "
+                    "robot can reach from here: nothing to maximise over")
+    # Samples over the box, then rounds of samples around the best in a shrinking box: every
+    # round one batch of the pipeline (no sequential solves), so the work is bounded.
     rng = np.random.default_rng(0)
-    samples = lows + rng.random((256, len(start))) * (highs - lows)
-    sampled = robot.evaluate(redundant=samples, start=before.state, measures=[name])
-    found_values = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
     best_value, best_state = start, before.state
     best_score = _score(robot, name, before.state)
-    k = int(np.argmax(found_values))
-    if found_values[k] > best_score:
-        best_value, best_state, best_score = samples[k], sampled.state(k), found_values[k]
-
-    def negative_many(values: Sequence[float]) -> float:
-        try:
-            return -_score(robot, name, positions.solve(np.asarray(values), start=best_state))
-        except UnreachableError:
-            return math.inf
-
-    found = minimize(negative_many, best_value, method="Nelder-Mead",
-                     bounds=list(zip(lows, highs, strict=True)),
-                     options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 120})
-    if np.isfinite(found.fun) and -found.fun >= best_score:
-        best_state = positions.solve(found.x, start=best_state)
+    samples = lows + rng.random((256, len(start))) * (highs - lows)
+    radius = (highs - lows) / 4
+    for _ in range(8):
+        sampled = robot.evaluate(redundant=samples, start=best_state, measures=[name])
+        found = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
+        k = int(np.argmax(found))
+        if found[k] > best_score:
+            best_value, best_state, best_score = samples[k], sampled.state(k), found[k]
+        samples = np.clip(best_value + rng.uniform(-1, 1, (64, len(start))) * radius,
+                          lows, highs)
+        radius = radius / 2
     return _finish(before, best_state, f"maximize={name}", jacobian_length)
 
 

@@ -41,6 +41,13 @@ def _num(value: Any, reason: str = "") -> str:
     return text(value, reason)
 
 
+def _is_file(name: str | None) -> bool:
+    try:
+        return bool(name) and Path(name).is_file()
+    except OSError:
+        return False
+
+
 def _load(name: str | None) -> Any:
     from .library import load
 
@@ -155,8 +162,9 @@ def cmd_info(args: argparse.Namespace) -> int:
         ("actuators locked:", _grubler_line(t.locked), f"at this configuration: "
          f"{t.instantaneous_locked}")])))
     if t.locked.grubler < 0 and t.instantaneous_locked == 0:
-        print(f"  locked, the chain is over-constrained by {-t.locked.grubler}: more "
-              "actuators than freedoms")
+        print(f"  locked, the chain is over-constrained by {-t.locked.grubler}"
+              + (": more actuators than freedoms" if t.actuation_redundancy else
+                 " (a structure with redundant constraints)"))
     for warning in t.warnings:
         print(f"  warning: {warning}")
     if m.platform is not None:
@@ -349,7 +357,7 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     from .robot import Robot
 
     m = _load(args.mechanism)
-    inputs = [args.mechanism] if Path(args.mechanism).is_file() else []
+    inputs = [args.mechanism] if _is_file(args.mechanism) else []
     check_outputs([args.output, args.plot], overwrite=args.overwrite,
                   suffixes=[(".yaml", ".yml"), FIGURES], inputs=inputs)
     result = avoid(Robot.of(m), lam=args.lam, maximize=args.maximize,
@@ -397,8 +405,7 @@ def _figure_path(args: argparse.Namespace, default: str) -> str:
     from .outputs import check_outputs
 
     path = args.output or default
-    inputs = [args.mechanism] if getattr(args, "mechanism", None) and Path(
-        args.mechanism).is_file() else []
+    inputs = [args.mechanism] if _is_file(getattr(args, "mechanism", None)) else []
     check_outputs([path], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
     return path
 

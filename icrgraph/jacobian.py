@@ -66,6 +66,9 @@ def velocity_jacobian(
     frame = Frame(batch)
     vh, dimension = null_space(chain, frame.to_local(batch), axes_batch)
     k = int(dimension.max()) if dimension.size else 0
+    if k == 0 or not m.actuators:   # nothing drives it, or nothing moves: no map
+        jac = np.full((len(batch), len(m.actuators), 3 + len(redundant)), np.nan)
+        return jac[0] if single else jac
     basis = vh[:, vh.shape[1] - k:, :]                       # (N, k, unknowns)
     twists = _world_twists(frame, body_twists_batch(chain, basis))   # (N, k, bodies, 3)
 
@@ -168,6 +171,8 @@ class JacobianIndices:
         value = np.atleast_1d(getattr(self, name))[index]
         if np.isfinite(value):
             return ""
+        if self.shape[0] == 0:
+            return "the robot has no actuators: there is no Jacobian"
         if name == "determinant" and not self.square:
             return (f"J is {self.shape[0]}×{self.shape[1]}, not square (more actuators than "
                     "outputs: actuation redundancy); use volume = √det(JᵀJ) or 1/cond(J)")
@@ -229,13 +234,19 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
         redundant = PositionModel(mechanism).redundant
     jac = velocity_jacobian(mechanism, points, axes, redundant=redundant, length=length)
     batch = jac[None] if jac.ndim == 2 else jac
+    rows, cols = batch.shape[-2:]
+    if rows == 0 or cols == 0:
+        none = np.full(len(batch), np.nan)
+        if jac.ndim == 2:
+            none = none[0]
+        return JacobianIndices(none, none, none, (rows, cols), length,
+                               "centroid of the platform's pins")
     finite = np.isfinite(batch).all(axis=(-2, -1))
     safe = np.where(finite[:, None, None], batch, 0.0)
     values = np.linalg.svd(safe, compute_uv=False)
     with np.errstate(invalid="ignore", divide="ignore"):
         rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
         volume = np.where(finite, np.prod(values, axis=-1), np.nan)
-    rows, cols = batch.shape[-2:]
     det = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
            else np.full(len(batch), np.nan))
     if jac.ndim == 2:

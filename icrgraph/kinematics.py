@@ -34,6 +34,9 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 
+# The longest continuation followed (in steps of at most 5 degrees, or 5% of the size).
+MAX_STEPS = 2000
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -541,10 +544,14 @@ class PositionModel:
         pose_gap = end_pose - p0
         spans = [np.abs(gaps) / scales if gaps.size else np.zeros((count, 1)),
                  np.abs(pose_gap[:, :2]) / (max_step * size), np.abs(pose_gap[:, 2:]) / max_step]
-        spans = [np.nan_to_num(s, nan=0.0) for s in spans]
-        steps = max(1, math.ceil(float(max(np.max(s, initial=0.0) for s in spans))))
-        # A start that did not assemble (NaN) cannot go anywhere.
+        spans = [np.nan_to_num(s, nan=np.inf) for s in spans]
+        need = np.max(np.concatenate([np.atleast_2d(s).reshape(count, -1) for s in spans],
+                                     axis=1), axis=1, initial=0.0)
+        # A start that did not assemble (NaN) cannot go anywhere; a target farther than
+        # MAX_STEPS steps of the continuation is not followed (it would never end).
         z, ok = z0, np.isfinite(z0).all(axis=1) & np.isfinite(begin).all(axis=1)
+        ok &= need <= MAX_STEPS
+        steps = max(1, math.ceil(float(np.max(need[ok], initial=0.0))))
         for step in range(1, steps + 1):
             f = step / steps
             rows = np.flatnonzero(ok)
@@ -634,7 +641,13 @@ class PositionModel:
         pose_gap = end_pose - begin_pose
         spans = [*(np.abs(gaps) / scales), *(np.abs(pose_gap[:2]) / (max_step * size)),
                  abs(pose_gap[2]) / max_step]
-        steps = max(1, math.ceil(max(spans, default=0)))
+        far = max(spans, default=0)
+        if not far <= MAX_STEPS:
+            raise UnreachableError(
+                f"{self.mechanism.name}: the target is {far:.3g} continuation steps away (more "
+                f"than {MAX_STEPS}, of {math.degrees(max_step):.3g} degrees or "
+                f"{max_step:.3g} of the size each): too far from the start to follow")
+        steps = max(1, math.ceil(far))
         state, done, fraction = start, 0.0, 1.0 / steps
         while done < 1.0 - 1e-12:
             nxt = min(1.0, done + fraction)

@@ -64,6 +64,10 @@ def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
     if mechanism is None:
         mechanism = DEFAULT_MECHANISM
     path = Path(mechanism)
-    if path.suffix in (".yaml", ".yml") or path.exists():
+    try:
+        exists = path.exists()
+    except OSError:   # a name the file system refuses (too long): read it to say so
+        exists = True
+    if path.suffix in (".yaml", ".yml") or exists:
         return Mechanism.from_yaml(path)
     return Mechanism.from_yaml(bundled_path(str(mechanism)))

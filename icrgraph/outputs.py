@@ -69,24 +69,13 @@ def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: 
         if raw is None:
             continue
         path = Path(raw)
-        text = str(path)
-        if not text or text.endswith(os.sep) or path.is_dir():
-            raise OutputPathError(f"{text or repr(text)} is a folder: name a file inside it")
-        if kinds and path.suffix.lower() not in kinds:
-            raise OutputPathError(f"{path}: the file must end in {', '.join(kinds)}")
-        if len(path.name.encode()) > 255:
-            raise OutputPathError(f"{path}: the file name is longer than 255 bytes; "
-                                  "choose a shorter one")
-        folder = path.parent if str(path.parent) else Path(".")
-        if not folder.is_dir():
-            raise OutputPathError(f"{path}: the folder {folder} does not exist: create it "
-                                  "first, or choose another place")
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise OutputPathError(f"{path}: the folder {folder} is not writable: choose "
-                                  "another place")
-        if path.exists() and not overwrite:
-            raise OutputPathError(f"{path} exists: choose another name, or pass --overwrite "
-                                  "to replace it")
+        try:
+            _check_one(path, kinds, overwrite)
+        except OutputPathError:
+            raise
+        except OSError as exc:   # a name the file system refuses outright
+            raise OutputPathError(f"{path}: cannot be written there ({exc.strerror or exc})"
+                                  ": choose another name or place") from None
         key = _key(path)
         if key in read:
             raise OutputPathError(f"{path} is also an input of this command: write the "
@@ -96,6 +85,27 @@ def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: 
         seen[key] = path
         checked.append(path)
     return checked
+
+
+def _check_one(path: Path, kinds: Sequence[str] | None, overwrite: bool) -> None:
+    text = str(path)
+    if len(path.name.encode()) > 255:
+        raise OutputPathError(f"{text[:60]}...: the file name is longer than 255 bytes; "
+                              "choose a shorter one")
+    if not text or text.endswith(os.sep) or path.is_dir():
+        raise OutputPathError(f"{text or repr(text)} is a folder: name a file inside it")
+    if kinds and path.suffix.lower() not in kinds:
+        raise OutputPathError(f"{path}: the file must end in {', '.join(kinds)}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputPathError(f"{path}: the folder {folder} does not exist: create it "
+                              "first, or choose another place")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputPathError(f"{path}: the folder {folder} is not writable: choose "
+                              "another place")
+    if path.exists() and not overwrite:
+        raise OutputPathError(f"{path} exists: choose another name, or pass --overwrite "
+                              "to replace it")
 
 
 def _key(path: Path) -> str:

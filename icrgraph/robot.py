@@ -146,8 +146,8 @@ class Evaluation:
             return self.reason(index)
         groups = self.local.shape[1]
         if groups < 2:
-            return (f"the robot has {groups} distinct platform centre(s); the measures "
-                    "compare two or more")
+            return (f"the robot has {'one' if groups == 1 else 'no'} distinct platform "
+                    "centre; the measures compare two or more")
         if np.isnan(self.local[index]).any():
             return ("a sub-mechanism's centre is undefined at this configuration (its "
                     "platform does not move relative to the ground)")
@@ -540,7 +540,8 @@ class Robot:
         # step-by-step sweep would follow, computed for all samples at once.
         batch, ok = positions.solve_batch(
             targets, start=state,
-            max_step=min(step, math.radians(5)) if parameter.angular else min(step, 0.05 * size))
+            # radians for an angle, a fraction of the size for a length (as solve_batch reads it)
+            max_step=min(step, math.radians(5)) if parameter.angular else 0.05)
         reach = [int(np.argmin(ok[side])) if not ok[side].all() else count
                  for side in (slice(0, count), slice(count, 2 * count))]
         order = np.concatenate([np.arange(reach[0])[::-1], [-1], count + np.arange(reach[1])])

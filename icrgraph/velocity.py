@@ -64,6 +64,8 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
     if body == 0 or vh.shape[-1] == 0:
         return ranks
     for n in range(points.shape[0]):
+        if dimension[n] == 0:   # a structure: no motion at all
+            continue
         basis = vh[n, vh.shape[-1] - dimension[n] :, :]
         twists = body_twists(chain, basis)[:, body, :]
         if twists.size:
