@@ -98,10 +98,13 @@ def cmd_show(args: argparse.Namespace) -> int:
 def cmd_validate(args: argparse.Namespace) -> int:
     from .model import Mechanism
 
+    from .library import bundled_names, bundled_path
+
     status, report = 0, []
     for path in args.files:
+        source = bundled_path(path) if path in bundled_names() and not _is_file(path) else path
         try:
-            m = Mechanism.from_yaml(Path(path))
+            m = Mechanism.from_yaml(Path(source), filename=path)
         except MechanismFileError as exc:
             if not args.json:
                 print(exc, file=sys.stderr)
@@ -579,7 +582,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_show)
 
     p = commands.add_parser("validate", help="check mechanism files, reporting every problem")
-    p.add_argument("files", nargs="+", metavar="FILE", help="the files to check")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="the files to check (or bundled names)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_validate)
 
@@ -720,6 +724,26 @@ def _join_negative_values(parser: argparse.ArgumentParser, argv: list[str]) -> l
     return out
 
 
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
+
+
+class _Printable:
+    """A text stream that writes control characters (from names and labels in a file) as
+    escapes, so that printing them cannot clear the screen or ring the bell."""
+
+    def __init__(self, stream: Any) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        return self.stream.write(_CONTROL.sub(lambda c: f"\\x{ord(c.group()):02x}", text))
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def isatty(self) -> bool:
+        return bool(getattr(self.stream, "isatty", lambda: False)())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``); returns the exit
     status."""
@@ -728,18 +752,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(_join_negative_values(parser, list(
         sys.argv[1:] if argv is None else argv)))
+    streams = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _Printable(sys.stdout), _Printable(sys.stderr)
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)   # library noise, never output
+            warnings.simplefilter("ignore")   # library warnings are noise, never output
             return int(args.run(args) or 0)
     except MechanismFileError as exc:
         print(exc, file=sys.stderr)
         return USAGE_ERROR
     except IcrGraphError as exc:
-        print(f"icrgraph {args.command}: {exc}", file=sys.stderr)
+        where = f"{args.mechanism}: " if _is_file(getattr(args, "mechanism", None)) else ""
+        print(f"icrgraph {args.command}: {where}{exc}", file=sys.stderr)
         return USAGE_ERROR
     except BrokenPipeError:
         return 0
+    finally:
+        sys.stdout, sys.stderr = streams
 
 
 if __name__ == "__main__":  # pragma: no cover

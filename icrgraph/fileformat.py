@@ -11,6 +11,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
+import re
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -119,7 +120,8 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
             "name": "give the mechanism a short name, e.g. name: my-fourbar",
         }
         return document.problem(
-            f"{place} is missing the field {missing!r}", path, hints.get(missing, "")
+            f"{place} is missing the field {missing!r}", path,
+            hints.get(missing, f"add the field {missing!r} (docs/format.md describes it)")
         )
     if kind == "type":
         expected = error.validator_value
@@ -136,12 +138,12 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
                  "boolean": "write true or false"}
         return document.problem(
             f"{place} should be {words.get(expected, expected)}, not {error.instance!r}",
-            path, hints.get(expected, ""))
+            path, hints.get(expected, "see docs/format.md for what the field holds"))
     if kind == "enum":
         choices = ", ".join(map(str, error.validator_value))
         return document.problem(
-            f"{place} is {error.instance!r}; it must be one of: {choices}", path
-        )
+            f"{place} is {error.instance!r}; it must be one of: {choices}", path,
+            f"write one of: {choices}")
     if kind in ("minItems", "maxItems"):
         if path and path[-1] == "links":
             return document.problem(
@@ -155,7 +157,16 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
         )
     if kind == "minProperties":
         return document.problem(f"{place} is empty", path, "add at least two links and a joint")
-    return document.problem(f"{place}: {error.message}", path)
+    return document.problem(f"{place}: {error.message}", path,
+                            "see docs/format.md for what the field holds")
+
+
+# Names the command line can take as they are (it separates names with commas and spaces).
+_NAME = re.compile(r"[^\s,\x00-\x1f\x7f]+")
+
+
+def _suggest(name: str) -> str:
+    return re.sub(r"[\s,\x00-\x1f\x7f]+", "_", name).strip("_") or "link1"
 
 
 def _describe(path: tuple[str, ...]) -> str:
@@ -200,6 +211,15 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
     link_names = list(raw_links)
 
     links: list[Link] = []
+    for kind, table in (("link", raw_links), ("joint", raw_joints)):
+        for name in table:
+            if not _NAME.fullmatch(name):
+                add(document.problem(
+                    f"the {kind} name {name!r} holds a space, a comma or a control character "
+                    "(or is empty): the command line could not name it",
+                    (f"{kind}s", name),
+                    "rename it with letters, digits and - _ . only, e.g. "
+                    f"{_suggest(name)!r}"))
     for name, fields in raw_links.items():
         fields = fields if isinstance(fields, dict) else {}
         if ("links", name) in broken:

@@ -79,7 +79,7 @@ def dumps(data: Any) -> str:
         given = dict(cleaned.get("undefined") or {})
         given.update({k: v for k, v in found.items() if k not in given})
         cleaned["undefined"] = given
-    return json.dumps(cleaned, indent=2, allow_nan=False)
+    return json.dumps(cleaned, indent=2, allow_nan=False, ensure_ascii=False)
 
 
 def text(value: Any, reason: str = "", digits: int = 6) -> str:

@@ -12,6 +12,7 @@ import contextlib
 import io
 import json
 import os
+import re
 import signal
 import tempfile
 from pathlib import Path
@@ -230,6 +231,12 @@ def check(args):
         assert said, (args, "exit 2 without a message")
     if code == 0 and "--json" in args:
         strict(out)
+    if args[0] == "validate" and code == 2:
+        # every problem is located, line and column, and says how to fix it
+        for report in strict(out):
+            for problem in report.get("problems", []):
+                assert re.match(r"^.+:\d+:\d+: ", problem), problem
+                assert "\n    fix: " in problem, problem
     return code
 
 
