@@ -23,12 +23,16 @@ from .errors import MechanismFileError, Problem
 from .model import Joint, Link, Mechanism
 from .yamlio import Document, compose_document, read_text
 
-__all__ = ["MAX_COORDINATE", "MIN_SPAN", "read_mechanism", "schema", "write_mechanism"]
+__all__ = ["MAX_COORDINATE", "MAX_JOINTS", "MAX_LINKS", "MIN_SPAN", "read_mechanism", "schema",
+           "write_mechanism"]
 
 # Coordinates are refused beyond this, and a mechanism smaller than MIN_SPAN (absolutely, or
 # relative to its distance from the origin): past them float64 arithmetic fails.
 MAX_COORDINATE = 1e100
 MIN_SPAN = 1e-100
+# The largest mechanism read: past this the analyses would not end in reasonable time.
+MAX_LINKS = 1000
+MAX_JOINTS = 2000
 
 
 @cache
@@ -208,6 +212,14 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
 
     raw_links = data.get("links") if isinstance(data.get("links"), dict) else {}
     raw_joints = data.get("joints") if isinstance(data.get("joints"), dict) else {}
+    for kind, table, limit in (("links", raw_links, MAX_LINKS), ("joints", raw_joints,
+                                                                  MAX_JOINTS)):
+        if len(table) > limit:
+            document.problems.append(document.problem(
+                f"the mechanism has {len(table):,} {kind}, more than the {limit:,} icrgraph "
+                "analyses in bounded time and memory", (kind,),
+                "split it into sub-mechanisms, or check the file was generated as meant"))
+            return None
     link_names = list(raw_links)
 
     links: list[Link] = []
@@ -475,8 +487,20 @@ def _flow(fields: dict[str, Any]) -> str:
     return "{" + ", ".join(parts) + "}"
 
 
-def _clean(value: float) -> float:
-    return float(f"{value:.12g}")
+def _degrees_read_back(radians: float) -> float:
+    """The angle in degrees that the reader turns back into exactly ``radians``: the
+    shortest of the few floats around ``degrees(radians)`` that does (a file's own value, such
+    as 37.3, is among them)."""
+    guess = math.degrees(radians)
+    short = float(f"{guess:.12g}")
+    candidates = [short, guess]
+    for _ in range(4):
+        candidates += [math.nextafter(candidates[-2], math.inf),
+                       math.nextafter(candidates[-1], -math.inf)]
+    for value in candidates:
+        if math.radians(value) == radians:
+            return value
+    return guess
 
 
 def dump_mechanism(mechanism: Mechanism) -> str:
@@ -513,8 +537,8 @@ def dump_mechanism(mechanism: Mechanism) -> str:
         if joint.range is not None:
             bounds = joint.range
             if joint.type == "R":
-                bounds = tuple(math.degrees(v) for v in bounds)
-            fields["range"] = [_clean(v) for v in bounds]
+                bounds = tuple(_degrees_read_back(v) for v in bounds)
+            fields["range"] = list(bounds)
         if joint.label:
             fields["label"] = joint.label
         if joint.description:

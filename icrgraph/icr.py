@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .chain import ActuatorChoice, Chain, kinematic_chain
-from .errors import IndeterminateCentreError, MobilityError
+from .errors import IndeterminateCentreError, MobilityError, TooLargeError
 from .geometry import Frame, cartesian, join, unit
 from .model import Mechanism
 from .velocity import RANK_TOLERANCE, body_twists, centres_from_twists, null_space
@@ -45,6 +45,8 @@ METHODS = ("joint", "kennedy", "velocity", "undefined")
 JOINT, KENNEDY, VELOCITY, UNDEFINED = range(4)
 
 MAX_ALTERNATIVES = 6
+# The largest chain a plan is built for (its centres grow as the square of its bodies).
+MAX_BODIES = 150
 
 # The stated accuracy: an unflagged centre is within BOUND of the exact centre of the given
 # coordinates, as the sine of the angle between the two as unit homogeneous vectors in the
@@ -610,6 +612,11 @@ def icr_plan(
     if chain.grubler != 1:
         raise MobilityError(f"{chain.describe()} has mobility {chain.grubler}, not 1")
     n = len(chain.bodies)
+    if n > MAX_BODIES:
+        raise TooLargeError(
+            f"{chain.describe()} has {n} bodies, so {n * (n - 1) // 2:,} centres: more than "
+            f"the {MAX_BODIES * (MAX_BODIES - 1) // 2:,} of {MAX_BODIES} bodies that the plan "
+            "is built for in bounded time. Analyse a sub-mechanism (--without) instead")
     # Bodies that never move relative to each other (a rigid sub-structure, such as a
     # triangle of links) form one cluster, and share every centre: closure works on one
     # representative body of each cluster.

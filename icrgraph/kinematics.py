@@ -151,6 +151,8 @@ class PositionModel:
         self._platform_pins = [m.joint_index(p.name) for p in pins]
         self.platform_reference = (self.reference[self._platform_pins].mean(axis=0)
                                    if pins else np.zeros(2))
+        self.platform_world = (np.array(m.points)[self._platform_pins].mean(axis=0)
+                               if pins else self.centre)
         self.platform_angle = 0.0
         if len(pins) >= 2:
             d = self.reference[self._platform_pins[1]] - self.reference[self._platform_pins[0]]
@@ -204,7 +206,9 @@ class PositionModel:
         z, platform = self.as_batch(state)
         out = np.stack([self._joint_point(z, platform, j)[0] for j in range(len(self.owner))],
                        axis=1)
-        out = self.centre + self.scale * out
+        # As a change from the file's configuration: a joint that has not moved is exactly
+        # where the file puts it.
+        out = self.mechanism.points + self.scale * (out - self.reference)
         return out if state.z.ndim == 2 else out[0]
 
     def axes(self, state: State) -> Array:
@@ -569,7 +573,8 @@ class PositionModel:
         of the platform's pins and the direction from its first pin to its second."""
         x, y, phi = pose
         theta = phi - self.platform_angle
-        here = (np.array([x, y], dtype=np.float64) - self.centre) / self.scale
+        here = self.platform_reference + (np.array([x, y], dtype=np.float64)
+                                          - self.platform_world) / self.scale
         t = here - _rotate(theta, self.platform_reference)
         return np.array([t[0], t[1], theta])
 
@@ -580,7 +585,8 @@ class PositionModel:
         c, s = np.cos(theta), np.sin(theta)
         p = self.platform_reference
         centre = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1) + platform[:, :2]
-        out = np.column_stack([self.centre + self.scale * centre, self.platform_angle + theta])
+        out = np.column_stack([self.platform_world + self.scale * (
+            centre - self.platform_reference), self.platform_angle + theta])
         return out if state.z.ndim == 2 else out[0]
 
     def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,

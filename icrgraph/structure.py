@@ -185,7 +185,7 @@ def submechanisms(
             affordable += 1
         raise TooLargeError(
             f"{mechanism.name} has {r} removable links: trying every removal of up to {k} of "
-            f"them means {count:,} subsets, more than the bound of {limit:,}. Bound the size "
+            f"them means {count:,.3g} subsets, more than the bound of {limit:,}. Bound the size "
             f"of a removal: max_removed={affordable} (`--max-removed {affordable}`) tries "
             f"{sum(comb(r, s) for s in range(1, affordable + 1)):,}."
         )

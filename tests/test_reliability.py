@@ -225,3 +225,58 @@ def test_extreme_scales_are_refused_with_a_message():
         with pytest.raises(icrgraph.MechanismFileError) as caught:
             icrgraph.Mechanism.from_yaml(text)
         assert "unit" in str(caught.value)
+
+
+# -- the file round trip ------------------------------------------------------------------------
+
+@settings(max_examples=200, deadline=None)
+@given(coordinates=st.lists(st.one_of(
+           st.floats(-1e6, 1e6, allow_nan=False), st.sampled_from([1e-05, 0.1, 1 / 3, 2.5e-8,
+                                                                   -7.25e5, 123456789.123])),
+           min_size=8, max_size=8),
+       lengths=st.tuples(st.floats(1e-300, 1e300), st.floats(1e-300, 1e300)).filter(
+           lambda pair: pair[0] != pair[1]),
+       degrees=st.tuples(st.integers(-3600, 0), st.integers(1, 3600)))
+def test_every_number_written_is_read_back_exactly(coordinates, lengths, degrees):
+    m = icrgraph.load("baron2018-rpr")
+    points = np.array(coordinates[:7 * 2] + [0.0] * (14 - len(coordinates))).reshape(7, 2)
+    points[:, 0] += np.arange(7) * 10.0      # keep the pins of each link apart
+    text = m.to_yaml().replace("3: {label: leg, actuated: length}",
+                               f"3: {{label: leg, actuated: length, range: "
+                               f"[{min(lengths)!r}, {max(lengths)!r}]}}")
+    ranged = icrgraph.Mechanism.from_yaml(text)
+    moved = ranged.with_configuration(points)
+    again = icrgraph.Mechanism.from_yaml(moved.to_yaml())
+    np.testing.assert_array_equal(again.points, moved.points)
+    assert again.link("3").range == (min(lengths), max(lengths))
+    # an angle range given in degrees (a tenth of a degree here) comes back as written
+    low, high = degrees[0] / 10, degrees[1] / 10
+    fourbar = icrgraph.load("fourbar").to_yaml().replace("range: [-180, 180]",
+                                                         f"range: [{low!r}, {high!r}]")
+    once = icrgraph.Mechanism.from_yaml(fourbar)
+    twice = icrgraph.Mechanism.from_yaml(once.to_yaml())
+    assert twice.joint("O2").range == once.joint("O2").range
+    assert f"range: [{low!r}, {high!r}]".replace(".0,", ",").replace(".0]", "]") in \
+        once.to_yaml().replace(".0,", ",").replace(".0]", "]")
+
+
+def test_small_numbers_round_trip_through_avoid(tmp_path):
+    from icrgraph.cli import main
+
+    m = icrgraph.load("baron2018-rpr")
+    points = m.points.copy()
+    points[m.joint_index("P1")] = [0.00001, 2.0]      # written 1e-05, read as a number
+    path = tmp_path / "robot.yaml"
+    path.write_text(m.with_configuration(points).to_yaml())
+    assert "1e-05" in path.read_text()
+    out = tmp_path / "out.yaml"
+    assert main(["avoid", str(path), "--lambda", "2", "-o", str(out)]) == 0
+    again = icrgraph.Mechanism.from_yaml(out)
+    assert again.joint("P1").at == (0.00001, 2.0)
+
+
+def test_the_bundled_files_round_trip_exactly():
+    for name in icrgraph.bundled_names():
+        m = icrgraph.load(name)
+        again = icrgraph.Mechanism.from_yaml(m.to_yaml())
+        assert again == m, name
