@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from . import __version__
-from .errors import IcrGraphError, MechanismFileError
+from .errors import FileProblemsError, IcrGraphError, MechanismFileError
 from .library import DEFAULT_MECHANISM
 
 USAGE_ERROR = 2
@@ -758,7 +758,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # library warnings are noise, never output
             return int(args.run(args) or 0)
-    except MechanismFileError as exc:
+    except FileProblemsError as exc:
         print(exc, file=sys.stderr)
         return USAGE_ERROR
     except IcrGraphError as exc:

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "FileProblemsError",
     "IcrGraphError",
     "IndeterminateCentreError",
     "MechanismFileError",
@@ -27,6 +28,7 @@ __all__ = [
     "NoRedundancyError",
     "OutputPathError",
     "Problem",
+    "SweepSpecError",
     "TooLargeError",
     "UnknownMechanismError",
     "UnknownNameError",
@@ -73,8 +75,8 @@ class Problem:
         return text
 
 
-class MechanismFileError(IcrGraphError, ValueError):
-    """A mechanism description has one or more problems; all of them are in :attr:`problems`."""
+class FileProblemsError(IcrGraphError, ValueError):
+    """A file has one or more problems; all of them are in :attr:`problems`, located."""
 
     def __init__(self, problems: list[Problem], filename: str | None = None) -> None:
         self.problems = sorted(problems, key=lambda p: (p.line or 0, p.column or 0))
@@ -82,6 +84,14 @@ class MechanismFileError(IcrGraphError, ValueError):
         count = len(self.problems)
         head = f"{filename or '<mechanism>'}: {count} problem{'s' if count != 1 else ''}"
         super().__init__("\n".join([head, *(p.format(filename) for p in self.problems)]))
+
+
+class MechanismFileError(FileProblemsError):
+    """A mechanism description has one or more problems; all of them are in :attr:`problems`."""
+
+
+class SweepSpecError(FileProblemsError):
+    """A sweep spec has one or more problems; all of them are in :attr:`problems`."""
 
 
 class UnknownMechanismError(IcrGraphError, LookupError):

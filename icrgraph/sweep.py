@@ -11,6 +11,7 @@ sweep resumes where it stopped and never leaves a half-written file that looks c
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import json
 import math
@@ -25,7 +26,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError
+from .errors import IcrGraphError, Problem, SweepSpecError
 from .measures import REGISTRY
 
 __all__ = ["SweepSpec", "run_sweep"]
@@ -33,13 +34,86 @@ __all__ = ["SweepSpec", "run_sweep"]
 Array = npt.NDArray[np.float64]
 
 
-def _axis(values: Any, what: str) -> list[float]:
-    """A list of values, or ``[start, stop, count]`` as an even range."""
-    if isinstance(values, Mapping) and set(values) == {"from", "to", "count"}:
-        return list(np.linspace(values["from"], values["to"], int(values["count"])))
-    if isinstance(values, list | tuple) and all(isinstance(v, int | float) for v in values):
-        return [float(v) for v in values]
-    raise IcrGraphError(f"{what}: give a list of numbers or {{from: a, to: b, count: n}}")
+# What a spec may ask for: past these it is refused before anything runs.
+MAX_AXIS = 1_000_000
+MAX_POINTS = 1_000_000_000
+MAX_CHUNK = 10_000_000
+MAX_VALUE = 1e100
+
+
+class _Checker:
+    """Reads a spec's fields from a document, collecting every problem, located."""
+
+    def __init__(self, document: Any) -> None:
+        self.document = document
+        self.problems: list[Problem] = []
+
+    def add(self, message: str, path: tuple[str, ...], hint: str) -> None:
+        self.problems.append(self.document.problem(message, path, hint))
+
+    def number(self, value: Any, path: tuple[str, ...]) -> float | None:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            self.add(f"{'.'.join(path)} is {value!r}, not a number", path,
+                     "write a plain number, such as 1.5 (no quotes)")
+            return None
+        if not math.isfinite(value) or abs(value) > MAX_VALUE:
+            self.add(f"{'.'.join(path)} is {value!r}: numbers must be finite and within "
+                     f"±{MAX_VALUE:g}", path, "write a finite number in the file's units")
+            return None
+        return float(value)
+
+    def axis(self, values: Any, path: tuple[str, ...]) -> list[float] | None:
+        """A list of numbers, or ``{from: a, to: b, count: n}`` as an even range."""
+        if isinstance(values, Mapping):
+            if set(values) != {"from", "to", "count"}:
+                self.add(f"{'.'.join(path)} has the fields {sorted(map(str, values))}", path,
+                         "write {from: a, to: b, count: n}, or a list of numbers")
+                return None
+            low = self.number(values["from"], (*path, "from"))
+            high = self.number(values["to"], (*path, "to"))
+            count = values["count"]
+            if isinstance(count, bool) or not isinstance(count, int) or not (
+                    1 <= count <= MAX_AXIS):
+                self.add(f"{'.'.join(path)}.count is {count!r}", (*path, "count"),
+                         f"write a whole number from 1 to {MAX_AXIS:,}")
+                return None
+            if low is None or high is None:
+                return None
+            return [float(v) for v in np.linspace(low, high, count)]
+        if isinstance(values, list) and values:
+            if len(values) > MAX_AXIS:
+                self.add(f"{'.'.join(path)} has {len(values):,} values", path,
+                         f"give at most {MAX_AXIS:,}")
+                return None
+            numbers = [self.number(v, (*path, str(i))) for i, v in enumerate(values)]
+            return None if None in numbers else [float(v) for v in numbers]
+        self.add(f"{'.'.join(path)} is {values!r}", path,
+                 "give a list of numbers, such as [1, 2, 3], or {from: a, to: b, count: n}")
+        return None
+
+    def axes(self, data: Any, key: str, allowed: set[str] | None = None
+             ) -> dict[str, list[float]]:
+        raw = data.get(key)
+        if raw is None:
+            return {}
+        if not isinstance(raw, Mapping):
+            self.add(f"{key} is {raw!r}, not a mapping", (key,),
+                     f"write {key} as a mapping of axes, such as {key}: {{x: [1, 2]}}")
+            return {}
+        out = {}
+        for name, values in raw.items():
+            if allowed is not None and name not in allowed:
+                self.add(f"{key} takes {', '.join(sorted(allowed))}, not {name!r}",
+                         (key, str(name)), f"use one of {', '.join(sorted(allowed))}")
+                continue
+            if key == "design" and str(name).rpartition(".")[2] not in ("x", "y"):
+                self.add(f"design variable {name!r}: write JOINT.x or JOINT.y",
+                         (key, str(name)), "name a joint and a coordinate, e.g. P1.x")
+                continue
+            axis = self.axis(values, (key, str(name)))
+            if axis is not None:
+                out[str(name)] = axis
+        return out
 
 
 @dataclass(frozen=True)
@@ -49,7 +123,8 @@ class SweepSpec:
     ``poses``: ``x``, ``y`` and ``angle`` axes of the platform pose (an omitted axis keeps the
     file's value). ``redundant``: an axis per redundant parameter (omitted: as in the file).
     ``design``: offsets added to joint coordinates, keyed ``JOINT.x`` or ``JOINT.y``; the
-    product of all design axes gives the variants.
+    product of all design axes gives the variants. The result's dimensions follow the axes
+    in the order given.
     """
 
     mechanism: str
@@ -61,45 +136,71 @@ class SweepSpec:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, where: str = "sweep spec") -> SweepSpec:
+        """A spec from plain data (every problem reported at once).
+
+        Raises
+        ------
+        SweepSpecError
+            Listing every problem.
+        """
+        from .yamlio import Document
+
+        return cls._read(Document(data=dict(data)), where)
+
+    @classmethod
+    def _read(cls, document: Any, where: str) -> SweepSpec:
+        data = document.data
+        check = _Checker(document)
+        if not isinstance(data, Mapping):
+            check.add("a sweep spec is a mapping of fields", (),
+                      "write mechanism:, poses:, redundant:, design:, measure: and chunk:")
+            raise SweepSpecError(check.problems, where)
         known = {"mechanism", "poses", "redundant", "design", "measure", "chunk"}
-        unknown = set(data) - known
-        if unknown:
-            raise IcrGraphError(f"{where}: unknown field(s) {sorted(unknown)}; "
-                                f"known: {sorted(known)}")
-        if "mechanism" not in data:
-            raise IcrGraphError(f"{where}: name the mechanism (a bundled name or a file)")
-        poses = {k: _axis(v, f"{where}: poses.{k}") for k, v in (data.get("poses") or {}).items()}
-        bad = set(poses) - {"x", "y", "angle"}
-        if bad:
-            raise IcrGraphError(f"{where}: poses take x, y and angle, not {sorted(bad)}")
-        measure = str(data.get("measure", "distance"))
+        for name in data:
+            if name not in known:
+                check.add(f"unknown field {name!r}", (str(name),),
+                          f"the fields are: {', '.join(sorted(known))}")
+        mechanism = data.get("mechanism")
+        if not isinstance(mechanism, str) or not mechanism:
+            check.add("the spec names no mechanism" if mechanism is None else
+                      f"mechanism is {mechanism!r}, not a name", ("mechanism",),
+                      "name a bundled mechanism or a YAML file: mechanism: baron2018-rpr")
+        measure = data.get("measure", "distance")
         if measure not in REGISTRY:
-            raise IcrGraphError(f"{where}: measure must be one of {', '.join(REGISTRY)}, "
-                                f"not {measure!r}")
-        return cls(
-            mechanism=str(data["mechanism"]),
-            poses=poses,
-            redundant={str(k): _axis(v, f"{where}: redundant.{k}")
-                       for k, v in (data.get("redundant") or {}).items()},
-            design={str(k): _axis(v, f"{where}: design.{k}")
-                    for k, v in (data.get("design") or {}).items()},
-            measure=measure,
-            chunk=int(data.get("chunk", 20000)),
-        )
+            check.add(f"measure is {measure!r}", ("measure",),
+                      f"choose one of {', '.join(REGISTRY)}")
+        chunk = data.get("chunk", 20000)
+        if isinstance(chunk, bool) or not isinstance(chunk, int) or not 1 <= chunk <= MAX_CHUNK:
+            check.add(f"chunk is {chunk!r}", ("chunk",),
+                      f"write a whole number of points per chunk, from 1 to {MAX_CHUNK:,}")
+        spec = cls(mechanism=str(mechanism), poses=check.axes(data, "poses", {"x", "y", "angle"}),
+                   redundant=check.axes(data, "redundant"), design=check.axes(data, "design"),
+                   measure=str(measure), chunk=chunk if isinstance(chunk, int) else 1)
+        if not check.problems and spec.size > MAX_POINTS:
+            check.add(f"the sweep has {spec.size:,} points, more than {MAX_POINTS:,}", (),
+                      "use fewer values on some axes, or split it into several sweeps")
+        if check.problems:
+            raise SweepSpecError(check.problems, where)
+        return spec
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SweepSpec:
+        """Read a spec file; a mechanism file it names is found beside it.
+
+        Raises
+        ------
+        SweepSpecError
+            Listing every problem of the file, located.
+        """
         from .yamlio import compose_document, read_text
 
         text, problem = read_text(path, "sweep spec")
         if problem is not None:
-            raise IcrGraphError(problem.format(str(path)))
+            raise SweepSpecError([problem], str(path))
         document = compose_document(text)
         if document.problems:
-            raise IcrGraphError("\n".join(p.format(str(path)) for p in document.problems))
-        if not isinstance(document.data, dict):
-            raise IcrGraphError(f"{path}: a sweep spec is a mapping of fields")
-        spec = cls.from_dict(document.data, where=str(path))
+            raise SweepSpecError(document.problems, str(path))
+        spec = cls._read(document, str(path))
         if not Path(spec.mechanism).is_absolute() and Path(spec.mechanism).suffix in (
                 ".yaml", ".yml"):
             spec = cls(**{**spec.__dict__,
@@ -107,6 +208,7 @@ class SweepSpec:
         return spec
 
     def to_dict(self) -> dict[str, Any]:
+        """The spec as plain data (what a worker receives)."""
         return {"mechanism": self.mechanism, "poses": self.poses, "redundant": self.redundant,
                 "design": self.design, "measure": self.measure, "chunk": self.chunk}
 
@@ -119,9 +221,11 @@ class SweepSpec:
 
     @property
     def size(self) -> int:
+        """The number of points."""
         return math.prod(self.shape())
 
     def chunks(self) -> list[tuple[int, int]]:
+        """The ``(start, stop)`` of every chunk."""
         return [(start, min(self.size, start + self.chunk))
                 for start in range(0, self.size, self.chunk)]
 
@@ -196,41 +300,136 @@ def _write_atomically(path: Path, **arrays: Any) -> None:
     write_with(path, lambda temporary: np.savez(temporary, **arrays))
 
 
+def _digest(*parts: bytes | str) -> str:
+    hasher = hashlib.sha256()
+    for part in parts:
+        hasher.update(part.encode() if isinstance(part, str) else part)
+        hasher.update(b"\0")
+    return hasher.hexdigest()
+
+
+def _mechanism_bytes(name: str) -> bytes:
+    """The bytes of the mechanism file a spec names (a path, or a bundled name)."""
+    from .library import bundled_names, bundled_path
+    from .yamlio import read_text
+
+    path = Path(name)
+    if not path.is_file() and name in bundled_names():
+        path = bundled_path(name)
+    text, problem = read_text(path, "mechanism file")
+    if problem is not None:
+        raise SweepSpecError([problem], name)
+    return text.encode()
+
+
+def _stamp(values: Array, start: int, stop: int, spec_hash: str, mechanism_hash: str) -> str:
+    return _digest(np.ascontiguousarray(values, dtype=np.float64).tobytes(),
+                   f"{start}:{stop}", spec_hash, mechanism_hash)
+
+
+def _verified(path: Path, start: int, stop: int, spec_hash: str,
+              mechanism_hash: str) -> tuple[Array | None, str]:
+    """A chunk's values if the file is whole and belongs here; else None and why not."""
+    import zipfile
+
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            values = np.array(data["values"], dtype=np.float64)
+            found = (int(data["start"]), int(data["stop"]), str(data["spec_hash"]),
+                     str(data["mechanism_hash"]), str(data["checksum"]))
+    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile) as exc:
+        return None, f"unreadable ({type(exc).__name__})"
+    if found[:2] != (start, stop):
+        return None, f"holds points {found[0]} to {found[1]}, not {start} to {stop}"
+    if found[2] != spec_hash or found[3] != mechanism_hash:
+        return None, "belongs to another spec or mechanism"
+    if values.shape != (stop - start,):
+        return None, f"holds {values.size} values, not {stop - start}"
+    if _stamp(values, start, stop, spec_hash, mechanism_hash) != found[4]:
+        return None, "its values do not match their checksum"
+    return values, ""
+
+
 def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any = None,
-              progress: bool | None = None, max_chunks: int | None = None) -> Array:
+              progress: bool | None = None, max_chunks: int | None = None,
+              log: Any = None) -> Array:
     """Run ``spec``, writing each chunk under ``output`` and the whole result to
     ``output/result.npz``; returns the values, shape ``spec.shape()``.
 
-    Chunks already on disk are not redone (resume). ``executor`` is anything with
-    ``submit(fn, *args)`` returning a future with ``result()``: a
-    ``concurrent.futures.ProcessPoolExecutor``, Dask's ``client.get_executor()`` (or the
-    Dask ``Client`` itself); None runs serially. ``max_chunks`` stops after that many new
-    chunks (the rest is left for a later run).
+    Chunks already on disk are not redone (resume), if they verify: each carries its range,
+    the hashes of the spec and of the mechanism file, and a checksum of its values. One that
+    does not verify (truncated, edited, from another sweep) is recomputed, and ``log`` (a
+    function of one message; default: standard error) is told its name. A folder of another
+    spec, or of this spec with its mechanism file since edited, is refused.
+
+    ``executor`` is anything with ``submit(fn, *args)`` returning a future with
+    ``result()``: a ``concurrent.futures.ProcessPoolExecutor``, Dask's
+    ``client.get_executor()`` (or the Dask ``Client`` itself); None runs serially.
+    ``max_chunks`` stops after that many new chunks (the rest is left for a later run).
+
+    Raises
+    ------
+    IcrGraphError
+        If the folder holds another sweep, the mechanism changed, or chunks are left to do.
     """
+    from .outputs import write_atomic
+
     folder = Path(output)
-    folder.mkdir(parents=True, exist_ok=True)
-    manifest = folder / "spec.json"
+    if folder.exists() and not folder.is_dir():
+        raise IcrGraphError(f"{folder} is a file: the sweep needs a folder for its chunks")
+    if not folder.parent.is_dir():
+        raise IcrGraphError(f"{folder}: the folder {folder.parent} does not exist: create it "
+                            "first, or choose another place")
+    folder.mkdir(exist_ok=True)
+    tell = log if log is not None else (lambda message: sys.stderr.write(message + "\n"))
     # The axes keep the spec's order: it is the order of the result's dimensions, so it is
     # part of what the sweep is (sorting the keys would mislabel every value).
     text = json.dumps(spec.to_dict())
-    if manifest.exists() and manifest.read_text() != text:
-        raise IcrGraphError(f"{folder} holds a different sweep (see {manifest}); "
-                            "choose another output folder")
-    if not manifest.exists():
-        from .outputs import write_atomic
-
-        write_atomic(manifest, text)
+    spec_hash = _digest(text)
+    mechanism_hash = _digest(_mechanism_bytes(spec.mechanism))
+    manifest = folder / "spec.json"
+    record = {"format": 2, "spec": spec.to_dict(), "spec_hash": spec_hash,
+              "mechanism_hash": mechanism_hash}
+    if manifest.exists():
+        try:
+            found = json.loads(manifest.read_text(encoding="utf-8"))
+            found_spec, found_mechanism = found["spec_hash"], found["mechanism_hash"]
+        except (OSError, ValueError, KeyError, TypeError):
+            raise IcrGraphError(f"{manifest} is not a sweep's manifest (unreadable, or from "
+                                "an older icrgraph): choose another output folder") from None
+        if found_spec != spec_hash:
+            raise IcrGraphError(f"{folder} holds a different sweep (see {manifest}); "
+                                "choose another output folder")
+        if found_mechanism != mechanism_hash:
+            raise IcrGraphError(
+                f"{folder}: the mechanism file {spec.mechanism} has changed since this sweep "
+                "started, so its chunks would mix two mechanisms: restore the file, or run "
+                "the sweep into a new folder")
+    else:
+        write_atomic(manifest, json.dumps(record))
     show = sys.stderr.isatty() if progress is None else progress
     chunks = spec.chunks()
     files = [folder / f"chunk-{i:06d}.npz" for i in range(len(chunks))]
-    todo = [i for i, f in enumerate(files) if not f.exists()]
+    values: dict[int, Array] = {}
+    for i, path in enumerate(files):
+        if path.exists():
+            found_values, why = _verified(path, *chunks[i], spec_hash, mechanism_hash)
+            if found_values is None:
+                tell(f"sweep: {path.name} {why}: recomputed")
+            else:
+                values[i] = found_values
+    todo = [i for i in range(len(chunks)) if i not in values]
     if max_chunks is not None:
         todo = todo[:max_chunks]
-    done = len(chunks) - len([i for i, f in enumerate(files) if not f.exists()])
+    done = len(values)
 
-    def finish(i: int, values: Array) -> None:
+    def finish(i: int, found: Array) -> None:
         nonlocal done
-        _write_atomically(files[i], values=values, start=chunks[i][0], stop=chunks[i][1])
+        start, stop = chunks[i]
+        _write_atomically(files[i], values=found, start=start, stop=stop,
+                          spec_hash=spec_hash, mechanism_hash=mechanism_hash,
+                          checksum=_stamp(found, start, stop, spec_hash, mechanism_hash))
+        values[i] = found
         done += 1
         if show:
             sys.stderr.write(f"\rsweep: {done}/{len(chunks)} chunks")
@@ -245,13 +444,13 @@ def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any =
             finish(i, future.result())
     if show:
         sys.stderr.write("\n")
-    if not all(f.exists() for f in files):
-        missing = sum(not f.exists() for f in files)
+    if len(values) < len(chunks):
+        missing = len(chunks) - len(values)
         raise IcrGraphError(f"{missing} of {len(files)} chunks are still to do; run again to "
                             "resume")
-    values = np.concatenate([np.load(f)["values"] for f in files]).reshape(spec.shape())
-    _write_atomically(folder / "result.npz", values=values, **_axes_arrays(spec))
-    return values
+    result = np.concatenate([values[i] for i in range(len(chunks))]).reshape(spec.shape())
+    _write_atomically(folder / "result.npz", values=result, **_axes_arrays(spec))
+    return result
 
 
 def _axes_arrays(spec: SweepSpec) -> dict[str, Array]:

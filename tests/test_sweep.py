@@ -125,7 +125,7 @@ def test_a_folder_of_another_sweep_is_refused(spec, tmp_path):
 def test_bad_specs_are_explained():
     with pytest.raises(IcrGraphError, match="unknown field"):
         SweepSpec.from_dict({**SPEC, "colour": "red"})
-    with pytest.raises(IcrGraphError, match="poses take x, y and angle"):
+    with pytest.raises(IcrGraphError, match="poses takes angle, x, y, not 'z'"):
         SweepSpec.from_dict({**SPEC, "poses": {"z": [1, 2]}})
 
 
@@ -136,3 +136,89 @@ def test_cli_sweep(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "1 design(s) x 6 pose(s) x 1 redundant value(s)" in out
     assert (tmp_path / "study-sweep" / "result.npz").exists()
+
+
+# -- integrity -----------------------------------------------------------------------------------
+
+def _corrupt(path, how):
+    data = dict(np.load(path))
+    if how == "garbage":
+        path.write_bytes(b"not a chunk at all")
+    elif how == "truncated":
+        path.write_bytes(path.read_bytes()[:100])
+    elif how == "empty":
+        path.write_bytes(b"")
+    elif how == "wrong length":
+        data["values"] = data["values"][:-1]
+        np.savez(path, **data)
+    elif how == "edited":
+        data["values"] = data["values"] + 1.0
+        np.savez(path, **data)
+    elif how == "nan":
+        data["values"] = np.full_like(data["values"], np.nan)
+        np.savez(path, **data)
+    elif how == "missing key":
+        del data["checksum"]
+        np.savez(path, **data)
+    elif how == "pickled":
+        np.save(path.with_suffix(".npy"), np.array([object()], dtype=object), allow_pickle=True)
+        path.write_bytes(path.with_suffix(".npy").read_bytes())
+
+
+@pytest.mark.parametrize("how", ["garbage", "truncated", "empty", "wrong length", "edited",
+                                 "nan", "missing key", "pickled"])
+def test_a_corrupt_chunk_is_recomputed_and_named(spec, tmp_path, how):
+    folder = tmp_path / "run"
+    clean = run_sweep(spec, folder, progress=False)
+    victim = folder / "chunk-000001.npz"
+    _corrupt(victim, how)
+    said = []
+    again = run_sweep(spec, folder, progress=False, log=said.append)
+    np.testing.assert_array_equal(again, clean)
+    assert said and "chunk-000001.npz" in said[0] and "recomputed" in said[0]
+
+
+def test_a_chunk_holding_another_chunks_range_is_recomputed(spec, tmp_path):
+    folder = tmp_path / "run"
+    clean = run_sweep(spec, folder, progress=False)
+    (folder / "chunk-000002.npz").write_bytes((folder / "chunk-000000.npz").read_bytes())
+    said = []
+    np.testing.assert_array_equal(run_sweep(spec, folder, progress=False, log=said.append),
+                                  clean)
+    assert "holds points 0 to 50, not 100 to 150" in said[0]
+
+
+def test_an_edited_mechanism_file_is_refused(tmp_path):
+    import icrgraph
+
+    mechanism = tmp_path / "robot.yaml"
+    mechanism.write_text(icrgraph.load("3rpr").to_yaml())
+    spec = SweepSpec.from_dict({"mechanism": str(mechanism), "poses": {"x": [4, 5, 6]},
+                                "chunk": 1})
+    with pytest.raises(IcrGraphError, match="still to do"):
+        run_sweep(spec, tmp_path / "run", progress=False, max_chunks=1)
+    mechanism.write_text(mechanism.read_text().replace("at: [0, 0]", "at: [0.5, 0]"))
+    with pytest.raises(IcrGraphError, match="has changed since this sweep started"):
+        run_sweep(spec, tmp_path / "run", progress=False)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("chunk: .inf", "chunk is inf"),
+    ("chunk: 0", "chunk is 0"),
+    ("chunk: '5'", "chunk is '5'"),
+    ("poses: [1, 2]", "poses is [1, 2], not a mapping"),
+    ("poses: {x: ['1', '2']}", "poses.x.0 is '1', not a number"),
+    ("poses: {x: [1e308]}", "must be finite and within"),
+    ("poses: {x: {from: 0, to: 1, count: 1e12}}", "count is 1000000000000.0"),
+    ("poses: {x: {from: 0, to: 1, count: 100000}, y: {from: 0, to: 1, count: 100000}}",
+     "more than 1,000,000,000"),
+    ("redundant: {P3: " + "[" * 100 + "]" * 100 + "}", "nests more than"),
+    ("measure: closeness", "measure is 'closeness'"),
+])
+def test_spec_values_are_validated_with_located_messages(tmp_path, capsys, text, message):
+    path = tmp_path / "spec.yaml"
+    path.write_text("mechanism: baron2018-rpr\n" + text + "\n")
+    assert main(["sweep", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert f"{path}:" in err and "fix:" in err
