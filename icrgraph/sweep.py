@@ -166,7 +166,7 @@ class SweepSpec:
                       f"mechanism is {mechanism!r}, not a name", ("mechanism",),
                       "name a bundled mechanism or a YAML file: mechanism: baron2018-rpr")
         measure = data.get("measure", "distance")
-        if measure not in REGISTRY:
+        if not isinstance(measure, str) or measure not in REGISTRY:
             check.add(f"measure is {measure!r}", ("measure",),
                       f"choose one of {', '.join(REGISTRY)}")
         chunk = data.get("chunk", 20000)

@@ -150,3 +150,75 @@ def test_strict_json_of_a_non_redundant_robot(capsys):
     data = strict(capsys.readouterr().out)
     assert data["d"] is None and "no kinematic redundancy" in data["undefined"]["d"]
     assert data["redundancy"] == {"kinematic": 0, "actuation": 0}
+
+
+def test_a_planted_symlink_cannot_redirect_a_write(tmp_path, capsys):
+    import os
+
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    for name in (f".out.yaml.tmp{os.getpid()}", ".out.tmp.yaml", f".out.tmp{os.getpid()}.yaml"):
+        (tmp_path / name).symlink_to(victim)
+    out = tmp_path / "out.yaml"
+    assert main(["avoid", "--lambda", "3", "-o", str(out)]) == 0
+    assert victim.read_text() == "precious"
+    assert icrgraph.Mechanism.from_yaml(out).name == "baron2018-rpr"
+    leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith(".out.")
+                 and not p.is_symlink()]
+    assert not leftovers             # no temporary left behind
+
+
+def test_nothing_is_written_when_a_later_part_fails(tmp_path, capsys):
+    new = tmp_path / "new.yaml"
+    assert main(["avoid", "--lambda", "3", "-o", str(new), "--plot",
+                 str(tmp_path / "bad.txt")]) == 2
+    assert not new.exists()
+
+
+def test_special_files_are_refused_without_blocking(tmp_path, capsys):
+    import os
+
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    for path in (str(fifo), "/dev/zero", str(tmp_path)):
+        assert main(["info", path]) == 2
+        err = capsys.readouterr().err
+        assert "not a regular file" in err or "is a folder" in err, err
+    huge = tmp_path / "huge.yaml"
+    with open(huge, "wb") as handle:
+        handle.truncate(5 * 1024 * 1024)
+    assert main(["info", str(huge)]) == 2
+    assert "more than the limit" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("[" * 500 + "]" * 500, "nests more than 64 levels"),
+    ("a: &x [*x]\n", "recursive alias"),
+    ("null\n", "is null"),
+    ("---\n", "holds no mechanism"),
+    ("...\n", "YAML syntax error"),
+    ("", "the file is empty"),
+    ("name: x\nground: 1\nlinks: {1: {}, 2: {}}\njoints: {A: {type: R, links: [1, 2], at: [1"
+     + "0" * 5000 + ", 0]}}\n", "too long"),
+    ("name: m\nground: 1\nlinks: {1: {}, 2: {}}\njoints: {A: {type: R, links: [1, 2], "
+     "at: [1:30, 0]}}\n", "'1:30'"),
+])
+def test_attacks_on_the_reader_are_located_messages(tmp_path, capsys, text, message):
+    path = tmp_path / "attack.yaml"
+    path.write_text(text)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and f"{path}:" in err
+
+
+def test_a_non_utf8_file_is_located_to_its_byte(tmp_path, capsys):
+    path = tmp_path / "latin.yaml"
+    path.write_bytes("name: x\nground: 1\n# caf\xe9\n".encode("latin-1"))
+    assert main(["validate", str(path)]) == 2
+    # 'name: x\n' is 8 bytes, 'ground: 1\n' 10, '# caf' 5: the bad byte is byte 23
+    assert ":3:6: byte 23 (0xe9) is not UTF-8" in capsys.readouterr().err
+
+
+def test_a_date_like_name_stays_a_name():
+    text = icrgraph.load("fourbar").to_yaml().replace("name: fourbar", "name: 2001-12-14")
+    assert icrgraph.Mechanism.from_yaml(text).name == "2001-12-14"

@@ -272,3 +272,23 @@ def test_fuzz(data):
 def test_every_command_on_every_bundled_file(name, tmp_path):
     for args in commands(name, yaml.safe_load(TEXTS[name])):
         assert check(args) in (0, 2)
+
+
+SPEC_VALUES = [None, 0, 1, -1, 2.5, 1e308, ".inf", "x", "3rpr", [], [1, 2], ["1"],
+               {"from": 0, "to": 1, "count": 3}, {"from": 0, "to": 1, "count": 0},
+               {"from": 0, "to": 1, "count": 10**12}, {"a": 1}, [[1]], "baron2018-rpr"]
+
+
+@settings(max_examples=max(EXAMPLES // 3, 30), deadline=None, derandomize=True, database=None,
+          suppress_health_check=list(HealthCheck))
+@given(fields=st.dictionaries(
+    st.sampled_from(["mechanism", "poses", "redundant", "design", "measure", "chunk",
+                     "colour"]),
+    st.one_of(st.sampled_from(SPEC_VALUES), st.dictionaries(
+        st.sampled_from(["x", "y", "angle", "z", "P3", "P1.x", "P1.q"]),
+        st.sampled_from(SPEC_VALUES), max_size=2)), max_size=5))
+def test_fuzz_sweep_specs(fields):
+    folder = Path(tempfile.mkdtemp())
+    spec = folder / "spec.yaml"
+    spec.write_text(yaml.safe_dump({"mechanism": "3rpr", **fields}))
+    check(["sweep", str(spec), "--json", "-o", str(folder / "out")])
