@@ -96,9 +96,8 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from .model import Mechanism
-
     from .library import bundled_names, bundled_path
+    from .model import Mechanism
 
     status, report = 0, []
     for path in args.files:

@@ -96,7 +96,7 @@ def mutate_data(data, draw):
     elif kind == "link" and joints:
         joint = joints[draw(st.sampled_from(sorted(joints, key=str)))]
         if isinstance(joint, dict) and isinstance(joint.get("links"), list) and joint["links"]:
-            joint["links"][0] = draw(st.sampled_from(sorted(links, key=str) + ["nowhere"]))
+            joint["links"][0] = draw(st.sampled_from([*sorted(links, key=str), "nowhere"]))
     elif kind == "joint" and joints:
         name = draw(st.sampled_from(sorted(joints, key=str)))
         joints[name + "x"] = dict(joints[name]) if isinstance(joints[name], dict) else None

@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import icrgraph
-from icrgraph.icr import BOUND, INVALID, OK, REST, SINGULAR, icr_plan
+from icrgraph.icr import BOUND, INVALID, OK, REST, icr_plan
 
 mpmath.mp.dps = 60
 
@@ -61,10 +61,8 @@ def exact_centres(chain, points, axes):
     others = [k for k in range(n) if k != pivot]
     a = mpmath.matrix([[rows[r][k] for k in others] for r in range(len(rows))])
     rhs = mpmath.matrix([-rows[r][pivot] for r in range(len(rows))])
-    if len(rows) > n - 1:   # redundant rows: least squares in the exact arithmetic
-        solution = mpmath.qr_solve(a, rhs)[0]
-    else:
-        solution = mpmath.lu_solve(a, rhs)
+    # redundant rows: least squares in the exact arithmetic
+    solution = mpmath.qr_solve(a, rhs)[0] if len(rows) > n - 1 else mpmath.lu_solve(a, rhs)
     twist = [mpmath.mpf(0)] * 3
     for k in others:
         twist.append(solution[others.index(k)])
