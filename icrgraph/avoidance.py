@@ -250,7 +250,7 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     robot = as_robot(robot)
     state = robot.initial if state is None else state
     positions = robot.positions
-    evaluation = robot.measure(positions.points(state), positions.axes(state))
+    evaluation = robot.measure(positions.points(state), positions.axes(state), check=True)
     speeds = robot.centre_speeds(state)
     fixed_group = None if fixed is None else robot.singularity.group_of(fixed)
     moving_group = None if move is None else robot.singularity.group_of(move)

@@ -188,18 +188,26 @@ def cmd_icr(args: argparse.Namespace) -> int:
         m, without = _load(DEFAULT_MECHANISM), _links(args.without) or ("4",)
     else:
         m, without = _load(args.mechanism), _links(args.without)
+    from .icr import BOUND, FLAGS, SINGULAR
+
     plan = icr_plan(m, without=without, actuators=_actuators(args, m))
-    rows = plan.evaluate().rows()
+    centres = plan.evaluate()
+    rows = centres.rows()
     by_pair = {step.pair: step for step in plan.steps}
+    singular = bool(centres.singular)
     if args.json:
         _print_json({"mechanism": m.name, "without": list(without),
                      "actuators": plan.chain.actuators,
                      "locked_actuators": sorted(plan.chain.locked),
-                     "bodies": list(plan.chain.bodies), "centres": rows,
+                     "bodies": list(plan.chain.bodies), "singular": singular,
+                     **({"singular_reason": FLAGS[SINGULAR]} if singular else {}),
+                     "bound": BOUND, "centres": rows,
                      "stalled": [list(map(plan.chain.bodies.__getitem__, s))
                                  for s in plan.stalled]})
         return 0
     print(f"instantaneous centres of {plan.chain.describe()}: {len(rows)}")
+    if singular:
+        print(f"singular configuration: {FLAGS[SINGULAR]}")
     table = [("pair", "x", "y", "how")]
     for row, pair in zip(rows, plan.chain.body_pairs, strict=True):
         step = by_pair[pair]
@@ -214,8 +222,13 @@ def cmd_icr(args: argparse.Namespace) -> int:
             where = ("undefined", "")
         else:
             where = (_num(row["x"]), _num(row["y"]))
+        if row.get("flagged"):
+            how += " (flagged: ill-conditioned)"
         table.append((",".join(row["pair"]), *where, how))
     print("\n".join(_table(table)))
+    flagged = sum(1 for row in rows if row.get("flagged"))
+    print(f"accuracy: each centre given is within {BOUND:g} of the mechanism's size of the "
+          "exact one" + (f", except the {flagged} flagged" if flagged else ""))
     if plan.stalled:
         names = ", ".join(plan.name(p) for p in plan.stalled)
         print(f"closure alone could not find: {names}")

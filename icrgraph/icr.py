@@ -254,14 +254,15 @@ class ICRPlan:
         return Centres(self.chain, world, methods, self.rest, error, flags, singular)
 
     def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
-               axes: npt.ArrayLike | None = None, *, flags: bool = False) -> Any:
+               axes: npt.ArrayLike | None = None, *, flags: bool = False,
+               check: bool = False) -> Any:
         """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
         evaluated (see :meth:`needed_for`). With ``flags=True``, also its flags (see
-        :data:`FLAGS`), ``()`` or ``(N,)``."""
+        :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`."""
         key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
         single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
-        world, _, _, found, _ = plan._evaluate(batch, axes_batch, False)
+        world, _, _, found, _ = plan._evaluate(batch, axes_batch, check)
         at = self.chain.position(*key)
         world, found = world[:, at], found[:, at]
         if single:

@@ -61,7 +61,8 @@ REASONS = (
     "the redundant parameters cannot be brought to these values at this pose",
     "an actuator is outside its range",
     "a sub-mechanism's centre is ill-conditioned here (its error may exceed the stated "
-    "bound): the measures are not given rather than guessed",
+    "bound), or the sub-mechanism is at a singular configuration of its own: the measures "
+    "are not given rather than guessed",
 )
 
 
@@ -443,12 +444,16 @@ class Robot:
         return self._measured(batch, codes, measures, single)
 
     def measure(self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None, *,
-                measures: Iterable[str] | None = None) -> Evaluation:
+                measures: Iterable[str] | None = None, check: bool = False) -> Evaluation:
         """Measure joint positions ``(joints, 2)`` or ``(N, joints, 2)`` given directly (no
-        placement and no range check: any geometry with the robot's topology)."""
+        placement and no range check: any geometry with the robot's topology). With
+        ``check=True`` each configuration also has the velocity check of every
+        sub-mechanism (slower: the general path), which finds those at singular
+        configurations of their own."""
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         codes = np.where(np.isfinite(batch).all(axis=(1, 2)), VALID, NOT_FINITE).astype(np.int8)
-        return self._evaluate(batch, np.array(axes_batch), codes, None, measures, single)
+        return self._evaluate(batch, np.array(axes_batch), codes, None, measures, single,
+                              check)
 
     def _measured(self, states: State, codes: npt.NDArray[np.int8],
                   measures: Iterable[str] | None, single: bool) -> Evaluation:
@@ -458,12 +463,12 @@ class Robot:
 
     def _evaluate(self, points: Array, axes: Array, codes: npt.NDArray[np.int8],
                   states: State | None, measures: Iterable[str] | None,
-                  single: bool) -> Evaluation:
+                  single: bool, check: bool = False) -> Evaluation:
         names = list(REGISTRY) if measures is None else list(dict.fromkeys(measures))
         chosen = [measure(name) for name in names]
         valid = codes == VALID
         if valid.all():
-            local, flagged = self.centres_local(points, axes, flags=True)
+            local, flagged = self.centres_local(points, axes, flags=True, check=check)
             if not flagged.any():
                 shared = CentreSet(local, self.scale)
                 with np.errstate(invalid="ignore"):
@@ -476,7 +481,7 @@ class Robot:
             flagged = np.zeros(len(points), dtype=bool)
             if rows.size:
                 local[rows], flagged[rows] = self.centres_local(points[rows], axes[rows],
-                                                                flags=True)
+                                                                flags=True, check=check)
         codes = codes.copy()
         codes[valid & flagged] = ILL_CONDITIONED
         valid = codes == VALID
@@ -489,20 +494,24 @@ class Robot:
                     values[m.name][rows] = m(shared)
         return Evaluation(self, local, values, valid, codes, points, axes, states, single)
 
-    def centres_local(self, points: Array, axes: Array, *, flags: bool = False) -> Any:
+    def centres_local(self, points: Array, axes: Array, *, flags: bool = False,
+                      check: bool = False) -> Any:
         """The distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``, as unit
         homogeneous vectors in the robot's frame: by the compiled kernel, with the
         configurations it flags redone by the general path. With ``flags=True``, also which
-        configurations have a centre that is ill-conditioned even there ``(N,)``."""
+        configurations have a centre that is ill-conditioned even there ``(N,)``; with
+        ``check=True`` every configuration takes the general path with its velocity check,
+        which also flags a sub-mechanism at a singular configuration of its own."""
         kernel = self.kernel
-        if kernel is not None:
+        if kernel is not None and not check:
             local, redo = kernel(points, axes)
         else:
             local, redo = np.empty((len(points), self.groups, 3)), np.ones(len(points), bool)
         flagged = np.zeros(len(points), dtype=bool)
         if redo.any():
             rows = np.flatnonzero(redo)
-            world, marks = self.singularity.distinct(points[rows], axes[rows], flags=True)
+            world, marks = self.singularity.distinct(points[rows], axes[rows], flags=True,
+                                                     check=check)
             local[rows] = _unit(self.frame.to_local_homogeneous(world))
             flagged[rows] = (marks != 0).any(axis=-1) if marks.size else False
         return (local, flagged) if flags else local

@@ -106,15 +106,17 @@ class SingularityModel:
         return " = ".join(self.submechanisms[s].label for s in self.groups[group])
 
     def distinct(self, points: npt.ArrayLike | None = None,
-                 axes: npt.ArrayLike | None = None, *, flags: bool = False) -> Any:
+                 axes: npt.ArrayLike | None = None, *, flags: bool = False,
+                 check: bool = False) -> Any:
         """ICR(ground, platform) of each distinct centre (group), ``(..., groups, 3)``, by
         the general path (every alternative of every Kennedy step, velocity analysis where
         none is well conditioned), in world coordinates. With ``flags=True``, also each
-        centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`)."""
+        centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`); with
+        ``check=True`` a sub-mechanism at a singular configuration of its own is flagged."""
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         m = self.mechanism
-        found = [self.plans[g[0]].centre(m.ground, m.platform, batch, axes_batch, flags=True)
-                 for g in self.groups]
+        found = [self.plans[g[0]].centre(m.ground, m.platform, batch, axes_batch, flags=True,
+                                         check=check) for g in self.groups]
         if found:
             out = np.stack([f[0] for f in found], axis=1)
             marks = np.stack([f[1] for f in found], axis=1)

@@ -45,7 +45,8 @@ def test_icr_default_is_the_papers_sm_b(capsys):
     code, out, _ = run(capsys, "icr")
     assert code == 0
     assert "baron2018-rpr without 4" in out
-    rows = {line.split()[0]: line.split()[1:] for line in out.splitlines()[2:]}
+    rows = {line.split()[0]: line.split()[1:] for line in out.splitlines()[2:-1]}
+    assert out.splitlines()[-1].startswith("accuracy: each centre given is within 1e-08")
     _, q, r = paper_s_q_r()
     assert rows["1,7"][:2] == [six(r[0]), six(r[1])]   # R
     assert rows["2,7"][:2] == [six(q[0]), six(q[1])]   # Q

@@ -278,3 +278,18 @@ def test_the_bundled_files_round_trip_exactly():
         m = icrgraph.load(name)
         again = icrgraph.Mechanism.from_yaml(m.to_yaml())
         assert again == m, name
+
+
+def test_a_sub_mechanism_at_its_own_singularity_is_flagged_by_the_check():
+    # The 3-RPR without leg 4 is a four-bar A1-B1-B2-A2; with its four pins on one line it
+    # folds at a change point and its platform centre is not determined.
+    m = icrgraph.load("3rpr")
+    points = m.points.copy()
+    points[m.joint_index("B1")] = [3.0, 0.0]
+    points[m.joint_index("B2")] = [7.0, 0.0]
+    robot = icrgraph.Robot(m)
+    checked = robot.measure(points, check=True)
+    assert not checked.valid[0] and "singular configuration of its own" in checked.reason(0)
+    assert np.isnan(checked["projective"])
+    centres = icr_plan(m, without=["4"]).evaluate(points)
+    assert centres.singular and (centres.flags[centres.methods == 3] != OK).all()
