@@ -355,6 +355,8 @@ class ICRPlan:
             if step.method == "joint":
                 h[:, at], _ = unit(_primary(chain, step.source, local, axes))
                 error[:, at] = SAFETY * EPS
+                if check:   # two bodies pinned together but at rest: every point is a centre
+                    flags[velocity.all().still[:, at], at] = STILL
                 continue
             if step.method == "same":
                 other = chain.position(*step.same)

@@ -293,3 +293,21 @@ def test_a_sub_mechanism_at_its_own_singularity_is_flagged_by_the_check():
     assert np.isnan(checked["projective"])
     centres = icr_plan(m, without=["4"]).evaluate(points)
     assert centres.singular and (centres.flags[centres.methods == 3] != OK).all()
+
+
+def test_a_watt_six_bar_at_toggle_flags_the_bodies_it_stops():
+    # The output dyad 5-6 stretched in line (B0, D, B collinear): loop 2 holds link 2 still,
+    # and through loop 1 the crank and coupler too; only the dyad moves, B across the line.
+    # So 5 turns about B0, 6 about D, and links 1 to 4 are at rest relative to each other.
+    m = icrgraph.load("watt-sixbar")
+    points = m.points.copy()
+    b0, d = points[m.joint_index("B0")], points[m.joint_index("D")]
+    points[m.joint_index("B")] = b0 + 1.3 * (d - b0)
+    centres = icr_plan(m).evaluate(points)
+    assert not centres.singular
+    for a, b in itertools.combinations("1234", 2):
+        assert "at this instant" in centres.flag(a, b), (a, b)
+        assert np.isnan(centres.xy(a, b)).all()
+    np.testing.assert_allclose(centres.xy(1, 6), d, atol=1e-9)
+    np.testing.assert_allclose(centres.xy(1, 5), b0, atol=1e-9)
+    assert centres.flag(1, 6) == "" and centres.flag(5, 6) == ""
