@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -25,10 +26,10 @@ import numpy.typing as npt
 from .errors import IcrGraphError, NoRedundancyError, UnreachableError
 from .jacobian import JacobianIndices
 from .kinematics import Parameter, State
-from .measures import REGISTRY, measure
+from .measures import DEFAULT_MAXIMISE, REGISTRY, measure
 from .model import Mechanism
 from .report import number
-from .robot import Evaluation, Robot, SelfMotion
+from .robot import Arc, Evaluation, Robot, SelfMotion
 
 __all__ = ["Analysis", "Reconfiguration", "analyze", "as_robot", "avoid", "degrees",
            "lambda_step"]
@@ -87,6 +88,13 @@ class Analysis:
     def mechanism(self) -> Mechanism:
         """The robot's mechanism in this configuration."""
         return self.robot.positions.configuration(self.state)
+
+    @cached_property
+    def arcs(self) -> tuple[Arc, ...]:
+        """The singularity-free arc of the self-motion holding this configuration, along
+        each redundant parameter (the others held); none without kinematic redundancy."""
+        return tuple(self.robot.arc(self.state, which=k)
+                     for k in range(len(self.robot.redundant)))
 
     @property
     def centres(self) -> Array:
@@ -280,6 +288,9 @@ class Reconfiguration:
     target: Array | None = None                 # R* (λ method)
     rejected: tuple[float, ...] = field(default=())   # spurious roots (poles) rejected
     alternatives: tuple[float, ...] = field(default=())  # other genuine roots
+    crossed: int = 0                            # singularities the move passes
+    arc: Arc | None = None                      # the singularity-free arc it started in
+    warnings: tuple[str, ...] = field(default=())
 
     @property
     def pose_change(self) -> float:
@@ -300,12 +311,16 @@ class Reconfiguration:
         if parameter is not None:
             out["rejected_poles"] = [edge_value(parameter, v) for v in self.rejected]
             out["other_roots"] = [edge_value(parameter, v) for v in self.alternatives]
+        out["singularities_crossed"] = self.crossed
+        if self.arc is not None:
+            out["arc"] = self.arc.to_dict()
+        out["warnings"] = list(self.warnings)
         return out
 
 
 def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str | None = None,
           fixed: Iterable[str | int] | None = None, move: Iterable[str | int] | None = None,
-          jacobian_length: float = 1.0) -> Reconfiguration:
+          jacobian_length: float = 1.0, cross_singularities: bool = False) -> Reconfiguration:
     """Reconfigure a kinematically redundant robot, platform pose fixed, away from
     singularity.
 
@@ -320,11 +335,18 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
         passes through infinity, are rejected).
     maximize : str, optional
         A measure of :data:`~icrgraph.measures.REGISTRY` to maximise over the reachable
-        range: a global sweep first, then a local refinement.
+        range: a global sweep first, then a local refinement. A measure that does not vanish
+        at every singularity (the Euclidean ones, blind to singularities at infinity) is
+        used, with a warning in the result.
     fixed, move : collection of str or int, optional
         The fixed and moving centres, by the links their sub-mechanisms remove.
     jacobian_length : float
         The characteristic length of the Jacobian's angular entries.
+    cross_singularities : bool
+        Search the whole self-motion. By default the search stays inside the
+        singularity-free arc that holds the current configuration (see
+        :meth:`~icrgraph.robot.Robot.arc`): a move through a singularity cannot be made by
+        the real robot. The result counts the singularities crossed.
 
     Returns
     -------
@@ -354,8 +376,18 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
         raise NoRedundancyError(robot.no_redundancy())
     before = analyze(robot, fixed=fixed, move=move, jacobian_length=jacobian_length)
     if lam is not None:
-        return _avoid_lambda(before, float(lam), jacobian_length)
-    return _maximize(before, str(maximize), jacobian_length)
+        return _avoid_lambda(before, float(lam), jacobian_length, cross_singularities)
+    return _maximize(before, str(maximize), jacobian_length, cross_singularities)
+
+
+def maximising_warning(name: str) -> str:
+    """Why maximising measure ``name`` is unsafe ('' if it is fit)."""
+    entry = measure(name)
+    if entry.at_every_singularity:
+        return ""
+    fit = ", ".join(m.name for m in REGISTRY.values() if m.at_every_singularity)
+    return (f"maximising {name!r}, which does not vanish at every singularity: {entry.note}. "
+            f"The measures fit for maximising are {fit} (the default: {DEFAULT_MAXIMISE})")
 
 
 def _finish(before: Analysis, state: State, method: str, jacobian_length: float,
@@ -390,7 +422,8 @@ def _gap(robot: Robot, fixed: int, moving: int, states: State) -> Array:
     return gap[0] if single else gap
 
 
-def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float) -> Reconfiguration:
+def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float,
+                  cross: bool = False) -> Reconfiguration:
     if not lam > 1:
         raise IcrGraphError(f"λ must be greater than 1 to move the centres apart; got {lam}")
     if before.moving_group is None or before.fixed_group is None:
@@ -405,7 +438,7 @@ def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float) -> Recon
     fixed_centre = before.centres[before.fixed_group][:2]
     target = fixed_centre + lam * d0
     if len(robot.redundant) > 1:
-        return _lambda_newton(before, lam, d0, target, jacobian_length)
+        return _lambda_newton(before, lam, d0, target, jacobian_length, cross)
 
     def residual(states: State) -> Array | float:
         gap = _gap(robot, before.fixed_group, before.moving_group, states)
@@ -426,21 +459,34 @@ def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float) -> Recon
             genuine.append((root, state))
     start_value = sweep.values[sweep.start]
     reachable = _reachable_interval(sweep)
-    inside = [(v, s) for v, s in genuine if reachable[0] <= v <= reachable[1]]
+    arc = robot.arc(before.state, sweep=sweep)
+    in_range = [(v, s) for v, s in genuine if reachable[0] <= v <= reachable[1]]
+    inside = in_range if cross else [(v, s) for v, s in in_range if arc.contains(v)]
     parameter = robot.redundant[0]
     if not inside:
+        target_text = f"R* = ({target[0]:.6g}, {target[1]:.6g}) (λ = {lam:g})"
+        if in_range:
+            beyond = ", ".join(f"{parameter.format(v)} ({arc.crossed(v)} singularit"
+                               f"{'y' if arc.crossed(v) == 1 else 'ies'} away)"
+                               for v, _ in in_range)
+            raise UnreachableError(
+                f"no configuration in the singularity-free arc [{parameter.format(arc.low)}, "
+                f"{parameter.format(arc.high)}] of {parameter.name} puts the moving centre at "
+                f"{target_text}: the solutions at {beyond} lie beyond a singularity, which "
+                "the real robot cannot pass (--cross-singularities to go there anyway)")
         where = "; ".join(f"{parameter.name} = {parameter.format(v)} ("
                           + ("; ".join(positions.out_of_range(s)) or "beyond an unreachable "
                              "stretch") + ")" for v, s in genuine)
         raise UnreachableError(
             f"no configuration reachable from the current one puts the moving centre at "
-            f"R* = ({target[0]:.6g}, {target[1]:.6g}) (λ = {lam:g})"
+            f"{target_text}"
             + (f": the solutions {where} lie outside the actuator ranges" if genuine else
                ": the self-motion never takes it there"))
     best_value, best_state = min(inside, key=lambda vs: abs(vs[0] - start_value))
     others = tuple(v for v, _ in genuine if v != best_value)
     return _finish(before, best_state, f"lambda={lam:g}", jacobian_length, target=target,
-                   rejected=tuple(rejected), alternatives=others)
+                   rejected=tuple(rejected), alternatives=others,
+                   crossed=arc.crossed(best_value), arc=arc)
 
 
 def _reachable_interval(sweep: SelfMotion) -> tuple[float, float]:
@@ -478,7 +524,7 @@ def _refine(robot: Robot, sweep: SelfMotion, i: int, residual: Any) -> tuple[flo
 
 
 def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
-                   jacobian_length: float) -> Reconfiguration:
+                   jacobian_length: float, cross: bool = False) -> Reconfiguration:
     """Several redundant parameters: the smallest change (Gauss–Newton, minimum norm) that
     makes the moving centre minus the fixed one equal λ d."""
     robot = before.robot
@@ -497,7 +543,14 @@ def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
         error = here - goal
         # The centres are only as accurate as the assembly (Newton to 1e-11 of the size).
         if np.linalg.norm(error) < 1e-8 * size:
-            return _finish(before, state, f"lambda={lam:g}", jacobian_length, target=target)
+            crossed = _crossings(robot, before.state, values)
+            if crossed and not cross:
+                raise UnreachableError(
+                    f"the configuration that puts the moving centre at R* = ({target[0]:.6g}, "
+                    f"{target[1]:.6g}) lies beyond a singularity of the self-motion, which the "
+                    "real robot cannot pass (--cross-singularities to go there anyway)")
+            return _finish(before, state, f"lambda={lam:g}", jacobian_length, target=target,
+                           crossed=crossed)
         jac = np.zeros((2, len(parameters)))
         for k, p in enumerate(parameters):
             h = 1e-6 if p.angular else 1e-6 * size
@@ -522,14 +575,20 @@ def _score(robot: Robot, name: str, states: State) -> Array | float:
     return values if states.batched else float(values[0])
 
 
-def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfiguration:
+def _maximize(before: Analysis, name: str, jacobian_length: float,
+              cross: bool = False) -> Reconfiguration:
     from scipy.optimize import minimize_scalar
 
     robot = before.robot
     positions = robot.positions
+    warning = maximising_warning(name)
+    warnings = (warning,) if warning else ()
     if len(robot.redundant) == 1:
         sweep = robot.self_motion(before.state)
         low, high = _reachable_interval(sweep)
+        arc = robot.arc(before.state, sweep=sweep)
+        if not cross:   # inside the singularity-free arc only
+            low, high = max(low, arc.low), min(high, arc.high)
         candidates = np.flatnonzero((sweep.values >= low) & (sweep.values <= high))
         if not candidates.size:
             raise UnreachableError(
@@ -554,7 +613,8 @@ def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfigur
             if -found.fun >= scores.max():
                 value = float(found.x)
         state = positions.solve([value], start=base, parameters=(parameter,))
-        return _finish(before, state, f"maximize={name}", jacobian_length)
+        return _finish(before, state, f"maximize={name}", jacobian_length,
+                       crossed=arc.crossed(value), arc=arc, warnings=warnings)
 
     # Several parameters: random samples over the box around the current values first.
     parameters = robot.redundant
@@ -581,13 +641,51 @@ def _maximize(before: Analysis, name: str, jacobian_length: float) -> Reconfigur
     for _ in range(8):
         sampled = robot.evaluate(redundant=samples, start=best_state, measures=[name])
         found = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
-        k = int(np.argmax(found))
-        if found[k] > best_score:
+        best = [int(k) for k in np.argsort(-found)[:8] if found[k] > best_score]
+        if best and not cross:   # reached without passing a singularity from the start
+            free = _free_of_singularities(robot, before.state, samples[best])
+            best = [k for k, ok in zip(best, free, strict=True) if ok]
+        if best:
+            k = best[0]
             best_value, best_state, best_score = samples[k], sampled.state(k), found[k]
         samples = np.clip(best_value + rng.uniform(-1, 1, (64, len(start))) * radius,
                           lows, highs)
         radius = radius / 2
-    return _finish(before, best_state, f"maximize={name}", jacobian_length)
+    return _finish(before, best_state, f"maximize={name}", jacobian_length,
+                   crossed=_crossings(robot, before.state, best_value), warnings=warnings)
+
+
+def _path_signs(robot: Robot, start: State, targets: Array) -> Array:
+    """The sign of the singularity function along the straight path (in the redundant
+    parameters, platform held) from ``start`` to each target ``(N, r)``, every half degree
+    (or 0.5% of the size) of the largest change: ``(N, K)``, NaN where the path cannot be
+    assembled."""
+    positions = robot.positions
+    begin = positions.values(start, robot.redundant)
+    unit = np.array([math.radians(0.5) if p.angular else 0.005 * robot.mechanism.size
+                     for p in robot.redundant])
+    count = int(min(2000, max(8, np.ceil(np.max(np.abs(targets - begin) / unit)))))
+    fractions = np.linspace(0.0, 1.0, count + 1)
+    path = begin[None, None, :] + fractions[None, :, None] * (targets[:, None, :] - begin)
+    states, ok = positions.solve_batch(path.reshape(-1, len(begin)), start=start)
+    signs = np.sign(robot.singularity_function(positions.points(states),
+                                               positions.axes(states)))
+    signs[~ok] = np.nan
+    return signs.reshape(len(targets), count + 1)
+
+
+def _free_of_singularities(robot: Robot, start: State, targets: Array) -> Array:
+    """Which targets the straight path from ``start`` reaches without crossing one."""
+    signs = _path_signs(robot, start, np.atleast_2d(targets))
+    return (signs == signs[:, :1]).all(axis=1)
+
+
+def _crossings(robot: Robot, start: State, target: Array) -> int:
+    """How many sign changes of the singularity function the straight path from ``start``
+    to ``target`` shows (the singularities it crosses, at the path's resolution)."""
+    signs = _path_signs(robot, start, np.atleast_2d(np.asarray(target, dtype=np.float64)))[0]
+    signs = signs[np.isfinite(signs) & (signs != 0)]
+    return int((np.diff(signs) != 0).sum())
 
 
 def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = None,

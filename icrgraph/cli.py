@@ -357,10 +357,23 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     if args.json:
         data = a.to_dict()
         data["topology"] = robot.structure.to_dict()
+        data["arcs"] = [arc.to_dict() for arc in a.arcs]
         _print_json(data)
         return 0
     print("\n".join(_robot_header(robot)))
-    print("\n".join(_table(_analysis_lines(a))))
+    rows = _analysis_lines(a)
+    for arc in a.arcs:
+        low, high = arc.margins
+        if arc.low_end == "singular":
+            rows.append((f"singularity-free arc of {arc.parameter.name}",
+                         "none: the configuration is singular"))
+            continue
+        rows.append((f"singularity-free arc of {arc.parameter.name}",
+                     f"[{_value(arc.parameter, arc.low)}, {_value(arc.parameter, arc.high)}], "
+                     f"margins {_value(arc.parameter, low)} below, "
+                     f"{_value(arc.parameter, high)} above (ends: {arc.low_end}, "
+                     f"{arc.high_end})"))
+    print("\n".join(_table(rows)))
     print(f"Jacobian: q' = J [v, L w, redundant rates], v at the centroid of the platform's "
           f"pins, L = {_num(args.length)} (docs/singularity.md)")
     return 0
@@ -377,7 +390,9 @@ def cmd_avoid(args: argparse.Namespace) -> int:
                   suffixes=[(".yaml", ".yml"), FIGURES], inputs=inputs)
     result = avoid(Robot.of(m), lam=args.lam, maximize=args.maximize,
                    fixed=_links(args.fixed) or None, move=_links(args.move) or None,
-                   jacobian_length=args.length)
+                   jacobian_length=args.length, cross_singularities=args.cross_singularities)
+    for warning in result.warnings:
+        print(f"icrgraph avoid: WARNING: {warning}", file=sys.stderr)
     figure = None
     if args.plot:   # drawn before anything is written, so that a failure writes nothing
         from . import plotting
@@ -405,6 +420,13 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     if parameter is not None and result.alternatives:
         print("  other solutions, farther along the self-motion: "
               + ", ".join(_value(parameter, v) for v in result.alternatives))
+    if result.arc is not None:
+        arc = result.arc
+        print(f"  singularity-free arc of {arc.parameter.name}: [{_value(arc.parameter, arc.low)}, "
+              f"{_value(arc.parameter, arc.high)}] (ends: {arc.low_end}, {arc.high_end})")
+    print(f"  singularities crossed: {result.crossed}"
+          + ("" if not result.crossed else " (asked for with --cross-singularities: the real "
+             "robot cannot make this move)"))
     before, after = _analysis_lines(result.before), _analysis_lines(result.after)
     rows = [("", "before", "after")]
     rows += [(label, old, new) for (label, old), (_, new) in zip(before, after, strict=True)]
@@ -574,7 +596,7 @@ def _actuator_options(p: argparse.ArgumentParser) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``icrgraph`` command."""
-    from .measures import REGISTRY
+    from .measures import DEFAULT_MAXIMISE, REGISTRY
 
     measures = list(REGISTRY)
     parser = argparse.ArgumentParser(
@@ -642,8 +664,13 @@ def build_parser() -> argparse.ArgumentParser:
     how = p.add_mutually_exclusive_group(required=True)
     how.add_argument("--lambda", dest="lam", type=float, metavar="L",
                      help="move the moving centre to R* = S + L d (L > 1)")
-    how.add_argument("--maximize", metavar="MEASURE", choices=measures,
-                     help=f"maximise a measure: {', '.join(measures)}")
+    how.add_argument("--maximize", metavar="MEASURE", choices=measures, nargs="?",
+                     const=DEFAULT_MAXIMISE,
+                     help=f"maximise a measure ({', '.join(measures)}; default "
+                     f"{DEFAULT_MAXIMISE}, which vanishes at every singularity)")
+    p.add_argument("--cross-singularities", action="store_true",
+                   help="search the whole self-motion, not only the singularity-free arc of "
+                   "the current configuration (the real robot cannot pass a singularity)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the new configuration here (YAML)")
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")

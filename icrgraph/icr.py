@@ -852,6 +852,10 @@ class PointAtInfinity(NamedTuple):
     w: Any
 
 
+#: Largest symbolic centre (sympy operation count) that :func:`closed_form` cancels.
+MAX_CANCEL = 1500
+
+
 def closed_form(
     mechanism: Mechanism,
     a: str | int,
@@ -878,7 +882,10 @@ def closed_form(
     -------
     tuple of sympy expressions, or PointAtInfinity
         ``(x, y)`` of a finite centre; a :class:`PointAtInfinity` ``(x, y, 0)`` for a centre
-        that is at infinity whatever the configuration.
+        that is at infinity whatever the configuration. Expressions are cancelled to one
+        fraction while the cross products hold at most ``MAX_CANCEL`` operations; larger
+        ones are left as the quotient of nested products (cancelling them can take
+        minutes and gives tens of thousands of terms).
 
     Raises
     ------
@@ -905,6 +912,15 @@ def closed_form(
         raise IndeterminateCentreError(
             f"{plan.name(step.pair)} of {plan.chain.describe()} is found by velocity analysis "
             "(closure stalls): it has no closed form by Kennedy closure")
-    if sympy.expand(h[2]) == 0:
-        return PointAtInfinity(sympy.cancel(h[0]), sympy.cancel(h[1]), sympy.Integer(0))
-    return sympy.cancel(h[0] / h[2]), sympy.cancel(h[1] / h[2])
+    # Whether w vanishes identically, by exact evaluation at random rational points
+    # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
+    rng = np.random.default_rng(0)
+    symbols = sorted(h[2].free_symbols, key=str)
+    at_infinity = all(
+        h[2].subs({v: sympy.Rational(int(rng.integers(-10**6, 10**6)), 997)
+                   for v in symbols}) == 0 for _ in range(3))
+    small = sympy.count_ops(h) <= MAX_CANCEL
+    tidy = sympy.cancel if small else (lambda e: e)
+    if at_infinity:
+        return PointAtInfinity(tidy(h[0]), tidy(h[1]), sympy.Integer(0))
+    return tidy(h[0] / h[2]), tidy(h[1] / h[2])

@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .errors import NoPlatformError, NoRedundancyError
+from .errors import NoPlatformError, NoRedundancyError, UnreachableError
 from .geometry import Frame
 from .kinematics import Parameter, PositionModel, State
 from .measures import REGISTRY, CentreSet, measure
@@ -47,7 +47,13 @@ from .model import Mechanism
 from .singularity import SingularityModel
 from .structure import Topology, topology
 
-__all__ = ["Evaluation", "Robot", "SelfMotion"]
+__all__ = ["Arc", "Evaluation", "Robot", "SelfMotion"]
+
+#: A configuration whose locked constraint matrix (unit frame) has 1/cond below this is
+#: singular: its arc is empty.
+SINGULAR_RCOND = 1e-10
+#: Roots refined by Brent's method along one sweep beyond the arc's two ends.
+MAX_REFINED = 24
 
 Array = npt.NDArray[np.float64]
 
@@ -187,6 +193,63 @@ class SelfMotion:
     states: State
     in_range: npt.NDArray[np.bool_]
     start: int
+
+
+@dataclass(frozen=True)
+class Arc:
+    """The singularity-free stretch of the self-motion that holds a configuration, along one
+    redundant parameter (the others held).
+
+    Attributes
+    ----------
+    parameter : Parameter
+        The redundant parameter.
+    value : float
+        Its value at the configuration.
+    low, high : float
+        The arc's ends (radians, or file units).
+    low_end, high_end : str
+        What ends it on each side: ``"singularity"``, ``"assembly"`` (the self-motion
+        cannot be assembled further), ``"turn"`` (a full turn without one) or ``"singular"``
+        (the configuration itself is singular: the arc is empty).
+    singularities : tuple of float
+        Every singular value found along the sweep, in order (the arc lies between two).
+        The two that end the arc are refined by Brent's method to 1e-12; the others too
+        while there are at most ``MAX_REFINED``, else they are the midpoints of their
+        brackets (one sweep step).
+    """
+
+    parameter: Parameter
+    value: float
+    low: float
+    high: float
+    low_end: str
+    high_end: str
+    singularities: tuple[float, ...]
+
+    @property
+    def margins(self) -> tuple[float, float]:
+        """How far the configuration is from each end, in the parameter's unit."""
+        return self.value - self.low, self.high - self.value
+
+    def contains(self, value: float) -> bool:
+        """Whether ``value`` lies inside the arc."""
+        return self.low <= value <= self.high
+
+    def crossed(self, value: float) -> int:
+        """How many singularities lie between the configuration and ``value``."""
+        low, high = sorted((self.value, value))
+        return sum(low < s < high for s in self.singularities)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (angles in degrees)."""
+        unit = math.degrees if self.parameter.angular else float
+        return {"parameter": self.parameter.name, "value": unit(self.value),
+                "low": unit(self.low), "high": unit(self.high), "low_end": self.low_end,
+                "high_end": self.high_end,
+                "margins": [unit(m) for m in self.margins],
+                "singularities": [unit(v) for v in self.singularities],
+                "unit": "deg" if self.parameter.angular else "length"}
 
 
 class Robot:
@@ -586,6 +649,113 @@ class Robot:
             speed = np.sqrt((gap ** 2).sum(axis=(0, 2)))
         at_infinity = (moved[..., 2] == 0).any(axis=0)
         return np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
+
+    @cached_property
+    def _locked(self) -> Any:
+        from .chain import kinematic_chain
+
+        return kinematic_chain(self.mechanism, actuators="locked")
+
+    def _locked_matrix(self, points: Array, axes: Array) -> Array:
+        local = self.frame.to_local(np.asarray(points, dtype=np.float64))
+        return self._locked.constraint_matrix(local, np.asarray(axes, dtype=np.float64))
+
+    def singularity_function(self, points: Array, axes: Array) -> Array:
+        """A function of configurations ``(N, joints, 2)`` that vanishes exactly at forward
+        singularities and changes sign through them: the determinant of the locked robot's
+        velocity constraints (square for a robot whose locked mobility is zero), in the
+        robot's frame. For an over-constrained (actuation-redundant) robot, which has no
+        sign, the product of its singular values (never negative)."""
+        matrix = self._locked_matrix(points, axes)
+        local = matrix
+        if matrix.shape[-1] == 0:
+            return np.ones(len(local))
+        finite = np.isfinite(matrix).all(axis=(1, 2))
+        out = np.full(len(local), np.nan)
+        rows = np.flatnonzero(finite)
+        if rows.size:
+            if matrix.shape[-1] == matrix.shape[-2]:
+                out[rows] = np.linalg.det(matrix[rows])
+            else:
+                out[rows] = np.prod(np.linalg.svd(matrix[rows], compute_uv=False), axis=-1)
+        return out
+
+    def arc(self, state: State | None = None, *, which: int = 0,
+            sweep: SelfMotion | None = None) -> Arc:
+        """The singularity-free arc of the self-motion that holds ``state``, along redundant
+        parameter ``which``.
+
+        The singular configurations are found as roots: sign changes of
+        :meth:`singularity_function` along the sampled self-motion, each refined by
+        Brent's method (so a pole, where one centre passes through infinity while the
+        others do not, is never taken for one: the function has no poles).
+
+        Raises
+        ------
+        NoRedundancyError
+            If the robot has no self-motion.
+        """
+        from scipy.optimize import brentq
+
+        state = self.initial if state is None else state
+        positions = self.positions
+        if not self.redundant:
+            raise NoRedundancyError(self.no_redundancy())
+        # Scale-free test of the configuration itself (the constraint matrix is in the unit
+        # frame): a singular configuration has an empty arc, and sweeping it is wasted work.
+        matrix = self._locked_matrix(positions.points(state)[None],
+                                     positions.axes(state)[None])
+        if matrix.shape[-1] and (not np.isfinite(matrix).all() or np.linalg.cond(
+                matrix[0]) * SINGULAR_RCOND > 1):
+            value = float(positions.values(state, self.redundant)[which])
+            return Arc(self.redundant[which], value, value, value, "singular", "singular",
+                       (value,))
+        sweep = self.self_motion(state, which=which) if sweep is None else sweep
+        values = self.singularity_function(positions.points(sweep.states),
+                                           positions.axes(sweep.states))
+        others = positions.values(state, self.redundant)
+
+        def at(value: float, base: int) -> float:
+            targets = others.copy()
+            targets[which] = value
+            try:
+                found = positions.solve(targets, start=sweep.states[base])
+            except UnreachableError:
+                return math.nan
+            return float(self.singularity_function(positions.points(found)[None],
+                                                   positions.axes(found)[None])[0])
+
+        here = float(sweep.values[sweep.start])
+        brackets = [i for i in range(len(values) - 1)
+                    if np.isfinite(values[i]) and np.isfinite(values[i + 1])
+                    and values[i] * values[i + 1] < 0]
+        exact = [float(sweep.values[i]) for i in range(len(values))
+                 if values[i] == 0 and i != sweep.start]
+        below = [i for i in brackets if sweep.values[i + 1] <= here]
+        above = [i for i in brackets if sweep.values[i] >= here]
+        # The ends of the arc are refined always; the other roots only while few (a sweep
+        # with hundreds of sign changes is a degenerate robot, and each root costs solves).
+        refine = set(brackets) if len(brackets) <= MAX_REFINED else (
+            set(below[-1:]) | set(above[:1]))
+        roots: list[float] = list(exact)
+        for i in brackets:
+            a, b = float(sweep.values[i]), float(sweep.values[i + 1])
+            if i not in refine:
+                roots.append(0.5 * (a + b))
+                continue
+            try:
+                roots.append(float(brentq(lambda v, i=i: at(v, i), a, b, xtol=1e-12,
+                                          maxiter=100)))
+            except (ValueError, RuntimeError):
+                roots.append(0.5 * (a + b))
+        below = [r for r in roots if r < here]
+        above = [r for r in roots if r > here]
+        full = sweep.parameter.angular and len(sweep.values) > 2 * 179
+        low_end = "singularity" if below else ("turn" if full else "assembly")
+        high_end = "singularity" if above else ("turn" if full else "assembly")
+        low = max(below) if below else float(sweep.values[0])
+        high = min(above) if above else float(sweep.values[-1])
+        return Arc(sweep.parameter, here, low, high, low_end, high_end, tuple(sorted(roots)))
 
     def no_redundancy(self) -> str:
         """Why the robot has no self-motion, in words (for messages)."""

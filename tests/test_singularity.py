@@ -150,9 +150,26 @@ def test_points_at_infinity_with_two_parallel_legs_are_not_singular():
 
 # -- another redundant robot --------------------------------------------------------------------
 
+def test_lambda_on_the_3prrr_stays_on_its_side_of_the_singularities():
+    m = icrgraph.load("3prrr")
+    result = avoid(m, lam=1.5)
+    np.testing.assert_allclose(result.after.d, 1.5 * result.before.d, atol=1e-7 * m.size)
+    assert result.crossed == 0
+    assert np.sign(float(result.after.jacobian.determinant)) == np.sign(
+        float(result.before.jacobian.determinant))
+    # Doubling d needs a configuration beyond a singularity: refused unless asked for, and
+    # then det J has changed sign.
+    with pytest.raises(UnreachableError, match="beyond a singularity"):
+        avoid(m, lam=2)
+    crossing = avoid(m, lam=2, cross_singularities=True)
+    assert crossing.crossed >= 1
+    assert np.sign(float(crossing.after.jacobian.determinant)) != np.sign(
+        float(crossing.before.jacobian.determinant))
+
+
 def test_lambda_on_the_3prrr_doubles_the_gap_and_keeps_the_pose():
     m = icrgraph.load("3prrr")
-    result = avoid(m, lam=2)
+    result = avoid(m, lam=2, cross_singularities=True)
     np.testing.assert_allclose(result.after.d, 2 * result.before.d, atol=1e-7 * m.size)
     assert result.pose_change < 1e-9 * m.size
     assert not result.after.out_of_range

@@ -32,6 +32,8 @@ BY_HAND = {
     "3rrr": (9 - 3 * (9 - 8 + 1), 6 - 3 * (6 - 5 + 1), 3, 3, 0),
     # 3-PRRR: L = 11, J = 12 -> 6; six welds: L = 5, J = 6 -> 0; six actuators, task 3
     "3prrr": (12 - 3 * (12 - 11 + 1), 6 - 3 * (6 - 5 + 1), 6, 3, 3),
+    # 3-RRR with one RRRR leg: L = 9, J = 10 -> 4; four welds: L = 5, J = 6 -> 0; task 3
+    "3rrr-redundant": (10 - 3 * (10 - 9 + 1), 6 - 3 * (6 - 5 + 1), 4, 3, 1),
     # 4-RPR: L = 6 + 4, J = 8 + 4 -> 3; locked L = 6, J = 8 -> -1 (over-constrained by one)
     "4rpr": (12 - 3 * (12 - 10 + 1), 8 - 3 * (8 - 6 + 1), 4, 3, 0),
 }
