@@ -4,6 +4,7 @@ avoid stays inside it unless asked; the default measure sees singularities at in
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -148,7 +149,7 @@ def test_the_default_measure_falls_to_zero_as_the_legs_turn_parallel():
         distances.append(measured["distance"])
         dets.append(abs(float(icrgraph.jacobian_indices(m.with_configuration(points))
                               .determinant)))
-    assert all(a > b for a, b in zip(defaults, defaults[1:], strict=False))
-    assert all(a > b for a, b in zip(dets, dets[1:], strict=False))
+    assert all(a > b for a, b in itertools.pairwise(defaults))
+    assert all(a > b for a, b in itertools.pairwise(dets))
     assert defaults[-1] < 1e-2 and dets[-1] < 1e-2 * dets[0]
     assert distances[-1] > distances[0]           # the Euclidean measure is blind to it
