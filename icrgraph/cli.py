@@ -9,6 +9,7 @@ never holds NaN or Infinity.
 from __future__ import annotations
 
 import argparse
+import math
 import re
 import sys
 from collections.abc import Sequence
@@ -594,6 +595,110 @@ def _actuator_options(p: argparse.ArgumentParser) -> None:
                    help="free these actuators and lock the others, e.g. 5")
 
 
+def _pose(text: str, option: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    try:
+        values = tuple(float(v) for v in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise IcrGraphError(f"{option} {text!r}: write the pose as X,Y,PHI (PHI in degrees), "
+                            "such as 8,6,0")
+    return values  # type: ignore[return-value]
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .outputs import check_outputs
+    from .paths import PlatformPath
+    from .planning import METHODS, compare, plan_between, plans_to_dict, write_plans
+    from .report import progress
+    from .robot import Robot
+
+    m = _load(args.mechanism)
+    robot = Robot.of(m)
+    between = args.start_pose is not None or args.end_pose is not None
+    if between and (args.start_pose is None or args.end_pose is None):
+        raise IcrGraphError("point to point needs both --from X,Y,PHI and --to X,Y,PHI")
+    if between == (args.path is not None):
+        raise IcrGraphError("give a path file (PATH), or --from and --to for point to point, "
+                            "not both and not neither")
+    inputs = [p for p in (args.mechanism, args.path) if p and _is_file(p)]
+    stem = args.output
+    check_outputs([args.output, None if stem is None else stem.rsplit(".", 1)[0] + ".csv",
+                   args.plot, args.animate], overwrite=args.overwrite,
+                  suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif",)], inputs=inputs)
+    show = progress if args.progress or sys.stderr.isatty() else None
+    if between:
+        plans = [plan_between(robot, _pose(args.start_pose, "--from"),
+                              _pose(args.end_pose, "--to"), clearance=args.clearance,
+                              measure=args.measure, redundancy=args.grid or 36, degrees=True,
+                              progress=show)]
+    else:
+        path = PlatformPath.read(args.path)
+        methods = list(METHODS) if args.method == "all" else [args.method]
+        rate = None if args.rate is None else [
+            math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
+        plans = list(compare(robot, path, methods=methods, clearance=args.clearance,
+                             measure=args.measure, rate=rate, per_second=args.per_second,
+                             grid=args.grid, lam=args.lam, begin=args.begin,
+                             progress=show).values())
+    chosen = plans[-1] if between else next(
+        (p for p in plans if p.method == ("dp" if args.method == "all" else args.method)),
+        plans[-1])
+    if not chosen.meets:
+        value, where = chosen.smallest
+        raise IcrGraphError(
+            f"the {chosen.method} plan does not meet the clearance of {args.clearance:g}: "
+            f"smallest {value:.6g} at sample {where}"
+            + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
+            + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
+               else "")
+            + "; nothing written. Try --method dp (the global planner), a smaller "
+            "--clearance or a larger --rate")
+    figure = None
+    if args.plot:   # drawn before anything is written
+        from . import plotting
+
+        figure = plotting.plot_plans(plans)[0].figure
+    written = []
+    if args.output:
+        written += write_plans(plans, args.output, overwrite=args.overwrite)
+    if figure is not None:
+        from . import plotting
+
+        plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite)
+        written.append(args.plot)
+    if args.animate:
+        from . import plotting
+
+        plotting.animate_plan(chosen, args.animate, overwrite=args.overwrite)
+        written.append(args.animate)
+    if args.json:
+        data = plans_to_dict(plans)
+        for entry in data["methods"].values():
+            entry.pop("samples")
+        data["written"] = written
+        _print_json(data)
+        return 0
+    first = plans[0]
+    print(f"{m.name}: {len(first)} samples, clearance {first.measure} >= "
+          f"{args.clearance:g}")
+    rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)", "crossed",
+             "meets")]
+    for plan in plans:
+        summary = plan.summary()
+        rcond = summary["smallest_reciprocal_condition"]
+        rows.append((plan.method, _num(summary["smallest_clearance"]), str(summary["at_sample"]),
+                     _num(rcond, "undefined"), str(plan.crossed),
+                     "yes" if plan.meets else "no"))
+    print("\n".join(_table(rows)))
+    for note in chosen.notes:
+        print(f"  {chosen.method}: {note}")
+    for name in written:
+        print(f"written: {name}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``icrgraph`` command."""
     from .measures import DEFAULT_MAXIMISE, REGISTRY
@@ -683,6 +788,45 @@ def build_parser() -> argparse.ArgumentParser:
                    help="characteristic length for the Jacobian's angular entries (default 1)")
     p.add_argument("--plot", metavar="FILE", help="the before/after figure (PNG, SVG, PDF)")
     p.set_defaults(run=cmd_avoid)
+
+    p = commands.add_parser(
+        "plan", help="plan the redundancy along a platform path, or a path between two poses")
+    p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+    p.add_argument("path", metavar="PATH", nargs="?",
+                   help="the platform path: YAML (poses or waypoints) or CSV (docs/planning.md)")
+    p.add_argument("--from", dest="start_pose", metavar="X,Y,PHI",
+                   help="point to point: the first pose (PHI in degrees)")
+    p.add_argument("--to", dest="end_pose", metavar="X,Y,PHI", help="point to point: the last pose")
+    p.add_argument("--clearance", type=float, default=0.0, metavar="C",
+                   help="the smallest clearance allowed, in the measure's unit (default 0)")
+    p.add_argument("--method", default="dp", choices=["fixed", "lambda", "gradient", "dp",
+                                                       "jacobian", "all"],
+                   help="fixed (baseline), lambda (the paper's, per sample), gradient "
+                   "(local), dp (global, default), jacobian (dp on 1/cond J), or all")
+    p.add_argument("--measure", default=DEFAULT_MAXIMISE,
+                   choices=[n for n in measures if REGISTRY[n].at_every_singularity],
+                   help=f"the clearance (default {DEFAULT_MAXIMISE})")
+    p.add_argument("--rate", type=float, default=None, metavar="R",
+                   help="largest change of each redundant parameter per sample (degrees or "
+                   "length; default 5 deg or 5%% of the size)")
+    p.add_argument("--per-second", action="store_true",
+                   help="--rate is per second (the path must have times)")
+    p.add_argument("--grid", type=int, default=None, metavar="N",
+                   help="redundancy grid values per parameter (default 360 for one)")
+    p.add_argument("--lambda", dest="lam", type=float, default=2.0, metavar="L",
+                   help="lambda of the lambda method (default 2)")
+    p.add_argument("--begin", default="arc", choices=["arc", "current", "free"],
+                   help="redundancy at the first sample: within the singularity-free region "
+                   "of the file's configuration (default), as in the file, or free")
+    p.add_argument("-o", "--output", metavar="FILE.yaml",
+                   help="write the plans here (YAML) and beside it as FILE.csv")
+    p.add_argument("--plot", metavar="FILE", help="clearance per method and the path (PNG, "
+                   "SVG, PDF)")
+    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF)")
+    p.add_argument("--overwrite", action="store_true", help="replace files that exist")
+    p.add_argument("--progress", action="store_true", help="show progress on standard error")
+    p.add_argument("--json", action="store_true", help="print a JSON summary")
+    p.set_defaults(run=cmd_plan)
 
     p = commands.add_parser("plot", help="draw a mechanism, its centres or a circle diagram")
     _mechanism_argument(p)

@@ -10,7 +10,6 @@ the self-motion.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -22,6 +21,7 @@ from .errors import IcrGraphError, TooLargeError
 from .kinematics import Parameter
 from .measures import measure as lookup
 from .model import Mechanism
+from .report import progress
 from .robot import Robot
 
 __all__ = ["MAX_GRID_POINTS", "SelfMotionCurve", "SingularityMap", "self_motion_curve",
@@ -77,15 +77,6 @@ class SingularityMap:
     def orientation(self) -> float:
         """The first orientation, radians."""
         return self.orientations[0]
-
-
-def _progress(done: int, total: int, label: str) -> None:
-    if sys.stderr.isatty():
-        bar = "#" * int(30 * done / total)
-        sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
 
 
 def _choices(robot: Robot, mode: str, samples: int) -> Array:
@@ -219,7 +210,7 @@ def singularity_map(
                 best[start:start + len(block)] = np.maximum(best[start:start + len(block)],
                                                             found)
                 done += 1
-                _progress(done, total, f"map of {robot.mechanism.name}")
+                progress(done, total, f"map of {robot.mechanism.name}")
         return np.where(np.isfinite(best), best, np.nan)
 
     # The worst over the orientations; NaN (unreachable at one of them) wins.

@@ -28,11 +28,16 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from .avoidance import Analysis, Reconfiguration
     from .maps import SelfMotionCurve, SingularityMap
+    from .planning import Plan
 
 __all__ = [
+    "animate_plan",
     "plot_before_after",
     "plot_circle_diagram",
     "plot_mechanism",
+    "plot_plan_clearance",
+    "plot_plan_path",
+    "plot_plans",
     "plot_self_motion",
     "plot_singularity_map",
     "save",
@@ -441,6 +446,138 @@ def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
     ax.set_title(f"{curve.robot.mechanism.name}: along the self-motion (dashed: the file's "
                  "configuration)", fontsize=9)
     return ax
+
+
+METHOD_COLOURS = {"fixed": "#7f7f7f", "lambda": "#9467bd", "gradient": "#ff7f0e",
+                  "dp": "#1f77b4", "jacobian": "#d62728", "between": "#1f77b4"}
+
+
+def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
+    """Draw the clearance along the path for each plan on one Axes, with the clearance asked
+    for as a dashed line and the singular level (0) as a solid one; a cross marks each
+    crossed singularity."""
+    ax = _axes(ax)
+    plans = list(plans)
+    first = plans[0]
+    times = first.path.times
+    xs = times if times is not None else np.arange(len(first))
+    for plan in plans:
+        values = np.where(np.isfinite(plan.values), plan.values, 0.0)
+        colour = METHOD_COLOURS.get(plan.method)
+        ax.plot(xs, values, lw=1.5, color=colour, gid=f"clearance-{plan.method}",
+                label=f"{plan.method} (min {plan.smallest[0]:.3g}"
+                      + (f", crosses {plan.crossed}" if plan.crossed else "") + ")")
+        signs = plan.signs
+        flips = np.flatnonzero((signs[1:] != signs[:-1]) & (signs[1:] != 0) & (signs[:-1] != 0))
+        if flips.size:
+            ax.plot(xs[flips], values[flips], "x", color=colour, ms=8, mew=2)
+    ax.axhline(0.0, color="black", lw=0.8)
+    ax.axhline(first.clearance, color="black", lw=0.8, ls="--",
+               label=f"clearance asked ({first.clearance:g})")
+    entry = measure(first.measure)
+    ax.set_xlabel("time (s)" if times is not None else "sample")
+    ax.set_ylabel(entry.label(first.robot.groups, first.robot.mechanism.units))
+    ax.set_ylim(bottom=-0.02 * max(1e-12, float(np.nanmax([np.nanmax(
+        np.where(np.isfinite(p.values), p.values, 0.0)) for p in plans]))))
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(f"{first.robot.mechanism.name}: clearance along the path (x: a singularity "
+                 "crossed)", fontsize=9)
+    return ax
+
+
+def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = None,
+                   ax: Axes | None = None) -> Axes:
+    """Draw the platform path (its pins' centroid) of each plan, over a singularity map if
+    one is given, with the robot at the first sample."""
+    ax = _axes(ax)
+    plans = list(plans)
+    if background is not None:
+        plot_singularity_map(background, ax, draw_mechanism=False)
+    first = plans[0]
+    seen = set()
+    for plan in plans:
+        key = plan.path.poses.tobytes()
+        if key in seen:
+            continue
+        seen.add(key)
+        xy = plan.path.poses[:, :2]
+        ax.plot(xy[:, 0], xy[:, 1], "-", color="white" if background is not None else "black",
+                lw=2.2, gid="path")
+        ax.plot(xy[:, 0], xy[:, 1], "-", color=METHOD_COLOURS.get(plan.method, "#1f77b4"),
+                lw=1.2)
+        ax.plot(*xy[0], "o", color="black", ms=5)
+        ax.plot(*xy[-1], "s", color="black", ms=5)
+    k = 0
+    if np.isfinite(first.states.z[k]).all():
+        plot_mechanism(first.robot.positions.configuration(first.states[k]), ax,
+                       labels=False, title="")
+    ax.set_title(f"{first.robot.mechanism.name}: the platform path (o start, square end)",
+                 fontsize=9)
+    ax.set_aspect("equal", adjustable="box")
+    return ax
+
+
+def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None) -> Any:
+    """A figure of two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`;
+    returns the two Axes."""
+    plt = _pyplot()
+    plans = list(plans)
+    _, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    plot_plan_clearance(plans, axes[0])
+    plot_plan_path(plans, background, axes[1])
+    return axes
+
+
+def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
+                 duration: float = 6.0, overwrite: bool = False) -> None:
+    """Write an animation of the robot along a plan, with its platform-base centres and d at
+    each frame, as a GIF (through pillow), atomically.
+
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there (or exists, without ``overwrite``).
+    """
+    from PIL import Image
+
+    from .outputs import check_outputs, write_with
+
+    check_outputs([path], overwrite=overwrite, suffixes=[(".gif",)])
+    plt = _pyplot()
+    count = len(plan)
+    picks = np.unique(np.linspace(0, count - 1, min(frames, count)).round().astype(int))
+    ok = np.flatnonzero(np.isfinite(plan.states.z).all(axis=1))
+    picks = [int(k) for k in picks if k in set(ok.tolist())]
+    points = plan.evaluation.points[ok]
+    lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
+    pad = 0.15 * float(max(hi - lo))
+    images = []
+    for k in picks:
+        figure, ax = plt.subplots(figsize=(5.5, 4.5))
+        analysis = plan.analysis(k)
+        plot_mechanism(analysis.mechanism, ax, labels=False, platform_centres=True,
+                       analysis=analysis, title="")
+        xy = plan.path.poses[:, :2]
+        ax.plot(xy[:, 0], xy[:, 1], ":", color="0.4", lw=1)
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set_aspect("equal", adjustable="box")
+        value = plan.values[k]
+        ax.set_title(f"{plan.robot.mechanism.name}, {plan.method}: sample {k}, "
+                     f"{plan.measure} {value:.3g}", fontsize=9)
+        figure.tight_layout()
+        figure.canvas.draw()
+        images.append(Image.fromarray(np.asarray(figure.canvas.buffer_rgba())).convert(
+            "P", palette=Image.Palette.ADAPTIVE))
+        plt.close(figure)
+    if not images:
+        raise ValueError("the plan has no assembled sample to draw")
+
+    def write(temporary: str) -> None:
+        images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:],
+                       duration=max(20, int(1000 * duration / len(images))), loop=0)
+
+    write_with(path, write)
 
 
 def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False,

@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["clean", "dumps", "number", "text"]
+__all__ = ["clean", "dumps", "number", "progress", "text"]
 
 
 def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
@@ -92,3 +92,15 @@ def text(value: Any, reason: str = "", digits: int = 6) -> str:
         return ("infinite" if value > 0 else "-infinite") + (f" ({reason})" if reason else "")
     out = f"{value:.{digits}f}".rstrip("0").rstrip(".")
     return "0" if out in ("-0", "") else out
+
+
+def progress(done: int, total: int, label: str) -> None:
+    """A progress bar on standard error, drawn only where it is a terminal."""
+    import sys
+
+    if total > 0 and sys.stderr.isatty():
+        bar = "#" * int(30 * done / total)
+        sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()

@@ -278,8 +278,8 @@ def read_text(path: str | os.PathLike[str],
     try:
         info = os.stat(target)
     except FileNotFoundError:
-        return None, Problem(f"no such {what}", (), "check the path (`icrgraph list` shows "
-                             "the bundled mechanisms)")
+        return None, Problem(f"no such {what}", (), "check the path" + (
+            " (`icrgraph list` shows the bundled mechanisms)" if what == "file" else ""))
     except OSError as exc:
         return None, Problem(f"cannot read the {what}: {exc.strerror}", (),
                              "check the path and its permissions")

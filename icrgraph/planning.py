@@ -1,0 +1,1268 @@
+"""Planning the redundancy along a platform path, and paths between two poses, with the ICR
+clearance (the paper's future work: "geometric planners of singularity-free paths").
+
+The *clearance* of a configuration is a measure of the registry that vanishes at every
+singularity (default :data:`~icrgraph.measures.DEFAULT_MAXIMISE`, the projective spread of
+the platform-base centres; see docs/singularity.md). Five methods plan the redundant
+parameters along a given path of platform poses:
+
+``fixed``
+    The redundancy held at its starting value: the baseline.
+``lambda``
+    The paper's λ method at every sample: the moving centre is put at S + λ d, d the
+    centres' gap the robot would have at that pose with its redundancy fixed (one
+    redundant parameter).
+``gradient``
+    A local controller: each sample climbs the clearance's gradient with respect to the
+    redundant parameters, the pose held, by the centres' analytic rates along the
+    self-motion (joint velocities per unit of each parameter), with a step adapted per
+    parameter (grown while the gradient keeps its sign, halved when it flips).
+``dp``
+    The global planner: dynamic programming over a grid of the redundancy at every
+    sample, maximising the smallest clearance along the whole path (a bottleneck path;
+    among those, the largest total clearance), then refined on a finer grid in a tube
+    around the result.
+``jacobian``
+    The same planner on 1/cond(J), the index planners use today.
+
+Every method keeps to one assembly branch (each configuration is reached by continuation
+from its neighbour), inside the actuator ranges, within a rate limit (the largest change
+of each redundant parameter per sample, or per second for a timed path), and never across a
+singularity: a transition joins only configurations where the sign of the singularity
+function (:meth:`Robot.singularity_function <icrgraph.robot.Robot.singularity_function>`) is
+the same. The local methods (fixed, lambda, gradient) are followed as they go, and their
+result says where they fall below the clearance or cross a singularity.
+
+:func:`plan_between` searches a platform path and a redundancy trajectory from pose A to
+pose B (redundancy free at both ends) on a grid of pose × redundancy, with networkx.
+
+Examples
+--------
+>>> import icrgraph
+>>> from icrgraph.paths import PlatformPath
+>>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+>>> path = PlatformPath.from_waypoints([[8, 6, 0], [8.5, 6.2, 5]], samples=5)
+>>> result = plan_path(robot, path, method="dp", grid=90)
+>>> bool(result.meets), result.crossed
+(True, 0)
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import IcrGraphError, NoRedundancyError, UnreachableError
+from .kinematics import Parameter, State
+from .measures import DEFAULT_MAXIMISE
+from .measures import measure as lookup
+from .paths import PlatformPath
+from .robot import Robot
+
+__all__ = [
+    "JACOBIAN",
+    "MAX_GRID_NODES",
+    "METHODS",
+    "NoPlanError",
+    "Plan",
+    "bottleneck_path",
+    "compare",
+    "plan_between",
+    "plan_path",
+    "plans_to_dict",
+    "write_plans",
+]
+
+Array = npt.NDArray[np.float64]
+Progress = Callable[[int, int, str], None]
+
+METHODS = ("fixed", "lambda", "gradient", "dp", "jacobian")
+#: The clearance name of the jacobian method.
+JACOBIAN = "reciprocal_condition"
+#: The most redundancy grid nodes per sample (several redundant parameters).
+MAX_GRID_NODES = 4096
+#: The most configurations a plan may evaluate (samples × grid nodes).
+MAX_CONFIGURATIONS = 20_000_000
+_CHUNK = 50_000
+
+
+class NoPlanError(IcrGraphError, ValueError):
+    """No plan meets the clearance asked for, at the resolution stated in the message."""
+
+
+def _wrap(x: Array) -> Array:
+    return (x + math.pi) % (2 * math.pi) - math.pi
+
+
+def _unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:
+    out = np.array(values, dtype=np.float64)
+    for k, p in enumerate(parameters):
+        if p.angular:
+            column = out[:, k]
+            good = np.isfinite(column)
+            column[good] = np.unwrap(column[good])
+    return out
+
+
+# -- the result ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Plan:
+    """A redundancy trajectory along a platform path, and everything measured on it.
+
+    Attributes
+    ----------
+    robot : Robot
+    path : PlatformPath
+        The platform poses planned for (for :func:`plan_between`, the path found).
+    method : str
+        One of :data:`METHODS`, or ``"between"``.
+    measure : str
+        The clearance's measure (a name in the registry).
+    clearance : float
+        The clearance asked for.
+    states : State
+        One configuration per sample (NaN from a sample where a local method could not go
+        on: see :attr:`failed`).
+    notes : tuple of str
+        How it was planned: grid resolution, rate limit, and what happened.
+    failed : int or None
+        The first sample a local method could not assemble.
+    """
+
+    robot: Robot
+    path: PlatformPath
+    method: str
+    measure: str
+    clearance: float
+    states: State
+    rate: Array
+    notes: tuple[str, ...] = ()
+    failed: int | None = None
+    criterion: str = ""
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.path)
+
+    @cached_property
+    def evaluation(self) -> Any:
+        """Every measure of the registry at every sample (an :class:`Evaluation`)."""
+        return self.robot.evaluate_states(self.states)
+
+    @cached_property
+    def jacobian(self) -> Any:
+        """Jacobian indices at every sample."""
+        return _jacobian(self.robot, self.states)
+
+    @cached_property
+    def signs(self) -> Array:
+        """The sign of the singularity function at every sample (0 where not assembled)."""
+        return _signs(self.robot, self.states)
+
+    @cached_property
+    def redundant(self) -> Array:
+        """The redundant parameters ``(N, r)``, radians or lengths, angles unwrapped."""
+        values = self.robot.positions.values(self.states, self.robot.redundant)
+        return _unwrap(values, self.robot.redundant)
+
+    @property
+    def values(self) -> Array:
+        """The clearance at every sample (NaN where undefined or not assembled)."""
+        return np.asarray(self.evaluation.values[self.measure], dtype=np.float64)
+
+    @property
+    def smallest(self) -> tuple[float, int]:
+        """The smallest clearance and the sample where it occurs (0 for an undefined one,
+        which is a singular or unassembled configuration)."""
+        values = np.where(np.isfinite(self.values), self.values, 0.0)
+        k = int(np.argmin(values))
+        return float(values[k]), k
+
+    @property
+    def crossed(self) -> int:
+        """How many times the sign of the singularity function changes along the plan (a
+        crossed singularity), or of det J where the singularity function is undefined."""
+        signs = self.signs[self.signs != 0]
+        return int(np.count_nonzero(signs[1:] != signs[:-1]))
+
+    @property
+    def rate_ok(self) -> bool:
+        """Whether every change of a redundant parameter is within the rate limit."""
+        steps = np.abs(np.diff(self.redundant, axis=0))
+        steps = steps[np.isfinite(steps).all(axis=1)]
+        return bool((steps <= self.rate[: len(steps)] * (1 + 1e-9) + 1e-12).all())
+
+    @property
+    def meets(self) -> bool:
+        """Whether the plan is whole, never crosses a singularity, keeps to the rate limit
+        and has clearance at least :attr:`clearance` at every sample."""
+        return (self.failed is None and self.crossed == 0 and self.rate_ok
+                and self.smallest[0] >= self.clearance)
+
+    @property
+    def pose_error(self) -> float:
+        """The largest gap between the platform's pose and the path's, over the samples,
+        relative to the robot's size (angles times the size)."""
+        ok = np.isfinite(self.states.platform).all(axis=1)
+        if not ok.any():
+            return math.nan
+        poses = self.robot.positions.platform_pose(self.states[np.flatnonzero(ok)])
+        gap = poses - self.path.poses[ok]
+        gap[:, 2] = _wrap(gap[:, 2])
+        size = self.robot.mechanism.size
+        return float(np.max(np.abs(gap[:, :2])) / size + np.max(np.abs(gap[:, 2])))
+
+    def analysis(self, k: int) -> Any:
+        """The :class:`~icrgraph.avoidance.Analysis` of sample ``k`` (centres, d, indices).
+
+        Raises
+        ------
+        UnreachableError
+            If sample ``k`` was not assembled.
+        """
+        from .avoidance import analyze
+
+        state = self.states[k]
+        if not np.isfinite(state.z).all():
+            raise UnreachableError(f"sample {k} of the {self.method} plan was not assembled")
+        return analyze(self.robot, state=state)
+
+    def summary(self) -> dict[str, Any]:
+        """Plain data: the method, what was asked, and how the plan did."""
+        value, where = self.smallest
+        rcond = np.asarray(self.jacobian.reciprocal_condition, dtype=np.float64)
+        finite = rcond[np.isfinite(rcond)]
+        return {
+            "method": self.method,
+            "criterion": self.criterion or self.measure,
+            "measure": self.measure,
+            "clearance_required": self.clearance,
+            "smallest_clearance": value,
+            "at_sample": where,
+            "at_time": None if self.path.times is None else float(self.path.times[where]),
+            "at_pose": [float(self.path.poses[where, 0]), float(self.path.poses[where, 1]),
+                        math.degrees(float(self.path.poses[where, 2]))],
+            "smallest_reciprocal_condition": float(finite.min()) if finite.size else None,
+            "singularities_crossed": self.crossed,
+            "within_rate": self.rate_ok,
+            "meets": self.meets,
+            "failed_at_sample": self.failed,
+            "samples": len(self),
+            "notes": list(self.notes),
+        }
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One mapping per sample: pose, redundant parameters, actuators, joint positions,
+        measures, det J, 1/cond and the singularity function's sign (angles in degrees)."""
+        robot = self.robot
+        positions = robot.positions
+        actuators = positions.actuators
+        ok = np.isfinite(self.states.z).all(axis=1)
+        values = np.full((len(self), len(actuators)), np.nan)
+        if ok.any():
+            values[ok] = positions.actuator_values(self.states[np.flatnonzero(ok)])
+        values = _unwrap(values, actuators)
+        points = self.evaluation.points
+        joints = robot.mechanism.joints
+        measures = self.evaluation.values
+        jac = self.jacobian
+        redundant = self.redundant
+        out = []
+        for k in range(len(self)):
+            row: dict[str, Any] = {"sample": k}
+            if self.path.times is not None:
+                row["t"] = float(self.path.times[k])
+            x, y, phi = self.path.poses[k]
+            row.update(x=float(x), y=float(y), phi_deg=math.degrees(float(phi)))
+            for j, p in enumerate(robot.redundant):
+                v = float(redundant[k, j])
+                row[f"redundant.{p.name}"] = math.degrees(v) if p.angular else v
+            for j, p in enumerate(actuators):
+                v = float(values[k, j])
+                row[f"actuator.{p.name}"] = math.degrees(v) if p.angular else v
+            for j, joint in enumerate(joints):
+                row[f"{joint.name}.x"] = float(points[k, j, 0])
+                row[f"{joint.name}.y"] = float(points[k, j, 1])
+            for name, array in measures.items():
+                row[name] = float(array[k])
+            row["det_J"] = float(np.atleast_1d(jac.determinant)[k])
+            row["reciprocal_condition"] = float(np.atleast_1d(jac.reciprocal_condition)[k])
+            row["singularity_sign"] = int(self.signs[k])
+            out.append(row)
+        return out
+
+
+def _jacobian(robot: Robot, states: State) -> Any:
+    from .jacobian import JacobianIndices
+
+    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
+    count = len(states)
+    det, rc, vol = (np.full(count, np.nan) for _ in range(3))
+    shape: tuple[int, int] = (0, 0)
+    reference, length = "", 1.0
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
+        if block.size == 0:
+            continue
+        found = robot.jacobian(states[block])
+        det[block] = found.determinant
+        rc[block] = found.reciprocal_condition
+        vol[block] = found.volume
+        shape, reference, length = found.shape, found.reference, found.length
+    return JacobianIndices(det, rc, vol, shape, length, reference)
+
+
+def _signs(robot: Robot, states: State) -> Array:
+    positions = robot.positions
+    out = np.zeros(len(states))
+    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
+        if block.size:
+            f = robot.singularity_function(positions.points(states[block]),
+                                           positions.axes(states[block]))
+            out[block] = np.sign(np.nan_to_num(f))
+    return out
+
+
+# -- the bottleneck dynamic programme ------------------------------------------------------
+def _window_max(values: Array, window: Sequence[int], wrap: Sequence[bool]) -> Array:
+    from scipy.ndimage import maximum_filter
+
+    if values.ndim == 1 and not wrap[0]:
+        w = int(window[0])
+        if w == 0:
+            return values.copy()
+    size = [2 * int(w) + 1 for w in window]
+    modes = ["wrap" if c else "constant" for c in wrap]
+    return maximum_filter(values, size=size, mode=modes, cval=-np.inf)
+
+
+def _offsets(window: Sequence[int]) -> Array:
+    return np.array(list(itertools.product(*[range(-int(w), int(w) + 1) for w in window])),
+                    dtype=int).reshape(-1, len(window))
+
+
+def _predecessor(score: Array, sign: Array, node: tuple[int, ...], window: Sequence[int],
+                 wrap: Sequence[bool], want: float) -> tuple[int, ...]:
+    """The best node within the window of ``node`` at the previous sample, with the same
+    sign: the highest score, the smallest move among equals."""
+    shape = score.shape
+    best, key = None, None
+    for offset in _offsets(window):
+        j = np.array(node) + offset
+        for a, n in enumerate(shape):
+            if wrap[a]:
+                j[a] %= n
+        if ((j < 0) | (j >= np.array(shape))).any():
+            continue
+        t = tuple(int(v) for v in j)
+        if sign[t] != want or not np.isfinite(score[t]):
+            continue
+        k = (score[t], -float(np.abs(offset).sum()))
+        if key is None or k > key:
+            best, key = t, k
+    if best is None:
+        raise RuntimeError("no predecessor (the programme is inconsistent)")
+    return best
+
+
+def bottleneck_path(clearance: npt.ArrayLike, sign: npt.ArrayLike, window: npt.ArrayLike, *,
+                    wrap: Sequence[bool] | None = None,
+                    start: tuple[int, ...] | None = None) -> tuple[list[tuple[int, ...]], float]:
+    """The path through a grid of states, one per sample, that maximises the smallest
+    clearance; among those, the largest total clearance.
+
+    A step from sample k to k + 1 may change grid index a by at most ``window[k, a]``
+    (a rate limit), and joins only states of the same sign (the singularity function's:
+    a step between signs crosses a singularity).
+
+    Parameters
+    ----------
+    clearance : array_like, shape (K, n1, ..., nr)
+        The clearance of each state (``-inf`` or NaN where it cannot be used).
+    sign : array_like, shape (K, n1, ..., nr)
+        The sign of each state (+1 or -1; 0 where it cannot be used).
+    window : array_like of int, shape (K - 1, r) or (r,)
+        The largest index change per axis at each step.
+    wrap : sequence of bool, optional
+        Which axes wrap around (a full turn).
+    start : tuple of int, optional
+        The state at sample 0 (default: free).
+
+    Returns
+    -------
+    path : list of tuple of int
+        The grid index at every sample.
+    value : float
+        Its smallest clearance (``-inf`` if there is no path at all).
+
+    Examples
+    --------
+    >>> c = [[1, 5, 1], [1, 1, 4], [3, 1, 1]]
+    >>> bottleneck_path(c, [[1] * 3] * 3, [1])
+    ([(1,), (2,), (1,)], 1.0)
+    """
+    c = np.array(clearance, dtype=np.float64)
+    s = np.array(sign, dtype=np.float64)
+    c = np.where(np.isfinite(c) & (s != 0), c, -np.inf)
+    K, shape = c.shape[0], c.shape[1:]
+    r = len(shape)
+    wrap = [False] * r if wrap is None else list(wrap)
+    w = np.broadcast_to(np.array(window, dtype=int).reshape(-1, r), (max(K - 1, 1), r))
+
+    def forward(score0: Array, combine: Callable[[Array, Array], Array],
+                c: Array) -> list[Array]:
+        scores = [score0]
+        for k in range(K - 1):
+            best = np.full(shape, -np.inf)
+            for want in (-1.0, 1.0):
+                masked = np.where(s[k] == want, scores[-1], -np.inf)
+                if not np.isfinite(masked).any():
+                    continue
+                reach = _window_max(masked, w[k], wrap)
+                best = np.where(s[k + 1] == want, reach, best)
+            scores.append(np.where(np.isfinite(best), combine(c[k + 1], best), -np.inf))
+        return scores
+
+    first = c[0].copy()
+    if start is not None:
+        keep = np.full(shape, -np.inf)
+        keep[start] = first[start]
+        first = keep
+    bottleneck = forward(first, np.minimum, c)
+    value = float(bottleneck[-1].max())
+    if not np.isfinite(value):
+        return [], -math.inf
+    # Second pass: only states at least as clear as the bottleneck, the total maximised.
+    usable = c >= value
+    first = np.where(usable[0] & np.isfinite(first), c[0], -np.inf)
+    totals = forward(first, np.add, np.where(usable, c, -np.inf))
+    end = np.unravel_index(int(np.argmax(totals[-1])), shape)
+    path = [tuple(int(v) for v in end)]
+    for k in range(K - 1, 0, -1):
+        path.append(_predecessor(totals[k - 1], s[k - 1], path[-1], w[k - 1], wrap,
+                                 s[k][path[-1]]))
+    path.reverse()
+    return path, value
+
+
+# -- grids of the redundancy ---------------------------------------------------------------
+@dataclass(frozen=True)
+class _Grid:
+    parameters: tuple[Parameter, ...]
+    axes: tuple[Array, ...]
+    wrap: tuple[bool, ...]
+    steps: Array
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(a) for a in self.axes)
+
+    @cached_property
+    def values(self) -> Array:
+        mesh = np.meshgrid(*self.axes, indexing="ij")
+        return np.stack([m.ravel() for m in mesh], axis=-1)
+
+    def describe(self) -> str:
+        parts = []
+        for p, a, step, w in zip(self.parameters, self.axes, self.steps, self.wrap,
+                                 strict=True):
+            f = math.degrees if p.angular else float
+            unit = " deg" if p.angular else ""
+            parts.append(f"{p.name}: {len(a)} values, step {f(step):.4g}{unit}"
+                         + (" (a full turn)" if w else
+                            f", from {f(a[0]):.4g} to {f(a[-1]):.4g}{unit}"))
+        return "redundancy grid " + "; ".join(parts)
+
+    def neighbours(self) -> list[Array]:
+        """For each axis and direction, the flat index of each node's neighbour (-1 none)."""
+        shape = self.shape
+        index = np.arange(int(np.prod(shape))).reshape(shape)
+        out = []
+        for a in range(len(shape)):
+            for d in (-1, 1):
+                moved = np.roll(index, -d, axis=a)
+                if not self.wrap[a]:
+                    edge = [slice(None)] * len(shape)
+                    edge[a] = slice(-1, None) if d == 1 else slice(0, 1)
+                    moved[tuple(edge)] = -1
+                out.append(moved.ravel())
+        return out
+
+
+def _bounds(robot: Robot, state: State, k: int) -> tuple[float, float, bool]:
+    """The interval of redundant parameter ``k`` to grid, and whether it wraps."""
+    p = robot.redundant[k]
+    positions = robot.positions
+    bounds = positions.range_of(p)
+    if bounds is not None:
+        return float(bounds[0]), float(bounds[1]), False
+    if p.angular:
+        here = float(positions.values(state, robot.redundant)[k])
+        return here - math.pi, here + math.pi, True
+    sweep = robot.self_motion(state, which=k)
+    return float(sweep.values[0]), float(sweep.values[-1]), False
+
+
+def _grid(robot: Robot, state: State, rate: Array, counts: Sequence[int] | None) -> _Grid:
+    r = len(robot.redundant)
+    here = robot.positions.values(state, robot.redundant)
+    if counts is None:
+        counts = [360] if r == 1 else [max(3, int(MAX_GRID_NODES ** (1 / r)))] * r
+    counts = [int(c) for c in counts]
+    if len(counts) == 1 and r > 1:
+        counts = counts * r
+    if len(counts) != r or min(counts) < 2 or math.prod(counts) > max(MAX_GRID_NODES, 100_000):
+        raise IcrGraphError(f"the redundancy grid needs 2 or more values for each of the "
+                            f"{r} redundant parameter(s), at most "
+                            f"{max(MAX_GRID_NODES, 100_000):,} in all; got {counts}")
+    axes, wraps, steps = [], [], []
+    for k in range(r):
+        low, high, wrap = _bounds(robot, state, k)
+        span = high - low
+        n = counts[k]
+        step = span / n if wrap else span / (n - 1)
+        if r > 1:   # several parameters: the grid's step is the rate, so neighbours connect
+            step = min(step, float(rate[k]))
+            wrap = wrap and step * n >= 2 * math.pi - 1e-12
+        offsets = np.arange(n) - n // 2
+        values = here[k] + step * offsets
+        if not wrap:   # anchored at the current value, clipped to the interval
+            values = here[k] + step * np.arange(math.ceil((low - here[k]) / step - 1e-9),
+                                                math.floor((high - here[k]) / step + 1e-9) + 1)
+            if len(values) > n:
+                centre = int(np.argmin(np.abs(values - here[k])))
+                lo = max(0, min(centre - n // 2, len(values) - n))
+                values = values[lo: lo + n]
+            if len(values) < 2:
+                values = np.array([low, high])
+                step = high - low
+        axes.append(values)
+        wraps.append(bool(wrap))
+        steps.append(step)
+    return _Grid(tuple(robot.redundant), tuple(axes), tuple(wraps), np.array(steps))
+
+
+def _solve_grid(robot: Robot, grid: _Grid, start: State, pose: Array | None,
+                base: State | None) -> State:
+    """States at every grid node: from ``base`` (one state per node, the previous sample)
+    moved to ``pose``, or all from ``start``; nodes that fail are reached from solved
+    neighbours, layer by layer."""
+    positions = robot.positions
+    targets = grid.values
+    n = len(targets)
+    if base is None:
+        states, ok = positions.solve_batch(targets, start=start)
+    else:
+        states = State(base.z.copy(), base.platform.copy())
+        ok = np.isfinite(base.z).all(axis=1)
+        rows = np.flatnonzero(ok)
+        if rows.size:
+            moved, done = positions.solve_batch(targets[rows], poses=pose[None], start=base[rows])
+            states.z[rows] = moved.z
+            states.platform[rows] = moved.platform
+            ok[rows[~done]] = False
+        states.platform[:] = positions.platform_state(pose)
+    neighbours = grid.neighbours()
+    for _ in range(max(grid.shape) + 1):
+        missing = np.flatnonzero(~ok)
+        if not missing.size:
+            break
+        source = np.full(n, -1)
+        for nb in neighbours:
+            candidate = nb[missing]
+            good = (candidate >= 0) & (source[missing] < 0)
+            good[good] &= ok[candidate[good]]
+            source[missing[good]] = candidate[good]
+        rows = np.flatnonzero(source >= 0)
+        if not rows.size:
+            break
+        moved, done = positions.solve_batch(targets[rows], start=states[source[rows]])
+        states.z[rows[done]] = moved.z[done]
+        ok[rows[done]] = True
+        # a node that fails from every solved neighbour is not tried again
+        if not done.any():
+            break
+    states.z[~ok] = np.nan
+    return states
+
+
+def _criterion(robot: Robot, states: State, name: str) -> Array:
+    """The clearance of every state (``-inf`` where undefined, unassembled or out of
+    range), in chunks."""
+    out = np.full(len(states), -np.inf)
+    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
+        if not block.size:
+            continue
+        if name == JACOBIAN:
+            values = np.asarray(robot.jacobian(states[block]).reciprocal_condition)
+            values = np.where(robot.positions.in_range(states[block]), values, np.nan)
+        else:
+            values = robot.evaluate_states(states[block], measures=[name]).values[name]
+        out[block] = np.where(np.isfinite(values), values, -np.inf)
+    return out
+
+
+# -- planning along a path -----------------------------------------------------------------
+def _rates(robot: Robot, path: PlatformPath, rate: npt.ArrayLike | None,
+           per_second: bool) -> Array:
+    """The largest change of each redundant parameter at each step ``(K - 1, r)``."""
+    params = robot.redundant
+    if rate is None:
+        limit = np.array([math.radians(5) if p.angular else 0.05 * robot.mechanism.size
+                          for p in params])
+        per_second = False
+    else:
+        limit = np.broadcast_to(np.array(rate, dtype=np.float64).reshape(-1),
+                                (len(params),)).copy()
+        if not (np.isfinite(limit).all() and (limit > 0).all()):
+            raise IcrGraphError(f"the rate limit must be positive and finite; got {rate}")
+    steps = max(len(path) - 1, 1)
+    if per_second:
+        if path.times is None:
+            raise IcrGraphError("a rate per second needs a path with times (t); give the "
+                                "rate per sample instead, or add times to the path")
+        return np.diff(path.times)[:, None] * limit[None]
+    return np.broadcast_to(limit, (steps, len(params))).copy()
+
+
+def _place_start(robot: Robot, path: PlatformPath, start: State | None) -> State:
+    state = robot.initial if start is None else start
+    placed, codes = robot.place(path.poses[0], start=state)
+    if codes[0] != 0 and not np.isfinite(placed.z).all():
+        pose = path.poses[0]
+        raise UnreachableError(
+            f"the path's first pose ({pose[0]:.6g}, {pose[1]:.6g}, "
+            f"{math.degrees(pose[2]):.6g} deg) cannot be reached from {robot.mechanism.name}'s "
+            "configuration with its redundancy held: it is outside the workspace, or "
+            "across a singularity")
+    return placed[0]
+
+
+def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance: float = 0.0,
+              measure: str = DEFAULT_MAXIMISE, rate: npt.ArrayLike | None = None,
+              per_second: bool = False, grid: int | Sequence[int] | None = None,
+              refine: int = 8, lam: float = 2.0, start: State | None = None,
+              begin: str = "arc", progress: Progress | None = None) -> Plan:
+    """Plan the redundant parameters along a platform path.
+
+    Parameters
+    ----------
+    robot : Robot
+        A kinematically redundant robot, at the configuration to start from.
+    path : PlatformPath
+        The platform poses.
+    method : str
+        One of :data:`METHODS` (see the module's description).
+    clearance : float
+        The smallest clearance asked for, in the measure's unit.
+    measure : str
+        The clearance: a measure of the registry (one that vanishes at every singularity).
+    rate : float or array_like, optional
+        The largest change of each redundant parameter per sample (radians or lengths;
+        default 5 degrees, or 5% of the size), or per second with ``per_second``.
+    per_second : bool
+        Whether ``rate`` is per second (the path must have times).
+    grid : int or sequence of int, optional
+        Grid values per redundant parameter for dp and jacobian (default 360 for one, about
+        4096 nodes in all for several, whose step is then at most the rate).
+    refine : int
+        dp and jacobian: the finer grid in a tube around the grid's result has
+        ``2 * refine + 1`` values per parameter within one grid step (0: no refinement).
+    lam : float
+        λ of the lambda method.
+    start : State, optional
+        The configuration to start from (default: the file's).
+    begin : {"arc", "current", "free"}
+        dp and jacobian: the redundancy at the first sample is anywhere the start
+        configuration reaches at the first pose without crossing a singularity (``"arc"``,
+        the default: the singularity-free region of the grid that holds it), held at the
+        start's (``"current"``), or anything (``"free"``: the robot may have to be assembled
+        in another working mode).
+    progress : callable, optional
+        Called as ``progress(done, total, label)``.
+
+    Returns
+    -------
+    Plan
+
+    Raises
+    ------
+    NoRedundancyError
+        If the robot has no kinematic redundancy.
+    UnreachableError
+        If the path leaves the workspace (no configuration assembles at some sample).
+    NoPlanError
+        dp: if no plan has clearance ``clearance`` at the grid's resolution.
+    """
+    if method not in METHODS:
+        raise IcrGraphError(f"unknown method {method!r}; the methods are {', '.join(METHODS)}")
+    if begin not in ("arc", "current", "free"):
+        raise IcrGraphError(f"begin is 'arc', 'current' or 'free', not {begin!r}")
+    lookup(measure)
+    if not robot.redundant:
+        raise NoRedundancyError(robot.no_redundancy())
+    if not math.isfinite(clearance):
+        raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
+    rates = _rates(robot, path, rate, per_second)
+    first = _place_start(robot, path, start)
+    common = dict(robot=robot, path=path, measure=measure, clearance=float(clearance),
+                  rate=rates)
+    if method in ("dp", "jacobian"):
+        return _plan_dp(first, rates, method, grid, refine, begin, progress, common)
+    if method == "lambda" and len(robot.redundant) != 1:
+        raise NoRedundancyError(f"the lambda method moves one redundant parameter; "
+                                f"{robot.mechanism.name} has {len(robot.redundant)}")
+    return _plan_local(first, rates, method, lam, progress, common)
+
+
+def _local_step(robot: Robot, state: State, targets: Array, pose: Array) -> State | None:
+    moved, ok = robot.positions.solve_batch(targets[None], poses=pose[None], start=state)
+    return moved[0] if ok[0] else None
+
+
+def _plan_local(first: State, rates: Array, method: str, lam: float,
+                progress: Progress | None, common: dict[str, Any]) -> Plan:
+    robot: Robot = common["robot"]
+    path: PlatformPath = common["path"]
+    name = common["measure"]
+    positions = robot.positions
+    params = robot.redundant
+    angular = np.array([p.angular for p in params])
+    K = len(path)
+    z = np.full((K, first.z.shape[0]), np.nan)
+    platform = np.full((K, 3), np.nan)
+    z[0], platform[0] = first.z, first.platform
+    state = first
+    held = positions.values(first, params)
+    failed = None
+    notes = [f"rate limit per step: {_describe_rate(params, rates)}"]
+    eta = rates[0] / 4                      # gradient: the adapted step per parameter
+    last_gradient = np.zeros(len(params))
+    h = np.array([1e-6 if p.angular else 1e-6 * robot.mechanism.size for p in params])
+    sign = _sign_at(robot, first)
+    for k in range(1, K):
+        pose = path.poses[k]
+        here = positions.values(state, params)
+        nxt = _local_step(robot, state, here, pose)
+        if nxt is None:
+            failed = k
+            break
+        target = here
+        if method == "lambda":
+            target = _lambda_target(robot, nxt, held, pose, lam, here)
+        elif method == "gradient":
+            g = _gradient(robot, nxt, name, h)
+            if np.isfinite(g).all() and np.any(g != 0):
+                flip = np.sign(g) * np.sign(last_gradient)
+                eta = np.where(flip > 0, eta * 1.2, np.where(flip < 0, eta * 0.5, eta))
+                eta = np.clip(eta, rates[k - 1] * 1e-4, rates[k - 1])
+                target = here + np.sign(g) * eta
+                last_gradient = g
+        if method != "fixed":
+            gap = target - here
+            gap = np.where(angular, _wrap(gap), gap)
+            gap = np.clip(gap, -rates[k - 1], rates[k - 1])
+            moved = _local_step(robot, nxt, here + gap, pose) if np.any(gap != 0) else nxt
+            if moved is not None and sign != 0:
+                f = robot.singularity_function(positions.points(moved)[None],
+                                               positions.axes(moved)[None])[0]
+                if np.sign(f) != sign and method == "lambda":
+                    moved = None            # the λ step would cross: hold instead
+            nxt = moved if moved is not None else nxt
+        state = nxt
+        z[k], platform[k] = state.z, state.platform
+        if progress is not None and (k % 50 == 0 or k == K - 1):
+            progress(k, K - 1, f"{method} plan")
+    if failed is not None:
+        pose = path.poses[failed]
+        notes.append(f"could not be assembled at sample {failed} (pose {pose[0]:.6g}, "
+                     f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): followed no further")
+    if method == "lambda":
+        notes.append(f"λ = {lam:g} at every sample, d from the fixed-redundancy configuration")
+    return Plan(states=State(z, platform), method=method, notes=tuple(notes), failed=failed,
+                **common)
+
+
+def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: float,
+                   here: Array) -> Array:
+    """The redundant parameter that puts the moving centre at S + λ d, with d the gap the
+    robot has at this pose with the redundancy ``held``; ``here`` if there is none."""
+    from .avoidance import analyze, lambda_step
+
+    fixed_state = _local_step(robot, state, held, pose)
+    if fixed_state is None:
+        return here
+    try:
+        reference = analyze(robot, state=fixed_state)
+        if reference.d is None:
+            return here
+        moved = lambda_step(robot, lam, state=state, d=np.asarray(reference.d))
+    except (IcrGraphError, np.linalg.LinAlgError):
+        return here
+    return robot.positions.values(moved, robot.redundant)
+
+
+def _gradient(robot: Robot, state: State, name: str, h: Array) -> Array:
+    """d(clearance)/d(redundant parameters) at ``state``, the pose held: central
+    differences along the analytic joint rates of the self-motion (no position solve)."""
+    positions = robot.positions
+    rates, axis_rates = positions.velocities(state)
+    points, axes = positions.points(state), positions.axes(state)
+    r = rates.shape[-1]
+    batch = np.concatenate([points + s * h[i] * rates[..., i][None]
+                            for i in range(r) for s in (1.0, -1.0)])
+    turned = np.concatenate([axes + s * h[i] * axis_rates[..., i][None]
+                             for i in range(r) for s in (1.0, -1.0)])
+    norm = np.linalg.norm(turned, axis=-1, keepdims=True)
+    turned = np.divide(turned, norm, out=turned.copy(), where=norm > 0)   # R joints: zero
+    values = robot.measure(batch, turned, measures=[name]).values[name].reshape(r, 2)
+    return (values[:, 0] - values[:, 1]) / (2 * h)
+
+
+def _describe_rate(params: Sequence[Parameter], rates: Array) -> str:
+    parts = []
+    for k, p in enumerate(params):
+        low, high = float(rates[:, k].min()), float(rates[:, k].max())
+        f = math.degrees if p.angular else float
+        unit = " deg" if p.angular else ""
+        parts.append(f"{p.name} {f(low):.4g}{unit}" if high - low <= 1e-12 * high else
+                     f"{p.name} {f(low):.4g} to {f(high):.4g}{unit}")
+    return ", ".join(parts)
+
+
+def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
+             begin: str, progress: Progress | None, common: dict[str, Any]) -> Plan:
+    robot: Robot = common["robot"]
+    path: PlatformPath = common["path"]
+    criterion = JACOBIAN if method == "jacobian" else common["measure"]
+    required = common["clearance"] if method == "dp" else -math.inf
+    params = robot.redundant
+    K = len(path)
+    grid = _grid(robot, first, rates[0], None if counts is None else np.atleast_1d(counts))
+    n = len(grid.values)
+    if K * n > MAX_CONFIGURATIONS:
+        raise IcrGraphError(f"{K} samples × {n} grid nodes is more than "
+                            f"{MAX_CONFIGURATIONS:,} configurations: use fewer samples or a "
+                            "coarser grid")
+    unknowns = first.z.shape[0]
+    z = np.full((K, n, unknowns), np.nan)
+    platform = np.zeros((K, n, 3))
+    states = _solve_grid(robot, grid, first, None, None)
+    for k in range(K):
+        if k:
+            states = _solve_grid(robot, grid, first, path.poses[k], states)
+        if not np.isfinite(states.z).any():
+            pose = path.poses[k]
+            raise UnreachableError(
+                f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
+                f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the "
+                f"redundancy on the grid assembles there ({grid.describe()})")
+        z[k], platform[k] = states.z, states.platform
+        if progress is not None and (k % 25 == 0 or k == K - 1):
+            progress(k + 1, K, f"{method}: configurations")
+    flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
+    shape = (K, *grid.shape)
+    values = _criterion(robot, flat, criterion).reshape(shape)
+    signs = _signs(robot, flat).reshape(shape)
+    windows = np.floor(rates / grid.steps[None] + 1e-9).astype(int)
+    here = robot.positions.values(first, params)
+    home = tuple(int(np.argmin(np.abs(_wrap(a - v) if p.angular else a - v)))
+                 for a, v, p in zip(grid.axes, here, params, strict=True))
+    start_node = home if begin == "current" else None
+    if begin == "arc":   # only the singularity-free region of the first grid that holds it
+        region = _region(grid, signs[0], values[0], int(np.ravel_multi_index(home, grid.shape)))
+        values[0] = np.where(region.reshape(grid.shape), values[0], -np.inf)
+    nodes, value = bottleneck_path(values, signs, windows, wrap=grid.wrap, start=start_node)
+    notes = [grid.describe(), f"rate limit per step: {_describe_rate(params, rates)} "
+             f"(up to {windows.min(axis=0).tolist()} grid step(s))",
+             {"arc": "redundancy at the first sample: free within the singularity-free region "
+                     "that holds the start configuration",
+              "current": "redundancy at the first sample as in the start configuration",
+              "free": "redundancy free at the first sample (any working mode)"}[begin]]
+    if not nodes:
+        raise NoPlanError(
+            f"no singularity-free plan of {robot.mechanism.name} along the path at this "
+            f"resolution ({grid.describe()}; {K} samples): every redundancy trajectory "
+            "within the rate limit is cut by a singularity or leaves the actuator ranges; "
+            "relax the rate limit, refine the grid, or change the path")
+    index = [int(np.ravel_multi_index(node, grid.shape)) for node in nodes]
+    chosen = State(z[np.arange(K), index], platform[np.arange(K), index])
+    if refine > 0:
+        chosen, better = _refine_tube(robot, chosen, grid, rates, criterion, refine,
+                                      start_node is not None, begin == "arc" and
+                                      _sign_at(robot, first))
+        if better:
+            notes.append(f"refined in a tube of ±1 grid step at {2 * refine + 1} values per "
+                         "parameter")
+    final = _criterion(robot, chosen, criterion)
+    final = np.where(_signs(robot, chosen) != 0, final, -np.inf)
+    if float(final.min()) < required:
+        worst = int(np.argmin(final))
+        pose = path.poses[worst]
+        raise NoPlanError(
+            f"no plan of {robot.mechanism.name} keeps the clearance ({criterion}) at or above "
+            f"{required:g} along the path: the best reaches {float(final.min()):.6g} "
+            f"(the grid's {value:.6g}), lowest at sample {worst} (pose {pose[0]:.6g}, "
+            f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg), at this resolution "
+            f"({grid.describe()}; {K} samples); ask for less clearance, relax the rate "
+            "limit, refine the grid, or change the path")
+    return Plan(states=chosen, method=method, notes=tuple(notes), criterion=criterion,
+                meta={"grid_value": value, "grid": grid.describe()}, **common)
+
+
+def _region(grid: _Grid, sign: Array, value: Array, home: int) -> Array:
+    """The nodes of one sample's grid joined to ``home`` through neighbours of its sign
+    that assemble: the singularity-free region that holds it."""
+    sign, value = sign.ravel(), value.ravel()
+    usable = (sign == sign[home]) & (sign != 0) & np.isfinite(value)
+    reach = np.zeros(len(sign), dtype=bool)
+    reach[home] = usable[home]
+    neighbours = grid.neighbours()
+    while True:
+        grown = reach.copy()
+        for nb in neighbours:
+            ok = nb >= 0
+            grown[ok] |= reach[nb[ok]]
+        grown &= usable
+        if (grown == reach).all():
+            return reach
+        reach = grown
+
+
+def _sign_at(robot: Robot, state: State) -> float:
+    positions = robot.positions
+    return float(np.sign(np.nan_to_num(robot.singularity_function(
+        positions.points(state)[None], positions.axes(state)[None])[0])))
+
+
+def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criterion: str,
+                 refine: int, fixed_start: bool, start_sign: float = 0.0
+                 ) -> tuple[State, bool]:
+    """A second programme on a finer grid within one grid step of the plan: the same
+    bottleneck with the same rate limits, so it is never worse than the plan."""
+    positions = robot.positions
+    params = robot.redundant
+    K = len(chosen)
+    base = positions.values(chosen, params)
+    fine = np.linspace(-1.0, 1.0, 2 * refine + 1)
+    offsets = np.array(list(itertools.product(*[fine] * len(params)))) * grid.steps[None]
+    if len(offsets) > 729:
+        offsets = offsets[np.argsort(np.abs(offsets).max(axis=1), kind="stable")[:729]]
+    M = len(offsets)
+    targets = (base[:, None, :] + offsets[None]).reshape(K * M, len(params))
+    starts = State(np.repeat(chosen.z, M, axis=0), np.repeat(chosen.platform, M, axis=0))
+    moved, ok = positions.solve_batch(targets, start=starts, max_step=math.radians(1))
+    moved.z[~ok] = np.nan
+    values = _criterion(robot, moved, criterion).reshape(K, M)
+    signs = _signs(robot, moved).reshape(K, M)
+    # Explicit transitions: the rate limit between candidate values of consecutive samples.
+    cand = targets.reshape(K, M, len(params))
+    angular = np.array([p.angular for p in params])
+    score = np.where(np.isfinite(values) & (signs != 0), values, -np.inf)
+    centre = int(np.argmin(np.abs(offsets).sum(axis=1)))
+    if fixed_start:
+        keep = np.full(M, -np.inf)
+        keep[centre] = score[0, centre]
+        score[0] = keep
+    elif start_sign:   # the first sample stays in the start's region (within a grid step)
+        score[0] = np.where(signs[0] == start_sign, score[0], -np.inf)
+
+    def allowed(k: int) -> Array:
+        gap = cand[k + 1][:, None, :] - cand[k][None, :, :]
+        gap = np.where(angular, _wrap(gap), gap)
+        inside = (np.abs(gap) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
+        return inside & (signs[k + 1][:, None] == signs[k][None, :])
+
+    def forward(first: Array, combine: Callable[[Array, Array], Array],
+                c: Array) -> tuple[list[Array], list[Array]]:
+        scores, back = [first], []
+        for k in range(K - 1):
+            table = np.where(allowed(k), scores[-1][None, :], -np.inf)
+            best = table.max(axis=1)
+            back.append(table.argmax(axis=1))
+            scores.append(np.where(np.isfinite(best), combine(c[k + 1], best), -np.inf))
+        return scores, back
+
+    bottleneck, _ = forward(score[0], np.minimum, score)
+    value = float(bottleneck[-1].max())
+    old = float(np.min(score[np.arange(K), centre]))
+    if not np.isfinite(value) or value <= old:
+        return chosen, False
+    usable = np.where(score >= value, score, -np.inf)
+    totals, back = forward(usable[0], np.add, usable)
+    picks = [int(np.argmax(totals[-1]))]
+    for k in range(K - 2, -1, -1):
+        picks.append(int(back[k][picks[-1]]))
+    picks.reverse()
+    rows = np.arange(K) * M + np.array(picks)
+    return State(moved.z[rows], moved.platform[rows]), True
+
+
+def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHODS,
+            progress: Progress | None = None, **options: Any) -> dict[str, Plan]:
+    """Plan with several methods on the same path and limits (see :func:`plan_path`).
+
+    The lambda method is left out for a robot with more than one redundant parameter.
+
+    Returns
+    -------
+    dict of str to Plan
+        By method, in the order asked.
+    """
+    out = {}
+    for method in methods:
+        if method == "lambda" and len(robot.redundant) != 1:
+            continue
+        out[method] = plan_path(robot, path, method=method, progress=progress, **options)
+    return out
+
+
+# -- point to point ------------------------------------------------------------------------
+def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, clearance: float,
+                 measure: str = DEFAULT_MAXIMISE, steps: int = 12, width: int = 4,
+                 turns: int = 2, redundancy: int = 36, margin: float = 0.25,
+                 degrees: bool = False, progress: Progress | None = None) -> Plan:
+    """A platform path from pose A to pose B and a redundancy trajectory along it, with
+    clearance at least ``clearance`` everywhere, the redundancy free at both ends.
+
+    The search runs on a lattice of poses: ``steps`` intervals from A to B (and a quarter
+    as many beyond each end), ``2 * width + 1`` lines across (spaced as the steps), and
+    ``2 * turns + 1`` orientations about the straight interpolation (spaced as its steps),
+    times a grid of ``redundancy`` values of each redundant parameter. Configurations are
+    placed by continuation from A's; a node with clearance below ``clearance`` is dropped;
+    neighbours (one step in one coordinate) of the same singularity sign are joined, and
+    networkx finds the shortest path (in platform travel, angles times the size).
+
+    Parameters
+    ----------
+    robot : Robot
+    a, b : (x, y, φ)
+        The two poses.
+    clearance : float
+        The smallest clearance allowed, in the measure's unit.
+    measure : str
+        The clearance's measure.
+    steps, width, turns, redundancy : int
+        The lattice (see above).
+    margin : float
+        How far the lattice reaches beyond A and B, as a fraction of A-B.
+    degrees : bool
+        Whether φ is in degrees.
+    progress : callable, optional
+        Called as ``progress(done, total, label)``.
+
+    Returns
+    -------
+    Plan
+        With method ``"between"``; its path is the poses found.
+
+    Raises
+    ------
+    NoPlanError
+        If no path exists on the lattice (the message states the lattice and clearance).
+    UnreachableError
+        If A cannot be reached from the robot's configuration.
+    """
+    import networkx as nx
+
+    lookup(measure)
+    if not robot.redundant:
+        raise NoRedundancyError(robot.no_redundancy())
+    pa, pb = (np.array(p, dtype=np.float64) for p in (a, b))
+    if degrees:
+        pa[2], pb[2] = math.radians(pa[2]), math.radians(pb[2])
+    if not (np.isfinite(pa).all() and np.isfinite(pb).all()):
+        raise IcrGraphError("the poses must be finite numbers x,y,phi")
+    size = robot.mechanism.size
+    along = pb - pa
+    length = float(np.hypot(along[0], along[1]))
+    if length < 1e-9 * size and abs(along[2]) < 1e-12:
+        raise IcrGraphError("A and B are the same pose: there is nothing to plan")
+    across = (np.array([-along[1], along[0], 0.0]) / length if length > 1e-9 * size
+              else np.array([0.0, 1.0, 0.0]))
+    step = 1.0 / steps
+    extra = max(0, round(margin * steps))
+    s_values = np.arange(-extra, steps + extra + 1) * step
+    spacing = max(length, 0.1 * size) * step
+    t_values = np.arange(-width, width + 1) * spacing
+    turn = max(abs(float(along[2])) * step, math.radians(2))
+    w_values = np.arange(-turns, turns + 1) * turn
+    lattice = np.array([(s, t, w) for s in s_values for t in t_values for w in w_values])
+    poses = pa[None] + lattice[:, :1] * along[None] + lattice[:, 1:2] * across[None]
+    poses[:, 2] += lattice[:, 2]
+    shape = (len(s_values), len(t_values), len(w_values))
+    P = len(poses)
+    first = _place_start(robot, PlatformPath(pa[None].repeat(2, 0)), None)
+    rate = np.array([math.pi if p.angular else size for p in robot.redundant])
+    grid = _grid(robot, first, rate, [redundancy] * len(robot.redundant))
+    n = len(grid.values)
+    unknowns = first.z.shape[0]
+    z = np.full((P, n, unknowns), np.nan)
+    platform = np.full((P, n, 3), np.nan)
+    home = int(np.ravel_multi_index((extra, width, turns), shape))
+    states = _solve_grid(robot, grid, first, None, None)
+    z[home], platform[home] = states.z, states.platform
+    # Continuation over the lattice, breadth first from A.
+    index = np.arange(P).reshape(shape)
+    done = np.zeros(P, dtype=bool)
+    done[home] = True
+    frontier = [home]
+    solved = 1
+    while frontier:
+        nxt: list[int] = []
+        for node in frontier:
+            i = np.unravel_index(node, shape)
+            for axis in range(3):
+                for d in (-1, 1):
+                    j = list(i)
+                    j[axis] += d
+                    if not 0 <= j[axis] < shape[axis]:
+                        continue
+                    other = int(index[tuple(j)])
+                    if done[other]:
+                        continue
+                    done[other] = True
+                    base = State(z[node], platform[node])
+                    found = _solve_grid(robot, grid, first, poses[other], base)
+                    z[other], platform[other] = found.z, found.platform
+                    nxt.append(other)
+                    solved += 1
+        frontier = nxt
+        if progress is not None:
+            progress(solved, P, "between: configurations")
+    flat = State(z.reshape(P * n, unknowns), platform.reshape(P * n, 3))
+    values = _criterion(robot, flat, measure).reshape(P, n)
+    signs = _signs(robot, flat).reshape(P, n)
+    keep = (values >= clearance) & (signs != 0)
+    graph = nx.Graph()
+    nb = grid.neighbours()
+    weight_r = 1e-3 * size
+    for p in range(P):
+        good = np.flatnonzero(keep[p])
+        graph.add_nodes_from((p, int(g)) for g in good)
+        for m in nb:   # redundancy moves at one pose
+            other = m[good]
+            ok = (other >= 0)
+            ok[ok] &= keep[p, other[ok]] & (signs[p, other[ok]] == signs[p, good[ok]])
+            graph.add_edges_from(((p, int(g)), (p, int(o)), {"weight": weight_r})
+                                 for g, o in zip(good[ok], other[ok], strict=True))
+        i = np.unravel_index(p, shape)
+        for axis in range(3):   # pose moves, the redundancy held
+            j = list(i)
+            j[axis] += 1
+            if j[axis] >= shape[axis]:
+                continue
+            q = int(index[tuple(j)])
+            both = np.flatnonzero(keep[p] & keep[q] & (signs[p] == signs[q]))
+            travel = float(np.hypot(*(poses[q, :2] - poses[p, :2])) + size * abs(
+                poses[q, 2] - poses[p, 2]))
+            graph.add_edges_from(((p, int(g)), (q, int(g)), {"weight": travel}) for g in both)
+    goal = int(np.ravel_multi_index((extra + steps, width, turns), shape))
+    sources = [(home, int(g)) for g in np.flatnonzero(keep[home])]
+    targets = {(goal, int(g)) for g in np.flatnonzero(keep[goal])}
+    resolution = (f"a lattice of {shape[0]} × {shape[1]} × {shape[2]} poses (steps "
+                  f"{length * step:.4g} along, {spacing:.4g} across, "
+                  f"{math.degrees(turn):.4g} deg) × {grid.describe()}")
+    route = None
+    if sources and targets:
+        graph.add_node("A")
+        graph.add_node("B")
+        graph.add_edges_from(("A", s, {"weight": 0.0}) for s in sources)
+        graph.add_edges_from((t, "B", {"weight": 0.0}) for t in targets)
+        try:
+            route = nx.shortest_path(graph, "A", "B", weight="weight")[1:-1]
+        except nx.NetworkXNoPath:
+            route = None
+    if not route:
+        raise NoPlanError(
+            f"no path of {robot.mechanism.name} from A to B keeps the clearance ({measure}) "
+            f"at or above {clearance:g} on {resolution}"
+            + ("" if sources else ": A itself has no configuration that clear")
+            + ("" if targets else ": B has no configuration that clear, reachable from A")
+            + "; ask for less clearance, or a finer or wider lattice")
+    chosen = State(np.stack([z[p, g] for p, g in route]),
+                   np.stack([platform[p, g] for p, g in route]))
+    found_path = PlatformPath(poses[[p for p, _ in route]], None, "plan_between")
+    rates = np.abs(np.diff(_unwrap(robot.positions.values(chosen, robot.redundant),
+                                   robot.redundant), axis=0))
+    limit = np.broadcast_to(np.maximum(rates.max(axis=0, initial=0.0), grid.steps),
+                            (max(len(route) - 1, 1), len(robot.redundant)))
+    return Plan(robot=robot, path=found_path, method="between", measure=measure,
+                clearance=float(clearance), states=chosen, rate=np.array(limit),
+                notes=(resolution, f"{len(route)} nodes on the path found"))
+
+
+# -- writing -------------------------------------------------------------------------------
+def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
+    """Plain data of one or more plans on one path: summaries and every sample (angles in
+    degrees; undefined numbers as null with a reason)."""
+    from .report import clean
+
+    first = plans[0]
+    undefined: dict[str, str] = {}
+    data = {"mechanism": first.robot.mechanism.name, "path": first.path.source,
+            "samples": len(first), "measure": first.measure,
+            "clearance_required": first.clearance,
+            "methods": {plan.method: {"summary": plan.summary(), "samples": plan.rows()}
+                        for plan in plans}}
+    out = clean(data, undefined)
+    if undefined:   # one note for all: a sample's value is null where it is not defined
+        out["undefined"] = {"values": len(undefined), "meaning": (
+            "null where not defined at that sample: not assembled (a local method that could "
+            "not go on), a centre at a singular configuration of its own, or det J of a "
+            "non-square J")}
+    return out
+
+
+def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = False) -> list[str]:
+    """Write plans as YAML (``path``, summaries and samples) and CSV (beside it, the same
+    stem: one row per method and sample), each atomically. Both paths are checked first.
+
+    Returns
+    -------
+    list of str
+        The files written.
+
+    Raises
+    ------
+    OutputPathError
+        If either file cannot be written (nothing is written then).
+    """
+    import yaml
+
+    from .outputs import check_outputs, write_atomic
+
+    target = str(path)
+    stem = target.rsplit(".", 1)[0]
+    csv_path = stem + ".csv"
+    check_outputs([target, csv_path], overwrite=overwrite, suffixes=[(".yaml", ".yml"),
+                                                                      (".csv",)])
+    data = plans_to_dict(plans)
+    columns: list[str] = ["method"]
+    rows = []
+    for plan in plans:
+        for row in plan.rows():
+            rows.append({"method": plan.method, **row})
+            for key in row:
+                if key not in columns:
+                    columns.append(key)
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if isinstance(v, float) and not math.isfinite(v) else
+                             (repr(v) if isinstance(v, float) else v))
+                         for k, v in row.items()})
+    write_atomic(target, yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    write_atomic(csv_path, buffer.getvalue())
+    return [target, csv_path]
