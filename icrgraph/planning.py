@@ -874,6 +874,15 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
     shape = (K, *grid.shape)
     values = _criterion(robot, flat, criterion).reshape(shape)
     signs = _signs(robot, flat).reshape(shape)
+    empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
+    if empty.size:
+        k = int(empty[0])
+        pose = path.poses[k]
+        raise UnreachableError(
+            f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
+            f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the redundancy on "
+            f"the grid gives a configuration there with every actuator in its range and "
+            f"{criterion} defined ({grid.describe()})")
     windows = np.floor(rates / grid.steps[None] + 1e-9).astype(int)
     here = robot.positions.values(first, params)
     home = tuple(int(np.argmin(np.abs(_wrap(a - v) if p.angular else a - v)))

@@ -1,0 +1,318 @@
+"""Planning the redundancy along a platform path and between two poses.
+
+The planner's output is checked from what it writes, by computations made here: the
+platform-base centres recomputed from the written joint positions by line meets (the paper's
+equations 2-4: S, R, and the centre without leg 3 the same way), the clearance from them in the robot's unit frame, the pose from the
+platform's pins, the rate limit from the written redundant parameter, and the absence of a
+crossed singularity from the sign of det J (the Jacobian module, not the planner's
+singularity function) and from the singularity-free arc of the start.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import PAPER_JOINTS, meet_of_lines
+
+import icrgraph
+from icrgraph.cli import main
+from icrgraph.paths import PathFileError, PlatformPath
+from icrgraph.planning import NoPlanError, bottleneck_path, plan_between, plan_path, write_plans
+from icrgraph.robot import Robot
+
+DOCS_PATH = Path(__file__).resolve().parents[1] / "docs" / "planning-path.yaml"
+CLEARANCE = 0.1
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return Robot.of(icrgraph.load("baron2018-rpr"))
+
+
+@pytest.fixture(scope="module")
+def docs_path():
+    return PlatformPath.read(DOCS_PATH)
+
+
+@pytest.fixture(scope="module")
+def plans(paper, docs_path):
+    return {m: plan_path(paper, docs_path, method=m, clearance=CLEARANCE)
+            for m in ("fixed", "gradient", "dp")}
+
+
+def frame_of_file():
+    """The robot's unit frame, from the file's joints: centroid and RMS distance."""
+    points = np.array(list(PAPER_JOINTS.values()), dtype=float)
+    centre = points.mean(axis=0)
+    return centre, math.sqrt(((points - centre) ** 2).sum(axis=1).mean())
+
+
+def projective(centres, frame):
+    """The smallest sine between the centres as unit 3-vectors in the unit frame."""
+    centre, scale = frame
+    units = []
+    for x, y in centres:
+        v = np.array([(x - centre[0]) / scale, (y - centre[1]) / scale, 1.0])
+        units.append(v / np.linalg.norm(v))
+    return min(np.linalg.norm(np.cross(a, b)) for a, b in itertools.combinations(units, 2))
+
+
+def read_csv(path):
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_fixed_redundancy_runs_through_a_singularity(plans):
+    fixed = plans["fixed"]
+    assert fixed.crossed >= 1
+    assert fixed.smallest[0] < 0.01          # about 0 where it crosses
+    assert not fixed.meets
+    # det J (the Jacobian module) changes sign along it too
+    det = np.asarray(fixed.jacobian.determinant)
+    assert (np.sign(det[1:]) != np.sign(det[:-1])).any()
+
+
+def test_planner_output_checked_from_the_written_joints(plans, paper, docs_path, tmp_path):
+    dp = plans["dp"]
+    assert dp.meets
+    written = write_plans([dp], tmp_path / "plan.yaml")
+    rows = read_csv(written[1])
+    assert len(rows) == len(docs_path)
+    frame = frame_of_file()
+    size = paper.mechanism.size
+    signs = set()
+    previous = None
+    for k, row in enumerate(rows):
+        joints = {name: (float(row[f"{name}.x"]), float(row[f"{name}.y"]))
+                  for name in PAPER_JOINTS}
+        p = {n: np.array(v) for n, v in joints.items()}
+        s = meet_of_lines(p["P1"], p["P6"], p["P2"], p["P7"])
+        q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
+        r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])   # without leg 4 (the paper's R)
+        t = meet_of_lines(p["P3"], q, p["P2"], p["P7"])   # without leg 3
+        clear = projective([s, r, t], frame)
+        assert clear >= CLEARANCE, k
+        assert clear == pytest.approx(float(row["projective"]), rel=1e-6, abs=1e-9)
+        # the pose: the centroid of the platform's pins and the direction P6 -> P7
+        x, y, phi = docs_path.poses[k]
+        centroid = (p["P6"] + p["P7"]) / 2
+        angle = math.atan2(*(p["P7"] - p["P6"])[::-1])
+        assert abs(centroid[0] - x) <= 1e-9 * size and abs(centroid[1] - y) <= 1e-9 * size
+        assert abs(math.remainder(angle - phi, 2 * math.pi)) <= 1e-9
+        # the rate limit (5 degrees per sample by default) and continuity of every joint
+        value = float(row["redundant.P3"])
+        if previous is not None:
+            assert abs(value - previous[0]) <= 5 + 1e-9
+            jump = max(np.hypot(*(p[n] - previous[1][n])) for n in p)
+            assert jump <= 0.1 * size
+        previous = (value, p)
+        signs.add(math.copysign(1.0, float(row["det_J"])))
+    assert len(signs) == 1                      # det J never changes sign: nothing crossed
+    # ... and the first configuration is in the singularity-free arc the robot is in
+    start, _ = paper.place(docs_path.poses[0])
+    arc = paper.arc(start[0])
+    first = math.radians(float(rows[0]["redundant.P3"]))
+    assert arc.contains(arc.value + math.remainder(first - arc.value, 2 * math.pi))
+
+
+def test_the_local_methods_are_reported_honestly(plans):
+    for plan in plans.values():
+        summary = plan.summary()
+        assert summary["meets"] == (plan.smallest[0] >= CLEARANCE and plan.crossed == 0
+                                    and plan.failed is None)
+    assert plans["dp"].smallest[0] > plans["gradient"].smallest[0]
+
+
+def test_bottleneck_matches_brute_force():
+    rng = np.random.default_rng(7)
+    for trial in range(40):
+        K, n = 4, 5
+        window = int(rng.integers(0, 3))
+        clearance = rng.random((K, n))
+        clearance[rng.random((K, n)) < 0.15] = -np.inf
+        sign = np.where(rng.random((K, n)) < 0.8, 1, -1)
+        wrap = bool(trial % 2)
+        best = -math.inf
+        for seq in itertools.product(range(n), repeat=K):
+            steps = [abs(a - b) if not wrap else min(abs(a - b), n - abs(a - b))
+                     for a, b in itertools.pairwise(seq)]
+            if max(steps) > window:
+                continue
+            if any(sign[k][seq[k]] != sign[k + 1][seq[k + 1]] for k in range(K - 1)):
+                continue
+            best = max(best, min(clearance[k][seq[k]] for k in range(K)))
+        path, value = bottleneck_path(clearance, sign, [window], wrap=[wrap])
+        assert value == best
+        if math.isfinite(best):
+            assert min(clearance[k][path[k][0]] for k in range(K)) == best
+            for k in range(K - 1):
+                gap = abs(path[k][0] - path[k + 1][0])
+                assert (min(gap, n - gap) if wrap else gap) <= window
+                assert sign[k][path[k][0]] == sign[k + 1][path[k + 1][0]]
+        else:
+            assert path == []
+
+
+def test_dp_is_never_worse_than_the_baseline_on_its_grid(paper, docs_path):
+    short = PlatformPath(docs_path.poses[40:80], None, "part")
+    dp = plan_path(paper, short, method="dp", grid=90, refine=0)
+    fixed = plan_path(paper, short, method="fixed")
+    assert dp.smallest[0] >= fixed.smallest[0]
+
+
+def test_rate_per_second_with_times(paper):
+    path = PlatformPath.from_waypoints([[8, 6, 0], [6, 5, 0]], samples=30, duration=3.0)
+    plan = plan_path(paper, path, method="dp", rate=math.radians(20), per_second=True,
+                     grid=120)
+    steps = np.abs(np.diff(plan.redundant[:, 0]))
+    assert (steps <= math.radians(20) * 0.1 * (1 + 1e-9)).all()
+    with pytest.raises(icrgraph.IcrGraphError, match="times"):
+        plan_path(paper, PlatformPath.from_waypoints([[8, 6, 0], [6, 5, 0]], samples=3),
+                  rate=1.0, per_second=True)
+
+
+def run(args):
+    import contextlib
+    import io
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(args)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_cli_plan_writes_csv_yaml_and_summary(tmp_path):
+    out = tmp_path / "plan.yaml"
+    code, text, err = run(["plan", "baron2018-rpr", str(DOCS_PATH), "--clearance", "0.1",
+                           "--method", "dp", "-o", str(out)])
+    assert code == 0, err
+    assert "dp" in text and "yes" in text
+    import yaml
+
+    data = yaml.safe_load(out.read_text())
+    summary = data["methods"]["dp"]["summary"]
+    assert summary["meets"] and summary["smallest_clearance"] >= 0.1
+    assert summary["singularities_crossed"] == 0
+    assert len(read_csv(tmp_path / "plan.csv")) == 200
+
+
+@pytest.mark.parametrize("extra, why", [
+    (["--clearance", "0.99"], "clearance"),
+    (["--clearance", "0.1", "--method", "fixed"], "does not meet"),
+])
+def test_cli_no_plan_exits_2_and_writes_nothing(tmp_path, extra, why):
+    out = tmp_path / "plan.yaml"
+    code, _, err = run(["plan", "baron2018-rpr", str(DOCS_PATH), *extra, "-o", str(out),
+                        "--plot", str(tmp_path / "p.png")])
+    assert code == 2
+    assert why in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_outside_the_workspace_and_no_redundancy(tmp_path):
+    # the paper's legs have no range (any length): give them one, so the workspace ends
+    ranged = tmp_path / "ranged.yaml"
+    ranged.write_text(icrgraph.bundled_path("baron2018-rpr").read_text().replace(
+        "actuated: length}", "actuated: length, range: [1, 12]}"))
+    far = tmp_path / "far.yaml"
+    far.write_text("waypoints: [[8, 6, 0], [30, 6, 0]]\nsamples: 20\n")
+    code, _, err = run(["plan", str(ranged), str(far), "-o", str(tmp_path / "o.yaml")])
+    assert code == 2 and "workspace" in err and "Traceback" not in err
+    code, _, err = run(["plan", "3rpr", str(far), "-o", str(tmp_path / "o.yaml")])
+    assert code == 2 and "redundancy" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["far.yaml", "ranged.yaml"]
+
+
+def test_path_files_are_validated_with_every_problem_located(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("waypoints:\n  - [8, 6, 0]\n  - [8, x, 0]\ninterpolation: spline\n"
+                   "samples: 1\nextra: 1\n")
+    with pytest.raises(PathFileError) as error:
+        PlatformPath.read(bad)
+    text = str(error.value)
+    assert "4 problems" in text and ":3:" in text and "spline" in text
+    csvfile = tmp_path / "bad.csv"
+    csvfile.write_text("t,x,y,phi\n0,8,6,0\n0,8,6,nan\n")
+    with pytest.raises(PathFileError) as error:
+        PlatformPath.read(csvfile)
+    assert ":3:" in str(error.value)
+    good = tmp_path / "good.csv"
+    good.write_text("t,x,y,phi\n0,8,6,0\n1,8.5,6,10\n")
+    path = PlatformPath.read(good)
+    assert path.times.tolist() == [0.0, 1.0]
+    assert path.poses[1, 2] == pytest.approx(math.radians(10))
+    back = tmp_path / "back.yaml"
+    path.to_yaml(back)
+    again = PlatformPath.read(back)
+    assert np.allclose(again.poses, path.poses) and np.allclose(again.times, path.times)
+
+
+def test_cubic_waypoints_pass_through_every_waypoint():
+    points = [[0, 0, 0], [1, 1, 10], [2, 0, 20], [3, 1, 0]]
+    path = PlatformPath.from_waypoints(points, interpolation="cubic", samples=301,
+                                       times=[0, 1, 2, 3])
+    for t, (x, y, phi) in zip([0, 1, 2, 3], points, strict=True):
+        k = int(np.argmin(np.abs(path.times - t)))
+        assert path.poses[k, :2] == pytest.approx([x, y], abs=1e-12)
+        assert path.poses[k, 2] == pytest.approx(math.radians(phi), abs=1e-12)
+
+
+SLIDING_PIVOT = """\
+name: sliding-pivot
+title: the paper's robot with its moving base on a slide instead of a pivot
+ground: 1
+platform: 7
+links:
+  1: {}
+  2: {}
+  3: {actuated: length}
+  4: {actuated: length}
+  5: {actuated: length}
+  6: {actuated: length}
+  7: {}
+joints:
+  P1: {type: R, links: [1, 3], at: [0, 2]}
+  P2: {type: R, links: [1, 4], at: [16, 2]}
+  P3: {type: P, links: [1, 2], at: [9, 1], axis: [1, 0], actuated: true}
+  P4: {type: R, links: [2, 5], at: [3.05, 5.36]}
+  P5: {type: R, links: [2, 6], at: [14.47, 1.70]}
+  P6: {type: R, links: [3, 5, 7], at: [6, 6]}
+  P7: {type: R, links: [4, 6, 7], at: [10, 6]}
+"""
+
+
+@pytest.mark.parametrize("name", ["3prrr", "3rrr-redundant", "sliding-pivot"])
+def test_other_robots_plan_with_no_change(name, tmp_path):
+    if name == "sliding-pivot":
+        file = tmp_path / "sliding.yaml"
+        file.write_text(SLIDING_PIVOT)
+        robot = Robot.of(icrgraph.load(str(file)))
+    else:
+        robot = Robot.of(icrgraph.load(name))
+    pose = robot.positions.platform_pose(robot.initial)
+    size = robot.mechanism.size
+    path = PlatformPath.from_waypoints([pose, pose + np.array([0.05 * size, 0.03 * size, 0.05])],
+                                       samples=12, degrees=False)
+    fixed = plan_path(robot, path, method="fixed")
+    plan = plan_path(robot, path, method="dp", clearance=0.0)
+    assert plan.meets and plan.smallest[0] >= fixed.smallest[0] - 1e-12
+    assert plan.pose_error < 1e-9
+    assert plan.rate_ok and plan.crossed == 0
+
+
+def test_point_to_point(paper):
+    plan = plan_between(paper, (8, 6, 0), (6.5, 5, 0), clearance=0.2, steps=6, width=2,
+                        turns=1, redundancy=36, degrees=True)
+    assert plan.meets and plan.smallest[0] >= 0.2
+    assert np.allclose(plan.path.poses[0], [8, 6, 0])
+    assert np.allclose(plan.path.poses[-1], [6.5, 5, 0])
+    # the platform is where the path says at every node
+    assert plan.pose_error < 1e-9
+    with pytest.raises(NoPlanError, match="lattice"):
+        plan_between(paper, (8, 6, 0), (6.5, 5, 0), clearance=0.999, steps=4, width=1,
+                     turns=0, redundancy=12, degrees=True)
