@@ -235,6 +235,35 @@ def main(argv: list[str] | None = None) -> int:
     rows.append(("sub-mechanism enumeration vs links L", f"~ {base:.2f}^L (all 2^(L-2) "
                  "subsets)", "polynomial", "not met: bounded, see docs"))
 
+    # Planning (issue 11's targets): the paper's robot along the docs' path shape.
+    from .paths import PlatformPath
+    from .planning import plan_between, plan_path
+
+    samples, values = (100, 90) if quick else (1000, 360)
+    route = PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
+                                        samples=samples)
+    dp = _timed(lambda: plan_path(robot, route, method="dp", grid=values), 1 if quick else 3)
+    configurations = samples * values
+    rows.append((f"DP plan, {samples} samples × {values} redundancy values",
+                 _spread(dp, 1, " s") + f" ({configurations / statistics.median(dp):.3g} "
+                 "configurations/s)", "≤ 2 s (1000 × 360)",
+                 "" if quick else ("met" if statistics.median(dp) <= 2 else "not met")))
+    gradient = _timed(lambda: plan_path(robot, route, method="gradient"), repeats)
+    per_sample = [t / (samples - 1) for t in gradient]
+    rows.append(("gradient controller, per sample", _spread(per_sample, 1e3, " ms")
+                 + f" ({3 / statistics.median(per_sample):.3g} configurations/s)", "≤ 1 ms",
+                 "met" if statistics.median(per_sample) <= 1e-3 else "not met"))
+    lattice = dict(steps=6, width=2, turns=1, redundancy=24) if quick else dict(
+        steps=12, width=4, turns=2, redundancy=36)
+    nodes = (lattice["steps"] * 3 // 2 + 1) * (2 * lattice["width"] + 1) * (
+        2 * lattice["turns"] + 1) * lattice["redundancy"]
+    between = _timed(lambda: plan_between(robot, (8, 6, 0), (6.5, 5, 0), clearance=0.2,
+                                          degrees=True, **lattice), 1)
+    rows.append((f"point to point, about {nodes} pose × redundancy nodes",
+                 _spread(between, 1, " s") + f" ({nodes / statistics.median(between):.3g} "
+                 "configurations/s)", "≤ 30 s",
+                 "met" if statistics.median(between) <= 30 else "not met"))
+
     def study(count: int, values: int, chunk: int) -> SweepSpec:
         return SweepSpec.from_dict({
             "mechanism": "baron2018-rpr",

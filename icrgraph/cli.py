@@ -657,9 +657,19 @@ def cmd_plan(args: argparse.Namespace) -> int:
             "--clearance or a larger --rate")
     figure = None
     if args.plot:   # drawn before anything is written
-        from . import plotting
+        import numpy as np
 
-        figure = plotting.plot_plans(plans)[0].figure
+        from . import plotting
+        from .maps import singularity_map
+
+        poses = plans[0].path.poses
+        low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
+        pad = 0.3 * float(max(high - low)) + 0.05 * m.size
+        background = singularity_map(
+            robot, grid=60, mode="maximize", measure=plans[0].measure,
+            orientation=float(np.mean(poses[:, 2])),
+            bounds=(low[0] - pad, high[0] + pad, low[1] - pad, high[1] + pad))
+        figure = plotting.plot_plans(plans, background)[0].figure
     written = []
     if args.output:
         written += write_plans(plans, args.output, overwrite=args.overwrite)

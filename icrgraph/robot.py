@@ -671,6 +671,8 @@ class Robot:
         if matrix.shape[-1] == 0:
             return np.ones(len(local))
         finite = np.isfinite(matrix).all(axis=(1, 2))
+        if finite.all() and matrix.shape[-1] == matrix.shape[-2]:
+            return np.linalg.det(matrix)   # no copy of the whole batch
         out = np.full(len(local), np.nan)
         rows = np.flatnonzero(finite)
         if rows.size:

@@ -14,3 +14,21 @@ def test_the_measures_table_is_the_registry():
     assert markdown_table() in text
     for name in REGISTRY:
         assert f"`{name}`" in text
+
+
+def test_the_planning_table_is_what_a_rerun_gives():
+    """docs/planning.md's side-by-side table: the fixed and dp rows recomputed."""
+    import icrgraph
+    from icrgraph.paths import PlatformPath
+    from icrgraph.planning import plan_path
+
+    text = (DOCS / "planning.md").read_text(encoding="utf-8")
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    path = PlatformPath.read(DOCS / "planning-path.yaml")
+    for method in ("fixed", "dp"):
+        plan = plan_path(robot, path, method=method, clearance=0.1)
+        value, where = plan.smallest
+        rcond = float(min(plan.jacobian.reciprocal_condition))
+        row = (f"| {method} | {value:.6f} | {where} | {rcond:.6f} | {plan.crossed} | "
+               f"{'yes' if plan.meets else 'no'} |")
+        assert row in text, row

@@ -173,6 +173,12 @@ ATTACKS = [
 ]
 
 
+PATHS = ["waypoints: [[8, 6, 0], [8.2, 6.1, 3]]\nsamples: 3\n",
+         "waypoints: [[0, 0, 0], [1, 1, 10]]\nsamples: 3\ninterpolation: cubic\n",
+         "poses: [{x: 1, y: 2, phi: 3}]\n", "x,y,phi\n8,6,0\n8.1,6,1\n", "t,x,y\n0,1,2\n",
+         "waypoints: [[8, 6, 0], [8, 6, 0]]\n", "\x00\xff", "waypoints: [[nan, 1, 2], 3]\n"]
+
+
 def _links(data):
     links = data.get("links") if isinstance(data, dict) else None
     return [str(k) for k in links] if isinstance(links, dict) else []
@@ -199,7 +205,13 @@ def heavy(path, data, draw, folder):
                                    str(folder), str(folder / ("x" * 300 + ".png")),
                                    str(folder / "out.txt")]))
     choice = draw(st.sampled_from(["map", "avoid", "maximize", "self-motion", "plot",
-                                   "without", "lock"]))
+                                   "without", "lock", "plan"]))
+    if choice == "plan":
+        route = folder / draw(st.sampled_from(["route.yaml", "route.csv"]))
+        route.write_text(draw(st.sampled_from(PATHS)))
+        return ["plan", path, str(route), "--grid", draw(st.sampled_from(["6", "1", "x"])),
+                "--method", draw(st.sampled_from(["dp", "fixed", "gradient", "all"])),
+                "--json", "-o", str(folder / "plan.yaml")]
     if choice == "map":
         grid = draw(st.sampled_from(["3", "1", "0", "-3", "x", "1e9"]))
         orientation = draw(st.sampled_from(["0", "-10:10:3", "0:360:1e12", "a:b", "nan"]))

@@ -1,11 +1,12 @@
 """Planning the redundancy along a platform path and between two poses.
 
-The planner's output is checked from what it writes, by computations made here: the
-platform-base centres recomputed from the written joint positions by line meets (the paper's
-equations 2-4: S, R, and the centre without leg 3 the same way), the clearance from them in the robot's unit frame, the pose from the
-platform's pins, the rate limit from the written redundant parameter, and the absence of a
-crossed singularity from the sign of det J (the Jacobian module, not the planner's
-singularity function) and from the singularity-free arc of the start.
+The planner's output is checked from what it writes, by computations made here:
+- the platform-base centres, recomputed from the written joint positions by line meets
+  (the paper's equations 2-4: S, R, and the centre without leg 3 the same way);
+- the clearance from them, in the robot's unit frame;
+- the pose, from the platform's pins; the rate limit, from the written redundant parameter;
+- no crossed singularity: the sign of det J (the Jacobian module, not the planner's
+  singularity function) and the singularity-free arc of the start.
 """
 
 from __future__ import annotations
