@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -624,9 +625,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
                             "not both and not neither")
     inputs = [p for p in (args.mechanism, args.path) if p and _is_file(p)]
     stem = args.output
+    if args.animate and Path(args.animate).suffix.lower() == ".mp4" and not shutil.which(
+            "ffmpeg"):
+        raise IcrGraphError(f"--animate {args.animate}: an MP4 needs ffmpeg, which is not on "
+                            "this machine; write a .gif instead (through pillow)")
     check_outputs([args.output, None if stem is None else stem.rsplit(".", 1)[0] + ".csv",
                    args.plot, args.animate], overwrite=args.overwrite,
-                  suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif",)], inputs=inputs)
+                  suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif", ".mp4")],
+                  inputs=inputs)
     show = progress if args.progress or sys.stderr.isatty() else None
     if between:
         plans = [plan_between(robot, _pose(args.start_pose, "--from"),
@@ -832,7 +838,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the plans here (YAML) and beside it as FILE.csv")
     p.add_argument("--plot", metavar="FILE", help="clearance per method and the path (PNG, "
                    "SVG, PDF)")
-    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF)")
+    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF; "
+                   "MP4 where ffmpeg exists)")
     p.add_argument("--overwrite", action="store_true", help="replace files that exist")
     p.add_argument("--progress", action="store_true", help="show progress on standard error")
     p.add_argument("--json", action="store_true", help="print a JSON summary")

@@ -753,31 +753,40 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
     for k in range(1, K):
         pose = path.poses[k]
         here = positions.values(state, params)
-        nxt = _local_step(robot, state, here, pose)
-        if nxt is None:
-            failed = k
-            break
-        target = here
-        if method == "lambda":
-            target = _lambda_target(robot, nxt, held, pose, lam, here)
-        elif method == "gradient":
-            g = _gradient(robot, nxt, name, h)
+        if method == "gradient":
+            # The controller's step is taken from the last configuration's gradient, with the
+            # pose move in the same solve: one position solve a sample.
+            g = _gradient(robot, state, name, h)
+            target = here
             if np.isfinite(g).all() and np.any(g != 0):
                 flip = np.sign(g) * np.sign(last_gradient)
                 eta = np.where(flip > 0, eta * 1.2, np.where(flip < 0, eta * 0.5, eta))
                 eta = np.clip(eta, rates[k - 1] * 1e-4, rates[k - 1])
                 target = here + np.sign(g) * eta
                 last_gradient = g
-        if method != "fixed":
+            nxt = _local_step(robot, state, target, pose)
+            if nxt is None:   # the step does not assemble: the pose move alone
+                nxt = _local_step(robot, state, here, pose)
+            if nxt is None:
+                failed = k
+                break
+            state = nxt
+            z[k], platform[k] = state.z, state.platform
+            if progress is not None and (k % 50 == 0 or k == K - 1):
+                progress(k, K - 1, f"{method} plan")
+            continue
+        nxt = _local_step(robot, state, here, pose)
+        if nxt is None:
+            failed = k
+            break
+        if method == "lambda":
+            target = _lambda_target(robot, nxt, held, pose, lam, here)
             gap = target - here
             gap = np.where(angular, _wrap(gap), gap)
             gap = np.clip(gap, -rates[k - 1], rates[k - 1])
             moved = _local_step(robot, nxt, here + gap, pose) if np.any(gap != 0) else nxt
-            if moved is not None and sign != 0:
-                f = robot.singularity_function(positions.points(moved)[None],
-                                               positions.axes(moved)[None])[0]
-                if np.sign(f) != sign and method == "lambda":
-                    moved = None            # the λ step would cross: hold instead
+            if moved is not None and sign != 0 and _sign_at(robot, moved) != sign:
+                moved = None            # the λ step would cross: hold instead
             nxt = moved if moved is not None else nxt
         state = nxt
         z[k], platform[k] = state.z, state.platform

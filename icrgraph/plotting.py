@@ -32,6 +32,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "animate_plan",
+    "animation_suffixes",
     "plot_before_after",
     "plot_circle_diagram",
     "plot_mechanism",
@@ -528,32 +529,43 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None) 
     return axes
 
 
+def animation_suffixes() -> tuple[str, ...]:
+    """The animation formats this machine can write: GIF always (through pillow), MP4 where
+    ffmpeg is on the path."""
+    import shutil
+
+    return (".gif", ".mp4") if shutil.which("ffmpeg") else (".gif",)
+
+
 def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
                  duration: float = 6.0, overwrite: bool = False) -> None:
     """Write an animation of the robot along a plan, with its platform-base centres and d at
-    each frame, as a GIF (through pillow), atomically.
+    each frame: a GIF (through pillow), or an MP4 where ffmpeg exists; atomically.
 
     Raises
     ------
     OutputPathError
-        If the file cannot be written there (or exists, without ``overwrite``).
+        If the file cannot be written there (or exists, without ``overwrite``), or its
+        format cannot be written on this machine (MP4 without ffmpeg).
     """
-    from PIL import Image
-
     from .outputs import check_outputs, write_with
 
-    check_outputs([path], overwrite=overwrite, suffixes=[(".gif",)])
+    check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
     plt = _pyplot()
     count = len(plan)
-    picks = np.unique(np.linspace(0, count - 1, min(frames, count)).round().astype(int))
     ok = np.flatnonzero(np.isfinite(plan.states.z).all(axis=1))
-    picks = [int(k) for k in picks if k in set(ok.tolist())]
+    assembled = set(ok.tolist())
+    picks = [int(k) for k in np.unique(np.linspace(0, count - 1, min(frames, count))
+                                       .round().astype(int)) if k in assembled]
+    if not picks:
+        raise ValueError("the plan has no assembled sample to draw")
     points = plan.evaluation.points[ok]
     lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
     pad = 0.15 * float(max(hi - lo))
-    images = []
-    for k in picks:
-        figure, ax = plt.subplots(figsize=(5.5, 4.5))
+    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+
+    def draw(k: int) -> None:
+        ax.clear()
         analysis = plan.analysis(k)
         plot_mechanism(analysis.mechanism, ax, labels=False, platform_centres=True,
                        analysis=analysis, title="")
@@ -562,22 +574,37 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
         ax.set_xlim(lo[0] - pad, hi[0] + pad)
         ax.set_ylim(lo[1] - pad, hi[1] + pad)
         ax.set_aspect("equal", adjustable="box")
-        value = plan.values[k]
         ax.set_title(f"{plan.robot.mechanism.name}, {plan.method}: sample {k}, "
-                     f"{plan.measure} {value:.3g}", fontsize=9)
+                     f"{plan.measure} {plan.values[k]:.3g}", fontsize=9)
         figure.tight_layout()
-        figure.canvas.draw()
-        images.append(Image.fromarray(np.asarray(figure.canvas.buffer_rgba())).convert(
-            "P", palette=Image.Palette.ADAPTIVE))
+
+    fps = max(1.0, len(picks) / duration)
+    if os.path.splitext(str(path))[1].lower() == ".mp4":
+        from matplotlib.animation import FFMpegWriter
+
+        def write(temporary: str) -> None:
+            writer = FFMpegWriter(fps=fps)
+            with writer.saving(figure, temporary, dpi=110):
+                for k in picks:
+                    draw(k)
+                    writer.grab_frame()
+    else:
+        from PIL import Image
+
+        images = []
+        for k in picks:
+            draw(k)
+            figure.canvas.draw()
+            images.append(Image.fromarray(np.asarray(figure.canvas.buffer_rgba())).convert(
+                "P", palette=Image.Palette.ADAPTIVE))
+
+        def write(temporary: str) -> None:
+            images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:],
+                           duration=max(20, int(1000 / fps)), loop=0)
+    try:
+        write_with(path, write)
+    finally:
         plt.close(figure)
-    if not images:
-        raise ValueError("the plan has no assembled sample to draw")
-
-    def write(temporary: str) -> None:
-        images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:],
-                       duration=max(20, int(1000 * duration / len(images))), loop=0)
-
-    write_with(path, write)
 
 
 def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False,

@@ -17,7 +17,7 @@ def test_the_measures_table_is_the_registry():
 
 
 def test_the_planning_table_is_what_a_rerun_gives():
-    """docs/planning.md's side-by-side table: the fixed and dp rows recomputed."""
+    """docs/planning.md's side-by-side table: the fixed, gradient and dp rows recomputed."""
     import icrgraph
     from icrgraph.paths import PlatformPath
     from icrgraph.planning import plan_path
@@ -25,7 +25,7 @@ def test_the_planning_table_is_what_a_rerun_gives():
     text = (DOCS / "planning.md").read_text(encoding="utf-8")
     robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
     path = PlatformPath.read(DOCS / "planning-path.yaml")
-    for method in ("fixed", "dp"):
+    for method in ("fixed", "gradient", "dp"):
         plan = plan_path(robot, path, method=method, clearance=0.1)
         value, where = plan.smallest
         rcond = float(min(plan.jacobian.reciprocal_condition))

@@ -317,3 +317,22 @@ def test_point_to_point(paper):
     with pytest.raises(NoPlanError, match="lattice"):
         plan_between(paper, (8, 6, 0), (6.5, 5, 0), clearance=0.999, steps=4, width=1,
                      turns=0, redundancy=12, degrees=True)
+
+
+def test_cli_animation_formats(tmp_path):
+    import shutil
+
+    code, _, err = run(["plan", "baron2018-rpr", str(DOCS_PATH), "--animate",
+                        str(tmp_path / "a.mp4")])
+    if shutil.which("ffmpeg") is None:
+        assert code == 2 and "ffmpeg" in err and ".gif" in err
+    assert not (tmp_path / "a.mp4").exists() or code == 0
+    short = tmp_path / "short.yaml"
+    short.write_text("waypoints: [[8, 6, 0], [7.8, 5.9, 2]]\nsamples: 4\n")
+    code, _, err = run(["plan", "baron2018-rpr", str(short), "--animate",
+                        str(tmp_path / "a.gif")])
+    assert code == 0, err
+    from PIL import Image
+
+    with Image.open(tmp_path / "a.gif") as image:
+        assert image.n_frames == 4
