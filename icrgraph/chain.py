@@ -152,27 +152,29 @@ class Chain:
         velocity of the body point at the origin; the ground's twist is zero.
         """
         batch = points.shape[0]
-        rows = np.zeros((batch, 2 * len(self.pairs), 3 * len(self.bodies)))
+        # Built batch axis last, so that every entry written is one contiguous run, then
+        # turned batch axis first (one copy).
+        rows = np.zeros((2 * len(self.pairs), 3 * len(self.bodies), batch))
         for k, pair in enumerate(self.pairs):
             a, b = pair.bodies
             if pair.kind == "R":
                 x, y = points[:, pair.point, 0], points[:, pair.point, 1]
                 # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
                 for body, sign in ((b, 1.0), (a, -1.0)):
-                    rows[:, 2 * k, 3 * body] = -sign * y
-                    rows[:, 2 * k, 3 * body + 1] = sign
-                    rows[:, 2 * k + 1, 3 * body] = sign * x
-                    rows[:, 2 * k + 1, 3 * body + 2] = sign
+                    rows[2 * k, 3 * body] = -sign * y
+                    rows[2 * k, 3 * body + 1] = sign
+                    rows[2 * k + 1, 3 * body] = sign * x
+                    rows[2 * k + 1, 3 * body + 2] = sign
             else:
                 direction, anchor = self.slide(pair, points, axes)
                 nx_, ny_ = -direction[:, 1], direction[:, 0]
                 x, y = anchor[:, 0], anchor[:, 1]
                 for body, sign in ((b, 1.0), (a, -1.0)):
-                    rows[:, 2 * k, 3 * body] = sign
-                    rows[:, 2 * k + 1, 3 * body] = sign * (nx_ * -y + ny_ * x)
-                    rows[:, 2 * k + 1, 3 * body + 1] = sign * nx_
-                    rows[:, 2 * k + 1, 3 * body + 2] = sign * ny_
-        return rows[:, :, 3:]
+                    rows[2 * k, 3 * body] = sign
+                    rows[2 * k + 1, 3 * body] = sign * (nx_ * -y + ny_ * x)
+                    rows[2 * k + 1, 3 * body + 1] = sign * nx_
+                    rows[2 * k + 1, 3 * body + 2] = sign * ny_
+        return np.ascontiguousarray(rows[:, 3:].transpose(2, 0, 1))
 
     def slide(
         self, pair: Pair, points: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]

@@ -324,7 +324,8 @@ def _signs(robot: Robot, states: State) -> Array:
     positions = robot.positions
     out = np.zeros(len(states))
     ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
-    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
+    # small blocks: the constraint matrices of one block stay in cache
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
         if block.size:
             f = robot.singularity_function(positions.points(states[block]),
                                            positions.axes(states[block]))

@@ -666,11 +666,14 @@ class Robot:
         velocity constraints (square for a robot whose locked mobility is zero), in the
         robot's frame. For an over-constrained (actuation-redundant) robot, which has no
         sign, the product of its singular values (never negative)."""
+        points = np.asarray(points, dtype=np.float64)
+        axes = np.asarray(axes, dtype=np.float64)
         matrix = self._locked_matrix(points, axes)
         local = matrix
         if matrix.shape[-1] == 0:
             return np.ones(len(local))
-        finite = np.isfinite(matrix).all(axis=(1, 2))
+        # The matrix is made of the points and the (normalised) axes: finite where they are.
+        finite = np.isfinite(points).all(axis=(1, 2)) & np.isfinite(axes).all(axis=(1, 2))
         if finite.all() and matrix.shape[-1] == matrix.shape[-2]:
             return np.linalg.det(matrix)   # no copy of the whole batch
         out = np.full(len(local), np.nan)
