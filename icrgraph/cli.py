@@ -637,7 +637,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if between:
         plans = [plan_between(robot, _pose(args.start_pose, "--from"),
                               _pose(args.end_pose, "--to"), clearance=args.clearance,
-                              measure=args.measure, redundancy=args.grid or 36, degrees=True,
+                              measure=args.measure, redundancy=args.grid, degrees=True,
                               progress=show)]
     else:
         path = PlatformPath.read(args.path)

@@ -15,6 +15,7 @@ entry is a length rate (the default, L = 1, leaves them in the file's units and 
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -41,6 +42,21 @@ def _world_twists(frame: Frame, twists: Array) -> Array:
     vx = scale * twists[..., 1] + omega * cy
     vy = scale * twists[..., 2] - omega * cx
     return np.stack([omega, vx, vy], axis=-1)
+
+
+def _svd(matrices: Array) -> tuple[Array, Array, Array]:
+    """Batched thin SVD; where LAPACK does not converge on a matrix (extreme or
+    pathological entries), that matrix's factors are NaN instead of the batch failing."""
+    try:
+        return np.linalg.svd(matrices, full_matrices=False)
+    except np.linalg.LinAlgError:
+        n, r, c = matrices.shape
+        k = min(r, c)
+        u, s, vt = np.full((n, r, k), np.nan), np.full((n, k), np.nan), np.full((n, k, c), np.nan)
+        for i in range(n):
+            with contextlib.suppress(np.linalg.LinAlgError):
+                u[i], s[i], vt[i] = np.linalg.svd(matrices[i], full_matrices=False)
+        return u, s, vt
 
 
 def velocity_jacobian(
@@ -113,10 +129,13 @@ def velocity_jacobian(
         return jac[0] if single else jac
     # Rows equilibrated first: lengths and angles differ in scale by the mechanism's size,
     # which must not read as a loss of rank (X = D X~, and X~+ D^-1 is a left inverse of X).
-    rows = np.linalg.norm(x, axis=2, keepdims=True)
-    rows = np.where(rows > 0, rows, 1.0)
-    u, sigma, vt = np.linalg.svd(x / rows, full_matrices=False)
-    lost = sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300)
+    with np.errstate(over="ignore", invalid="ignore"):
+        rows = np.linalg.norm(x, axis=2, keepdims=True)
+    rows = np.where((rows > 0) & np.isfinite(rows), rows, 1.0)
+    finite = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
+    u, sigma, vt = _svd(np.where(finite[:, None, None], x / rows, 0.0))
+    lost = ~finite | ~np.isfinite(sigma).all(axis=1) | (
+        sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
         jac = q @ (inverse / np.swapaxes(rows, 1, 2))
@@ -243,7 +262,9 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
                                "centroid of the platform's pins")
     finite = np.isfinite(batch).all(axis=(-2, -1))
     safe = np.where(finite[:, None, None], batch, 0.0)
-    values = np.linalg.svd(safe, compute_uv=False)
+    values = _svd(safe)[1]
+    finite &= np.isfinite(values).all(axis=-1)
+    values = np.nan_to_num(values)
     with np.errstate(invalid="ignore", divide="ignore"):
         rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
         volume = np.where(finite, np.prod(values, axis=-1), np.nan)

@@ -90,8 +90,9 @@ METHODS = ("fixed", "lambda", "gradient", "dp", "jacobian")
 JACOBIAN = "reciprocal_condition"
 #: The most redundancy grid nodes per sample (several redundant parameters).
 MAX_GRID_NODES = 4096
-#: The most configurations a plan may evaluate (samples × grid nodes).
-MAX_CONFIGURATIONS = 20_000_000
+#: The most configurations a plan may hold (samples × grid nodes, or poses × grid nodes):
+#: each keeps its state (a few hundred bytes), so this bounds the memory to about 1 GB.
+MAX_CONFIGURATIONS = 4_000_000
 _CHUNK = 50_000
 
 
@@ -921,8 +922,8 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
                                       start_node is not None, begin == "arc" and
                                       _sign_at(robot, first))
         if better:
-            notes.append(f"refined in a tube of ±1 grid step at {2 * refine + 1} values per "
-                         "parameter")
+            notes.append(f"refined in a tube of ±1 grid step at "
+                         f"{2 * _levels(refine, len(params)) + 1} values per parameter")
     final = _criterion(robot, chosen, criterion)
     final = np.where(_signs(robot, chosen) != 0, final, -np.inf)
     if float(final.min()) < required:
@@ -937,6 +938,12 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             "limit, refine the grid, or change the path")
     return Plan(states=chosen, method=method, notes=tuple(notes), criterion=criterion,
                 meta={"grid_value": value, "grid": grid.describe()}, **common)
+
+
+def _levels(refine: int, r: int) -> int:
+    """Tube levels each side per parameter: ``refine`` for one parameter, fewer for several
+    (the tube has (2 levels + 1)^r candidates a sample)."""
+    return refine if r == 1 else max(1, min(refine, 2 if r == 2 else 1))
 
 
 def _region(grid: _Grid, sign: Array, value: Array, home: int) -> Array:
@@ -973,10 +980,8 @@ def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criteri
     params = robot.redundant
     K = len(chosen)
     base = positions.values(chosen, params)
-    fine = np.linspace(-1.0, 1.0, 2 * refine + 1)
+    fine = np.linspace(-1.0, 1.0, 2 * _levels(refine, len(params)) + 1)
     offsets = np.array(list(itertools.product(*[fine] * len(params)))) * grid.steps[None]
-    if len(offsets) > 729:
-        offsets = offsets[np.argsort(np.abs(offsets).max(axis=1), kind="stable")[:729]]
     M = len(offsets)
     targets = (base[:, None, :] + offsets[None]).reshape(K * M, len(params))
     starts = State(np.repeat(chosen.z, M, axis=0), np.repeat(chosen.platform, M, axis=0))
@@ -1049,7 +1054,7 @@ def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHOD
 # -- point to point ------------------------------------------------------------------------
 def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, clearance: float,
                  measure: str = DEFAULT_MAXIMISE, steps: int = 12, width: int = 4,
-                 turns: int = 2, redundancy: int = 36, margin: float = 0.25,
+                 turns: int = 2, redundancy: int | None = None, margin: float = 0.25,
                  degrees: bool = False, progress: Progress | None = None) -> Plan:
     """A platform path from pose A to pose B and a redundancy trajectory along it, with
     clearance at least ``clearance`` everywhere, the redundancy free at both ends.
@@ -1071,8 +1076,10 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         The smallest clearance allowed, in the measure's unit.
     measure : str
         The clearance's measure.
-    steps, width, turns, redundancy : int
-        The lattice (see above).
+    steps, width, turns : int
+        The lattice of poses (see above).
+    redundancy : int, optional
+        Values of each redundant parameter (default 36 for one, 6 each for several).
     margin : float
         How far the lattice reaches beyond A and B, as a fraction of A-B.
     degrees : bool
@@ -1123,8 +1130,15 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     P = len(poses)
     first = _place_start(robot, PlatformPath(pa[None].repeat(2, 0)), None)
     rate = np.array([math.pi if p.angular else size for p in robot.redundant])
+    if redundancy is None:
+        redundancy = 36 if len(robot.redundant) == 1 else 6
     grid = _grid(robot, first, rate, [redundancy] * len(robot.redundant))
     n = len(grid.values)
+    if P * n > MAX_CONFIGURATIONS:
+        raise IcrGraphError(
+            f"the lattice of {shape[0]} × {shape[1]} × {shape[2]} poses times {n} redundancy "
+            f"values is {P * n:,} configurations, more than {MAX_CONFIGURATIONS:,}: use "
+            "fewer redundancy values (redundancy=, --grid), or fewer steps")
     unknowns = first.z.shape[0]
     z = np.full((P, n, unknowns), np.nan)
     platform = np.full((P, n, 3), np.nan)
