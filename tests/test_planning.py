@@ -336,3 +336,23 @@ def test_cli_animation_formats(tmp_path):
 
     with Image.open(tmp_path / "a.gif") as image:
         assert image.n_frames == 4
+
+
+def test_cli_plan_json_is_strict_and_files_hold_no_nan(tmp_path):
+    import json
+
+    short = tmp_path / "short.yaml"
+    short.write_text("waypoints: [[8, 6, 0], [7.8, 5.9, 2]]\nsamples: 5\n")
+    out = tmp_path / "p.yaml"
+    code, text, err = run(["plan", "baron2018-rpr", str(short), "--method", "all", "--json",
+                           "-o", str(out)])
+    assert code == 0, err
+
+    def refuse(constant):
+        raise AssertionError(f"{constant} in JSON")
+
+    data = json.loads(text, parse_constant=refuse)
+    assert set(data["methods"]) == {"fixed", "lambda", "gradient", "dp", "jacobian"}
+    assert data["written"] == [str(out), str(tmp_path / "p.csv")]
+    body = out.read_text()
+    assert ".nan" not in body.lower() and ".inf" not in body.lower()
