@@ -464,3 +464,9 @@ def test_a_sweep_of_the_4rpr_against_the_oracle(tmp_path):
         points[tips] = (m.points[tips] - centre) @ rotation.T + [x, y]
         assert values[0, index, 0] == pytest.approx(oracle(m, points, m.axes)["spread"],
                                                     rel=1e-8)
+
+
+def test_every_public_name_resolves():
+    """icrgraph's lazy exports: each name in __all__ is found in the module it names."""
+    for name in icrgraph.__all__:
+        assert getattr(icrgraph, name) is not None, name
