@@ -633,7 +633,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
                    args.plot, args.animate], overwrite=args.overwrite,
                   suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif", ".mp4")],
                   inputs=inputs)
-    show = progress if args.progress or sys.stderr.isatty() else None
+    import functools
+
+    show = functools.partial(progress, always=args.progress)
     if between:
         plans = [plan_between(robot, _pose(args.start_pose, "--from"),
                               _pose(args.end_pose, "--to"), clearance=args.clearance,

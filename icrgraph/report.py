@@ -94,11 +94,11 @@ def text(value: Any, reason: str = "", digits: int = 6) -> str:
     return "0" if out in ("-0", "") else out
 
 
-def progress(done: int, total: int, label: str) -> None:
-    """A progress bar on standard error, drawn only where it is a terminal."""
+def progress(done: int, total: int, label: str, *, always: bool = False) -> None:
+    """A progress bar on standard error, drawn where it is a terminal (or ``always``)."""
     import sys
 
-    if total > 0 and sys.stderr.isatty():
+    if total > 0 and (always or sys.stderr.isatty()):
         bar = "#" * int(30 * done / total)
         sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
         if done >= total:

@@ -356,3 +356,12 @@ def test_cli_plan_json_is_strict_and_files_hold_no_nan(tmp_path):
     assert data["written"] == [str(out), str(tmp_path / "p.csv")]
     body = out.read_text()
     assert ".nan" not in body.lower() and ".inf" not in body.lower()
+
+
+def test_cli_progress_on_request(tmp_path):
+    short = tmp_path / "short.yaml"
+    short.write_text("waypoints: [[8, 6, 0], [7.8, 5.9, 2]]\nsamples: 30\n")
+    code, _, err = run(["plan", "baron2018-rpr", str(short), "--progress"])
+    assert code == 0 and "dp: configurations [" in err and "30/30" in err
+    code, _, err = run(["plan", "baron2018-rpr", str(short)])
+    assert code == 0 and "[" not in err     # not a terminal, not asked: no bar
