@@ -167,7 +167,7 @@ class Plan:
     @cached_property
     def signs(self) -> Array:
         """The sign of the singularity function at every sample (0 where not assembled)."""
-        return _signs(self.robot, self.states)
+        return _scores(self.robot, self.states)[1]
 
     @cached_property
     def redundant(self) -> Array:
@@ -321,17 +321,30 @@ def _jacobian(robot: Robot, states: State) -> Any:
     return JacobianIndices(det, rc, vol, shape, length, reference)
 
 
-def _signs(robot: Robot, states: State) -> Array:
+def _scores(robot: Robot, states: State, name: str | None = None) -> tuple[Array, Array]:
+    """The clearance ``name`` of every state (``-inf`` where undefined, unassembled or out of
+    range; none asked: all ``-inf``) and the sign of its singularity function (0 where not
+    assembled), the joint positions computed once per block."""
     positions = robot.positions
-    out = np.zeros(len(states))
+    values = np.full(len(states), -np.inf)
+    signs = np.zeros(len(states))
     ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
     # small blocks: the constraint matrices of one block stay in cache
     for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
-        if block.size:
-            f = robot.singularity_function(positions.points(states[block]),
-                                           positions.axes(states[block]))
-            out[block] = np.sign(np.nan_to_num(f))
-    return out
+        if not block.size:
+            continue
+        part = states[block]
+        points, axes = positions.points(part), positions.axes(part)
+        signs[block] = np.sign(np.nan_to_num(robot.singularity_function(points, axes)))
+        if name is None:
+            continue
+        if name == JACOBIAN:
+            found = np.asarray(robot.jacobian(part).reciprocal_condition)
+        else:
+            found = robot.measure(points, axes, measures=[name]).values[name]
+        found = np.where(positions.in_range(part), found, np.nan)
+        values[block] = np.where(np.isfinite(found), found, -np.inf)
+    return values, signs
 
 
 # -- the bottleneck dynamic programme ------------------------------------------------------
@@ -595,23 +608,6 @@ def _solve_grid(robot: Robot, grid: _Grid, start: State, pose: Array | None,
             break
     states.z[~ok] = np.nan
     return states
-
-
-def _criterion(robot: Robot, states: State, name: str) -> Array:
-    """The clearance of every state (``-inf`` where undefined, unassembled or out of
-    range), in chunks."""
-    out = np.full(len(states), -np.inf)
-    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
-    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
-        if not block.size:
-            continue
-        if name == JACOBIAN:
-            values = np.asarray(robot.jacobian(states[block]).reciprocal_condition)
-            values = np.where(robot.positions.in_range(states[block]), values, np.nan)
-        else:
-            values = robot.evaluate_states(states[block], measures=[name]).values[name]
-        out[block] = np.where(np.isfinite(values), values, -np.inf)
-    return out
 
 
 # -- planning along a path -----------------------------------------------------------------
@@ -883,8 +879,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             progress(k + 1, K, f"{method}: configurations")
     flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
     shape = (K, *grid.shape)
-    values = _criterion(robot, flat, criterion).reshape(shape)
-    signs = _signs(robot, flat).reshape(shape)
+    values, signs = (a.reshape(shape) for a in _scores(robot, flat, criterion))
     empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
     if empty.size:
         k = int(empty[0])
@@ -924,8 +919,8 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
         if better:
             notes.append(f"refined in a tube of ±1 grid step at "
                          f"{2 * _levels(refine, len(params)) + 1} values per parameter")
-    final = _criterion(robot, chosen, criterion)
-    final = np.where(_signs(robot, chosen) != 0, final, -np.inf)
+    final, final_signs = _scores(robot, chosen, criterion)
+    final = np.where(final_signs != 0, final, -np.inf)
     if float(final.min()) < required:
         worst = int(np.argmin(final))
         pose = path.poses[worst]
@@ -987,8 +982,7 @@ def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criteri
     starts = State(np.repeat(chosen.z, M, axis=0), np.repeat(chosen.platform, M, axis=0))
     moved, ok = positions.solve_batch(targets, start=starts, max_step=math.radians(1))
     moved.z[~ok] = np.nan
-    values = _criterion(robot, moved, criterion).reshape(K, M)
-    signs = _signs(robot, moved).reshape(K, M)
+    values, signs = (a.reshape(K, M) for a in _scores(robot, moved, criterion))
     # Explicit transitions: the rate limit between candidate values of consecutive samples.
     cand = targets.reshape(K, M, len(params))
     angular = np.array([p.angular for p in params])
@@ -1174,8 +1168,7 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         if progress is not None:
             progress(solved, P, "between: configurations")
     flat = State(z.reshape(P * n, unknowns), platform.reshape(P * n, 3))
-    values = _criterion(robot, flat, measure).reshape(P, n)
-    signs = _signs(robot, flat).reshape(P, n)
+    values, signs = (a.reshape(P, n) for a in _scores(robot, flat, measure))
     keep = (values >= clearance) & (signs != 0)
     graph = nx.Graph()
     nb = grid.neighbours()
