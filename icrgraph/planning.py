@@ -751,29 +751,19 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
     for k in range(1, K):
         pose = path.poses[k]
         here = positions.values(state, params)
+        nxt = None
         if method == "gradient":
             # The controller's step is taken from the last configuration's gradient, with the
             # pose move in the same solve: one position solve a sample.
             g = _gradient(robot, state, name, h)
-            target = here
             if np.isfinite(g).all() and np.any(g != 0):
                 flip = np.sign(g) * np.sign(last_gradient)
                 eta = np.where(flip > 0, eta * 1.2, np.where(flip < 0, eta * 0.5, eta))
                 eta = np.clip(eta, rates[k - 1] * 1e-4, rates[k - 1])
-                target = here + np.sign(g) * eta
                 last_gradient = g
-            nxt = _local_step(robot, state, target, pose)
-            if nxt is None:   # the step does not assemble: the pose move alone
-                nxt = _local_step(robot, state, here, pose)
-            if nxt is None:
-                failed = k
-                break
-            state = nxt
-            z[k], platform[k] = state.z, state.platform
-            if progress is not None and (k % 50 == 0 or k == K - 1):
-                progress(k, K - 1, f"{method} plan")
-            continue
-        nxt = _local_step(robot, state, here, pose)
+                nxt = _local_step(robot, state, here + np.sign(g) * eta, pose)
+        if nxt is None:   # the pose move alone (fixed; or the step does not assemble)
+            nxt = _local_step(robot, state, here, pose)
         if nxt is None:
             failed = k
             break
