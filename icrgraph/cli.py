@@ -611,7 +611,7 @@ def _pose(text: str, option: str) -> tuple[float, float, float]:
 def cmd_plan(args: argparse.Namespace) -> int:
     from .outputs import check_outputs
     from .paths import PlatformPath
-    from .planning import METHODS, compare, plan_between, plans_to_dict, write_plans
+    from .planning import METHODS, compare, csv_beside, plan_between, plans_to_dict, write_plans
     from .report import progress
     from .robot import Robot
 
@@ -624,12 +624,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         raise IcrGraphError("give a path file (PATH), or --from and --to for point to point, "
                             "not both and not neither")
     inputs = [p for p in (args.mechanism, args.path) if p and _is_file(p)]
-    stem = args.output
     if args.animate and Path(args.animate).suffix.lower() == ".mp4" and not shutil.which(
             "ffmpeg"):
         raise IcrGraphError(f"--animate {args.animate}: an MP4 needs ffmpeg, which is not on "
                             "this machine; write a .gif instead (through pillow)")
-    check_outputs([args.output, None if stem is None else stem.rsplit(".", 1)[0] + ".csv",
+    check_outputs([args.output, None if args.output is None else csv_beside(args.output),
                    args.plot, args.animate], overwrite=args.overwrite,
                   suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif", ".mp4")],
                   inputs=inputs)

@@ -76,6 +76,7 @@ __all__ = [
     "Plan",
     "bottleneck_path",
     "compare",
+    "csv_beside",
     "plan_between",
     "plan_path",
     "plans_to_dict",
@@ -1240,6 +1241,13 @@ def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
     return out
 
 
+def csv_beside(path: str | Any) -> str:
+    """The CSV that :func:`write_plans` writes beside the YAML ``path``."""
+    from pathlib import Path
+
+    return str(Path(path).with_suffix(".csv"))
+
+
 def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = False) -> list[str]:
     """Write plans as YAML (``path``, summaries and samples) and CSV (beside it, the same
     stem: one row per method and sample), each atomically. Both paths are checked first.
@@ -1259,8 +1267,7 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     from .outputs import check_outputs, write_atomic
 
     target = str(path)
-    stem = target.rsplit(".", 1)[0]
-    csv_path = stem + ".csv"
+    csv_path = csv_beside(target)
     check_outputs([target, csv_path], overwrite=overwrite, suffixes=[(".yaml", ".yml"),
                                                                       (".csv",)])
     data = plans_to_dict(plans)
