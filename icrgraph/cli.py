@@ -643,6 +643,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     else:
         path = PlatformPath.read(args.path)
         methods = list(METHODS) if args.method == "all" else [args.method]
+        if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+            raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
+                                "(degrees for angles, the file's length unit for lengths)")
         rate = None if args.rate is None else [
             math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
         plans = list(compare(robot, path, methods=methods, clearance=args.clearance,

@@ -365,3 +365,8 @@ def test_cli_progress_on_request(tmp_path):
     assert code == 0 and "dp: configurations [" in err and "30/30" in err
     code, _, err = run(["plan", "baron2018-rpr", str(short)])
     assert code == 0 and "[" not in err     # not a terminal, not asked: no bar
+
+
+def test_cli_rate_refused_in_the_users_units(tmp_path):
+    code, _, err = run(["plan", "baron2018-rpr", str(DOCS_PATH), "--rate", "-1"])
+    assert code == 2 and "--rate -1" in err and "degrees" in err
