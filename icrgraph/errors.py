@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "BackendError",
     "FileProblemsError",
     "IcrGraphError",
     "IndeterminateCentreError",
@@ -135,3 +136,8 @@ class OutputPathError(IcrGraphError, OSError):
 
 class TooLargeError(IcrGraphError, ValueError):
     """An enumeration would exceed its bound; the message says how to narrow it."""
+
+
+class BackendError(IcrGraphError, RuntimeError):
+    """A compute backend was asked for that cannot be used here (see
+    :mod:`icrgraph.compiled`)."""

@@ -28,7 +28,9 @@ Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class _Const:
+class Const:
+    """A constant operand of a traced program (folded where it can be)."""
+
     value: float
 
 
@@ -55,44 +57,44 @@ class _Tracer:
         return self.seen[key]
 
     def mul(self, a: object, b: object) -> object:
-        if isinstance(a, _Const) and isinstance(b, _Const):
-            return _Const(a.value * b.value)
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(a.value * b.value)
         for x, y in ((a, b), (b, a)):
-            if isinstance(x, _Const):
+            if isinstance(x, Const):
                 if x.value == 0.0:
-                    return _Const(0.0)
+                    return Const(0.0)
                 if x.value == 1.0:
                     return y
         return self._emit("mul", a, b)
 
     def sub(self, a: object, b: object) -> object:
-        if isinstance(a, _Const) and isinstance(b, _Const):
-            return _Const(a.value - b.value)
-        if isinstance(b, _Const) and b.value == 0.0:
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(a.value - b.value)
+        if isinstance(b, Const) and b.value == 0.0:
             return a
-        if isinstance(a, _Const) and a.value == 0.0:
+        if isinstance(a, Const) and a.value == 0.0:
             return self._emit("neg", b, None)
         return self._emit("sub", a, b)
 
     def add(self, a: object, b: object) -> object:
-        if isinstance(a, _Const) and isinstance(b, _Const):
-            return _Const(a.value + b.value)
-        if isinstance(a, _Const) and a.value == 0.0:
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(a.value + b.value)
+        if isinstance(a, Const) and a.value == 0.0:
             return b
-        if isinstance(b, _Const) and b.value == 0.0:
+        if isinstance(b, Const) and b.value == 0.0:
             return a
         return self._emit("add", a, b)
 
     def div(self, a: object, b: object) -> object:
-        if isinstance(a, _Const) and isinstance(b, _Const):
-            return _Const(a.value / b.value)
-        if isinstance(b, _Const) and b.value == 1.0:
+        if isinstance(a, Const) and isinstance(b, Const):
+            return Const(a.value / b.value)
+        if isinstance(b, Const) and b.value == 1.0:
             return a
         return self._emit("div", a, b)
 
     def sqrt(self, a: object) -> object:
-        if isinstance(a, _Const):
-            return _Const(float(np.sqrt(a.value)))
+        if isinstance(a, Const):
+            return Const(float(np.sqrt(a.value)))
         return self._emit("sqrt", a, None)
 
     def cross(self, p: tuple, q: tuple) -> tuple:
@@ -107,7 +109,7 @@ class _Tracer:
 
 def _primary(point: tuple) -> bool:
     """A pin of the input: ``(x, y, 1)`` with x and y input registers."""
-    return isinstance(point[2], _Const) and point[2].value == 1.0
+    return isinstance(point[2], Const) and point[2].value == 1.0
 
 
 class CentreKernel:
@@ -149,8 +151,8 @@ class CentreKernel:
         inputs = [t.new() for _ in range(4 * self.joints)]   # x, y, ux, uy of every joint
         x, y = inputs[: self.joints], inputs[self.joints: 2 * self.joints]
         ux, uy = inputs[2 * self.joints: 3 * self.joints], inputs[3 * self.joints:]
-        one, zero = _Const(1.0), _Const(0.0)
-        rounding = _Const(SAFETY * EPS)
+        one, zero = Const(1.0), Const(0.0)
+        rounding = Const(SAFETY * EPS)
         results, errors = [], []
         for plan in plans:
             chain = plan.chain
@@ -180,15 +182,17 @@ class CentreKernel:
                     (p, pn, pe), (q, qn, qe) = value[ordered_pair(i, k)], value[ordered_pair(k, j)]
                     line = t.cross(p, q)
                     norm = t.sqrt(t.norm2(line))
-                    # the ends' errors over the sine of their angle, plus its own rounding
-                    sine = t.div(norm, t.mul(pn, qn))
-                    lines.append((line, norm, t.add(t.div(t.add(pe, qe), sine), rounding)))
+                    # The line's error is the ends' errors over the sine of their angle,
+                    # (pe + qe) pn qn / norm, plus its own rounding: kept multiplied by the
+                    # line's norm, so that the one division is the meet's below.
+                    lines.append((line, norm, t.add(t.mul(t.add(pe, qe), t.mul(pn, qn)),
+                                                    t.mul(rounding, norm))))
                 (l1, n1, e1), (l2, n2, e2) = lines
                 meet = t.cross(l1, l2)
-                norm = t.sqrt(t.norm2(meet))
-                sine = t.div(norm, t.mul(n1, n2))
-                estimate = t.add(t.div(t.add(e1, e2), sine), rounding)
-                unit_meet = tuple(t.div(c, norm) for c in meet)
+                inverse = t.div(one, t.sqrt(t.norm2(meet)))
+                # (e1 / n1 + e2 / n2) over the meet's sine |meet| / (n1 n2), and its rounding
+                estimate = t.add(t.mul(t.add(t.mul(e1, n2), t.mul(e2, n1)), inverse), rounding)
+                unit_meet = tuple(t.mul(c, inverse) for c in meet)
                 value[step.pair] = (unit_meet, one, estimate)
             vector, norm, estimate = value[key]
             results.append(tuple(t.div(c, norm) for c in vector))
@@ -206,14 +210,14 @@ class CentreKernel:
     def _run(self, registers: list[object], size: int) -> tuple[list[tuple[Array, ...]], Array]:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             for op, dst, a, b in self.ops:
-                left = a.value if isinstance(a, _Const) else registers[a]
+                left = a.value if isinstance(a, Const) else registers[a]
                 if op == "neg":
                     registers[dst] = -left
                     continue
                 if op == "sqrt":
                     registers[dst] = np.sqrt(left)
                     continue
-                right = b.value if isinstance(b, _Const) else registers[b]
+                right = b.value if isinstance(b, Const) else registers[b]
                 if op == "mul":
                     registers[dst] = left * right
                 elif op == "sub":
@@ -224,7 +228,7 @@ class CentreKernel:
                     registers[dst] = left + right
 
         def get(c: object) -> Array:
-            value = c.value if isinstance(c, _Const) else registers[c]
+            value = c.value if isinstance(c, Const) else registers[c]
             return np.broadcast_to(value, (size,))
 
         bad = np.zeros(size, dtype=bool)

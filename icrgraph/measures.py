@@ -21,6 +21,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -49,11 +50,13 @@ def _split(local: Array) -> tuple[Array, Array, Array]:
     """Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit
     directions ``(N, G, 2)`` (for the points at infinity) of homogeneous points."""
     xy, w = local[..., :2], local[..., 2]
-    planar = np.hypot(xy[..., 0], xy[..., 1])
+    # sqrt of the sum of squares, not hypot: in the frame no coordinate is near overflow;
+    # one reciprocal per point, then products (the scalar form does the same arithmetic)
+    planar = np.sqrt(xy[..., 0] * xy[..., 0] + xy[..., 1] * xy[..., 1])
     finite = np.abs(w) > AT_INFINITY * planar
     with np.errstate(divide="ignore", invalid="ignore"):
-        cartesian = np.where(finite[..., None], xy / w[..., None], np.nan)
-        direction = xy / planar[..., None]
+        cartesian = np.where(finite[..., None], xy * (1.0 / w)[..., None], np.nan)
+        direction = xy * (1.0 / planar)[..., None]
     return finite, cartesian, direction
 
 
@@ -65,7 +68,8 @@ def _euclidean_gaps(local: Array) -> Array:
     finite, xy, direction = _split(local)
     fi, fj = finite[:, i], finite[:, j]
     with np.errstate(invalid="ignore"):
-        euclid = np.hypot(xy[:, i, 0] - xy[:, j, 0], xy[:, i, 1] - xy[:, j, 1])
+        dx, dy = xy[:, i, 0] - xy[:, j, 0], xy[:, i, 1] - xy[:, j, 1]
+        euclid = np.sqrt(dx * dx + dy * dy)
         sine = np.abs(direction[:, i, 0] * direction[:, j, 1]
                       - direction[:, i, 1] * direction[:, j, 0])
     out = np.where(fi & fj, euclid, np.inf)
@@ -77,9 +81,9 @@ def _euclidean_gaps(local: Array) -> Array:
 def _sine_gaps(local: Array) -> Array:
     """Pairwise sines of the angle between the points as unit 3-vectors ``(N, pairs)``."""
     i, j = _pairs(local.shape[-2])
-    norm = np.linalg.norm(local, axis=-1, keepdims=True)
+    x, y, w = local[..., 0], local[..., 1], local[..., 2]
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = local / norm
+        u = local * (1.0 / np.sqrt(x * x + y * y + w * w))[..., None]
     return np.linalg.norm(np.cross(u[:, i], u[:, j]), axis=-1)
 
 
@@ -172,6 +176,172 @@ def _content(centres: CentreSet) -> Array:
     return np.where(np.isnan(local).any(axis=(-2, -1)), np.nan, area * scale * scale)
 
 
+# -- one configuration, scalars only ----------------------------------------------------------
+# The same definitions as the vectorised functions above, for centres ``c`` ``(G, 3)`` of one
+# configuration. They use nothing but arithmetic, math functions and loops, so that the
+# compiled backend can take their source as it is; SCALAR_HELPERS lists what they call.
+
+def scalar_centre(c: Array, i: int, work: Array) -> None:
+    """What the gaps need of centre ``i``, into row ``i`` of ``work`` ``(G, 9)``: whether it
+    is undefined (NaN) and finite, its Cartesian coordinates, its direction and its unit
+    3-vector (as :func:`_split` and :func:`_sine_gaps`)."""
+    x, y, w = c[i, 0], c[i, 1], c[i, 2]
+    planar = math.sqrt(x * x + y * y)
+    norm = math.sqrt(x * x + y * y + w * w)
+    work[i, 0] = 1.0 if (x != x or y != y or w != w) else 0.0
+    work[i, 1] = 1.0 if abs(w) > AT_INFINITY * planar else 0.0
+    inverse = 1.0 / w
+    work[i, 2], work[i, 3] = x * inverse, y * inverse
+    inverse = 1.0 / planar
+    work[i, 4], work[i, 5] = x * inverse, y * inverse
+    inverse = 1.0 / norm
+    work[i, 6], work[i, 7], work[i, 8] = x * inverse, y * inverse, w * inverse
+
+
+def pair_euclidean(work: Array, i: int, j: int) -> float:
+    """The Euclidean gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
+    :func:`_euclidean_gaps`."""
+    if work[i, 0] != 0.0 or work[j, 0] != 0.0:
+        return math.nan
+    fi, fj = work[i, 1] != 0.0, work[j, 1] != 0.0
+    if fi and fj:
+        dx, dy = work[i, 2] - work[j, 2], work[i, 3] - work[j, 3]
+        return math.sqrt(dx * dx + dy * dy)
+    if not fi and not fj:
+        sine = abs(work[i, 4] * work[j, 5] - work[i, 5] * work[j, 4])
+        if sine <= SAME_DIRECTION:
+            return 0.0
+    return math.inf
+
+
+def pair_sine(work: Array, i: int, j: int) -> float:
+    """The projective gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
+    :func:`_sine_gaps`."""
+    a0, a1, a2 = work[i, 6], work[i, 7], work[i, 8]
+    b0, b1, b2 = work[j, 6], work[j, 7], work[j, 8]
+    x, y, z = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    return math.sqrt(x * x + y * y + z * z)
+
+
+def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
+    """Fill ``euclidean`` and ``sine`` ``(pairs,)`` with the gaps of every pair ``i < j`` of
+    one configuration's centres ``(G, 3)``, in the order of :func:`_pairs` (as
+    :class:`CentreSet`); ``work`` ``(G, 9)`` is scratch."""
+    g = c.shape[0]
+    for i in range(g):
+        scalar_centre(c, i, work)
+    k = 0
+    for i in range(g):
+        for j in range(i + 1, g):
+            euclidean[k] = pair_euclidean(work, i, j)
+            sine[k] = pair_sine(work, i, j)
+            k += 1
+
+
+def extreme(gaps: Array, largest: bool) -> float:
+    """The smallest or largest of ``gaps``; NaN if one is NaN or there is none (as
+    :func:`_reduce`)."""
+    best = math.nan
+    for k in range(gaps.shape[0]):
+        v = gaps[k]
+        if v != v:
+            return math.nan
+        if k == 0 or (v > best if largest else v < best):
+            best = v
+    return best
+
+
+def scalar_hull_area(x: Array, y: Array) -> float:
+    """Area of the convex hull of finite points ``x``, ``y`` (as :func:`hull_area`)."""
+    g = x.shape[0]
+    order = [0] * g
+    for k in range(g):   # insertion sort by x, then y (stable, as lexsort)
+        order[k] = k
+        m = k
+        while m > 0 and (x[order[m - 1]] > x[order[m]] or (
+                x[order[m - 1]] == x[order[m]] and y[order[m - 1]] > y[order[m]])):
+            order[m - 1], order[m] = order[m], order[m - 1]
+            m -= 1
+    twice = 0.0
+    for sweep in range(2):
+        stack = [0] * g
+        size = 0
+        for t in range(g):
+            p = order[t] if sweep == 0 else order[g - 1 - t]
+            while size >= 2:
+                a, b = stack[size - 2], stack[size - 1]
+                cross = (x[b] - x[a]) * (y[p] - y[a]) - (y[b] - y[a]) * (x[p] - x[a])
+                if cross > 0:
+                    break
+                size -= 1
+            stack[size] = p
+            size += 1
+        for k in range(size - 1):
+            a, b = stack[k], stack[k + 1]
+            twice += x[a] * y[b] - y[a] * x[b]
+    return 0.5 * abs(twice)
+
+
+def scalar_distance(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+    """``distance`` at one configuration, from its centres and their gaps."""
+    return extreme(euclidean, False) * scale
+
+
+def scalar_spread(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+    """``spread`` at one configuration, from its centres and their gaps."""
+    return extreme(euclidean, True) * scale
+
+
+def scalar_projective(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+    """``projective`` at one configuration, from its centres and their gaps."""
+    return extreme(sine, False)
+
+
+def scalar_projective_spread(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+    """``projective_spread`` at one configuration, from its centres and their gaps."""
+    return extreme(sine, True)
+
+
+def scalar_content(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+    """``content`` at one configuration, from its centres and their gaps."""
+    g = c.shape[0]
+    if g < 2:
+        return math.nan
+    for i in range(g):
+        if c[i, 0] != c[i, 0] or c[i, 1] != c[i, 1] or c[i, 2] != c[i, 2]:
+            return math.nan
+    if g == 2:
+        return euclidean[0] * scale
+    together = True
+    for k in range(euclidean.shape[0]):
+        if euclidean[k] != 0.0:
+            together = False
+    if together:
+        return 0.0
+    for i in range(g):
+        x, y = c[i, 0], c[i, 1]
+        if not abs(c[i, 2]) > AT_INFINITY * math.sqrt(x * x + y * y):
+            return math.inf
+    if g == 3:   # no arrays: this is the common case, and it runs in the kernel's loop
+        v0, v1, v2 = 1.0 / c[0, 2], 1.0 / c[1, 2], 1.0 / c[2, 2]
+        x0, y0 = c[0, 0] * v0, c[0, 1] * v0
+        x1, y1 = c[1, 0] * v1, c[1, 1] * v1
+        x2, y2 = c[2, 0] * v2, c[2, 1] * v2
+        area = 0.5 * abs((x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0))
+    else:
+        x, y = np.empty(g), np.empty(g)
+        for i in range(g):
+            inverse = 1.0 / c[i, 2]
+            x[i], y[i] = c[i, 0] * inverse, c[i, 1] * inverse
+        area = scalar_hull_area(x, y)
+    return area * scale * scale
+
+
+#: The functions the scalar measures call, in the order a compiled module defines them.
+SCALAR_HELPERS = (scalar_centre, pair_euclidean, pair_sine, scalar_gaps, extreme,
+                  scalar_hull_area)
+
+
 @dataclass(frozen=True)
 class Measure:
     """One singularity measure.
@@ -194,6 +364,13 @@ class Measure:
     function : callable
         ``function(centres)``: the values ``(N,)`` from :class:`CentreSet`, the centres
         ``(N, G, 3)`` in the robot's frame with their shared pairwise gaps.
+    scalar : callable
+        ``scalar(c, euclidean, sine, scale)``: the value at one configuration from its
+        centres ``(G, 3)`` and their pairwise gaps (:func:`scalar_gaps`, shared by every
+        measure as :class:`CentreSet` shares them), written with loops over scalars only,
+        so that :mod:`icrgraph.compiled` can compile it into the batch kernel; in plain
+        Python it is also the one-configuration reference the vectorised ``function`` is
+        tested against.
     """
 
     name: str
@@ -202,6 +379,7 @@ class Measure:
     at_every_singularity: bool
     note: str
     function: Callable[[CentreSet], Array]
+    scalar: Callable[[Array, Array, Array, float], float]
 
     def __call__(self, centres: CentreSet | Array, scale: float = 1.0) -> Array:
         """The values ``(N,)`` of :class:`CentreSet`, or of centres ``(N, G, 3)`` in a frame
@@ -209,6 +387,15 @@ class Measure:
         if not isinstance(centres, CentreSet):
             centres = CentreSet(np.asarray(centres, dtype=np.float64), scale)
         return self.function(centres)
+
+    def scalar_value(self, c: Array, scale: float = 1.0) -> float:
+        """The value at one configuration's centres ``c`` ``(G, 3)`` by the scalar form,
+        gaps included: the one-configuration reference of the vectorised function."""
+        pairs = c.shape[0] * (c.shape[0] - 1) // 2
+        euclidean, sine = np.empty(pairs), np.empty(pairs)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scalar_gaps(c, euclidean, sine, np.empty((c.shape[0], 9)))
+            return self.scalar(c, euclidean, sine, scale)
 
     def unit(self, groups: int, length: str = "length") -> str:
         """The unit of the measure for ``groups`` distinct centres, given the length unit."""
@@ -227,18 +414,18 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
         "zero at every singularity at a finite point, but it grows without bound as all the "
         "centres run to infinity together (legs turning parallel): it cannot see a "
         "singularity at infinity, and maximising it can drive the robot into one",
-        lambda c: _reduce(c.euclidean, np.min) * c.scale),
+        lambda c: _reduce(c.euclidean, np.min) * c.scale, scalar_distance),
     Measure(
         "spread", "largest distance between two distinct centres", lambda g: 1, False,
         "zero only where all the centres coincide; like distance, blind to singularities at "
         "infinity",
-        lambda c: _reduce(c.euclidean, np.max) * c.scale),
+        lambda c: _reduce(c.euclidean, np.max) * c.scale, scalar_spread),
     Measure(
         "content", "content of the centres' convex hull (length for two, area for more)",
         lambda g: 1 if g == 2 else 2, False,
         "with three or more centres it is also zero where they are collinear but apart, and "
         "infinite where one is at infinity",
-        _content),
+        _content, scalar_content),
     Measure(
         "projective", "smallest projective distance between two distinct centres",
         lambda g: 0, True,
@@ -246,13 +433,13 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
         "robot's frame: close to distance / size near the robot, bounded by 1, and zero at "
         "singularities at infinity too; for an actuation-redundant robot it also vanishes "
         "where only some sub-mechanisms' centres meet",
-        lambda c: _reduce(c.sine, np.min)),
+        lambda c: _reduce(c.sine, np.min), scalar_projective),
     Measure(
         "projective_spread", "largest projective distance between two distinct centres",
         lambda g: 0, True,
         "zero exactly where all the centres coincide, at infinity included: the measure for "
         "actuation-redundant robots, whose singularities need every centre to meet",
-        lambda c: _reduce(c.sine, np.max)),
+        lambda c: _reduce(c.sine, np.max), scalar_projective_spread),
 )}
 
 DEFAULT_MAXIMISE = "projective"

@@ -507,16 +507,19 @@ class Robot:
         return self._measured(batch, codes, measures, single)
 
     def measure(self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None, *,
-                measures: Iterable[str] | None = None, check: bool = False) -> Evaluation:
+                measures: Iterable[str] | None = None, check: bool = False,
+                backend: str = "auto") -> Evaluation:
         """Measure joint positions ``(joints, 2)`` or ``(N, joints, 2)`` given directly (no
         placement and no range check: any geometry with the robot's topology). With
         ``check=True`` each configuration also has the velocity check of every
         sub-mechanism (slower: the general path), which finds those at singular
-        configurations of their own."""
+        configurations of their own. ``backend`` is ``"auto"``, ``"numba"`` or ``"numpy"``
+        (see :func:`~icrgraph.compiled.choose`): the results are the same."""
         single, batch, axes_batch = self.mechanism.batch(points, axes)
-        codes = np.where(np.isfinite(batch).all(axis=(1, 2)), VALID, NOT_FINITE).astype(np.int8)
-        return self._evaluate(batch, np.array(axes_batch), codes, None, measures, single,
-                              check)
+        # codes None: the inputs' finiteness is checked where it is cheapest (after the
+        # compiled kernel, only on the configurations it could not do)
+        return self._evaluate(batch, axes_batch, None, None, measures, single, check,
+                              backend)
 
     def _measured(self, states: State, codes: npt.NDArray[np.int8],
                   measures: Iterable[str] | None, single: bool) -> Evaluation:
@@ -524,59 +527,112 @@ class Robot:
         axes = self.positions.axes(states)
         return self._evaluate(points, axes, codes, states, measures, single)
 
-    def _evaluate(self, points: Array, axes: Array, codes: npt.NDArray[np.int8],
+    def _evaluate(self, points: Array, axes: Array, codes: npt.NDArray[np.int8] | None,
                   states: State | None, measures: Iterable[str] | None,
-                  single: bool, check: bool = False) -> Evaluation:
+                  single: bool, check: bool = False, backend: str = "auto") -> Evaluation:
         names = list(REGISTRY) if measures is None else list(dict.fromkeys(measures))
         chosen = [measure(name) for name in names]
-        valid = codes == VALID
-        if valid.all():
-            local, flagged = self.centres_local(points, axes, flags=True, check=check)
-            if not flagged.any():
-                shared = CentreSet(local, self.scale)
-                with np.errstate(invalid="ignore"):
-                    values = {m.name: m(shared) for m in chosen}
-                return Evaluation(self, local, values, valid, codes, points, axes, states,
-                                  single)
-        else:
-            local = np.full((len(points), self.groups, 3), np.nan)
-            rows = np.flatnonzero(valid)
-            flagged = np.zeros(len(points), dtype=bool)
-            if rows.size:
-                local[rows], flagged[rows] = self.centres_local(points[rows], axes[rows],
-                                                                flags=True, check=check)
-        codes = codes.copy()
-        codes[valid & flagged] = ILL_CONDITIONED
+        n = len(points)
+        compiled = self._compiled(backend, n) if n and not check else None
+        unchecked = codes is None
+        if codes is None:
+            codes = np.zeros(n, dtype=np.int8)
+            if compiled is None:
+                codes[~np.isfinite(points).all(axis=(1, 2))] = NOT_FINITE
         valid = codes == VALID
         rows = np.flatnonzero(valid)
-        values = {m.name: np.full(len(points), np.nan) for m in chosen}
-        if rows.size:
-            shared = CentreSet(local[rows], self.scale)
+        everything = rows.size == n
+
+        def take(array: Array, at: npt.NDArray[np.intp]) -> Array:
+            return array if at is rows and everything else array[at]
+
+        flagged = np.zeros(n, dtype=bool)
+        if compiled is not None:
+            found, measured, redo = compiled(take(points, rows), take(axes, rows))
+            at = {m.name: k for k, m in enumerate(compiled.measures)}
+            if everything:   # the common case: the kernel's arrays are the results
+                local, values = found, {m.name: measured[at[m.name]] for m in chosen}
+            else:
+                local = np.full((n, self.groups, 3), np.nan)
+                local[rows] = found
+                values = {m.name: np.full(n, np.nan) for m in chosen}
+                for m in chosen:
+                    values[m.name][rows] = measured[at[m.name]]
+            rest = rows[redo]
+            if unchecked and rest.size:   # not finite numbers: not for the general path
+                bad = ~np.isfinite(points[rest]).all(axis=(1, 2))
+                codes[rest[bad]], local[rest[bad]] = NOT_FINITE, np.nan
+                rest = rest[~bad]
+            if rest.size:
+                local[rest], flagged[rest] = self._general_local(points[rest], axes[rest],
+                                                                 check)
+        else:
+            local = np.full((n, self.groups, 3), np.nan)
+            values = {m.name: np.full(n, np.nan) for m in chosen}
+            rest = rows
+            if rows.size:
+                local[rows], flagged[rows] = self.centres_local(
+                    take(points, rows), take(axes, rows), flags=True, check=check,
+                    backend="numpy")
+        good = rest[~flagged[rest]]
+        if good.size:
+            shared = CentreSet(local if good.size == n else local[good], self.scale)
             with np.errstate(invalid="ignore"):
                 for m in chosen:
-                    values[m.name][rows] = m(shared)
-        return Evaluation(self, local, values, valid, codes, points, axes, states, single)
+                    values[m.name][good] = m(shared)
+        codes = codes.copy()
+        codes[valid & flagged] = ILL_CONDITIONED
+        return Evaluation(self, local, values, codes == VALID, codes, points, axes, states,
+                          single)
+
+    @cached_property
+    def compiled(self) -> Any:
+        """The compiled centres and measures (:class:`~icrgraph.compiled.MeasureKernel`),
+        or None where the plans have no compiled form; built on first use, compiled (or
+        loaded from the cache) on its first call."""
+        from .compiled import MeasureKernel
+
+        return None if self.kernel is None else MeasureKernel(self.kernel, REGISTRY.values())
+
+    def _compiled(self, backend: str, size: int) -> Any:
+        """The compiled kernel if ``backend`` (see :func:`~icrgraph.compiled.choose`) runs a
+        batch of ``size`` there, else None."""
+        from .compiled import choose
+
+        if backend == "numpy":
+            return None
+        if choose(backend, size, self.compiled) == "numba" and self.compiled is not None:
+            return self.compiled
+        return None
+
+    def _general_local(self, points: Array, axes: Array, check: bool
+                       ) -> tuple[Array, npt.NDArray[np.bool_]]:
+        """Centres in the frame by the general path, and which are flagged."""
+        world, marks = self.singularity.distinct(points, axes, flags=True, check=check)
+        flagged = (marks != 0).any(axis=-1) if marks.size else np.zeros(len(points), bool)
+        return _unit(self.frame.to_local_homogeneous(world)), flagged
 
     def centres_local(self, points: Array, axes: Array, *, flags: bool = False,
-                      check: bool = False) -> Any:
+                      check: bool = False, backend: str = "auto") -> Any:
         """The distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``, as unit
-        homogeneous vectors in the robot's frame: by the compiled kernel, with the
+        homogeneous vectors in the robot's frame: by the compiled kernel (numba, or its
+        numpy form: ``backend`` as for :func:`~icrgraph.compiled.choose`), with the
         configurations it flags redone by the general path. With ``flags=True``, also which
         configurations have a centre that is ill-conditioned even there ``(N,)``; with
         ``check=True`` every configuration takes the general path with its velocity check,
         which also flags a sub-mechanism at a singular configuration of its own."""
         kernel = self.kernel
-        if kernel is not None and not check:
+        compiled = None if check else self._compiled(backend, len(points))
+        if compiled is not None:
+            local, _, redo = compiled(points, axes)
+        elif kernel is not None and not check:
             local, redo = kernel(points, axes)
         else:
             local, redo = np.empty((len(points), self.groups, 3)), np.ones(len(points), bool)
         flagged = np.zeros(len(points), dtype=bool)
         if redo.any():
             rows = np.flatnonzero(redo)
-            world, marks = self.singularity.distinct(points[rows], axes[rows], flags=True,
-                                                     check=check)
-            local[rows] = _unit(self.frame.to_local_homogeneous(world))
-            flagged[rows] = (marks != 0).any(axis=-1) if marks.size else False
+            local[rows], flagged[rows] = self._general_local(points[rows], axes[rows], check)
         return (local, flagged) if flags else local
 
     # -- along the self-motion ------------------------------------------------------------

@@ -1,0 +1,310 @@
+"""The compiled backend: numba kernels generated from the traced plans.
+
+A :class:`~icrgraph.kernel.CentreKernel` is a straight-line program (multiplications,
+subtractions, square roots) that computes a robot's distinct platform centres with their
+error estimates. Here that program is written out as the body of one numba function, parallel
+over the batch (``prange``), followed by the scalar form of every measure in the registry
+(:attr:`~icrgraph.measures.Measure.scalar`): one pass over the joint positions gives the
+centres, the measures and the mask of configurations the general path must redo, with every
+intermediate in a register.
+
+The generated module is written once to a cache folder (``ICRGRAPH_CACHE_DIR``, else
+``$XDG_CACHE_HOME/icrgraph`` or ``~/.cache/icrgraph``), named by the hash of its source, and
+compiled with ``cache=True``: a second process loads the machine code instead of compiling
+it. The numpy path of :class:`~icrgraph.kernel.CentreKernel` is the reference, and the
+fallback where numba is absent or ``ICRGRAPH_BACKEND=numpy`` is set.
+
+With ``backend="auto"`` a batch takes the compiled path when its kernel is already loaded or
+cached on disk, and compiles one (a few seconds, once per robot and machine) only for a batch
+of at least :data:`COMPILE_AT` configurations, where it pays for itself; a small batch never
+imports numba, so one configuration never waits for a compiler.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import inspect
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Sequence
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import BackendError
+
+__all__ = ["BACKENDS", "COMPILE_AT", "BackendError", "MeasureKernel", "available",
+           "cache_folder", "choose"]
+
+Array = npt.NDArray[np.float64]
+
+#: The backends a caller may ask for.
+BACKENDS = ("auto", "numba", "numpy")
+#: A batch at least this large compiles a kernel that is not yet cached (about 2 s of work
+#: the numpy path would spend on it anyway).
+COMPILE_AT = 200_000
+#: Configurations a task of the parallel loop takes at a time.
+BLOCK = 256
+#: Below this many configurations a kernel not yet loaded in this process is not loaded
+#: (loading numba costs more than the numpy path on a small batch).
+LOAD_AT = 2_000
+
+
+@cache
+def available() -> bool:
+    """Whether numba can be imported (and ``ICRGRAPH_BACKEND`` does not say ``numpy``)."""
+    if os.environ.get("ICRGRAPH_BACKEND", "").strip().lower() == "numpy":
+        return False
+    return importlib.util.find_spec("numba") is not None
+
+
+def cache_folder() -> Path:
+    """The folder that holds the generated modules and their compiled code."""
+    given = os.environ.get("ICRGRAPH_CACHE_DIR")
+    if given:
+        return Path(given)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "icrgraph" / "kernels"
+
+
+def _literal(value: float) -> str:
+    if math.isnan(value):
+        return "math.nan"
+    if math.isinf(value):
+        return "math.inf" if value > 0 else "-math.inf"
+    return repr(float(value))
+
+
+def _source(kernel: Any, measures: Sequence[Any]) -> str:
+    """The module that computes ``kernel``'s centres and ``measures`` (registry entries)."""
+    from .geometry import AT_INFINITY
+    from .icr import BOUND
+    from .kernel import Const
+    from .measures import SAME_DIRECTION, SCALAR_HELPERS
+
+    def value(x: object) -> str:
+        return _literal(x.value) if isinstance(x, Const) else f"r{x}"
+
+    joints = kernel.joints
+    groups = len(kernel.results)
+    pairs = groups * (groups - 1) // 2
+    inputs = 4 * joints if kernel.slides else 2 * joints
+    # Blocks of configurations, one per task. In a block the straight-line program runs over
+    # coordinate rows (inputs first copied to a row per coordinate), branch-free, so that the
+    # compiler can run it on several configurations at once in vector registers; the
+    # measures, which branch, follow one configuration at a time, with the gap arrays they
+    # share allocated once a block.
+    body = ["    n = points.shape[0]",
+            f"    for block in prange((n + {BLOCK - 1}) // {BLOCK}):",
+            f"        start = block * {BLOCK}",
+            f"        size = min(n, start + {BLOCK}) - start",
+            f"        buf = np.ones({(inputs + 3 * groups + 1) * BLOCK})",
+            f"        euclidean = np.empty({max(pairs, 1)})[:{pairs}]",
+            f"        sine = np.empty({max(pairs, 1)})[:{pairs}]",
+            f"        work = np.empty(({groups}, 9))",
+            "        for lane in range(size):",
+            "            i = start + lane"]
+    pad = " " * 12
+    for j in range(joints):
+        body.append(f"{pad}buf[{j * BLOCK} + lane] = (points[i, {j}, 0] - cx) / scale")
+        body.append(f"{pad}buf[{(joints + j) * BLOCK} + lane] = (points[i, {j}, 1] - cy) / scale")
+        if kernel.slides:
+            body.append(f"{pad}buf[{(2 * joints + j) * BLOCK} + lane] = axes[i * step, {j}, 0]")
+            body.append(f"{pad}buf[{(3 * joints + j) * BLOCK} + lane] = axes[i * step, {j}, 1]")
+    # The program is a function of its own: in the parallel loop's body its registers would
+    # be live after the loop, which keeps the compiler from vectorising it.
+    body.append("        program(buf)")
+    program = ["def program(buf):", f"    for lane in range({BLOCK}):"]
+    for r in range(inputs):
+        program.append(f"{pad}r{r} = buf[{r * BLOCK} + lane]")
+    symbol = {"mul": "*", "sub": "-", "add": "+", "div": "/"}
+    for op, dst, a, b in kernel.ops:
+        if op == "neg":
+            program.append(f"{pad}r{dst} = -{value(a)}")
+        elif op == "sqrt":
+            program.append(f"{pad}r{dst} = np.sqrt({value(a)})")
+        else:
+            program.append(f"{pad}r{dst} = {value(a)} {symbol[op]} {value(b)}")
+    tests = []
+    for estimate in kernel.errors:   # above the bound, or not a number: the general path
+        if not isinstance(estimate, Const):
+            tests.append(f"({value(estimate)} > {_literal(BOUND)})")
+            tests.append(f"({value(estimate)} != {value(estimate)})")
+    for g, result in enumerate(kernel.results):
+        for k, c in enumerate(result):
+            program.append(f"{pad}buf[{(inputs + 3 * g + k) * BLOCK} + lane] = {value(c)}")
+            if not isinstance(c, Const):   # not finite: x - x is not 0
+                tests.append(f"({value(c)} - {value(c)} != 0.0)")
+    flag = (inputs + 3 * groups) * BLOCK
+    program.append(f"{pad}buf[{flag} + lane] = 1.0 if (" + (" | ".join(tests) if tests else "False")
+                + ") else 0.0")
+    body += ["        for lane in range(size):",
+             f"{pad}i = start + lane"]
+    for g in range(groups):
+        for k in range(3):
+            body.append(f"{pad}centres[i, {g}, {k}] = buf[{(inputs + 3 * g + k) * BLOCK} + lane]")
+    body.append(f"{pad}redo[i] = buf[{flag} + lane] != 0.0")
+    body.append(f"{pad}if redo[i]:")
+    body.append(f"{pad}    for m in range({len(measures)}):")
+    body.append(f"{pad}        values[m, i] = math.nan")
+    body.append(f"{pad}    continue")
+    body.append(f"{pad}c = centres[i]")
+    body.append(f"{pad}scalar_gaps(c, euclidean, sine, work)")
+    for m, entry in enumerate(measures):
+        body.append(f"{pad}values[{m}, i] = {entry.scalar.__name__}(c, euclidean, sine, unit)")
+
+    helpers = list(SCALAR_HELPERS) + [m.scalar for m in measures]
+    header = [
+        '"""Generated by icrgraph.compiled: do not edit (it is rewritten from its hash)."""',
+        "from __future__ import annotations",
+        "import math",
+        "import numpy as np",
+        "from numba import njit, prange",
+        f"AT_INFINITY = {_literal(AT_INFINITY)}",
+        f"SAME_DIRECTION = {_literal(SAME_DIRECTION)}",
+        "Array = None",
+        "",
+    ]
+    parts = header + [inspect.getsource(f) for f in dict.fromkeys(helpers)]
+    # inlined where called (numba's own inlining): as calls, the measures cost four times
+    # what the centres do
+    parts += [f"{f.__name__} = njit(cache=True, error_model='numpy', inline='always')"
+              f"({f.__name__})" for f in dict.fromkeys(helpers)]
+    parts += ["", "", "@njit(cache=True, error_model='numpy')", *program]
+    parts += ["", "",
+              "@njit(parallel=True, cache=True, error_model='numpy')",
+              "def run(points, axes, step, cx, cy, scale, unit, centres, values, redo):"]
+    parts += body
+    return "\n".join(parts) + "\n"
+
+
+def _write(folder: Path, name: str, text: str) -> Path:
+    """``text`` to ``folder/name``, atomically; an existing file of that name (the same
+    hash, so the same text) is kept. A symlink in its place is refused."""
+    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    path = folder / name
+    if path.is_symlink():
+        raise BackendError(f"{path} is a symbolic link: refusing to use it as a kernel "
+                           "(remove it, or set ICRGRAPH_CACHE_DIR to another folder)")
+    if path.exists():
+        return path
+    fd, temporary = tempfile.mkstemp(dir=folder, prefix=".", suffix=".py")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as out:
+            out.write(text)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path
+
+
+class MeasureKernel:
+    """A robot's centres and measures, compiled.
+
+    Parameters
+    ----------
+    kernel : CentreKernel
+        The traced program of the centres.
+    measures : sequence of Measure
+        The registry entries computed with them.
+
+    Notes
+    -----
+    ``kernel(points, axes)`` returns the centres ``(N, G, 3)`` (unit homogeneous, in the
+    robot's frame), the measures ``(N, M)`` (NaN where redone) and the redo mask ``(N,)``,
+    exactly as the numpy path of :class:`~icrgraph.kernel.CentreKernel` followed by the
+    registry's vectorised functions on the rows it keeps.
+    """
+
+    def __init__(self, kernel: Any, measures: Sequence[Any]) -> None:
+        self.kernel = kernel
+        self.measures = tuple(measures)
+        self.text = _source(kernel, self.measures)
+        self.digest = hashlib.sha256(self.text.encode()).hexdigest()[:20]
+        self.name = f"icrgraph_kernel_{self.digest}"
+        self._run: Any = None
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the compiled function is loaded in this process."""
+        return self._run is not None
+
+    def cached(self) -> bool:
+        """Whether compiled code of this kernel is on disk (no compiler needed to load it)."""
+        return any((cache_folder() / "__pycache__").glob(f"{self.name}.run-*.nbi"))
+
+    def load(self) -> Any:
+        """The compiled function (compiling it now if it is not cached)."""
+        if self._run is None:
+            path = _write(cache_folder(), f"{self.name}.py", self.text)
+            module = sys.modules.get(self.name)
+            if module is None:
+                spec = importlib.util.spec_from_file_location(self.name, path)
+                assert spec is not None and spec.loader is not None
+                module = importlib.util.module_from_spec(spec)
+                sys.modules[self.name] = module
+                spec.loader.exec_module(module)
+            self._run = module.run
+        return self._run
+
+    def __call__(self, points: Array, axes: Array | None = None
+                 ) -> tuple[Array, Array, npt.NDArray[np.bool_]]:
+        """Centres ``(N, G, 3)``, measures ``(M, N)`` (one row per measure, in the order of
+        :attr:`measures`; NaN where redone) and the redo mask ``(N,)`` of joint positions
+        ``(N, joints, 2)`` with slide directions ``axes`` (one set for all, broadcast, or one
+        per configuration). The inputs are never written."""
+        run = self.load()
+        points = np.ascontiguousarray(points, dtype=np.float64)
+        n = len(points)
+        step = 1
+        if axes is None or not self.kernel.slides:
+            axes, step = np.zeros((1, self.kernel.joints, 2)), 0
+        else:
+            axes = np.asarray(axes, dtype=np.float64)
+            if axes.ndim == 3 and axes.strides[0] == 0:   # one set broadcast to the batch
+                axes, step = axes[:1], 0
+            axes = np.ascontiguousarray(axes)
+        centres = np.empty((n, self.kernel.groups, 3))
+        values = np.empty((len(self.measures), n))
+        redo = np.empty(n, dtype=np.bool_)
+        if n:
+            centre = self.kernel.centre
+            run(points, axes, step, float(centre[0]), float(centre[1]), self.kernel.scale,
+                self.kernel.scale, centres, values, redo)
+        return centres, values, redo
+
+
+def choose(backend: str, size: int, kernel: MeasureKernel | None = None) -> str:
+    """The backend that runs a batch of ``size``: ``"numba"`` or ``"numpy"``.
+
+    Raises
+    ------
+    BackendError
+        If ``backend`` is not one of :data:`BACKENDS`, or is ``"numba"`` where numba
+        cannot be imported.
+    """
+    if backend not in BACKENDS:
+        raise BackendError(f"unknown backend {backend!r}; the backends are "
+                           f"{', '.join(BACKENDS)}")
+    if backend == "numpy":
+        return "numpy"
+    if backend == "numba":
+        if not available():
+            raise BackendError("the numba backend was asked for, but numba cannot be "
+                               "imported (pip install numba), or ICRGRAPH_BACKEND=numpy "
+                               "is set")
+        return "numba"
+    if not available() or kernel is None:
+        return "numpy"
+    if kernel.loaded:
+        return "numba"
+    if size >= COMPILE_AT or (size >= LOAD_AT and kernel.cached()):
+        return "numba"
+    return "numpy"
