@@ -39,8 +39,8 @@ import numpy.typing as npt
 
 from .errors import BackendError
 
-__all__ = ["BACKENDS", "COMPILE_AT", "BackendError", "MeasureKernel", "available",
-           "cache_folder", "choose"]
+__all__ = ["BACKENDS", "COMPILE_AT", "DETERMINANT", "Kernel", "MeasureKernel", "available",
+           "cache_folder", "choose", "locked_determinant"]
 
 Array = npt.NDArray[np.float64]
 
@@ -205,7 +205,41 @@ def _write(folder: Path, name: str, text: str) -> Path:
     return path
 
 
-class MeasureKernel:
+class Kernel:
+    """Compiled code from generated source ``text``: written to :func:`cache_folder` under
+    the hash of the text, imported once per process, its ``cache=True`` functions keeping
+    their machine code beside it (so a second process loads instead of compiling)."""
+
+    def __init__(self, text: str, stem: str = "icrgraph_kernel") -> None:
+        self.text = text
+        self.name = f"{stem}_{hashlib.sha256(text.encode()).hexdigest()[:20]}"
+        self._module: Any = None
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the compiled code is loaded in this process."""
+        return self._module is not None or self.name in sys.modules
+
+    def cached(self) -> bool:
+        """Whether compiled code of this kernel is on disk (no compiler needed to load it)."""
+        return any((cache_folder() / "__pycache__").glob(f"{self.name}.run-*.nbi"))
+
+    def load(self) -> Any:
+        """The compiled function ``run`` (compiling it now if it is not cached)."""
+        if self._module is None:
+            module = sys.modules.get(self.name)
+            if module is None:
+                path = _write(cache_folder(), f"{self.name}.py", self.text)
+                spec = importlib.util.spec_from_file_location(self.name, path)
+                assert spec is not None and spec.loader is not None
+                module = importlib.util.module_from_spec(spec)
+                sys.modules[self.name] = module
+                spec.loader.exec_module(module)
+            self._module = module
+        return self._module.run
+
+
+class MeasureKernel(Kernel):
     """A robot's centres and measures, compiled.
 
     Parameters
@@ -218,7 +252,7 @@ class MeasureKernel:
     Notes
     -----
     ``kernel(points, axes)`` returns the centres ``(N, G, 3)`` (unit homogeneous, in the
-    robot's frame), the measures ``(N, M)`` (NaN where redone) and the redo mask ``(N,)``,
+    robot's frame), the measures ``(M, N)`` (NaN where redone) and the redo mask ``(N,)``,
     exactly as the numpy path of :class:`~icrgraph.kernel.CentreKernel` followed by the
     registry's vectorised functions on the rows it keeps.
     """
@@ -226,33 +260,7 @@ class MeasureKernel:
     def __init__(self, kernel: Any, measures: Sequence[Any]) -> None:
         self.kernel = kernel
         self.measures = tuple(measures)
-        self.text = _source(kernel, self.measures)
-        self.digest = hashlib.sha256(self.text.encode()).hexdigest()[:20]
-        self.name = f"icrgraph_kernel_{self.digest}"
-        self._run: Any = None
-
-    @property
-    def loaded(self) -> bool:
-        """Whether the compiled function is loaded in this process."""
-        return self._run is not None
-
-    def cached(self) -> bool:
-        """Whether compiled code of this kernel is on disk (no compiler needed to load it)."""
-        return any((cache_folder() / "__pycache__").glob(f"{self.name}.run-*.nbi"))
-
-    def load(self) -> Any:
-        """The compiled function (compiling it now if it is not cached)."""
-        if self._run is None:
-            path = _write(cache_folder(), f"{self.name}.py", self.text)
-            module = sys.modules.get(self.name)
-            if module is None:
-                spec = importlib.util.spec_from_file_location(self.name, path)
-                assert spec is not None and spec.loader is not None
-                module = importlib.util.module_from_spec(spec)
-                sys.modules[self.name] = module
-                spec.loader.exec_module(module)
-            self._run = module.run
-        return self._run
+        super().__init__(_source(kernel, self.measures))
 
     def __call__(self, points: Array, axes: Array | None = None
                  ) -> tuple[Array, Array, npt.NDArray[np.bool_]]:
@@ -281,7 +289,7 @@ class MeasureKernel:
         return centres, values, redo
 
 
-def choose(backend: str, size: int, kernel: MeasureKernel | None = None) -> str:
+def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
     """The backend that runs a batch of ``size``: ``"numba"`` or ``"numpy"``.
 
     Raises
@@ -308,3 +316,117 @@ def choose(backend: str, size: int, kernel: MeasureKernel | None = None) -> str:
     if size >= COMPILE_AT or (size >= LOAD_AT and kernel.cached()):
         return "numba"
     return "numpy"
+
+
+# The determinant of a chain's velocity constraints (chain.Chain.constraint_matrix, in a
+# frame), one matrix per configuration built and factorised in a scratch of its own: the
+# numpy path builds the whole batch of matrices first, and that copy is most of its time.
+_DETERMINANT = """\"\"\"Generated by icrgraph.compiled: do not edit.\"\"\"
+import numpy as np
+from numba import njit, prange
+
+
+@njit(parallel=True, cache=True, error_model='numpy')
+def run(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, size, out):
+    n = points.shape[0]
+    pairs = kinds.shape[0]
+    for block in prange((n + 63) // 64):
+        m = np.empty((size, size))
+        for i in range(block * 64, min(n, block * 64 + 64)):
+            m[:, :] = 0.0
+            for k in range(pairs):
+                if kinds[k] == 0:
+                    x = (points[i, point[k], 0] - cx) / scale
+                    y = (points[i, point[k], 1] - cy) / scale
+                else:
+                    if ends[k, 0] >= 0:
+                        s, e = ends[k, 0], ends[k, 1]
+                        dx = (points[i, e, 0] - cx) / scale - (points[i, s, 0] - cx) / scale
+                        dy = (points[i, e, 1] - cy) / scale - (points[i, s, 1] - cy) / scale
+                        x = (points[i, s, 0] - cx) / scale
+                        y = (points[i, s, 1] - cy) / scale
+                    else:
+                        dx, dy = axes[i * step, joint[k], 0], axes[i * step, joint[k], 1]
+                        x = (points[i, joint[k], 0] - cx) / scale
+                        y = (points[i, joint[k], 1] - cy) / scale
+                    norm = np.sqrt(dx * dx + dy * dy)
+                    if norm > 0:
+                        dx, dy = dx / norm, dy / norm
+                    nx, ny = -dy, dx
+                for side in range(2):
+                    body = bodies[k, 1 - side]
+                    sign = 1.0 if side == 0 else -1.0
+                    if body == 0:
+                        continue
+                    c = 3 * (body - 1)
+                    if kinds[k] == 0:
+                        m[2 * k, c] = -sign * y
+                        m[2 * k, c + 1] = sign
+                        m[2 * k + 1, c] = sign * x
+                        m[2 * k + 1, c + 2] = sign
+                    else:
+                        m[2 * k, c] = sign
+                        m[2 * k + 1, c] = sign * (nx * -y + ny * x)
+                        m[2 * k + 1, c + 1] = sign * nx
+                        m[2 * k + 1, c + 2] = sign * ny
+            det = 1.0   # LU with partial pivoting, as LAPACK's getrf
+            for c in range(size):
+                p = c
+                for r in range(c + 1, size):
+                    if abs(m[r, c]) > abs(m[p, c]):
+                        p = r
+                if p != c:
+                    det = -det
+                    for q in range(size):
+                        m[c, q], m[p, q] = m[p, q], m[c, q]
+                pivot = m[c, c]
+                det *= pivot
+                if pivot == 0.0 or pivot != pivot:
+                    break
+                for r in range(c + 1, size):
+                    f = m[r, c] / pivot
+                    if f != 0.0:
+                        for q in range(c + 1, size):
+                            m[r, q] -= f * m[c, q]
+            out[i] = det
+"""
+
+
+#: The compiled determinant of constraint matrices (see :func:`locked_determinant`).
+DETERMINANT = Kernel(_DETERMINANT, "icrgraph_determinant")
+
+
+def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
+                       scale: float) -> Array:
+    """det of ``chain``'s square velocity-constraint matrix at configurations ``(N, joints,
+    2)`` in the frame of ``centre`` and ``scale``, compiled: the values of
+    ``np.linalg.det(chain.constraint_matrix(local, axes))`` to rounding.
+
+    Raises
+    ------
+    ValueError
+        If the matrix is not square.
+    """
+    pairs = chain.pairs
+    size = 3 * (len(chain.bodies) - 1)
+    if 2 * len(pairs) != size:
+        raise ValueError("the constraint matrix is not square: it has no determinant")
+    run = DETERMINANT.load()
+    kinds = np.array([0 if p.kind == "R" else 1 for p in pairs], dtype=np.int64)
+    bodies = np.array([p.bodies for p in pairs], dtype=np.int64).reshape(-1, 2)
+    point = np.array([-1 if p.point is None else p.point for p in pairs], dtype=np.int64)
+    ends = np.array([(-1, -1) if p.axis_pins is None else p.axis_pins for p in pairs],
+                    dtype=np.int64).reshape(-1, 2)
+    joint = np.array([-1 if p.axis_joint is None else p.axis_joint for p in pairs],
+                     dtype=np.int64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    axes = np.asarray(axes, dtype=np.float64)
+    step = 1
+    if axes.ndim == 3 and axes.strides[0] == 0:
+        axes, step = axes[:1], 0
+    axes = np.ascontiguousarray(axes)
+    out = np.empty(len(points))
+    if len(points):
+        run(points, axes, step, float(centre[0]), float(centre[1]), float(scale), kinds,
+            bodies, point, ends, joint, size, out)
+    return out

@@ -716,23 +716,32 @@ class Robot:
         local = self.frame.to_local(np.asarray(points, dtype=np.float64))
         return self._locked.constraint_matrix(local, np.asarray(axes, dtype=np.float64))
 
-    def singularity_function(self, points: Array, axes: Array) -> Array:
+    def singularity_function(self, points: Array, axes: Array, *,
+                             backend: str = "auto") -> Array:
         """A function of configurations ``(N, joints, 2)`` that vanishes exactly at forward
         singularities and changes sign through them: the determinant of the locked robot's
         velocity constraints (square for a robot whose locked mobility is zero), in the
         robot's frame. For an over-constrained (actuation-redundant) robot, which has no
-        sign, the product of its singular values (never negative)."""
+        sign, the product of its singular values (never negative). ``backend`` as for
+        :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
+        one at a time instead of as a batch (the same values to rounding)."""
+        from .compiled import DETERMINANT, choose, locked_determinant
+
         points = np.asarray(points, dtype=np.float64)
         axes = np.asarray(axes, dtype=np.float64)
+        chain = self._locked
+        square = 2 * len(chain.pairs) == 3 * (len(chain.bodies) - 1)
+        if square and len(chain.pairs) and choose(backend, len(points), DETERMINANT) == "numba":
+            # the factorisation of a non-finite matrix gives NaN: as the numpy path below
+            return locked_determinant(chain, points, axes, self.frame.centre[0], self.scale)
         matrix = self._locked_matrix(points, axes)
-        local = matrix
         if matrix.shape[-1] == 0:
-            return np.ones(len(local))
+            return np.ones(len(matrix))
         # The matrix is made of the points and the (normalised) axes: finite where they are.
         finite = np.isfinite(points).all(axis=(1, 2)) & np.isfinite(axes).all(axis=(1, 2))
         if finite.all() and matrix.shape[-1] == matrix.shape[-2]:
             return np.linalg.det(matrix)   # no copy of the whole batch
-        out = np.full(len(local), np.nan)
+        out = np.full(len(matrix), np.nan)
         rows = np.flatnonzero(finite)
         if rows.size:
             if matrix.shape[-1] == matrix.shape[-2]:
