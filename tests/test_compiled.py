@@ -1,0 +1,164 @@
+"""The compiled backend against the numpy reference and the one-configuration scalar forms.
+
+For every bundled mechanism with a platform, on configurations scattered around its own (some
+far enough out that centres run to infinity or a Kennedy meet degenerates), the numba kernel
+gives the same centres, measures and redo mask as the numpy program, to the last bit, and
+both agree with each measure's scalar form computed one configuration at a time in plain
+Python. Configurations the kernel cannot do go to the general path with the same results.
+The compiled determinant of the locked constraints agrees with numpy's LU determinant of the
+matrix the chain builds. Neither writes into its inputs.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import icrgraph
+from icrgraph import compiled
+from icrgraph.bench import k_rpr
+from icrgraph.errors import BackendError
+from icrgraph.library import bundled_names
+from icrgraph.measures import REGISTRY
+from icrgraph.robot import Robot
+
+pytestmark = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+
+ROBOTS = [n for n in bundled_names() if icrgraph.load(n).platform is not None]
+
+
+def scattered(robot: Robot, count: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Joint positions around the file's (small and large displacements), with turned slide
+    axes for the joints that have them."""
+    m = robot.mechanism
+    rng = np.random.default_rng(seed)
+    spread = np.repeat([0.01, 0.1, 0.5], -(-count // 3))[:count, None, None] * m.size
+    points = m.points + rng.normal(size=(count, *m.points.shape)) * spread
+    angles = rng.normal(scale=0.3, size=(count, len(m.joints)))
+    c, s = np.cos(angles), np.sin(angles)
+    axes = np.stack([c * m.axes[:, 0] - s * m.axes[:, 1], s * m.axes[:, 0] + c * m.axes[:, 1]],
+                    axis=-1)
+    return points, axes
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_numba_equals_numpy_equals_scalar_on_every_bundled_robot(name):
+    robot = Robot.of(icrgraph.load(name))
+    points, axes = scattered(robot, 3000, seed=len(name))
+    kept = points.copy(), axes.copy()
+    fast = robot.measure(points, axes, backend="numba")
+    slow = robot.measure(points, axes, backend="numpy")
+    assert np.array_equal(points, kept[0]) and np.array_equal(axes, kept[1])
+    assert np.array_equal(fast.codes, slow.codes)
+    assert np.array_equal(fast.centres, slow.centres, equal_nan=True)
+    for measure in REGISTRY:
+        assert np.array_equal(fast.values[measure], slow.values[measure], equal_nan=True), measure
+    # the kernel's own output, before the general path: the same mask and the same bits
+    found, _, redo = robot.compiled(points, axes)
+    reference, reference_redo = robot.kernel(points, axes)
+    assert np.array_equal(redo, reference_redo)
+    assert np.array_equal(found[~redo], reference[~redo])
+    # one configuration at a time, in plain Python
+    local = robot.centres_local(points[:60], axes[:60], backend="numpy")
+    for measure in REGISTRY.values():
+        one = np.array([measure.scalar_value(c, robot.scale) for c in local])
+        assert np.allclose(one, slow.values[measure.name][:60], rtol=1e-12, atol=0,
+                           equal_nan=True), measure.name
+
+
+@pytest.mark.parametrize("k", [4, 5])
+def test_many_centres_hulls_and_pairs(k):
+    """G = 6 and 10 centres: the hull of more than three points, and every pair."""
+    robot = Robot(k_rpr(k))
+    points, axes = scattered(robot, 2000, seed=k)
+    fast = robot.measure(points, axes, backend="numba")
+    slow = robot.measure(points, axes, backend="numpy")
+    for measure in REGISTRY:
+        assert np.array_equal(fast.values[measure], slow.values[measure], equal_nan=True)
+    local = robot.centres_local(points[:40], axes[:40], backend="numpy")
+    one = np.array([REGISTRY["content"].scalar_value(c, robot.scale) for c in local])
+    assert np.allclose(one, slow.values["content"][:40], rtol=1e-12, equal_nan=True)
+
+
+def test_degenerate_configurations_go_to_the_general_path():
+    """Platform pins made to coincide (a Kennedy line through two equal points), legs made
+    parallel, and numbers that are not finite: the kernel flags each, and what comes back is
+    the general path's answer, the same by either backend."""
+    robot = Robot.of(icrgraph.load("baron2018-rpr"))
+    m = robot.mechanism
+    base = np.repeat(m.points[None], 4, axis=0)
+    platform = [m.joint_index(p.name) for p in m.pins_of(m.platform)]
+    base[1, platform[1]] = base[1, platform[0]]   # may or may not be degenerate: as numpy
+    base[2, :, 1] = base[2, :, 1] * 0   # every joint on one line
+    base[3, 0, 0] = np.nan
+    _, _, redo = robot.compiled(base, None)
+    assert np.array_equal(redo, robot.kernel(base, None)[1])
+    assert redo[2:].all() and not redo[0]
+    fast = robot.measure(base, backend="numba")
+    slow = robot.measure(base, backend="numpy")
+    assert np.array_equal(fast.codes, slow.codes)
+    assert fast.codes[3] == 1   # not finite, said so
+    for measure in REGISTRY:
+        assert np.array_equal(fast.values[measure], slow.values[measure], equal_nan=True)
+    world, _ = robot.singularity.distinct(base[:3], flags=True)
+    assert np.allclose(fast.centres[:3], world, equal_nan=True)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_compiled_determinant_equals_numpy_lu(name):
+    robot = Robot.of(icrgraph.load(name))
+    chain = robot._locked
+    if 2 * len(chain.pairs) != 3 * (len(chain.bodies) - 1):
+        with pytest.raises(ValueError, match="not square"):
+            compiled.locked_determinant(chain, robot.mechanism.points[None],
+                                        robot.mechanism.axes[None], robot.frame.centre[0],
+                                        robot.scale)
+        return
+    points, axes = scattered(robot, 500, seed=3)
+    fast = robot.singularity_function(points, axes, backend="numba")
+    local = robot.frame.to_local(points)
+    slow = np.linalg.det(chain.constraint_matrix(local, axes))
+    assert np.allclose(fast, slow, rtol=1e-9, atol=1e-12 * np.abs(slow).max())
+    assert (np.sign(fast) == np.sign(slow)).all()
+
+
+def test_unknown_or_unavailable_backends_are_refused(monkeypatch):
+    robot = Robot.of(icrgraph.load("3rpr"))
+    with pytest.raises(BackendError, match="unknown backend 'gpu'"):
+        robot.measure(robot.mechanism.points, backend="gpu")
+    monkeypatch.setenv("ICRGRAPH_BACKEND", "numpy")
+    compiled.available.cache_clear()
+    try:
+        with pytest.raises(BackendError, match="ICRGRAPH_BACKEND=numpy"):
+            robot.measure(robot.mechanism.points, backend="numba")
+        assert compiled.choose("auto", 10**7) == "numpy"
+    finally:
+        monkeypatch.delenv("ICRGRAPH_BACKEND")
+        compiled.available.cache_clear()
+
+
+def test_a_symlink_in_the_cache_is_refused(tmp_path, monkeypatch):
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
+    kernel = compiled.Kernel("def run():\n    return 1\n", "icrgraph_test")
+    target = tmp_path / "elsewhere.py"
+    target.write_text("print('not ours')\n")
+    (tmp_path / f"{kernel.name}.py").symlink_to(target)
+    with pytest.raises(BackendError, match="symbolic link"):
+        kernel.load()
+    assert target.read_text() == "print('not ours')\n"
+
+
+def test_a_small_batch_never_imports_numba(tmp_path):
+    """One configuration in a process with no kernel cached: the numpy path, no compiler."""
+    code = ("import sys, icrgraph\n"
+            "robot = icrgraph.Robot.of(icrgraph.load('baron2018-rpr'))\n"
+            "robot.evaluate()\n"
+            "print('numba' in sys.modules)\n")
+    env = dict(os.environ, ICRGRAPH_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, check=True)
+    assert out.stdout.strip() == "False"
