@@ -35,6 +35,7 @@ _HOMES = {
     "Pair": "chain",
     "kinematic_chain": "chain",
     "locked_actuators": "chain",
+    "BackendError": "errors",
     "IcrGraphError": "errors",
     "IndeterminateCentreError": "errors",
     "MechanismFileError": "errors",

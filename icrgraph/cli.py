@@ -719,11 +719,20 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``icrgraph`` command."""
+def _registry() -> tuple[list[str], Any, str]:
     from .measures import DEFAULT_MAXIMISE, REGISTRY
 
-    measures = list(REGISTRY)
+    return list(REGISTRY), REGISTRY, DEFAULT_MAXIMISE
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser of the ``icrgraph`` command; with ``command``, the options of the
+    other commands are left out (their names and one-line help stay), so that ``--help``
+    and a command that takes no measure never import the measures and numpy."""
+
+    def want(name: str) -> bool:
+        return command is None or command == name
+
     parser = argparse.ArgumentParser(
         prog="icrgraph",
         description="Instantaneous kinematics of planar mechanisms. MECH is a YAML file or "
@@ -785,69 +794,75 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser(
         "avoid", help="reconfigure through the redundancy, platform fixed, away from singularity")
-    _mechanism_argument(p)
-    how = p.add_mutually_exclusive_group(required=True)
-    how.add_argument("--lambda", dest="lam", type=float, metavar="L",
-                     help="move the moving centre to R* = S + L d (L > 1)")
-    how.add_argument("--maximize", metavar="MEASURE", choices=measures, nargs="?",
-                     const=DEFAULT_MAXIMISE,
-                     help=f"maximise a measure ({', '.join(measures)}; default "
-                     f"{DEFAULT_MAXIMISE}, which vanishes at every singularity)")
-    p.add_argument("--cross-singularities", action="store_true",
-                   help="search the whole self-motion, not only the singularity-free arc of "
-                   "the current configuration (the real robot cannot pass a singularity)")
-    p.add_argument("-o", "--output", metavar="FILE",
-                   help="write the new configuration here (YAML)")
-    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
-    p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--fixed", metavar="LINKS",
-                   help="the fixed centre: that of the sub-mechanism without LINKS")
-    p.add_argument("--move", metavar="LINKS",
-                   help="the moving centre: that of the sub-mechanism without LINKS")
-    p.add_argument("--length", type=float, default=1.0, metavar="L",
-                   help="characteristic length for the Jacobian's angular entries (default 1)")
-    p.add_argument("--plot", metavar="FILE", help="the before/after figure (PNG, SVG, PDF)")
-    p.set_defaults(run=cmd_avoid)
+    if want("avoid"):
+        measures, REGISTRY, DEFAULT_MAXIMISE = _registry()
+        _mechanism_argument(p)
+        how = p.add_mutually_exclusive_group(required=True)
+        how.add_argument("--lambda", dest="lam", type=float, metavar="L",
+                         help="move the moving centre to R* = S + L d (L > 1)")
+        how.add_argument("--maximize", metavar="MEASURE", choices=measures, nargs="?",
+                         const=DEFAULT_MAXIMISE,
+                         help=f"maximise a measure ({', '.join(measures)}; default "
+                         f"{DEFAULT_MAXIMISE}, which vanishes at every singularity)")
+        p.add_argument("--cross-singularities", action="store_true",
+                       help="search the whole self-motion, not only the singularity-free arc of "
+                       "the current configuration (the real robot cannot pass a singularity)")
+        p.add_argument("-o", "--output", metavar="FILE",
+                       help="write the new configuration here (YAML)")
+        p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+        p.add_argument("--json", action="store_true", help="print JSON")
+        p.add_argument("--fixed", metavar="LINKS",
+                       help="the fixed centre: that of the sub-mechanism without LINKS")
+        p.add_argument("--move", metavar="LINKS",
+                       help="the moving centre: that of the sub-mechanism without LINKS")
+        p.add_argument("--length", type=float, default=1.0, metavar="L",
+                       help="characteristic length for the Jacobian's angular entries (default 1)")
+        p.add_argument("--plot", metavar="FILE", help="the before/after figure (PNG, SVG, PDF)")
+        p.set_defaults(run=cmd_avoid)
 
     p = commands.add_parser(
         "plan", help="plan the redundancy along a platform path, or a path between two poses")
-    p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
-    p.add_argument("path", metavar="PATH", nargs="?",
-                   help="the platform path: YAML (poses or waypoints) or CSV (docs/planning.md)")
-    p.add_argument("--from", dest="start_pose", metavar="X,Y,PHI",
-                   help="point to point: the first pose (PHI in degrees)")
-    p.add_argument("--to", dest="end_pose", metavar="X,Y,PHI", help="point to point: the last pose")
-    p.add_argument("--clearance", type=float, default=0.0, metavar="C",
-                   help="the smallest clearance allowed, in the measure's unit (default 0)")
-    p.add_argument("--method", default="dp", choices=["fixed", "lambda", "gradient", "dp",
-                                                       "jacobian", "all"],
-                   help="fixed (baseline), lambda (the paper's, per sample), gradient "
-                   "(local), dp (global, default), jacobian (dp on 1/cond J), or all")
-    p.add_argument("--measure", default=DEFAULT_MAXIMISE,
-                   choices=[n for n in measures if REGISTRY[n].at_every_singularity],
-                   help=f"the clearance (default {DEFAULT_MAXIMISE})")
-    p.add_argument("--rate", type=float, default=None, metavar="R",
-                   help="largest change of each redundant parameter per sample (degrees or "
-                   "length; default 5 deg or 5%% of the size)")
-    p.add_argument("--per-second", action="store_true",
-                   help="--rate is per second (the path must have times)")
-    p.add_argument("--grid", type=int, default=None, metavar="N",
-                   help="redundancy grid values per parameter (default 360 for one)")
-    p.add_argument("--lambda", dest="lam", type=float, default=2.0, metavar="L",
-                   help="lambda of the lambda method (default 2)")
-    p.add_argument("--begin", default="arc", choices=["arc", "current", "free"],
-                   help="redundancy at the first sample: within the singularity-free region "
-                   "of the file's configuration (default), as in the file, or free")
-    p.add_argument("-o", "--output", metavar="FILE.yaml",
-                   help="write the plans here (YAML) and beside it as FILE.csv")
-    p.add_argument("--plot", metavar="FILE", help="clearance per method and the path (PNG, "
-                   "SVG, PDF)")
-    p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF; "
-                   "MP4 where ffmpeg exists)")
-    p.add_argument("--overwrite", action="store_true", help="replace files that exist")
-    p.add_argument("--progress", action="store_true", help="show progress on standard error")
-    p.add_argument("--json", action="store_true", help="print a JSON summary")
-    p.set_defaults(run=cmd_plan)
+    if want("plan"):
+        measures, REGISTRY, DEFAULT_MAXIMISE = _registry()
+        p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+        p.add_argument("path", metavar="PATH", nargs="?",
+                       help="the platform path: YAML (poses or waypoints) or CSV "
+                       "(docs/planning.md)")
+        p.add_argument("--from", dest="start_pose", metavar="X,Y,PHI",
+                       help="point to point: the first pose (PHI in degrees)")
+        p.add_argument("--to", dest="end_pose", metavar="X,Y,PHI",
+                       help="point to point: the last pose")
+        p.add_argument("--clearance", type=float, default=0.0, metavar="C",
+                       help="the smallest clearance allowed, in the measure's unit (default 0)")
+        p.add_argument("--method", default="dp", choices=["fixed", "lambda", "gradient", "dp",
+                                                           "jacobian", "all"],
+                       help="fixed (baseline), lambda (the paper's, per sample), gradient "
+                       "(local), dp (global, default), jacobian (dp on 1/cond J), or all")
+        p.add_argument("--measure", default=DEFAULT_MAXIMISE,
+                       choices=[n for n in measures if REGISTRY[n].at_every_singularity],
+                       help=f"the clearance (default {DEFAULT_MAXIMISE})")
+        p.add_argument("--rate", type=float, default=None, metavar="R",
+                       help="largest change of each redundant parameter per sample (degrees or "
+                       "length; default 5 deg or 5%% of the size)")
+        p.add_argument("--per-second", action="store_true",
+                       help="--rate is per second (the path must have times)")
+        p.add_argument("--grid", type=int, default=None, metavar="N",
+                       help="redundancy grid values per parameter (default 360 for one)")
+        p.add_argument("--lambda", dest="lam", type=float, default=2.0, metavar="L",
+                       help="lambda of the lambda method (default 2)")
+        p.add_argument("--begin", default="arc", choices=["arc", "current", "free"],
+                       help="redundancy at the first sample: within the singularity-free region "
+                       "of the file's configuration (default), as in the file, or free")
+        p.add_argument("-o", "--output", metavar="FILE.yaml",
+                       help="write the plans here (YAML) and beside it as FILE.csv")
+        p.add_argument("--plot", metavar="FILE", help="clearance per method and the path (PNG, "
+                       "SVG, PDF)")
+        p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF; "
+                       "MP4 where ffmpeg exists)")
+        p.add_argument("--overwrite", action="store_true", help="replace files that exist")
+        p.add_argument("--progress", action="store_true", help="show progress on standard error")
+        p.add_argument("--json", action="store_true", help="print a JSON summary")
+        p.set_defaults(run=cmd_plan)
 
     p = commands.add_parser("plot", help="draw a mechanism, its centres or a circle diagram")
     _mechanism_argument(p)
@@ -863,32 +878,36 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_plot)
 
     p = commands.add_parser("map", help="distance to singularity over platform positions")
-    _mechanism_argument(p)
-    p.add_argument("--grid", type=int, default=100, metavar="N",
-                   help="points along each side (default 100)")
-    p.add_argument("--orientation", default=None, metavar="DEG",
-                   help="platform orientation in degrees (default: as in the file), or "
-                   "FROM:TO:COUNT for the worst over a range of orientations")
-    p.add_argument("--maximize", action="store_true",
-                   help="choose the redundant parameters for the largest value at each point")
-    p.add_argument("--measure", default="distance", choices=measures,
-                   help="the measure mapped (default distance)")
-    p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
-    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
-    p.add_argument("--json", action="store_true", help="print a JSON summary")
-    p.set_defaults(run=cmd_map)
+    if want("map"):
+        measures, REGISTRY, DEFAULT_MAXIMISE = _registry()
+        _mechanism_argument(p)
+        p.add_argument("--grid", type=int, default=100, metavar="N",
+                       help="points along each side (default 100)")
+        p.add_argument("--orientation", default=None, metavar="DEG",
+                       help="platform orientation in degrees (default: as in the file), or "
+                       "FROM:TO:COUNT for the worst over a range of orientations")
+        p.add_argument("--maximize", action="store_true",
+                       help="choose the redundant parameters for the largest value at each point")
+        p.add_argument("--measure", default="distance", choices=measures,
+                       help="the measure mapped (default distance)")
+        p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
+        p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+        p.add_argument("--json", action="store_true", help="print a JSON summary")
+        p.set_defaults(run=cmd_map)
 
     p = commands.add_parser("self-motion",
                             help="distance and 1/cond(J) along the self-motion")
-    _mechanism_argument(p)
-    p.add_argument("--measure", default="distance", choices=measures,
-                   help="the measure drawn (default distance)")
-    p.add_argument("--length", type=float, default=1.0, metavar="L",
-                   help="characteristic length for the Jacobian's angular entries (default 1)")
-    p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
-    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
-    p.add_argument("--json", action="store_true", help="print the curve as JSON")
-    p.set_defaults(run=cmd_self_motion)
+    if want("self-motion"):
+        measures, REGISTRY, DEFAULT_MAXIMISE = _registry()
+        _mechanism_argument(p)
+        p.add_argument("--measure", default="distance", choices=measures,
+                       help="the measure drawn (default distance)")
+        p.add_argument("--length", type=float, default=1.0, metavar="L",
+                       help="characteristic length for the Jacobian's angular entries (default 1)")
+        p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
+        p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+        p.add_argument("--json", action="store_true", help="print the curve as JSON")
+        p.set_defaults(run=cmd_self_motion)
 
     p = commands.add_parser("sweep", help="a parameter study from a YAML spec, in chunks")
     p.add_argument("spec", metavar="SPEC.yaml", help="the sweep spec (docs/performance.md)")
@@ -953,9 +972,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     status."""
     import warnings
 
-    parser = build_parser()
-    args = parser.parse_args(_join_negative_values(parser, list(
-        sys.argv[1:] if argv is None else argv)))
+    given = list(sys.argv[1:] if argv is None else argv)
+    # the parser of the command asked for: the first word that is not an option
+    first = next((a for a in given if not a.startswith("-")), "")
+    parser = build_parser(first)
+    args = parser.parse_args(_join_negative_values(parser, given))
     streams = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _Printable(sys.stdout), _Printable(sys.stderr)
     try:

@@ -63,8 +63,11 @@ def _looks_like_path(source: str | Path) -> bool:
     return isinstance(source, Path) or ("\n" not in source and source.endswith((".yaml", ".yml")))
 
 
-def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechanism:
-    """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`."""
+def read_mechanism(source: str | Path, *, filename: str | None = None,
+                   trusted: bool = False) -> Mechanism:
+    """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`.
+    ``trusted`` skips the JSON Schema (for the bundled files, which the test suite checks
+    against it): every other check still runs."""
     if _looks_like_path(source):
         filename = filename or str(source)
         text, problem = read_text(source, "mechanism file")
@@ -77,7 +80,7 @@ def read_mechanism(source: str | Path, *, filename: str | None = None) -> Mechan
     # Go on after duplicate keys or refused tags, so that every problem is reported at once;
     # a syntax error or an explosion leaves nothing sound to check.
     if document.data is not None and not document.exploded:
-        mechanism = _build(document, origin=filename)
+        mechanism = _build(document, origin=filename, schema=not trusted)
     if document.problems or mechanism is None:
         raise MechanismFileError(document.problems or [Problem(
             "the document holds no mechanism", (), "start from a bundled file: icrgraph "
@@ -197,8 +200,9 @@ def _finite_pair(value: Any) -> bool:
     )
 
 
-def _build(document: Document, origin: str | None) -> Mechanism | None:
-    """Check ``document`` beyond its schema and build the mechanism; problems are collected."""
+def _build(document: Document, origin: str | None, schema: bool = True) -> Mechanism | None:
+    """Check ``document`` (against its schema too, with ``schema``) and build the mechanism;
+    problems are collected."""
     data = document.data
     if not isinstance(data, dict):
         document.problems.append(
@@ -206,7 +210,7 @@ def _build(document: Document, origin: str | None) -> Mechanism | None:
                              "start from a bundled file: icrgraph show baron2018-rpr")
         )
         return None
-    problems = _schema_problems(document)
+    problems = _schema_problems(document) if schema else []
     broken = {p.path[:2] for p in problems if len(p.path) >= 2}
     add = problems.append
 
@@ -379,23 +383,22 @@ def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], ad
 def _check_graph(document: Document, links: list[Link], joints: list[Joint],
                  ground: str | None, platform: str | None, add: Any,
                  unplaced: set[str]) -> None:
-    import networkx as nx
+    from .graphs import connected_parts
 
     known = {link.name for link in links}
-    graph = nx.Graph()
-    graph.add_nodes_from(known)
+    edges = []
     joints_of: dict[str, list[Joint]] = {name: [] for name in known}
     for joint in joints:
         members = [m for m in joint.links if m in known]
         for m in dict.fromkeys(members):
             joints_of[m].append(joint)
         if members:
-            graph.add_edges_from((members[0], m) for m in members[1:])
+            edges += [(members[0], m) for m in members[1:]]
     for link in links:
         if not joints_of[link.name]:
             add(document.problem(f"link {link.name!r} has no joint", ("links", link.name),
                                  "connect it with a joint, or remove it"))
-    parts = [part for part in nx.connected_components(graph) if any(joints_of[n] for n in part)]
+    parts = [part for part in connected_parts(known, edges) if any(joints_of[n] for n in part)]
     if len(parts) > 1:
         anchor = ground if ground in known else None
         main = next((p for p in parts if anchor in p), max(parts, key=len))

@@ -14,9 +14,8 @@ import itertools
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any, Literal, NamedTuple
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
-import networkx as nx
 import numpy as np
 import numpy.typing as npt
 
@@ -25,6 +24,9 @@ from .errors import IndeterminateCentreError, MobilityError, TooLargeError
 from .geometry import Frame, cartesian, join, unit
 from .model import Mechanism
 from .velocity import RANK_TOLERANCE, body_twists, centres_from_twists, null_space
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = [
     "BOUND",
@@ -210,6 +212,8 @@ class ICRPlan:
         Each edge has ``method`` (joint, kennedy, velocity), ``order`` and, for derived
         centres, ``triangles``: the two triangles (i, k, j) and (i, l, j) that gave it.
         """
+        import networkx as nx
+
         graph = nx.Graph(name=self.chain.describe())
         graph.add_nodes_from(self.chain.bodies)
         names = self.chain.bodies

@@ -5,9 +5,12 @@ from __future__ import annotations
 from functools import cache
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .errors import UnknownMechanismError
-from .model import Mechanism
+
+if TYPE_CHECKING:
+    from .model import Mechanism
 
 __all__ = ["DEFAULT_MECHANISM", "bundled_names", "bundled_path", "load"]
 
@@ -59,6 +62,9 @@ def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
     >>> icrgraph.load("fourbar").link_names
     ('1', '2', '3', '4')
     """
+    from .fileformat import read_mechanism
+    from .model import Mechanism
+
     if isinstance(mechanism, Mechanism):
         return mechanism
     if mechanism is None:
@@ -70,4 +76,5 @@ def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
         exists = True
     if path.suffix in (".yaml", ".yml") or exists:
         return Mechanism.from_yaml(path)
-    return Mechanism.from_yaml(bundled_path(str(mechanism)))
+    # a bundled file: checked against the schema by the test suite, not on every load
+    return read_mechanism(bundled_path(str(mechanism)), trusted=True)

@@ -72,6 +72,46 @@ REASONS = (
 )
 
 
+def bracketed_root(f: Any, a: float, b: float, fa: float, fb: float, *,
+                   xtol: float = 1e-12, iterations: int = 100) -> float:
+    """A root of ``f`` between ``a`` and ``b``, where ``fa = f(a)`` and ``fb = f(b)`` have
+    opposite signs, to ``xtol``: regula falsi with the Illinois modification (superlinear,
+    and never leaves the bracket). Where ``f`` is not a number inside the bracket, or does
+    not converge, the middle of what is left of the bracket.
+
+    Examples
+    --------
+    >>> round(bracketed_root(lambda x: x * x - 2, 1.0, 2.0, -1.0, 2.0), 12)
+    1.414213562373
+    """
+    side, last = 0, math.inf
+    for _ in range(iterations):
+        if abs(b - a) <= xtol:
+            break
+        c = b - fb * (b - a) / (fb - fa)
+        if not a < c < b and not b < c < a:
+            c = 0.5 * (a + b)
+        if abs(c - last) <= 0.5 * xtol:   # the estimate has stopped moving
+            return c
+        last = c
+        fc = f(c)
+        if not math.isfinite(fc):
+            return 0.5 * (a + b)
+        if fc == 0:
+            return c
+        if (fc > 0) == (fb > 0):   # c replaces b; a stays, so halve its weight
+            b, fb = c, fc
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    return 0.5 * (a + b) if abs(b - a) > xtol else (a if abs(fa) < abs(fb) else b)
+
+
 def _unit(h: Array) -> Array:
     """Homogeneous points as unit 3-vectors (zero vectors become NaN)."""
     norm = np.sqrt(np.einsum("...i,...i->...", h, h))
@@ -756,17 +796,16 @@ class Robot:
         parameter ``which``.
 
         The singular configurations are found as roots: sign changes of
-        :meth:`singularity_function` along the sampled self-motion, each refined by
-        Brent's method (so a pole, where one centre passes through infinity while the
-        others do not, is never taken for one: the function has no poles).
+        :meth:`singularity_function` along the sampled self-motion, each refined within
+        its bracket by the Illinois method (so a pole, where one centre passes through
+        infinity while the others do not, is never taken for one: the function has no
+        poles).
 
         Raises
         ------
         NoRedundancyError
             If the robot has no self-motion.
         """
-        from scipy.optimize import brentq
-
         state = self.initial if state is None else state
         positions = self.positions
         if not self.redundant:
@@ -813,11 +852,8 @@ class Robot:
             if i not in refine:
                 roots.append(0.5 * (a + b))
                 continue
-            try:
-                roots.append(float(brentq(lambda v, i=i: at(v, i), a, b, xtol=1e-12,
-                                          maxiter=100)))
-            except (ValueError, RuntimeError):
-                roots.append(0.5 * (a + b))
+            roots.append(bracketed_root(lambda v, i=i: at(v, i), a, b, values[i],
+                                        values[i + 1]))
         below = [r for r in roots if r < here]
         above = [r for r in roots if r > here]
         full = sweep.parameter.angular and len(sweep.values) > 2 * 179

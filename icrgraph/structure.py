@@ -13,8 +13,8 @@ import itertools
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from math import comb
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 
 from .chain import ActuatorChoice, Chain, kinematic_chain
@@ -22,6 +22,9 @@ from .errors import TooLargeError
 from .geometry import Frame
 from .model import Mechanism
 from .velocity import null_space, twist_rank
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = [
     "MAX_SUBSETS",
@@ -54,6 +57,8 @@ def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
     >>> sorted(g["7"])
     ['3', '4']
     """
+    import networkx as nx
+
     graph = nx.MultiGraph(name=mechanism.name)
     for link in mechanism.links:
         graph.add_node(
@@ -229,9 +234,15 @@ def submechanisms(
 
 
 def _connected(mechanism: Mechanism, removed: tuple[str, ...]) -> bool:
-    graph = topology_graph(mechanism)
-    graph.remove_nodes_from(removed)
-    return nx.is_connected(graph)
+    from .graphs import connected_parts
+
+    gone = set(removed)
+    kept = [link.name for link in mechanism.links if link.name not in gone]
+    edges = []
+    for joint in mechanism.joints:
+        members = [m for m in joint.links if m not in gone]
+        edges += [(members[0], m) for m in members[1:]]
+    return len(connected_parts(kept, edges)) == 1
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,41 @@
+"""Connectivity of small graphs without networkx on the import path of every command.
+
+networkx holds the mechanism's graphs where their structure is the point (the topology graph,
+the circle diagram, planning); a connectivity test on a file being read needs only this.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable
+
+__all__ = ["connected_parts"]
+
+
+def connected_parts(nodes: Iterable[Hashable],
+                    edges: Iterable[tuple[Hashable, Hashable]]) -> list[set[Hashable]]:
+    """The connected components of the graph of ``nodes`` and ``edges``, in the order their
+    first nodes come (as ``networkx.connected_components``, by union-find).
+
+    Examples
+    --------
+    >>> connected_parts("abcd", [("a", "b"), ("c", "c")])
+    [{'a', 'b'}, {'c'}, {'d'}]
+    """
+    parent: dict[Hashable, Hashable] = {n: n for n in nodes}
+
+    def root(n: Hashable) -> Hashable:
+        while parent[n] != n:
+            parent[n] = parent[parent[n]]
+            n = parent[n]
+        return n
+
+    for a, b in edges:
+        parent.setdefault(a, a)
+        parent.setdefault(b, b)
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            parent[rb] = ra
+    parts: dict[Hashable, set[Hashable]] = {}
+    for n in parent:
+        parts.setdefault(root(n), set()).add(n)
+    return list(parts.values())
