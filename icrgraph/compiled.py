@@ -29,6 +29,7 @@ import math
 import os
 import sys
 import tempfile
+import threading
 from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
@@ -215,6 +216,20 @@ def _write(folder: Path, name: str, text: str) -> Path:
     return path
 
 
+# The parallel loops' threads: one kernel call at a time from Python threads (the fork-safe
+# layer, numba's work queue, refuses concurrent launches), and a layer that survives fork(),
+# because sweeps run in process pools (GNU OpenMP aborts a forked child).
+_LAUNCH = threading.Lock()
+
+
+@cache
+def _configure() -> None:
+    import numba
+
+    if not os.environ.get("NUMBA_THREADING_LAYER"):
+        numba.config.THREADING_LAYER = "forksafe"
+
+
 class Kernel:
     """Compiled code from generated source ``text``: written to :func:`cache_folder` under
     the hash of the text, imported once per process, its ``cache=True`` functions keeping
@@ -237,6 +252,7 @@ class Kernel:
     def load(self) -> Any:
         """The compiled function ``run`` (compiling it now if it is not cached)."""
         if self._module is None:
+            _configure()
             module = sys.modules.get(self.name)
             if module is None:
                 path = _write(cache_folder(), f"{self.name}.py", self.text)
@@ -309,9 +325,10 @@ class MeasureKernel:
         redo = np.empty(n, dtype=np.bool_)
         if n:
             centre = self.kernel.centre
-            centres_run(points, axes, step, float(centre[0]), float(centre[1]),
-                        self.kernel.scale, centres, redo)
-            measures_run(centres, self.kernel.scale, redo, values)
+            with _LAUNCH:
+                centres_run(points, axes, step, float(centre[0]), float(centre[1]),
+                            self.kernel.scale, centres, redo)
+                measures_run(centres, self.kernel.scale, redo, values)
         return centres, values, redo
 
 
@@ -453,6 +470,7 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     axes = np.ascontiguousarray(axes)
     out = np.empty(len(points))
     if len(points):
-        run(points, axes, step, float(centre[0]), float(centre[1]), float(scale), kinds,
-            bodies, point, ends, joint, size, out)
+        with _LAUNCH:
+            run(points, axes, step, float(centre[0]), float(centre[1]), float(scale), kinds,
+                bodies, point, ends, joint, size, out)
     return out
