@@ -73,7 +73,11 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
 
     sample = np.random.default_rng(7).choice(len(points), size=min(200, len(points)),
                                              replace=False)
-    fast = robot.measure(points[sample], axes[sample]).values
+    fast = robot.measure(points[sample], axes[sample], backend="numba").values
+    reference = robot.measure(points[sample], axes[sample], backend="numpy").values
+    for name, values in reference.items():
+        if not np.array_equal(fast[name], values, equal_nan=True):
+            raise AssertionError(f"the numba kernel differs from the numpy path on {name}")
     slow = _general(robot, points[sample], axes[sample])
     worst = 0.0
     for name, values in slow.items():
@@ -87,8 +91,101 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
                                      redundant=robot.redundant).reciprocal_condition)
         if not math.isclose(float(batch[k]), one, rel_tol=1e-9, abs_tol=1e-12):
             raise AssertionError(f"batched 1/cond(J) differs at configuration {i}")
-    return (f"checked: compiled = general path on {len(sample)} configurations (max |diff| "
-            f"{worst:.1e}), batched = one-at-a-time 1/cond(J) on 20")
+    return (f"checked: numba = numpy path exactly, compiled = general path on {len(sample)} "
+            f"configurations (max |diff| {worst:.1e}), batched = one-at-a-time 1/cond(J) "
+            "on 20")
+
+
+def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
+    """Check the hand-written baselines against icrgraph on a sample (so that the ratios
+    compare equal outputs); raise if they differ."""
+    from .jacobian import jacobian_indices
+
+    m = robot.mechanism
+    index = {j.name: m.joint_index(j.name) for j in m.joints}
+    sample = slice(0, min(2000, len(points)))
+    hand = handwritten_measures(points[sample], robot.frame.centre[0], robot.scale, index)
+    ours = robot.measure(points[sample], axes[sample]).values
+    worst = 0.0
+    for name, values in ours.items():
+        gap = float(np.max(np.abs(hand[name] - values) / np.abs(values)))
+        if not gap <= 1e-8:
+            raise AssertionError(f"the hand-written {name} differs from icrgraph's by {gap:.1e}")
+        worst = max(worst, gap)
+    jac = handwritten_jacobian(points[sample], index)
+    values = np.linalg.svd(jac, compute_uv=False)
+    general = jacobian_indices(m, points[sample], axes[sample], redundant=robot.redundant)
+    gap = float(np.max(np.abs(values[:, -1] / values[:, 0] - general.reciprocal_condition)
+                       / general.reciprocal_condition))
+    if not gap <= 1e-8:
+        raise AssertionError(f"the hand-written Jacobian's 1/cond differs by {gap:.1e}")
+    return (f"checked: hand-written measures = icrgraph's (relative {worst:.0e}), hand-written "
+            f"J's 1/cond = icrgraph's (relative {gap:.0e}), on {len(hand['distance'])}")
+
+
+def handwritten_measures(points: np.ndarray, centre: np.ndarray, scale: float,
+                         index: dict[str, int]) -> dict[str, np.ndarray]:
+    """The fair baseline of the measures: the paper's robot's three distinct centres (its
+    equations 2-4 as line meets: S, R, and R' of the sub-mechanism without leg 3) and the
+    five measures, written by hand in structure-of-arrays numpy, the fastest way a user
+    would write them for this one robot. Finite centres assumed, no error estimates."""
+    x = (points[..., 0] - centre[0]) / scale
+    y = (points[..., 1] - centre[1]) / scale
+    p = {name: (x[:, i], y[:, i]) for name, i in index.items()}
+
+    def line(a: tuple, b: tuple) -> tuple:
+        (xa, ya), (xb, yb) = a, b
+        return ya - yb, xb - xa, xa * yb - xb * ya
+
+    def cross(a: tuple, b: tuple) -> tuple:
+        return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+    l16, l27 = line(p["P1"], p["P6"]), line(p["P2"], p["P7"])
+    q = cross(line(p["P4"], p["P6"]), line(p["P5"], p["P7"]))
+    l3q = cross((p["P3"][0], p["P3"][1], 1.0), q)
+    centres = [cross(l16, l27), cross(l16, l3q), cross(l27, l3q)]
+    xy = [(c[0] / c[2], c[1] / c[2]) for c in centres]
+    pairs = ((0, 1), (0, 2), (1, 2))
+    gaps = [np.hypot(xy[i][0] - xy[j][0], xy[i][1] - xy[j][1]) for i, j in pairs]
+    units = []
+    for c in centres:
+        n = np.sqrt(c[0] ** 2 + c[1] ** 2 + c[2] ** 2)
+        units.append((c[0] / n, c[1] / n, c[2] / n))
+    sines = []
+    for i, j in pairs:
+        v = cross(units[i], units[j])
+        sines.append(np.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+    area = 0.5 * np.abs((xy[1][0] - xy[0][0]) * (xy[2][1] - xy[0][1])
+                        - (xy[1][1] - xy[0][1]) * (xy[2][0] - xy[0][0]))
+    return {"distance": np.minimum(np.minimum(gaps[0], gaps[1]), gaps[2]) * scale,
+            "spread": np.maximum(np.maximum(gaps[0], gaps[1]), gaps[2]) * scale,
+            "content": area * scale * scale,
+            "projective": np.minimum(np.minimum(sines[0], sines[1]), sines[2]),
+            "projective_spread": np.maximum(np.maximum(sines[0], sines[1]), sines[2])}
+
+
+def handwritten_jacobian(points: np.ndarray, index: dict[str, int]) -> np.ndarray:
+    """The fair baseline of the Jacobian: J (q̇ = J ẋ, ``(N, 4, 4)``) of the paper's robot
+    written directly, each leg's rate from the platform twist at the centroid of P6 and P7
+    and the moving base's turn about P3 (outputs vx, vy, ω, θ̇3; rows legs 3, 4, 5, 6)."""
+    P = {name: points[:, i] for name, i in index.items()}
+    c = 0.5 * (P["P6"] + P["P7"])
+
+    def row(a: np.ndarray, b: np.ndarray, at: np.ndarray, base: bool = False) -> np.ndarray:
+        u = b - a
+        u = u / np.linalg.norm(u, axis=-1, keepdims=True)
+        r = at - c
+        turn = u[:, 0] * -r[:, 1] + u[:, 1] * r[:, 0]
+        if not base:
+            moving = np.zeros(len(u))
+        else:
+            s = a - P["P3"]
+            moving = -(u[:, 0] * -s[:, 1] + u[:, 1] * s[:, 0])
+        return np.stack([u[:, 0], u[:, 1], turn, moving], axis=-1)
+
+    return np.stack([row(P["P1"], P["P6"], P["P6"]), row(P["P2"], P["P7"], P["P7"]),
+                     row(P["P4"], P["P6"], P["P6"], True), row(P["P5"], P["P7"], P["P7"], True)],
+                    axis=1)
 
 
 def k_rpr(k: int, seed: int = 0) -> Any:
@@ -160,20 +257,61 @@ def main(argv: list[str] | None = None) -> int:
     mechanism = robot.mechanism
     print(f"{len(points)} assembled configurations of {mechanism.name}")
     print(check_fast_paths(robot, points, axes))
+    print(check_baselines(robot, points, axes))
 
-    icr_times = _timed(lambda: robot.measure(points, axes), repeats)
+    def met(value: float, target: float, below: bool = False, shown: bool = True) -> str:
+        if not shown:
+            return ""
+        return "met" if (value <= target if below else value >= target) else "not met"
+
+    icr_times = _timed(lambda: robot.measure(points, axes, backend="numba"), repeats)
     icr_rates = [len(points) / t for t in icr_times]
-    rows.append(("singularity measures, configurations/s", _spread(icr_rates), "≥ 1e7",
-                 "met" if statistics.median(icr_rates) >= 1e7 else "not met"))
+    rows.append(("singularity measures (compiled), configurations/s", _spread(icr_rates),
+                 "≥ 1e7", met(statistics.median(icr_rates), 1e7)))
+    index = {j.name: mechanism.joint_index(j.name) for j in mechanism.joints}
+    centre = robot.frame.centre[0]
+    hand = _timed(lambda: handwritten_measures(points, centre, robot.scale, index), repeats)
+    hand_rates = [len(points) / t for t in hand]
+    rows.append(("hand-written numpy measures (this robot only), configurations/s",
+                 _spread(hand_rates), "", ""))
+    ratios = [a / b for a, b in zip(icr_rates, hand_rates, strict=True)]
+    rows.append(("compiled / hand-written numpy", _spread(ratios, unit="×"), "≥ 3×",
+                 met(statistics.median(ratios), 3)))
+    numpy_part = points[: max(20000, len(points) // 10)]
+    numpy_rates = [len(numpy_part) / t for t in _timed(
+        lambda: robot.measure(numpy_part, axes[: len(numpy_part)], backend="numpy"), repeats)]
+    rows.append(("singularity measures (numpy path), configurations/s", _spread(numpy_rates),
+                 "", ""))
+
+    def direct() -> np.ndarray:
+        values = np.linalg.svd(handwritten_jacobian(points, index), compute_uv=False)
+        return values[:, -1] / values[:, 0]
+
+    direct_rates = [len(points) / t for t in _timed(direct, repeats)]
+    rows.append(("1/cond(J), J written directly + batched 4×4 SVD, configurations/s",
+                 _spread(direct_rates), "", ""))
+    ratios = [a / b for a, b in zip(icr_rates, direct_rates, strict=True)]
+    rows.append(("ICR path / direct Jacobian path", _spread(ratios, unit="×"), "≥ 20×",
+                 met(statistics.median(ratios), 20)))
     subset = points[: max(2000, len(points) // 50)]
     sub_axes = axes[: len(subset)]
-    jac_times = _timed(lambda: jacobian_indices(mechanism, subset, sub_axes,
-                                                redundant=robot.redundant), repeats)
-    jac_rates = [len(subset) / t for t in jac_times]
-    ratios = [a / b for a, b in zip(icr_rates, jac_rates, strict=True)]
-    rows.append(("1/cond(J) by batched SVD, configurations/s", _spread(jac_rates), "", ""))
-    rows.append(("ICR path / Jacobian path", _spread(ratios, unit="×"), "≥ 20×",
-                 "met" if statistics.median(ratios) >= 20 else "not met"))
+    jac_rates = [len(subset) / t for t in _timed(lambda: jacobian_indices(
+        mechanism, subset, sub_axes, redundant=robot.redundant), repeats)]
+    rows.append(("1/cond(J) by icrgraph's general Jacobian, configurations/s",
+                 _spread(jac_rates), "", ""))
+
+    # Peak memory of the batch: inputs plus what the call holds at most (numpy arrays are
+    # traced; the compiled kernels' scratch is a few kB a thread).
+    import tracemalloc
+
+    tracemalloc.start()
+    robot.measure(points, axes, backend="numba")
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    per = (peak + points.nbytes + axes.nbytes) / len(points)
+    rows.append((f"memory of a batch, inputs included, at N = {len(points)}",
+                 f"{per * len(points) / 1e6:.0f} MB ({per:.0f} bytes a configuration)",
+                 "≤ 400 MB at 1e6", met(per * 1e6, 400e6, below=True)))
 
     # The cost per configuration as the number of distinct centres G grows: k-RPR robots,
     # G = C(k, 2). No cliff: from 3 to 6 centres the cost grows like the pairs compared.
@@ -184,24 +322,20 @@ def main(argv: list[str] | None = None) -> int:
         rng = np.random.default_rng(k)
         batch = krpr.mechanism.points + rng.normal(scale=0.02 * krpr.mechanism.size,
                                                    size=(size, *krpr.mechanism.points.shape))
-        krpr.measure(batch[:10])
-        per = [t / size for t in _timed(lambda r=krpr, b=batch: r.measure(b), repeats)]
+        krpr.measure(batch[:10], backend="numba")
+        per = [t / size for t in _timed(lambda r=krpr, b=batch: r.measure(b, backend="numba"),
+                                        repeats)]
         costs[krpr.groups] = statistics.median(per)
         rows.append((f"measures of a {k}-RPR, G = {krpr.groups} centres, per configuration",
                      _spread(per, 1e6, " µs"), "", ""))
     cliff = costs[6] / costs[3]
     rows.append(("cost at G = 6 / cost at G = 3", f"{cliff:.2f}×",
-                 "≤ 5× (15 pairs / 3: no cliff)", "met" if cliff <= 5 else "not met"))
+                 "≤ 5× (15 pairs / 3: no cliff)", met(cliff, 5, below=True)))
 
     analyze(robot)
     times = _timed(lambda: analyze(robot), 10 if quick else 50)
-    rows.append(("one analyze, in process", _spread(times, 1e3, " ms"), "≤ 2 ms",
-                 "met" if statistics.median(times) <= 2e-3 else "not met"))
-    cli = _timed(lambda: subprocess.run([sys.executable, "-m", "icrgraph", "analyze"],
-                                        check=True, capture_output=True), 2 if quick else 5)
-    rows.append(("icrgraph analyze, whole process", _spread(cli, 1e3, " ms"), "≤ 1 s",
-                 "met" if statistics.median(cli) <= 1.0 else "not met"))
-
+    rows.append(("one analyze, in process", _spread(times, 1e3, " ms"), "≤ 0.3 ms",
+                 met(statistics.median(times), 0.3e-3, below=True)))
     reference = avoid(robot, lam=3)
     solved = robot.positions.values(reference.after.state, robot.redundant)
     near = robot.positions.solve(solved + 0.02)
@@ -211,28 +345,59 @@ def main(argv: list[str] | None = None) -> int:
     steps = _timed(lambda: lambda_step(robot, 3.0, state=near, d=reference.before.d,
                                        fixed=fixed, move=move), 10 if quick else 50)
     rows.append(("one λ step from a nearby configuration", _spread(steps, 1e3, " ms"),
-                 "≤ 1 ms", "met" if statistics.median(steps) <= 1e-3 else "not met"))
+                 "≤ 0.2 ms", met(statistics.median(steps), 0.2e-3, below=True)))
+    pose = robot.positions.platform_pose(robot.initial) + np.array([0.05, -0.05, 0.01])
+    values = robot.positions.values(robot.initial, robot.redundant)
+    solves = _timed(lambda: robot.positions.solve(values, pose=pose, start=robot.initial),
+                    10 if quick else 50)
+    rows.append(("one inverse-kinematics solve (pose 1% of the size away)",
+                 _spread(solves, 1e6, " µs"), "≤ 50 µs",
+                 met(statistics.median(solves), 50e-6, below=True)))
+
+    base = statistics.median(_timed(lambda: subprocess.run([sys.executable, "-c", "pass"],
+                                                           check=True), 3 if quick else 5))
+    for command, target in ((["--help"], 0.1), (["info"], 0.35), (["icr"], 0.35),
+                            (["analyze"], 0.35)):
+        started = _timed(lambda c=command: subprocess.run(
+            [sys.executable, "-m", "icrgraph", *c], check=True, capture_output=True),
+            3 if quick else 5)
+        over = [t - base for t in started]
+        rows.append((f"icrgraph {command[0]}, start-up over python -c pass",
+                     _spread(over, 1e3, " ms"), f"≤ {target * 1e3:.0f} ms",
+                     met(statistics.median(over), target, below=True)))
 
     grid = 40 if quick else 200
     maps = _timed(lambda: singularity_map(robot, grid=grid, mode="maximize"),
                   1 if quick else 2)
     rows.append((f"{grid} × {grid} map, redundancy maximised", _spread(maps, 1, " s"),
-                 "≤ 10 s (200 × 200)",
-                 "" if quick else ("met" if statistics.median(maps) <= 10 else "not met")))
+                 "≤ 2 s (200 × 200)", met(statistics.median(maps), 2, True, not quick)))
+
+    k = 10 if quick else 20
+    build = _timed(lambda: Robot(k_rpr(k)).singularity, 1)
+    rows.append((f"{k}-RPR ({k * (k - 1) // 2} sub-mechanisms): topology and singularity "
+                 "model", _spread(build, 1, " s"), "≤ 1 s (k = 20)",
+                 met(statistics.median(build), 1, True, not quick)))
 
     growth = []
-    for dyads in range(0, 4 if quick else 7):
+    for dyads in ((0, 2, 4, 6, 10) if quick else (0, 2, 4, 6, 10, 18, 28, 38)):
         chain = chain_of_dyads(dyads)
         plan_time = statistics.median(_timed(lambda chain=chain: icr_plan(chain), 3))
-        sub_time = statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
+        sub_time = (statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
+                    if len(chain.links) <= 16 else math.nan)
         growth.append((len(chain.links), plan_time, sub_time))
     links = np.array([g[0] for g in growth], dtype=float)
     plan_slope = float(np.polyfit(np.log(links), np.log([g[1] for g in growth]), 1)[0])
+    counted = [g for g in growth if math.isfinite(g[2])]
     # Enumeration tries every subset of the L - 2 removable links: fit t ~ b^L.
-    base = float(np.exp(np.polyfit(links[-3:], np.log([g[2] for g in growth][-3:]), 1)[0]))
-    rows.append(("plan construction vs links L", f"~ L^{plan_slope:.1f}", "polynomial",
-                 "met"))
-    rows.append(("sub-mechanism enumeration vs links L", f"~ {base:.2f}^L (all 2^(L-2) "
+    sub_base = float(np.exp(np.polyfit([g[0] for g in counted][-3:],
+                                       np.log([g[2] for g in counted][-3:]), 1)[0]))
+    largest = growth[-1]
+    rows.append((f"plan construction, chain of {largest[0]} links", _spread([largest[1]], 1,
+                                                                          " s"),
+                 "≤ 0.2 s (80 links)", met(largest[1], 0.2, True, largest[0] >= 80)))
+    rows.append(("plan construction vs links L", f"~ L^{plan_slope:.1f}", "near L^2",
+                 met(plan_slope, 2.5, below=True)))
+    rows.append(("sub-mechanism enumeration vs links L", f"~ {sub_base:.2f}^L (all 2^(L-2) "
                  "subsets)", "polynomial", "not met: bounded, see docs"))
 
     # Planning (issue 11's targets): the paper's robot along the docs' path shape.
@@ -247,7 +412,7 @@ def main(argv: list[str] | None = None) -> int:
     rows.append((f"DP plan, {samples} samples × {values} redundancy values",
                  _spread(dp, 1, " s") + f" ({configurations / statistics.median(dp):.3g} "
                  "configurations/s)", "≤ 2 s (1000 × 360)",
-                 "" if quick else ("met" if statistics.median(dp) <= 2 else "not met")))
+                 met(statistics.median(dp), 2, True, not quick)))
     gradient = _timed(lambda: plan_path(robot, route, method="gradient"), repeats)
     per_sample = [t / (samples - 1) for t in gradient]
     rows.append(("gradient controller, per sample", _spread(per_sample, 1e3, " ms")
@@ -292,7 +457,7 @@ def main(argv: list[str] | None = None) -> int:
     for name, value, target, status in rows:
         print(f"{name:<{width}}  {value:<{value_width}}  {target} {status}".rstrip())
     print()
-    print("growth (links, plan s, enumeration s): "
+    print("growth (links, plan s, enumeration s; enumeration not run past 16 links): "
           + ", ".join(f"({L}, {p:.2g}, {s:.2g})" for L, p, s in growth))
     return 0
 
