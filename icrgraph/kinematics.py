@@ -158,6 +158,8 @@ class PositionModel:
             d = self.reference[self._platform_pins[1]] - self.reference[self._platform_pins[0]]
             self.platform_angle = math.atan2(d[1], d[0])
         self.initial = State(np.zeros(self.unknowns), np.zeros(3))
+        #: The backend of the Newton iterations (see :func:`~icrgraph.compiled.choose`).
+        self.backend = "auto"
 
     # -- bodies and points (batched: a state holds one configuration or a batch) ---------
     @staticmethod
@@ -467,9 +469,116 @@ class PositionModel:
         return tuple(chosen)
 
     # -- solving -------------------------------------------------------------------------------
+    def _body_code(self, body: str) -> int:
+        if body == self.mechanism.ground:
+            return -1
+        if body == self.mechanism.platform:
+            return -2
+        return self.body_slot[body]
+
+    def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[Array, ...] | None:
+        """The joint equations and the equations of ``parameters`` as the tables of the
+        compiled Newton iteration (:data:`~icrgraph.compiled.NEWTON`), or None where the
+        system is not square (the numpy path, with its pseudo-inverse, solves those)."""
+        key = tuple(parameters)
+        cache = self.__dict__.setdefault("_tables", {})
+        if key in cache:
+            return cache[key]
+        m = self.mechanism
+        rigid = set(self.rigid)
+        kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
+                        dtype=np.int64)
+        slot = np.array([self.free_slot[j] if self.owner[j] is None
+                         else self._body_code(self.owner[j]) for j in range(len(m.joints))],
+                        dtype=np.int64)
+        rows: list[tuple[int, int, int, int]] = []
+        data: list[list[float]] = []
+        count = 0
+        for j, joint in enumerate(m.joints):
+            if joint.type == "R":
+                owners = [name for name in joint.links if name in rigid]
+                for other in owners[1:]:
+                    rows.append((0, self._body_code(owners[0]), self._body_code(other), j))
+                    data.append([0.0] * 6)
+                    count += 2
+                continue
+            guide, slider = joint.links
+            u = self.reference_axes[j]
+            rows.append((1, self._body_code(guide), self._body_code(slider), j))
+            data.append([-float(u[1]), float(u[0]), 0.0, 0.0, 0.0, 0.0])
+            count += 2
+        wraps = [False] * count
+        for c, parameter in enumerate(parameters):
+            if parameter.kind == "length":
+                a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
+                rows.append((2, a, b, c))
+                data.append([0.0] * 6)
+            elif parameter.kind == "angle":
+                joint = m.joint(parameter.name)
+                here = m.joint_index(joint.name)
+                codes, numbers = [], [0.0] * 6
+                for side, link in enumerate(joint.links[:2]):
+                    if link in rigid:
+                        codes.append(self._body_code(link))
+                        numbers[4 + side] = self._reference_direction(link, joint)
+                    else:
+                        a, b = (m.joint_index(p.name) for p in m.pins_of(link))
+                        codes.append(-3)
+                        numbers[2 * side: 2 * side + 2] = [here, b if here == a else a]
+                rows.append((3, codes[0], codes[1], c))
+                data.append([float(v) for v in numbers])
+            else:
+                joint = m.joint(parameter.name)
+                guide, slider = joint.links
+                j = m.joint_index(joint.name)
+                u = self.reference_axes[j]
+                rows.append((4, self._body_code(guide), self._body_code(slider), c))
+                data.append([float(u[0]), float(u[1]), float(j), float(self.origin[0]),
+                             float(self.origin[1]), 0.0])
+            wraps.append(parameter.angular)
+            count += 1
+        tables = None
+        if count == self.unknowns and self.unknowns:
+            tables = (kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64),
+                      np.array(rows, dtype=np.int64).reshape(-1, 4),
+                      np.array(data, dtype=np.float64).reshape(-1, 6),
+                      np.array(wraps, dtype=np.bool_))
+        cache[key] = tables
+        return tables
+
     def _newton_batch(self, z: Array, platform: Array, parameters: Sequence[Parameter],
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
-        """Newton's method on every element at once; returns ``z`` and which converged."""
+        """Newton's method on every element at once; returns ``z`` and which converged.
+        Compiled where :func:`~icrgraph.compiled.choose` says so, with the configurations
+        whose step it cannot take (a singular Jacobian) redone here."""
+        from .compiled import NEWTON, choose
+
+        tables = self.newton_tables(parameters)
+        if tables is not None and choose(self.backend, len(z), NEWTON) == "numba":
+            kind, slot, reference, rows, data, wraps = tables
+            start = z
+            z = np.array(z, dtype=np.float64, order="C")
+            platform = np.ascontiguousarray(platform, dtype=np.float64)
+            targets = np.ascontiguousarray(np.broadcast_to(targets, (len(z), len(parameters))),
+                                           dtype=np.float64)
+            status = np.empty(len(z), dtype=np.int8)
+            tolerance = 1e-11 * self.size
+            head = (kind, slot, reference, rows, data)
+            NEWTON.launch(len(z), (z, platform, *head, targets, wraps, tolerance, iterations,
+                                   status),
+                          (z[:0], platform[:0], *head, targets[:0], wraps, tolerance,
+                           iterations, status[:0]))
+            again = np.flatnonzero(status < 0)
+            if again.size:
+                z[again], redone = self._newton_numpy(start[again], platform[again],
+                                                      parameters, targets[again], iterations)
+                status[again] = redone
+            return z, status == 1
+        return self._newton_numpy(z, platform, parameters, targets, iterations)
+
+    def _newton_numpy(self, z: Array, platform: Array, parameters: Sequence[Parameter],
+                      targets: Array, iterations: int = 15) -> tuple[Array, Array]:
+        """Newton's method on every element at once, in numpy (the reference)."""
         z = z.copy()
         tolerance = 1e-11 * self.size
         active = np.ones(len(z), dtype=bool)
@@ -537,8 +646,8 @@ class PositionModel:
         targets = np.broadcast_to(targets, (count, len(parameters)))
         z0 = np.broadcast_to(z0, (count, self.unknowns)).copy()
         p0 = np.broadcast_to(p0, (count, 3)).copy()
-        end_pose = p0 if poses is None else np.stack(
-            [self.platform_state(pose) for pose in np.asarray(poses, dtype=float).reshape(-1, 3)])
+        end_pose = p0 if poses is None else self.platform_state(
+            np.asarray(poses, dtype=float).reshape(-1, 3))
         begin = self._local_values(z0, p0, parameters)
         angular = np.array([p.angular for p in parameters], dtype=bool)
         gaps = targets - begin
@@ -568,15 +677,19 @@ class PositionModel:
         z[~ok] = np.nan
         return State(z, end_pose), ok
 
-    def platform_state(self, pose: Sequence[float]) -> Array:
+    def platform_state(self, pose: npt.ArrayLike) -> Array:
         """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``: the centroid
-        of the platform's pins and the direction from its first pin to its second."""
-        x, y, phi = pose
+        of the platform's pins and the direction from its first pin to its second. Poses
+        ``(N, 3)`` give ``(N, 3)``."""
+        pose = np.asarray(pose, dtype=np.float64)
+        x, y, phi = pose[..., 0], pose[..., 1], pose[..., 2]
         theta = phi - self.platform_angle
-        here = self.platform_reference + (np.array([x, y], dtype=np.float64)
-                                          - self.platform_world) / self.scale
-        t = here - _rotate(theta, self.platform_reference)
-        return np.array([t[0], t[1], theta])
+        p = self.platform_reference
+        hx = p[0] + (x - self.platform_world[0]) / self.scale
+        hy = p[1] + (y - self.platform_world[1]) / self.scale
+        c, s = np.cos(theta), np.sin(theta)
+        return np.stack([hx - (c * p[0] - s * p[1]), hy - (s * p[0] + c * p[1]), theta],
+                        axis=-1)
 
     def platform_pose(self, state: State) -> Array:
         """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch)."""

@@ -747,14 +747,16 @@ class Robot:
         return np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
 
     @cached_property
-    def _locked(self) -> Any:
+    def locked_chain(self) -> Any:
+        """The kinematic chain of the robot with its actuators locked (rigid when it is
+        not at a singularity): the chain of :meth:`singularity_function`."""
         from .chain import kinematic_chain
 
         return kinematic_chain(self.mechanism, actuators="locked")
 
     def _locked_matrix(self, points: Array, axes: Array) -> Array:
         local = self.frame.to_local(np.asarray(points, dtype=np.float64))
-        return self._locked.constraint_matrix(local, np.asarray(axes, dtype=np.float64))
+        return self.locked_chain.constraint_matrix(local, np.asarray(axes, dtype=np.float64))
 
     def singularity_function(self, points: Array, axes: Array, *,
                              backend: str = "auto") -> Array:
@@ -765,13 +767,13 @@ class Robot:
         sign, the product of its singular values (never negative). ``backend`` as for
         :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
         one at a time instead of as a batch (the same values to rounding)."""
-        from .compiled import DETERMINANT, choose, locked_determinant
+        from .compiled import choose, determinant_kernel, locked_determinant
 
         points = np.asarray(points, dtype=np.float64)
         axes = np.asarray(axes, dtype=np.float64)
-        chain = self._locked
-        square = 2 * len(chain.pairs) == 3 * (len(chain.bodies) - 1)
-        if square and len(chain.pairs) and choose(backend, len(points), DETERMINANT) == "numba":
+        chain = self.locked_chain
+        kernel = determinant_kernel(chain)
+        if kernel is not None and choose(backend, len(points), kernel) == "numba":
             # the factorisation of a non-finite matrix gives NaN: as the numpy path below
             return locked_determinant(chain, points, axes, self.frame.centre[0], self.scale)
         matrix = self._locked_matrix(points, axes)

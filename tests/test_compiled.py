@@ -111,7 +111,7 @@ def test_degenerate_configurations_go_to_the_general_path():
 @pytest.mark.parametrize("name", ROBOTS)
 def test_compiled_determinant_equals_numpy_lu(name):
     robot = Robot.of(icrgraph.load(name))
-    chain = robot._locked
+    chain = robot.locked_chain
     if 2 * len(chain.pairs) != 3 * (len(chain.bodies) - 1):
         with pytest.raises(ValueError, match="not square"):
             compiled.locked_determinant(chain, robot.mechanism.points[None],
