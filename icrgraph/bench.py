@@ -246,6 +246,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[Row] = []
 
     from .avoidance import analyze, avoid, lambda_step
+    from .compiled import COMPILE_AT, NEWTON, determinant_kernel, prepare
     from .icr import icr_plan
     from .jacobian import jacobian_indices
     from .maps import singularity_map
@@ -255,6 +256,9 @@ def main(argv: list[str] | None = None) -> int:
 
     robot, points, axes = assembled(n)
     mechanism = robot.mechanism
+    # A long-running program: every kernel loaded (or compiled) first, not timed.
+    prepare([NEWTON, determinant_kernel(robot.locked_chain), robot.compiled], COMPILE_AT)
+    robot.measure(points[:10], axes[:10], backend="numba")
     print(f"{len(points)} assembled configurations of {mechanism.name}")
     print(check_fast_paths(robot, points, axes))
     print(check_baselines(robot, points, axes))

@@ -162,3 +162,33 @@ def test_a_small_batch_never_imports_numba(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("name", [n for n in ROBOTS
+                                  if Robot.of(icrgraph.load(n)).positions.newton_tables(
+                                      Robot.of(icrgraph.load(n)).redundant) is not None])
+def test_compiled_newton_equals_numpy_newton(name):
+    """Inverse kinematics of a batch of poses and redundant values, near and far (some do
+    not assemble): the compiled iterations assemble the same configurations as numpy's, to
+    rounding, and fail on the same ones."""
+    robot = Robot.of(icrgraph.load(name))
+    positions = robot.positions
+    rng = np.random.default_rng(5)
+    size = robot.mechanism.size
+    poses = positions.platform_pose(robot.initial) + rng.uniform(-1, 1, (400, 3)) * [
+        0.2 * size, 0.2 * size, 0.5]
+    values = positions.values(robot.initial, robot.redundant) + rng.uniform(
+        -0.5, 0.5, (400, len(robot.redundant)))
+    try:
+        positions.backend = "numba"
+        fast, fast_ok = positions.solve_batch(values, poses=poses)
+        positions.backend = "numpy"
+        slow, slow_ok = positions.solve_batch(values, poses=poses)
+    finally:
+        positions.backend = "auto"
+    assert np.array_equal(fast_ok, slow_ok) and fast_ok.any()
+    assert np.allclose(positions.points(fast)[fast_ok], positions.points(slow)[slow_ok],
+                       rtol=0, atol=1e-9 * size)
+    # and what they assemble is assembled: the joint equations hold
+    residual, _ = positions.constraints(fast[fast_ok])
+    assert np.abs(residual).max() < 1e-9 * positions.size
