@@ -190,7 +190,7 @@ def _measures_source(measures: Sequence[Any]) -> str:
             f"    for block in prange((n + {BLOCK - 1}) // {BLOCK}):",
             "        euclidean = np.empty(pairs)",
             "        sine = np.empty(pairs)",
-            "        work = np.empty((groups, 9))",
+            "        work = np.empty((groups, 11))",
             f"        for i in range(block * {BLOCK}, min(n, (block + 1) * {BLOCK})):",
             f"{pad}if redo[i]:",
             f"{pad}    for m in range({len(measures)}):",
@@ -199,7 +199,8 @@ def _measures_source(measures: Sequence[Any]) -> str:
             f"{pad}c = centres[i]",
             f"{pad}scalar_gaps(c, euclidean, sine, work)"]
     for m, entry in enumerate(measures):
-        body.append(f"{pad}values[{m}, i] = {entry.scalar.__name__}(c, euclidean, sine, unit)")
+        body.append(f"{pad}values[{m}, i] = {entry.scalar.__name__}(c, work, euclidean, sine, "
+                    "unit)")
     parts += ["", "", *_twins(["@njit(parallel=True, cache=True, error_model='numpy')",
                                "def run(centres, unit, redo, values):", *body])]
     return "\n".join(parts) + "\n"

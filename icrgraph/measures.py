@@ -182,9 +182,10 @@ def _content(centres: CentreSet) -> Array:
 # compiled backend can take their source as it is; SCALAR_HELPERS lists what they call.
 
 def scalar_centre(c: Array, i: int, work: Array) -> None:
-    """What the gaps need of centre ``i``, into row ``i`` of ``work`` ``(G, 9)``: whether it
-    is undefined (NaN) and finite, its Cartesian coordinates, its direction and its unit
-    3-vector (as :func:`_split` and :func:`_sine_gaps`)."""
+    """What the measures need of centre ``i``, into row ``i`` of ``work`` ``(G, 11)``:
+    whether it is undefined (NaN) and finite, its Cartesian coordinates, its direction and
+    its unit 3-vector (as :func:`_split` and :func:`_sine_gaps`); columns 9 and 10 are
+    scratch."""
     x, y, w = c[i, 0], c[i, 1], c[i, 2]
     planar = math.sqrt(x * x + y * y)
     norm = math.sqrt(x * x + y * y + w * w)
@@ -226,7 +227,7 @@ def pair_sine(work: Array, i: int, j: int) -> float:
 def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
     """Fill ``euclidean`` and ``sine`` ``(pairs,)`` with the gaps of every pair ``i < j`` of
     one configuration's centres ``(G, 3)``, in the order of :func:`_pairs` (as
-    :class:`CentreSet`); ``work`` ``(G, 9)`` is scratch."""
+    :class:`CentreSet`), and ``work`` ``(G, 11)`` with :func:`scalar_centre`'s rows."""
     g = c.shape[0]
     for i in range(g):
         scalar_centre(c, i, work)
@@ -251,25 +252,28 @@ def extreme(gaps: Array, largest: bool) -> float:
     return best
 
 
-def scalar_hull_area(x: Array, y: Array) -> float:
-    """Area of the convex hull of finite points ``x``, ``y`` (as :func:`hull_area`)."""
-    g = x.shape[0]
-    order = [0] * g
+def scalar_hull_area(work: Array) -> float:
+    """Area of the convex hull of the finite centres of :func:`scalar_centre`'s rows (their
+    Cartesian coordinates in columns 2 and 3), as :func:`hull_area`; columns 9 and 10 hold
+    the sort order and the chain (indices, as floats: no allocation per configuration)."""
+    g = work.shape[0]
+    x, y, order, stack = work[:, 2], work[:, 3], work[:, 9], work[:, 10]
     for k in range(g):   # insertion sort by x, then y (stable, as lexsort)
         order[k] = k
         m = k
-        while m > 0 and (x[order[m - 1]] > x[order[m]] or (
-                x[order[m - 1]] == x[order[m]] and y[order[m - 1]] > y[order[m]])):
+        while m > 0:
+            p, q = int(order[m - 1]), int(order[m])
+            if not (x[p] > x[q] or (x[p] == x[q] and y[p] > y[q])):
+                break
             order[m - 1], order[m] = order[m], order[m - 1]
             m -= 1
     twice = 0.0
     for sweep in range(2):
-        stack = [0] * g
         size = 0
         for t in range(g):
-            p = order[t] if sweep == 0 else order[g - 1 - t]
+            p = int(order[t] if sweep == 0 else order[g - 1 - t])
             while size >= 2:
-                a, b = stack[size - 2], stack[size - 1]
+                a, b = int(stack[size - 2]), int(stack[size - 1])
                 cross = (x[b] - x[a]) * (y[p] - y[a]) - (y[b] - y[a]) * (x[p] - x[a])
                 if cross > 0:
                     break
@@ -277,38 +281,43 @@ def scalar_hull_area(x: Array, y: Array) -> float:
             stack[size] = p
             size += 1
         for k in range(size - 1):
-            a, b = stack[k], stack[k + 1]
+            a, b = int(stack[k]), int(stack[k + 1])
             twice += x[a] * y[b] - y[a] * x[b]
     return 0.5 * abs(twice)
 
 
-def scalar_distance(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+def scalar_distance(c: Array, work: Array, euclidean: Array, sine: Array,
+                    scale: float) -> float:
     """``distance`` at one configuration, from its centres and their gaps."""
     return extreme(euclidean, False) * scale
 
 
-def scalar_spread(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+def scalar_spread(c: Array, work: Array, euclidean: Array, sine: Array,
+                  scale: float) -> float:
     """``spread`` at one configuration, from its centres and their gaps."""
     return extreme(euclidean, True) * scale
 
 
-def scalar_projective(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+def scalar_projective(c: Array, work: Array, euclidean: Array, sine: Array,
+                      scale: float) -> float:
     """``projective`` at one configuration, from its centres and their gaps."""
     return extreme(sine, False)
 
 
-def scalar_projective_spread(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+def scalar_projective_spread(c: Array, work: Array, euclidean: Array, sine: Array,
+                             scale: float) -> float:
     """``projective_spread`` at one configuration, from its centres and their gaps."""
     return extreme(sine, True)
 
 
-def scalar_content(c: Array, euclidean: Array, sine: Array, scale: float) -> float:
+def scalar_content(c: Array, work: Array, euclidean: Array, sine: Array,
+                   scale: float) -> float:
     """``content`` at one configuration, from its centres and their gaps."""
     g = c.shape[0]
     if g < 2:
         return math.nan
     for i in range(g):
-        if c[i, 0] != c[i, 0] or c[i, 1] != c[i, 1] or c[i, 2] != c[i, 2]:
+        if work[i, 0] != 0.0:
             return math.nan
     if g == 2:
         return euclidean[0] * scale
@@ -319,21 +328,14 @@ def scalar_content(c: Array, euclidean: Array, sine: Array, scale: float) -> flo
     if together:
         return 0.0
     for i in range(g):
-        x, y = c[i, 0], c[i, 1]
-        if not abs(c[i, 2]) > AT_INFINITY * math.sqrt(x * x + y * y):
+        if work[i, 1] == 0.0:   # at infinity
             return math.inf
-    if g == 3:   # no arrays: this is the common case, and it runs in the kernel's loop
-        v0, v1, v2 = 1.0 / c[0, 2], 1.0 / c[1, 2], 1.0 / c[2, 2]
-        x0, y0 = c[0, 0] * v0, c[0, 1] * v0
-        x1, y1 = c[1, 0] * v1, c[1, 1] * v1
-        x2, y2 = c[2, 0] * v2, c[2, 1] * v2
+    if g == 3:
+        x0, y0, x1, y1 = work[0, 2], work[0, 3], work[1, 2], work[1, 3]
+        x2, y2 = work[2, 2], work[2, 3]
         area = 0.5 * abs((x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0))
     else:
-        x, y = np.empty(g), np.empty(g)
-        for i in range(g):
-            inverse = 1.0 / c[i, 2]
-            x[i], y[i] = c[i, 0] * inverse, c[i, 1] * inverse
-        area = scalar_hull_area(x, y)
+        area = scalar_hull_area(work)
     return area * scale * scale
 
 
@@ -365,12 +367,12 @@ class Measure:
         ``function(centres)``: the values ``(N,)`` from :class:`CentreSet`, the centres
         ``(N, G, 3)`` in the robot's frame with their shared pairwise gaps.
     scalar : callable
-        ``scalar(c, euclidean, sine, scale)``: the value at one configuration from its
-        centres ``(G, 3)`` and their pairwise gaps (:func:`scalar_gaps`, shared by every
-        measure as :class:`CentreSet` shares them), written with loops over scalars only,
-        so that :mod:`icrgraph.compiled` can compile it into the batch kernel; in plain
-        Python it is also the one-configuration reference the vectorised ``function`` is
-        tested against.
+        ``scalar(c, work, euclidean, sine, scale)``: the value at one configuration from its
+        centres ``(G, 3)``, what :func:`scalar_gaps` found of each (``work``) and their
+        pairwise gaps (shared by every measure as :class:`CentreSet` shares them), written
+        with loops over scalars only, so that :mod:`icrgraph.compiled` can compile it into
+        the batch kernel; in plain Python it is also the one-configuration reference the
+        vectorised ``function`` is tested against.
     """
 
     name: str
@@ -379,7 +381,7 @@ class Measure:
     at_every_singularity: bool
     note: str
     function: Callable[[CentreSet], Array]
-    scalar: Callable[[Array, Array, Array, float], float]
+    scalar: Callable[[Array, Array, Array, Array, float], float]
 
     def __call__(self, centres: CentreSet | Array, scale: float = 1.0) -> Array:
         """The values ``(N,)`` of :class:`CentreSet`, or of centres ``(N, G, 3)`` in a frame
@@ -393,9 +395,10 @@ class Measure:
         gaps included: the one-configuration reference of the vectorised function."""
         pairs = c.shape[0] * (c.shape[0] - 1) // 2
         euclidean, sine = np.empty(pairs), np.empty(pairs)
+        work = np.empty((c.shape[0], 11))
         with np.errstate(divide="ignore", invalid="ignore"):
-            scalar_gaps(c, euclidean, sine, np.empty((c.shape[0], 9)))
-            return self.scalar(c, euclidean, sine, scale)
+            scalar_gaps(c, euclidean, sine, work)
+            return self.scalar(c, work, euclidean, sine, scale)
 
     def unit(self, groups: int, length: str = "length") -> str:
         """The unit of the measure for ``groups`` distinct centres, given the length unit."""
