@@ -401,8 +401,18 @@ def main(argv: list[str] | None = None) -> int:
                  "≤ 0.2 s (80 links)", met(largest[1], 0.2, True, largest[0] >= 80)))
     rows.append(("plan construction vs links L", f"~ L^{plan_slope:.1f}", "near L^2",
                  met(plan_slope, 2.5, below=True)))
-    rows.append(("sub-mechanism enumeration vs links L", f"~ {sub_base:.2f}^L (all 2^(L-2) "
-                 "subsets)", "polynomial", "not met: bounded, see docs"))
+    rows.append(("sub-mechanism enumeration, chains of dyads vs links L",
+                 f"~ {sub_base:.2f}^L", "polynomial per sub-mechanism", "not met: see docs"))
+    legs, leg_times = [], []
+    for k in (4, 8, 12, 16, 20, 30):
+        m = k_rpr(k)
+        leg_times.append(statistics.median(_timed(lambda m=m: submechanisms(m), 3))
+                         / len(submechanisms(m)))
+        legs.append(len(m.links))
+    leg_slope = float(np.polyfit(np.log(legs), np.log(leg_times), 1)[0])
+    rows.append(("sub-mechanism enumeration, k-RPR (k = 4 to 30), time per one found",
+                 f"~ L^{leg_slope:.1f}", "polynomial per sub-mechanism",
+                 met(leg_slope, 3, below=True)))
 
     # Planning (issue 11's targets): the paper's robot along the docs' path shape.
     from .paths import PlatformPath

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import NoPlatformError, UnknownNameError
-from .geometry import Frame, projective_distance
+from .geometry import Frame
 from .icr import ICRPlan, icr_plan
 from .model import Mechanism
 from .structure import SubMechanism, submechanisms
@@ -82,13 +82,16 @@ class SingularityModel:
             base + rng.uniform(-1, 1, (3, *base.shape)) * 0.1 * mechanism.size,
         ])
         centres = np.stack([_platform_centre(p, trials) for p in plans], axis=1)
-        frame = Frame(trials)
+        local = Frame(trials).to_local_homogeneous(centres)          # (trials, subs, 3)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit = local / np.linalg.norm(local, axis=-1, keepdims=True)
+            # the projective distance of every pair, at every trial, in one product
+            sines = np.linalg.norm(np.cross(unit[:, :, None], unit[:, None, :]), axis=-1)
+        same = (sines < 1e-9).all(axis=0)                            # (subs, subs)
         groups: list[list[int]] = []
         for s in range(len(subs)):
             for group in groups:
-                gap = projective_distance(frame.to_local_homogeneous(centres[:, group[0]]),
-                                          frame.to_local_homogeneous(centres[:, s]))
-                if (gap < 1e-9).all():
+                if same[group[0], s]:
                     group.append(s)
                     break
             else:

@@ -167,10 +167,14 @@ def submechanisms(
     would turn about it without moving the rest). The platform may hang from a single joint:
     it then turns about it, a legitimate sub-mechanism whose centre is that joint.
 
-    The ground and the platform are never removed. Every subset of the r removable links of
-    at most ``max_removed`` links is tried: sum over k <= max_removed of C(r, k) subsets,
-    2**r - 1 for all of them, each in time linear in the number of joints (vectorised). The
-    enumeration refuses to try more than ``limit`` subsets; bound ``max_removed`` to go on.
+    The ground and the platform are never removed. The removals of at most ``max_removed``
+    of the r removable links are searched link by link (keep it, or remove it), and a branch
+    is cut as soon as no removal of the links still undecided can bring the mobility to 1:
+    each removal changes it by -3 plus, at each of the link's joints, 0 or what that joint
+    took (2, or 3 for a welded actuator). For parallel robots, whose legs each add one
+    freedom when removed, the search visits a number of partial removals polynomial in r
+    (cubic for a k-leg robot), not the 2**r subsets. It refuses to visit more than ``limit``
+    partial removals; bound ``max_removed`` to go on.
 
     Examples
     --------
@@ -183,53 +187,83 @@ def submechanisms(
     removable = [i for i, name in enumerate(names) if name not in fixed]
     r = len(removable)
     k = r if max_removed is None else max(0, min(max_removed, r))
-    count = sum(comb(r, size) for size in range(1, k + 1))
-    if count > limit:
+
+    def refuse() -> TooLargeError:
         affordable = 0
         while affordable < k and sum(comb(r, s) for s in range(1, affordable + 2)) <= limit:
             affordable += 1
-        raise TooLargeError(
-            f"{mechanism.name} has {r} removable links: trying every removal of up to {k} of "
-            f"them means {count:,.3g} subsets, more than the bound of {limit:,}. Bound the size "
-            f"of a removal: max_removed={affordable} (`--max-removed {affordable}`) tries "
-            f"{sum(comb(r, s) for s in range(1, affordable + 1)):,}."
-        )
+        return TooLargeError(
+            f"{mechanism.name} has {r} removable links, and the search for removals that leave "
+            f"mobility 1 passed its bound of {limit:,} partial removals. Bound the size of a "
+            f"removal: max_removed={affordable} (`--max-removed {affordable}`) tries at most "
+            f"{sum(comb(r, s) for s in range(1, affordable + 1)):,} removals.")
 
-    members = [[mechanism.link_index(m) for m in joint.links] for joint in mechanism.joints]
-    width = max(len(m) for m in members)
-    table = np.full((len(members), width), len(names))  # padded with a never-active link
+    members = [sorted({mechanism.link_index(m) for m in joint.links})
+               for joint in mechanism.joints]
+    welded = [bool(joint.actuated) for joint in mechanism.joints]
+    joints_of: list[list[int]] = [[] for _ in names]
     for j, m in enumerate(members):
-        table[j, : len(m)] = m
-    welded = np.array([joint.actuated for joint in mechanism.joints])
-    held = np.array([name in (mechanism.platform, mechanism.ground) for name in names])
-    incidence = np.zeros((len(names), len(members)), dtype=bool)
-    for j, m in enumerate(members):
-        incidence[m, j] = True
+        for link in m:
+            joints_of[link].append(j)
+    held = {mechanism.link_index(n) for n in fixed}
+    present = [len(m) for m in members]        # links of each joint still in
+    left = len(names)
 
+    def mobility() -> int:   # locked: a weld takes 3 freedoms, every other pair 2
+        pairs = sum(p - 1 for p, w in zip(present, welded, strict=True) if p >= 2 and not w)
+        welds = sum(1 for p, w in zip(present, welded, strict=True) if p >= 2 and w)
+        return 3 * (left - 1) - 2 * pairs - 3 * welds
+
+    # Removing a link changes M by -3 and, at each of its joints, by 0 or by what the joint
+    # took (2, or 3 for a weld): the bounds that prune the search.
+    most = [-3 + sum(3 if welded[j] else 2 for j in joints_of[link]) for link in removable]
+    rising = np.concatenate([np.cumsum(np.maximum(most, 0)[::-1])[::-1], [0]])
+    found_sets: list[tuple[int, ...]] = []
+    removed: list[int] = []
+    visited = 0
+
+    def search(i: int, m: int) -> None:
+        nonlocal left, visited
+        visited += 1
+        if visited > limit:
+            raise refuse()
+        if m + rising[i] < 1 or m - 3 * min(r - i, k - len(removed)) > 1:
+            return   # no removal of the links still undecided reaches M = 1
+        if i == r:
+            if m == 1 and removed:
+                found_sets.append(tuple(removed))
+            return
+        search(i + 1, m)                        # keep link i
+        if len(removed) < k:                    # remove it
+            link = removable[i]
+            change = -3
+            for j in joints_of[link]:
+                if welded[j]:
+                    change += 3 if present[j] == 2 else 0
+                else:
+                    change += 2 if present[j] >= 2 else 0
+                present[j] -= 1
+            left -= 1
+            removed.append(i)
+            search(i + 1, m + change)
+            removed.pop()
+            left += 1
+            for j in joints_of[link]:
+                present[j] += 1
+
+    search(0, mobility())
     found: list[SubMechanism] = []
-    subsets = _subsets(r, k)
-    while True:
-        chunk = list(itertools.islice(subsets, 65536))
-        if not chunk:
-            break
-        active = np.ones((len(chunk), len(names) + 1), dtype=bool)
-        active[:, -1] = False
-        for row, subset in enumerate(chunk):
-            active[row, [removable[i] for i in subset]] = False
-        present = active[:, table].sum(axis=-1)  # (subsets, joints): active links per joint
-        live = present >= 2
-        links_left = active[:, :-1].sum(axis=-1)
-        # Locked: a welded joint takes 3 freedoms, every other pair 2 (M = 3 (L - 1) - sum(3 - f)).
-        pairs = np.where(live & ~welded, present - 1, 0).sum(axis=-1)
-        welds = (live & welded).sum(axis=-1)
-        m = 3 * (links_left - 1) - 2 * pairs - 3 * welds
-        degree = (live[:, None, :] & incidence[None]).sum(axis=-1)  # joints held by each link
-        dangling = (active[:, :-1] & (degree < 2) & ~held).any(axis=-1)
-        for row in np.flatnonzero((m == 1) & ~dangling):
-            removed = tuple(names[removable[i]] for i in chunk[row])
-            if _connected(mechanism, removed):
-                kept = tuple(n for n in names if n not in removed)
-                found.append(SubMechanism(removed=removed, links=kept))
+    for subset in sorted(found_sets, key=lambda t: (len(t), t)):
+        gone = {removable[i] for i in subset}
+        degree = {link: sum(1 for j in joints_of[link]
+                            if sum(1 for x in members[j] if x not in gone) >= 2)
+                  for link in range(len(names)) if link not in gone}
+        if any(d < 2 and link not in held for link, d in degree.items()):
+            continue   # a dangling link
+        removed_names = tuple(names[removable[i]] for i in subset)
+        if _connected(mechanism, removed_names):
+            kept = tuple(n for n in names if n not in removed_names)
+            found.append(SubMechanism(removed=removed_names, links=kept))
     return tuple(found)
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 import icrgraph
@@ -163,3 +165,54 @@ def test_locked_actuated_joints_weld_their_links():
     locked = kinematic_chain(m, actuators="locked", without=["2", "5"])
     assert locked.members[0] == ("1", "3", "4")     # the ground with its two locked cranks
     assert locked.grubler == 1
+
+
+def _brute_force(mechanism):
+    """Every removal tried, each counted from scratch here (Grübler with actuators locked,
+    a dangling-link test and connectivity by networkx): the oracle of the search."""
+    import itertools
+
+    import networkx as nx
+
+    names = mechanism.link_names
+    fixed = {mechanism.ground, mechanism.platform}
+    removable = [n for n in names if n not in fixed]
+    found = []
+    for size in range(1, len(removable) + 1):
+        for removed in itertools.combinations(removable, size):
+            kept = [n for n in names if n not in removed]
+            freedoms, live = 3 * (len(kept) - 1), {n: 0 for n in kept}
+            graph = nx.Graph()
+            graph.add_nodes_from(kept)
+            for joint in mechanism.joints:
+                members = [x for x in dict.fromkeys(joint.links) if x in kept]
+                if len(members) < 2:
+                    continue
+                freedoms -= 3 if joint.actuated else 2 * (len(members) - 1)
+                for x in members:
+                    live[x] += 1
+                graph.add_edges_from((members[0], x) for x in members[1:])
+            dangling = any(live[n] < 2 and n not in fixed for n in kept)
+            if freedoms == 1 and not dangling and nx.is_connected(graph):
+                found.append(tuple(removed))
+    return found
+
+
+@pytest.mark.parametrize("name", icrgraph.bundled_names())
+def test_the_search_finds_what_trying_every_removal_finds(name):
+    m = icrgraph.load(name)
+    if m.platform is None:
+        pytest.skip("no platform")
+    assert [s.removed for s in submechanisms(m)] == _brute_force(m)
+
+
+def test_the_search_on_leg_robots_and_chains():
+    from icrgraph.bench import chain_of_dyads, k_rpr
+
+    for mechanism in [k_rpr(k) for k in (4, 5, 6)] + [chain_of_dyads(d) for d in range(4)]:
+        assert [s.removed for s in submechanisms(mechanism)] == _brute_force(mechanism)
+    for k in (12, 20):   # too many removals to try: every pair of legs kept, and only those
+        m = k_rpr(k)
+        legs = [f"L{i}" for i in range(k)]
+        kept = sorted(tuple(sorted(set(legs) - set(s.removed))) for s in submechanisms(m))
+        assert kept == sorted(tuple(sorted(p)) for p in itertools.combinations(legs, 2))
