@@ -18,8 +18,8 @@ def connected_parts(nodes: Iterable[Hashable],
 
     Examples
     --------
-    >>> connected_parts("abcd", [("a", "b"), ("c", "c")])
-    [{'a', 'b'}, {'c'}, {'d'}]
+    >>> [sorted(part) for part in connected_parts("abcd", [("a", "b"), ("c", "c")])]
+    [['a', 'b'], ['c'], ['d']]
     """
     parent: dict[Hashable, Hashable] = {n: n for n in nodes}
 

@@ -127,20 +127,32 @@ def _rest_clusters(chain: Chain) -> list[int]:
     return [int(np.flatnonzero(rest[b])[0]) for b in range(n)]
 
 
-def _closable(n: int, known: set[tuple[int, int]], pair: tuple[int, int]) -> list[int]:
+def _neighbours(n: int, known: set[tuple[int, int]]) -> list[set[int]]:
+    """For each body, the bodies its centre with is known (a set intersection then gives
+    the third bodies of a Kennedy triangle, instead of a scan of every body)."""
+    out: list[set[int]] = [set() for _ in range(n)]
+    for i, j in known:
+        out[i].add(j)
+        out[j].add(i)
+    return out
+
+
+def _closable(near: list[set[int]], pair: tuple[int, int]) -> list[int]:
+    """The third bodies k, in order, whose centres with both bodies of ``pair`` are known."""
     i, j = pair
-    return [k for k in range(n)
-            if k not in pair and ordered_pair(i, k) in known and ordered_pair(k, j) in known]
+    return sorted((near[i] & near[j]) - {i, j})
 
 
 def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]]) -> int:
     """How many of ``unknown`` closure reaches from ``known`` (both copied)."""
-    known, unknown, found = set(known), list(unknown), 0
+    near, unknown, found = _neighbours(n, known), list(unknown), 0
     while True:
-        new = [u for u in unknown if len(_closable(n, known, u)) >= 2]
+        new = [u for u in unknown if len(_closable(near, u)) >= 2]
         if not new:
             return found
-        known.update(new)
+        for i, j in new:
+            near[i].add(j)
+            near[j].add(i)
         unknown = [u for u in unknown if u not in new]
         found += len(new)
 
@@ -654,7 +666,8 @@ def icr_plan(
     stalled: tuple[tuple[int, int], ...] = ()
     while unknown:
         known = set(depth)
-        new = {u: _closable(n, known, u) for u in unknown}
+        near = _neighbours(n, known)
+        new = {u: _closable(near, u) for u in unknown}
         new = {u: ks for u, ks in new.items() if len(ks) >= 2}
         if new:
             for (i, j), ks in new.items():
@@ -675,15 +688,21 @@ def icr_plan(
         elif (i, j) not in depth:
             steps.append(Step((i, j), "same", same=ordered_pair(rep[i], rep[j])))
     # Every third body whose two centres come earlier is an alternative, shallowest first.
-    order = {step.pair: index for index, step in enumerate(steps)}
+    # (As matrices over the bodies: one comparison a step, not a scan of every body.)
+    order = np.full((n, n), len(steps) + 1)
+    deep = np.zeros((n, n), dtype=np.int64)
+    for index, step in enumerate(steps):
+        order[step.pair], order[step.pair[::-1]] = index, index
+    for (i, j), d in depth.items():
+        deep[i, j] = deep[j, i] = d
     final = []
     for index, step in enumerate(steps):
         if step.method == "kennedy":
             i, j = step.pair
-            ks = [k for k in range(n) if k not in step.pair
-                  and order[ordered_pair(i, k)] < index and order[ordered_pair(k, j)] < index]
-            ks.sort(key=lambda k: (max(depth[ordered_pair(i, k)], depth[ordered_pair(k, j)]),
-                                   depth[ordered_pair(i, k)] + depth[ordered_pair(k, j)], k))
+            ks = np.flatnonzero((order[i] < index) & (order[j] < index))
+            ks = ks[(ks != i) & (ks != j)]
+            worst = np.maximum(deep[i, ks], deep[ks, j])
+            ks = [int(k) for k in ks[np.lexsort((ks, deep[i, ks] + deep[ks, j], worst))]]
             # Two third bodies that share one pin with i (or with j) give the same line
             # whatever the geometry (Kennedy on i, k, l): never pair them first.
             second = next((m for m in ks[1:] if not _same_line(pin, i, j, ks[0], m)), None)
