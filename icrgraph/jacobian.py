@@ -29,9 +29,13 @@ from .kinematics import Parameter
 from .model import Mechanism
 from .velocity import body_twists, null_space
 
-__all__ = ["JacobianIndices", "jacobian_indices", "velocity_jacobian"]
+__all__ = ["CHUNK", "JacobianIndices", "jacobian_indices", "velocity_jacobian"]
 
 Array = npt.NDArray[np.float64]
+
+#: Configurations a Jacobian batch takes at a time (its working memory is about 20 kB a
+#: configuration: the null space of the chain's constraints).
+CHUNK = 2048
 
 
 def _world_twists(frame: Frame, twists: Array) -> Array:
@@ -75,8 +79,18 @@ def velocity_jacobian(
     (times ``L`` for angles). Rows follow :attr:`Mechanism.actuators` (angular ones times L).
     """
     m = mechanism
-    chain = kinematic_chain(m, actuators="free")
     single, batch, axes_batch = m.batch(points, axes)
+    if len(batch) > CHUNK:
+        # In chunks: the null spaces of a chunk's constraints are what takes the memory
+        given = None if reference is None else np.asarray(reference, dtype=np.float64)
+        parts = []
+        for start in range(0, len(batch), CHUNK):
+            part = slice(start, start + CHUNK)
+            at = given[part] if given is not None and given.ndim == 2 else given
+            parts.append(velocity_jacobian(m, batch[part], axes_batch[part],
+                                           redundant=redundant, reference=at, length=length))
+        return np.concatenate(parts)
+    chain = kinematic_chain(m, actuators="free")
     unit_axes = axes_batch / np.maximum(np.linalg.norm(axes_batch, axis=-1, keepdims=True),
                                         1e-300)
     frame = Frame(batch)

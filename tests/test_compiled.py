@@ -192,3 +192,20 @@ def test_compiled_newton_equals_numpy_newton(name):
     # and what they assemble is assembled: the joint equations hold
     residual, _ = positions.constraints(fast[fast_ok])
     assert np.abs(residual).max() < 1e-9 * positions.size
+
+
+def test_the_jacobian_in_chunks_equals_it_whole(monkeypatch):
+    """A batch larger than a chunk is done chunk by chunk (bounded memory): the same J."""
+    import icrgraph.jacobian as jacobian
+
+    robot = Robot.of(icrgraph.load("baron2018-rpr"))
+    m = robot.mechanism
+    points = m.points + 0.01 * m.size * np.random.default_rng(2).normal(size=(30,
+                                                                          *m.points.shape))
+    axes = np.broadcast_to(m.axes, points.shape)
+    whole = jacobian.velocity_jacobian(robot.mechanism, points, axes,
+                                       redundant=robot.redundant)
+    monkeypatch.setattr(jacobian, "CHUNK", 7)
+    parts = jacobian.velocity_jacobian(robot.mechanism, points, axes,
+                                       redundant=robot.redundant)
+    assert np.array_equal(whole, parts, equal_nan=True)
