@@ -67,6 +67,17 @@ def available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
+def _writable() -> bool:
+    """Whether the cache folder exists or can be made, and can be written (auto falls back
+    to numpy where it cannot)."""
+    folder = cache_folder()
+    try:
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    except OSError:
+        return False
+    return os.access(folder, os.W_OK | os.X_OK)
+
+
 def cache_folder() -> Path:
     """The folder that holds the generated modules and their compiled code."""
     given = os.environ.get("ICRGRAPH_CACHE_DIR")
@@ -282,7 +293,13 @@ class Kernel:
             _configure()
             module = sys.modules.get(self.name)
             if module is None:
-                path = _write(cache_folder(), f"{self.name}.py", self.text)
+                try:
+                    path = _write(cache_folder(), f"{self.name}.py", self.text)
+                except OSError as error:
+                    raise BackendError(
+                        f"cannot write compiled kernels to {cache_folder()} "
+                        f"({error.strerror or error}): set ICRGRAPH_CACHE_DIR to a folder you "
+                        "can write, or ICRGRAPH_BACKEND=numpy to use the numpy path") from None
                 spec = importlib.util.spec_from_file_location(self.name, path)
                 assert spec is not None and spec.loader is not None
                 module = importlib.util.module_from_spec(spec)
@@ -395,7 +412,7 @@ def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
                                "imported (pip install numba), or ICRGRAPH_BACKEND=numpy "
                                "is set")
         return "numba"
-    if not available() or kernel is None:
+    if not available() or kernel is None or not _writable():
         return "numpy"
     if kernel.loaded:
         return "numba"

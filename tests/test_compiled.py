@@ -209,3 +209,16 @@ def test_the_jacobian_in_chunks_equals_it_whole(monkeypatch):
     parts = jacobian.velocity_jacobian(robot.mechanism, points, axes,
                                        redundant=robot.redundant)
     assert np.array_equal(whole, parts, equal_nan=True)
+
+
+def test_a_cache_folder_that_cannot_be_written(tmp_path, monkeypatch):
+    """auto takes the numpy path; asking for numba says which folder and what to do."""
+    blocked = tmp_path / "a-file"
+    blocked.write_text("not a folder\n")
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(blocked / "kernels"))
+    kernel = compiled.Kernel("def run():\n    return 1\n\n\ndef run_serial():\n    return 1\n",
+                             "icrgraph_unwritable")
+    assert compiled.choose("auto", 10**7, kernel) == "numpy"
+    with pytest.raises(BackendError, match=r"cannot write compiled kernels to .*ICRGRAPH_CACHE"):
+        kernel.load()
+    assert blocked.read_text() == "not a folder\n"
