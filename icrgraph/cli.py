@@ -719,6 +719,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def _centre_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``analyze`` and ``avoid`` that choose the centres and the Jacobian."""
+    p.add_argument("--fixed", metavar="LINKS",
+                   help="the fixed centre: that of the sub-mechanism without LINKS")
+    p.add_argument("--move", metavar="LINKS",
+                   help="the moving centre: that of the sub-mechanism without LINKS")
+    p.add_argument("--length", type=float, default=1.0, metavar="L",
+                   help="characteristic length for the Jacobian's angular entries (default 1)")
+
+
 def _registry() -> tuple[list[str], Any, str]:
     from .measures import DEFAULT_MAXIMISE, REGISTRY
 
@@ -784,12 +794,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         "analyze", help="distance to singularity: sub-mechanism centres, measures, Jacobian")
     _mechanism_argument(p)
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--fixed", metavar="LINKS",
-                   help="the fixed centre: that of the sub-mechanism without LINKS")
-    p.add_argument("--move", metavar="LINKS",
-                   help="the moving centre: that of the sub-mechanism without LINKS")
-    p.add_argument("--length", type=float, default=1.0, metavar="L",
-                   help="characteristic length for the Jacobian's angular entries (default 1)")
+    _centre_options(p)
     p.set_defaults(run=cmd_analyze)
 
     p = commands.add_parser(
@@ -811,12 +816,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        help="write the new configuration here (YAML)")
         p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
         p.add_argument("--json", action="store_true", help="print JSON")
-        p.add_argument("--fixed", metavar="LINKS",
-                       help="the fixed centre: that of the sub-mechanism without LINKS")
-        p.add_argument("--move", metavar="LINKS",
-                       help="the moving centre: that of the sub-mechanism without LINKS")
-        p.add_argument("--length", type=float, default=1.0, metavar="L",
-                       help="characteristic length for the Jacobian's angular entries (default 1)")
+        _centre_options(p)
         p.add_argument("--plot", metavar="FILE", help="the before/after figure (PNG, SVG, PDF)")
         p.set_defaults(run=cmd_avoid)
 
