@@ -33,6 +33,11 @@ def _timed(fn: Callable[[], Any], repeats: int) -> list[float]:
     return out
 
 
+def _rates(fn: Callable[[], Any], count: int, repeats: int) -> list[float]:
+    """Configurations a second of ``fn`` on ``count`` configurations, once a repeat."""
+    return [count / t for t in _timed(fn, repeats)]
+
+
 def _spread(values: list[float], scale: float = 1.0, unit: str = "", digits: int = 3) -> str:
     v = [x * scale for x in values]
     return (f"{statistics.median(v):.{digits}g}{unit} "
@@ -268,22 +273,22 @@ def main(argv: list[str] | None = None) -> int:
             return ""
         return "met" if (value <= target if below else value >= target) else "not met"
 
-    icr_times = _timed(lambda: robot.measure(points, axes, backend="numba"), repeats)
-    icr_rates = [len(points) / t for t in icr_times]
+    icr_rates = _rates(lambda: robot.measure(points, axes, backend="numba"), len(points),
+                       repeats)
     rows.append(("singularity measures (compiled), configurations/s", _spread(icr_rates),
                  "≥ 1e7", met(statistics.median(icr_rates), 1e7)))
     index = {j.name: mechanism.joint_index(j.name) for j in mechanism.joints}
     centre = robot.frame.centre[0]
-    hand = _timed(lambda: handwritten_measures(points, centre, robot.scale, index), repeats)
-    hand_rates = [len(points) / t for t in hand]
+    hand_rates = _rates(lambda: handwritten_measures(points, centre, robot.scale, index),
+                        len(points), repeats)
     rows.append(("hand-written numpy measures (this robot only), configurations/s",
                  _spread(hand_rates), "", ""))
     ratios = [a / b for a, b in zip(icr_rates, hand_rates, strict=True)]
     rows.append(("compiled / hand-written numpy", _spread(ratios, unit="×"), "≥ 3×",
                  met(statistics.median(ratios), 3)))
     numpy_part = points[: max(20000, len(points) // 10)]
-    numpy_rates = [len(numpy_part) / t for t in _timed(
-        lambda: robot.measure(numpy_part, axes[: len(numpy_part)], backend="numpy"), repeats)]
+    numpy_rates = _rates(lambda: robot.measure(numpy_part, axes[: len(numpy_part)],
+                                               backend="numpy"), len(numpy_part), repeats)
     rows.append(("singularity measures (numpy path), configurations/s", _spread(numpy_rates),
                  "", ""))
 
@@ -291,7 +296,7 @@ def main(argv: list[str] | None = None) -> int:
         values = np.linalg.svd(handwritten_jacobian(points, index), compute_uv=False)
         return values[:, -1] / values[:, 0]
 
-    direct_rates = [len(points) / t for t in _timed(direct, repeats)]
+    direct_rates = _rates(direct, len(points), repeats)
     rows.append(("1/cond(J), J written directly + batched 4×4 SVD, configurations/s",
                  _spread(direct_rates), "", ""))
     ratios = [a / b for a, b in zip(icr_rates, direct_rates, strict=True)]
@@ -299,8 +304,9 @@ def main(argv: list[str] | None = None) -> int:
                  met(statistics.median(ratios), 20)))
     subset = points[: max(2000, len(points) // 50)]
     sub_axes = axes[: len(subset)]
-    jac_rates = [len(subset) / t for t in _timed(lambda: jacobian_indices(
-        mechanism, subset, sub_axes, redundant=robot.redundant), repeats)]
+    jac_rates = _rates(lambda: jacobian_indices(mechanism, subset, sub_axes,
+                                                redundant=robot.redundant), len(subset),
+                       repeats)
     rows.append(("1/cond(J) by icrgraph's general Jacobian, configurations/s",
                  _spread(jac_rates), "", ""))
 

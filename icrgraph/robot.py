@@ -637,10 +637,12 @@ class Robot:
     def _compiled(self, backend: str, size: int) -> Any:
         """The compiled kernel if ``backend`` (see :func:`~icrgraph.compiled.choose`) runs a
         batch of ``size`` there, else None."""
-        from .compiled import choose
+        from .compiled import LOAD_AT, choose
 
         if backend == "numpy":
             return None
+        if backend == "auto" and size < LOAD_AT and "compiled" not in self.__dict__:
+            return None   # not built, so not loaded: a small batch would not use it
         if choose(backend, size, self.compiled) == "numba" and self.compiled is not None:
             return self.compiled
         return None
