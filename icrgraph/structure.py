@@ -9,8 +9,7 @@ the locked robot is over-constrained (a 4-RPR has one).
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass
 from math import comb
 from typing import TYPE_CHECKING
@@ -152,11 +151,6 @@ class SubMechanism:
     @property
     def label(self) -> str:
         return "without " + ", ".join(self.removed)
-
-
-def _subsets(count: int, max_removed: int) -> Iterator[tuple[int, ...]]:
-    for size in range(1, max_removed + 1):
-        yield from itertools.combinations(range(count), size)
 
 
 def submechanisms(
