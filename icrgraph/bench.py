@@ -392,23 +392,23 @@ def main(argv: list[str] | None = None) -> int:
     for dyads in ((0, 2, 4, 6, 10) if quick else (0, 2, 4, 6, 10, 18, 28, 38)):
         chain = chain_of_dyads(dyads)
         plan_time = statistics.median(_timed(lambda chain=chain: icr_plan(chain), 3))
-        sub_time = (statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
-                    if len(chain.links) <= 16 else math.nan)
-        growth.append((len(chain.links), plan_time, sub_time))
+        sub_time = statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
+        growth.append((len(chain.links), plan_time, sub_time, len(submechanisms(chain))))
     links = np.array([g[0] for g in growth], dtype=float)
     plan_slope = float(np.polyfit(np.log(links), np.log([g[1] for g in growth]), 1)[0])
-    counted = [g for g in growth if math.isfinite(g[2])]
-    # Enumeration tries every subset of the L - 2 removable links: fit t ~ b^L.
-    sub_base = float(np.exp(np.polyfit([g[0] for g in counted][-3:],
-                                       np.log([g[2] for g in counted][-3:]), 1)[0]))
+    counted = [g for g in growth if g[3]]
+    # per sub-mechanism found: fit t / found ~ L^p over the chains that have some
+    per_found_slope = float(np.polyfit(np.log([g[0] for g in counted]),
+                                       np.log([g[2] / g[3] for g in counted]), 1)[0])
     largest = growth[-1]
     rows.append((f"plan construction, chain of {largest[0]} links", _spread([largest[1]], 1,
                                                                           " s"),
                  "≤ 0.2 s (80 links)", met(largest[1], 0.2, True, largest[0] >= 80)))
     rows.append(("plan construction vs links L", f"~ L^{plan_slope:.1f}", "near L^2",
                  met(plan_slope, 2.5, below=True)))
-    rows.append(("sub-mechanism enumeration, chains of dyads vs links L",
-                 f"~ {sub_base:.2f}^L", "polynomial per sub-mechanism", "not met: see docs"))
+    rows.append((f"sub-mechanism enumeration, chains of dyads (8 to {largest[0]} links), "
+                 "time per one found", f"~ L^{per_found_slope:.1f}",
+                 "polynomial per sub-mechanism", met(per_found_slope, 3, below=True)))
     legs, leg_times = [], []
     for k in (4, 8, 12, 16, 20, 30):
         m = k_rpr(k)
@@ -477,8 +477,8 @@ def main(argv: list[str] | None = None) -> int:
     for name, value, target, status in rows:
         print(f"{name:<{width}}  {value:<{value_width}}  {target} {status}".rstrip())
     print()
-    print("growth (links, plan s, enumeration s; enumeration not run past 16 links): "
-          + ", ".join(f"({L}, {p:.2g}, {s:.2g})" for L, p, s in growth))
+    print("growth (links, plan s, enumeration s, sub-mechanisms found): "
+          + ", ".join(f"({L}, {p:.2g}, {s:.2g}, {f})" for L, p, s, f in growth))
     return 0
 
 

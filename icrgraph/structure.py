@@ -165,10 +165,14 @@ def submechanisms(
     of the r removable links are searched link by link (keep it, or remove it), and a branch
     is cut as soon as no removal of the links still undecided can bring the mobility to 1:
     each removal changes it by -3 plus, at each of the link's joints, 0 or what that joint
-    took (2, or 3 for a welded actuator). For parallel robots, whose legs each add one
-    freedom when removed, the search visits a number of partial removals polynomial in r
-    (cubic for a k-leg robot), not the 2**r subsets. It refuses to visit more than ``limit``
-    partial removals; bound ``max_removed`` to go on.
+    took (2, or 3 for a welded actuator), or as soon as a kept link is left dangling. Links
+    are decided in breadth-first order from the platform, and a partial removal whose
+    frontier (the decided links still joined to undecided ones) has led nowhere before is
+    not searched again. For parallel robots, whose legs each add one freedom when removed,
+    the search visits a number of partial removals polynomial in r (cubic for a k-leg
+    robot), and for chains of dyads (a narrow frontier) quadratic, not the 2**r subsets. It
+    refuses to visit more than ``limit`` partial removals; bound ``max_removed`` to go
+    on.
 
     Examples
     --------
@@ -178,7 +182,31 @@ def submechanisms(
     """
     names = mechanism.link_names
     fixed = {mechanism.ground, mechanism.platform}
-    removable = [i for i, name in enumerate(names) if name not in fixed]
+    members = [sorted({mechanism.link_index(m) for m in joint.links})
+               for joint in mechanism.joints]
+    welded = [bool(joint.actuated) for joint in mechanism.joints]
+    joints_of: list[list[int]] = [[] for _ in names]
+    for j, m in enumerate(members):
+        for link in m:
+            joints_of[link].append(j)
+    held = {mechanism.link_index(n) for n in fixed}
+    # Links in breadth-first order from the platform, not passing through the ground (which
+    # touches everything): a link's neighbours are decided soon after it, so a link left
+    # dangling is seen a few levels down the search, not at its leaves.
+    order: list[int] = []
+    seen = set(held)
+    frontier = [mechanism.link_index(mechanism.platform)]
+    while frontier:
+        nxt = []
+        for link in frontier:
+            for j in joints_of[link]:
+                for other in members[j]:
+                    if other not in seen:
+                        seen.add(other)
+                        order.append(other)
+                        nxt.append(other)
+        frontier = nxt
+    removable = order + [i for i in range(len(names)) if i not in seen]
     r = len(removable)
     k = r if max_removed is None else max(0, min(max_removed, r))
 
@@ -192,15 +220,12 @@ def submechanisms(
             f"removal: max_removed={affordable} (`--max-removed {affordable}`) tries at most "
             f"{sum(comb(r, s) for s in range(1, affordable + 1)):,} removals.")
 
-    members = [sorted({mechanism.link_index(m) for m in joint.links})
-               for joint in mechanism.joints]
-    welded = [bool(joint.actuated) for joint in mechanism.joints]
-    joints_of: list[list[int]] = [[] for _ in names]
-    for j, m in enumerate(members):
-        for link in m:
-            joints_of[link].append(j)
-    held = {mechanism.link_index(n) for n in fixed}
     present = [len(m) for m in members]        # links of each joint still in
+    # joints of each link that still join it to another link: a kept link needs two
+    # (one for the ground and the platform), and removals only lower the count
+    joined = [sum(1 for j in joints_of[link] if present[j] >= 2) for link in range(len(names))]
+    gone = [False] * len(names)
+    decided = [link in held for link in range(len(names))]
     left = len(names)
 
     def mobility() -> int:   # locked: a weld takes 3 freedoms, every other pair 2
@@ -215,46 +240,83 @@ def submechanisms(
     found_sets: list[tuple[int, ...]] = []
     removed: list[int] = []
     visited = 0
+    # What the search below position i depends on: M, how many more links it may remove,
+    # and the state of the decided links still joined to an undecided one (the frontier:
+    # removed or not, and how many joints hold them). Frontiers that led nowhere are
+    # remembered, so that a chain of dyads (a narrow frontier) is searched in time
+    # polynomial in its length, not in the 2**r subsets.
+    position = {link: p for p, link in enumerate(removable)}
+    frontier = [[link for link in removable[:i]
+                 if any(position.get(o, -1) >= i for j in joints_of[link] for o in members[j])]
+                for i in range(r + 1)]
+    dead: set[tuple[object, ...]] = set()
 
     def search(i: int, m: int) -> None:
         nonlocal left, visited
         visited += 1
         if visited > limit:
             raise refuse()
-        if m + rising[i] < 1 or m - 3 * min(r - i, k - len(removed)) > 1:
+        room = min(r - i, k - len(removed))
+        if m + rising[i] < 1 or m - 3 * room > 1:
             return   # no removal of the links still undecided reaches M = 1
         if i == r:
             if m == 1 and removed:
                 found_sets.append(tuple(removed))
             return
-        search(i + 1, m)                        # keep link i
+        key = (i, m, room, bool(removed), *(-1 if gone[x] else joined[x] for x in frontier[i]))
+        if key in dead:
+            return
+        before = len(found_sets)
+        step(i, m)
+        if len(found_sets) == before:
+            dead.add(key)
+
+    def step(i: int, m: int) -> None:
+        nonlocal left
+        link = removable[i]
+        decided[link] = True
+        if joined[link] >= 2:
+            search(i + 1, m)                    # keep link i
+        decided[link] = False
         if len(removed) < k:                    # remove it
-            link = removable[i]
             change = -3
+            dangling = False
+            loosened = []
             for j in joints_of[link]:
                 if welded[j]:
                     change += 3 if present[j] == 2 else 0
                 else:
                     change += 2 if present[j] >= 2 else 0
                 present[j] -= 1
+                if present[j] == 1:             # the joint now holds one link only
+                    other = next(x for x in members[j] if x != link and not gone[x])
+                    joined[other] -= 1
+                    loosened.append(other)
+                    dangling |= decided[other] and other not in held and joined[other] < 2
+            gone[link] = True
             left -= 1
             removed.append(i)
-            search(i + 1, m + change)
+            if not dangling:
+                search(i + 1, m + change)
             removed.pop()
             left += 1
+            gone[link] = False
+            for other in loosened:
+                joined[other] += 1
             for j in joints_of[link]:
                 present[j] += 1
 
     search(0, mobility())
     found: list[SubMechanism] = []
-    for subset in sorted(found_sets, key=lambda t: (len(t), t)):
-        gone = {removable[i] for i in subset}
+    for subset in sorted((tuple(sorted(removable[i] for i in t)) for t in found_sets),
+                         key=lambda t: (len(t), t)):
+        out = set(subset)
         degree = {link: sum(1 for j in joints_of[link]
-                            if sum(1 for x in members[j] if x not in gone) >= 2)
-                  for link in range(len(names)) if link not in gone}
+                            if sum(1 for x in members[j] if x not in out) >= 2)
+                  for link in range(len(names)) if link not in out}
         if any(d < 2 and link not in held for link, d in degree.items()):
             continue   # a dangling link
-        removed_names = tuple(names[removable[i]] for i in subset)
+        removed_names = tuple(names[i] for i in subset)
         if _connected(mechanism, removed_names):
             kept = tuple(n for n in names if n not in removed_names)
             found.append(SubMechanism(removed=removed_names, links=kept))

@@ -131,11 +131,45 @@ def _ladder(rungs):
     return Mechanism.from_yaml("\n".join(lines + joints) + "\n")
 
 
+def _mesh(width, height):
+    """A width x height mesh of links, the bottom row pinned to the ground and the top row
+    to the platform: tens of thousands of sub-mechanisms at 5 x 5."""
+    names = [f"n{i}_{j}" for i in range(width) for j in range(height)]
+    pairs = []
+    for i in range(width):
+        for j in range(height):
+            here = f"n{i}_{j}"
+            pairs += [(here, f"n{i + 1}_{j}")] if i + 1 < width else []
+            pairs += [(here, f"n{i}_{j + 1}")] if j + 1 < height else []
+            pairs += [("G", here)] if j == 0 else []
+            pairs += [(here, "T")] if j == height - 1 else []
+    lines = ["name: mesh", "ground: G", "platform: T", "links:", "  G: {}", "  T: {}"]
+    lines += [f"  {n}: {{}}" for n in names] + ["joints:"]
+    lines += [f"  J{k}: {{type: R, links: [{a}, {b}], at: [{k % 7 * 0.3}, {k // 7 * 0.4}]}}"
+              for k, (a, b) in enumerate(pairs)]
+    return Mechanism.from_yaml("\n".join(lines) + "\n")
+
+
 def test_enumeration_refuses_beyond_its_bound_with_a_way_out():
-    m = _ladder(10)   # 20 removable links: 2**20 - 1 subsets
+    m = _mesh(6, 6)   # 36 removable links, every one joined to four others
     with pytest.raises(TooLargeError, match=r"max_removed=\d+"):
         submechanisms(m, limit=10_000)
-    submechanisms(m, max_removed=2, limit=10_000)  # C(20,1) + C(20,2) = 210 subsets
+    submechanisms(m, max_removed=2, limit=10_000)  # C(36,1) + C(36,2) = 666 subsets
+
+
+def test_chains_of_dyads_are_searched_in_steps_polynomial_in_their_length():
+    from icrgraph.bench import chain_of_dyads
+
+    for dyads in (6, 38):   # 16 and 80 links: 2**14 and 2**78 subsets of removable links
+        chain = chain_of_dyads(dyads)
+        # Independently: removing the four-bar (a, b, c) and the first dyads down to a d
+        # leaves e_j pinned to the ground as a crank driving the remaining dyads; any other
+        # removal leaves a link dangling or the mobility other than 1.
+        expected = {frozenset({"a", "b", "c", *(f"d{i}" for i in range(j + 1)),
+                               *(f"e{i}" for i in range(j))}) for j in range(dyads)}
+        budget = 20 * len(chain.links) ** 2   # partial removals visited
+        found = submechanisms(chain, limit=budget)
+        assert {frozenset(s.removed) for s in found} == expected
 
 
 def test_topology_graph_counts_multiple_joints(robot):
@@ -209,7 +243,8 @@ def test_the_search_finds_what_trying_every_removal_finds(name):
 def test_the_search_on_leg_robots_and_chains():
     from icrgraph.bench import chain_of_dyads, k_rpr
 
-    for mechanism in [k_rpr(k) for k in (4, 5, 6)] + [chain_of_dyads(d) for d in range(4)]:
+    for mechanism in ([k_rpr(k) for k in (4, 5, 6)] + [chain_of_dyads(d) for d in range(5)]
+                      + [_ladder(5), _mesh(3, 3), _mesh(4, 3), _mesh(2, 5)]):
         assert [s.removed for s in submechanisms(mechanism)] == _brute_force(mechanism)
     for k in (12, 20):   # too many removals to try: every pair of legs kept, and only those
         m = k_rpr(k)
