@@ -559,8 +559,9 @@ class PositionModel:
             start = z
             z = np.array(z, dtype=np.float64, order="C")
             platform = np.ascontiguousarray(platform, dtype=np.float64)
-            targets = np.ascontiguousarray(np.broadcast_to(targets, (len(z), len(parameters))),
-                                           dtype=np.float64)
+            if targets.shape != (len(z), len(parameters)):
+                targets = np.broadcast_to(targets, (len(z), len(parameters)))
+            targets = np.ascontiguousarray(targets, dtype=np.float64)
             status = np.empty(len(z), dtype=np.int8)
             tolerance = 1e-11 * self.size
             head = (kind, slot, reference, rows, data)
@@ -568,8 +569,8 @@ class PositionModel:
                                    status),
                           (z[:0], platform[:0], *head, targets[:0], wraps, tolerance,
                            iterations, status[:0]))
-            again = np.flatnonzero(status < 0)
-            if again.size:
+            if status.min(initial=0) < 0:
+                again = np.flatnonzero(status < 0)
                 z[again], redone = self._newton_numpy(start[again], platform[again],
                                                       parameters, targets[again], iterations)
                 status[again] = redone
