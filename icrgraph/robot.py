@@ -702,24 +702,44 @@ class Robot:
         here = positions.values(state, self.redundant)
         start_value = float(here[which])
         count = int(span / step)
-        offsets = np.arange(1, count + 1) * step
-        line = np.concatenate([start_value - offsets, start_value + offsets])
-        targets = np.repeat(here[None], len(line), axis=0)
-        targets[:, which] = line
-        # Every sample follows the straight path from the start: the same branch a
-        # step-by-step sweep would follow, computed for all samples at once.
-        batch, ok = positions.solve_batch(
-            targets, start=state,
-            # radians for an angle, a fraction of the size for a length (as solve_batch reads it)
-            max_step=min(step, math.radians(5)) if parameter.angular else 0.05)
-        reach = [int(np.argmin(ok[side])) if not ok[side].all() else count
-                 for side in (slice(0, count), slice(count, 2 * count))]
-        order = np.concatenate([np.arange(reach[0])[::-1], [-1], count + np.arange(reach[1])])
-        z = np.where(order[:, None] >= 0, batch.z[np.maximum(order, 0)], state.z)
-        platform = np.where(order[:, None] >= 0, batch.platform[np.maximum(order, 0)],
-                            state.platform)
-        values = np.where(order >= 0, line[np.maximum(order, 0)], start_value)
-        states = State(z, platform)
+        # radians for an angle, a fraction of the size for a length (as solve_batch reads it)
+        max_step = min(step, math.radians(5)) if parameter.angular else 0.05
+        # Both ways at once, each sample solved from the one before it: the branch a sweep
+        # step by step follows, a side stopping where it can no longer be assembled.
+        # Each is predicted from the two before it (a secant step), so that Newton's method
+        # needs a couple of iterations; where the prediction does not converge, or converges
+        # farther from it than the last step moved (another branch), it is solved again
+        # from the sample before.
+        sides = [-1.0, 1.0]
+        found: list[list[State]] = [[], []]
+        current = State(np.stack([state.z, state.z]), np.stack([state.platform] * 2))
+        previous = current
+        for k in range(1, count + 1):
+            targets = np.repeat(here[None], len(sides), axis=0)
+            targets[:, which] = [start_value + side * k * step for side in sides]
+            moved = np.abs(current.z - previous.z).max(axis=1)
+            guess = State(2 * current.z - previous.z, current.platform)
+            batch, ok = positions.solve_batch(targets, start=guess, max_step=max_step)
+            ok &= np.abs(batch.z - guess.z).max(axis=1, initial=0.0) <= moved
+            if not ok.all():
+                again, good = positions.solve_batch(targets[~ok], start=State(
+                    current.z[~ok], current.platform[~ok]), max_step=max_step)
+                batch.z[~ok], ok[~ok] = again.z, good
+            for row, side in enumerate(sides):
+                if ok[row]:
+                    found[side > 0].append(State(batch.z[row], batch.platform[row]))
+            previous = current
+            if not ok.all():
+                sides = [side for side, good in zip(sides, ok, strict=True) if good]
+                if not sides:
+                    break
+                batch = State(batch.z[ok], batch.platform[ok])
+                previous = State(previous.z[ok], previous.platform[ok])
+            current = batch
+        reach = [len(found[0]), len(found[1])]
+        ordered = [*found[0][::-1], state, *found[1]]
+        states = State(np.stack([s.z for s in ordered]), np.stack([s.platform for s in ordered]))
+        values = start_value + step * np.arange(-reach[0], reach[1] + 1)
         return SelfMotion(parameter, values, states, positions.in_range(states), reach[0])
 
     def centre_speeds(self, state: State | None = None) -> Array:
