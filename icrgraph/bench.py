@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import subprocess
 import sys
@@ -364,12 +365,19 @@ def main(argv: list[str] | None = None) -> int:
                  _spread(solves, 1e6, " µs"), "≤ 50 µs",
                  met(statistics.median(solves), 50e-6, below=True)))
 
+    # Start-up as a user has it: the modules' bytecode cached (an install compiles it; a
+    # PYTHONDONTWRITEBYTECODE in the environment would make every run compile the sources),
+    # after one untimed run of each command.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     base = statistics.median(_timed(lambda: subprocess.run([sys.executable, "-c", "pass"],
-                                                           check=True), 3 if quick else 5))
+                                                           check=True, env=env),
+                                    3 if quick else 5))
     for command, target in ((["--help"], 0.1), (["info"], 0.35), (["icr"], 0.35),
                             (["analyze"], 0.35)):
+        subprocess.run([sys.executable, "-m", "icrgraph", *command], check=True,
+                       capture_output=True, env=env)
         started = _timed(lambda c=command: subprocess.run(
-            [sys.executable, "-m", "icrgraph", *c], check=True, capture_output=True),
+            [sys.executable, "-m", "icrgraph", *c], check=True, capture_output=True, env=env),
             3 if quick else 5)
         over = [t - base for t in started]
         rows.append((f"icrgraph {command[0]}, start-up over python -c pass",
