@@ -181,12 +181,14 @@ class PositionModel:
         return z[:, k : k + 2], z[:, k + 2], k
 
     def _body_point(self, z: Array, platform: Array, body: str,
-                    p: Array) -> tuple[Array, Array]:
+                    p: Array, jacobian: bool = True) -> tuple[Array, Any]:
         """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
-        ``(N, 2, n)``."""
+        ``(N, 2, n)`` (None without ``jacobian``)."""
         t, theta, k = self._pose(z, platform, body)
         c, s = np.cos(theta), np.sin(theta)
         rp = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1)
+        if not jacobian:
+            return rp + t, None
         jac = np.zeros((len(z), 2, self.unknowns))
         if k is not None:
             jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
@@ -194,20 +196,23 @@ class PositionModel:
             jac[:, 1, k + 2] = rp[:, 0]
         return rp + t, jac
 
-    def _joint_point(self, z: Array, platform: Array, j: int) -> tuple[Array, Array]:
+    def _joint_point(self, z: Array, platform: Array, j: int,
+                     jacobian: bool = True) -> tuple[Array, Any]:
         owner = self.owner[j]
         if owner is None:
             k = self.free_slot[j]
+            if not jacobian:
+                return self.reference[j] + z[:, k : k + 2], None
             jac = np.zeros((len(z), 2, self.unknowns))
             jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
             return self.reference[j] + z[:, k : k + 2], jac
-        return self._body_point(z, platform, owner, self.reference[j])
+        return self._body_point(z, platform, owner, self.reference[j], jacobian)
 
     def points(self, state: State) -> Array:
         """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
         z, platform = self.as_batch(state)
-        out = np.stack([self._joint_point(z, platform, j)[0] for j in range(len(self.owner))],
-                       axis=1)
+        out = np.stack([self._joint_point(z, platform, j, False)[0]
+                        for j in range(len(self.owner))], axis=1)
         # As a change from the file's configuration: a joint that has not moved is exactly
         # where the file puts it.
         out = self.mechanism.points + self.scale * (out - self.reference)
@@ -251,11 +256,14 @@ class PositionModel:
         return tuple(out)
 
     def _direction(self, z: Array, platform: Array, link: str,
-                   joint: Joint) -> tuple[Array, Array]:
-        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)``."""
+                   joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
+        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)`` (None
+        without ``jacobian``)."""
         m = self.mechanism
         if link in self.rigid:
             _, theta, k = self._pose(z, platform, link)
+            if not jacobian:
+                return theta + self._reference_direction(link, joint), None
             jac = np.zeros((len(z), self.unknowns))
             if k is not None:
                 jac[:, k + 2] = 1.0
@@ -263,9 +271,11 @@ class PositionModel:
         a, b = (m.joint_index(p.name) for p in m.pins_of(link))
         here = m.joint_index(joint.name)
         start, end = (a, b) if here == a else (b, a)
-        p, jp = self._joint_point(z, platform, start)
-        q, jq = self._joint_point(z, platform, end)
+        p, jp = self._joint_point(z, platform, start, jacobian)
+        q, jq = self._joint_point(z, platform, end, jacobian)
         d = q - p
+        if not jacobian:
+            return np.arctan2(d[:, 1], d[:, 0]), None
         norm2 = (d * d).sum(-1)
         dj = jq - jp
         jac = (d[:, 0, None] * dj[:, 1] - d[:, 1, None] * dj[:, 0]) / norm2[:, None]
@@ -293,30 +303,37 @@ class PositionModel:
                 return math.atan2(other.axis[1], other.axis[0])
         return 0.0
 
-    def _value(self, z: Array, platform: Array, parameter: Parameter) -> tuple[Array, Array]:
+    def _value(self, z: Array, platform: Array, parameter: Parameter,
+               jacobian: bool = True) -> tuple[Array, Any]:
+        """A joint variable ``(N,)`` in model units and its Jacobian ``(N, n)`` (None without
+        ``jacobian``)."""
         m = self.mechanism
         if parameter.kind == "length":
             a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
-            p, jp = self._joint_point(z, platform, a)
-            q, jq = self._joint_point(z, platform, b)
+            p, jp = self._joint_point(z, platform, a, jacobian)
+            q, jq = self._joint_point(z, platform, b, jacobian)
             d = q - p
             length = np.hypot(d[:, 0], d[:, 1])
+            if not jacobian:
+                return length, None
             unit = d / length[:, None]
             return length, np.einsum("nk,nkj->nj", unit, jq - jp)
         joint = m.joint(parameter.name)
         if joint.type == "R":
-            first, jf = self._direction(z, platform, joint.links[0], joint)
-            second, js = self._direction(z, platform, joint.links[1], joint)
-            return second - first, js - jf
+            first, jf = self._direction(z, platform, joint.links[0], joint, jacobian)
+            second, js = self._direction(z, platform, joint.links[1], joint, jacobian)
+            return second - first, (js - jf if jacobian else None)
         guide, slider = joint.links
         j = m.joint_index(joint.name)
-        ps, jps = self._body_point(z, platform, slider, self.reference[j])
-        origin, jo = self._body_point(z, platform, guide, self.origin)
+        ps, jps = self._body_point(z, platform, slider, self.reference[j], jacobian)
+        origin, jo = self._body_point(z, platform, guide, self.origin, jacobian)
         _, theta, k = self._pose(z, platform, guide)
         u0 = self.reference_axes[j]
         u = np.stack([np.cos(theta) * u0[0] - np.sin(theta) * u0[1],
                       np.sin(theta) * u0[0] + np.cos(theta) * u0[1]], axis=-1)
         w = ps - origin
+        if not jacobian:
+            return (w * u).sum(-1), None
         jac = np.einsum("nk,nkj->nj", u, jps - jo)
         if k is not None:
             jac[:, k + 2] += w[:, 0] * -u[:, 1] + w[:, 1] * u[:, 0]
@@ -339,15 +356,13 @@ class PositionModel:
     def values(self, state: State, parameters: Sequence[Parameter]) -> Array:
         """Joint variables ``(len(parameters),)``, or ``(N, len(parameters))`` for a batch."""
         z, platform = self.as_batch(state)
-        out = np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
-            parameters) else np.zeros((len(z), 0))
-        out = out * self._unit(parameters)
+        out = self._local_values(z, platform, parameters) * self._unit(parameters)
         return out if state.z.ndim == 2 else out[0]
 
     def _local_values(self, z: Array, platform: Array,
                       parameters: Sequence[Parameter]) -> Array:
-        return np.stack([self._value(z, platform, p)[0] for p in parameters], axis=-1) if (
-            parameters) else np.zeros((len(z), 0))
+        return np.stack([self._value(z, platform, p, False)[0] for p in parameters],
+                        axis=-1) if parameters else np.zeros((len(z), 0))
 
     def actuator_values(self, state: State) -> Array:
         """The actuated joint variables, as :meth:`values`."""
@@ -632,13 +647,44 @@ class PositionModel:
 
     def solve_batch(self, targets: npt.ArrayLike, *, poses: npt.ArrayLike | None = None,
                     start: State | None = None, parameters: Sequence[Parameter] | None = None,
-                    max_step: float = math.radians(5)) -> tuple[State, Array]:
+                    max_step: float = math.radians(5), previous: State | None = None
+                    ) -> tuple[State, Array]:
         """Inverse kinematics for a batch: ``targets`` ``(N, r)`` and platform ``poses``
         ``(N, 3)`` (default: where the platform is), each reached from ``start`` along a
         straight path in a common number of steps. Returns the states and which of them
-        assembled (the others are NaN)."""
+        assembled (the others are NaN).
+
+        With ``previous``, the sample before ``start`` on a continuation (batched like it),
+        each is first solved from the secant prediction ``2 start - previous``, where Newton's
+        method needs a couple of iterations and no intermediate steps; where that does not
+        converge, or converges farther from the prediction than half the way from
+        ``previous`` to ``start`` (the error of a secant step is of second order: farther
+        is another branch, or a previous off the continuation), it is solved from
+        ``start``."""
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
+        if previous is not None:
+            z0, p0 = self.as_batch(start)
+            z1, _ = self.as_batch(previous)
+            guess = State(2 * z0 - z1, p0)
+            found, ok = self.solve_batch(targets, poses=poses, start=guess,
+                                         parameters=parameters, max_step=max_step)
+            with np.errstate(invalid="ignore"):
+                ok &= (np.abs(found.z - guess.z).max(axis=1, initial=0.0)
+                       <= 0.5 * np.abs(z0 - z1).max(axis=1, initial=0.0))
+            if not ok.all():
+                rows = np.flatnonzero(~ok)
+                count = len(found.z)
+                wide = State(np.broadcast_to(z0, (count, self.unknowns))[rows],
+                             np.broadcast_to(p0, (count, 3))[rows])
+                given = np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
+                again, good = self.solve_batch(
+                    np.broadcast_to(given, (count, len(parameters)))[rows],
+                    poses=None if poses is None else np.broadcast_to(
+                        np.asarray(poses, dtype=np.float64).reshape(-1, 3), (count, 3))[rows],
+                    start=wide, parameters=parameters, max_step=max_step)
+                found.z[rows], found.platform[rows], ok[rows] = again.z, again.platform, good
+            return found, ok
         targets = (np.asarray(targets, dtype=np.float64).reshape(-1, len(parameters))
                    / self._unit(parameters) if parameters else np.zeros((1, 0)))
         z0, p0 = self.as_batch(start)

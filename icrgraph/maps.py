@@ -199,11 +199,15 @@ def singularity_map(
                 if maximise:
                     # One angle: walk outwards from the file's value, each sample from the
                     # last one on its side, so every step of the continuation is short.
+                    # Two back on the same side: the prediction of the next (see
+                    # PositionModel.solve_batch).
                     side = index - 2 if incremental and index >= 2 else None
                     begin = previous.get(side, placed)
+                    before = previous.get(side - 2) if side is not None and side >= 1 else None
                     result = robot.evaluate(redundant=np.broadcast_to(choice, (len(block),
                                                                                len(choice))),
-                                            start=begin.states, measures=[measure])
+                                            start=begin.states, measures=[measure],
+                                            previous=None if before is None else before.states)
                     previous[index] = result
                 found = np.where(np.isfinite(result.values[measure]),
                                  result.values[measure], -np.inf)

@@ -434,8 +434,8 @@ class Robot:
         return out
 
     def place(self, poses: npt.ArrayLike | None = None, redundant: npt.ArrayLike | None = None,
-              *, start: State | None = None, degrees: bool = False
-              ) -> tuple[State, npt.NDArray[np.int8]]:
+              *, start: State | None = None, degrees: bool = False,
+              previous: State | None = None) -> tuple[State, npt.NDArray[np.int8]]:
         """Place the platform and set the redundancy: states and reason codes.
 
         The platform is moved from ``start`` (default: the file's configuration) to each
@@ -454,6 +454,10 @@ class Robot:
             Where to start from, one state or a batch.
         degrees : bool
             Whether the angles given (φ and angular redundant parameters) are in degrees.
+        previous : State, optional
+            The samples before ``start`` on a continuation (batched like it): the first
+            solve from ``start`` is predicted from both (see
+            :meth:`~icrgraph.kinematics.PositionModel.solve_batch`).
 
         Returns
         -------
@@ -473,6 +477,11 @@ class Robot:
         z0, p0 = positions.as_batch(start)
         state = State(np.broadcast_to(z0, (count, z0.shape[1])).copy(),
                       np.broadcast_to(p0, (count, 3)).copy())
+        before = None
+        if previous is not None:
+            z1, p1 = positions.as_batch(previous)
+            before = State(np.broadcast_to(z1, (count, z1.shape[1])),
+                           np.broadcast_to(p1, (count, 3)))
         codes = np.zeros(count, dtype=np.int8)
         for given in (pose_rows, targets):
             if given is not None:
@@ -484,13 +493,15 @@ class Robot:
             rows = np.flatnonzero(ok)
             placed, done = positions.solve_batch(
                 current[rows], poses=np.broadcast_to(pose_rows, (count, 3))[rows],
-                start=state[rows])
+                start=state[rows], previous=None if before is None else before[rows])
+            before = None
             state.z[rows], state.platform[rows] = placed.z, placed.platform
             codes[rows[~done]] = NOT_PLACED
         if targets is not None and parameters:
             rows = np.flatnonzero(codes == VALID)
             moved, done = positions.solve_batch(
-                np.broadcast_to(targets, (count, len(parameters)))[rows], start=state[rows])
+                np.broadcast_to(targets, (count, len(parameters)))[rows], start=state[rows],
+                previous=None if before is None else before[rows])
             state.z[rows], state.platform[rows] = moved.z, moved.platform
             codes[rows[~done]] = NOT_RECONFIGURED
         rows = np.flatnonzero(codes == VALID)
@@ -505,12 +516,12 @@ class Robot:
     def evaluate(self, poses: npt.ArrayLike | None = None,
                  redundant: npt.ArrayLike | None = None, *,
                  measures: Iterable[str] | None = None, start: State | None = None,
-                 degrees: bool = False) -> Evaluation:
+                 degrees: bool = False, previous: State | None = None) -> Evaluation:
         """Place, reconfigure, mask and measure: the robot's one pipeline.
 
         Parameters
         ----------
-        poses, redundant, start, degrees
+        poses, redundant, start, degrees, previous
             As for :meth:`place`; with neither poses nor redundant parameters, the
             configuration of ``start`` (default: the file's) is measured.
         measures : iterable of str, optional
@@ -529,7 +540,8 @@ class Robot:
         """
         single = all(v is None or np.ndim(v) <= 1 for v in (poses, redundant)) and (
             start is None or not start.batched)
-        state, codes = self.place(poses, redundant, start=start, degrees=degrees)
+        state, codes = self.place(poses, redundant, start=start, degrees=degrees,
+                                  previous=previous)
         return self._measured(state, codes, measures, single)
 
     def evaluate_states(self, states: State, *,
@@ -706,25 +718,17 @@ class Robot:
         max_step = min(step, math.radians(5)) if parameter.angular else 0.05
         # Both ways at once, each sample solved from the one before it: the branch a sweep
         # step by step follows, a side stopping where it can no longer be assembled.
-        # Each is predicted from the two before it (a secant step), so that Newton's method
-        # needs a couple of iterations; where the prediction does not converge, or converges
-        # farther from it than the last step moved (another branch), it is solved again
-        # from the sample before.
+        # Each sample is solved from the two before it (a secant prediction, see
+        # solve_batch): a couple of Newton iterations a sample.
         sides = [-1.0, 1.0]
         found: list[list[State]] = [[], []]
         current = State(np.stack([state.z, state.z]), np.stack([state.platform] * 2))
-        previous = current
+        previous = None
         for k in range(1, count + 1):
             targets = np.repeat(here[None], len(sides), axis=0)
             targets[:, which] = [start_value + side * k * step for side in sides]
-            moved = np.abs(current.z - previous.z).max(axis=1)
-            guess = State(2 * current.z - previous.z, current.platform)
-            batch, ok = positions.solve_batch(targets, start=guess, max_step=max_step)
-            ok &= np.abs(batch.z - guess.z).max(axis=1, initial=0.0) <= moved
-            if not ok.all():
-                again, good = positions.solve_batch(targets[~ok], start=State(
-                    current.z[~ok], current.platform[~ok]), max_step=max_step)
-                batch.z[~ok], ok[~ok] = again.z, good
+            batch, ok = positions.solve_batch(targets, start=current, max_step=max_step,
+                                              previous=previous)
             for row, side in enumerate(sides):
                 if ok[row]:
                     found[side > 0].append(State(batch.z[row], batch.platform[row]))

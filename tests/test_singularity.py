@@ -16,7 +16,7 @@ from icrgraph.avoidance import analyze, avoid
 from icrgraph.cli import main
 from icrgraph.errors import UnreachableError
 from icrgraph.jacobian import jacobian_indices
-from icrgraph.kinematics import PositionModel
+from icrgraph.kinematics import PositionModel, State
 from icrgraph.robot import Robot
 
 
@@ -282,3 +282,47 @@ def test_a_redundant_parameter_that_does_not_move_is_refused(robot):
         _ = PositionModel(named).redundant
 
 
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3prrr", "3rrr-redundant"])
+def test_self_motion_is_the_branch_a_sweep_step_by_step_follows(name):
+    # Independently of the secant prediction: each sample solved by solve() from the one
+    # before it, in small steps; the links keep their lengths and the platform stays put.
+    m = icrgraph.load(name)
+    robot = Robot(m)
+    sweep = robot.self_motion(step=np.radians(2.0))
+    model = robot.positions
+    pins = [m.joint_index(j.name) for j in m.pins_of(m.platform)]
+    for side in (-1, 1):
+        state = model.initial
+        index = sweep.start
+        while 0 <= index + side < len(sweep.values):
+            index += side
+            held = model.values(model.initial, model.redundant)   # the others stay put
+            held[0] = sweep.values[index]
+            state = model.solve(held, start=state, max_step=np.radians(0.5))
+            mine = model.points(sweep.states[index])
+            np.testing.assert_allclose(mine, model.points(state), atol=1e-8 * m.size)
+            np.testing.assert_allclose(mine[pins], m.points[pins], atol=1e-9 * m.size)
+            np.testing.assert_allclose(pin_distances(m, mine), pin_distances(m, m.points),
+                                       atol=1e-9 * m.size)
+
+
+def test_a_prediction_off_the_branch_is_solved_again_from_the_start():
+    # previous on the far side (the prediction points away from the target) or jittered:
+    # the result must still be the solution continuous with start.
+    m = icrgraph.load("3rrr-redundant")
+    model = PositionModel(m)
+    here = model.values(model.initial, model.redundant)
+    target = here + 0.3
+    plain, ok = model.solve_batch(target[None], start=model.initial)
+    assert ok.all()
+    rng = np.random.default_rng(3)
+    wrong = [plain] + [State(model.initial.z + rng.normal(scale=0.05, size=model.unknowns),
+                             model.initial.platform) for _ in range(10)]
+    for previous in wrong:
+        predicted, good = model.solve_batch(target[None], start=model.initial,
+                                            previous=previous)
+        assert good.all()
+        np.testing.assert_allclose(model.points(predicted), model.points(plain),
+                                   atol=1e-8 * m.size)
