@@ -731,10 +731,14 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
     if len(robot.redundant) != 1:
         raise NoRedundancyError(f"lambda_step needs exactly one redundant parameter; "
                                 f"{robot.mechanism.name} has {len(robot.redundant)}")
-    chosen = analyze(robot, state=state, fixed=fixed, move=move)
-    if chosen.fixed_group is None or chosen.moving_group is None:
-        raise NoRedundancyError(f"no centre to move: {chosen.d_undefined}")
-    fixed_group, moving_group = chosen.fixed_group, chosen.moving_group
+    if fixed is not None and move is not None:   # named: no analysis needed to pick them
+        fixed_group = robot.singularity.group_of(fixed)
+        moving_group = robot.singularity.group_of(move)
+    else:
+        chosen = analyze(robot, state=state, fixed=fixed, move=move)
+        if chosen.fixed_group is None or chosen.moving_group is None:
+            raise NoRedundancyError(f"no centre to move: {chosen.d_undefined}")
+        fixed_group, moving_group = chosen.fixed_group, chosen.moving_group
     h = 1e-6 if robot.redundant[0].angular else 1e-6 * robot.mechanism.size
 
     def gaps(trial: State) -> tuple[Array, Array]:

@@ -31,7 +31,12 @@ AT_INFINITY = 1e-12
 
 def join(p: Array, q: Array) -> Array:
     """The line through points ``p`` and ``q`` (also: the meet of two lines)."""
-    return np.cross(p, q)
+    # Written out: np.cross costs ~20 us of axis handling a call, the general path's
+    # Kennedy steps make thousands of calls, and the products are the same.
+    p, q = np.asarray(p), np.asarray(q)
+    return np.stack([p[..., 1] * q[..., 2] - p[..., 2] * q[..., 1],
+                     p[..., 2] * q[..., 0] - p[..., 0] * q[..., 2],
+                     p[..., 0] * q[..., 1] - p[..., 1] * q[..., 0]], axis=-1)
 
 
 meet = join

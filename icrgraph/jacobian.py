@@ -18,6 +18,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -71,35 +72,118 @@ def velocity_jacobian(
     redundant: Sequence[Parameter] = (),
     reference: npt.ArrayLike | None = None,
     length: float = 1.0,
+    method: str = "auto",
 ) -> Array:
     """``J`` with q̇ = J ẋ, shape ``(..., actuators, 3 + len(redundant))``.
 
     Outputs, in order: the velocity ``(vx, vy)`` of the platform point ``reference``
     (default: the centroid of the platform's pins), ``L ω``, then the redundant rates
     (times ``L`` for angles). Rows follow :attr:`Mechanism.actuators` (angular ones times L).
+
+    ``method`` is ``"direct"``: the constraints stacked with the outputs, ``[A; X] t =
+    [0; ẋ]``, solved for the body twists t of unit outputs, then ``J = Q t`` (one LU
+    factorisation a configuration; it needs as many outputs as the chain has freedoms);
+    ``"nullspace"``: J = Q N (X N)⁺ over a null-space basis N of A from its SVD (any chain);
+    or ``"auto"``, the direct one where it applies. Where the outputs do not determine the
+    motion (relative to the factorisation, below 1e-12 of the largest pivot row), J is NaN.
     """
+    if method not in ("auto", "direct", "nullspace"):
+        raise ValueError(f"method must be 'auto', 'direct' or 'nullspace', not {method!r}")
     m = mechanism
     single, batch, axes_batch = m.batch(points, axes)
     if len(batch) > CHUNK:
-        # In chunks: the null spaces of a chunk's constraints are what takes the memory
+        # In chunks: the matrices of a chunk are what takes the memory
         given = None if reference is None else np.asarray(reference, dtype=np.float64)
         parts = []
         for start in range(0, len(batch), CHUNK):
             part = slice(start, start + CHUNK)
             at = given[part] if given is not None and given.ndim == 2 else given
             parts.append(velocity_jacobian(m, batch[part], axes_batch[part],
-                                           redundant=redundant, reference=at, length=length))
+                                           redundant=redundant, reference=at, length=length,
+                                           method=method))
         return np.concatenate(parts)
-    chain = kinematic_chain(m, actuators="free")
-    unit_axes = axes_batch / np.maximum(np.linalg.norm(axes_batch, axis=-1, keepdims=True),
-                                        1e-300)
+    chain = _free_chain(m)
+    outputs = 3 + len(redundant)
+    unknowns = 3 * (len(chain.bodies) - 1)
     frame = Frame(batch)
-    vh, dimension = null_space(chain, frame.to_local(batch), axes_batch)
-    k = int(dimension.max()) if dimension.size else 0
-    if k == 0 or not m.actuators:   # nothing drives it, or nothing moves: no map
-        jac = np.full((len(batch), len(m.actuators), 3 + len(redundant)), np.nan)
+    local = frame.to_local(batch)
+    nothing = np.full((len(batch), len(m.actuators), outputs), np.nan)
+    if not m.actuators:
+        return nothing[0] if single else nothing
+    if method == "direct" or (method == "auto" and 2 * len(chain.pairs) + outputs == unknowns):
+        if 2 * len(chain.pairs) + outputs != unknowns:
+            raise ValueError(f"{m.name}: the direct Jacobian needs as many outputs as "
+                             f"freedoms ({unknowns - 2 * len(chain.pairs)}), not {outputs}")
+        basis = np.broadcast_to(np.eye(unknowns), (len(batch), unknowns, unknowns))
+        q, x = _rates(m, chain, batch, axes_batch, frame, basis, redundant, reference, length)
+        stacked = np.concatenate([chain.constraint_matrix(local, axes_batch), x], axis=1)
+        # Rows equilibrated: lengths and angles differ in scale by the mechanism's size
+        with np.errstate(over="ignore", invalid="ignore"):
+            norms = np.linalg.norm(stacked, axis=2, keepdims=True)
+        norms = np.where((norms > 0) & np.isfinite(norms), norms, 1.0)
+        finite = np.isfinite(stacked).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
+        right = np.zeros((len(batch), unknowns, outputs))
+        right[:, unknowns - outputs:, :] = np.eye(outputs)
+        right /= norms
+        twists = _solve(np.where(finite[:, None, None], stacked / norms, np.eye(unknowns)),
+                        right)
+        with np.errstate(invalid="ignore", over="ignore"):
+            scaled = np.abs(twists * norms[:, unknowns - outputs:, 0][:, None, :]).max(
+                axis=(1, 2))
+            jac = q @ twists
+        jac[~finite | ~(scaled <= 1e12)] = np.nan
         return jac[0] if single else jac
+    vh, dimension = null_space(chain, local, axes_batch)
+    k = int(dimension.max()) if dimension.size else 0
+    if k == 0:   # nothing moves: no map
+        return nothing[0] if single else nothing
     basis = vh[:, vh.shape[1] - k:, :]                       # (N, k, unknowns)
+    q, x = _rates(m, chain, batch, axes_batch, frame, basis, redundant, reference, length)
+    # J = Q X^+, row by row. Where X has not full column rank the outputs do not determine
+    # the motion (an inverse-kinematic singularity, or too few outputs) and J does not
+    # exist: NaN there.
+    if x.shape[1] < x.shape[2] or x.shape[2] == 0:
+        return nothing[0] if single else nothing
+    # Rows equilibrated first: lengths and angles differ in scale by the mechanism's size,
+    # which must not read as a loss of rank (X = D X~, and X~+ D^-1 is a left inverse of X).
+    with np.errstate(over="ignore", invalid="ignore"):
+        rows = np.linalg.norm(x, axis=2, keepdims=True)
+    rows = np.where((rows > 0) & np.isfinite(rows), rows, 1.0)
+    finite = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
+    u, sigma, vt = _svd(np.where(finite[:, None, None], x / rows, 0.0))
+    lost = ~finite | ~np.isfinite(sigma).all(axis=1) | (
+        sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
+        jac = q @ (inverse / np.swapaxes(rows, 1, 2))
+    jac[lost] = np.nan
+    return jac[0] if single else jac
+
+
+@lru_cache(maxsize=64)
+def _free_chain(mechanism: Mechanism) -> Any:
+    """The chain of a mechanism with its actuators free (immutable: built once)."""
+    return kinematic_chain(mechanism, actuators="free")
+
+
+def _solve(matrices: Array, right: Array) -> Array:
+    """Batched solve; a matrix that is exactly singular gives NaN, not a failed batch."""
+    try:
+        return np.linalg.solve(matrices, right)
+    except np.linalg.LinAlgError:
+        out = np.full(right.shape, np.nan)
+        for i in range(len(matrices)):
+            with contextlib.suppress(np.linalg.LinAlgError):
+                out[i] = np.linalg.solve(matrices[i], right[i])
+        return out
+
+
+def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, basis: Array,
+           redundant: Sequence[Parameter], reference: npt.ArrayLike | None,
+           length: float) -> tuple[Array, Array]:
+    """Actuator rates ``Q`` ``(N, actuators, k)`` and outputs ``X`` ``(N, outputs, k)`` of
+    the ``k`` motions of ``basis`` ``(N, k, unknowns)``."""
+    unit_axes = axes / np.maximum(np.linalg.norm(axes, axis=-1, keepdims=True), 1e-300)
     twists = _world_twists(frame, body_twists_batch(chain, basis))   # (N, k, bodies, 3)
 
     def rate(parameter: Parameter) -> Array:
@@ -132,29 +216,8 @@ def velocity_jacobian(
     outputs += [rate(p) * (length if p.angular else 1.0) for p in redundant]
     actuators = [Parameter(a.name, "length") if not hasattr(a, "type") else
                  Parameter(a.name, "angle" if a.type == "R" else "slide") for a in m.actuators]
-    rows = [rate(p) * (length if p.angular else 1.0) for p in actuators]
-    q = np.stack(rows, axis=1)       # (N, actuators, k)
-    x = np.stack(outputs, axis=1)    # (N, outputs, k)
-    # J = Q X^+, row by row. Where X has not full column rank the outputs do not determine
-    # the motion (an inverse-kinematic singularity, or too few outputs) and J does not
-    # exist: NaN there.
-    if x.shape[1] < x.shape[2] or x.shape[2] == 0:
-        jac = np.full((len(batch), q.shape[1], x.shape[1]), np.nan)
-        return jac[0] if single else jac
-    # Rows equilibrated first: lengths and angles differ in scale by the mechanism's size,
-    # which must not read as a loss of rank (X = D X~, and X~+ D^-1 is a left inverse of X).
-    with np.errstate(over="ignore", invalid="ignore"):
-        rows = np.linalg.norm(x, axis=2, keepdims=True)
-    rows = np.where((rows > 0) & np.isfinite(rows), rows, 1.0)
-    finite = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
-    u, sigma, vt = _svd(np.where(finite[:, None, None], x / rows, 0.0))
-    lost = ~finite | ~np.isfinite(sigma).all(axis=1) | (
-        sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300))
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
-        jac = q @ (inverse / np.swapaxes(rows, 1, 2))
-    jac[lost] = np.nan
-    return jac[0] if single else jac
+    q = np.stack([rate(p) * (length if p.angular else 1.0) for p in actuators], axis=1)
+    return q, np.stack(outputs, axis=1)
 
 
 def body_twists_batch(chain: object, basis: Array) -> Array:

@@ -326,3 +326,46 @@ def test_a_prediction_off_the_branch_is_solved_again_from_the_start():
         assert good.all()
         np.testing.assert_allclose(model.points(predicted), model.points(plain),
                                    atol=1e-8 * m.size)
+
+
+def _with_platforms():
+    import pathlib
+
+    names = sorted(p.stem for p in (pathlib.Path(__file__).parents[1] / "mechanisms").glob(
+        "*.yaml"))
+    return [n for n in names if icrgraph.load(n).platform is not None]
+
+
+@pytest.mark.parametrize("name", _with_platforms())
+def test_the_direct_jacobian_equals_the_null_space_one(name):
+    # Two independent factorisations: [A; X] solved by LU, against Q N (X N)^+ over the
+    # SVD null space of A.
+    from icrgraph.jacobian import velocity_jacobian
+
+    m = icrgraph.load(name)
+    redundant = PositionModel(m).redundant
+    rng = np.random.default_rng(5)
+    points = m.points + rng.normal(scale=0.02 * m.size, size=(40, *m.points.shape))
+    axes = np.broadcast_to(m.axes, points.shape)
+    direct = velocity_jacobian(m, points, axes, redundant=redundant)
+    reference = velocity_jacobian(m, points, axes, redundant=redundant, method="nullspace")
+    assert np.array_equal(np.isnan(direct), np.isnan(reference))
+    scale = np.nanmax(np.abs(reference)) if np.isfinite(reference).any() else 1.0
+    np.testing.assert_allclose(direct, reference, rtol=0, atol=1e-10 * scale)
+
+
+def test_the_jacobian_does_not_exist_at_a_leg_stretched_straight():
+    # 3-RRR, elbow B1 on the segment A1-C1: with the platform held the elbow can still move,
+    # so the outputs do not determine the motion (an inverse-kinematic singularity).
+    from icrgraph.jacobian import velocity_jacobian
+
+    m = icrgraph.load("3rrr")
+    points = m.points.copy()
+    a, b, c = (m.joint_index(n) for n in ("A1", "B1", "C1"))
+    for offset, exists in ((0.0, False), (1e-3, True)):
+        points[b] = 0.5 * (points[a] + points[c]) + offset * m.size
+        for method in ("direct", "nullspace"):
+            jac = velocity_jacobian(m, points, method=method)
+            assert np.isfinite(jac).all() == exists
+    with pytest.raises(ValueError, match="as many outputs as freedoms"):
+        velocity_jacobian(icrgraph.load("fourbar"), method="direct")
