@@ -308,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
     jac_rates = _rates(lambda: jacobian_indices(mechanism, subset, sub_axes,
                                                 redundant=robot.redundant), len(subset),
                        repeats)
-    rows.append(("1/cond(J) by icrgraph's general Jacobian, configurations/s",
+    rows.append(("1/cond(J) by icrgraph's Jacobian (direct solve), configurations/s",
                  _spread(jac_rates), "", ""))
 
     # Peak memory of the batch: inputs plus what the call holds at most (numpy arrays are

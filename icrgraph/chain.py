@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, UnknownNameError
+from .joints import KINDS, JointKind
 from .model import Mechanism
 
 __all__ = ["ActuatorChoice", "Chain", "Pair", "kinematic_chain", "locked_actuators"]
@@ -27,19 +28,24 @@ ActuatorChoice = Literal["auto", "free", "locked"] | Iterable[str]
 
 @dataclass(frozen=True)
 class Pair:
-    """A one-freedom joint between two bodies.
+    """A joint between two bodies, of kind ``kind`` (a :data:`~icrgraph.joints.KINDS` code).
 
-    ``point`` is the index (in the mechanism's joints) of the pin of an R pair. The slide of a
-    P pair is the axis of joint ``axis_joint``, or the line through the pins ``axis_pins``
-    (the slide of an actuated-length link).
+    ``point`` is the index (in the mechanism's joints) of its pin (an R pair, or the pin of a
+    pin-in-slot). The slide (or slot) of a P pair is the axis of joint ``axis_joint``, or the
+    line through the pins ``axis_pins`` (the slide of an actuated-length link).
     """
 
-    kind: Literal["R", "P"]
+    kind: str
     bodies: tuple[int, int]
     source: str
     point: int | None = None
     axis_joint: int | None = None
     axis_pins: tuple[int, int] | None = None
+
+    @property
+    def joint_kind(self) -> JointKind:
+        """The kind's class instance: its freedoms, constraints and primary centre."""
+        return KINDS[self.kind]
 
 
 @dataclass(frozen=True)
@@ -69,13 +75,26 @@ class Chain:
         return ", ".join(f"{n} {'locked' if n in self.locked else 'free'}" for n in names)
 
     @property
+    def freedoms(self) -> int:
+        """F: the freedoms of all the pairs (1 for R and P, 2 for a pin in a slot)."""
+        return sum(pair.joint_kind.freedoms for pair in self.pairs)
+
+    @property
     def grubler(self) -> int:
         """Mobility by the extended Chebyshev–Kutzbach–Grübler formula (paper, eq. 1).
 
-        M = F - 3 (J - L + 1): every pair has one freedom, so F = J.
+        M = F - 3 (J - L + 1), F the sum of the pairs' freedoms.
         """
         joints, links = len(self.pairs), len(self.bodies)
-        return joints - 3 * (joints - links + 1)
+        return self.freedoms - 3 * (joints - links + 1)
+
+    @cached_property
+    def row_starts(self) -> tuple[int, ...]:
+        """The first row of each pair in :meth:`constraint_matrix` (and the row count)."""
+        starts = [0]
+        for pair in self.pairs:
+            starts.append(starts[-1] + pair.joint_kind.constraints)
+        return tuple(starts)
 
     @cached_property
     def body_index(self) -> dict[str, int]:
@@ -148,32 +167,17 @@ class Chain:
         """Velocity constraints ``A t = 0`` on the body twists, batch axis first.
 
         ``points`` and ``axes`` have shape ``(N, joints, 2)``; the result has shape
-        ``(N, 2 * pairs, 3 * (bodies - 1))``. A body's twist is ``(omega, vx, vy)``, the
-        velocity of the body point at the origin; the ground's twist is zero.
+        ``(N, rows, 3 * (bodies - 1))``, each pair writing its kind's rows (2 for R and P, 1
+        for a pin in a slot: see :attr:`row_starts`). A body's twist is ``(omega, vx, vy)``,
+        the velocity of the body point at the origin; the ground's twist is zero.
         """
         batch = points.shape[0]
         # Built batch axis last, so that every entry written is one contiguous run, then
         # turned batch axis first (one copy).
-        rows = np.zeros((2 * len(self.pairs), 3 * len(self.bodies), batch))
+        starts = self.row_starts
+        rows = np.zeros((starts[-1], 3 * len(self.bodies), batch))
         for k, pair in enumerate(self.pairs):
-            a, b = pair.bodies
-            if pair.kind == "R":
-                x, y = points[:, pair.point, 0], points[:, pair.point, 1]
-                # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
-                for body, sign in ((b, 1.0), (a, -1.0)):
-                    rows[2 * k, 3 * body] = -sign * y
-                    rows[2 * k, 3 * body + 1] = sign
-                    rows[2 * k + 1, 3 * body] = sign * x
-                    rows[2 * k + 1, 3 * body + 2] = sign
-            else:
-                direction, anchor = self.slide(pair, points, axes)
-                nx_, ny_ = -direction[:, 1], direction[:, 0]
-                x, y = anchor[:, 0], anchor[:, 1]
-                for body, sign in ((b, 1.0), (a, -1.0)):
-                    rows[2 * k, 3 * body] = sign
-                    rows[2 * k + 1, 3 * body] = sign * (nx_ * -y + ny_ * x)
-                    rows[2 * k + 1, 3 * body + 1] = sign * nx_
-                    rows[2 * k + 1, 3 * body + 2] = sign * ny_
+            pair.joint_kind.write(rows, starts[k], pair, self, points, axes)
         return np.ascontiguousarray(rows[:, 3:].transpose(2, 0, 1))
 
     def slide(
@@ -327,10 +331,10 @@ def kinematic_chain(
     for index, joint in enumerate(mechanism.joints):
         touched = list(dict.fromkeys(body(m, joint.name) for m in joint.links if m in is_active))
         for other in touched[1:]:
-            if joint.type == "R":
-                pairs.append(Pair("R", (touched[0], other), joint.name, point=index))
-            else:
-                pairs.append(Pair("P", (touched[0], other), joint.name, axis_joint=index))
+            joint_kind = KINDS[joint.type]
+            pairs.append(Pair(joint.type, (touched[0], other), joint.name,
+                              point=None if joint_kind.centre == "direction" else index,
+                              axis_joint=index if joint_kind.axis else None))
     for name in sorted(split, key=active.index):
         ends = mechanism.pins_of(name)
         first, second = (mechanism.joint_index(pin.name) for pin in ends)

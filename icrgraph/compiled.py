@@ -519,7 +519,9 @@ def determinant_kernel(chain: Any) -> Kernel | None:
     :func:`locked_determinant`), one per matrix size (a constant to the compiler, which
     unrolls the factorisation's loops); None where the matrix is not square."""
     size = 3 * (len(chain.bodies) - 1)
-    if 2 * len(chain.pairs) != size or not size:
+    if any(p.kind not in ("R", "P") for p in chain.pairs):
+        return None   # the generated matrix writes R and P rows only
+    if chain.row_starts[-1] != size or not size:
         return None
     if size not in _DETERMINANTS:
         _DETERMINANTS[size] = Kernel(_DETERMINANT.replace("@SIZE@", str(size)),

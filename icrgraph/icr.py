@@ -22,6 +22,7 @@ import numpy.typing as npt
 from .chain import ActuatorChoice, Chain, kinematic_chain
 from .errors import IndeterminateCentreError, MobilityError, TooLargeError
 from .geometry import Frame, cartesian, join, unit
+from .joints import KINDS
 from .model import Mechanism
 from .velocity import RANK_TOLERANCE, body_twists, centres_from_twists, null_space
 
@@ -87,6 +88,9 @@ class Step:
     via: tuple[int, ...] = ()
     source: int | None = None
     same: tuple[int, int] | None = None
+    #: chain pairs whose primary centre is a line holding this centre (the normal of a pin
+    #: in a slot): lines of the Kennedy meet given by the joints, used before ``via``
+    lines: tuple[int, ...] = ()
 
 
 def ordered_pair(a: int, b: int) -> tuple[int, int]:
@@ -143,11 +147,14 @@ def _closable(near: list[set[int]], pair: tuple[int, int]) -> list[int]:
     return sorted((near[i] & near[j]) - {i, j})
 
 
-def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]]) -> int:
-    """How many of ``unknown`` closure reaches from ``known`` (both copied)."""
+def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]],
+           normals: dict[tuple[int, int], list[int]]) -> int:
+    """How many of ``unknown`` closure reaches from ``known`` (both copied); ``normals``
+    gives the lines the joints put each centre on."""
     near, unknown, found = _neighbours(n, known), list(unknown), 0
     while True:
-        new = [u for u in unknown if len(_closable(near, u)) >= 2]
+        new = [u for u in unknown
+               if len(_closable(near, u)) + len(normals.get(u, ())) >= 2]
         if not new:
             return found
         for i, j in new:
@@ -197,7 +204,8 @@ class ICRPlan:
         i, j = step.pair
         if step.method == "joint":
             pair = self.chain.pairs[step.source]
-            what = "pin" if pair.kind == "R" else "slide (at infinity, normal to it)"
+            what = ("pin" if pair.joint_kind.centre == "point"
+                    else "slide (at infinity, normal to it)")
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
         if step.method == "velocity":
             return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
@@ -207,9 +215,11 @@ class ICRPlan:
         if step.method == "same":
             return (f"{self.name(step.pair)} = {self.name(step.same)} (bodies at relative rest "
                     "share their centres)")
-        first, second = (f"line {self.name(ordered_pair(i, k))}–{self.name(ordered_pair(k, j))}"
-                         for k in step.via[:2])
-        return f"{self.name(step.pair)} = meet of {first} and {second}"
+        lines = [f"the normal to slot {self.chain.pairs[k].source} through its pin"
+                 for k in step.lines]
+        lines += [f"line {self.name(ordered_pair(i, k))}–{self.name(ordered_pair(k, j))}"
+                  for k in step.via]
+        return f"{self.name(step.pair)} = meet of {lines[0]} and {lines[1]}"
 
     def __str__(self) -> str:
         lines = [f"ICR plan of {self.chain.describe()}: {len(self.steps)} centres"]
@@ -233,8 +243,11 @@ class ICRPlan:
             i, j = step.pair
             data: dict[str, Any] = {"method": step.method, "order": order}
             if step.method == "kennedy":
-                data["triangles"] = tuple((names[i], names[k], names[j]) for k in step.via[:2])
+                data["triangles"] = tuple((names[i], names[k], names[j])
+                                          for k in step.via[:max(0, 2 - len(step.lines))])
                 data["alternatives"] = tuple(names[k] for k in step.via)
+                if step.lines:
+                    data["normals"] = tuple(self.chain.pairs[k].source for k in step.lines)
             if step.method == "joint":
                 data["joint"] = self.chain.pairs[step.source].source
             graph.add_edge(names[i], names[j], **data)
@@ -349,7 +362,7 @@ class ICRPlan:
                 i, j = step.pair
                 via = tuple(k for k in step.via
                             if ordered_pair(i, k) in keep and ordered_pair(k, j) in keep)
-                step = Step(step.pair, "kennedy", via)
+                step = Step(step.pair, "kennedy", via, lines=step.lines)
             steps.append(step)
         cache[key] = ICRPlan(self.chain, tuple(steps), self.stalled)
         return cache[key]
@@ -387,7 +400,9 @@ class ICRPlan:
                 h[:, at], error[:, at] = found.centres[:, at], found.error[:, at]
                 methods[:, at] = VELOCITY
             else:
-                h[:, at], error[:, at] = _kennedy(chain, h, error, step)
+                normals = [(unit(_primary(chain, k, local, axes))[0],
+                            np.full(batch, SAFETY * EPS)) for k in step.lines]
+                h[:, at], error[:, at] = _kennedy(chain, h, error, step, normals)
                 methods[:, at] = KENNEDY
                 rows = np.flatnonzero(~(error[:, at] <= BOUND))
                 if rows.size:   # no triangle is well conditioned: velocity analysis
@@ -416,7 +431,7 @@ class ICRPlan:
         for joint in self.chain.mechanism.joints:
             table[f"x_{joint.name}"] = sympy.Symbol(f"x_{joint.name}", real=True)
             table[f"y_{joint.name}"] = sympy.Symbol(f"y_{joint.name}", real=True)
-            if joint.type == "P":
+            if KINDS[joint.type].axis:
                 table[f"u_{joint.name}"] = sympy.Symbol(f"u_{joint.name}", real=True)
                 table[f"v_{joint.name}"] = sympy.Symbol(f"v_{joint.name}", real=True)
         return table
@@ -434,7 +449,7 @@ class ICRPlan:
         for step in self.steps:
             if step.method == "joint":
                 pair = self.chain.pairs[step.source]
-                if pair.kind == "R":
+                if pair.joint_kind.centre == "point":
                     name = joints[pair.point].name
                     h[step.pair] = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
                 elif pair.axis_pins is not None:
@@ -448,7 +463,12 @@ class ICRPlan:
             elif step.method == "kennedy":
                 i, j = step.pair
                 lines = []
-                for k in step.via[:2]:
+                for k in step.lines[:2]:   # u (x - x_pin) + v (y - y_pin) = 0
+                    pair = self.chain.pairs[k]
+                    name, axis = joints[pair.point].name, joints[pair.axis_joint].name
+                    u, v = s[f"u_{axis}"], s[f"v_{axis}"]
+                    lines.append(sympy.Matrix([u, v, -u * s[f"x_{name}"] - v * s[f"y_{name}"]]))
+                for k in step.via[:max(0, 2 - len(lines))]:
                     p, q = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
                     lines.append(None if p is None or q is None else p.cross(q))
                 if None not in lines:
@@ -460,11 +480,7 @@ class ICRPlan:
 
 def _primary(chain: Chain, source: int, local: Array, axes: Array) -> Array:
     pair = chain.pairs[source]
-    if pair.kind == "R":
-        xy = local[:, pair.point]
-        return np.concatenate([xy, np.ones((xy.shape[0], 1))], axis=-1)
-    direction, _ = chain.slide(pair, local, axes)
-    return np.stack([-direction[:, 1], direction[:, 0], np.zeros(direction.shape[0])], axis=-1)
+    return pair.joint_kind.primary(pair, chain, local, axes)
 
 
 def _line(chain: Chain, h: Array, error: Array, i: int, k: int,
@@ -486,18 +502,22 @@ def _meet(first: tuple[Array, Array], second: tuple[Array, Array]) -> tuple[Arra
     return point, np.where(np.isfinite(estimate), estimate, np.inf)
 
 
-def _kennedy(chain: Chain, h: Array, error: Array, step: Step) -> tuple[Array, Array]:
-    """The meet of the first two Kennedy lines of ``step``; where its error estimate passes
-    :data:`TRY`, the best-conditioned pair of all the alternatives. Returns the unit centres
-    and their error estimates."""
+def _kennedy(chain: Chain, h: Array, error: Array, step: Step,
+             normals: list[tuple[Array, Array]] | None = None) -> tuple[Array, Array]:
+    """The meet of the first two lines of ``step`` (the joints' ``normals`` first, then the
+    Kennedy lines); where its error estimate passes :data:`TRY`, the best-conditioned pair
+    of all the alternatives. Returns the unit centres and their error estimates."""
     i, j = step.pair
-    point, estimate = _meet(_line(chain, h, error, i, step.via[0], j),
-                            _line(chain, h, error, i, step.via[1], j))
+    normals = normals or []
+    first = (normals + [_line(chain, h, error, i, k, j)
+                        for k in step.via[:max(0, 2 - len(normals))]])[:2]
+    point, estimate = _meet(first[0], first[1])
     rows = np.flatnonzero(~(estimate <= TRY))
-    if not rows.size or len(step.via) == 2:
+    if not rows.size or len(step.via) + len(normals) == 2:
         return point, estimate
     sub_h, sub_error = h[rows], error[rows]
-    lines = [_line(chain, sub_h, sub_error, i, k, j) for k in step.via]
+    lines = [(line[rows], e[rows]) for line, e in normals]
+    lines += [_line(chain, sub_h, sub_error, i, k, j) for k in step.via]
     best_point, best_estimate = point[rows], estimate[rows]
     for a, b in itertools.combinations(range(len(lines)), 2):
         candidate, candidate_estimate = _meet(lines[a], lines[b])
@@ -646,17 +666,24 @@ def icr_plan(
     # A pin shared by several bodies is the centre of every pair of them.
     pinned: dict[int, list[int]] = {}
     pin: dict[tuple[int, int], int] = {}   # body pair -> the joint whose pin is its centre
+    # A pin in a slot puts its centre on a line (the normal to the slot through the pin):
+    # one line of its meet, given.
+    normals: dict[tuple[int, int], list[int]] = {}
     for index, pair in enumerate(chain.pairs):
         a, b = (rep[body] for body in pair.bodies)
         if a == b:
             continue
         keys = [ordered_pair(a, b)]
-        if pair.kind == "R":
+        centre = pair.joint_kind.centre
+        if centre == "line":
+            normals.setdefault(keys[0], []).append(index)
+            continue
+        if centre == "point":
             sharing = pinned.setdefault(pair.point, [a])
             keys = [ordered_pair(other, b) for other in sharing if other != b]
             sharing.append(b)
         for key in keys:
-            if pair.kind == "R":
+            if centre == "point":
                 pin.setdefault(key, pair.point)
             if key not in depth:
                 depth[key] = 0
@@ -668,17 +695,20 @@ def icr_plan(
         known = set(depth)
         near = _neighbours(n, known)
         new = {u: _closable(near, u) for u in unknown}
-        new = {u: ks for u, ks in new.items() if len(ks) >= 2}
+        new = {u: ks for u, ks in new.items() if len(ks) + len(normals.get(u, ())) >= 2}
         if new:
             for (i, j), ks in new.items():
-                cost = sorted(max(depth[ordered_pair(i, k)], depth[ordered_pair(k, j)]) for k in ks)
+                given = normals.get((i, j), [])
+                cost = sorted([0] * len(given) + [max(depth[ordered_pair(i, k)],
+                                                      depth[ordered_pair(k, j)]) for k in ks])
                 depth[(i, j)] = 1 + cost[1]
-                steps.append(Step((i, j), "kennedy", tuple(ks)))
+                steps.append(Step((i, j), "kennedy", tuple(ks), lines=tuple(given[:2])))
             unknown = [u for u in unknown if u not in new]
             continue
         if not stalled:
             stalled = tuple(unknown)
-        seed = max(unknown, key=lambda u: _close(n, known | {u}, [v for v in unknown if v != u]))
+        seed = max(unknown, key=lambda u: _close(n, known | {u}, [v for v in unknown if v != u],
+                                                 normals))
         depth[seed] = 0
         steps.append(Step(seed, "velocity"))
         unknown.remove(seed)
@@ -709,7 +739,7 @@ def icr_plan(
             if second is not None:
                 ks.remove(second)
                 ks.insert(1, second)
-            step = Step(step.pair, "kennedy", tuple(ks[:MAX_ALTERNATIVES]))
+            step = Step(step.pair, "kennedy", tuple(ks[:MAX_ALTERNATIVES]), lines=step.lines)
         final.append(step)
     return ICRPlan(chain=chain, steps=tuple(final), stalled=stalled)
 

@@ -1,0 +1,185 @@
+"""Joint kinds: everything that depends on what kind a joint is, in one place.
+
+Each kind is a class in :data:`KINDS`, looked up by the ``type`` a mechanism file gives. A kind
+declares its freedoms (Grübler's f: the relative motions it allows), its joint variable (the
+angle or slide an actuator drives), what its primary centre is (a point, a point at infinity
+or a line on which the centre lies), whether it has an axis and how many links it may join;
+it writes its velocity-constraint rows (3 - f of them) and its primary centre. A new kind is
+one class here, its entry in the JSON Schema, and its tests.
+
+The velocity constraints act on body twists ``(ω, vx, vy)``, the velocity of the body point at
+the origin; a body point p moves at ``(vx - ω p_y, vy + ω p_x)``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+import numpy.typing as npt
+
+if TYPE_CHECKING:
+    from .chain import Chain, Pair
+
+__all__ = ["KINDS", "JointKind", "PinInSlot", "Prismatic", "Revolute", "kind"]
+
+Array = npt.NDArray[np.float64]
+
+
+class JointKind:
+    """What a kind of joint is (one instance per kind, in :data:`KINDS`).
+
+    Attributes
+    ----------
+    code : str
+        The ``type`` of the joint in a mechanism file.
+    title : str
+        Its name in words.
+    freedoms : int
+        The relative freedoms it allows: Grübler's f (1 for R and P, 2 for a pin in a slot).
+    variable : str or None
+        The joint variable an actuator on it drives: ``"angle"`` or ``"slide"``.
+    centre : str
+        Its primary centre: ``"point"`` (the pin), ``"direction"`` (a point at infinity,
+        normal to the slide) or ``"line"`` (the common normal: the centre lies on it).
+    axis : bool
+        Whether it has an axis (a slide or slot direction) in the file.
+    max_links : int or None
+        How many links it may join (None: any, a multiple joint).
+    """
+
+    code: ClassVar[str]
+    title: ClassVar[str]
+    freedoms: ClassVar[int]
+    variable: ClassVar[str | None]
+    centre: ClassVar[str]
+    axis: ClassVar[bool] = False
+    max_links: ClassVar[int | None] = 2
+
+    @property
+    def constraints(self) -> int:
+        """Velocity-constraint rows a pair of this kind writes: 3 - freedoms."""
+        return 3 - self.freedoms
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
+        axis last) from row ``start``."""
+        raise NotImplementedError
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        """The primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``."""
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"<joint kind {self.code}: {self.title}>"
+
+
+def _velocity_along(rows: Array, row: int, pair: Pair, x: Array, y: Array, nx: Array,
+                    ny: Array) -> None:
+    """Row: the velocity of the second body relative to the first at (x, y), along n, is 0."""
+    a, b = pair.bodies
+    for body, sign in ((b, 1.0), (a, -1.0)):
+        rows[row, 3 * body] = sign * (nx * -y + ny * x)
+        rows[row, 3 * body + 1] = sign * nx
+        rows[row, 3 * body + 2] = sign * ny
+
+
+class Revolute(JointKind):
+    """A pin: the two links turn about a common point (a multiple joint of k links is k - 1
+    pairs at one pin)."""
+
+    code = "R"
+    title = "revolute"
+    freedoms = 1
+    variable = "angle"
+    centre = "point"
+    max_links = None
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
+        x, y = points[:, pair.point, 0], points[:, pair.point, 1]
+        a, b = pair.bodies
+        for body, sign in ((b, 1.0), (a, -1.0)):
+            rows[start, 3 * body] = -sign * y
+            rows[start, 3 * body + 1] = sign
+            rows[start + 1, 3 * body] = sign * x
+            rows[start + 1, 3 * body + 2] = sign
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        xy = points[:, pair.point]
+        return np.concatenate([xy, np.ones((xy.shape[0], 1))], axis=-1)
+
+
+class Prismatic(JointKind):
+    """A slide: the second link (the slider) translates along an axis fixed in the first."""
+
+    code = "P"
+    title = "prismatic"
+    freedoms = 1
+    variable = "slide"
+    centre = "direction"
+    axis = True
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        a, b = pair.bodies
+        for body, sign in ((b, 1.0), (a, -1.0)):   # no relative turn
+            rows[start, 3 * body] = sign
+        direction, anchor = chain.slide(pair, points, axes)
+        _velocity_along(rows, start + 1, pair, anchor[:, 0], anchor[:, 1], -direction[:, 1],
+                        direction[:, 0])
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        direction, _ = chain.slide(pair, points, axes)
+        return np.stack([-direction[:, 1], direction[:, 0], np.zeros(direction.shape[0])],
+                        axis=-1)
+
+
+class PinInSlot(JointKind):
+    """A pin on the second link running in a straight slot of the first: the slot is the line
+    through ``at`` along ``axis``, and the pin is at ``at`` in the file's configuration. The
+    pin may turn and slide (two freedoms); its centre lies on the line through the pin
+    normal to the slot."""
+
+    code = "slot"
+    title = "pin in slot"
+    freedoms = 2
+    variable = None
+    centre = "line"
+    axis = True
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        direction, _ = chain.slide(pair, points, axes)
+        pin = points[:, pair.point]
+        _velocity_along(rows, start, pair, pin[:, 0], pin[:, 1], -direction[:, 1],
+                        direction[:, 0])
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        # the points x with d·x = d·p: the normal to the slot through the pin
+        direction, _ = chain.slide(pair, points, axes)
+        pin = points[:, pair.point]
+        return np.stack([direction[:, 0], direction[:, 1],
+                         -(direction * pin).sum(axis=-1)], axis=-1)
+
+
+#: Every joint kind, by its ``type`` in a mechanism file.
+KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinInSlot())}
+
+
+def kind(code: str) -> JointKind:
+    """The joint kind of a file's ``type``.
+
+    Raises
+    ------
+    KeyError
+        If there is no such kind (a file is checked before it gets here).
+
+    Examples
+    --------
+    >>> kind("slot").freedoms
+    2
+    """
+    return KINDS[code]
