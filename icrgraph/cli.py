@@ -124,7 +124,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 def _grubler_line(chain: Any) -> str:
     joints, links = len(chain.pairs), len(chain.bodies)
-    return (f"M = F - 3(J - L + 1) = {joints} - 3({joints} - {links} + 1) = {chain.grubler}")
+    return (f"M = F - 3(J - L + 1) = {chain.freedoms} - 3({joints} - {links} + 1) = "
+            f"{chain.grubler}")
 
 
 def cmd_info(args: argparse.Namespace) -> int:

@@ -20,6 +20,7 @@ from typing import Any
 import yaml
 
 from .errors import MechanismFileError, Problem
+from .joints import KINDS
 from .model import Joint, Link, Mechanism
 from .yamlio import Document, compose_document, read_text
 
@@ -211,6 +212,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
         )
         return None
     problems = _schema_problems(document) if schema else []
+    schema_checked = schema   # what the schema reports (a missing field) is not said twice
     broken = {p.path[:2] for p in problems if len(p.path) >= 2}
     add = problems.append
 
@@ -277,10 +279,19 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
                     f"joint {name!r} names link {member!r} twice", (*path, "links", str(i)),
                     "list each link once"))
         kind = fields.get("type")
-        if kind == "P" and len(members) != 2 and len(members) >= 2:
+        joint_kind = KINDS.get(kind) if isinstance(kind, str) else None
+        if joint_kind is not None and joint_kind.max_links is not None and (
+                len(members) > joint_kind.max_links):
             add(document.problem(
-                f"P joint {name!r} connects {len(members)} links; a slide joins exactly two",
-                (*path, "links"), "split it into one P joint per pair of links"))
+                f"{kind} joint {name!r} connects {len(members)} links; a "
+                f"{'slide' if kind == 'P' else joint_kind.title} joins exactly "
+                f"{'two' if joint_kind.max_links == 2 else joint_kind.max_links}", (*path, "links"),
+                f"split it into one {kind} joint per pair of links"))
+        if fields.get("actuated") and joint_kind is not None and joint_kind.variable is None:
+            add(document.problem(
+                f"{kind} joint {name!r} is actuated, but a {joint_kind.title} has no single "
+                f"joint variable to drive ({joint_kind.freedoms} freedoms)", (*path, "actuated"),
+                "drive a revolute or prismatic joint of the mechanism instead"))
         if fields.get("actuated") and len(members) > 2:
             add(document.problem(
                 f"actuated joint {name!r} connects {len(members)} links: which pair is driven "
@@ -288,7 +299,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
                 "split the multiple joint so that the driven pair has a joint of its own"))
         at = fields.get("at")
         point = (0.0, 0.0)
-        if kind not in ("R", "P") or not _finite_pair(at) or not all(map(math.isfinite, at)):
+        if joint_kind is None or not _finite_pair(at) or not all(map(math.isfinite, at)):
             unplaced.add(name)  # its position means nothing: keep it out of geometric checks
         if _finite_pair(at):
             if not all(math.isfinite(v) for v in at):
@@ -303,26 +314,33 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
             else:
                 point = (float(at[0]), float(at[1]))
         axis = None
-        if kind == "P":
+        if joint_kind is not None and joint_kind.axis:
             raw_axis = fields.get("axis")
+            what = "slot" if kind == "slot" else "slide"
             if _finite_pair(raw_axis):
                 if not all(math.isfinite(v) for v in raw_axis):
                     add(document.problem(f"joint {name!r} has a non-finite axis {raw_axis!r}",
                                          (*path, "axis"), "give a direction such as [1, 0]"))
                 elif math.hypot(*raw_axis) == 0:
-                    add(document.problem(f"P joint {name!r} has a zero axis", (*path, "axis"),
-                                         "give the slide direction, e.g. axis: [1, 0]"))
+                    add(document.problem(f"{kind} joint {name!r} has a zero axis",
+                                         (*path, "axis"),
+                                         f"give the {what} direction, e.g. axis: [1, 0]"))
                 else:
                     axis = (float(raw_axis[0]), float(raw_axis[1]))
-        elif "axis" in fields and kind == "R":
-            add(document.problem(f"R joint {name!r} has an axis; only P joints slide",
-                                 (*path, "axis"), "remove the axis, or make it type: P"))
+            elif "axis" not in fields and not schema_checked:
+                add(document.problem(f"{kind} joint {name!r} has no axis", path,
+                                     f"give the {what} direction, e.g. axis: [1, 0]"))
+        elif "axis" in fields and joint_kind is not None:
+            add(document.problem(f"{kind} joint {name!r} has an axis; only P and slot joints "
+                                 "have one", (*path, "axis"),
+                                 "remove the axis, or make it type: P or type: slot"))
         actuated = fields.get("actuated") is True
-        bounds = _range(document, path, fields, add, angle=(kind == "R"))
+        bounds = _range(document, path, fields, add,
+                        angle=joint_kind is not None and joint_kind.variable == "angle")
         if bounds is not None and not actuated:
             add(document.problem(f"joint {name!r} has a range but is not actuated",
                                  (*path, "range"), "add actuated: true, or remove the range"))
-        joints.append(Joint(name=name, type=kind if kind in ("R", "P") else "R",
+        joints.append(Joint(name=name, type=kind if joint_kind is not None else "R",
                             links=tuple(members), at=point, axis=axis, actuated=actuated,
                             range=bounds, label=str(fields.get("label", "")),
                             description=str(fields.get("description", ""))))
@@ -539,7 +557,7 @@ def dump_mechanism(mechanism: Mechanism) -> str:
             fields["actuated"] = True
         if joint.range is not None:
             bounds = joint.range
-            if joint.type == "R":
+            if KINDS[joint.type].variable == "angle":
                 bounds = tuple(_degrees_read_back(v) for v in bounds)
             fields["range"] = list(bounds)
         if joint.label:

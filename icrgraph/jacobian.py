@@ -26,6 +26,7 @@ import numpy.typing as npt
 
 from .chain import kinematic_chain
 from .geometry import Frame
+from .joints import KINDS
 from .kinematics import Parameter
 from .model import Mechanism
 from .velocity import body_twists, null_space
@@ -215,7 +216,7 @@ def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, ba
     outputs = [vx, vy, length * omega]
     outputs += [rate(p) * (length if p.angular else 1.0) for p in redundant]
     actuators = [Parameter(a.name, "length") if not hasattr(a, "type") else
-                 Parameter(a.name, "angle" if a.type == "R" else "slide") for a in m.actuators]
+                 Parameter(a.name, KINDS[a.type].variable) for a in m.actuators]
     q = np.stack([rate(p) * (length if p.angular else 1.0) for p in actuators], axis=1)
     return q, np.stack(outputs, axis=1)
 

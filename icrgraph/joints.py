@@ -61,6 +61,15 @@ class JointKind:
         """Velocity-constraint rows a pair of this kind writes: 3 - freedoms."""
         return 3 - self.freedoms
 
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        """Whether the joint's ``at`` is a point fixed in ``link`` (a pin of it, one of the
+        points that give the link its shape)."""
+        return False
+
+    def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
+        """Whether the joint's axis is a direction fixed in ``link``."""
+        return False
+
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
@@ -96,6 +105,9 @@ class Revolute(JointKind):
     centre = "point"
     max_links = None
 
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return link in links
+
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
@@ -121,6 +133,9 @@ class Prismatic(JointKind):
     variable = "slide"
     centre = "direction"
     axis = True
+
+    def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
+        return link in links   # guide and slider never turn relative to each other
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
@@ -149,6 +164,12 @@ class PinInSlot(JointKind):
     variable = None
     centre = "line"
     axis = True
+
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return link == links[1]   # the pin is a point of the second link
+
+    def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
+        return link == links[0]   # the slot is a line of the first
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:

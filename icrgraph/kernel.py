@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from .geometry import Frame
 from .icr import BOUND, EPS, SAFETY, ICRPlan, ordered_pair
+from .joints import KINDS
 
 __all__ = ["CentreKernel"]
 
@@ -146,7 +147,7 @@ class CentreKernel:
         self.joints = len(m.joints)
         self.centre = np.array(frame.centre[0])
         self.scale = float(frame.scale[0])
-        self.slides = any(j.type == "P" for j in m.joints)
+        self.slides = any(KINDS[j.type].axis for j in m.joints)
         t = _Tracer()
         inputs = [t.new() for _ in range(4 * self.joints)]   # x, y, ux, uy of every joint
         x, y = inputs[: self.joints], inputs[self.joints: 2 * self.joints]
@@ -161,7 +162,7 @@ class CentreKernel:
             for step in plan.needed_for([key]).steps:
                 if step.method == "joint":
                     pair = chain.pairs[step.source]
-                    if pair.kind == "R":
+                    if pair.joint_kind.centre == "point":
                         vector = (x[pair.point], y[pair.point], one)
                     elif pair.axis_pins is not None:
                         s, e = pair.axis_pins
@@ -178,7 +179,14 @@ class CentreKernel:
                     raise ValueError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
                 lines = []
-                for k in step.via[:2]:
+                for k in step.lines[:2]:   # a slot normal through the pin: u x + v y = u px + v py
+                    pair = chain.pairs[k]
+                    p, u = pair.point, pair.axis_joint
+                    line = (ux[u], uy[u],
+                            t.sub(zero, t.add(t.mul(x[p], ux[u]), t.mul(y[p], uy[u]))))
+                    norm = t.sqrt(t.norm2(line))
+                    lines.append((line, norm, t.mul(rounding, norm)))
+                for k in step.via[:max(0, 2 - len(lines))]:
                     (p, pn, pe), (q, qn, qe) = value[ordered_pair(i, k)], value[ordered_pair(k, j)]
                     line = t.cross(p, q)
                     norm = t.sqrt(t.norm2(line))

@@ -24,6 +24,7 @@ import numpy.typing as npt
 
 from .errors import IcrGraphError, NoPlatformError, UnreachableError
 from .geometry import Frame
+from .joints import KINDS
 from .model import Joint, Mechanism
 
 __all__ = [
@@ -126,8 +127,8 @@ class PositionModel:
         self.free_slot: dict[int, int] = {}
         rigid = set(self.rigid)
         for j, joint in enumerate(m.joints):
-            if joint.type == "P":
-                self.owner[j] = joint.links[1]   # a point of the slider
+            if KINDS[joint.type].axis:
+                self.owner[j] = joint.links[1]   # a point of the slider, or the pin in a slot
                 continue
             owners = [name for name in joint.links if name in rigid]
             # A pin on the ground or the platform is where that body puts it, exactly.
@@ -223,7 +224,7 @@ class PositionModel:
         z, platform = self.as_batch(state)
         out = np.zeros((len(z), *self.reference.shape))
         for j, joint in enumerate(self.mechanism.joints):
-            if joint.type == "P":
+            if KINDS[joint.type].axis:   # the slide turns with its guide
                 _, theta, _ = self._pose(z, platform, joint.links[0])
                 c, s = np.cos(theta), np.sin(theta)
                 u = self.reference_axes[j]
@@ -242,8 +243,8 @@ class PositionModel:
         m = self.mechanism
         at_ground = [j for j in m.joints if m.ground in j.links]
         others = [j for j in m.joints if m.ground not in j.links]
-        found = [Parameter(j.name, "angle" if j.type == "R" else "slide")
-                 for j in (*at_ground, *others)]
+        found = [Parameter(j.name, KINDS[j.type].variable) for j in (*at_ground, *others)
+                 if KINDS[j.type].variable]
         found += [Parameter(link.name, "length") for link in m.links if link.actuated]
         return tuple(found)
 
@@ -251,8 +252,7 @@ class PositionModel:
     def actuators(self) -> tuple[Parameter, ...]:
         m = self.mechanism
         out = [Parameter(link.name, "length") for link in m.links if link.actuated]
-        out += [Parameter(j.name, "angle" if j.type == "R" else "slide")
-                for j in m.joints if j.actuated]
+        out += [Parameter(j.name, KINDS[j.type].variable) for j in m.joints if j.actuated]
         return tuple(out)
 
     def _direction(self, z: Array, platform: Array, link: str,
@@ -293,13 +293,13 @@ class PositionModel:
         if link == m.ground:
             return 0.0
         here = np.array(joint.at)
-        for other in m.joints_of(link):
-            if other.name != joint.name and other.type == "R":
+        for other in m.pins_of(link):
+            if other.name != joint.name:
                 d = np.array(other.at) - here
                 if math.hypot(*d) > 1e-12 * m.size:
                     return math.atan2(d[1], d[0])
         for other in m.joints_of(link):
-            if other.type == "P" and other.axis is not None:
+            if KINDS[other.type].fixes_axis(other.links, link) and other.axis is not None:
                 return math.atan2(other.axis[1], other.axis[0])
         return 0.0
 
@@ -319,7 +319,7 @@ class PositionModel:
             unit = d / length[:, None]
             return length, np.einsum("nk,nkj->nj", unit, jq - jp)
         joint = m.joint(parameter.name)
-        if joint.type == "R":
+        if KINDS[joint.type].variable == "angle":
             first, jf = self._direction(z, platform, joint.links[0], joint, jacobian)
             second, js = self._direction(z, platform, joint.links[1], joint, jacobian)
             return second - first, (js - jf if jacobian else None)
@@ -385,6 +385,9 @@ class PositionModel:
                     rows.append(q - p)
                     jacs.append(jq - jp)
                 continue
+            # A slide: no relative turn, and the slider's point stays on the guide's line;
+            # a pin in a slot: only the second.
+            turns = KINDS[joint.type].freedoms == 1
             guide, slider = joint.links
             _, thg, kg = self._pose(z, platform, guide)
             _, ths, ks = self._pose(z, platform, slider)
@@ -403,8 +406,12 @@ class PositionModel:
             jac[:, 1] = np.einsum("nk,nkj->nj", normal, jps - jpg)
             if kg is not None:
                 jac[:, 1, kg + 2] += w[:, 0] * -normal[:, 1] + w[:, 1] * normal[:, 0]
-            rows.append(np.stack([ths - thg, (w * normal).sum(-1)], axis=-1))
-            jacs.append(jac)
+            if turns:
+                rows.append(np.stack([ths - thg, (w * normal).sum(-1)], axis=-1))
+                jacs.append(jac)
+            else:
+                rows.append((w * normal).sum(-1)[:, None])
+                jacs.append(jac[:, 1:])
         if not rows:
             return np.zeros((len(z), 0)), np.zeros((len(z), 0, self.unknowns))
         return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
@@ -442,7 +449,7 @@ class PositionModel:
         axes = self.axes(state)
         turning = np.zeros((len(self.owner), self.unknowns))
         for j, joint in enumerate(self.mechanism.joints):
-            if joint.type == "P":
+            if KINDS[joint.type].axis:
                 _, _, k = self._pose(z, platform, joint.links[0])
                 if k is not None:
                     turning[j, k + 2] = 1.0
@@ -501,6 +508,9 @@ class PositionModel:
             return cache[key]
         m = self.mechanism
         rigid = set(self.rigid)
+        if any(j.type not in ("R", "P") for j in m.joints):
+            cache[key] = None   # the compiled iteration writes R and P equations only
+            return None
         kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
                         dtype=np.int64)
         slot = np.array([self.free_slot[j] if self.owner[j] is None

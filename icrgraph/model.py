@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import UnknownNameError
+from .joints import KINDS
 
 __all__ = ["Joint", "Link", "Mechanism"]
 
@@ -37,17 +38,19 @@ class Link:
 
 @dataclass(frozen=True)
 class Joint:
-    """A revolute (``"R"``) or prismatic (``"P"``) joint between two or more links.
+    """A joint between two or more links, of a kind in :data:`~icrgraph.joints.KINDS`:
+    revolute (``"R"``), prismatic (``"P"``) or pin in a slot (``"slot"``).
 
-    ``at`` is the pin centre of an R joint, or a point on the slide of a P joint (fixed in its
-    second link, the slider). ``axis`` is the direction of a P joint's slide, as written
-    (any non-zero length; :attr:`Mechanism.axes` gives unit vectors). An R joint
+    ``at`` is the pin centre of an R joint, a point on the slide of a P joint (fixed in its
+    second link, the slider), or the pin of a slot joint (a point of its second link, on the
+    slot of its first). ``axis`` is the direction of a P joint's slide or of a slot, as
+    written (any non-zero length; :attr:`Mechanism.axes` gives unit vectors). An R joint
     with k links is a multiple joint, k - 1 joints in the mobility count. ``range`` is the
     actuator range: radians for an R joint, a displacement along the slide for a P joint.
     """
 
     name: str
-    type: Literal["R", "P"]
+    type: str
     links: tuple[str, ...]
     at: tuple[float, float]
     axis: tuple[float, float] | None = None
@@ -165,8 +168,11 @@ class Mechanism:
         return tuple(joint for joint in self.joints if name in joint.links)
 
     def pins_of(self, link: str | int) -> tuple[Joint, ...]:
-        """The revolute joints of ``link``: the points that define its shape."""
-        return tuple(joint for joint in self.joints_of(link) if joint.type == "R")
+        """The pins of ``link`` (its R joints, and the pins it carries in slots): the points
+        that define its shape."""
+        name = str(link)
+        return tuple(joint for joint in self.joints_of(name)
+                     if KINDS[joint.type].fixes_point(joint.links, name))
 
     # -- configuration ----------------------------------------------------------------------
     @cached_property
@@ -221,7 +227,7 @@ class Mechanism:
         joints = []
         for joint, point, axis in zip(self.joints, new_points, new_axes, strict=True):
             direction = None
-            if joint.type == "P":
+            if KINDS[joint.type].axis:
                 direction = (float(axis[0]), float(axis[1]))
             joints.append(
                 replace(joint, at=(float(point[0]), float(point[1])), axis=direction)

@@ -20,6 +20,7 @@ import numpy.typing as npt
 
 from .geometry import convex_hull
 from .icr import ICRPlan, icr_plan
+from .joints import KINDS
 from .measures import measure
 from .model import Mechanism
 
@@ -124,9 +125,11 @@ def plot_mechanism(
     for joint in m.joints:
         if joint.type == "P":
             _draw_slide(ax, joint, size, on_ground=joint.links[0] == m.ground)
+        elif joint.type == "slot":
+            _draw_slot(ax, joint, size)
     for joint in ground_pins:
         _draw_ground(ax, np.array(joint.at), size)
-    shown = [j for j in m.joints if j.type == "R"]
+    shown = [j for j in m.joints if KINDS[j.type].centre != "direction"]   # pins
     ax.plot(*points[[m.joint_index(j.name) for j in shown]].T, "o", ms=7, mfc="white",
             mec="black", mew=1.4, zorder=5, gid="joints", linestyle="none")
     if labels:
@@ -186,6 +189,17 @@ def _draw_slide(ax: Axes, joint: Any, size: float, on_ground: bool) -> None:
     angle = math.degrees(math.atan2(u[1], u[0]))
     block.set_transform(transforms.Affine2D().rotate_deg(angle).translate(*at) + ax.transData)
     ax.add_patch(block)
+
+
+def _draw_slot(ax: Axes, joint: Any, size: float) -> None:
+    """A slot: an open outline along its axis, about the pin."""
+    u = np.array(joint.axis) / math.hypot(*joint.axis)
+    n = np.array([-u[1], u[0]]) * 0.025 * size
+    at, reach = np.array(joint.at), 0.12 * size
+    outline = np.array([at - reach * u + n, at + reach * u + n, at + reach * u - n,
+                        at - reach * u - n, at - reach * u + n])
+    ax.fill(*outline.T, facecolor="white", edgecolor="black", lw=1.1, zorder=4,
+            gid=f"slot:{joint.name}")
 
 
 def _centre_label(plan: ICRPlan, pair: tuple[int, int]) -> str:

@@ -19,6 +19,7 @@ import numpy as np
 from .chain import ActuatorChoice, Chain, kinematic_chain
 from .errors import TooLargeError
 from .geometry import Frame
+from .joints import KINDS
 from .model import Mechanism
 from .velocity import null_space, twist_rank
 
@@ -185,6 +186,8 @@ def submechanisms(
     members = [sorted({mechanism.link_index(m) for m in joint.links})
                for joint in mechanism.joints]
     welded = [bool(joint.actuated) for joint in mechanism.joints]
+    # the freedoms a pair of each joint takes away: 3 - f (2 for R and P, 1 for a slot)
+    takes = [KINDS[joint.type].constraints for joint in mechanism.joints]
     joints_of: list[list[int]] = [[] for _ in names]
     for j, m in enumerate(members):
         for link in m:
@@ -228,14 +231,16 @@ def submechanisms(
     decided = [link in held for link in range(len(names))]
     left = len(names)
 
-    def mobility() -> int:   # locked: a weld takes 3 freedoms, every other pair 2
-        pairs = sum(p - 1 for p, w in zip(present, welded, strict=True) if p >= 2 and not w)
+    def mobility() -> int:   # locked: a weld takes 3 freedoms, every other pair 3 - f
+        taken = sum((p - 1) * c for p, w, c in zip(present, welded, takes, strict=True)
+                    if p >= 2 and not w)
         welds = sum(1 for p, w in zip(present, welded, strict=True) if p >= 2 and w)
-        return 3 * (left - 1) - 2 * pairs - 3 * welds
+        return 3 * (left - 1) - taken - 3 * welds
 
     # Removing a link changes M by -3 and, at each of its joints, by 0 or by what the joint
-    # took (2, or 3 for a weld): the bounds that prune the search.
-    most = [-3 + sum(3 if welded[j] else 2 for j in joints_of[link]) for link in removable]
+    # took (3 - f, or 3 for a weld): the bounds that prune the search.
+    most = [-3 + sum(3 if welded[j] else takes[j] for j in joints_of[link])
+            for link in removable]
     rising = np.concatenate([np.cumsum(np.maximum(most, 0)[::-1])[::-1], [0]])
     found_sets: list[tuple[int, ...]] = []
     removed: list[int] = []
@@ -286,7 +291,7 @@ def submechanisms(
                 if welded[j]:
                     change += 3 if present[j] == 2 else 0
                 else:
-                    change += 2 if present[j] >= 2 else 0
+                    change += takes[j] if present[j] >= 2 else 0
                 present[j] -= 1
                 if present[j] == 1:             # the joint now holds one link only
                     other = next(x for x in members[j] if x != link and not gone[x])
@@ -393,7 +398,7 @@ class Topology:
 
         def count(chain: Chain, instantaneous: int) -> dict[str, int]:
             joints, links = len(chain.pairs), len(chain.bodies)
-            return {"M": chain.grubler, "F": joints, "J": joints, "L": links,
+            return {"M": chain.grubler, "F": chain.freedoms, "J": joints, "L": links,
                     "loops": joints - links + 1, "instantaneous": instantaneous}
 
         return {

@@ -127,7 +127,11 @@ def test_the_first_two_lines_of_every_step_are_generically_distinct(name, withou
             continue
         i, j = step.pair
         lines = []
-        for k in step.via[:2]:
+        for k in step.lines[:2]:   # a slot's normal through its pin, in the local frame
+            pair = chain.pairs[k]
+            line = pair.joint_kind.primary(pair, chain, Frame(points).to_local(points), axes)
+            lines.append(line / np.linalg.norm(line, axis=-1, keepdims=True))
+        for k in step.via[:max(0, 2 - len(lines))]:
             line = np.cross(local[:, chain.position(i, k)], local[:, chain.position(k, j)])
             lines.append(line / np.linalg.norm(line, axis=-1, keepdims=True))
         sine = np.linalg.norm(np.cross(*lines), axis=-1)

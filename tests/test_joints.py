@@ -1,0 +1,250 @@
+"""Joint kinds against an independent velocity analysis written here.
+
+The oracle: every link a body with twist (ω, vx, vy), the ground at rest; an R joint makes the
+velocities of its pin equal in both links (two rows), a P joint makes the links turn together
+and the slider's point keep to the guide's line (two rows), a pin in a slot keeps the pin's
+velocity relative to the slotted link along the slot (one row). Its null space (mobility 1)
+gives every relative twist, and ICR(i, j) is where that twist has no velocity: the
+homogeneous point (-vy, vx, ω). Mechanisms with slots: the bundled quick-return, and every
+bundled R-only linkage with one binary link replaced by a pin in a slot between its two
+neighbours (the same mobility: three freedoms of the link and four of its pins' constraints
+traded for the slot's one), at random configurations and slot directions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import local_distance
+
+import icrgraph
+from icrgraph.chain import kinematic_chain
+from icrgraph.cli import main
+from icrgraph.errors import MechanismFileError
+from icrgraph.icr import icr_plan
+from icrgraph.joints import KINDS
+from icrgraph.model import Mechanism
+
+
+def oracle_centres(m, points, axes):
+    """Every ICR(i, j), i < j over the links in file order, ``(N, pairs, 3)``."""
+    names = [link.name for link in m.links]
+    index = {n: i for i, n in enumerate(names)}
+    count = len(names)
+    out = []
+    for p, u in zip(points, axes, strict=True):
+        rows = []
+
+        def row(a, b, at, normal, turn=False):
+            r = np.zeros(3 * count)
+            for link, sign in ((b, 1.0), (a, -1.0)):
+                k = 3 * index[link]
+                if turn:
+                    r[k] = sign
+                else:   # normal . (v - ω × ...) at the point
+                    r[k] = sign * (-normal[0] * at[1] + normal[1] * at[0])
+                    r[k + 1] = sign * normal[0]
+                    r[k + 2] = sign * normal[1]
+            return r
+
+        for j, joint in enumerate(m.joints):
+            at = p[j]
+            direction = u[j] / np.linalg.norm(u[j]) if joint.type != "R" else None
+            for other in joint.links[1:]:
+                a, b = joint.links[0], other
+                if joint.type == "R":
+                    rows += [row(a, b, at, (1.0, 0.0)), row(a, b, at, (0.0, 1.0))]
+                elif joint.type == "P":
+                    rows += [row(a, b, at, None, turn=True),
+                             row(a, b, at, (-direction[1], direction[0]))]
+                else:   # slot
+                    rows.append(row(a, b, at, (-direction[1], direction[0])))
+        matrix = np.array(rows)
+        ground = 3 * index[m.ground]
+        matrix = np.delete(matrix, [ground, ground + 1, ground + 2], axis=1)
+        twist = np.linalg.svd(matrix)[2][-1]
+        twist = np.insert(twist, ground, [0.0, 0.0, 0.0]).reshape(count, 3)
+        centres = []
+        for i in range(count):
+            for k in range(i + 1, count):
+                w, vx, vy = twist[k] - twist[i]
+                centres.append((-vy, vx, w))
+        out.append(centres)
+    return np.array(out)
+
+
+def _replace_with_slot(m, link, rng):
+    """``m`` with binary ``link`` (two R joints, each binary) replaced by a pin in a slot:
+    the pin at the link's second pin, on the first neighbour's slot in a random direction."""
+    first, second = m.pins_of(link)
+    a = next(x for x in first.links if x != link)
+    b = next(x for x in second.links if x != link)
+    angle = float(rng.uniform(0, np.pi))
+    lines = [f"name: {m.name}-slot-{link}", f"ground: {m.ground}", "links:"]
+    lines += [f"  {n.name}: {{}}" for n in m.links if n.name != link]
+    lines.append("joints:")
+    for joint in m.joints:
+        if joint.name == first.name:
+            continue
+        if joint.name == second.name:
+            lines.append(f"  {joint.name}: {{type: slot, links: [{a}, {b}], "
+                         f"at: [{joint.at[0]!r}, {joint.at[1]!r}], "
+                         f"axis: [{math.cos(angle)!r}, {math.sin(angle)!r}]}}")
+            continue
+        axis = f", axis: [{joint.axis[0]!r}, {joint.axis[1]!r}]" if joint.axis else ""
+        lines.append(f"  {joint.name}: {{type: {joint.type}, links: [{', '.join(joint.links)}], "
+                     f"at: [{joint.at[0]!r}, {joint.at[1]!r}]{axis}}}")
+    return Mechanism.from_yaml("\n".join(lines) + "\n")
+
+
+def _slotted():
+    rng = np.random.default_rng(11)
+    out = [icrgraph.load("quick-return")]
+    for name in ("fourbar", "watt-sixbar", "stephenson-sixbar", "slider-crank"):
+        m = icrgraph.load(name)
+        for link in m.links:
+            pins = m.pins_of(link.name)
+            if (link.name == m.ground or len(m.joints_of(link.name)) != 2 or len(pins) != 2
+                    or any(len(p.links) != 2 for p in pins)):
+                continue
+            out.append(_replace_with_slot(m, link.name, rng))
+    return out
+
+
+SLOTTED = _slotted()
+
+
+def test_the_family_is_what_it_claims():
+    assert len(SLOTTED) >= 8
+    for m in SLOTTED:
+        assert any(j.type == "slot" for j in m.joints)
+        assert kinematic_chain(m, actuators="free").grubler == 1
+
+
+@pytest.mark.parametrize("m", SLOTTED, ids=[m.name for m in SLOTTED])
+def test_kennedy_equals_the_velocity_analysis_with_slots(m):
+    plan = icr_plan(m, actuators="free")
+    rng = np.random.default_rng(len(m.name))
+    count = 64
+    points = m.points + rng.uniform(-1, 1, (count, *m.points.shape)) * m.size / 4
+    turn = rng.uniform(-0.8, 0.8, (count, len(m.joints)))
+    c, s = np.cos(turn), np.sin(turn)
+    axes = np.stack([c * m.axes[:, 0] - s * m.axes[:, 1], s * m.axes[:, 0] + c * m.axes[:, 1]],
+                    axis=-1)
+    found = plan.evaluate(points, axes)
+    expected = oracle_centres(m, points, axes)
+    # the oracle's pairs are links in file order; the plan's are bodies (links here)
+    names = [link.name for link in m.links]
+    order = [found.pairs.index((a, b)) if (a, b) in found.pairs else found.pairs.index((b, a))
+             for i, a in enumerate(names) for b in names[i + 1:]]
+    mine = found.homogeneous[:, order]
+    plain = (found.flags[:, order] == 0)
+    assert plain.mean() > 0.95
+    gap = local_distance(mine, expected, points)
+    assert np.nanmax(np.where(plain, gap, 0.0)) < 1e-7
+    # the kernel the robot model compiles takes the slot's normal too
+    slots = [k for k, step in enumerate(plan.steps) if step.lines]
+    assert slots, "some centre of a slotted linkage comes from a slot's normal"
+
+
+def test_the_slot_normal_is_a_line_of_the_meet_in_closed_form():
+    m = icrgraph.load("quick-return")
+    plan = icr_plan(m)
+    assert "normal to slot A through its pin" in plan.explain("2", "3")
+    expression = icrgraph.closed_form(m, "2", "3")
+    numbers = {s: v for s, v in zip(plan.symbols.values(), _values(m, plan), strict=True)}
+    point = np.array([float(e.subs(numbers)) for e in expression], dtype=float)
+    expected = oracle_centres(m, m.points[None], m.axes[None])[0]
+    pair = [(a.name, b.name) for i, a in enumerate(m.links) for b in m.links[i + 1:]]
+    h = expected[pair.index(("2", "3"))]
+    np.testing.assert_allclose(point, h[:2] / h[2], rtol=0, atol=1e-12 * m.size)
+
+
+def _values(m, plan):
+    out = []
+    for name in plan.symbols:
+        kind, joint = name.split("_", 1)
+        j = m.joint_index(joint)
+        out.append({"x": m.points[j, 0], "y": m.points[j, 1], "u": m.axes[j, 0],
+                    "v": m.axes[j, 1]}[kind])
+    return out
+
+
+def test_gruebler_counts_the_slot_as_two_freedoms():
+    # by hand: quick-return L = 5, J = 6 (O2, O3, B, C, S one freedom each, A two)
+    chain = kinematic_chain(icrgraph.load("quick-return"), actuators="free")
+    assert (len(chain.bodies), len(chain.pairs), chain.freedoms) == (5, 6, 7)
+    assert chain.grubler == 7 - 3 * (6 - 5 + 1) == 1
+    assert KINDS["slot"].freedoms == 2 and KINDS["slot"].constraints == 1
+    assert chain.row_starts[-1] == 2 * 5 + 1   # rows of the velocity constraints
+
+
+BASE = """name: bad
+ground: 1
+links: {1: {}, 2: {}, 3: {}}
+joints:
+  O2: {type: R, links: [1, 2], at: [0, 0]}
+  O3: {type: R, links: [1, 3], at: [0, -3]}
+"""
+
+
+@pytest.mark.parametrize("line, words", [
+    ("  A: {type: slot, links: [3, 2], at: [1, 1], axis: [0, 0]}", ["zero axis"]),
+    ("  A: {type: slot, links: [3, 2], at: [1, 1]}", ["axis"]),
+    ("  A: {type: slot, links: [3, 2, 1], at: [1, 1], axis: [1, 0]}", ["joins exactly two"]),
+    ("  A: {type: slot, links: [3, 2], at: [1, 1], axis: [1, 0], actuated: true}",
+     ["no single joint variable"]),
+    ("  A: {type: cam, links: [3, 2], at: [1, 1]}", ["cam"]),
+])
+def test_bad_slots_are_located_and_exit_2(tmp_path, capsys, line, words):
+    path = tmp_path / "bad.yaml"
+    path.write_text(BASE + line + "\n")
+    with pytest.raises(MechanismFileError) as info:
+        icrgraph.load(str(path))
+    found = [p for p in info.value.problems if all(w in p.message for w in words)]
+    assert found, [p.message for p in info.value.problems]
+    assert found[0].line == 7 and found[0].hint
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr()
+    assert "bad.yaml:7" in err.out + err.err
+
+
+@pytest.mark.parametrize("m", SLOTTED, ids=[m.name for m in SLOTTED])
+def test_the_traced_centre_program_takes_the_slot_normal(m):
+    # The straight-line program the compiled backend is generated from, for ICR(ground, L)
+    # of every link L, against the oracle.
+    from icrgraph.geometry import Frame
+    from icrgraph.kernel import CentreKernel
+
+    plan = icr_plan(m, actuators="free")
+    rng = np.random.default_rng(7)
+    points = m.points + rng.uniform(-1, 1, (40, *m.points.shape)) * m.size / 4
+    axes = np.broadcast_to(m.axes, points.shape)
+    expected = oracle_centres(m, points, axes)
+    names = [link.name for link in m.links]
+    frame = Frame(m.points[None])
+    for link in names:
+        if link == m.ground:
+            continue
+        kernel = CentreKernel([plan], m.ground, link, frame)
+        local, redo = kernel(points, axes)
+        world = frame.canonical_world(local)[:, 0]
+        a, b = sorted((names.index(m.ground), names.index(link)))
+        column = [(i, k) for i in range(len(names))
+                  for k in range(i + 1, len(names))].index((a, b))
+        gap = local_distance(world[:, None], expected[:, column][:, None], points)[:, 0]
+        assert redo.mean() < 0.1
+        assert gap[~redo].max() < 1e-7
+
+
+def test_the_family_puts_slot_normals_into_centres_with_the_ground():
+    used = 0
+    for m in SLOTTED:
+        plan = icr_plan(m, actuators="free")
+        for link in m.links:
+            if link.name != m.ground:
+                key = plan.chain.pair_of(m.ground, link.name)
+                used += any(s.lines for s in plan.needed_for([key]).steps)
+    assert used >= 5
