@@ -268,6 +268,72 @@ def cmd_derive(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_centrode(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .centrodes import centrode
+    from .outputs import check_outputs
+
+    m = _load(args.mechanism)
+    pair = _links(args.pair)
+    if len(pair) != 2:
+        raise IcrGraphError(f"PAIR must name two links, such as 1,3; got {args.pair!r}")
+    if args.plot:
+        inputs = [args.mechanism] if _is_file(args.mechanism) else []
+        check_outputs([args.plot], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
+    values = None
+    if args.range is not None:
+        parts = args.range.split(":")
+        try:
+            low, high, count = float(parts[0]), float(parts[1]), int(parts[2])
+        except (ValueError, IndexError):
+            count = 0
+            low = high = 0.0
+        if len(parts) != 3 or not (2 <= count <= 100_000) or not np.isfinite([low, high]).all():
+            raise IcrGraphError(f"--range {args.range!r}: give FROM:TO:COUNT, COUNT a whole "
+                                "number from 2 to 100000 (degrees for an angle)")
+        values = np.linspace(low, high, count)
+    curve = centrode(m, *pair, input=args.input, values=values, degrees=True)
+    angular = curve.input.angular
+    shown = np.degrees(curve.values) if angular else curve.values
+    unit = "deg" if angular else "length"
+    if args.json:
+        def xy(row: Any) -> Any:
+            return [float(v) for v in row] if np.isfinite(row).all() else None
+
+        _print_json({"mechanism": m.name, "pair": list(curve.pair), "input": curve.input.name,
+                     "unit": unit, "samples": [
+                         {"input": float(v), "fixed": xy(f), "moving": xy(g), "world": xy(w),
+                          "speed_fixed": float(sf) if np.isfinite(sf) else None,
+                          "speed_moving": float(sm) if np.isfinite(sm) else None}
+                         for v, f, g, w, sf, sm in zip(shown, curve.fixed, curve.moving,
+                                                        curve.world, curve.speed_fixed,
+                                                        curve.speed_moving, strict=True)],
+                     "undefined": "null: the centre is at infinity there"})
+    else:
+        a, b = curve.pair
+        print(f"centrodes of ICR({a},{b}) of {m.name}, {curve.input.name} driven over "
+              f"{len(curve.values)} values ({unit}); fixed: in the frame of {a}, moving: in "
+              f"the frame of {b}")
+        rows = [(_num(v), _num(f[0]), _num(f[1]), _num(g[0]), _num(g[1]), _num(sf))
+                for v, f, g, sf in zip(shown, curve.fixed, curve.moving, curve.speed_fixed,
+                                       strict=True)]
+        head = (curve.input.name, "fixed x", "fixed y", "moving x", "moving y", "speed")
+        widths = [max(len(r[k]) for r in [head, *rows]) for k in range(len(head))]
+        for r in [head, *rows]:
+            print("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)))
+        steps = curve.arc_steps()
+        print(f"arc lengths: fixed {_num(np.nansum(steps[0]))}, moving "
+              f"{_num(np.nansum(steps[1]))} (equal: the centrodes roll without slipping)")
+    if args.plot:
+        from . import plotting
+
+        plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite)
+        if not args.json:
+            print(f"written: {args.plot}")
+    return 0
+
+
 def _point(h: Any) -> str:
     import math
 
@@ -790,6 +856,20 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--latex", action="store_true", help="print LaTeX")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_derive)
+
+    p = commands.add_parser(
+        "centrode", help="the fixed and moving centrodes of one centre as the linkage moves")
+    p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+    p.add_argument("pair", metavar="PAIR",
+                   help="two links, e.g. 1,3: the fixed centrode in the frame of the first")
+    p.add_argument("--input", metavar="JOINT", default=None,
+                   help="the joint (or actuated link) driven (default: the actuator)")
+    p.add_argument("--range", metavar="FROM:TO:COUNT", default=None,
+                   help="the input's values, degrees for an angle (default: a turn in 73)")
+    p.add_argument("--plot", metavar="FILE", default=None, help="draw them (PNG, SVG, PDF)")
+    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=cmd_centrode)
 
     p = commands.add_parser(
         "analyze", help="distance to singularity: sub-mechanism centres, measures, Jacobian")

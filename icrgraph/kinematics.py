@@ -112,14 +112,17 @@ class PositionModel:
     array([6., 6.])
     """
 
-    def __init__(self, mechanism: Mechanism) -> None:
-        if mechanism.platform is None:
+    def __init__(self, mechanism: Mechanism, *, driven: bool = False) -> None:
+        if mechanism.platform is None and not driven:
             raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
                                 "with the platform pose given need one (add platform: LINK)")
         self.mechanism = mechanism
         m = mechanism
+        #: The body besides the ground whose pose a state gives: the platform, or with
+        #: ``driven`` (a linkage moved by its joint variables) none, the ground standing in.
+        self.held = m.ground if driven else m.platform
         self.rigid = [link.name for link in m.links if link.actuated != "length"]
-        self.fixed = {m.ground, m.platform}
+        self.fixed = {m.ground, self.held}
         moving = [name for name in self.rigid if name not in self.fixed]
         self.body_slot = {name: 3 * i for i, name in enumerate(moving)}
         offset = 3 * len(moving)
@@ -148,7 +151,7 @@ class PositionModel:
         self.origin = -self.centre / self.scale   # the world origin, where slides measure from
         self.size = m.size / self.scale
         self.reference_axes = np.array(m.axes)
-        pins = m.pins_of(m.platform)
+        pins = m.pins_of(self.held)
         self._platform_pins = [m.joint_index(p.name) for p in pins]
         self.platform_reference = (self.reference[self._platform_pins].mean(axis=0)
                                    if pins else np.zeros(2))
@@ -176,7 +179,7 @@ class PositionModel:
         """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``."""
         if body == self.mechanism.ground:
             return np.zeros((len(z), 2)), np.zeros(len(z)), None
-        if body == self.mechanism.platform:
+        if body == self.held:
             return platform[:, :2], platform[:, 2], None
         k = self.body_slot[body]
         return z[:, k : k + 2], z[:, k + 2], k
@@ -208,6 +211,17 @@ class PositionModel:
             jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
             return self.reference[j] + z[:, k : k + 2], jac
         return self._body_point(z, platform, owner, self.reference[j], jacobian)
+
+    def in_body_frame(self, state: State, body: str, world: npt.ArrayLike) -> Array:
+        """World points ``(N, 2)`` of a batch of states carried back with ``body`` to where
+        it is in the file's configuration: the points in the frame of that body."""
+        z, platform = self.as_batch(state)
+        t, theta, _ = self._pose(z, platform, body)
+        local = (np.asarray(world, dtype=np.float64) - self.centre) / self.scale - t
+        c, s = np.cos(-theta), np.sin(-theta)
+        back = np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]],
+                        axis=-1)
+        return back * self.scale + self.centre
 
     def points(self, state: State) -> Array:
         """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
@@ -494,7 +508,7 @@ class PositionModel:
     def _body_code(self, body: str) -> int:
         if body == self.mechanism.ground:
             return -1
-        if body == self.mechanism.platform:
+        if body == self.held:
             return -2
         return self.body_slot[body]
 

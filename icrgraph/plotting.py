@@ -435,6 +435,31 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     return ax
 
 
+def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
+    """Draw a :class:`~icrgraph.centrodes.Centrode`: the fixed centrode (in the frame of its
+    first link) and the moving one (in the frame of its second), each as that link sits in
+    the file's configuration, with the mechanism there; the two touch at the file's
+    centre."""
+    ax = _axes(ax)
+    a, b = curve.pair
+    m = curve.mechanism
+    plot_mechanism(m, ax=ax, labels=False)
+    ax.plot(*curve.fixed.T, color="#1f77b4", lw=1.6, label=f"fixed centrode (frame of {a})",
+            gid="fixed")
+    ax.plot(*curve.moving.T, color="#d62728", lw=1.6, ls="--",
+            label=f"moving centrode (frame of {b})", gid="moving")
+    ax.plot(*curve.world[0], "x", color="black", ms=8, mew=2, label=f"ICR({a},{b}) here")
+    # the neighbourhood of the linkage: a centrode that runs off to infinity is cut there
+    lo, hi = m.points.min(axis=0) - 1.5 * m.size, m.points.max(axis=0) + 1.5 * m.size
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal", adjustable="box")
+    ax.legend(fontsize=8, loc="best")
+    ax.set_title(f"centrodes of ICR({a},{b}), {curve.input.name} driven (view: the linkage "
+                 f"± 1.5 its size)", fontsize=9)
+    return ax
+
+
 def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
     """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`: the measure along the
     self-motion, with 1/cond(J) on a second axis, the two indices side by side."""

@@ -20,6 +20,9 @@ BY_HAND = {
     "baron2018-rpr": (13 - 3 * (13 - 11 + 1), 9 - 3 * (9 - 7 + 1), 4, 3, 1),
     # four-bar family: L = 4, J = 4 -> 1; crank welded: L = 3, J = 3 -> 0
     "fourbar": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
+    # quick-return: L = 5, J = 6, F = 5 + 2 (the slot) -> 1; crank welded: L = 4, J = 5,
+    # F = 4 + 2 -> 0; the ram slides: task freedom 1
+    "quick-return": (7 - 3 * (6 - 5 + 1), 6 - 3 * (5 - 4 + 1), 1, 1, 0),
     "slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "offset-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "inverted-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
@@ -222,7 +225,9 @@ def _brute_force(mechanism):
                 members = [x for x in dict.fromkeys(joint.links) if x in kept]
                 if len(members) < 2:
                     continue
-                freedoms -= 3 if joint.actuated else 2 * (len(members) - 1)
+                # what each pair takes, by hand: 3 - f (f = 1 for R and P, 2 for a slot)
+                takes = {"R": 2, "P": 2, "slot": 1}[joint.type]
+                freedoms -= 3 if joint.actuated else takes * (len(members) - 1)
                 for x in members:
                     live[x] += 1
                 graph.add_edges_from((members[0], x) for x in members[1:])

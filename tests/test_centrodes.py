@@ -1,0 +1,89 @@
+"""Centrodes against closed forms written here, and their rolling without slip."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import icrgraph
+from icrgraph.centrodes import centrode
+from icrgraph.cli import main
+
+
+def _side(u, v):
+    return np.sign(u[0] * v[1] - u[1] * v[0])
+
+
+def _fourbar_coupler_centre(m, crank):
+    """ICR(1,3) of the bundled four-bar at crank angle ``crank``: the crank pin by the
+    angle, the coupler-rocker pin as the meet of two circles (the file's branch), then the
+    meet of the lines O2-A and O4-B."""
+    p = {j.name: np.array(j.at) for j in m.joints}
+    r2 = np.linalg.norm(p["A"] - p["O2"])
+    r3 = np.linalg.norm(p["B"] - p["A"])
+    r4 = np.linalg.norm(p["B"] - p["O4"])
+    a = p["O2"] + r2 * np.array([math.cos(crank), math.sin(crank)])
+    d = p["O4"] - a
+    dist = np.linalg.norm(d)
+    along = (r3 ** 2 - r4 ** 2 + dist ** 2) / (2 * dist)
+    height = math.sqrt(r3 ** 2 - along ** 2)
+    e = d / dist
+    n = np.array([-e[1], e[0]])
+    candidates = [a + along * e + s * height * n for s in (1, -1)]
+    side = _side(p["O4"] - p["A"], p["B"] - p["A"])   # the file's branch
+    b = next(c for c in candidates if _side(p["O4"] - a, c - a) == side)
+    h1 = np.cross(np.append(p["O2"], 1), np.append(a, 1))
+    h2 = np.cross(np.append(p["O4"], 1), np.append(b, 1))
+    x = np.cross(h1, h2)
+    return x[:2] / x[2]
+
+
+def test_the_fixed_centrode_of_the_coupler_is_the_meet_of_crank_and_rocker():
+    m = icrgraph.load("fourbar")
+    c = centrode(m, "1", "3", values=np.linspace(40, 80, 9), degrees=True)
+    assert len(c.values) == 9 and c.input.name == "O2"
+    for value, found in zip(c.values, c.fixed, strict=True):
+        np.testing.assert_allclose(found, _fourbar_coupler_centre(m, value),
+                                   rtol=0, atol=1e-8 * m.size)
+    # the ground is the fixed frame: fixed centrode = where the centre is
+    np.testing.assert_allclose(c.fixed, c.world, rtol=0, atol=1e-9 * m.size)
+
+
+@pytest.mark.parametrize("name", ["fourbar", "slider-crank"])
+def test_the_centrodes_roll_without_slipping(name):
+    m = icrgraph.load(name)
+    c = centrode(m, "1", "3", values=np.linspace(30, 120, 181), degrees=True)
+    fixed, moving = c.arc_steps()
+    near = np.isfinite(fixed) & np.isfinite(moving) & (np.maximum(fixed, moving) < m.size)
+    assert near.mean() > 0.8
+    # equal arc lengths at every step (chords differ at the sampling's second order)
+    gap = np.abs(fixed - moving)[near]
+    assert gap.max() <= 2e-4 * np.maximum(fixed, moving)[near].max() + 1e-9 * m.size
+    # and the speeds along them agree
+    both = np.isfinite(c.speed_fixed) & (c.speed_fixed < 10 * m.size)
+    both[[0, -1]] = False   # one-sided differences at the ends: first order only
+    np.testing.assert_allclose(c.speed_fixed[both], c.speed_moving[both], rtol=1e-4)
+    # the two touch at the centre: driven to the file's configuration, both are where it is
+    from icrgraph.kinematics import PositionModel
+
+    model = PositionModel(m, driven=True)
+    here = float(model.values(model.initial, [c.input])[0])
+    at = centrode(m, "1", "3", values=[here - 0.5, here])
+    np.testing.assert_allclose(at.fixed[-1], at.moving[-1], atol=1e-9 * m.size)
+    np.testing.assert_allclose(at.world[-1], at.moving[-1], atol=1e-9 * m.size)
+
+
+def test_centrode_command(capsys):
+    assert main(["centrode", "fourbar", "1,3", "--range", "50:70:5"]) == 0
+    out = capsys.readouterr().out
+    assert "arc lengths" in out and "O2" in out
+    assert main(["centrode", "fourbar", "1,3", "--range=-20:20:5", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["samples"]) == 5 and data["input"] == "O2"
+    assert main(["centrode", "fourbar", "1,3", "--range", "5:6"]) == 2
+    assert "FROM:TO:COUNT" in capsys.readouterr().err
+    assert main(["centrode", "fourbar", "1,3", "--input", "Q"]) == 2
+    assert "joint variables are" in capsys.readouterr().err
