@@ -334,6 +334,43 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_toggles(args: argparse.Namespace) -> int:
+    import math
+
+    from .transmission import io_singularities
+
+    m = _load(args.mechanism)
+    found = io_singularities(m, input=args.input, output=args.output)
+
+    def shown(parameter: Any, value: float) -> float:
+        return math.degrees(value) if parameter.angular else value
+
+    if args.json:
+        _print_json({"mechanism": m.name, "singularities": [
+            {"kind": s.kind, "input": s.input.name, "output": s.output.name,
+             "input_value": shown(s.input, s.input_value),
+             "output_value": shown(s.output, s.output_value),
+             "unit": {"input": "deg" if s.input.angular else "length",
+                      "output": "deg" if s.output.angular else "length"},
+             "centres": s.centres or None,
+             "gap": s.gap if math.isfinite(s.gap) else None} for s in found],
+            "undefined": "centres, gap: null where a joint is not at the ground"})
+        return 0
+    if not found:
+        print(f"{m.name}: no input-output singularity found")
+        return 0
+    first = found[0]
+    print(f"input-output singularities of {m.name} (input {first.input.name}, output "
+          f"{first.output.name}):")
+    rows = [(s.kind, f"{first.input.name} = {_value(s.input, s.input_value)}",
+             f"{first.output.name} = {_value(s.output, s.output_value)}", s.centres)
+            for s in found]
+    widths = [max(len(r[k]) for r in rows) for k in range(4)]
+    for r in rows:
+        print("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    return 0
+
+
 def _point(h: Any) -> str:
     import math
 
@@ -870,6 +907,16 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_centrode)
+
+    p = commands.add_parser(
+        "toggles", help="input-output singularities of a linkage: output locked, input stalls")
+    p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+    p.add_argument("--input", metavar="JOINT", default=None,
+                   help="the input joint (default: the actuated one)")
+    p.add_argument("--output", metavar="JOINT", default=None,
+                   help="the output joint (default: the last other joint at the ground)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=cmd_toggles)
 
     p = commands.add_parser(
         "analyze", help="distance to singularity: sub-mechanism centres, measures, Jacobian")
