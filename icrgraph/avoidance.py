@@ -258,8 +258,9 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     robot = as_robot(robot)
     state = robot.initial if state is None else state
     positions = robot.positions
-    evaluation = robot.measure(positions.points(state), positions.axes(state), check=True)
-    speeds = robot.centre_speeds(state)
+    points, axes = positions.points(state), positions.axes(state)
+    evaluation = robot.measure(points, axes, check=True)
+    speeds = robot.speeds_at(state, points, axes)
     fixed_group = None if fixed is None else robot.singularity.group_of(fixed)
     moving_group = None if move is None else robot.singularity.group_of(move)
     fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
@@ -270,7 +271,7 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
         fixed_group = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
             *(centres[g, :2] - centres[moving_group, :2])), nan=np.inf)))
     return Analysis(robot, state, evaluation, speeds, fixed_group, moving_group,
-                    robot.jacobian(state, length=jacobian_length),
+                    robot.jacobian_at(points, axes, length=jacobian_length),
                     tuple(positions.out_of_range(state)))
 
 
@@ -688,6 +689,37 @@ def _crossings(robot: Robot, start: State, target: Array) -> int:
     return int((np.diff(signs) != 0).sum())
 
 
+def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
+                          fixed_group: int, moving_group: int) -> State | None:
+    """The λ step in one compiled call (:attr:`Robot.lambda_kernel`) where it is loaded and
+    the robot's equations have a compiled form; None where it does not run or does not
+    settle (the caller then takes the general way, which says why)."""
+    from .compiled import choose
+
+    kernel = robot.lambda_kernel
+    positions = robot.positions
+    tables = positions.newton_tables(robot.redundant)
+    if kernel is None or tables is None or choose("auto", 1, kernel) != "numba":
+        return None
+    kind, slot, reference, rows, data, wraps = tables
+    turned, guides, u0 = positions.axis_tables
+    z = np.array(state.z, dtype=np.float64)
+    platform = np.ascontiguousarray(state.platform, dtype=np.float64)
+    parameter = robot.redundant[0]
+    unit = 1.0 if parameter.angular else positions.scale
+    value = float(positions.values(state, robot.redundant)[0]) / unit
+    delta = 1e-6 if parameter.angular else 1e-6 * positions.size
+    largest = math.radians(5) if parameter.angular else 0.05 * positions.size
+    out = np.zeros(3)
+    cx, cy = (float(c) for c in robot.kernel.centre)
+    kernel.load(1)(z, platform, kind, slot, reference, rows, data, wraps,
+                   1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
+                   positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
+                   moving_group, fixed_group, float(d[0]), float(d[1]), float(lam), value,
+                   delta, 1e-9 * (1 + abs(lam)), largest, 20, out)
+    return State(z, state.platform) if out[2] == 1.0 else None
+
+
 def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = None,
                 d: Array | None = None, fixed: Iterable[str | int] | None = None,
                 move: Iterable[str | int] | None = None, iterations: int = 20) -> State:
@@ -743,14 +775,19 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
 
     def gaps(trial: State) -> tuple[Array, Array]:
         """R - S at ``trial`` and its rate along the self-motion, in one batch."""
-        rates, axis_rates = positions.velocities(trial)
         points, axes = positions.points(trial), positions.axes(trial)
+        rates, axis_rates = robot.self_motion_rates(trial, points, axes)
         batch = np.stack([points, points + h * rates[..., 0]])
         turned = np.stack([axes, axes + h * axis_rates[..., 0]])
         centres = robot.frame.canonical_world(robot.centres_local(batch, turned))
         gap = centres[:, moving_group, :2] - centres[:, fixed_group, :2]
         return gap[0], (gap[1] - gap[0]) / h
 
+    if d is not None:
+        settled = _compiled_lambda_step(robot, lam, state, np.asarray(d, dtype=np.float64),
+                                        fixed_group, moving_group)
+        if settled is not None:
+            return settled
     here, slope = gaps(state)
     d = here if d is None else np.asarray(d, dtype=np.float64)
     scale = float(d @ d)

@@ -97,9 +97,50 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
                                      redundant=robot.redundant).reciprocal_condition)
         if not math.isclose(float(batch[k]), one, rel_tol=1e-9, abs_tol=1e-12):
             raise AssertionError(f"batched 1/cond(J) differs at configuration {i}")
+    single = check_single_configuration(robot)
     return (f"checked: numba = numpy path exactly, compiled = general path on {len(sample)} "
             f"configurations (max |diff| {worst:.1e}), batched = one-at-a-time 1/cond(J) "
-            "on 20")
+            f"on 20; {single}")
+
+
+def check_single_configuration(robot: Any) -> str:
+    """Check the compiled single-configuration paths (analyze with its velocity check, the
+    direct Jacobian, the centres' speeds, the λ step) against the numpy ones; raise if they
+    differ."""
+    import os
+
+    from .avoidance import analyze, avoid, lambda_step
+
+    def both(run: Callable[[], Any]) -> tuple[Any, Any]:
+        fast = run()
+        before = os.environ.get("ICRGRAPH_BACKEND")
+        os.environ["ICRGRAPH_BACKEND"] = "numpy"
+        try:
+            slow = run()
+        finally:
+            if before is None:
+                del os.environ["ICRGRAPH_BACKEND"]
+            else:
+                os.environ["ICRGRAPH_BACKEND"] = before
+        return fast, slow
+
+    fast, slow = both(lambda: analyze(robot))
+    size = robot.mechanism.size
+    pairs = [("d", fast.d, slow.d), ("speeds", fast.speeds, slow.speeds),
+             ("det J", fast.jacobian.determinant, slow.jacobian.determinant)]
+    for name, a, b in pairs:
+        if not np.allclose(a, b, rtol=1e-8, atol=1e-9 * size):
+            raise AssertionError(f"the compiled analyze differs from the numpy one on {name}")
+    positions = robot.positions
+    target = avoid(robot, lam=3).after.state   # near the λ = 3 reconfiguration, as timed
+    start = positions.solve(positions.values(target, robot.redundant) + 0.02, start=target)
+    groups, subs = robot.singularity.groups, robot.singularity.submechanisms
+    fixed = subs[groups[fast.fixed_group][0]].removed
+    move = subs[groups[fast.moving_group][0]].removed
+    a, b = both(lambda: lambda_step(robot, 3.0, state=start, d=fast.d, fixed=fixed, move=move))
+    if not np.allclose(positions.points(a), positions.points(b), rtol=0, atol=1e-8 * size):
+        raise AssertionError("the compiled λ step differs from the numpy one")
+    return "compiled analyze and λ step = numpy ones"
 
 
 def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
@@ -252,7 +293,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[Row] = []
 
     from .avoidance import analyze, avoid, lambda_step
-    from .compiled import COMPILE_AT, NEWTON, determinant_kernel, prepare
+    from .compiled import CHECK, COMPILE_AT, DIRECT, NEWTON, determinant_kernel, prepare
     from .icr import icr_plan
     from .jacobian import jacobian_indices
     from .maps import singularity_map
@@ -263,7 +304,8 @@ def main(argv: list[str] | None = None) -> int:
     robot, points, axes = assembled(n)
     mechanism = robot.mechanism
     # A long-running program: every kernel loaded (or compiled) first, not timed.
-    prepare([NEWTON, determinant_kernel(robot.locked_chain), robot.compiled], COMPILE_AT)
+    prepare([NEWTON, determinant_kernel(robot.locked_chain), robot.compiled, CHECK, DIRECT,
+             robot.lambda_kernel], COMPILE_AT)
     robot.measure(points[:10], axes[:10], backend="numba")
     print(f"{len(points)} assembled configurations of {mechanism.name}")
     print(check_fast_paths(robot, points, axes))

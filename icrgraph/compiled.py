@@ -47,8 +47,9 @@ import numpy.typing as npt
 
 from .errors import BackendError
 
-__all__ = ["BACKENDS", "COMPILE_AT", "NEWTON", "Kernel", "MeasureKernel", "available",
-           "cache_folder", "choose", "determinant_kernel", "locked_determinant", "prepare"]
+__all__ = ["BACKENDS", "CHECK", "COMPILE_AT", "DIRECT", "NEWTON", "Kernel", "MeasureKernel",
+           "available", "batch_axes", "cache_folder", "choose", "determinant_kernel",
+           "locked_determinant", "pair_tables", "prepare"]
 
 Array = npt.NDArray[np.float64]
 
@@ -102,14 +103,51 @@ def _literal(value: float) -> str:
     return repr(float(value))
 
 
-def _centres_source(kernel: Any) -> str:
-    """The module that computes ``kernel``'s centres and which configurations to redo."""
+def _program(kernel: Any, lanes: int) -> list[str]:
+    """The straight-line program of ``kernel`` as the lines of a numba function
+    ``program(buf)`` over ``lanes`` configurations: in ``buf``, row r (of ``lanes``) holds
+    input r (x of every joint, then y, then the slide directions' x and y), then the
+    centres (three rows a group), then the redo flag (1 where an error estimate passes the
+    bound or a centre is not a number)."""
     from .icr import BOUND
     from .kernel import Const
 
     def value(x: object) -> str:
         return _literal(x.value) if isinstance(x, Const) else f"r{x}"
 
+    joints = kernel.joints
+    inputs = 4 * joints if kernel.slides else 2 * joints
+    pad = " " * 8
+    program = ["@njit(cache=True, error_model='numpy')", "def program(buf):",
+               f"    for lane in range({lanes}):"]
+    for r in range(inputs):
+        program.append(f"{pad}r{r} = buf[{r * lanes} + lane]")
+    symbol = {"mul": "*", "sub": "-", "add": "+", "div": "/"}
+    for op, dst, a, b in kernel.ops:
+        if op == "neg":
+            program.append(f"{pad}r{dst} = -{value(a)}")
+        elif op == "sqrt":
+            program.append(f"{pad}r{dst} = np.sqrt({value(a)})")
+        else:
+            program.append(f"{pad}r{dst} = {value(a)} {symbol[op]} {value(b)}")
+    tests = []
+    for estimate in kernel.errors:   # above the bound, or not a number: the general path
+        if not isinstance(estimate, Const):
+            tests.append(f"({value(estimate)} > {_literal(BOUND)})")
+            tests.append(f"({value(estimate)} != {value(estimate)})")
+    for g, result in enumerate(kernel.results):
+        for k, c in enumerate(result):
+            program.append(f"{pad}buf[{(inputs + 3 * g + k) * lanes} + lane] = {value(c)}")
+            if not isinstance(c, Const):   # not finite: x - x is not 0
+                tests.append(f"({value(c)} - {value(c)} != 0.0)")
+    flag = (inputs + 3 * len(kernel.results)) * lanes
+    program.append(f"{pad}buf[{flag} + lane] = 1.0 if (" + (" | ".join(tests) if tests else "False")
+                   + ") else 0.0")
+    return program
+
+
+def _centres_source(kernel: Any) -> str:
+    """The module that computes ``kernel``'s centres and which configurations to redo."""
     joints = kernel.joints
     groups = len(kernel.results)
     inputs = 4 * joints if kernel.slides else 2 * joints
@@ -133,30 +171,7 @@ def _centres_source(kernel: Any) -> str:
     # The program is a function of its own: in the parallel loop's body its registers would
     # be live after the loop, which keeps the compiler from vectorising it.
     body.append("        program(buf)")
-    program = ["def program(buf):", f"    for lane in range({BLOCK}):"]
-    for r in range(inputs):
-        program.append(f"{pad}r{r} = buf[{r * BLOCK} + lane]")
-    symbol = {"mul": "*", "sub": "-", "add": "+", "div": "/"}
-    for op, dst, a, b in kernel.ops:
-        if op == "neg":
-            program.append(f"{pad}r{dst} = -{value(a)}")
-        elif op == "sqrt":
-            program.append(f"{pad}r{dst} = np.sqrt({value(a)})")
-        else:
-            program.append(f"{pad}r{dst} = {value(a)} {symbol[op]} {value(b)}")
-    tests = []
-    for estimate in kernel.errors:   # above the bound, or not a number: the general path
-        if not isinstance(estimate, Const):
-            tests.append(f"({value(estimate)} > {_literal(BOUND)})")
-            tests.append(f"({value(estimate)} != {value(estimate)})")
-    for g, result in enumerate(kernel.results):
-        for k, c in enumerate(result):
-            program.append(f"{pad}buf[{(inputs + 3 * g + k) * BLOCK} + lane] = {value(c)}")
-            if not isinstance(c, Const):   # not finite: x - x is not 0
-                tests.append(f"({value(c)} - {value(c)} != 0.0)")
     flag = (inputs + 3 * groups) * BLOCK
-    program.append(f"{pad}buf[{flag} + lane] = 1.0 if (" + (" | ".join(tests) if tests else "False")
-                + ") else 0.0")
     body += ["        for lane in range(size):",
              f"{pad}i = start + lane"]
     for g in range(groups):
@@ -165,7 +180,7 @@ def _centres_source(kernel: Any) -> str:
     body.append(f"{pad}redo[i] = buf[{flag} + lane] != 0.0")
     parts = ['"""Generated by icrgraph.compiled: do not edit (it is rewritten from its hash)."""',
              "import math", "import numpy as np", "from numba import njit, prange", "", "",
-             "@njit(cache=True, error_model='numpy')", *program, "", "",
+             *_program(kernel, BLOCK), "", "",
              "@njit(parallel=True, cache=True, error_model='numpy')",
              "def run(points, axes, step, cx, cy, scale, centres, redo):", *body]
     return _with_serial_twin("\n".join(parts) + "\n")
@@ -225,7 +240,7 @@ def _measures_source(measures: Sequence[Any]) -> str:
     return _with_serial_twin("\n".join(parts) + "\n")
 
 
-def _batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
+def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
     """Slide directions for a kernel, and the step of their batch index: one set broadcast
     to the batch is passed once (step 0), not copied for every configuration."""
     axes = np.asarray(axes, dtype=np.float64)
@@ -300,6 +315,9 @@ class Kernel:
         if not self._both:
             self.load(0 if size >= SERIAL_BELOW else SERIAL_BELOW)(*empty)
             self._both = True
+        if size < SERIAL_BELOW:   # the serial twin starts no threads: nothing to guard
+            chosen(*args)
+            return
         with _LAUNCH:
             chosen(*args)
 
@@ -372,23 +390,31 @@ class MeasureKernel:
         :attr:`measures`; NaN where redone) and the redo mask ``(N,)`` of joint positions
         ``(N, joints, 2)`` with slide directions ``axes`` (one set for all, broadcast, or one
         per configuration). The inputs are never written."""
+        centres, redo = self.centres(points, axes)
+        values = np.empty((len(self.measures), len(centres)))
+        if len(centres):
+            scale = self.kernel.scale
+            self.parts[1].launch(len(centres), (centres, scale, redo, values),
+                                 (centres[:0], scale, redo[:0], values[:, :0]))
+        return centres, values, redo
+
+    def centres(self, points: Array, axes: Array | None = None
+                ) -> tuple[Array, npt.NDArray[np.bool_]]:
+        """The centres and the redo mask alone (see :meth:`__call__`)."""
         points = np.ascontiguousarray(points, dtype=np.float64)
         n = len(points)
         if axes is None or not self.kernel.slides:
             axes, step = np.zeros((1, self.kernel.joints, 2)), 0
         else:
-            axes, step = _batch_axes(axes)
+            axes, step = batch_axes(axes)
         centres = np.empty((n, self.kernel.groups, 3))
-        values = np.empty((len(self.measures), n))
         redo = np.empty(n, dtype=np.bool_)
         if n:
             cx, cy = (float(c) for c in self.kernel.centre)
             scale = self.kernel.scale
             self.parts[0].launch(n, (points, axes, step, cx, cy, scale, centres, redo),
                                  (points[:0], axes, step, cx, cy, scale, centres[:0], redo[:0]))
-            self.parts[1].launch(n, (centres, scale, redo, values),
-                                 (centres[:0], scale, redo[:0], values[:, :0]))
-        return centres, values, redo
+        return centres, redo
 
 
 def prepare(kernels: Sequence[Any], work: int) -> None:
@@ -552,7 +578,7 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     joint = np.array([-1 if p.axis_joint is None else p.axis_joint for p in pairs],
                      dtype=np.int64)
     points = np.ascontiguousarray(points, dtype=np.float64)
-    axes, step = _batch_axes(axes)
+    axes, step = batch_axes(axes)
     out = np.empty(len(points))
     if len(points):
         rest = (kinds, bodies, point, ends, joint)
@@ -766,3 +792,407 @@ _NEWTON = _with_serial_twin(_NEWTON)
 #: Compiled Newton iterations on position models (see
 #: :meth:`~icrgraph.kinematics.PositionModel.newton_tables`).
 NEWTON = Kernel(_NEWTON, "icrgraph_newton")
+
+
+# -- velocity analysis of one configuration: the sub-mechanisms' check, the direct Jacobian ----
+
+_FILL = """\"\"\"Generated by icrgraph.compiled: do not edit.\"\"\"
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, error_model='numpy')
+def fill(m, row, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint,
+         first, last):
+    # The velocity-constraint rows of pairs first..last-1 from row ``row``, in the frame of
+    # (cx, cy, scale): R (kind 0) two rows, P (1) two, a pin in a slot (2) one. Columns are
+    # the twists (omega, vx, vy) of bodies 1.. (the ground, body 0, has none).
+    for k in range(first, last):
+        kind = kinds[k]
+        x = 0.0
+        y = 0.0
+        nx = 0.0
+        ny = 0.0
+        if kind == 0:
+            x = (points[i, point[k], 0] - cx) / scale
+            y = (points[i, point[k], 1] - cy) / scale
+        else:
+            if ends[k, 0] >= 0:
+                s, e = ends[k, 0], ends[k, 1]
+                dx = (points[i, e, 0] - cx) / scale - (points[i, s, 0] - cx) / scale
+                dy = (points[i, e, 1] - cy) / scale - (points[i, s, 1] - cy) / scale
+                x = (points[i, s, 0] - cx) / scale
+                y = (points[i, s, 1] - cy) / scale
+            else:
+                dx, dy = axes[i * step, joint[k], 0], axes[i * step, joint[k], 1]
+                at = point[k] if kind == 2 else joint[k]
+                x = (points[i, at, 0] - cx) / scale
+                y = (points[i, at, 1] - cy) / scale
+            norm = np.sqrt(dx * dx + dy * dy)
+            if norm > 0:
+                dx, dy = dx / norm, dy / norm
+            nx, ny = -dy, dx
+        for side in range(2):
+            body = bodies[k, 1 - side]
+            sign = 1.0 if side == 0 else -1.0
+            if body == 0:
+                continue
+            c = 3 * (body - 1)
+            if kind == 0:
+                m[row, c] = -sign * y
+                m[row, c + 1] = sign
+                m[row + 1, c] = sign * x
+                m[row + 1, c + 2] = sign
+            elif kind == 1:
+                m[row, c] = sign
+                m[row + 1, c] = sign * (nx * -y + ny * x)
+                m[row + 1, c + 1] = sign * nx
+                m[row + 1, c + 2] = sign * ny
+            else:
+                m[row, c] = sign * (nx * -y + ny * x)
+                m[row, c + 1] = sign * nx
+                m[row, c + 2] = sign * ny
+        row += 1 if kind == 2 else 2
+    return row
+
+
+@njit(cache=True, error_model='numpy')
+def lu_solve(m, right):
+    # m x = right by LU with partial pivoting, in place; False where a pivot vanishes.
+    size = m.shape[0]
+    for c in range(size):
+        p = c
+        for r in range(c + 1, size):
+            if abs(m[r, c]) > abs(m[p, c]):
+                p = r
+        if p != c:
+            for q in range(size):
+                m[c, q], m[p, q] = m[p, q], m[c, q]
+            for q in range(right.shape[1]):
+                right[c, q], right[p, q] = right[p, q], right[c, q]
+        pivot = m[c, c]
+        if pivot == 0.0 or pivot != pivot:
+            return False
+        for r in range(c + 1, size):
+            f = m[r, c] / pivot
+            if f != 0.0:
+                for q in range(c + 1, size):
+                    m[r, q] -= f * m[c, q]
+                for q in range(right.shape[1]):
+                    right[r, q] -= f * right[c, q]
+    for c in range(size - 1, -1, -1):
+        for q in range(right.shape[1]):
+            total = right[c, q]
+            for r in range(c + 1, size):
+                total -= m[c, r] * right[r, q]
+            right[c, q] = total / m[c, c]
+    return True
+"""
+
+_CHECK = _FILL + """
+
+@njit(parallel=True, cache=True, error_model='numpy')
+def run(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, first, rows,
+        count, platform, margin, still_below, doubtful):
+    # For each configuration: whether some sub-mechanism g (its pairs first[g]..first[g+1]-1,
+    # rows[g] constraint rows, count[g] bodies) is not plainly regular: Gaussian elimination
+    # with complete pivoting finds its rank one short of its unknowns with every pivot
+    # above ``margin`` of the first and nothing left after them, and its null vector (back
+    # substitution) moves the platform (body platform[g]) relative to the ground by more
+    # than ``still_below`` of the largest relative twist. The bounds are wide of the general
+    # path's (a singular value below 1e-9 of the largest, a twist at rounding level): a
+    # configuration that is not plainly regular is for the general path to decide.
+    n = points.shape[0]
+    groups = count.shape[0]
+    for i in prange(n):
+        doubtful[i] = False
+        for g in range(groups):
+            cols = 3 * (count[g] - 1)
+            if cols == 0:
+                continue
+            r = rows[g]
+            m = np.zeros((max(r, 1), cols))
+            fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
+                 joint, first[g], first[g + 1])
+            order = np.arange(cols)
+            rank = 0
+            first_pivot = 0.0
+            bad = False
+            for c in range(min(r, cols - 1)):
+                best, pr, pc = 0.0, c, c
+                for a in range(c, r):
+                    for b in range(c, cols):
+                        if abs(m[a, b]) > best:
+                            best, pr, pc = abs(m[a, b]), a, b
+                if c == 0:
+                    first_pivot = best
+                if not best > margin * first_pivot or best != best:
+                    bad = True
+                    break
+                for b in range(cols):
+                    m[c, b], m[pr, b] = m[pr, b], m[c, b]
+                for a in range(r):
+                    m[a, c], m[a, pc] = m[a, pc], m[a, c]
+                order[c], order[pc] = order[pc], order[c]
+                for a in range(c + 1, r):
+                    f = m[a, c] / m[c, c]
+                    if f != 0.0:
+                        for b in range(c, cols):
+                            m[a, b] -= f * m[c, b]
+                rank += 1
+            if bad or rank != cols - 1:
+                doubtful[i] = True
+                break
+            rest = 0.0   # rows past the rank must have been eliminated to nothing
+            for a in range(rank, r):
+                for b in range(rank, cols):
+                    rest = max(rest, abs(m[a, b]))
+            if not rest <= margin * first_pivot:
+                doubtful[i] = True
+                break
+            x = np.zeros(cols)   # the null vector: the last (free) unknown set to 1
+            x[cols - 1] = 1.0
+            for c in range(cols - 2, -1, -1):
+                total = 0.0
+                for b in range(c + 1, cols):
+                    total -= m[c, b] * x[b]
+                x[c] = total / m[c, c]
+            null = np.zeros(cols)
+            for c in range(cols):
+                null[order[c]] = x[c]
+            most = 0.0
+            for a in range(count[g]):
+                for b in range(a + 1, count[g]):
+                    size = 0.0
+                    for q in range(3):
+                        ta = null[3 * (a - 1) + q] if a > 0 else 0.0
+                        tb = null[3 * (b - 1) + q]
+                        size += (tb - ta) * (tb - ta)
+                    most = max(most, np.sqrt(size))
+            p = platform[g]
+            own = 0.0
+            for q in range(3):
+                own += null[3 * (p - 1) + q] * null[3 * (p - 1) + q]
+            if not np.sqrt(own) > still_below * most:
+                doubtful[i] = True
+                break
+"""
+_CHECK = _with_serial_twin(_CHECK)
+
+_DIRECT = _FILL + """
+
+@njit(parallel=True, cache=True, error_model='numpy')
+def run(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, unknowns,
+        rate_type, rate_bodies, rate_joints, rate_factor, outputs, pins, jac, twists, ok):
+    # The direct Jacobian of each configuration: the chain's constraints stacked with the
+    # output rates (rate rows 0..outputs-1), rows equilibrated, solved for the body twists of
+    # unit outputs; the actuator rates (the other rate rows) of those twists are J.
+    n = points.shape[0]
+    pairs = kinds.shape[0]
+    rates = rate_type.shape[0]
+    for i in prange(n):
+        m = np.zeros((unknowns, unknowns))
+        coefficients = np.zeros((rates, unknowns))
+        row = fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
+                   joint, 0, pairs)
+        rx = 0.0
+        ry = 0.0
+        for k in range(pins.shape[0]):
+            rx += points[i, pins[k], 0] / pins.shape[0]
+            ry += points[i, pins[k], 1] / pins.shape[0]
+        for r in range(rates):
+            kind = rate_type[r]
+            f = rate_factor[r]
+            ux = 0.0
+            uy = 0.0
+            if kind == 1:
+                ux, uy = axes[i * step, rate_joints[r, 0], 0], axes[i * step, rate_joints[r, 0], 1]
+            elif kind == 2:
+                ux = points[i, rate_joints[r, 1], 0] - points[i, rate_joints[r, 0], 0]
+                uy = points[i, rate_joints[r, 1], 1] - points[i, rate_joints[r, 0], 1]
+            norm = np.sqrt(ux * ux + uy * uy)
+            if norm > 0:
+                ux, uy = ux / norm, uy / norm
+            for side in range(2):
+                body = rate_bodies[r, side]
+                sign = 1.0 if side == 1 else -1.0
+                if body <= 0:
+                    continue
+                c = 3 * (body - 1)
+                if kind == 0:     # an angle: the relative turn
+                    coefficients[r, c] += sign * f
+                elif kind <= 2:   # a slide or a length: the velocity along u
+                    coefficients[r, c] += sign * f * (ux * cy - uy * cx)
+                    coefficients[r, c + 1] += sign * f * scale * ux
+                    coefficients[r, c + 2] += sign * f * scale * uy
+                elif kind == 3:   # the platform point's vx
+                    coefficients[r, c] += sign * f * (cy - ry)
+                    coefficients[r, c + 1] += sign * f * scale
+                elif kind == 4:   # and its vy
+                    coefficients[r, c] += sign * f * (rx - cx)
+                    coefficients[r, c + 2] += sign * f * scale
+                else:             # the platform's turn
+                    coefficients[r, c] += sign * f
+        for r in range(outputs):
+            for q in range(unknowns):
+                m[row + r, q] = coefficients[r, q]
+        right = np.zeros((unknowns, outputs))
+        norms = np.ones(unknowns)
+        finite = True
+        for r in range(unknowns):
+            total = 0.0
+            for q in range(unknowns):
+                total += m[r, q] * m[r, q]
+            total = np.sqrt(total)
+            if total != total or total == np.inf:
+                finite = False
+            if total > 0 and total == total and total != np.inf:
+                norms[r] = total
+                for q in range(unknowns):
+                    m[r, q] /= total
+        for k in range(outputs):
+            right[row + k, k] = 1.0 / norms[row + k]
+        good = finite and lu_solve(m, right)
+        largest = 0.0
+        for r in range(unknowns):
+            for k in range(outputs):
+                largest = max(largest, abs(right[r, k] * norms[row + k]))
+        ok[i] = good and largest <= 1e12
+        for r in range(unknowns):
+            for k in range(outputs):
+                twists[i, r, k] = right[r, k]
+        for a in range(rates - outputs):
+            for k in range(outputs):
+                total = 0.0
+                for q in range(unknowns):
+                    total += coefficients[outputs + a, q] * right[q, k]
+                jac[i, a, k] = total
+"""
+_DIRECT = _with_serial_twin(_DIRECT)
+
+#: The sub-mechanisms' velocity check of a configuration (see :func:`pair_tables`).
+CHECK = Kernel(_CHECK, "icrgraph_check")
+#: The direct Jacobian (see :func:`~icrgraph.jacobian.velocity_jacobian`).
+DIRECT = Kernel(_DIRECT, "icrgraph_direct")
+
+
+def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
+    """The pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`: kind (0 R,
+    1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
+    constraint rows and its bodies; None where a pair is of another kind."""
+    codes = {"R": 0, "P": 1, "slot": 2}
+    kinds, bodies, point, ends, joint, first, rows, count = [], [], [], [], [], [0], [], []
+    for chain in chains:
+        for p in chain.pairs:
+            if p.kind not in codes:
+                return None   # type: ignore[return-value]
+            kinds.append(codes[p.kind])
+            bodies.append(p.bodies)
+            point.append(-1 if p.point is None else p.point)
+            ends.append((-1, -1) if p.axis_pins is None else p.axis_pins)
+            joint.append(-1 if p.axis_joint is None else p.axis_joint)
+        first.append(len(kinds))
+        rows.append(chain.row_starts[-1])
+        count.append(len(chain.bodies))
+    as_int = lambda values, shape=(-1,): np.array(values, dtype=np.int64).reshape(shape)  # noqa: E731
+    return (as_int(kinds), as_int(bodies, (-1, 2)), as_int(point), as_int(ends, (-1, 2)),
+            as_int(joint), as_int(first), as_int(rows), as_int(count))
+
+
+# -- the λ step of one configuration, whole ---------------------------------------------------
+
+_LAMBDA_RUN = """
+
+@njit(cache=True, error_model='numpy')
+def gap(z, platform, kind, slot, ref, world0, mscale, turned, guide, u0, cx, cy, cs, moving,
+        fixed, dx, dy, dd, lam, buf, scratch):
+    # f at the configuration z: 0 and f, or 1 where a centre is ill-conditioned or at
+    # infinity (the general path decides)
+    joints = world0.shape[0]
+    for j in range(joints):   # the joints, in the frame of the centres
+        x, y = joint_point(z, platform, kind, slot, ref, j, scratch, 0)
+        buf[j] = (world0[j, 0] + mscale * (x - ref[j, 0]) - cx) / cs
+        buf[joints + j] = (world0[j, 1] + mscale * (y - ref[j, 1]) - cy) / cs
+    if SLIDES:
+        for j in range(joints):
+            buf[2 * joints + j] = 0.0
+            buf[3 * joints + j] = 0.0
+        for q in range(turned.shape[0]):
+            _, _, th = pose(z, platform, guide[q])
+            c, s = math.cos(th), math.sin(th)
+            buf[2 * joints + turned[q]] = c * u0[q, 0] - s * u0[q, 1]
+            buf[3 * joints + turned[q]] = s * u0[q, 0] + c * u0[q, 1]
+    program(buf)
+    a, b = CENTRE + 3 * moving, CENTRE + 3 * fixed
+    if buf[FLAG] != 0.0 or buf[a + 2] == 0.0 or buf[b + 2] == 0.0:
+        return 1, 0.0
+    gx = cs * (buf[a] / buf[a + 2] - buf[b] / buf[b + 2])
+    gy = cs * (buf[a + 1] / buf[a + 2] - buf[b + 1] / buf[b + 2])
+    return 0, (gx * dx + gy * dy) / dd - lam
+
+
+@njit(parallel=True, cache=True, error_model='numpy')
+def run(z, platform, kind, slot, ref, rows, data, wraps, tolerance, iterations, world0,
+        mscale, turned, guide, u0, cx, cy, cs, moving, fixed, dx, dy, lam, value0, delta,
+        ftol, largest, steps, out):
+    # The root of f(v) = (R - S) . d / |d|^2 - lam along the self-motion, by the secant
+    # method from v = value0 (z there) and value0 + delta, each iterate placed by Newton's
+    # method from the one before; z is left at the root. out = (v, f, status): status 1
+    # settled, 0 not (the caller goes the general way).
+    n = z.shape[0]
+    r = np.empty(n)
+    jac = np.empty((n, n))
+    scratch = np.empty((4, n))
+    buf = np.ones(BUF)
+    targets = np.empty(1)
+    dd = dx * dx + dy * dy
+    out[2] = 0.0
+    bad, f0 = gap(z, platform, kind, slot, ref, world0, mscale, turned, guide, u0, cx, cy,
+                  cs, moving, fixed, dx, dy, dd, lam, buf, scratch)
+    if bad:
+        return
+    v0 = value0
+    if abs(f0) < ftol:
+        out[0], out[1], out[2] = v0, f0, 1.0
+        return
+    current = z.copy()
+    v1 = value0 + delta
+    for k in range(steps):
+        trial = current.copy()
+        targets[0] = v1
+        if newton_one(trial, platform, kind, slot, ref, rows, data, targets, wraps,
+                      tolerance, iterations, r, jac, scratch) != 1:
+            return
+        bad, f1 = gap(trial, platform, kind, slot, ref, world0, mscale, turned, guide, u0,
+                      cx, cy, cs, moving, fixed, dx, dy, dd, lam, buf, scratch)
+        if bad:
+            return
+        if abs(f1) < ftol:
+            z[:] = trial
+            out[0], out[1], out[2] = v1, f1, 1.0
+            return
+        slope = (f1 - f0) / (v1 - v0)
+        if not (slope != 0.0 and slope - slope == 0.0):
+            return
+        v2 = v1 - f1 / slope
+        if abs(v2 - v1) > largest:
+            return   # a step too long to take without continuation
+        current = trial
+        v0, f0, v1 = v1, f1, v2
+"""
+
+
+def lambda_kernel(kernel: Any) -> Kernel:
+    """The λ step of a robot whose distinct centres ``kernel``
+    (:class:`~icrgraph.kernel.CentreKernel`) traces, compiled whole: Newton's method on the
+    position model (:data:`NEWTON`'s functions), the joints placed and the centres' program
+    run on each iterate of a secant method, in one call."""
+    joints, groups = kernel.joints, len(kernel.results)
+    inputs = 4 * joints if kernel.slides else 2 * joints
+    head = _NEWTON[:_NEWTON.index("@njit(parallel=True, ")].replace(
+        "# Generated by icrgraph.compiled: do not edit.",
+        "# Generated by icrgraph.compiled: do not edit (the λ step of one robot).")
+    constants = (f"BUF = {inputs + 3 * groups + 1}\nCENTRE = {inputs}\n"
+                 f"FLAG = {inputs + 3 * groups}\nSLIDES = {bool(kernel.slides)}\n\n\n")
+    text = head + constants + "\n".join(_program(kernel, 1)) + "\n" + _LAMBDA_RUN
+    return Kernel(_with_serial_twin(text), "icrgraph_lambda")

@@ -16,6 +16,7 @@ entry is a length rate (the default, L = 1, leaves them in the file's units and 
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -74,6 +75,7 @@ def velocity_jacobian(
     reference: npt.ArrayLike | None = None,
     length: float = 1.0,
     method: str = "auto",
+    backend: str = "auto",
 ) -> Array:
     """``J`` with q̇ = J ẋ, shape ``(..., actuators, 3 + len(redundant))``.
 
@@ -87,6 +89,8 @@ def velocity_jacobian(
     ``"nullspace"``: J = Q N (X N)⁺ over a null-space basis N of A from its SVD (any chain);
     or ``"auto"``, the direct one where it applies. Where the outputs do not determine the
     motion (relative to the factorisation, below 1e-12 of the largest pivot row), J is NaN.
+    The direct form runs compiled where ``backend`` (see :func:`~icrgraph.compiled.choose`)
+    says so: the same numbers to rounding.
     """
     if method not in ("auto", "direct", "nullspace"):
         raise ValueError(f"method must be 'auto', 'direct' or 'nullspace', not {method!r}")
@@ -101,20 +105,26 @@ def velocity_jacobian(
             at = given[part] if given is not None and given.ndim == 2 else given
             parts.append(velocity_jacobian(m, batch[part], axes_batch[part],
                                            redundant=redundant, reference=at, length=length,
-                                           method=method))
+                                           method=method, backend=backend))
         return np.concatenate(parts)
     chain = _free_chain(m)
     outputs = 3 + len(redundant)
     unknowns = 3 * (len(chain.bodies) - 1)
-    frame = Frame(batch)
-    local = frame.to_local(batch)
     nothing = np.full((len(batch), len(m.actuators), outputs), np.nan)
     if not m.actuators:
         return nothing[0] if single else nothing
-    if method == "direct" or (method == "auto" and 2 * len(chain.pairs) + outputs == unknowns):
-        if 2 * len(chain.pairs) + outputs != unknowns:
+    if reference is None and method != "nullspace":
+        compiled = direct_twists(m, batch, axes_batch, tuple(redundant), length, backend)
+        if compiled is not None:
+            jac = compiled[0]
+            return jac[0] if single else jac
+    frame = Frame(batch)
+    local = frame.to_local(batch)
+    rows = chain.row_starts[-1]
+    if method == "direct" or (method == "auto" and rows + outputs == unknowns):
+        if rows + outputs != unknowns:
             raise ValueError(f"{m.name}: the direct Jacobian needs as many outputs as "
-                             f"freedoms ({unknowns - 2 * len(chain.pairs)}), not {outputs}")
+                             f"freedoms ({unknowns - rows}), not {outputs}")
         basis = np.broadcast_to(np.eye(unknowns), (len(batch), unknowns, unknowns))
         q, x = _rates(m, chain, batch, axes_batch, frame, basis, redundant, reference, length)
         stacked = np.concatenate([chain.constraint_matrix(local, axes_batch), x], axis=1)
@@ -159,6 +169,81 @@ def velocity_jacobian(
         jac = q @ (inverse / np.swapaxes(rows, 1, 2))
     jac[lost] = np.nan
     return jac[0] if single else jac
+
+
+@lru_cache(maxsize=64)
+def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
+                   length: float) -> tuple[Array, ...] | None:
+    """The free chain and its rates as the tables of the compiled direct Jacobian
+    (:data:`~icrgraph.compiled.DIRECT`): the outputs' rates first, then the actuators'; None
+    where the chain has a pair the kernel does not write, or the outputs do not match."""
+    from .compiled import pair_tables
+
+    m = mechanism
+    chain = _free_chain(m)
+    tables = pair_tables([chain])
+    outputs = 3 + len(redundant)
+    unknowns = 3 * (len(chain.bodies) - 1)
+    if tables is None or chain.row_starts[-1] + outputs != unknowns or not m.actuators:
+        return None
+    platform = chain.body_of(m.platform)
+    rows: list[tuple[int, int, int, int, int, float]] = [
+        (3, 0, platform, -1, -1, 1.0), (4, 0, platform, -1, -1, 1.0),
+        (5, 0, platform, -1, -1, length)]
+
+    def rate(parameter: Parameter) -> tuple[int, int, int, int, int, float]:
+        factor = length if parameter.angular else 1.0
+        if parameter.kind == "length":
+            ends = [p.name for p in m.pins_of(parameter.name)]
+            a = chain.body_index[f"{parameter.name}@{ends[0]}"]
+            b = chain.body_index[f"{parameter.name}@{ends[1]}"]
+            return (2, a, b, m.joint_index(ends[0]), m.joint_index(ends[1]), factor)
+        joint = m.joint(parameter.name)
+        a, b = (chain.body_of(link) for link in joint.links[:2])
+        if parameter.kind == "angle":
+            return (0, a, b, -1, -1, factor)
+        return (1, a, b, m.joint_index(joint.name), -1, factor)
+
+    rows += [rate(p) for p in redundant]
+    rows += [rate(Parameter(a.name, "length") if not hasattr(a, "type")
+                  else Parameter(a.name, KINDS[a.type].variable)) for a in m.actuators]
+    table = np.array([r[:5] for r in rows], dtype=np.int64)
+    pins = np.array([m.joint_index(p.name) for p in m.pins_of(m.platform)], dtype=np.int64)
+    frame = Frame.of(m.points)
+    head = (float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0]))
+    return (*head, *tables[:5], np.int64(unknowns), np.ascontiguousarray(table[:, 0]),
+            np.ascontiguousarray(table[:, 1:3]), np.ascontiguousarray(table[:, 3:5]),
+            np.array([r[5] for r in rows], dtype=np.float64), np.int64(outputs), pins)
+
+
+def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
+                  redundant: tuple[Parameter, ...], length: float = 1.0,
+                  backend: str = "auto") -> tuple[Array, Array] | None:
+    """The direct Jacobian ``(N, actuators, outputs)`` and the body twists of unit outputs
+    ``(N, 3 (bodies - 1), outputs)`` (the free chain's bodies, in the frame of the
+    mechanism's own joints, ``Frame.of(mechanism.points)``), compiled; None where
+    ``backend`` says numpy or the chain has no compiled form. NaN where the outputs do not
+    determine the motion."""
+    from .compiled import DIRECT, batch_axes, choose
+
+    if choose(backend, len(points), DIRECT) != "numba":
+        return None
+    tables = _direct_tables(mechanism, redundant, float(length))
+    if tables is None:
+        return None
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    axes, step = batch_axes(axes)
+    n, unknowns = len(points), int(tables[8])
+    outputs, actuators = int(tables[13]), len(tables[9]) - int(tables[13])
+    jac = np.empty((n, actuators, outputs))
+    twists = np.empty((n, unknowns, outputs))
+    ok = np.empty(n, dtype=np.bool_)
+    head = (step, *tables)
+    DIRECT.launch(n, (points, axes, *head, jac, twists, ok),
+                  (points[:0], axes, *head, jac[:0], twists[:0], ok[:0]))
+    jac[~ok] = np.nan
+    twists[~ok] = np.nan
+    return jac, twists
 
 
 @lru_cache(maxsize=64)
@@ -257,6 +342,38 @@ class JacobianIndices:
     length: float
     reference: str
 
+    @classmethod
+    def of(cls, jac: npt.ArrayLike, length: float = 1.0) -> JacobianIndices:
+        """The indices of Jacobians ``(actuators, outputs)`` or ``(N, actuators, outputs)``
+        (of :func:`velocity_jacobian`, NaN where J does not exist)."""
+        jac = np.asarray(jac, dtype=np.float64)
+        if jac.ndim == 2 and jac.size and np.isfinite(jac).all():   # one: no batch to mask
+            values = np.linalg.svd(jac, compute_uv=False)
+            det = float(np.linalg.det(jac)) if jac.shape[0] == jac.shape[1] else math.nan
+            rcn = float(values[-1] / max(values[0], 1e-300))
+            return cls(np.float64(det), np.float64(rcn), np.float64(np.prod(values)),
+                       jac.shape, length, "centroid of the platform's pins")
+        batch = jac[None] if jac.ndim == 2 else jac
+        rows, cols = batch.shape[-2:]
+        if rows == 0 or cols == 0:
+            none = np.full(len(batch), np.nan)
+            if jac.ndim == 2:
+                none = none[0]
+            return cls(none, none, none, (rows, cols), length, "centroid of the platform's pins")
+        finite = np.isfinite(batch).all(axis=(-2, -1))
+        safe = np.where(finite[:, None, None], batch, 0.0)
+        values = _svd(safe)[1]
+        finite &= np.isfinite(values).all(axis=-1)
+        values = np.nan_to_num(values)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
+            volume = np.where(finite, np.prod(values, axis=-1), np.nan)
+        det = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
+               else np.full(len(batch), np.nan))
+        if jac.ndim == 2:
+            det, rcn, volume = det[0], rcn[0], volume[0]
+        return cls(det, rcn, volume, (rows, cols), length, "centroid of the platform's pins")
+
     @property
     def square(self) -> bool:
         """Whether J is square (so that det J exists)."""
@@ -330,25 +447,4 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
 
         redundant = PositionModel(mechanism).redundant
     jac = velocity_jacobian(mechanism, points, axes, redundant=redundant, length=length)
-    batch = jac[None] if jac.ndim == 2 else jac
-    rows, cols = batch.shape[-2:]
-    if rows == 0 or cols == 0:
-        none = np.full(len(batch), np.nan)
-        if jac.ndim == 2:
-            none = none[0]
-        return JacobianIndices(none, none, none, (rows, cols), length,
-                               "centroid of the platform's pins")
-    finite = np.isfinite(batch).all(axis=(-2, -1))
-    safe = np.where(finite[:, None, None], batch, 0.0)
-    values = _svd(safe)[1]
-    finite &= np.isfinite(values).all(axis=-1)
-    values = np.nan_to_num(values)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
-        volume = np.where(finite, np.prod(values, axis=-1), np.nan)
-    det = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
-           else np.full(len(batch), np.nan))
-    if jac.ndim == 2:
-        det, rcn, volume = det[0], rcn[0], volume[0]
-    return JacobianIndices(det, rcn, volume, (rows, cols), length,
-                           "centroid of the platform's pins")
+    return JacobianIndices.of(jac, length)

@@ -223,26 +223,76 @@ class PositionModel:
                         axis=-1)
         return back * self.scale + self.centre
 
+    @cached_property
+    def _layout(self) -> tuple[Array, ...]:
+        """Where each joint's point and axis are held, for the batched placement: the index
+        of its owner (and of its guide) in the table of poses (ground, held body, the moving
+        bodies in slot order), and the joints that are free points with their slots."""
+        m = self.mechanism
+        order = {m.ground: 0, self.held: 1}
+        order.update({name: 2 + slot // 3 for name, slot in self.body_slot.items()})
+        owners = np.array([0 if self.owner[j] is None else order[self.owner[j]]
+                           for j in range(len(m.joints))], dtype=np.intp)
+        free = np.array(sorted(self.free_slot), dtype=np.intp)
+        slots = np.array([self.free_slot[j] for j in free], dtype=np.intp)
+        turned = np.array([j for j, joint in enumerate(m.joints) if KINDS[joint.type].axis],
+                          dtype=np.intp)
+        guides = np.array([order[m.joints[j].links[0]] for j in turned], dtype=np.intp)
+        return owners, free, slots, turned, guides
+
+    @cached_property
+    def axis_tables(self) -> tuple[Array, Array, Array]:
+        """The joints whose axis turns (slides and slots), the code of each one's guide as
+        in :meth:`newton_tables` (-1 the ground, -2 the held body, else its first unknown)
+        and its direction in the file's configuration."""
+        m = self.mechanism
+        turned = [j for j, joint in enumerate(m.joints) if KINDS[joint.type].axis]
+        guides = [self._body_code(m.joints[j].links[0]) for j in turned]
+        return (np.array(turned, dtype=np.int64), np.array(guides, dtype=np.int64),
+                np.ascontiguousarray(self.reference_axes[turned], dtype=np.float64)
+                .reshape(-1, 2))
+
+    def _poses(self, z: Array, platform: Array) -> Array:
+        """Every body's pose ``(N, 2 + moving bodies, 3)``: the ground, the held body, the
+        moving bodies."""
+        moving = len(self.body_slot)
+        poses = np.zeros((len(z), 2 + moving, 3))
+        poses[:, 1] = platform
+        poses[:, 2:] = z[:, :3 * moving].reshape(len(z), moving, 3)
+        return poses
+
     def points(self, state: State) -> Array:
         """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
         z, platform = self.as_batch(state)
-        out = np.stack([self._joint_point(z, platform, j, False)[0]
-                        for j in range(len(self.owner))], axis=1)
         # As a change from the file's configuration: a joint that has not moved is exactly
         # where the file puts it.
-        out = self.mechanism.points + self.scale * (out - self.reference)
+        out = self.mechanism.points + self.scale * (self._local_points(z, platform)
+                                                    - self.reference)
         return out if state.z.ndim == 2 else out[0]
+
+    def _local_points(self, z: Array, platform: Array) -> Array:
+        """Joint positions ``(N, joints, 2)`` in the model's frame."""
+        owners, free, slots, _, _ = self._layout
+        poses = self._poses(z, platform)[:, owners]             # (N, joints, 3)
+        c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
+        p = self.reference
+        out = np.stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]], axis=-1)
+        out += poses[..., :2]
+        if free.size:   # a point of no rigid link (between actuated lengths): its unknowns
+            out[:, free] = p[free] + np.stack([z[:, slots], z[:, slots + 1]], axis=-1)
+        return out
 
     def axes(self, state: State) -> Array:
         """Slide directions ``(joints, 2)`` (zero rows for R joints), batched like points."""
         z, platform = self.as_batch(state)
+        _, _, _, turned, guides = self._layout
         out = np.zeros((len(z), *self.reference.shape))
-        for j, joint in enumerate(self.mechanism.joints):
-            if KINDS[joint.type].axis:   # the slide turns with its guide
-                _, theta, _ = self._pose(z, platform, joint.links[0])
-                c, s = np.cos(theta), np.sin(theta)
-                u = self.reference_axes[j]
-                out[:, j] = np.stack([c * u[0] - s * u[1], s * u[0] + c * u[1]], axis=-1)
+        if turned.size:   # a slide (or slot) turns with its guide
+            theta = self._poses(z, platform)[:, guides, 2]
+            c, s = np.cos(theta), np.sin(theta)
+            u = self.reference_axes[turned]
+            out[:, turned] = np.stack([c * u[:, 0] - s * u[:, 1], s * u[:, 0] + c * u[:, 1]],
+                                      axis=-1)
         return out if state.z.ndim == 2 else out[0]
 
     def configuration(self, state: State) -> Mechanism:
@@ -375,8 +425,27 @@ class PositionModel:
 
     def _local_values(self, z: Array, platform: Array,
                       parameters: Sequence[Parameter]) -> Array:
-        return np.stack([self._value(z, platform, p, False)[0] for p in parameters],
-                        axis=-1) if parameters else np.zeros((len(z), 0))
+        if not parameters:
+            return np.zeros((len(z), 0))
+        points = None
+        out = []
+        for p in parameters:
+            if p.kind == "length":   # from the joints placed once: the same products
+                if points is None:
+                    points = self._local_points(z, platform)
+                a, b = self._ends[p.name]
+                d = points[:, b] - points[:, a]
+                out.append(np.hypot(d[:, 0], d[:, 1]))
+            else:
+                out.append(self._value(z, platform, p, False)[0])
+        return np.stack(out, axis=-1)
+
+    @cached_property
+    def _ends(self) -> dict[str, tuple[int, int]]:
+        """The pins of each actuated length, as joint indices."""
+        m = self.mechanism
+        return {link.name: tuple(m.joint_index(p.name) for p in m.pins_of(link.name))
+                for link in m.links if link.actuated == "length"}
 
     def actuator_values(self, state: State) -> Array:
         """The actuated joint variables, as :meth:`values`."""
@@ -873,10 +942,7 @@ class PositionModel:
         values = self.actuator_values(state)
         batch = values if values.ndim == 2 else values[None]
         out = []
-        for k, parameter in enumerate(self.actuators):
-            bounds = self.range_of(parameter)
-            if bounds is None:
-                continue
+        for k, parameter, bounds in self._ranged:
             low, high = bounds
             value = batch[:, k]
             if parameter.angular:
@@ -884,6 +950,12 @@ class PositionModel:
             out.append((parameter, bounds, value,
                         (value >= low - 1e-9) & (value <= high + 1e-9)))
         return out
+
+    @cached_property
+    def _ranged(self) -> list[tuple[int, Parameter, tuple[float, float]]]:
+        """The actuators with a range: their index, parameter and range."""
+        found = [(k, p, self.range_of(p)) for k, p in enumerate(self.actuators)]
+        return [(k, p, bounds) for k, p, bounds in found if bounds is not None]
 
     def in_range(self, state: State) -> Array:
         """Whether every actuator is inside its range, per element of a batch (or one)."""

@@ -40,7 +40,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import NoPlatformError, NoRedundancyError, UnreachableError
-from .geometry import Frame
+from .geometry import AT_INFINITY, Frame
 from .kinematics import Parameter, PositionModel, State
 from .measures import REGISTRY, CentreSet, measure
 from .model import Mechanism
@@ -585,7 +585,11 @@ class Robot:
         names = list(REGISTRY) if measures is None else list(dict.fromkeys(measures))
         chosen = [measure(name) for name in names]
         n = len(points)
-        compiled = self._compiled(backend, n) if n and not check else None
+        # With the check, the compiled path runs where the compiled check does too: the
+        # configurations it flags (a sub-mechanism singular, or its platform at rest) go to
+        # the general path, which flags them as before.
+        compiled = (self._compiled(backend, n) if n and (not check or self._checkable(
+            backend, n)) else None)
         unchecked = codes is None
         if codes is None:
             codes = np.zeros(n, dtype=np.int8)
@@ -611,6 +615,10 @@ class Robot:
                 for m in chosen:
                     values[m.name][rows] = measured[at[m.name]]
             rest = rows[redo]
+            if check:
+                doubtful = self._check(take(points, rows), take(axes, rows))
+                if doubtful.size:
+                    rest = np.union1d(rest, rows[doubtful])
             if unchecked and rest.size:   # not finite numbers: not for the general path
                 bad = ~np.isfinite(points[rest]).all(axis=(1, 2))
                 codes[rest[bad]], local[rest[bad]] = NOT_FINITE, np.nan
@@ -646,6 +654,59 @@ class Robot:
 
         return None if self.kernel is None else MeasureKernel(self.kernel, REGISTRY.values())
 
+    @cached_property
+    def lambda_kernel(self) -> Any:
+        """The compiled λ step (:func:`~icrgraph.compiled.lambda_kernel`), or None where the
+        centres have no compiled form."""
+        from .compiled import lambda_kernel
+
+        return None if self.kernel is None else lambda_kernel(self.kernel)
+
+    @cached_property
+    def _check_tables(self) -> tuple[Array, ...] | None:
+        """The distinct centres' sub-mechanisms as the tables of the compiled velocity check
+        (:data:`~icrgraph.compiled.CHECK`), or None where one has a pair it does not write."""
+        from .compiled import pair_tables
+
+        singularity = self.singularity
+        chains = [singularity.plans[g[0]].chain for g in singularity.groups]
+        tables = pair_tables(chains)
+        if tables is None:
+            return None
+        platform = np.array([c.body_of(self.mechanism.platform) for c in chains],
+                            dtype=np.int64)
+        return (*tables, platform)
+
+    def _checkable(self, backend: str, size: int) -> bool:
+        from .compiled import CHECK, choose
+
+        return (self._check_tables is not None and choose(backend, size, CHECK) == "numba"
+                and self._compiled(backend, size) is not None)
+
+    def _check(self, points: Array, axes: Array) -> npt.NDArray[np.bool_]:
+        """The configurations where some sub-mechanism is not plainly regular (it may be at
+        a singular configuration of its own, or its platform at rest: the general path's
+        velocity check decides), by the compiled check."""
+        from .compiled import CHECK, batch_axes
+
+        points = np.ascontiguousarray(points, dtype=np.float64)
+        axes, step = batch_axes(axes)
+        doubtful = np.empty(len(points), dtype=np.bool_)
+        head = (step, *self._check_head)
+        CHECK.launch(len(points), (points, axes, *head, doubtful),
+                     (points[:0], axes, *head, doubtful[:0]))
+        return np.flatnonzero(doubtful)
+
+    @cached_property
+    def _check_head(self) -> tuple[Any, ...]:
+        from .icr import EPS
+        from .velocity import RANK_TOLERANCE
+
+        frame = self.frame
+        # a thousand times wider than the general path's bounds on each side
+        return (float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0]),
+                *self._check_tables, 1e3 * RANK_TOLERANCE, 1e6 * EPS)
+
     def _compiled(self, backend: str, size: int) -> Any:
         """The compiled kernel if ``backend`` (see :func:`~icrgraph.compiled.choose`) runs a
         batch of ``size`` there, else None."""
@@ -678,7 +739,7 @@ class Robot:
         kernel = self.kernel
         compiled = None if check else self._compiled(backend, len(points))
         if compiled is not None:
-            local, _, redo = compiled(points, axes)
+            local, redo = compiled.centres(points, axes)
         elif kernel is not None and not check:
             local, redo = kernel(points, axes)
         else:
@@ -755,22 +816,98 @@ class Robot:
         state = self.initial if state is None else state
         if not self.redundant:
             return np.zeros(self.groups)
-        points, axes = positions.points(state), positions.axes(state)
-        rates, axis_rates = positions.velocities(state)
-        # A small step of each parameter: 1e-6 radians, or 1e-6 of the size for a length.
-        h = np.array([1e-6 if p.angular else 1e-6 * self.mechanism.size
-                      for p in self.redundant])
-        rates, axis_rates = rates * h, axis_rates * h
-        steps = np.concatenate([np.moveaxis(rates, -1, 0), -np.moveaxis(rates, -1, 0)])
-        turns = np.concatenate([np.moveaxis(axis_rates, -1, 0), -np.moveaxis(axis_rates, -1, 0)])
-        local = self.centres_local(points + steps, axes + turns)
-        moved = self.frame.canonical_world(local)
-        r = rates.shape[-1]
-        with np.errstate(invalid="ignore"):
-            gap = (moved[:r, :, :2] - moved[r:, :, :2]) / (2 * h[:, None, None])
+        return self.speeds_at(state, positions.points(state), positions.axes(state))
+
+    def speeds_at(self, state: State, points: Array, axes: Array) -> Array:
+        """:meth:`centre_speeds` of ``state``, whose joint positions and slide directions
+        are given (one configuration)."""
+        if not self.redundant:
+            return np.zeros(self.groups)
+        rates, axis_rates = self.self_motion_rates(state, points, axes)
+        h = self._speed_steps
+        steps = rates.transpose(2, 0, 1) * h[:, None, None]          # (r, joints, 2)
+        turns = axis_rates.transpose(2, 0, 1) * h[:, None, None]
+        local = self.centres_local(np.concatenate([points + steps, points - steps]),
+                                   np.concatenate([axes + turns, axes - turns]))
+        # In the frame, where the infinity test is canonical's; a difference of world points
+        # is the frame's difference scaled.
+        w = local[..., 2]
+        at_infinity = (np.abs(w) <= AT_INFINITY * np.hypot(local[..., 0], local[..., 1])).any(
+            axis=0)
+        r = len(h)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            xy = local[..., :2] / w[..., None]
+            gap = (xy[:r] - xy[r:]) * (self.scale / (2 * h[:, None, None]))
             speed = np.sqrt((gap ** 2).sum(axis=(0, 2)))
-        at_infinity = (moved[..., 2] == 0).any(axis=0)
-        return np.where(at_infinity, np.inf, np.nan_to_num(speed, nan=np.inf))
+        return np.where(at_infinity | ~np.isfinite(speed), np.inf, speed)
+
+    @cached_property
+    def _speed_steps(self) -> Array:
+        """The steps of the central differences of :meth:`centre_speeds`: 1e-6 radians, or
+        1e-6 of the size for a length, of each redundant parameter."""
+        return np.array([1e-6 if p.angular else 1e-6 * self.mechanism.size
+                         for p in self.redundant])
+
+    @cached_property
+    def _joint_bodies(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+        """For each joint, a body of the free chain its point is fixed in, and the body its
+        axis turns with (the guide; the ground for a joint with no axis)."""
+        from .chain import kinematic_chain
+
+        chain = kinematic_chain(self.mechanism, actuators="free")
+        point = np.zeros(len(self.mechanism.joints), dtype=np.intp)
+        guide = np.zeros(len(self.mechanism.joints), dtype=np.intp)
+        for pair in chain.pairs:
+            if pair.axis_joint is not None:   # a slide's point is the slider's, a slot's pin too
+                point[pair.axis_joint], guide[pair.axis_joint] = pair.bodies[1], pair.bodies[0]
+            elif pair.point is not None:
+                point[pair.point] = pair.bodies[0]
+        return point, guide
+
+    @cached_property
+    def _mechanism_frame(self) -> tuple[float, float, float]:
+        frame = Frame.of(self.mechanism.points)
+        return float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0])
+
+    def _direct(self, points: Array, axes: Array) -> tuple[Array, Array] | None:
+        """The compiled direct Jacobian and its twists at one configuration (see
+        :func:`~icrgraph.jacobian.direct_twists`, with L = 1), or None where it does not
+        run; the last one is kept (an analysis asks twice: for J and for the self-motion)."""
+        from .compiled import DIRECT, choose
+        from .jacobian import direct_twists
+
+        if choose("auto", 1, DIRECT) != "numba":
+            return None
+        key = (points.tobytes(), axes.tobytes())
+        last = self.__dict__.get("_last_direct")
+        if last is not None and last[0] == key:
+            return last[1]
+        found = direct_twists(self.mechanism, points[None], axes[None], tuple(self.redundant))
+        self.__dict__["_last_direct"] = (key, found)
+        return found
+
+    def self_motion_rates(self, state: State, points: Array, axes: Array
+                           ) -> tuple[Array, Array]:
+        """How the joints and slide directions move per unit of each redundant parameter
+        along the self-motion (see :meth:`PositionModel.velocities`): from the compiled
+        direct Jacobian's body twists where it is loaded (its columns for the redundant
+        outputs are the self-motion, the platform still), else from the position model."""
+        found = self._direct(points, axes)
+        if found is None or not np.isfinite(found[1]).all():
+            return self.positions.velocities(state)
+        r = len(self.redundant)
+        columns = found[1][0, :, 3:3 + r]                              # (unknowns, r)
+        twists = np.concatenate([np.zeros((1, 3, r)), columns.reshape(-1, 3, r)])
+        cx, cy, scale = self._mechanism_frame
+        omega = twists[:, 0]
+        vx = scale * twists[:, 1] + omega * cy     # the velocity of the world origin
+        vy = scale * twists[:, 2] - omega * cx
+        body, guide = self._joint_bodies
+        w = omega[body]
+        rates = np.stack([vx[body] - w * points[:, 1:2], vy[body] + w * points[:, 0:1]],
+                         axis=1)                                        # (joints, 2, r)
+        spin = np.stack([-axes[:, 1], axes[:, 0]], axis=-1)
+        return rates, spin[:, :, None] * omega[guide][:, None, :]
 
     @cached_property
     def locked_chain(self) -> Any:
@@ -906,11 +1043,20 @@ class Robot:
     def jacobian(self, states: State | None = None, *, length: float = 1.0) -> Any:
         """Jacobian indices at ``states`` (one or a batch; default the file's), with the
         robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`)."""
-        from .jacobian import jacobian_indices
-
         state = self.initial if states is None else states
-        return jacobian_indices(self.mechanism, self.positions.points(state),
-                                self.positions.axes(state), redundant=self.redundant,
+        return self.jacobian_at(self.positions.points(state), self.positions.axes(state),
+                                length=length)
+
+    def jacobian_at(self, points: Array, axes: Array, *, length: float = 1.0) -> Any:
+        """:meth:`jacobian` of joint positions and slide directions given (one
+        configuration or a batch)."""
+        from .jacobian import JacobianIndices, jacobian_indices
+
+        if points.ndim == 2 and length == 1.0:
+            found = self._direct(points, axes)
+            if found is not None:
+                return JacobianIndices.of(found[0][0], length)
+        return jacobian_indices(self.mechanism, points, axes, redundant=self.redundant,
                                 length=length)
 
 

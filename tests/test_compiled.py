@@ -222,3 +222,102 @@ def test_a_cache_folder_that_cannot_be_written(tmp_path, monkeypatch):
     with pytest.raises(BackendError, match=r"cannot write compiled kernels to .*ICRGRAPH_CACHE"):
         kernel.load()
     assert blocked.read_text() == "not a folder\n"
+
+
+def _singular_rows(robot_name):
+    """Random configurations of a robot, and some built where a sub-mechanism is at a
+    singularity of its own (the 3-RPR without leg 4 with its four pins in line)."""
+    m = icrgraph.load(robot_name)
+    rng = np.random.default_rng(4)
+    points = m.points + rng.normal(scale=0.02 * m.size, size=(40, *m.points.shape))
+    if robot_name == "3rpr":
+        points[::5, m.joint_index("B1")] = [3.0, 0.0]
+        points[::5, m.joint_index("B2")] = [7.0, 0.0]
+        points[::5, m.joint_index("A1")] = [0.0, 0.0]
+        points[::5, m.joint_index("A2")] = [10.0, 0.0]
+    return m, points
+
+
+@pytest.mark.parametrize("name", ["3rpr", "baron2018-rpr", "3rrr", "3prrr", "4rpr"])
+def test_the_compiled_velocity_check_flags_what_the_general_path_flags(name):
+    compiled.prepare([compiled.CHECK], compiled.COMPILE_AT)
+    m, points = _singular_rows(name)
+    robot = Robot(m)
+    axes = np.broadcast_to(m.axes, points.shape)
+    fast = robot.measure(points, axes, check=True, backend="numba")
+    slow = robot.measure(points, axes, check=True, backend="numpy")
+    assert np.array_equal(fast.codes, slow.codes)
+    if name == "3rpr":
+        assert (~fast.valid[::5]).all() and fast.valid.sum() >= 30
+    both = np.isfinite(slow.centres)
+    assert np.array_equal(both, np.isfinite(fast.centres))
+    assert np.abs(fast.centres[both] - slow.centres[both]).max() < 1e-9
+    for key in slow.values:
+        good = np.isfinite(slow.values[key])
+        assert np.array_equal(good, np.isfinite(fast.values[key]))
+        assert np.allclose(fast.values[key][good], slow.values[key][good], rtol=1e-8,
+                           atol=1e-9 * m.size)
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant", "3prrr"])
+def test_the_compiled_direct_jacobian_equals_the_numpy_one(name):
+    from icrgraph.jacobian import velocity_jacobian
+
+    m = icrgraph.load(name)
+    robot = Robot(m)
+    rng = np.random.default_rng(6)
+    points = m.points + rng.normal(scale=0.02 * m.size, size=(30, *m.points.shape))
+    axes = np.broadcast_to(m.axes, points.shape)
+    before = points.copy()
+    fast = velocity_jacobian(m, points, axes, redundant=robot.redundant, backend="numba")
+    slow = velocity_jacobian(m, points, axes, redundant=robot.redundant, backend="numpy",
+                             method="nullspace")
+    assert np.array_equal(points, before)
+    assert np.array_equal(np.isnan(fast), np.isnan(slow))
+    assert np.nanmax(np.abs(fast - slow)) <= 1e-10 * np.nanmax(np.abs(slow))
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant", "3prrr"])
+def test_the_self_motion_from_the_direct_jacobian_is_the_position_model_s(name):
+    # Two formulations: the body twists of a unit redundant rate with the platform still
+    # (the direct Jacobian's columns), and the null space of the position model's joint
+    # equations; the joint velocities and slide turns along the self-motion agree.
+    compiled.prepare([compiled.DIRECT], compiled.COMPILE_AT)
+    robot = Robot(icrgraph.load(name))
+    positions = robot.positions
+    state = positions.solve(positions.values(robot.initial, robot.redundant) + 0.05)
+    points, axes = positions.points(state), positions.axes(state)
+    rates, turns = robot.self_motion_rates(state, points, axes)
+    expected, expected_turns = positions.velocities(state)
+    # to the accuracy of the assembly (its joint equations hold to 1e-11 of the size)
+    assert np.abs(rates - expected).max() <= 1e-9 * np.abs(expected).max()
+    assert np.abs(turns - expected_turns).max() <= 1e-9
+
+
+@pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant"])
+def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monkeypatch):
+    from icrgraph.avoidance import analyze, lambda_step
+
+    robot = Robot(icrgraph.load(name))
+    compiled.prepare([compiled.NEWTON, robot.compiled, robot.lambda_kernel],
+                     compiled.COMPILE_AT)
+    positions = robot.positions
+    here = analyze(robot)
+    groups, subs = robot.singularity.groups, robot.singularity.submechanisms
+    fixed = subs[groups[here.fixed_group][0]].removed
+    move = subs[groups[here.moving_group][0]].removed
+    start = positions.solve(positions.values(robot.initial, robot.redundant) + 0.01)
+    at_start = analyze(robot, state=start, fixed=fixed, move=move).d
+    ratio = float(at_start @ here.d) / float(here.d @ here.d)
+    for lam in (ratio - 0.03, ratio + 0.01, ratio + 0.03):
+        fast = lambda_step(robot, lam, state=start, d=here.d, fixed=fixed, move=move)
+        with monkeypatch.context() as patch:
+            patch.setenv("ICRGRAPH_BACKEND", "numpy")
+            slow = lambda_step(robot, lam, state=start, d=here.d, fixed=fixed, move=move)
+        size = robot.mechanism.size
+        assert np.abs(positions.points(fast) - positions.points(slow)).max() < 1e-8 * size
+        # and f vanishes there, measured independently by the general path's centres
+        checked = analyze(robot, state=fast, fixed=fixed, move=move)
+        assert abs(float(checked.d @ here.d) / float(here.d @ here.d) - lam) < 1e-8
+        residual, _ = positions.constraints(fast)
+        assert np.abs(residual).max() < 1e-9 * positions.size
