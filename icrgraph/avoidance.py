@@ -90,6 +90,26 @@ class Analysis:
         return self.robot.positions.configuration(self.state)
 
     @cached_property
+    def legs(self) -> tuple[tuple[str, ...], ...]:
+        """The links of each leg, the platform and the redundancy held (see
+        :func:`~icrgraph.legs.legs`)."""
+        from .legs import legs
+
+        return tuple(leg.links for leg in legs(self.robot.mechanism, self.redundant))
+
+    @cached_property
+    def inverse(self) -> Array:
+        """The distance of each leg from its inverse-kinematic singularity ``(legs,)``, in
+        the file's units (NaN for a leg with no geometric distance): with the platform and
+        the redundancy held, the leg's three primary centres are collinear there (see
+        :mod:`icrgraph.legs`)."""
+        from .legs import leg_distances
+
+        positions = self.robot.positions
+        return leg_distances(self.robot.mechanism, self.redundant,
+                             positions.points(self.state), positions.axes(self.state))
+
+    @cached_property
     def arcs(self) -> tuple[Arc, ...]:
         """The singularity-free arc of the self-motion holding this configuration, along
         each redundant parameter (the others held); none without kinematic redundancy."""
@@ -198,6 +218,15 @@ class Analysis:
             "characteristic_length": length,
             "relative": relative,
             "jacobian": jac.to_dict(undefined),
+            "inverse": {"legs": [
+                {"links": list(links),
+                 "distance": number(v, f"inverse.legs[{k}].distance",
+                                    "the leg has no geometric distance (not two bodies joined "
+                                    "by R and P joints): J's existence decides", undefined)}
+                for k, (links, v) in enumerate(zip(self.legs, self.inverse, strict=True))],
+                "nearest": number(float(np.nanmin(self.inverse)) if np.isfinite(
+                    self.inverse).any() else math.nan, "inverse.nearest",
+                    "no leg has a geometric distance", undefined)},
             "undefined": undefined,
         }
 

@@ -428,6 +428,10 @@ def _analysis_lines(a: Any) -> list[tuple[str, str]]:
                      _num(float(jac.volume), jac.undefined("volume"))))
     rows.append(("1/cond(J)", _num(float(jac.reciprocal_condition),
                                    jac.undefined("reciprocal_condition"))))
+    for links, distance in zip(a.legs, a.inverse, strict=True):
+        rows.append((f"leg {', '.join(links)}: to inverse singularity",
+                     _num(distance, "no geometric distance (J's existence decides)")
+                     + ("" if not np.isfinite(distance) else f" {unit or 'length'}")))
     return rows
 
 
