@@ -611,11 +611,12 @@ def cmd_map(args: argparse.Namespace) -> int:
     result = singularity_map(Robot.of(m), grid=args.grid,
                              orientation=_orientation(args.orientation), degrees=True,
                              mode="maximize" if args.maximize else "fixed",
-                             measure=args.measure)
+                             measure=args.measure, kind=args.type)
     ax = plotting.plot_singularity_map(result)
     plotting.save(ax, path, overwrite=args.overwrite)
     reachable = np.isfinite(result.values)
-    summary = {"mechanism": m.name, "measure": args.measure, "grid": args.grid,
+    summary = {"mechanism": m.name, "measure": args.measure, "type": args.type,
+               "grid": args.grid,
                "reachable": float(reachable.mean()),
                "smallest": float(np.min(result.values[reachable])) if reachable.any() else None,
                "largest": float(np.max(result.values[reachable])) if reachable.any() else None,
@@ -627,7 +628,9 @@ def cmd_map(args: argparse.Namespace) -> int:
         _print_json(summary)
         return 0
     if reachable.any():
-        print(f"{m.name}: {args.measure} over a {args.grid} x {args.grid} grid, "
+        what = {"direct": args.measure, "inverse": "inverse (leg) distance",
+                "both": f"the smaller of {args.measure} and the inverse distance"}[args.type]
+        print(f"{m.name}: {what} over a {args.grid} x {args.grid} grid, "
               f"{reachable.mean():.0%} reachable, from {summary['smallest']:.4g} to "
               f"{summary['largest']:.4g}")
     else:
@@ -1022,6 +1025,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        help="choose the redundant parameters for the largest value at each point")
         p.add_argument("--measure", default="distance", choices=measures,
                        help="the measure mapped (default distance)")
+        p.add_argument("--type", default="direct", choices=("direct", "inverse", "both"),
+                       help="singularities of the direct kind (the measure, default), the "
+                       "inverse kind (the legs' distance), or the smaller of the two")
         p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
         p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
         p.add_argument("--json", action="store_true", help="print a JSON summary")

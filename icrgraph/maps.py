@@ -10,15 +10,17 @@ the self-motion.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, TooLargeError
 from .kinematics import Parameter
+from .legs import leg_distances
 from .measures import measure as lookup
 from .model import Mechanism
 from .report import progress
@@ -67,6 +69,9 @@ class SingularityMap:
     mode: str
     orientations: tuple[float, ...]
     robot: Robot
+    #: ``"direct"`` (the measure), ``"inverse"`` (the nearest leg's distance to its
+    #: inverse-kinematic singularity) or ``"both"`` (the smaller of the two, in lengths)
+    kind: str = "direct"
 
     @property
     def mechanism(self) -> Mechanism:
@@ -108,6 +113,7 @@ def singularity_map(
     samples: int = 24,
     chunk: int = 20000,
     degrees: bool = False,
+    kind: Literal["direct", "inverse", "both"] = "direct",
 ) -> SingularityMap:
     """A measure over platform positions (its pins' centroid), in batches.
 
@@ -138,6 +144,10 @@ def singularity_map(
         Grid points solved at once.
     degrees : bool
         Whether ``orientation`` is in degrees.
+    kind : {"direct", "inverse", "both"}
+        Map the measure (singularities of the direct kind), the nearest leg's distance to
+        its inverse-kinematic singularity (:func:`~icrgraph.legs.leg_distances`), or the
+        smaller of the two (the measure must then be a length, such as ``distance``).
 
     Returns
     -------
@@ -159,6 +169,12 @@ def singularity_map(
         raise IcrGraphError(f"the grid needs at least 2 points a side; got {grid}")
     if mode not in ("fixed", "maximize"):
         raise IcrGraphError(f"mode must be 'fixed' or 'maximize', not {mode!r}")
+    if kind not in ("direct", "inverse", "both"):
+        raise IcrGraphError(f"the kind must be 'direct', 'inverse' or 'both', not {kind!r}")
+    if kind == "both" and lookup(measure).power(robot.groups) != 1:
+        raise IcrGraphError(f"--type both compares the measure with the legs' distances, "
+                            f"in lengths: {measure!r} is not a length; use --measure distance "
+                            "(or spread, projective_spread)")
     positions = robot.positions
     pose0 = positions.platform_pose(robot.initial)
     angles = (float(pose0[2]),) if orientation is None else tuple(
@@ -183,6 +199,17 @@ def singularity_map(
     blocks = range(0, gx.size, chunk)
     total, done = len(angles) * len(blocks) * len(choices), 0
     maximise = mode == "maximize" and bool(robot.redundant)
+
+    def mapped(result: Any) -> Array:
+        """The value mapped at each configuration of an evaluation."""
+        if kind == "direct":
+            return result.values[measure]
+        with warnings.catch_warnings():   # a row of NaN (not placed) stays NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            inverse = np.nanmin(leg_distances(robot.mechanism, robot.redundant,
+                                              result.points, result.axes), axis=-1)
+        inverse = np.where(result.valid, inverse, np.nan)
+        return inverse if kind == "inverse" else np.fmin(result.values[measure], inverse)
 
     def best_at(phi: float) -> Array:
         nonlocal done
@@ -209,8 +236,8 @@ def singularity_map(
                                             start=begin.states, measures=[measure],
                                             previous=None if before is None else before.states)
                     previous[index] = result
-                found = np.where(np.isfinite(result.values[measure]),
-                                 result.values[measure], -np.inf)
+                value = mapped(result)
+                found = np.where(np.isfinite(value), value, -np.inf)
                 best[start:start + len(block)] = np.maximum(best[start:start + len(block)],
                                                             found)
                 done += 1
@@ -221,7 +248,7 @@ def singularity_map(
     worst = np.minimum.reduce([best_at(phi) for phi in angles])
     values = np.where(np.isfinite(worst), worst, np.nan).reshape(gy.shape)
     return SingularityMap(xs, ys, values, measure, "maximize" if maximise else "fixed",
-                          angles, robot)
+                          angles, robot, kind)
 
 
 @dataclass(frozen=True)

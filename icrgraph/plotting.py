@@ -417,6 +417,13 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     label = entry.meaning
     bar = plt.colorbar(mesh, ax=ax)
     bar.set_label(entry.label(result.robot.groups, result.mechanism.units))
+    if result.kind != "direct":
+        unit = result.mechanism.units or "length"
+        label = ("the nearest leg's distance to an inverse-kinematic singularity"
+                 if result.kind == "inverse" else
+                 f"the smaller of {result.measure} and the legs' inverse distance")
+        bar.set_label(f"{'inverse distance' if result.kind == 'inverse' else 'both'} "
+                      f"({unit})")
     if finite.size:
         level = 0.02 * top
         with contextlib.suppress(ValueError):   # no contour at this level

@@ -93,3 +93,32 @@ def test_analyze_reports_both_kinds(capsys):
 
     data = json.loads(capsys.readouterr().out)
     assert len(data["inverse"]["legs"]) == 3 and data["inverse"]["nearest"] > 0
+
+
+def test_maps_of_the_inverse_kind_and_of_both():
+    from icrgraph.errors import IcrGraphError
+    from icrgraph.maps import singularity_map
+
+    robot = Robot(icrgraph.load("3rrr"))
+    inverse = singularity_map(robot, grid=12, kind="inverse")
+    direct = singularity_map(robot, grid=12)
+    both = singularity_map(robot, grid=12, kind="both")
+    reachable = np.isfinite(inverse.values)
+    assert reachable.sum() > 5
+    # each grid point placed again here, its legs measured from its joints
+    gx, gy = np.meshgrid(inverse.xs, inverse.ys)
+    pose = robot.positions.platform_pose(robot.initial)
+    poses = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, pose[2])])
+    placed = robot.evaluate(poses, measures=["distance"])
+    expected = np.array([np.min(leg_distances(robot.mechanism, robot.redundant, p, a))
+                         if ok else np.nan for p, a, ok in
+                         zip(placed.points, placed.axes, placed.valid, strict=True)])
+    np.testing.assert_allclose(inverse.values.ravel(), expected, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(both.values, np.fmin(direct.values, inverse.values),
+                               rtol=1e-12)
+    try:
+        singularity_map(robot, grid=4, kind="both", measure="projective")
+    except IcrGraphError as error:
+        assert "not a length" in str(error)
+    else:
+        raise AssertionError("--type both with a measure that is not a length")
