@@ -46,6 +46,8 @@ class Centrode:
         an angle), by central differences (one-sided at the ends).
     mechanism : Mechanism
         The linkage, in the file's configuration.
+    points, axes : ndarray, shape (K, joints, 2)
+        The joint positions and slide directions at each value.
     """
 
     pair: tuple[str, str]
@@ -57,6 +59,8 @@ class Centrode:
     speed_fixed: Array
     speed_moving: Array
     mechanism: Mechanism
+    points: Array
+    axes: Array
 
     def arc_steps(self) -> tuple[Array, Array]:
         """The lengths of the chords between consecutive samples of each centrode: equal
@@ -155,4 +159,4 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
         return np.hypot(slope[:, 0], slope[:, 1])
 
     return Centrode((i, j), parameter, reached, fixed, moving, world, speed(fixed),
-                    speed(moving), m)
+                    speed(moving), m, points, axes)

@@ -278,9 +278,14 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     pair = _links(args.pair)
     if len(pair) != 2:
         raise IcrGraphError(f"PAIR must name two links, such as 1,3; got {args.pair!r}")
+    inputs = [args.mechanism] if _is_file(args.mechanism) else []
     if args.plot:
-        inputs = [args.mechanism] if _is_file(args.mechanism) else []
         check_outputs([args.plot], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
+    if args.animate:
+        from .plotting import animation_suffixes
+
+        check_outputs([args.animate], overwrite=args.overwrite,
+                      suffixes=[animation_suffixes()], inputs=inputs)
     values = None
     if args.range is not None:
         parts = args.range.split(":")
@@ -331,6 +336,12 @@ def cmd_centrode(args: argparse.Namespace) -> int:
         plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite)
         if not args.json:
             print(f"written: {args.plot}")
+    if args.animate:
+        from . import plotting
+
+        plotting.animate_centrode(curve, args.animate, overwrite=args.overwrite)
+        if not args.json:
+            print(f"written: {args.animate}")
     return 0
 
 
@@ -911,6 +922,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--range", metavar="FROM:TO:COUNT", default=None,
                    help="the input's values, degrees for an angle (default: a turn in 73)")
     p.add_argument("--plot", metavar="FILE", default=None, help="draw them (PNG, SVG, PDF)")
+    p.add_argument("--animate", metavar="FILE", default=None,
+                   help="an animation of them rolling (GIF, or MP4 where ffmpeg exists)")
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_centrode)

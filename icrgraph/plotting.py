@@ -594,7 +594,7 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
         If the file cannot be written there (or exists, without ``overwrite``), or its
         format cannot be written on this machine (MP4 without ffmpeg).
     """
-    from .outputs import check_outputs, write_with
+    from .outputs import check_outputs
 
     check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
     plt = _pyplot()
@@ -624,21 +624,33 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
                      f"{plan.measure} {plan.values[k]:.3g}", fontsize=9)
         figure.tight_layout()
 
-    fps = max(1.0, len(picks) / duration)
+    try:
+        _write_frames(figure, draw, picks, path, duration)
+    finally:
+        plt.close(figure)
+
+
+def _write_frames(figure: Any, draw: Any, keys: list[int], path: str | os.PathLike[str],
+                  duration: float) -> None:
+    """Draw ``figure`` with ``draw(k)`` for each of ``keys`` and write the frames to
+    ``path``: a GIF through pillow, or an MP4 through ffmpeg; atomically."""
+    from .outputs import write_with
+
+    fps = max(1.0, len(keys) / duration)
     if os.path.splitext(str(path))[1].lower() == ".mp4":
         from matplotlib.animation import FFMpegWriter
 
         def write(temporary: str) -> None:
             writer = FFMpegWriter(fps=fps)
             with writer.saving(figure, temporary, dpi=110):
-                for k in picks:
+                for k in keys:
                     draw(k)
                     writer.grab_frame()
     else:
         from PIL import Image
 
         images = []
-        for k in picks:
+        for k in keys:
             draw(k)
             figure.canvas.draw()
             images.append(Image.fromarray(np.asarray(figure.canvas.buffer_rgba())).convert(
@@ -647,8 +659,58 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
         def write(temporary: str) -> None:
             images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:],
                            duration=max(20, int(1000 / fps)), loop=0)
+    write_with(path, write)
+
+
+def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 60,
+                     duration: float = 6.0, overwrite: bool = False) -> None:
+    """Write an animation of a :class:`~icrgraph.centrodes.Centrode`: the linkage driven,
+    the fixed centrode, and the moving centrode carried with its link, rolling on it; a GIF
+    (through pillow), or an MP4 where ffmpeg exists; atomically.
+
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there (or exists, without ``overwrite``), or its
+        format cannot be written on this machine (MP4 without ffmpeg).
+    """
+    from .outputs import check_outputs
+
+    check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
+    plt = _pyplot()
+    m = curve.mechanism
+    a, b = curve.pair
+    count = len(curve.values)
+    picks = [int(k) for k in np.unique(np.linspace(0, count - 1, min(frames, count))
+                                       .round().astype(int))]
+    pins = [m.joint_index(p.name) for p in m.pins_of(b)][:2]
+    lo, hi = m.points.min(axis=0) - 1.5 * m.size, m.points.max(axis=0) + 1.5 * m.size
+    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+
+    def draw(k: int) -> None:
+        ax.clear()
+        points = curve.points[k]
+        plot_mechanism(m.with_configuration(points, curve.axes[k]), ax, labels=False,
+                       title="")
+        ax.plot(*curve.fixed.T, color="#1f77b4", lw=1.4)
+        if len(pins) == 2:   # the moving centrode where its link is now (a rigid motion)
+            was, now = m.points[pins], points[pins]
+            turn = (math.atan2(*(now[1] - now[0])[::-1])
+                    - math.atan2(*(was[1] - was[0])[::-1]))
+            c, s = math.cos(turn), math.sin(turn)
+            carried = (curve.moving - was[0]) @ np.array([[c, s], [-s, c]]) + now[0]
+            ax.plot(*carried.T, color="#d62728", lw=1.4, ls="--")
+        ax.plot(*curve.world[:k + 1].T, color="black", lw=0.8)
+        ax.plot(*curve.world[k], "x", color="black", ms=8, mew=2)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_title(f"{m.name}: ICR({a},{b}), {curve.input.name} driven (fixed: solid, "
+                     "moving: dashed)", fontsize=9)
+        figure.tight_layout()
+
     try:
-        write_with(path, write)
+        _write_frames(figure, draw, picks, path, duration)
     finally:
         plt.close(figure)
 

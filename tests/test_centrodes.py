@@ -87,3 +87,16 @@ def test_centrode_command(capsys):
     assert "FROM:TO:COUNT" in capsys.readouterr().err
     assert main(["centrode", "fourbar", "1,3", "--input", "Q"]) == 2
     assert "joint variables are" in capsys.readouterr().err
+
+
+def test_centrode_animation(tmp_path, capsys):
+    from PIL import Image
+
+    out = tmp_path / "roll.gif"
+    assert main(["centrode", "fourbar", "1,3", "--range", "0:90:12", "--animate",
+                 str(out)]) == 0
+    with Image.open(out) as image:
+        assert image.n_frames == 12
+    assert main(["centrode", "fourbar", "1,3", "--animate", str(tmp_path / "x.txt")]) == 2
+    assert main(["centrode", "fourbar", "1,3", "--animate", str(out)]) == 2   # exists
+    capsys.readouterr()
