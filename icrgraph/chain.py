@@ -41,6 +41,14 @@ class Pair:
     point: int | None = None
     axis_joint: int | None = None
     axis_pins: tuple[int, int] | None = None
+    #: a contact's place on the line of its profiles' centres ``axis_pins``: the contact is
+    #: at ``c1 + ratio (c2 - c1)`` (r1 / (r1 + r2) of the signed radii)
+    ratio: float | None = None
+
+    def contact(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """A rolling or gear contact's point ``(N, 2)`` where its profiles' centres are."""
+        c1, c2 = self.axis_pins  # type: ignore[misc]
+        return points[:, c1] + self.ratio * (points[:, c2] - points[:, c1])
 
     @property
     def joint_kind(self) -> JointKind:
@@ -332,9 +340,15 @@ def kinematic_chain(
         touched = list(dict.fromkeys(body(m, joint.name) for m in joint.links if m in is_active))
         for other in touched[1:]:
             joint_kind = KINDS[joint.type]
+            # a contact follows its profiles' centres: on their line, at the radii's ratio
+            centres, ratio = None, None
+            if joint.centres and joint.radii:
+                centres = tuple(mechanism.joint_index(c) for c in joint.centres)
+                ratio = joint.radii[0] / (joint.radii[0] + joint.radii[1])
             pairs.append(Pair(joint.type, (touched[0], other), joint.name,
                               point=None if joint_kind.centre == "direction" else index,
-                              axis_joint=index if joint_kind.axis else None))
+                              axis_joint=index if joint_kind.axis else None,
+                              axis_pins=centres, ratio=ratio))
     for name in sorted(split, key=active.index):
         ends = mechanism.pins_of(name)
         first, second = (mechanism.joint_index(pin.name) for pin in ends)

@@ -17,6 +17,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from .errors import MechanismFileError, Problem
@@ -340,10 +341,20 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
         if bounds is not None and not actuated:
             add(document.problem(f"joint {name!r} has a range but is not actuated",
                                  (*path, "range"), "add actuated: true, or remove the range"))
+        centres, radii = None, None
+        if kind in ("rolling", "gear"):
+            centres, radii = _profiles(document, path, fields, add)
+        elif "centres" in fields or "radii" in fields:
+            key = "centres" if "centres" in fields else "radii"
+            add(document.problem(f"joint {name!r} has {key}; only rolling and gear joints "
+                                 "have them", (*path, key),
+                                 "remove it, or make it type: rolling or type: gear"))
         joints.append(Joint(name=name, type=kind if joint_kind is not None else "R",
                             links=tuple(members), at=point, axis=axis, actuated=actuated,
                             range=bounds, label=str(fields.get("label", "")),
-                            description=str(fields.get("description", ""))))
+                            description=str(fields.get("description", "")),
+                            centres=centres, radii=radii))
+    _check_contacts(document, joints, add)
 
     ground = _name(document, ("ground",), data.get("ground")) if "ground" in data else None
     platform = _name(document, ("platform",), data["platform"]) if "platform" in data else None
@@ -379,6 +390,66 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
         description=str(data.get("description", "")), source=str(data.get("source", "")),
         units=str(data.get("units", "")), redundant=tuple(redundant), origin=origin,
     )
+
+
+def _profiles(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
+              ) -> tuple[tuple[str, str] | None, tuple[float, float] | None]:
+    """A rolling joint's profile centres (joint names) and radii, as written."""
+    centres = fields.get("centres")
+    radii = fields.get("radii")
+    names = None
+    if isinstance(centres, list) and len(centres) == 2:
+        names = (_name(document, (*path, "centres", "0"), centres[0]),
+                 _name(document, (*path, "centres", "1"), centres[1]))
+    values = None
+    if _finite_pair(radii):
+        if not all(math.isfinite(v) for v in radii) or 0 in radii:
+            add(document.problem(f"joint {path[-1]!r} has radii {radii!r}: each must be a "
+                                 "non-zero finite number", (*path, "radii"),
+                                 "give the two profiles' radii, negative for an internal one"))
+        else:
+            values = (float(radii[0]), float(radii[1]))
+    return names, values
+
+
+def _check_contacts(document: Document, joints: list[Joint], add: Any) -> None:
+    """A rolling joint's centres are pins of its two links, and its profiles touch at it."""
+    by_name = {j.name: j for j in joints}
+    placed = [j for j in joints if j.type not in ("rolling", "gear")]
+    span = _span(placed) if len(placed) > 1 else 1.0
+    for joint in joints:
+        if joint.type not in ("rolling", "gear") or joint.centres is None or (
+                joint.radii is None):
+            continue
+        path = ("joints", joint.name)
+        centres = []
+        for side, (pin, link) in enumerate(zip(joint.centres, joint.links, strict=False)):
+            other = by_name.get(pin)
+            if other is None or other.type != "R" or link not in other.links:
+                add(document.problem(
+                    f"{joint.type} joint {joint.name!r}: centre {pin!r} is not a pin (R joint) of "
+                    f"link {link!r}", (*path, "centres", str(side)),
+                    f"name the R joint at the centre of link {link!r}'s profile"))
+            else:
+                centres.append(np.array(other.at))
+        if len(centres) != 2:
+            continue
+        at = np.array(joint.at)
+        gaps = [abs(float(np.hypot(*(at - c))) - abs(r))
+                for c, r in zip(centres, joint.radii, strict=True)]
+        inside = float(np.dot(at - centres[0], at - centres[1]))
+        u, w = centres[1] - centres[0], at - centres[0]
+        cross = float(u[0] * w[1] - u[1] * w[0])
+        external = joint.radii[0] > 0 and joint.radii[1] > 0
+        if max(gaps) > 1e-6 * span or abs(cross) > 1e-6 * span * span or (
+                (inside > 0) == external):
+            add(document.problem(
+                f"{joint.type} joint {joint.name!r} does not touch: its contact point is "
+                f"{np.hypot(*(at - centres[0])):.6g} and {np.hypot(*(at - centres[1])):.6g} "
+                f"from the profiles' centres, whose radii are {joint.radii[0]:g} and "
+                f"{joint.radii[1]:g}", (*path, "at"),
+                "put the contact point on the line of the centres, at each radius from its "
+                "centre (between them for two external profiles)"))
 
 
 def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
@@ -553,6 +624,10 @@ def dump_mechanism(mechanism: Mechanism) -> str:
         fields = {"type": joint.type, "links": list(joint.links), "at": list(joint.at)}
         if joint.axis is not None:
             fields["axis"] = list(joint.axis)
+        if joint.centres is not None:
+            fields["centres"] = list(joint.centres)
+        if joint.radii is not None:
+            fields["radii"] = list(joint.radii)
         if joint.actuated:
             fields["actuated"] = True
         if joint.range is not None:

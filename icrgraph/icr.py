@@ -204,7 +204,8 @@ class ICRPlan:
         i, j = step.pair
         if step.method == "joint":
             pair = self.chain.pairs[step.source]
-            what = ("pin" if pair.joint_kind.centre == "point"
+            what = ("contact point, on the line of the profiles' centres" if pair.ratio
+                    is not None else "pin" if pair.joint_kind.centre == "point"
                     else "slide (at infinity, normal to it)")
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
         if step.method == "velocity":
@@ -449,7 +450,13 @@ class ICRPlan:
         for step in self.steps:
             if step.method == "joint":
                 pair = self.chain.pairs[step.source]
-                if pair.joint_kind.centre == "point":
+                if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
+                    a, b = (joints[p].name for p in pair.axis_pins)
+                    r = sympy.nsimplify(pair.ratio)
+                    h[step.pair] = sympy.Matrix([
+                        s[f"x_{a}"] + r * (s[f"x_{b}"] - s[f"x_{a}"]),
+                        s[f"y_{a}"] + r * (s[f"y_{b}"] - s[f"y_{a}"]), 1])
+                elif pair.joint_kind.centre == "point":
                     name = joints[pair.point].name
                     h[step.pair] = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
                 elif pair.axis_pins is not None:

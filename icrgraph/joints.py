@@ -21,7 +21,8 @@ import numpy.typing as npt
 if TYPE_CHECKING:
     from .chain import Chain, Pair
 
-__all__ = ["KINDS", "JointKind", "PinInSlot", "Prismatic", "Revolute", "kind"]
+__all__ = ["KINDS", "Gear", "JointKind", "PinInSlot", "Prismatic", "Revolute", "Rolling",
+           "kind"]
 
 Array = npt.NDArray[np.float64]
 
@@ -186,8 +187,71 @@ class PinInSlot(JointKind):
                          -(direction * pin).sum(axis=-1)], axis=-1)
 
 
+class Rolling(Revolute):
+    """Two circular profiles rolling on each other without slipping (friction wheels, the
+    pitch circles of gears): ``at`` is the contact point, ``centres`` the pins at the two
+    profiles' centres (one of each link) and ``radii`` their radii (negative for an internal,
+    concave profile, as a ring gear's). At the instant, the links' relative velocity vanishes
+    at the contact point: the constraints and the centre of a pin there (one freedom, as the
+    issue of rolling without slip has it); the contact point moves along both profiles, so
+    it is a point of neither link."""
+
+    code = "rolling"
+    title = "rolling contact"
+    variable = None
+    max_links = 2
+
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return False
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        contact = pair.contact(points)
+        a, b = pair.bodies
+        x, y = contact[:, 0], contact[:, 1]
+        for body, sign in ((b, 1.0), (a, -1.0)):
+            rows[start, 3 * body] = -sign * y
+            rows[start, 3 * body + 1] = sign
+            rows[start + 1, 3 * body] = sign * x
+            rows[start + 1, 3 * body + 2] = sign
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        contact = pair.contact(points)
+        return np.concatenate([contact, np.ones((contact.shape[0], 1))], axis=-1)
+
+
+class Gear(JointKind):
+    """A gear mesh: the pitch circles of two gears (``centres``: the pins at their centres,
+    one of each link; ``radii``, negative for an internal gear) touch at the pitch point
+    ``at``. The teeth roll and slide: two freedoms, one constraint (no slip along the
+    common tangent; the centre distance is the links' to hold). Its centre is the pitch
+    point."""
+
+    code = "gear"
+    title = "gear mesh"
+    freedoms = 2
+    variable = None
+    centre = "point"
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        # the pitch point's relative velocity along the tangent (normal to the centres' line)
+        direction, _ = chain.slide(pair, points, axes)
+        pitch = pair.contact(points)
+        _velocity_along(rows, start, pair, pitch[:, 0], pitch[:, 1], -direction[:, 1],
+                        direction[:, 0])
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        pitch = pair.contact(points)
+        return np.concatenate([pitch, np.ones((pitch.shape[0], 1))], axis=-1)
+
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return False
+
+
 #: Every joint kind, by its ``type`` in a mechanism file.
-KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinInSlot())}
+KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinInSlot(),
+                                                   Rolling(), Gear())}
 
 
 def kind(code: str) -> JointKind:

@@ -162,7 +162,12 @@ class CentreKernel:
             for step in plan.needed_for([key]).steps:
                 if step.method == "joint":
                     pair = chain.pairs[step.source]
-                    if pair.joint_kind.centre == "point":
+                    if pair.ratio is not None:   # a contact, where its centres put it
+                        c1, c2 = pair.axis_pins
+                        r = Const(pair.ratio)
+                        vector = (t.add(x[c1], t.mul(r, t.sub(x[c2], x[c1]))),
+                                  t.add(y[c1], t.mul(r, t.sub(y[c2], y[c1]))), one)
+                    elif pair.joint_kind.centre == "point":
                         vector = (x[pair.point], y[pair.point], one)
                     elif pair.axis_pins is not None:
                         s, e = pair.axis_pins

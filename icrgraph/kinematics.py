@@ -22,7 +22,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError, NoPlatformError, UnreachableError
+from .errors import IcrGraphError, NoPlatformError, UnreachableError, UnsupportedJointError
 from .geometry import Frame
 from .joints import KINDS
 from .model import Joint, Mechanism
@@ -116,6 +116,13 @@ class PositionModel:
         if mechanism.platform is None and not driven:
             raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
                                 "with the platform pose given need one (add platform: LINK)")
+        rolling = [j.name for j in mechanism.joints if j.type in ("rolling", "gear")]
+        if rolling:
+            raise UnsupportedJointError(
+                f"{mechanism.name}: position kinematics of rolling contacts and gears "
+                f"({', '.join(rolling)}) are not implemented yet; its centres (icr, derive, "
+                "plot --icr), topology (info) and velocity analysis work at the file's "
+                "configuration")
         self.mechanism = mechanism
         m = mechanism
         #: The body besides the ground whose pose a state gives: the platform, or with

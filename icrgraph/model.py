@@ -39,7 +39,8 @@ class Link:
 @dataclass(frozen=True)
 class Joint:
     """A joint between two or more links, of a kind in :data:`~icrgraph.joints.KINDS`:
-    revolute (``"R"``), prismatic (``"P"``) or pin in a slot (``"slot"``).
+    revolute (``"R"``), prismatic (``"P"``), pin in a slot (``"slot"``) or rolling contact
+    (``"rolling"``, with ``centres`` and ``radii``).
 
     ``at`` is the pin centre of an R joint, a point on the slide of a P joint (fixed in its
     second link, the slider), or the pin of a slot joint (a point of its second link, on the
@@ -58,6 +59,9 @@ class Joint:
     range: tuple[float, float] | None = None
     label: str = ""
     description: str = ""
+    #: a rolling contact's profile centres (a pin of each link) and radii
+    centres: tuple[str, str] | None = None
+    radii: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)

@@ -127,6 +127,12 @@ def plot_mechanism(
             _draw_slide(ax, joint, size, on_ground=joint.links[0] == m.ground)
         elif joint.type == "slot":
             _draw_slot(ax, joint, size)
+        elif joint.type in ("rolling", "gear") and joint.centres and joint.radii:
+            for pin, radius in zip(joint.centres, joint.radii, strict=True):
+                centre = np.array(m.joint(pin).at)
+                ax.add_patch(_pyplot().Circle(centre, abs(radius), fill=False, lw=1.2,
+                                              ls="-" if radius > 0 else "--", color="0.3",
+                                              gid=f"profile:{joint.name}"))
     for joint in ground_pins:
         _draw_ground(ax, np.array(joint.at), size)
     shown = [j for j in m.joints if KINDS[j.type].centre != "direction"]   # pins

@@ -414,7 +414,9 @@ class Topology:
             ],
             "joints": [
                 {"name": j.name, "type": j.type, "links": list(j.links), "at": list(j.at),
-                 **({"axis": list(j.axis)} if j.axis else {}), "actuated": j.actuated}
+                 **({"axis": list(j.axis)} if j.axis else {}),
+                 **({"centres": list(j.centres), "radii": list(j.radii)} if j.centres
+                    and j.radii else {}), "actuated": j.actuated}
                 for j in m.joints
             ],
             "actuators": list(self.actuators),

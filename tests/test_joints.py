@@ -51,11 +51,15 @@ def oracle_centres(m, points, axes):
 
         for j, joint in enumerate(m.joints):
             at = p[j]
-            direction = u[j] / np.linalg.norm(u[j]) if joint.type != "R" else None
+            direction = u[j] / np.linalg.norm(u[j]) if joint.type in ("P", "slot") else None
             for other in joint.links[1:]:
                 a, b = joint.links[0], other
-                if joint.type == "R":
+                if joint.type in ("R", "rolling"):   # no slip, no parting: a pin at the contact
                     rows += [row(a, b, at, (1.0, 0.0)), row(a, b, at, (0.0, 1.0))]
+                elif joint.type == "gear":   # no slip along the tangent at the pitch point
+                    c1, c2 = (p[m.joint_index(c)] for c in joint.centres)
+                    d = (c2 - c1) / np.linalg.norm(c2 - c1)
+                    rows.append(row(a, b, at, (-d[1], d[0])))
                 elif joint.type == "P":
                     rows += [row(a, b, at, None, turn=True),
                              row(a, b, at, (-direction[1], direction[0]))]
@@ -248,3 +252,100 @@ def test_the_family_puts_slot_normals_into_centres_with_the_ground():
                 key = plan.chain.pair_of(m.ground, link.name)
                 used += any(s.lines for s in plan.needed_for([key]).steps)
     assert used >= 5
+
+
+ROLLING = """name: rolling-disc
+ground: 1
+links: {1: {}, 2: {}, 3: {}, 4: {}}
+joints:
+  O: {type: R, links: [1, 3], at: [0, 0]}
+  E: {type: R, links: [3, 4], at: [1.0, 3.2]}
+  W: {type: R, links: [4, 2], at: [2.4, 2.4]}
+  C: {type: rolling, links: [1, 2], at: [1.6970562748477143, 1.6970562748477143],
+      centres: [O, W], radii: [2.4, 0.9941125496954282]}
+"""
+
+
+def _contacts(m, points):
+    """Contact points put back where their profiles touch (on the line of the centres,
+    at the ratio of the radii), for random joint positions."""
+    points = points.copy()
+    for joint in m.joints:
+        if joint.type in ("rolling", "gear"):
+            c1, c2 = (points[:, m.joint_index(c)] for c in joint.centres)
+            r1, r2 = joint.radii
+            points[:, m.joint_index(joint.name)] = c1 + r1 / (r1 + r2) * (c2 - c1)
+    return points
+
+
+@pytest.mark.parametrize("name", ["geared-fivebar", "rolling-disc"])
+def test_kennedy_equals_the_velocity_analysis_with_gears_and_rolling(name):
+    m = (icrgraph.load(name) if name != "rolling-disc" else Mechanism.from_yaml(ROLLING))
+    plan = icr_plan(m, actuators="free")
+    assert plan.chain.grubler == 1
+    rng = np.random.default_rng(8)
+    count = 64
+    points = _contacts(m, m.points + rng.uniform(-1, 1, (count, *m.points.shape)) * m.size / 6)
+    axes = np.broadcast_to(m.axes, points.shape)
+    found = plan.evaluate(points, axes)
+    expected = oracle_centres(m, points, axes)
+    names = [link.name for link in m.links]
+    order = [found.pairs.index((a, b)) if (a, b) in found.pairs else found.pairs.index((b, a))
+             for i, a in enumerate(names) for b in names[i + 1:]]
+    # bodies that never move relative to each other (the disc's arm, made rigid by the
+    # contact's fixed centre distance) have no centre: the oracle's relative twist is 0
+    still = np.linalg.norm(expected, axis=-1) <= 1e-12 * np.linalg.norm(expected, axis=-1).max()
+    assert np.array_equal(still.all(axis=0), found.flags[:, order].min(axis=0) != 0)
+    plain = (found.flags[:, order] == 0)[:, ~still.all(axis=0)]
+    assert plain.mean() > 0.95
+    gap = local_distance(found.homogeneous[:, order], expected, points)[:, ~still.all(axis=0)]
+    assert np.nanmax(np.where(plain, gap, 0.0)) < 1e-7
+    # the contact (pitch) point is the centre of the two profiles' links
+    contact = next(j for j in m.joints if j.type in ("rolling", "gear"))
+    np.testing.assert_allclose(found.xy(*contact.links), points[:, m.joint_index(contact.name)],
+                               atol=1e-9 * m.size)
+
+
+def test_gruebler_counts_a_gear_as_two_freedoms_and_rolling_as_one():
+    gears = kinematic_chain(icrgraph.load("geared-fivebar"), actuators="free")
+    # by hand: L = 5, J = 6 (five pins, one freedom each, and the mesh with two)
+    assert (len(gears.bodies), len(gears.pairs), gears.freedoms) == (5, 6, 7)
+    assert gears.grubler == 7 - 3 * (6 - 5 + 1) == 1
+    disc = kinematic_chain(Mechanism.from_yaml(ROLLING), actuators="free")
+    assert disc.freedoms == 4 and disc.grubler == 4 - 3 * (4 - 4 + 1) == 1
+
+
+GEARS = """name: bad
+ground: 1
+links: {1: {}, 2: {}, 3: {}}
+joints:
+  O2: {type: R, links: [1, 2], at: [0, 0]}
+  O3: {type: R, links: [1, 3], at: [4, 0]}
+"""
+
+
+@pytest.mark.parametrize("line, words", [
+    ("  G: {type: gear, links: [2, 3], at: [1.6, 0], radii: [1.6, 2.4]}", ["centres"]),
+    ("  G: {type: gear, links: [2, 3], at: [1.6, 0], centres: [O3, O2], radii: [1.6, 2.4]}",
+     ["is not a pin"]),
+    ("  G: {type: gear, links: [2, 3], at: [1.7, 0], centres: [O2, O3], radii: [1.6, 2.4]}",
+     ["does not touch"]),
+    ("  G: {type: rolling, links: [2, 3], at: [1.6, 0], centres: [O2, O3], radii: [0, 2.4]}",
+     ["non-zero"]),
+    ("  G: {type: R, links: [2, 3], at: [1.6, 0], radii: [1.6, 2.4]}", ["only rolling"]),
+])
+def test_bad_contacts_are_located_and_exit_2(tmp_path, line, words):
+    path = tmp_path / "bad.yaml"
+    path.write_text(GEARS + line + "\n")
+    with pytest.raises(MechanismFileError) as info:
+        icrgraph.load(str(path))
+    found = [p for p in info.value.problems if all(w in p.message for w in words)]
+    assert found, [p.message for p in info.value.problems]
+    assert found[0].line == 7 and found[0].hint
+    assert main(["validate", str(path)]) == 2
+
+
+def test_position_kinematics_of_gears_are_refused_with_a_way_out(capsys):
+    assert main(["toggles", "geared-fivebar"]) == 2
+    err = capsys.readouterr().err
+    assert "not implemented yet" in err and "icr" in err

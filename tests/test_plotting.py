@@ -40,7 +40,8 @@ def test_every_bundled_mechanism_draws(name, tmp_path):
         with_centres = False
     ax = plotting.plot_mechanism(m, centres=with_centres, kennedy_lines=with_centres)
     joints = by_gid(ax, "joints")[0]
-    r_joints = [j for j in m.joints if j.type in ("R", "slot")]   # pins, in slots too
+    # pins, in slots too, and contact points
+    r_joints = [j for j in m.joints if j.type in ("R", "slot", "rolling", "gear")]
     assert len(joints.get_xdata()) == len(r_joints)          # one marker per pin
     np.testing.assert_allclose(np.column_stack([joints.get_xdata(), joints.get_ydata()]),
                                [j.at for j in r_joints])

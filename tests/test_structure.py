@@ -23,6 +23,9 @@ BY_HAND = {
     # quick-return: L = 5, J = 6, F = 5 + 2 (the slot) -> 1; crank welded: L = 4, J = 5,
     # F = 4 + 2 -> 0; the ram slides: task freedom 1
     "quick-return": (7 - 3 * (6 - 5 + 1), 6 - 3 * (5 - 4 + 1), 1, 1, 0),
+    # geared five-bar: L = 5, J = 6, F = 5 + 2 (the mesh) -> 1; crank welded: L = 4, J = 5,
+    # F = 4 + 2 -> 0; no platform: no task freedom, no redundancy
+    "geared-fivebar": (7 - 3 * (6 - 5 + 1), 6 - 3 * (5 - 4 + 1), 1, 0, 0),
     "slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "offset-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "inverted-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
@@ -226,7 +229,7 @@ def _brute_force(mechanism):
                 if len(members) < 2:
                     continue
                 # what each pair takes, by hand: 3 - f (f = 1 for R and P, 2 for a slot)
-                takes = {"R": 2, "P": 2, "slot": 1}[joint.type]
+                takes = {"R": 2, "P": 2, "slot": 1, "rolling": 2, "gear": 1}[joint.type]
                 freedoms -= 3 if joint.actuated else takes * (len(members) - 1)
                 for x in members:
                     live[x] += 1
