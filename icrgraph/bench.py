@@ -293,7 +293,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[Row] = []
 
     from .avoidance import analyze, avoid, lambda_step
-    from .compiled import CHECK, COMPILE_AT, DIRECT, NEWTON, determinant_kernel, prepare
+    from .compiled import CHECK, COMPILE_AT, DIRECT, NEWTON, POINTS, determinant_kernel, prepare
     from .icr import icr_plan
     from .jacobian import jacobian_indices
     from .maps import singularity_map
@@ -304,8 +304,8 @@ def main(argv: list[str] | None = None) -> int:
     robot, points, axes = assembled(n)
     mechanism = robot.mechanism
     # A long-running program: every kernel loaded (or compiled) first, not timed.
-    prepare([NEWTON, determinant_kernel(robot.locked_chain), robot.compiled, CHECK, DIRECT,
-             robot.lambda_kernel], COMPILE_AT)
+    prepare([NEWTON, POINTS, determinant_kernel(robot.locked_chain), robot.compiled, CHECK,
+             DIRECT, robot.lambda_kernel], COMPILE_AT)
     robot.measure(points[:10], axes[:10], backend="numba")
     print(f"{len(points)} assembled configurations of {mechanism.name}")
     print(check_fast_paths(robot, points, axes))
@@ -365,6 +365,30 @@ def main(argv: list[str] | None = None) -> int:
     rows.append((f"memory of a batch, inputs included, at N = {len(points)}",
                  f"{per * len(points) / 1e6:.0f} MB ({per:.0f} bytes a configuration)",
                  "≤ 400 MB at 1e6", met(per * 1e6, 400e6, below=True)))
+
+    # Every centre of a plan (instant_centres), compiled with its velocity check, against
+    # the general path, on the paper's sub-mechanism without link 4 (15 centres).
+    from .icr import instant_centres
+
+    plan = icr_plan(mechanism, without=["4"])
+    prepare([plan.program[1], CHECK], COMPILE_AT)
+    sample = slice(0, 2000)
+    fast = plan.evaluate(points[sample], axes[sample], backend="numba")
+    slow = plan.evaluate(points[sample], axes[sample], backend="numpy")
+    if not (np.array_equal(fast.flags, slow.flags) and np.allclose(
+            fast.homogeneous, slow.homogeneous, rtol=1e-8, atol=1e-8 * mechanism.size,
+            equal_nan=True)):
+        raise AssertionError("the compiled plan differs from the general path")
+    every = _rates(lambda: instant_centres(mechanism, points, axes, without=["4"]),
+                   len(points), 2 if quick else 3)
+    part = points[:20_000], axes[:20_000]
+    general = _rates(lambda: plan.evaluate(*part, backend="numpy"), len(part[0]),
+                     2 if quick else 3)
+    pairs = len(plan.chain.body_pairs)
+    rows.append((f"every centre of a sub-mechanism ({pairs}), velocity check, compiled, "
+                 "configurations/s", _spread(every), "", ""))
+    rows.append(("the same by the general path, configurations/s", _spread(general), "",
+                 ""))
 
     # The cost per configuration as the number of distinct centres G grows: k-RPR robots,
     # G = C(k, 2). No cliff: from 3 to 6 centres the cost grows like the pairs compared.

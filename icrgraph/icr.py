@@ -256,7 +256,8 @@ class ICRPlan:
 
     # -- evaluation -------------------------------------------------------------------------
     def evaluate(self, points: npt.ArrayLike | None = None,
-                 axes: npt.ArrayLike | None = None, *, check: bool = True) -> Centres:
+                 axes: npt.ArrayLike | None = None, *, check: bool = True,
+                 backend: str = "auto") -> Centres:
         """Every centre at one configuration ``(joints, 2)`` or a batch ``(N, joints, 2)``.
 
         Parameters
@@ -268,6 +269,11 @@ class ICRPlan:
             singular configurations (more than one instantaneous motion) and bodies at rest
             relative to each other at that instant. Without it only ill-conditioned steps
             use velocity analysis.
+        backend : {"auto", "numba", "numpy"}
+            Where the plan's straight-line program runs (see
+            :func:`~icrgraph.compiled.choose`); compiled, every configuration whose centres
+            are not all within the bound, or (with ``check``) whose velocity analysis is not
+            plainly regular, is redone by the general path: the same results to rounding.
 
         Returns
         -------
@@ -277,11 +283,82 @@ class ICRPlan:
             never raised.
         """
         single, batch, axes_batch = self.chain.mechanism.batch(points, axes)
-        world, methods, error, flags, singular = self._evaluate(batch, axes_batch, check)
+        fast = self._compiled_evaluate(batch, axes_batch, check, backend)
+        world, methods, error, flags, singular = (
+            self._evaluate(batch, axes_batch, check) if fast is None else fast)
         if single:
             return Centres(self.chain, world[0], methods[0], self.rest, error[0], flags[0],
                            singular[0])
         return Centres(self.chain, world, methods, self.rest, error, flags, singular)
+
+    @cached_property
+    def program(self) -> Any:
+        """Every centre compiled (:func:`~icrgraph.compiled.plan_kernel`), or None."""
+        from .compiled import plan_kernel
+
+        return plan_kernel(self)
+
+    def _compiled_evaluate(self, batch: Array, axes: Array, check: bool,
+                           backend: str) -> tuple[Array, ...] | None:
+        """:meth:`_evaluate` by the compiled program, the configurations it cannot vouch
+        for redone by the general path; None where it does not run."""
+        from .compiled import CHECK, LOAD_AT, batch_axes, choose, pair_tables
+
+        n = len(batch)
+        if backend == "numpy" or not n or (backend == "auto" and n < LOAD_AT
+                                            and "program" not in self.__dict__):
+            return None   # a small batch: not worth tracing the program
+        found = self.program
+        if found is None or choose(backend, n, found[1]) != "numba":
+            return None
+        tables = pair_tables([self.chain]) if check else None
+        if check and (tables is None or choose(backend, n, CHECK) != "numba"):
+            return None
+        traced, kernel = found
+        pairs = len(self.chain.body_pairs)
+        points = np.ascontiguousarray(batch, dtype=np.float64)
+        turned, step = batch_axes(axes)
+        local = np.empty((n, pairs, 3))
+        redo = np.empty(n, dtype=np.bool_)
+        error = np.empty((n, pairs))
+        cx, cy = (float(c) for c in traced.centre)
+        args = (step, cx, cy, traced.scale)
+        kernel.launch(n, (points, turned, *args, local, redo, error),
+                      (points[:0], turned, *args, local[:0], redo[:0], error[:0]))
+        if check:
+            doubtful = np.empty(n, dtype=np.bool_)
+            head = (step, cx, cy, traced.scale, *tables, np.array([-1], dtype=np.int64),
+                    1e3 * RANK_TOLERANCE, 1e6 * EPS)
+            CHECK.launch(n, (points, turned, *head, doubtful),
+                         (points[:0], turned, *head, doubtful[:0]))
+            redo |= doubtful
+        redo |= ~self._valid_rows(batch, axes)
+        frame = Frame.of(self.chain.mechanism.points)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            world = frame.canonical_world(local)
+        methods = np.broadcast_to(self._methods, (n, pairs)).copy()
+        flags = np.where(methods == UNDEFINED, REST, OK).astype(np.int8)
+        world[:, methods[0] == UNDEFINED] = np.nan
+        error[:, methods[0] == UNDEFINED] = 0.0
+        singular = np.zeros(n, dtype=bool)
+        rows = np.flatnonzero(redo)
+        if rows.size:
+            w, m, e, f, sg = self._evaluate(batch[rows], axes[rows], check)
+            world[rows], methods[rows], error[rows], flags[rows], singular[rows] = w, m, e, f, sg
+        return world, methods, error, flags, singular
+
+    @cached_property
+    def _methods(self) -> npt.NDArray[np.int8]:
+        """How each centre is found by the plan's program (joint, Kennedy; undefined at
+        rest), in the order of the chain's body pairs."""
+        by_pair = {step.pair: step for step in self.steps}
+        codes = {"joint": JOINT, "kennedy": KENNEDY, "rest": UNDEFINED, "velocity": VELOCITY}
+
+        def code(pair: tuple[int, int]) -> int:
+            step = by_pair[pair]
+            return code(step.same) if step.method == "same" else codes[step.method]
+
+        return np.array([code(p) for p in self.chain.body_pairs], dtype=np.int8)
 
     def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
                axes: npt.ArrayLike | None = None, *, flags: bool = False,

@@ -13,6 +13,7 @@ velocity analysis.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -142,7 +143,7 @@ class CentreKernel:
     """
 
     def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int,
-                 frame: Frame) -> None:
+                 frame: Frame, *, every: bool = False) -> None:
         m = plans[0].chain.mechanism
         self.joints = len(m.joints)
         self.centre = np.array(frame.centre[0])
@@ -155,11 +156,14 @@ class CentreKernel:
         one, zero = Const(1.0), Const(0.0)
         rounding = Const(SAFETY * EPS)
         results, errors = [], []
+        nan = Const(math.nan)
         for plan in plans:
             chain = plan.chain
-            key = chain.pair_of(a, b)
+            # with ``every``, each body pair's centre of the (one) plan, in the chain's order
+            keys = list(chain.body_pairs) if every else [chain.pair_of(a, b)]
+            wanted = [k for k in keys if k not in plan.rest]
             value: dict[tuple[int, int], tuple] = {}   # pair -> (vector, its norm, error)
-            for step in plan.needed_for([key]).steps:
+            for step in (plan.needed_for(wanted).steps if wanted else ()):
                 if step.method == "joint":
                     pair = chain.pairs[step.source]
                     if pair.ratio is not None:   # a contact, where its centres put it
@@ -207,9 +211,14 @@ class CentreKernel:
                 estimate = t.add(t.mul(t.add(t.mul(e1, n2), t.mul(e2, n1)), inverse), rounding)
                 unit_meet = tuple(t.mul(c, inverse) for c in meet)
                 value[step.pair] = (unit_meet, one, estimate)
-            vector, norm, estimate = value[key]
-            results.append(tuple(t.div(c, norm) for c in vector))
-            errors.append(estimate)
+            for key in keys:
+                if key not in value:   # two bodies at relative rest: no centre
+                    results.append((nan, nan, nan))
+                    errors.append(Const(0.0))
+                    continue
+                vector, norm, estimate = value[key]
+                results.append(tuple(t.div(c, norm) for c in vector))
+                errors.append(estimate)
         self.ops = tuple(t.ops)
         self.registers = t.count
         self.results = tuple(results)

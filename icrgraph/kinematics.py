@@ -88,6 +88,10 @@ class State:
         return cls(np.stack([s.z for s in states]), np.stack([s.platform for s in states]))
 
 
+#: Batches of states at least this large are placed by the compiled kernel (where loaded).
+PLACE_COMPILED_AT = 4096
+
+
 def _rotate(theta: float, p: Array) -> Array:
     c, s = math.cos(theta), math.sin(theta)
     return np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]])
@@ -236,7 +240,7 @@ class PositionModel:
         of its owner (and of its guide) in the table of poses (ground, held body, the moving
         bodies in slot order), and the joints that are free points with their slots."""
         m = self.mechanism
-        order = {m.ground: 0, self.held: 1}
+        order = {self.held: 1, m.ground: 0}   # the ground first, when it is the held body
         order.update({name: 2 + slot // 3 for name, slot in self.body_slot.items()})
         owners = np.array([0 if self.owner[j] is None else order[self.owner[j]]
                            for j in range(len(m.joints))], dtype=np.intp)
@@ -278,7 +282,20 @@ class PositionModel:
         return out if state.z.ndim == 2 else out[0]
 
     def _local_points(self, z: Array, platform: Array) -> Array:
-        """Joint positions ``(N, joints, 2)`` in the model's frame."""
+        """Joint positions ``(N, joints, 2)`` in the model's frame (compiled for a large
+        batch where :func:`~icrgraph.compiled.choose` says so: the same to rounding)."""
+        if len(z) >= PLACE_COMPILED_AT:
+            from .compiled import POINTS, choose
+
+            if choose(self.backend, len(z), POINTS) == "numba":
+                kind, slot, ref = self._point_tables
+                out = np.empty((len(z), len(ref), 2))
+                z = np.ascontiguousarray(z, dtype=np.float64)
+                platform = np.ascontiguousarray(np.broadcast_to(platform, (len(z), 3)),
+                                                dtype=np.float64)
+                POINTS.launch(len(z), (z, platform, kind, slot, ref, out),
+                              (z[:0], platform[:0], kind, slot, ref, out[:0]))
+                return out
         owners, free, slots, _, _ = self._layout
         poses = self._poses(z, platform)[:, owners]             # (N, joints, 3)
         c, s = np.cos(poses[..., 2]), np.sin(poses[..., 2])
@@ -588,6 +605,19 @@ class PositionModel:
             return -2
         return self.body_slot[body]
 
+    @cached_property
+    def _point_tables(self) -> tuple[Array, Array, Array]:
+        """Where each joint's point is held, as the compiled kernels read it: kind (0 a
+        point of a body, 3 a free point), slot (the body's code, or the point's first
+        unknown) and the reference positions."""
+        m = self.mechanism
+        kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
+                        dtype=np.int64)
+        slot = np.array([self.free_slot[j] if self.owner[j] is None
+                         else self._body_code(self.owner[j]) for j in range(len(m.joints))],
+                        dtype=np.int64)
+        return kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64)
+
     def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[Array, ...] | None:
         """The joint equations and the equations of ``parameters`` as the tables of the
         compiled Newton iteration (:data:`~icrgraph.compiled.NEWTON`), or None where the
@@ -601,11 +631,7 @@ class PositionModel:
         if any(j.type not in ("R", "P") for j in m.joints):
             cache[key] = None   # the compiled iteration writes R and P equations only
             return None
-        kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
-                        dtype=np.int64)
-        slot = np.array([self.free_slot[j] if self.owner[j] is None
-                         else self._body_code(self.owner[j]) for j in range(len(m.joints))],
-                        dtype=np.int64)
+        kind, slot, _ = self._point_tables
         rows: list[tuple[int, int, int, int]] = []
         data: list[list[float]] = []
         count = 0
@@ -812,13 +838,22 @@ class PositionModel:
         z, ok = z0, np.isfinite(z0).all(axis=1) & np.isfinite(begin).all(axis=1)
         ok &= need <= MAX_STEPS
         steps = max(1, math.ceil(float(np.max(need[ok], initial=0.0))))
+        before = None   # the step before: each step after the first starts from the line
+        # through the last two (the path is straight and its steps short: the error is of
+        # second order), and where Newton's method does not settle from there, from the last
         for step in range(1, steps + 1):
             f = step / steps
             rows = np.flatnonzero(ok)
             if rows.size == 0:
                 break
-            zz, good = self._newton_batch(z[rows], p0[rows] + f * pose_gap[rows], parameters,
-                                          begin[rows] + f * gaps[rows])
+            poses_now, targets_now = p0[rows] + f * pose_gap[rows], begin[rows] + f * gaps[rows]
+            guess = z[rows] if before is None else 2 * z[rows] - before[rows]
+            zz, good = self._newton_batch(guess, poses_now, parameters, targets_now)
+            if before is not None and not good.all():
+                again = np.flatnonzero(~good)
+                zz[again], good[again] = self._newton_batch(
+                    z[rows[again]], poses_now[again], parameters, targets_now[again])
+            before = z.copy()
             z[rows] = zz
             ok[rows[~good]] = False
         z[~ok] = np.nan

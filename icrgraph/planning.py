@@ -713,10 +713,10 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     if not math.isfinite(clearance):
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
     rates = _rates(robot, path, rate, per_second)
-    from .compiled import NEWTON, determinant_kernel, prepare
+    from .compiled import NEWTON, POINTS, determinant_kernel, prepare
 
     # A plan is a long computation of small batches: the compiled kernels, where they pay
-    prepare([NEWTON, determinant_kernel(robot.locked_chain), robot.compiled],
+    prepare([NEWTON, POINTS, determinant_kernel(robot.locked_chain), robot.compiled],
             len(path) * (360 if grid is None else int(np.prod(grid)))
             if method in ("dp", "jacobian") else len(path))
     first = _place_start(robot, path, start)

@@ -321,3 +321,79 @@ def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monke
         assert abs(float(checked.d @ here.d) / float(here.d @ here.d) - lam) < 1e-8
         residual, _ = positions.constraints(fast)
         assert np.abs(residual).max() < 1e-9 * positions.size
+
+
+@pytest.mark.parametrize("name, driven", [("baron2018-rpr", False), ("3prrr", False),
+                                          ("4rpr", False), ("quick-return", True),
+                                          ("slider-crank", True)])
+def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_placement(
+        name, driven):
+    from icrgraph.kinematics import PLACE_COMPILED_AT, PositionModel, State
+
+    compiled.prepare([compiled.POINTS], compiled.COMPILE_AT)
+    m = icrgraph.load(name)
+    model = PositionModel(m, driven=driven)
+    rng = np.random.default_rng(9)
+    count = PLACE_COMPILED_AT + 10
+    state = State(rng.normal(scale=0.2, size=(count, model.unknowns)),
+                  rng.normal(scale=0.2, size=(count, 3)))
+    # one joint at a time, from each one's owner's pose (the placement's definition)
+    z, platform = model.as_batch(state)
+    one_by_one = np.stack([model._joint_point(z, platform, j, False)[0]
+                           for j in range(len(m.joints))], axis=1)
+    expected = m.points + model.scale * (one_by_one - model.reference)
+    fast = model.points(state)
+    model.backend = "numpy"
+    slow = model.points(state)
+    assert np.abs(fast - expected).max() <= 1e-12 * m.size
+    assert np.array_equal(slow, expected)
+    # and the slides turn with their guides (the ground's, when it is the held body, not)
+    axes = model.axes(state)
+    for j, joint in enumerate(m.joints):
+        if joint.type == "P" and joint.links[0] == m.ground:
+            assert np.allclose(axes[:, j], m.axes[j], atol=1e-15)
+
+
+def _every_plan():
+    from icrgraph.errors import MobilityError
+    from icrgraph.icr import icr_plan
+    from icrgraph.structure import submechanisms
+
+    cases = []
+    for name in icrgraph.bundled_names():   # each mechanism's own plan, or a sub-mechanism's
+        m = icrgraph.load(name)
+        try:
+            cases.append(pytest.param(icr_plan(m), id=name))
+        except MobilityError:
+            sub = submechanisms(m)[0]
+            cases.append(pytest.param(icr_plan(m, without=sub.removed),
+                                      id=f"{name}-without-{'-'.join(sub.removed)}"))
+    return cases
+
+
+@pytest.mark.parametrize("plan", _every_plan())
+def test_every_centre_of_a_plan_compiled_equals_the_general_path(plan):
+    from conftest import local_distance
+
+    compiled.prepare([compiled.CHECK], compiled.COMPILE_AT)
+    m = plan.chain.mechanism
+    rng = np.random.default_rng(12)
+    points = m.points + rng.uniform(-1, 1, (200, *m.points.shape)) * m.size / 6
+    points[::50] = np.nan                                   # invalid rows stay invalid
+    axes = np.broadcast_to(m.axes, points.shape)
+    before = points.copy()
+    for check in (True, False):
+        fast = plan.evaluate(points, axes, check=check, backend="numba")
+        slow = plan.evaluate(points, axes, check=check, backend="numpy")
+        assert np.array_equal(points, before, equal_nan=True)
+        assert np.array_equal(fast.flags, slow.flags)
+        assert np.array_equal(fast.methods, slow.methods)
+        assert np.array_equal(fast.singular, slow.singular)
+        both = np.isfinite(slow.homogeneous).all(-1)
+        assert np.array_equal(both, np.isfinite(fast.homogeneous).all(-1))
+        gap = local_distance(fast.homogeneous, slow.homogeneous, points)
+        assert np.nanmax(np.where(both, gap, 0.0)) < 1e-8
+        plain = fast.flags == 0
+        assert (fast.error[plain] <= 1e-8).all()
+    if plan.program is None:   # closure stalls (velocity analysis): the numpy path alone
+        assert plan.stalled
