@@ -366,30 +366,6 @@ def main(argv: list[str] | None = None) -> int:
                  f"{per * len(points) / 1e6:.0f} MB ({per:.0f} bytes a configuration)",
                  "≤ 400 MB at 1e6", met(per * 1e6, 400e6, below=True)))
 
-    # Every centre of a plan (instant_centres), compiled with its velocity check, against
-    # the general path, on the paper's sub-mechanism without link 4 (15 centres).
-    from .icr import instant_centres
-
-    plan = icr_plan(mechanism, without=["4"])
-    prepare([plan.program[1], CHECK], COMPILE_AT)
-    sample = slice(0, 2000)
-    fast = plan.evaluate(points[sample], axes[sample], backend="numba")
-    slow = plan.evaluate(points[sample], axes[sample], backend="numpy")
-    if not (np.array_equal(fast.flags, slow.flags) and np.allclose(
-            fast.homogeneous, slow.homogeneous, rtol=1e-8, atol=1e-8 * mechanism.size,
-            equal_nan=True)):
-        raise AssertionError("the compiled plan differs from the general path")
-    every = _rates(lambda: instant_centres(mechanism, points, axes, without=["4"]),
-                   len(points), 2 if quick else 3)
-    part = points[:20_000], axes[:20_000]
-    general = _rates(lambda: plan.evaluate(*part, backend="numpy"), len(part[0]),
-                     2 if quick else 3)
-    pairs = len(plan.chain.body_pairs)
-    rows.append((f"every centre of a sub-mechanism ({pairs}), velocity check, compiled, "
-                 "configurations/s", _spread(every), "", ""))
-    rows.append(("the same by the general path, configurations/s", _spread(general), "",
-                 ""))
-
     # The cost per configuration as the number of distinct centres G grows: k-RPR robots,
     # G = C(k, 2). No cliff: from 3 to 6 centres the cost grows like the pairs compared.
     costs = {}
@@ -543,6 +519,32 @@ def main(argv: list[str] | None = None) -> int:
     speedups = [a / b for a, b in zip(one, two, strict=True)]
     rows.append((f"sweep of {spec.size} points, 2 processes / 1", _spread(speedups,
                                                                           unit="×"), "", ""))
+
+    # Every centre of a plan (instant_centres), compiled with its velocity check, against
+    # the general path, on the paper's sub-mechanism without link 4 (15 centres). Last: its
+    # gigabyte of outputs would slow what is timed after it.
+    from .icr import instant_centres
+
+    plan = icr_plan(mechanism, without=["4"])
+    prepare([plan.program[1], CHECK], COMPILE_AT)
+    sample = slice(0, 2000)
+    fast = plan.evaluate(points[sample], axes[sample], backend="numba")
+    slow = plan.evaluate(points[sample], axes[sample], backend="numpy")
+    if not (np.array_equal(fast.flags, slow.flags) and np.allclose(
+            fast.homogeneous, slow.homogeneous, rtol=1e-8, atol=1e-8 * mechanism.size,
+            equal_nan=True)):
+        raise AssertionError("the compiled plan differs from the general path")
+    every = _rates(lambda: instant_centres(mechanism, points, axes, without=["4"]),
+                   len(points), 2 if quick else 3)
+    part = points[:20_000], axes[:20_000]
+    general = _rates(lambda: plan.evaluate(*part, backend="numpy"), len(part[0]),
+                     2 if quick else 3)
+    pairs = len(plan.chain.body_pairs)
+    rows.append((f"every centre of a sub-mechanism ({pairs}), velocity check, compiled, "
+                 "configurations/s", _spread(every), "", ""))
+    rows.append(("the same by the general path, configurations/s", _spread(general), "",
+                 ""))
+
 
     print()
     width = max(len(r[0]) for r in rows)

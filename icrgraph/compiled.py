@@ -914,17 +914,26 @@ def run(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, fi
     # configuration that is not plainly regular is for the general path to decide.
     n = points.shape[0]
     groups = count.shape[0]
-    for i in prange(n):
+    widest = 3 * (count.max() - 1) if groups else 0
+    tallest = max(rows.max(), 1) if groups else 1
+    for block in prange((n + 63) // 64):   # one scratch a block: no allocation a configuration
+      work = np.empty((tallest, max(widest, 1)))
+      order = np.empty(max(widest, 1), dtype=np.int64)
+      x = np.empty(max(widest, 1))
+      null = np.empty(max(widest, 1))
+      for i in range(block * 64, min(n, block * 64 + 64)):
         doubtful[i] = False
         for g in range(groups):
             cols = 3 * (count[g] - 1)
             if cols == 0:
                 continue
             r = rows[g]
-            m = np.zeros((max(r, 1), cols))
+            m = work[:max(r, 1), :cols]
+            m[:, :] = 0.0
             fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
                  joint, first[g], first[g + 1])
-            order = np.arange(cols)
+            for c in range(cols):
+                order[c] = c
             rank = 0
             first_pivot = 0.0
             bad = False
@@ -960,14 +969,13 @@ def run(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, fi
             if not rest <= margin * first_pivot:
                 doubtful[i] = True
                 break
-            x = np.zeros(cols)   # the null vector: the last (free) unknown set to 1
+            x[:cols] = 0.0   # the null vector: the last (free) unknown set to 1
             x[cols - 1] = 1.0
             for c in range(cols - 2, -1, -1):
                 total = 0.0
                 for b in range(c + 1, cols):
                     total -= m[c, b] * x[b]
                 x[c] = total / m[c, c]
-            null = np.zeros(cols)
             for c in range(cols):
                 null[order[c]] = x[c]
             most = 0.0
