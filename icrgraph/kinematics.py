@@ -864,9 +864,15 @@ class PositionModel:
         of the platform's pins and the direction from its first pin to its second. Poses
         ``(N, 3)`` give ``(N, 3)``."""
         pose = np.asarray(pose, dtype=np.float64)
+        p = self.platform_reference
+        if pose.ndim == 1:   # one pose: the same arithmetic on numbers
+            theta = float(pose[2]) - self.platform_angle
+            hx = p[0] + (float(pose[0]) - self.platform_world[0]) / self.scale
+            hy = p[1] + (float(pose[1]) - self.platform_world[1]) / self.scale
+            c, s = math.cos(theta), math.sin(theta)
+            return np.array([hx - (c * p[0] - s * p[1]), hy - (s * p[0] + c * p[1]), theta])
         x, y, phi = pose[..., 0], pose[..., 1], pose[..., 2]
         theta = phi - self.platform_angle
-        p = self.platform_reference
         hx = p[0] + (x - self.platform_world[0]) / self.scale
         hy = p[1] + (y - self.platform_world[1]) / self.scale
         c, s = np.cos(theta), np.sin(theta)
