@@ -351,7 +351,16 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     from .transmission import io_singularities
 
     m = _load(args.mechanism)
+    if args.plot:
+        from .outputs import check_outputs
+
+        inputs = [args.mechanism] if _is_file(args.mechanism) else []
+        check_outputs([args.plot], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
     found = io_singularities(m, input=args.input, output=args.output)
+    if args.plot:
+        from . import plotting
+
+        plotting.save(plotting.plot_toggles(m, found), args.plot, overwrite=args.overwrite)
 
     def shown(parameter: Any, value: float) -> float:
         return math.degrees(value) if parameter.angular else value
@@ -370,6 +379,8 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     if not found:
         print(f"{m.name}: no input-output singularity found")
         return 0
+    if args.plot:
+        print(f"written: {args.plot}")
     first = found[0]
     print(f"input-output singularities of {m.name} (input {first.input.name}, output "
           f"{first.output.name}):")
@@ -935,6 +946,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                    help="the input joint (default: the actuated one)")
     p.add_argument("--output", metavar="JOINT", default=None,
                    help="the output joint (default: the last other joint at the ground)")
+    p.add_argument("--plot", metavar="FILE", default=None,
+                   help="draw the linkage at each one (PNG, SVG or PDF)")
+    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_toggles)
 

@@ -12,7 +12,7 @@ import contextlib
 import math
 import os
 import sys
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -446,6 +446,41 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
              f"worst over platform angles {min(turns):.4g} to {max(turns):.4g} deg")
     ax.set_title(f"{result.mechanism.name}: {label}\n{where}, {mode}", fontsize=9)
     return ax
+
+
+def plot_toggles(mechanism: Mechanism, found: Sequence[Any]) -> Any:
+    """Draw a linkage at each of its input-output singularities
+    (:func:`~icrgraph.transmission.io_singularities`), one panel each, with the centres
+    that coincide there (the centre of the input and output links, and the pivot it
+    reaches) marked; returns the array of Axes."""
+    plt = _pyplot()
+    count = max(1, len(found))
+    figure, axes = plt.subplots(1, count, figsize=(4.2 * count, 3.8), squeeze=False)
+    m = mechanism
+    for ax, singularity in zip(axes[0], found, strict=False):
+        shown = m.with_configuration(singularity.points)
+        plot_mechanism(shown, ax, labels=False, title="")
+        ends = [m.joint(p.name).links for p in (singularity.input, singularity.output)]
+        if singularity.centres and all(m.ground in e for e in ends):
+            x, y = (next(link for link in e if link != m.ground) for e in ends)
+            centres = icr_plan(shown, actuators="free").evaluate(check=False)
+            pivot = x if singularity.kind == "output locked" else y
+            for a, b, marker in ((x, y, "x"), (m.ground, pivot, "o")):
+                xy = centres.xy(a, b)
+                if np.isfinite(xy).all():
+                    ax.plot(*xy, marker, ms=11, mfc="none", mew=2, color="#d62728")
+        from .avoidance import degrees
+
+        value = singularity.input_value
+        shown_value = (f"{degrees(value):.4g} deg" if singularity.input.angular
+                       else f"{value:.4g}")
+        ax.set_title(f"{singularity.kind}: {singularity.input.name} = {shown_value}\n"
+                     f"{singularity.centres}", fontsize=9)
+        ax.set_aspect("equal", adjustable="box")
+    for ax in axes[0][len(found):]:
+        ax.set_axis_off()
+    figure.tight_layout()
+    return axes[0]
 
 
 def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:

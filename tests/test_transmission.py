@@ -75,3 +75,11 @@ def test_toggles_command(capsys):
     assert len(data["singularities"]) == 2
     assert main(["toggles", "fourbar", "--input", "Q"]) == 2
     assert main(["toggles", "baron2018-rpr"]) == 2
+
+
+def test_toggles_are_drawn(tmp_path, capsys):
+    path = tmp_path / "toggles.png"
+    assert main(["toggles", "fourbar", "--plot", str(path)]) == 0
+    assert path.stat().st_size > 1000
+    assert main(["toggles", "fourbar", "--plot", str(path)]) == 2   # exists: kept
+    assert "exists" in capsys.readouterr().err
