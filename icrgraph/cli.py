@@ -836,14 +836,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
     first = plans[0]
     print(f"{m.name}: {len(first)} samples, clearance {first.measure} >= "
           f"{args.clearance:g}")
-    rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)", "crossed",
-             "meets")]
+    rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)",
+             "nearest inverse singularity", "crossed", "meets")]
     for plan in plans:
         summary = plan.summary()
         rcond = summary["smallest_reciprocal_condition"]
         rows.append((plan.method, _num(summary["smallest_clearance"]), str(summary["at_sample"]),
-                     _num(rcond, "undefined"), str(plan.crossed),
-                     "yes" if plan.meets else "no"))
+                     _num(rcond, "undefined"),
+                     _num(summary["smallest_inverse_distance"], "undefined"),
+                     str(plan.crossed), "yes" if plan.meets else "no"))
     print("\n".join(_table(rows)))
     for note in chosen.notes:
         print(f"  {chosen.method}: {note}")

@@ -181,6 +181,22 @@ class Plan:
         """The clearance at every sample (NaN where undefined or not assembled)."""
         return np.asarray(self.evaluation.values[self.measure], dtype=np.float64)
 
+    @cached_property
+    def inverse(self) -> Array:
+        """The nearest leg's distance to an inverse-kinematic singularity at every sample
+        (see :mod:`icrgraph.legs`), in the file's units; NaN where not assembled or where
+        no leg has a geometric distance."""
+        import warnings
+
+        from .legs import leg_distances
+
+        evaluation = self.evaluation
+        with warnings.catch_warnings():   # a row of NaN (not assembled) stays NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            nearest = np.nanmin(leg_distances(self.robot.mechanism, self.robot.redundant,
+                                              evaluation.points, evaluation.axes), axis=-1)
+        return np.where(np.isfinite(self.states.z).all(axis=1), nearest, np.nan)
+
     @property
     def smallest(self) -> tuple[float, int]:
         """The smallest clearance and the sample where it occurs (0 for an undefined one,
@@ -254,6 +270,8 @@ class Plan:
             "at_pose": [float(self.path.poses[where, 0]), float(self.path.poses[where, 1]),
                         math.degrees(float(self.path.poses[where, 2]))],
             "smallest_reciprocal_condition": float(finite.min()) if finite.size else None,
+            "smallest_inverse_distance": (float(np.nanmin(self.inverse))
+                                          if np.isfinite(self.inverse).any() else None),
             "singularities_crossed": self.crossed,
             "within_rate": self.rate_ok,
             "meets": self.meets,
@@ -296,6 +314,7 @@ class Plan:
                 row[f"{joint.name}.y"] = float(points[k, j, 1])
             for name, array in measures.items():
                 row[name] = float(array[k])
+            row["inverse_distance"] = float(self.inverse[k])
             row["det_J"] = float(np.atleast_1d(jac.determinant)[k])
             row["reciprocal_condition"] = float(np.atleast_1d(jac.reciprocal_condition)[k])
             row["singularity_sign"] = int(self.signs[k])

@@ -113,7 +113,13 @@ def test_planner_output_checked_from_the_written_joints(plans, paper, docs_path,
             assert jump <= 0.1 * size
         previous = (value, p)
         signs.add(math.copysign(1.0, float(row["det_J"])))
+        # the inverse kind: an RPR leg's distance is its length, from the joints written
+        legs = [("P1", "P6"), ("P2", "P7"), ("P4", "P6"), ("P5", "P7")]
+        nearest = min(np.hypot(*(p[b] - p[a])) for a, b in legs)
+        assert float(row["inverse_distance"]) == pytest.approx(nearest, rel=1e-9)
     assert len(signs) == 1                      # det J never changes sign: nothing crossed
+    assert dp.summary()["smallest_inverse_distance"] == pytest.approx(
+        min(float(row["inverse_distance"]) for row in rows), rel=1e-12)
     # ... and the first configuration is in the singularity-free arc the robot is in
     start, _ = paper.place(docs_path.poses[0])
     arc = paper.arc(start[0])
