@@ -101,6 +101,10 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
+def _wrap_array(angle: Array) -> Array:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
 class PositionModel:
     """Position kinematics of ``mechanism`` about its own configuration.
 
@@ -120,13 +124,14 @@ class PositionModel:
         if mechanism.platform is None and not driven:
             raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
                                 "with the platform pose given need one (add platform: LINK)")
-        rolling = [j.name for j in mechanism.joints if j.type in ("rolling", "gear")]
+        rolling = [j.name for j in mechanism.joints if j.type in ("rolling", "gear")
+                   and any(link.actuated == "length" for link in mechanism.links
+                           if link.name in j.links)]
         if rolling:
             raise UnsupportedJointError(
-                f"{mechanism.name}: position kinematics of rolling contacts and gears "
-                f"({', '.join(rolling)}) are not implemented yet; its centres (icr, derive, "
-                "plot --icr), topology (info) and velocity analysis work at the file's "
-                "configuration")
+                f"{mechanism.name}: a rolling contact or gear on an actuated length "
+                f"({', '.join(rolling)}) has no position equations: put the profile on a "
+                "rigid link")
         self.mechanism = mechanism
         m = mechanism
         #: The body besides the ground whose pose a state gives: the platform, or with
@@ -482,6 +487,11 @@ class PositionModel:
         rows: list[Array] = []
         jacs: list[Array] = []
         for j, joint in enumerate(m.joints):
+            if joint.type in ("gear", "rolling"):
+                found = self._contact_equations(z, platform, joint)
+                rows.append(found[0])
+                jacs.append(found[1])
+                continue
             if joint.type == "R":
                 owners = [name for name in joint.links if name in rigid]
                 if len(owners) < 2:
@@ -522,6 +532,38 @@ class PositionModel:
         if not rows:
             return np.zeros((len(z), 0)), np.zeros((len(z), 0, self.unknowns))
         return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
+
+    def _contact_equations(self, z: Array, platform: Array, joint: Joint
+                           ) -> tuple[Array, Array]:
+        """A gear mesh's equation (no slip: r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn
+        of the line of the centres) and, for a rolling contact, its profiles touching
+        (|c_b - c_a| = |r_a + r_b|, in model units): ``(N, 1 or 2)`` and their Jacobian."""
+        m = self.mechanism
+        a, b = joint.links
+        ra, rb = joint.radii
+        ja, jb = (m.joint_index(c) for c in joint.centres)
+        pa, dpa = self._joint_point(z, platform, ja)
+        pb, dpb = self._joint_point(z, platform, jb)
+        d, dd = pb - pa, dpb - dpa                                   # (N, 2), (N, 2, n)
+        norm2 = (d * d).sum(-1)
+        phi = np.arctan2(d[:, 1], d[:, 0])
+        dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
+        ref = self.reference[jb] - self.reference[ja]
+        turn = _wrap_array(phi - math.atan2(ref[1], ref[0]))
+        _, tha, ka = self._pose(z, platform, a)
+        _, thb, kb = self._pose(z, platform, b)
+        residual = [ra * (tha - turn) + rb * (thb - turn)]
+        jac = -(ra + rb) * dphi
+        if ka is not None:
+            jac[:, ka + 2] += ra
+        if kb is not None:
+            jac[:, kb + 2] += rb
+        jacs = [jac]
+        if joint.type == "rolling":   # and the profiles held together
+            length = np.sqrt(norm2)
+            residual.append(length - abs(ra + rb) / self.scale)
+            jacs.append((d[:, 0, None] * dd[:, 0] + d[:, 1, None] * dd[:, 1]) / length[:, None])
+        return np.stack(residual, axis=-1), np.stack(jacs, axis=1)
 
     def constraints(self, state: State) -> tuple[Array, Array]:
         """Residuals of the joint equations and their Jacobian with respect to ``z``."""

@@ -345,7 +345,42 @@ def test_bad_contacts_are_located_and_exit_2(tmp_path, line, words):
     assert main(["validate", str(path)]) == 2
 
 
-def test_position_kinematics_of_gears_are_refused_with_a_way_out(capsys):
-    assert main(["toggles", "geared-fivebar"]) == 2
-    err = capsys.readouterr().err
-    assert "not implemented yet" in err and "icr" in err
+def test_the_geared_five_bar_has_no_toggle_between_its_gears(capsys):
+    # the mesh turns gear 3 at a fixed ratio: its rate never vanishes
+    assert main(["toggles", "geared-fivebar"]) == 0
+    assert "no input-output singularity" in capsys.readouterr().out
+
+
+def test_gears_drive_at_the_ratio_of_their_radii_and_their_centrodes_are_the_pitch_circles():
+    from icrgraph.centrodes import centrode
+    from icrgraph.kinematics import PositionModel
+
+    m = icrgraph.load("geared-fivebar")
+    model = PositionModel(m, driven=True)
+    crank, other = (next(p for p in model.parameters if p.name == n) for n in ("O2", "O3"))
+    start = model.values(model.initial, [crank, other])
+    state = model.solve([start[0] + 0.3], parameters=[crank])
+    after = model.values(state, [crank, other])
+    assert after[1] - start[1] == pytest.approx(-(1.6 / 2.4) * 0.3, abs=1e-9)
+    residual, _ = model.constraints(state)
+    assert np.abs(residual).max() < 1e-9
+    # ICR(2, 3) traces each gear's pitch circle in that gear's frame, and they roll
+    curve = centrode(m, "2", "3", values=np.linspace(60, 120, 31), degrees=True)
+    o2, o3 = m.points[m.joint_index("O2")], m.points[m.joint_index("O3")]
+    np.testing.assert_allclose(np.hypot(*(curve.fixed - o2).T), 1.6, atol=1e-9)
+    np.testing.assert_allclose(np.hypot(*(curve.moving - o3).T), 2.4, atol=1e-9)
+    fixed, moving = curve.arc_steps()
+    np.testing.assert_allclose(fixed, moving, rtol=1e-3)
+
+
+def test_a_wheel_rolling_on_a_wheel_traces_both_profiles():
+    from icrgraph.centrodes import centrode
+
+    m = Mechanism.from_yaml(ROLLING)
+    curve = centrode(m, "1", "2", input="O", values=np.linspace(30, 60, 16), degrees=True)
+    o, w = m.points[m.joint_index("O")], m.points[m.joint_index("W")]
+    radii = m.joint("C").radii
+    np.testing.assert_allclose(np.hypot(*(curve.fixed - o).T), radii[0], atol=1e-9)
+    np.testing.assert_allclose(np.hypot(*(curve.moving - w).T), radii[1], atol=1e-9)
+    fixed, moving = curve.arc_steps()
+    np.testing.assert_allclose(fixed, moving, rtol=1e-3)
