@@ -159,7 +159,12 @@ def velocity_jacobian(
     # which must not read as a loss of rank (X = D X~, and X~+ D^-1 is a left inverse of X).
     with np.errstate(over="ignore", invalid="ignore"):
         rows = np.linalg.norm(x, axis=2, keepdims=True)
-    rows = np.where((rows > 0) & np.isfinite(rows), rows, 1.0)
+    # An output that does not move with the chain (a slider platform's turn) is zero but for
+    # rounding: it stays zero, not scaled up to a unit row of noise.
+    largest = np.max(np.where(np.isfinite(rows), rows, 0.0), axis=1, keepdims=True)
+    still = rows <= 1e-12 * largest
+    x = np.where(still, 0.0, x)
+    rows = np.where((rows > 0) & np.isfinite(rows) & ~still, rows, 1.0)
     finite = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
     u, sigma, vt = _svd(np.where(finite[:, None, None], x / rows, 0.0))
     lost = ~finite | ~np.isfinite(sigma).all(axis=1) | (

@@ -15,7 +15,7 @@ import icrgraph
 from icrgraph.avoidance import analyze, avoid
 from icrgraph.cli import main
 from icrgraph.errors import UnreachableError
-from icrgraph.jacobian import jacobian_indices
+from icrgraph.jacobian import jacobian_indices, velocity_jacobian
 from icrgraph.kinematics import PositionModel, State
 from icrgraph.robot import Robot
 
@@ -369,3 +369,19 @@ def test_the_jacobian_does_not_exist_at_a_leg_stretched_straight():
             assert np.isfinite(jac).all() == exists
     with pytest.raises(ValueError, match="as many outputs as freedoms"):
         velocity_jacobian(icrgraph.load("fourbar"), method="direct")
+
+
+@pytest.mark.parametrize("name", ["slider-crank", "offset-slider-crank"])
+def test_a_slider_platform_s_jacobian_against_the_closed_form(name):
+    # q' = J (vx, vy, w) of the slider: vy and w never move, so J is (1 / (dx/dθ), 0, 0),
+    # with x = r cos θ + sqrt(l² - (r sin θ - e)²) for a crank r, rod l and offset e
+    m = icrgraph.load(name)
+    p = {j.name: np.array(j.at) for j in m.joints}
+    o, a, b = p["O2"], p["A"], p["B"]
+    r, rod = np.linalg.norm(a - o), np.linalg.norm(b - a)
+    theta, e = math.atan2(*(a - o)[::-1]), b[1] - o[1]
+    s = r * math.sin(theta) - e
+    slope = -r * math.sin(theta) - s * r * math.cos(theta) / math.sqrt(rod * rod - s * s)
+    jac = velocity_jacobian(m)
+    np.testing.assert_allclose(jac, [[1 / slope, 0.0, 0.0]], atol=1e-12)
+    assert float(jacobian_indices(m).volume) == pytest.approx(abs(1 / slope), rel=1e-12)
