@@ -249,8 +249,23 @@ def cmd_derive(args: argparse.Namespace) -> int:
         raise IcrGraphError(f"PAIR must name two links, such as 1,7; got {args.pair!r}")
     without = _links(args.without)
     actuators = _actuators(args, m)
-    form = closed_form(m, *pair, without=without, actuators=actuators)
     plan = icr_plan(m, without=without, actuators=actuators)
+    if args.steps:
+        steps = plan.derivation(*pair, latex=args.latex)
+        if args.json:
+            _print_json({"mechanism": m.name, "pair": list(pair), "without": list(without),
+                         "how": plan.explain(*pair),
+                         "steps": [{"centre": c, "expression": e} for c, e in steps]})
+            return 0
+        print(f"# {plan.explain(*pair)}  ({plan.chain.describe()}), step by step:")
+        print("# x_J, y_J: the position of joint J; u_J, v_J: the direction of its slide or")
+        print("# slot. Homogeneous coordinates: a point (x, y, 1), a direction at infinity")
+        print("# (x, y, 0); p × q is the line through points p and q, l × m the meet of lines")
+        print("# l and m.")
+        for centre, expression in steps:
+            print(f"{centre} = {expression}")
+        return 0
+    form = closed_form(m, *pair, without=without, actuators=actuators)
     show = sympy.latex if args.latex else str
     at_infinity = isinstance(form, PointAtInfinity)
     if args.json:
@@ -921,6 +936,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--without", metavar="LINKS", help="links to remove, e.g. 4")
     _actuator_options(p)
     p.add_argument("--latex", action="store_true", help="print LaTeX")
+    p.add_argument("--steps", action="store_true",
+                   help="the centre as the line meets the plan takes, each centre named "
+                   "(instead of the expanded closed form)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_derive)
 

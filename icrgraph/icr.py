@@ -514,6 +514,92 @@ class ICRPlan:
                 table[f"v_{joint.name}"] = sympy.Symbol(f"v_{joint.name}", real=True)
         return table
 
+    def derivation(self, a: str | int, b: str | int, *, latex: bool = False
+                   ) -> list[tuple[str, str]]:
+        """ICR(a, b) as the steps the plan takes to it, each centre named (as the paper's
+        equations 2-4 write its S, Q and R): ``(centre, expression)`` pairs, in order.
+
+        A joint's centre is its pin ``(x_J, y_J, 1)``, a slide's the direction at infinity
+        normal to it ``(-v_J, u_J, 0)``; ``p × q`` is the line through two points and
+        ``l × m`` the meet of two lines (homogeneous coordinates: see :meth:`symbolic` for
+        the expanded form).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> plan = icr_plan(icrgraph.load("baron2018-rpr"), without=[4])
+        >>> plan.derivation("1", "7")[-1]
+        ('ICR(1,7)', '(ICR(1,3) × ICR(3,7)) × (ICR(1,2) × ICR(2,7))')
+        """
+        key = self.chain.pair_of(a, b)
+        joints = self.chain.mechanism.joints
+        times = r" \times " if latex else " × "
+
+        def name(pair: tuple[int, int]) -> str:
+            i, j = (self.chain.bodies[k] for k in pair)
+            return rf"\mathrm{{ICR}}({i},{j})" if latex else f"ICR({i},{j})"
+
+        def symbol(letter: str, joint: str) -> str:
+            return f"{letter}_{{{joint}}}" if latex else f"{letter}_{joint}"
+
+        by_pair = {step.pair: step for step in self.steps}
+        used: set[tuple[int, int]] = set()
+        todo = [key]
+        while todo:   # the centres the first two lines of each meet depend on
+            pair = todo.pop()
+            if pair in used:
+                continue
+            used.add(pair)
+            step = by_pair[pair]
+            if step.method == "kennedy":
+                i, j = pair
+                for k in step.via[:max(0, 2 - len(step.lines))]:
+                    todo += [ordered_pair(i, k), ordered_pair(k, j)]
+            elif step.method == "same":
+                todo.append(step.same)
+        out = []
+        for step in self.steps:
+            if step.pair not in used:
+                continue
+            if step.method == "joint":
+                pair = self.chain.pairs[step.source]
+                if pair.ratio is not None:
+                    c1, c2 = (joints[k].name for k in pair.axis_pins)
+                    r = f"{pair.ratio:.6g}"
+                    text = (f"{c1} + {r} ({c2} - {c1}): the contact of {pair.source}, on the "
+                            "line of its profiles' centres")
+                elif pair.joint_kind.centre == "point":
+                    j = joints[pair.point].name
+                    text = f"({symbol('x', j)}, {symbol('y', j)}, 1): the pin {j}"
+                elif pair.axis_pins is not None:
+                    s1, s2 = (joints[k].name for k in pair.axis_pins)
+                    text = (f"the direction normal to {s1}{s2} (at infinity): "
+                            f"({symbol('y', s1)} - {symbol('y', s2)}, "
+                            f"{symbol('x', s2)} - {symbol('x', s1)}, 0)")
+                else:
+                    j = joints[pair.axis_joint].name
+                    text = (f"(-{symbol('v', j)}, {symbol('u', j)}, 0): the direction normal "
+                            f"to the slide {j} (at infinity)")
+            elif step.method == "kennedy":
+                i, j = step.pair
+                lines = [f"n_{self.chain.pairs[k].source}" for k in step.lines[:2]]
+                lines += [f"({name(ordered_pair(i, k))}{times}{name(ordered_pair(k, j))})"
+                          for k in step.via[:max(0, 2 - len(lines))]]
+                text = times.join(lines)
+                for k in step.lines[:2]:   # the slot's normal, named first
+                    pair = self.chain.pairs[k]
+                    pin, axis = joints[pair.point].name, joints[pair.axis_joint].name
+                    out.append((f"n_{pair.source}", f"({symbol('u', axis)}, {symbol('v', axis)}, "
+                                f"-{symbol('u', axis)} {symbol('x', pin)} - "
+                                f"{symbol('v', axis)} {symbol('y', pin)}): the normal to the "
+                                f"slot {pair.source} through its pin"))
+            elif step.method == "same":
+                text = f"{name(step.same)} (the two bodies at relative rest share it)"
+            else:
+                text = "from velocity analysis (closure stalls here)"
+            out.append((name(step.pair), text))
+        return out
+
     def symbolic(self) -> dict[tuple[int, int], Any]:
         """Homogeneous sympy 3-vectors of every centre closure reaches, keyed by body pair.
 

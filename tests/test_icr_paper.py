@@ -84,3 +84,33 @@ def test_closed_form_numbers_match_the_numeric_plan(robot):
     _, _, r = paper_s_q_r()
     assert float(x.subs(values)) == pytest.approx(r[0], rel=1e-12)
     assert float(y.subs(values)) == pytest.approx(r[1], rel=1e-12)
+
+
+def test_derive_steps_are_the_paper_s_equations(capsys):
+    # The steps printed, evaluated here from their text alone (pins, then line meets), give
+    # the paper's Q and R (its equations 3 and 4).
+    import json
+    import re
+
+    from icrgraph.cli import main
+
+    assert main(["derive", "baron2018-rpr", "1,7", "--without", "4", "--steps"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if not line.startswith("#")]
+    value = {}
+    for line in lines:
+        centre, expression = line.split(" = ", 1)
+        pin = re.match(r"\(x_(\w+), y_\1, 1\)", expression)
+        if pin:
+            value[centre] = np.array([*PAPER_JOINTS[pin.group(1)], 1.0])
+            continue
+        a, b, c, d = re.fullmatch(r"\((\S+) × (\S+)\) × \((\S+) × (\S+)\)", expression).groups()
+        point = np.cross(np.cross(value[a], value[b]), np.cross(value[c], value[d]))
+        value[centre] = point / point[2]
+    _, q, r = paper_s_q_r()
+    np.testing.assert_allclose(value["ICR(2,7)"][:2], q, rtol=1e-12)
+    np.testing.assert_allclose(value["ICR(1,7)"][:2], r, rtol=1e-12)
+    assert main(["derive", "baron2018-rpr", "1,7", "--without", "4", "--steps",
+                 "--json"]) == 0
+    steps = json.loads(capsys.readouterr().out)["steps"]
+    assert steps[-1] == {"centre": "ICR(1,7)",
+                         "expression": "(ICR(1,3) × ICR(3,7)) × (ICR(1,2) × ICR(2,7))"}
