@@ -28,7 +28,7 @@ from .jacobian import JacobianIndices
 from .kinematics import Parameter, State
 from .measures import DEFAULT_MAXIMISE, REGISTRY, measure
 from .model import Mechanism
-from .report import number
+from .report import number, point_text, text
 from .robot import Arc, Evaluation, Robot, SelfMotion
 
 __all__ = ["Analysis", "Reconfiguration", "analyze", "as_robot", "avoid", "degrees",
@@ -50,6 +50,11 @@ def degrees(value: float) -> float:
 def edge_value(parameter: Parameter, value: float) -> float:
     """A joint variable as files and users give it: degrees for angles."""
     return degrees(value) if parameter.angular else float(value)
+
+
+def value_text(parameter: Parameter, value: float) -> str:
+    """A joint variable as users read it: degrees, marked, for angles."""
+    return text(edge_value(parameter, value)) + (" deg" if parameter.angular else "")
 
 
 @dataclass(frozen=True)
@@ -88,6 +93,61 @@ class Analysis:
     def mechanism(self) -> Mechanism:
         """The robot's mechanism in this configuration."""
         return self.robot.positions.configuration(self.state)
+
+    def rows(self) -> list[tuple[str, str]]:
+        """(label, value) rows describing the configuration, as ``icrgraph analyze`` prints
+        them (and a notebook shows them)."""
+        robot, positions = self.robot, self.robot.positions
+        m = robot.mechanism
+        unit = m.units or ""
+        rows: list[tuple[str, str]] = []
+        pose = positions.platform_pose(self.state)
+        rows.append(("platform pose", f"({text(pose[0])}, {text(pose[1])}), "
+                                      f"{text(degrees(pose[2]))} deg"))
+        for p, v in zip(robot.redundant, positions.values(self.state, robot.redundant),
+                        strict=True):
+            rows.append((f"redundant {p.name} ({p.kind})", value_text(p, v)))
+        for p, v in zip(robot.actuators, positions.actuator_values(self.state), strict=True):
+            rows.append((f"actuator {p.name} ({p.kind})", value_text(p, v)))
+        for reason in self.out_of_range:
+            rows.append(("out of range", reason))
+        for g in range(robot.groups):
+            role = self.role(g)
+            rows.append((f"ICR({m.ground},{m.platform}) {robot.singularity.group_label(g)}"
+                         + (f" ({role})" if role else ""), point_text(self.centres[g])))
+        d = self.d
+        rows.append(("d = moving - fixed", f"({text(d[0])}, {text(d[1])}), |d| = "
+                     f"{text(float(np.hypot(*d)))}" if d is not None else
+                     f"undefined ({self.d_undefined})"))
+        length = m.size
+        for name, entry in REGISTRY.items():
+            value = self.value(name)
+            why = self.evaluation.undefined(name)
+            shown = entry.unit(robot.groups, unit or "length")
+            line = text(value, why) + ("" if shown == "1" or why else f" {shown}")
+            power = entry.power(robot.groups)
+            if power and not why:
+                line += (f" ({text(value / length ** power)} of "
+                         f"{'L' if power == 1 else 'L²'}, L = {text(length)})")
+            rows.append((name, line))
+        jac = self.jacobian
+        if jac.square:
+            rows.append(("det J", text(float(jac.determinant), jac.undefined("determinant"))))
+        else:
+            rows.append((f"√det(JᵀJ), J {jac.shape[0]}×{jac.shape[1]}",
+                         text(float(jac.volume), jac.undefined("volume"))))
+        rows.append(("1/cond(J)", text(float(jac.reciprocal_condition),
+                                       jac.undefined("reciprocal_condition"))))
+        for links, distance in zip(self.legs, self.inverse, strict=True):
+            rows.append((f"leg {', '.join(links)}: to inverse singularity",
+                         text(distance, "no geometric distance (J's existence decides)")
+                         + ("" if not np.isfinite(distance) else f" {unit or 'length'}")))
+        return rows
+
+    def _repr_html_(self) -> str:
+        from .display import html_table
+
+        return html_table(f"{self.robot.mechanism.name}: analysis", self.rows())
 
     @cached_property
     def legs(self) -> tuple[tuple[str, ...], ...]:
@@ -321,6 +381,14 @@ class Reconfiguration:
     crossed: int = 0                            # singularities the move passes
     arc: Arc | None = None                      # the singularity-free arc it started in
     warnings: tuple[str, ...] = field(default=())
+
+    def _repr_html_(self) -> str:
+        from .display import html_table
+
+        rows = [(label, before, after) for (label, before), (_, after)
+                in zip(self.before.rows(), self.after.rows(), strict=False)]
+        return html_table(f"{self.before.robot.mechanism.name}: {self.method}", rows,
+                          ("", "before", "after"))
 
     @property
     def pose_change(self) -> float:

@@ -363,6 +363,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
 def cmd_toggles(args: argparse.Namespace) -> int:
     import math
 
+    from .avoidance import value_text
     from .transmission import io_singularities
 
     m = _load(args.mechanism)
@@ -399,84 +400,13 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     first = found[0]
     print(f"input-output singularities of {m.name} (input {first.input.name}, output "
           f"{first.output.name}):")
-    rows = [(s.kind, f"{first.input.name} = {_value(s.input, s.input_value)}",
-             f"{first.output.name} = {_value(s.output, s.output_value)}", s.centres)
+    rows = [(s.kind, f"{first.input.name} = {value_text(s.input, s.input_value)}",
+             f"{first.output.name} = {value_text(s.output, s.output_value)}", s.centres)
             for s in found]
     widths = [max(len(r[k]) for r in rows) for k in range(4)]
     for r in rows:
         print("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
     return 0
-
-
-def _point(h: Any) -> str:
-    import math
-
-    if any(math.isnan(v) for v in h):
-        return "undefined"
-    if h[2] == 0:
-        return f"at infinity, direction ({_num(h[0])}, {_num(h[1])})"
-    return f"({_num(h[0])}, {_num(h[1])})"
-
-
-def _analysis_lines(a: Any) -> list[tuple[str, str]]:
-    """(label, value) rows describing one configuration, shared by analyze and avoid."""
-    import numpy as np
-
-    from .avoidance import degrees
-    from .measures import REGISTRY
-
-    robot, positions = a.robot, a.robot.positions
-    m = robot.mechanism
-    unit = m.units or ""
-    rows: list[tuple[str, str]] = []
-    pose = positions.platform_pose(a.state)
-    rows.append(("platform pose", f"({_num(pose[0])}, {_num(pose[1])}), "
-                                  f"{_num(degrees(pose[2]))} deg"))
-    for p, v in zip(robot.redundant, positions.values(a.state, robot.redundant), strict=True):
-        rows.append((f"redundant {p.name} ({p.kind})", _value(p, v)))
-    for p, v in zip(robot.actuators, positions.actuator_values(a.state), strict=True):
-        rows.append((f"actuator {p.name} ({p.kind})", _value(p, v)))
-    for reason in a.out_of_range:
-        rows.append(("out of range", reason))
-    for g in range(robot.groups):
-        role = a.role(g)
-        rows.append((f"ICR({m.ground},{m.platform}) {robot.singularity.group_label(g)}"
-                     + (f" ({role})" if role else ""), _point(a.centres[g])))
-    d = a.d
-    rows.append(("d = moving - fixed", f"({_num(d[0])}, {_num(d[1])}), |d| = "
-                 f"{_num(float(np.hypot(*d)))}" if d is not None else
-                 f"undefined ({a.d_undefined})"))
-    length = m.size
-    for name, measure in REGISTRY.items():
-        value = a.value(name)
-        why = a.evaluation.undefined(name)
-        shown = measure.unit(robot.groups, unit or "length")
-        text = _num(value, why) + ("" if shown == "1" or why else f" {shown}")
-        power = measure.power(robot.groups)
-        if power and not why:
-            text += (f" ({_num(value / length ** power)} of "
-                     f"{'L' if power == 1 else 'L²'}, L = {_num(length)})")
-        rows.append((name, text))
-    jac = a.jacobian
-    if jac.square:
-        rows.append(("det J", _num(float(jac.determinant), jac.undefined("determinant"))))
-    else:
-        rows.append((f"√det(JᵀJ), J {jac.shape[0]}×{jac.shape[1]}",
-                     _num(float(jac.volume), jac.undefined("volume"))))
-    rows.append(("1/cond(J)", _num(float(jac.reciprocal_condition),
-                                   jac.undefined("reciprocal_condition"))))
-    for links, distance in zip(a.legs, a.inverse, strict=True):
-        rows.append((f"leg {', '.join(links)}: to inverse singularity",
-                     _num(distance, "no geometric distance (J's existence decides)")
-                     + ("" if not np.isfinite(distance) else f" {unit or 'length'}")))
-    return rows
-
-
-def _value(parameter: Any, value: float) -> str:
-    from .avoidance import edge_value
-
-    text = _num(edge_value(parameter, value))
-    return text + (" deg" if parameter.angular else "")
 
 
 def _robot_header(robot: Any) -> list[str]:
@@ -494,7 +424,7 @@ def _robot_header(robot: Any) -> list[str]:
 
 
 def cmd_analyze(args: argparse.Namespace) -> int:
-    from .avoidance import analyze
+    from .avoidance import analyze, value_text
     from .robot import Robot
 
     m = _load(args.mechanism)
@@ -508,7 +438,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
         _print_json(data)
         return 0
     print("\n".join(_robot_header(robot)))
-    rows = _analysis_lines(a)
+    rows = a.rows()
     for arc in a.arcs:
         low, high = arc.margins
         if arc.low_end == "singular":
@@ -516,9 +446,10 @@ def cmd_analyze(args: argparse.Namespace) -> int:
                          "none: the configuration is singular"))
             continue
         rows.append((f"singularity-free arc of {arc.parameter.name}",
-                     f"[{_value(arc.parameter, arc.low)}, {_value(arc.parameter, arc.high)}], "
-                     f"margins {_value(arc.parameter, low)} below, "
-                     f"{_value(arc.parameter, high)} above (ends: {arc.low_end}, "
+                     f"[{value_text(arc.parameter, arc.low)}, "
+                     f"{value_text(arc.parameter, arc.high)}], "
+                     f"margins {value_text(arc.parameter, low)} below, "
+                     f"{value_text(arc.parameter, high)} above (ends: {arc.low_end}, "
                      f"{arc.high_end})"))
     print("\n".join(_table(rows)))
     print(f"Jacobian: q' = J [v, L w, redundant rates], v at the centroid of the platform's "
@@ -527,7 +458,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 
 def cmd_avoid(args: argparse.Namespace) -> int:
-    from .avoidance import avoid
+    from .avoidance import avoid, value_text
     from .outputs import check_outputs
     from .robot import Robot
 
@@ -563,18 +494,19 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     parameter = result.before.redundant[0] if len(result.before.redundant) == 1 else None
     if parameter is not None and result.rejected:
         print("  rejected sign changes at poles (a centre through infinity): "
-              + ", ".join(_value(parameter, v) for v in result.rejected))
+              + ", ".join(value_text(parameter, v) for v in result.rejected))
     if parameter is not None and result.alternatives:
         print("  other solutions, farther along the self-motion: "
-              + ", ".join(_value(parameter, v) for v in result.alternatives))
+              + ", ".join(value_text(parameter, v) for v in result.alternatives))
     if result.arc is not None:
         arc = result.arc
-        print(f"  singularity-free arc of {arc.parameter.name}: [{_value(arc.parameter, arc.low)}, "
-              f"{_value(arc.parameter, arc.high)}] (ends: {arc.low_end}, {arc.high_end})")
+        print(f"  singularity-free arc of {arc.parameter.name}: "
+              f"[{value_text(arc.parameter, arc.low)}, {value_text(arc.parameter, arc.high)}]"
+              f" (ends: {arc.low_end}, {arc.high_end})")
     print(f"  singularities crossed: {result.crossed}"
           + ("" if not result.crossed else " (asked for with --cross-singularities: the real "
              "robot cannot make this move)"))
-    before, after = _analysis_lines(result.before), _analysis_lines(result.after)
+    before, after = result.before.rows(), result.after.rows()
     rows = [("", "before", "after")]
     rows += [(label, old, new) for (label, old), (_, new) in zip(before, after, strict=True)]
     print("\n".join(_table(rows)))

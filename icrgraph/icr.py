@@ -222,6 +222,15 @@ class ICRPlan:
                   for k in step.via]
         return f"{self.name(step.pair)} = meet of {lines[0]} and {lines[1]}"
 
+    def _repr_html_(self) -> str:
+        from .display import html_table
+
+        names = self.chain.bodies
+        rows = [(self.name(s.pair), self.explain(names[s.pair[0]], names[s.pair[1]]))
+                for s in self.steps]
+        return html_table(f"ICR plan of {self.chain.describe()}: {len(self.steps)} centres",
+                          rows, ("centre", "how"))
+
     def __str__(self) -> str:
         lines = [f"ICR plan of {self.chain.describe()}: {len(self.steps)} centres"]
         lines += ["  " + self.explain(*(self.chain.bodies[i] for i in s.pair)) for s in self.steps]
@@ -1013,6 +1022,20 @@ class Centres:
                 row["flagged"] = FLAGS[flag]
             out.append(row)
         return out
+
+    def _repr_html_(self) -> str:
+        from .display import html_table
+        from .report import point_text
+
+        title = f"centres of {self.chain.describe()}"
+        if self.homogeneous.ndim != 2:
+            return html_table(title, [("configurations", str(len(self.homogeneous))),
+                                      ("centres each", str(len(self.pairs)))])
+        flags = self.flags if self.flags is not None else np.zeros(len(self.pairs), np.int8)
+        rows = [(f"{a},{b}", point_text(h), METHODS[code], FLAGS[flag])
+                for (a, b), h, code, flag in zip(self.pairs, self.homogeneous, self.methods,
+                                                 flags, strict=True)]
+        return html_table(title, rows, ("pair", "centre", "how", "flag"))
 
 
 def instant_centres(

@@ -280,6 +280,14 @@ class Plan:
             "notes": list(self.notes),
         }
 
+    def _repr_html_(self) -> str:
+        from .display import html_table
+        from .report import text
+
+        rows = [(key, text(v) if isinstance(v, float) else str(v))
+                for key, v in self.summary().items() if key != "notes"]
+        return html_table(f"{self.robot.mechanism.name}: {self.method} plan", rows)
+
     def rows(self) -> list[dict[str, Any]]:
         """One mapping per sample: pose, redundant parameters, actuators, joint positions,
         measures, det J, 1/cond and the singularity function's sign (angles in degrees)."""

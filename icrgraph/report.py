@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["clean", "dumps", "number", "progress", "text"]
+__all__ = ["clean", "dumps", "number", "point_text", "progress", "text"]
 
 
 def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
@@ -104,3 +104,19 @@ def progress(done: int, total: int, label: str, *, always: bool = False) -> None
         if done >= total:
             sys.stderr.write("\n")
         sys.stderr.flush()
+
+
+def point_text(h: Any) -> str:
+    """A homogeneous point as users read it: ``(x, y)``, a direction at infinity, or
+    undefined.
+
+    Examples
+    --------
+    >>> point_text((1.5, 2.0, 1.0)), point_text((0.0, 1.0, 0.0))
+    ('(1.5, 2)', 'at infinity, direction (0, 1)')
+    """
+    if any(math.isnan(v) for v in h):
+        return "undefined"
+    if h[2] == 0:
+        return f"at infinity, direction ({text(h[0])}, {text(h[1])})"
+    return f"({text(h[0])}, {text(h[1])})"

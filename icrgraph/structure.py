@@ -392,6 +392,20 @@ class Topology:
         """The degree of kinematic redundancy (:attr:`kinematic_redundancy`)."""
         return self.kinematic_redundancy
 
+    def _repr_html_(self) -> str:
+        from .display import html_table
+
+        rows = [("mobility, actuators free", f"{self.free.grubler} (at this configuration "
+                 f"{self.instantaneous_free})"),
+                ("mobility, actuators locked", f"{self.locked.grubler} (at this "
+                 f"configuration {self.instantaneous_locked})"),
+                ("actuators", ", ".join(self.actuators) or "none"),
+                ("task freedom", str(self.task_freedom)),
+                ("kinematic redundancy", str(self.kinematic_redundancy)),
+                ("actuation redundancy", str(self.actuation_redundancy))]
+        rows += [("mobility-1 sub-mechanism", s.label) for s in self.submechanisms]
+        return html_table(self.mechanism.name, rows)
+
     def to_dict(self) -> dict[str, object]:
         """The summary as plain data (what ``icrgraph info --json`` prints)."""
         m = self.mechanism

@@ -1,0 +1,24 @@
+"""Notebook displays: compact HTML tables of icrgraph's results (``_repr_html_``)."""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Sequence
+
+__all__ = ["html_table"]
+
+
+def html_table(title: str, rows: Sequence[Sequence[str]],
+               header: Sequence[str] | None = None) -> str:
+    """An HTML table with a caption, every cell escaped.
+
+    Examples
+    --------
+    >>> html_table("a <b>", [("x", "1")])
+    '<table><caption>a &lt;b&gt;</caption><tr><td>x</td><td>1</td></tr></table>'
+    """
+    cells = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row)
+                    + "</tr>" for row in rows)
+    head = ("<tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>"
+            if header else "")
+    return f"<table><caption>{html.escape(title)}</caption>{head}{cells}</table>"
