@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError, UnreachableError
+from .errors import IcrGraphError
 from .icr import icr_plan
 from .kinematics import Parameter, PositionModel, State
 from .model import Mechanism
@@ -113,17 +113,13 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
     m = mechanism
     plan = icr_plan(m, actuators="free")
     model = PositionModel(m, driven=True)
-    choices = {p.name: p for p in model.parameters}
     if input is None:
         driven = [p for p in model.actuators] or list(model.redundant)
         if not driven:
             raise IcrGraphError(f"{m.name} does not move: there is no input to drive")
         parameter = driven[0]
-    elif input in choices:
-        parameter = choices[input]
     else:
-        raise IcrGraphError(f"{input!r} is not a joint variable of {m.name}; its joint "
-                            f"variables are {', '.join(choices)}")
+        parameter = model.parameter(input)
     here = float(model.values(model.initial, [parameter])[0])
     if values is None:
         span = (np.linspace(0, 2 * math.pi, 73) if parameter.angular
@@ -132,18 +128,7 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
     values = np.asarray(values, dtype=np.float64).reshape(-1)
     if degrees and parameter.angular:
         values = np.radians(values)
-    states: list[State] = []
-    state = model.initial
-    for value in values:
-        try:
-            state = model.solve([value], start=state, parameters=[parameter],
-                                max_step=math.radians(2))
-        except UnreachableError:
-            if not states:
-                raise
-            break
-        states.append(state)
-    reached = values[:len(states)]
+    reached, states = model.drive(parameter, values)
     batch = State.stack(states)
     points, axes = model.points(batch), model.axes(batch)
     found = plan.evaluate(points, axes)

@@ -813,6 +813,45 @@ class PositionModel:
         z, ok = self._newton_batch(z, platform, parameters, np.atleast_2d(targets), iterations)
         return State(z[0], platform[0]) if ok[0] else None
 
+    def parameter(self, name: str) -> Parameter:
+        """The joint variable of the joint (or actuated link) ``name``.
+
+        Raises
+        ------
+        IcrGraphError
+            If it is not one, naming those there are.
+        """
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise IcrGraphError(f"{name!r} is not a joint variable of {self.mechanism.name}; its "
+                            f"joint variables are {', '.join(p.name for p in self.parameters)}")
+
+    def drive(self, parameter: Parameter, values: npt.ArrayLike, *,
+              start: State | None = None) -> tuple[Array, list[State]]:
+        """The states along ``values`` of ``parameter`` (the others as the motion takes
+        them: a driven linkage), each by continuation from the one before, until one cannot
+        be reached: the values reached and their states.
+
+        Raises
+        ------
+        UnreachableError
+            If not even the first value can be reached.
+        """
+        values = np.asarray(values, dtype=np.float64).reshape(-1)
+        states: list[State] = []
+        state = self.initial if start is None else start
+        for value in values:
+            try:
+                state = self.solve([value], start=state, parameters=[parameter],
+                                   max_step=math.radians(2))
+            except UnreachableError:
+                if not states:
+                    raise
+                break
+            states.append(state)
+        return values[:len(states)], states
+
     def solve_batch(self, targets: npt.ArrayLike, *, poses: npt.ArrayLike | None = None,
                     start: State | None = None, parameters: Sequence[Parameter] | None = None,
                     max_step: float = math.radians(5), previous: State | None = None

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .errors import IcrGraphError, UnreachableError
+from .errors import IcrGraphError
 from .icr import icr_plan
 from .kinematics import Parameter, PositionModel, State
 from .model import Mechanism
@@ -77,23 +77,6 @@ def _ratio(model: PositionModel, state: State, driver: Parameter, other: Paramet
     return _rate(model, state, other, tangent[:, 0]) / rate if rate else math.nan
 
 
-def _drive(model: PositionModel, driver: Parameter, values: Array
-           ) -> tuple[list[float], list[State]]:
-    """States along ``values`` of ``driver`` by continuation, until one cannot be reached."""
-    reached: list[float] = []
-    states: list[State] = []
-    state = model.initial
-    for value in values:
-        try:
-            state = model.solve([value], start=state, parameters=[driver],
-                                max_step=math.radians(2))
-        except UnreachableError:
-            break
-        reached.append(float(value))
-        states.append(state)
-    return reached, states
-
-
 def io_singularities(mechanism: Mechanism, *, input: str | None = None,
                      output: str | None = None, samples: int = 721) -> tuple[IOSingularity, ...]:
     """The configurations where the output of a mobility-1 linkage locks or its input stalls.
@@ -132,17 +115,12 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
     m = mechanism
     icr_plan(m, actuators="free")   # checks mobility 1
     model = PositionModel(m, driven=True)
-    choices = {p.name: p for p in model.parameters}
-
     def pick(name: str | None, default: list[Parameter], role: str) -> Parameter:
         if name is None:
             if not default:
                 raise IcrGraphError(f"{m.name}: name the {role} joint (--{role} JOINT)")
             return default[0]
-        if name not in choices:
-            raise IcrGraphError(f"{name!r} is not a joint variable of {m.name}; its joint "
-                                f"variables are {', '.join(choices)}")
-        return choices[name]
+        return model.parameter(name)
 
     p_in = pick(input, list(model.actuators) or list(model.parameters), "input")
     at_ground = [p for p in model.parameters if p.kind != "length"
@@ -156,7 +134,7 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
         here = float(model.values(model.initial, [driver])[0])
         reach = 2 * math.pi if driver.angular else 2 * m.size
         for side in (1.0, -1.0):   # both ways: a driver that cannot turn stops at its ends
-            values, states = _drive(model, driver, here + side * np.linspace(0, reach, samples))
+            values, states = model.drive(driver, here + side * np.linspace(0, reach, samples))
             _roots(m, model, plan, driver, other, kind, p_in, p_out, values, states, found)
     # one configuration found twice (both ways, or a turn apart) is one singularity
     unique: list[IOSingularity] = []
@@ -169,7 +147,7 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
 
 def _roots(m: Mechanism, model: PositionModel, plan: object, driver: Parameter,
            other: Parameter, kind: str, p_in: Parameter, p_out: Parameter,
-           values: list[float], states: list[State], found: list[IOSingularity]) -> None:
+           values: Array, states: list[State], found: list[IOSingularity]) -> None:
     """The sign changes of q̇_other along a drive, refined by bisection, into ``found``."""
     ratios = [_ratio(model, s, driver, other) for s in states]
     for k in range(len(states) - 1):
