@@ -95,6 +95,22 @@ def _velocity_along(rows: Array, row: int, pair: Pair, x: Array, y: Array, nx: A
         rows[row, 3 * body + 2] = sign * ny
 
 
+def _homogeneous(xy: Array) -> Array:
+    """Points ``(N, 2)`` as homogeneous points ``(N, 3)``."""
+    return np.concatenate([xy, np.ones((xy.shape[0], 1))], axis=-1)
+
+
+def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
+    """Two rows: the two bodies' velocities at (x, y) are equal, v_b(p) - v_a(p) = 0 with
+    v(p) = (vx - omega y, vy + omega x)."""
+    a, b = pair.bodies
+    for body, sign in ((b, 1.0), (a, -1.0)):
+        rows[start, 3 * body] = -sign * y
+        rows[start, 3 * body + 1] = sign
+        rows[start + 1, 3 * body] = sign * x
+        rows[start + 1, 3 * body + 2] = sign
+
+
 class Revolute(JointKind):
     """A pin: the two links turn about a common point (a multiple joint of k links is k - 1
     pairs at one pin)."""
@@ -111,18 +127,10 @@ class Revolute(JointKind):
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
-        # v_b(p) - v_a(p) = 0, with v(p) = (vx - omega y, vy + omega x)
-        x, y = points[:, pair.point, 0], points[:, pair.point, 1]
-        a, b = pair.bodies
-        for body, sign in ((b, 1.0), (a, -1.0)):
-            rows[start, 3 * body] = -sign * y
-            rows[start, 3 * body + 1] = sign
-            rows[start + 1, 3 * body] = sign * x
-            rows[start + 1, 3 * body + 2] = sign
+        _pin_rows(rows, start, pair, points[:, pair.point, 0], points[:, pair.point, 1])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        xy = points[:, pair.point]
-        return np.concatenate([xy, np.ones((xy.shape[0], 1))], axis=-1)
+        return _homogeneous(points[:, pair.point])
 
 
 class Prismatic(JointKind):
@@ -207,17 +215,10 @@ class Rolling(Revolute):
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         contact = pair.contact(points)
-        a, b = pair.bodies
-        x, y = contact[:, 0], contact[:, 1]
-        for body, sign in ((b, 1.0), (a, -1.0)):
-            rows[start, 3 * body] = -sign * y
-            rows[start, 3 * body + 1] = sign
-            rows[start + 1, 3 * body] = sign * x
-            rows[start + 1, 3 * body + 2] = sign
+        _pin_rows(rows, start, pair, contact[:, 0], contact[:, 1])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        contact = pair.contact(points)
-        return np.concatenate([contact, np.ones((contact.shape[0], 1))], axis=-1)
+        return _homogeneous(pair.contact(points))
 
 
 class Gear(JointKind):
@@ -242,8 +243,7 @@ class Gear(JointKind):
                         direction[:, 0])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        pitch = pair.contact(points)
-        return np.concatenate([pitch, np.ones((pitch.shape[0], 1))], axis=-1)
+        return _homogeneous(pair.contact(points))
 
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         return False
