@@ -79,6 +79,14 @@ def oracle_centres(m, points, axes):
     return np.array(out)
 
 
+def _oracle_order(m, found):
+    """The plan's centres in the oracle's order: the oracle's pairs are links in file order,
+    the plan's are bodies (links here)."""
+    names = [link.name for link in m.links]
+    return [found.pairs.index((a, b)) if (a, b) in found.pairs else found.pairs.index((b, a))
+            for i, a in enumerate(names) for b in names[i + 1:]]
+
+
 def _replace_with_slot(m, link, rng):
     """``m`` with binary ``link`` (two R joints, each binary) replaced by a pin in a slot:
     the pin at the link's second pin, on the first neighbour's slot in a random direction."""
@@ -139,10 +147,7 @@ def test_kennedy_equals_the_velocity_analysis_with_slots(m):
                     axis=-1)
     found = plan.evaluate(points, axes)
     expected = oracle_centres(m, points, axes)
-    # the oracle's pairs are links in file order; the plan's are bodies (links here)
-    names = [link.name for link in m.links]
-    order = [found.pairs.index((a, b)) if (a, b) in found.pairs else found.pairs.index((b, a))
-             for i, a in enumerate(names) for b in names[i + 1:]]
+    order = _oracle_order(m, found)
     mine = found.homogeneous[:, order]
     plain = (found.flags[:, order] == 0)
     assert plain.mean() > 0.95
@@ -185,6 +190,19 @@ def test_gruebler_counts_the_slot_as_two_freedoms():
     assert chain.row_starts[-1] == 2 * 5 + 1   # rows of the velocity constraints
 
 
+def _located_at_line_7(tmp_path, text, words):
+    """The file ``text`` is refused with a problem holding ``words``, at line 7 with a hint,
+    and ``validate`` exits 2."""
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    with pytest.raises(MechanismFileError) as info:
+        icrgraph.load(str(path))
+    found = [p for p in info.value.problems if all(w in p.message for w in words)]
+    assert found, [p.message for p in info.value.problems]
+    assert found[0].line == 7 and found[0].hint
+    assert main(["validate", str(path)]) == 2
+
+
 BASE = """name: bad
 ground: 1
 links: {1: {}, 2: {}, 3: {}}
@@ -203,14 +221,7 @@ joints:
     ("  A: {type: cam, links: [3, 2], at: [1, 1]}", ["cam"]),
 ])
 def test_bad_slots_are_located_and_exit_2(tmp_path, capsys, line, words):
-    path = tmp_path / "bad.yaml"
-    path.write_text(BASE + line + "\n")
-    with pytest.raises(MechanismFileError) as info:
-        icrgraph.load(str(path))
-    found = [p for p in info.value.problems if all(w in p.message for w in words)]
-    assert found, [p.message for p in info.value.problems]
-    assert found[0].line == 7 and found[0].hint
-    assert main(["validate", str(path)]) == 2
+    _located_at_line_7(tmp_path, BASE + line + "\n", words)
     err = capsys.readouterr()
     assert "bad.yaml:7" in err.out + err.err
 
@@ -289,9 +300,7 @@ def test_kennedy_equals_the_velocity_analysis_with_gears_and_rolling(name):
     axes = np.broadcast_to(m.axes, points.shape)
     found = plan.evaluate(points, axes)
     expected = oracle_centres(m, points, axes)
-    names = [link.name for link in m.links]
-    order = [found.pairs.index((a, b)) if (a, b) in found.pairs else found.pairs.index((b, a))
-             for i, a in enumerate(names) for b in names[i + 1:]]
+    order = _oracle_order(m, found)
     # bodies that never move relative to each other (the disc's arm, made rigid by the
     # contact's fixed centre distance) have no centre: the oracle's relative twist is 0
     still = np.linalg.norm(expected, axis=-1) <= 1e-12 * np.linalg.norm(expected, axis=-1).max()
@@ -335,14 +344,7 @@ joints:
     ("  G: {type: R, links: [2, 3], at: [1.6, 0], radii: [1.6, 2.4]}", ["only rolling"]),
 ])
 def test_bad_contacts_are_located_and_exit_2(tmp_path, line, words):
-    path = tmp_path / "bad.yaml"
-    path.write_text(GEARS + line + "\n")
-    with pytest.raises(MechanismFileError) as info:
-        icrgraph.load(str(path))
-    found = [p for p in info.value.problems if all(w in p.message for w in words)]
-    assert found, [p.message for p in info.value.problems]
-    assert found[0].line == 7 and found[0].hint
-    assert main(["validate", str(path)]) == 2
+    _located_at_line_7(tmp_path, GEARS + line + "\n", words)
 
 
 def test_the_geared_five_bar_has_no_toggle_between_its_gears(capsys):
