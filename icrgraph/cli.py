@@ -287,32 +287,23 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .centrodes import centrode
-    from .outputs import check_outputs
 
     m = _load(args.mechanism)
     pair = _links(args.pair)
     if len(pair) != 2:
         raise IcrGraphError(f"PAIR must name two links, such as 1,3; got {args.pair!r}")
-    inputs = [args.mechanism] if _is_file(args.mechanism) else []
     if args.plot:
-        check_outputs([args.plot], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
+        _check_written(args, [args.plot], [FIGURES])
     if args.animate:
         from .plotting import animation_suffixes
 
-        check_outputs([args.animate], overwrite=args.overwrite,
-                      suffixes=[animation_suffixes()], inputs=inputs)
+        _check_written(args, [args.animate], [animation_suffixes()])
     values = None
     if args.range is not None:
-        parts = args.range.split(":")
-        try:
-            low, high, count = float(parts[0]), float(parts[1]), int(parts[2])
-        except (ValueError, IndexError):
-            count = 0
-            low = high = 0.0
-        if len(parts) != 3 or not (2 <= count <= 100_000) or not np.isfinite([low, high]).all():
+        values = _from_to_count(_numbers(args.range), 2, 100_000)
+        if values is None:
             raise IcrGraphError(f"--range {args.range!r}: give FROM:TO:COUNT, COUNT a whole "
                                 "number from 2 to 100000 (degrees for an angle)")
-        values = np.linspace(low, high, count)
     curve = centrode(m, *pair, input=args.input, values=values, degrees=True)
     angular = curve.input.angular
     shown = np.degrees(curve.values) if angular else curve.values
@@ -368,10 +359,7 @@ def cmd_toggles(args: argparse.Namespace) -> int:
 
     m = _load(args.mechanism)
     if args.plot:
-        from .outputs import check_outputs
-
-        inputs = [args.mechanism] if _is_file(args.mechanism) else []
-        check_outputs([args.plot], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
+        _check_written(args, [args.plot], [FIGURES])
     found = io_singularities(m, input=args.input, output=args.output)
     if args.plot:
         from . import plotting
@@ -459,13 +447,10 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 def cmd_avoid(args: argparse.Namespace) -> int:
     from .avoidance import avoid, value_text
-    from .outputs import check_outputs
     from .robot import Robot
 
     m = _load(args.mechanism)
-    inputs = [args.mechanism] if _is_file(args.mechanism) else []
-    check_outputs([args.output, args.plot], overwrite=args.overwrite,
-                  suffixes=[(".yaml", ".yml"), FIGURES], inputs=inputs)
+    _check_written(args, [args.output, args.plot], [(".yaml", ".yml"), FIGURES])
     result = avoid(Robot.of(m), lam=args.lam, maximize=args.maximize,
                    fixed=_links(args.fixed) or None, move=_links(args.move) or None,
                    jacobian_length=args.length, cross_singularities=args.cross_singularities)
@@ -517,12 +502,18 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     return 0
 
 
-def _figure_path(args: argparse.Namespace, default: str) -> str:
+def _check_written(args: argparse.Namespace, paths: list[Any], suffixes: list[Any]) -> None:
+    """Check the files a command will write before it works (see
+    :func:`~icrgraph.outputs.check_outputs`), the mechanism file among its inputs."""
     from .outputs import check_outputs
 
-    path = args.output or default
     inputs = [args.mechanism] if _is_file(getattr(args, "mechanism", None)) else []
-    check_outputs([path], overwrite=args.overwrite, suffixes=[FIGURES], inputs=inputs)
+    check_outputs(paths, overwrite=args.overwrite, suffixes=suffixes, inputs=inputs)
+
+
+def _figure_path(args: argparse.Namespace, default: str) -> str:
+    path = args.output or default
+    _check_written(args, [path], [FIGURES])
     return path
 
 
@@ -548,22 +539,39 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _orientation(text: str | None) -> Any:
+def _numbers(text: str) -> list[float]:
+    """The colon-separated numbers of an option's value (none if one is not a number)."""
+    try:
+        return [float(v) for v in text.split(":")]
+    except ValueError:
+        return []
+
+
+def _from_to_count(parts: list[float], least: int, most: int) -> Any:
+    """``np.linspace(FROM, TO, COUNT)`` of FROM:TO:COUNT, or None if it is not one (COUNT a
+    whole number from ``least`` to ``most``)."""
     import numpy as np
+
+    if (len(parts) == 3 and all(np.isfinite(parts)) and float(parts[2]).is_integer()
+            and least <= parts[2] <= most):
+        return np.linspace(parts[0], parts[1], int(parts[2]))
+    return None
+
+
+def _orientation(text: str | None) -> Any:
+    import math
 
     if text is None:
         return None
-    try:
-        parts = [float(v) for v in text.split(":")]
-    except ValueError:
-        parts = []
-    if len(parts) == 1 and np.isfinite(parts[0]):
+    parts = _numbers(text)
+    if len(parts) == 1 and math.isfinite(parts[0]):
         return parts[0]
-    if (len(parts) == 3 and all(np.isfinite(parts)) and float(parts[2]).is_integer()
-            and 1 <= parts[2] <= 3600):
-        return np.linspace(parts[0], parts[1], int(parts[2]))
-    raise IcrGraphError(f"--orientation {text!r}: give DEG, or FROM:TO:COUNT (COUNT a whole "
-                        "number from 1 to 3600) for the worst over a range of orientations")
+    found = _from_to_count(parts, 1, 3600)
+    if found is None:
+        raise IcrGraphError(f"--orientation {text!r}: give DEG, or FROM:TO:COUNT (COUNT a "
+                            "whole number from 1 to 3600) for the worst over a range of "
+                            "orientations")
+    return found
 
 
 def cmd_map(args: argparse.Namespace) -> int:
