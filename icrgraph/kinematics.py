@@ -97,11 +97,8 @@ def _rotate(theta: float, p: Array) -> Array:
     return np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]])
 
 
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
-
-
-def _wrap_array(angle: Array) -> Array:
+def _wrap(angle: Any) -> Any:
+    """An angle, or an array of them, into [-π, π)."""
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
@@ -262,9 +259,9 @@ class PositionModel:
         in :meth:`newton_tables` (-1 the ground, -2 the held body, else its first unknown)
         and its direction in the file's configuration."""
         m = self.mechanism
-        turned = [j for j, joint in enumerate(m.joints) if KINDS[joint.type].axis]
+        turned = self._layout[3]
         guides = [self._body_code(m.joints[j].links[0]) for j in turned]
-        return (np.array(turned, dtype=np.int64), np.array(guides, dtype=np.int64),
+        return (turned.astype(np.int64), np.array(guides, dtype=np.int64),
                 np.ascontiguousarray(self.reference_axes[turned], dtype=np.float64)
                 .reshape(-1, 2))
 
@@ -549,7 +546,7 @@ class PositionModel:
         phi = np.arctan2(d[:, 1], d[:, 0])
         dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
         ref = self.reference[jb] - self.reference[ja]
-        turn = _wrap_array(phi - math.atan2(ref[1], ref[0]))
+        turn = _wrap(phi - math.atan2(ref[1], ref[0]))
         _, tha, ka = self._pose(z, platform, a)
         _, thb, kb = self._pose(z, platform, b)
         residual = [ra * (tha - turn) + rb * (thb - turn)]
@@ -673,7 +670,7 @@ class PositionModel:
         if any(j.type not in ("R", "P") for j in m.joints):
             cache[key] = None   # the compiled iteration writes R and P equations only
             return None
-        kind, slot, _ = self._point_tables
+        kind, slot, reference = self._point_tables
         rows: list[tuple[int, int, int, int]] = []
         data: list[list[float]] = []
         count = 0
@@ -722,8 +719,7 @@ class PositionModel:
             count += 1
         tables = None
         if count == self.unknowns and self.unknowns:
-            tables = (kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64),
-                      np.array(rows, dtype=np.int64).reshape(-1, 4),
+            tables = (kind, slot, reference, np.array(rows, dtype=np.int64).reshape(-1, 4),
                       np.array(data, dtype=np.float64).reshape(-1, 6),
                       np.array(wraps, dtype=np.bool_))
         cache[key] = tables

@@ -777,10 +777,9 @@ class Robot:
         count = int(span / step)
         # radians for an angle, a fraction of the size for a length (as solve_batch reads it)
         max_step = min(step, math.radians(5)) if parameter.angular else 0.05
-        # Both ways at once, each sample solved from the one before it: the branch a sweep
-        # step by step follows, a side stopping where it can no longer be assembled.
-        # Each sample is solved from the two before it (a secant prediction, see
-        # solve_batch): a couple of Newton iterations a sample.
+        # Both ways at once, each sample solved from the two before it (a secant prediction,
+        # see solve_batch: a couple of Newton iterations a sample): the branch a sweep step by
+        # step follows, a side stopping where it can no longer be assembled.
         sides = [-1.0, 1.0]
         found: list[list[State]] = [[], []]
         current = State(np.stack([state.z, state.z]), np.stack([state.platform] * 2))
