@@ -471,6 +471,43 @@ def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
     return "numba" if size >= COMPILE_AT or kernel.cached() else "numpy"
 
 
+# m x = right (a matrix of right-hand sides) by LU with partial pivoting, in place: the
+# small square solves of the kernels below (their own copy in each generated module).
+_LU = """
+
+@njit(cache=True, error_model='numpy')
+def lu_solve(m, right):
+    # m x = right by LU with partial pivoting, in place; False where a pivot vanishes.
+    size = m.shape[0]
+    for c in range(size):
+        p = c
+        for r in range(c + 1, size):
+            if abs(m[r, c]) > abs(m[p, c]):
+                p = r
+        if p != c:
+            for q in range(size):
+                m[c, q], m[p, q] = m[p, q], m[c, q]
+            for q in range(right.shape[1]):
+                right[c, q], right[p, q] = right[p, q], right[c, q]
+        pivot = m[c, c]
+        if pivot == 0.0 or pivot != pivot:
+            return False
+        for r in range(c + 1, size):
+            f = m[r, c] / pivot
+            if f != 0.0:
+                for q in range(c + 1, size):
+                    m[r, q] -= f * m[c, q]
+                for q in range(right.shape[1]):
+                    right[r, q] -= f * right[c, q]
+    for c in range(size - 1, -1, -1):
+        for q in range(right.shape[1]):
+            total = right[c, q]
+            for r in range(c + 1, size):
+                total -= m[c, r] * right[r, q]
+            right[c, q] = total / m[c, c]
+    return True
+"""
+
 # A chain's velocity-constraint rows (chain.Chain.constraint_matrix, in a frame), written
 # one configuration at a time into a scratch of the kernel's own, and a small LU solve: the
 # pieces the determinant, the velocity check and the direct Jacobian below are made of.
@@ -532,40 +569,7 @@ def fill(m, row, i, points, axes, step, cx, cy, scale, kinds, bodies, point, end
                 m[row, c + 2] = sign * ny
         row += 1 if kind == 2 else 2
     return row
-
-
-@njit(cache=True, error_model='numpy')
-def lu_solve(m, right):
-    # m x = right by LU with partial pivoting, in place; False where a pivot vanishes.
-    size = m.shape[0]
-    for c in range(size):
-        p = c
-        for r in range(c + 1, size):
-            if abs(m[r, c]) > abs(m[p, c]):
-                p = r
-        if p != c:
-            for q in range(size):
-                m[c, q], m[p, q] = m[p, q], m[c, q]
-            for q in range(right.shape[1]):
-                right[c, q], right[p, q] = right[p, q], right[c, q]
-        pivot = m[c, c]
-        if pivot == 0.0 or pivot != pivot:
-            return False
-        for r in range(c + 1, size):
-            f = m[r, c] / pivot
-            if f != 0.0:
-                for q in range(c + 1, size):
-                    m[r, q] -= f * m[c, q]
-                for q in range(right.shape[1]):
-                    right[r, q] -= f * right[c, q]
-    for c in range(size - 1, -1, -1):
-        for q in range(right.shape[1]):
-            total = right[c, q]
-            for r in range(c + 1, size):
-                total -= m[c, r] * right[r, q]
-            right[c, q] = total / m[c, c]
-    return True
-"""
+""" + _LU
 
 
 # The determinant of a chain's velocity constraints, one matrix per configuration built and
@@ -792,7 +796,7 @@ def residual(z, platform, kind, slot, ref, rows, data, targets, r, jac, scratch)
             r[m] = wx * ux + wy * uy - targets[c]
             m += 1
     return m
-
+""" + _LU + """
 
 @njit(cache=True, error_model='numpy')
 def newton_one(z, platform, kind, slot, ref, rows, data, targets, wraps, tolerance,
@@ -812,31 +816,10 @@ def newton_one(z, platform, kind, slot, ref, rows, data, targets, wraps, toleran
             return 1
         if it == iterations:
             return 1 if worst < 1e3 * tolerance else 0
-        # solve jac step = -r by LU with partial pivoting (square)
         for k in range(n):
             r[k] = -r[k]
-        for c in range(n):
-            p = c
-            for q in range(c + 1, n):
-                if abs(jac[q, c]) > abs(jac[p, c]):
-                    p = q
-            if jac[p, c] == 0.0 or jac[p, c] != jac[p, c]:
-                return -1
-            if p != c:
-                for q in range(n):
-                    jac[c, q], jac[p, q] = jac[p, q], jac[c, q]
-                r[c], r[p] = r[p], r[c]
-            for q in range(c + 1, n):
-                f = jac[q, c] / jac[c, c]
-                if f != 0.0:
-                    for k in range(c + 1, n):
-                        jac[q, k] -= f * jac[c, k]
-                    r[q] -= f * r[c]
-        for c in range(n - 1, -1, -1):
-            v = r[c]
-            for k in range(c + 1, n):
-                v -= jac[c, k] * r[k]
-            r[c] = v / jac[c, c]
+        if not lu_solve(jac, r.reshape((n, 1))):
+            return -1
         finite = True
         for k in range(n):
             z[k] += r[k]
