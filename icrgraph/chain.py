@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, UnknownNameError
-from .joints import KINDS, JointKind
+from .joints import KINDS, JointKind, Profile
 from .model import Mechanism
 
 __all__ = ["ActuatorChoice", "Chain", "Pair", "kinematic_chain", "locked_actuators"]
@@ -44,6 +44,8 @@ class Pair:
     #: a contact's place on the line of its profiles' centres ``axis_pins``: the contact is
     #: at ``c1 + ratio (c2 - c1)`` (r1 / (r1 + r2) of the signed radii)
     ratio: float | None = None
+    #: a cam's profile (see :class:`~icrgraph.joints.Profile`)
+    profile: Profile | None = None
 
     def contact(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """A rolling or gear contact's point ``(N, 2)`` where its profiles' centres are."""
@@ -347,8 +349,9 @@ def kinematic_chain(
                 ratio = joint.radii[0] / (joint.radii[0] + joint.radii[1])
             pairs.append(Pair(joint.type, (touched[0], other), joint.name,
                               point=None if joint_kind.centre == "direction" else index,
-                              axis_joint=index if joint_kind.axis else None,
-                              axis_pins=centres, ratio=ratio))
+                              axis_joint=index if joint.axis is not None else None,
+                              axis_pins=centres, ratio=ratio,
+                              profile=joint_kind.profile(mechanism, index)))
     for name in sorted(split, key=active.index):
         ends = mechanism.pins_of(name)
         first, second = (mechanism.joint_index(pin.name) for pin in ends)

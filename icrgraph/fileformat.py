@@ -155,10 +155,15 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
             f"write one of: {choices}")
     if kind in ("minItems", "maxItems"):
         if path and path[-1] == "links":
+            if kind == "maxItems":   # a point
+                return document.problem(
+                    f"{place} names {len(error.instance)} links; a point is a point of one "
+                    "link", path, "name its one link, e.g. links: [2], or make it a joint")
             return document.problem(
                 f"{place} names {len(error.instance)} link(s); a joint connects at least two",
                 path,
-                "list both links the joint connects, e.g. links: [1, 2]",
+                "list both links the joint connects, e.g. links: [1, 2] (or make it type: "
+                "point, a point of one link)",
             )
         return document.problem(
             f"{place} has {len(error.instance)} values; it takes exactly two", path,
@@ -315,7 +320,10 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
             else:
                 point = (float(at[0]), float(at[1]))
         axis = None
-        if joint_kind is not None and joint_kind.axis:
+        cam: tuple[float, str | None, float | None] = (0.0, None, None)
+        if kind == "cam":   # its axis is the face's, in its profile
+            cam, axis = _cam(document, path, fields, add)
+        elif joint_kind is not None and joint_kind.axis:
             raw_axis = fields.get("axis")
             what = "slot" if kind == "slot" else "slide"
             if _finite_pair(raw_axis):
@@ -331,10 +339,16 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
             elif "axis" not in fields and not schema_checked:
                 add(document.problem(f"{kind} joint {name!r} has no axis", path,
                                      f"give the {what} direction, e.g. axis: [1, 0]"))
-        elif "axis" in fields and joint_kind is not None:
+        if "axis" in fields and joint_kind is not None and (kind == "cam" or not joint_kind.axis):
             add(document.problem(f"{kind} joint {name!r} has an axis; only P and slot joints "
-                                 "have one", (*path, "axis"),
-                                 "remove the axis, or make it type: P or type: slot"))
+                                 "have one (a cam's flat face gives it in its profile)",
+                                 (*path, "axis"),
+                                 "remove the axis, or make it type: P or type: slot, or write "
+                                 "profile: {point: [x, y], axis: [ux, uy]} for a cam's face"))
+        for key in ("radius", "profile"):
+            if key in fields and kind != "cam" and joint_kind is not None:
+                add(document.problem(f"joint {name!r} has {key}; only cam joints have one",
+                                     (*path, key), "remove it, or make it type: cam"))
         actuated = fields.get("actuated") is True
         bounds = _range(document, path, fields, add,
                         angle=joint_kind is not None and joint_kind.variable == "angle")
@@ -353,8 +367,10 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
                             links=tuple(members), at=point, axis=axis, actuated=actuated,
                             range=bounds, label=str(fields.get("label", "")),
                             description=str(fields.get("description", "")),
-                            centres=centres, radii=radii))
+                            centres=centres, radii=radii, radius=cam[0] if kind == "cam"
+                            else None, profile=cam[1], profile_radius=cam[2]))
     _check_contacts(document, joints, add)
+    _check_cams(document, joints, links, add)
 
     ground = _name(document, ("ground",), data.get("ground")) if "ground" in data else None
     platform = _name(document, ("platform",), data["platform"]) if "platform" in data else None
@@ -410,6 +426,98 @@ def _profiles(document: Document, path: tuple[str, ...], fields: dict[str, Any],
         else:
             values = (float(radii[0]), float(radii[1]))
     return names, values
+
+
+def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
+         ) -> tuple[tuple[float, str | None, float | None], tuple[float, float] | None]:
+    """A cam's follower radius, profile point (a joint name), profile radius (None: a flat
+    face) and the face's axis, as written."""
+    radius = fields.get("radius", 0.0)
+    if not isinstance(radius, (int, float)) or isinstance(radius, bool) or not (
+            math.isfinite(radius) and radius >= 0):
+        add(document.problem(f"cam joint {path[-1]!r} has radius {radius!r}: the follower's "
+                             "circle needs a finite radius of 0 or more", (*path, "radius"),
+                             "give the roller's radius, or 0 for a knife edge or a point"))
+        radius = 0.0
+    profile = fields.get("profile")
+    if not isinstance(profile, dict):
+        return (float(radius), None, None), None   # the schema says it is missing
+    where = (*path, "profile")
+    circle = set(profile) == {"centre", "radius"}
+    if not circle and set(profile) != {"point", "axis"}:
+        add(document.problem(f"cam joint {path[-1]!r}: its profile is neither a circle nor a "
+                             "flat face", where, "write profile: {centre: POINT, radius: R} "
+                             "for a circle or profile: {point: POINT, axis: [ux, uy]} for a "
+                             "flat face, POINT a point (type: point) or pin of the first link"))
+        return (float(radius), None, None), None
+    key = "centre" if circle else "point"
+    name = _name(document, (*where, key), profile[key])
+    if circle:
+        size = profile["radius"]
+        if not isinstance(size, (int, float)) or isinstance(size, bool) or not (
+                math.isfinite(size) and size > 0):
+            add(document.problem(f"cam joint {path[-1]!r}: its profile's radius {size!r} "
+                                 "must be a finite number above 0", (*where, "radius"),
+                                 "give the circle's radius, e.g. radius: 2"))
+            return (float(radius), None, None), None
+        return (float(radius), name, float(size)), None
+    axis = profile["axis"]
+    if not _finite_pair(axis):
+        return (float(radius), None, None), None   # the schema says what is wrong
+    if not all(math.isfinite(v) for v in axis) or math.hypot(*axis) == 0:
+        add(document.problem(f"cam joint {path[-1]!r} has the face axis {axis!r}",
+                             (*where, "axis"), "give the face's direction, e.g. axis: [1, 0]"))
+        return (float(radius), None, None), None
+    return (float(radius), name, None), (float(axis[0]), float(axis[1]))
+
+
+def _check_cams(document: Document, joints: list[Joint], links: list[Link], add: Any
+                ) -> None:
+    """A cam's profile is carried by its first link and touches the follower's circle."""
+    lengths = {link.name for link in links if link.actuated == "length"}
+    by_name = {j.name: j for j in joints}
+    placed = [j for j in joints if j.type not in ("rolling", "gear")]
+    span = _span(placed) if len(placed) > 1 else 1.0
+    for joint in joints:
+        if joint.type != "cam" or joint.profile is None or len(joint.links) != 2:
+            continue
+        path = ("joints", joint.name)
+        cam = joint.links[0]
+        if set(joint.links) & lengths:
+            add(document.problem(f"cam joint {joint.name!r} is on an actuated length",
+                                 (*path, "links"), "put the profile and the follower on rigid "
+                                 "links (an actuated length is two bodies)"))
+            continue
+        at, r = np.array(joint.at), joint.radius or 0.0
+        key = "centre" if joint.profile_radius is not None else "point"
+        holder = by_name.get(joint.profile)
+        if holder is None or not KINDS[holder.type].carries(holder.links, cam):
+            add(document.problem(
+                f"cam joint {joint.name!r}: its profile's {key} {joint.profile!r} is not a "
+                f"point of link {cam!r}", (*path, "profile", key),
+                f"add a joint {{type: point, links: [{cam}], at: [x, y]}} and name it here, "
+                f"or name a pin of link {cam!r}"))
+            continue
+        p = np.array(holder.at)
+        if joint.profile_radius is None:
+            u = np.array(joint.axis) / math.hypot(*joint.axis)
+            gap = abs(float(-u[1] * (at - p)[0] + u[0] * (at - p)[1]))
+            if abs(gap - r) > 1e-6 * span:
+                add(document.problem(
+                    f"cam joint {joint.name!r} does not touch: the follower's circle (radius "
+                    f"{r:g} about at) is {gap:.6g} from the face, not {r:g}", (*path, "at"),
+                    "put the face's point where the roller touches it, or move at to the "
+                    "roller's radius from the face"))
+            continue
+        size = joint.profile_radius
+        gap = float(np.hypot(*(at - p)))
+        if min(abs(gap - (size + r)), abs(gap - abs(size - r))) > 1e-6 * span or (
+                gap <= 1e-9 * span):
+            add(document.problem(
+                f"cam joint {joint.name!r} does not touch: the follower's circle (radius {r:g}"
+                f" about at) is {gap:.6g} from the profile's centre, not {size + r:g} "
+                f"(outside) or {abs(size - r):g} (inside)", (*path, "at"),
+                "put at the profile's radius plus the roller's from the profile's centre"))
 
 
 def _check_contacts(document: Document, joints: list[Joint], add: Any) -> None:
@@ -573,6 +681,8 @@ def _flow(fields: dict[str, Any]) -> str:
         if isinstance(value, list | tuple):
             text = "[" + ", ".join(
                 _name_text(v) if key == "links" else _scalar(v) for v in value) + "]"
+        elif isinstance(value, dict):   # a cam's profile
+            text = _flow(value)
         else:
             text = _scalar(value)
         parts.append(f"{key}: {text}")
@@ -622,7 +732,13 @@ def dump_mechanism(mechanism: Mechanism) -> str:
     lines.append("joints:")
     for joint in mechanism.joints:
         fields = {"type": joint.type, "links": list(joint.links), "at": list(joint.at)}
-        if joint.axis is not None:
+        if joint.type == "cam":
+            if joint.radius:
+                fields["radius"] = joint.radius
+            fields["profile"] = ({"centre": joint.profile, "radius": joint.profile_radius}
+                                 if joint.profile_radius is not None else
+                                 {"point": joint.profile, "axis": list(joint.axis)})
+        elif joint.axis is not None:
             fields["axis"] = list(joint.axis)
         if joint.centres is not None:
             fields["centres"] = list(joint.centres)

@@ -7,6 +7,9 @@ arrays whose last axis holds the three coordinates.
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 import numpy.typing as npt
 
@@ -20,6 +23,7 @@ __all__ = [
     "meet",
     "projective_distance",
     "unit",
+    "wrap",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -40,6 +44,17 @@ def join(p: Array, q: Array) -> Array:
 
 
 meet = join
+
+
+def wrap(angle: Any) -> Any:
+    """An angle, or an array of them, into [-π, π).
+
+    Examples
+    --------
+    >>> round(wrap(3 * math.pi / 2), 6)
+    -1.570796
+    """
+    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def unit(v: Array) -> tuple[Array, Array]:

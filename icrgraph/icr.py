@@ -216,7 +216,7 @@ class ICRPlan:
         if step.method == "same":
             return (f"{self.name(step.pair)} = {self.name(step.same)} (bodies at relative rest "
                     "share their centres)")
-        lines = [f"the normal to slot {self.chain.pairs[k].source} through its pin"
+        lines = [self.chain.pairs[k].joint_kind.line_words.format(self.chain.pairs[k].source)
                  for k in step.lines]
         lines += [f"line {self.name(ordered_pair(i, k))}–{self.name(ordered_pair(k, j))}"
                   for k in step.via]
@@ -487,8 +487,7 @@ class ICRPlan:
                 h[:, at], error[:, at] = found.centres[:, at], found.error[:, at]
                 methods[:, at] = VELOCITY
             else:
-                normals = [(unit(_primary(chain, k, local, axes))[0],
-                            np.full(batch, SAFETY * EPS)) for k in step.lines]
+                normals = [_given_line(chain, k, local, axes) for k in step.lines]
                 h[:, at], error[:, at] = _kennedy(chain, h, error, step, normals)
                 methods[:, at] = KENNEDY
                 rows = np.flatnonzero(~(error[:, at] <= BOUND))
@@ -595,13 +594,20 @@ class ICRPlan:
                 lines += [f"({name(ordered_pair(i, k))}{times}{name(ordered_pair(k, j))})"
                           for k in step.via[:max(0, 2 - len(lines))]]
                 text = times.join(lines)
-                for k in step.lines[:2]:   # the slot's normal, named first
+                for k in step.lines[:2]:   # the given line, named first
                     pair = self.chain.pairs[k]
-                    pin, axis = joints[pair.point].name, joints[pair.axis_joint].name
-                    out.append((f"n_{pair.source}", f"({symbol('u', axis)}, {symbol('v', axis)}, "
-                                f"-{symbol('u', axis)} {symbol('x', pin)} - "
-                                f"{symbol('v', axis)} {symbol('y', pin)}): the normal to the "
-                                f"slot {pair.source} through its pin"))
+                    how, p, q = pair.joint_kind.line(pair)
+                    pin, other = joints[p].name, joints[q].name
+                    if how == "normal":
+                        given = (f"({symbol('u', other)}, {symbol('v', other)}, "
+                                f"-{symbol('u', other)} {symbol('x', pin)} - "
+                                f"{symbol('v', other)} {symbol('y', pin)}): the normal to "
+                                f"{pair.source}'s slot or face through {pin}")
+                    else:
+                        given = (f"({symbol('x', pin)}, {symbol('y', pin)}, 1){times}"
+                                f"({symbol('x', other)}, {symbol('y', other)}, 1): the common "
+                                f"normal of {pair.source}, through {pin} and {other}")
+                    out.append((f"n_{pair.source}", given))
             elif step.method == "same":
                 text = f"{name(step.same)} (the two bodies at relative rest share it)"
             else:
@@ -642,11 +648,17 @@ class ICRPlan:
             elif step.method == "kennedy":
                 i, j = step.pair
                 lines = []
-                for k in step.lines[:2]:   # u (x - x_pin) + v (y - y_pin) = 0
+                for k in step.lines[:2]:
                     pair = self.chain.pairs[k]
-                    name, axis = joints[pair.point].name, joints[pair.axis_joint].name
-                    u, v = s[f"u_{axis}"], s[f"v_{axis}"]
-                    lines.append(sympy.Matrix([u, v, -u * s[f"x_{name}"] - v * s[f"y_{name}"]]))
+                    how, p, q = pair.joint_kind.line(pair)
+                    name, other = joints[p].name, joints[q].name
+                    if how == "normal":   # u (x - x_pin) + v (y - y_pin) = 0
+                        u, v = s[f"u_{other}"], s[f"v_{other}"]
+                        lines.append(sympy.Matrix([u, v, -u * s[f"x_{name}"]
+                                                   - v * s[f"y_{name}"]]))
+                    else:
+                        lines.append(sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1]).cross(
+                            sympy.Matrix([s[f"x_{other}"], s[f"y_{other}"], 1])))
                 for k in step.via[:max(0, 2 - len(lines))]:
                     p, q = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
                     lines.append(None if p is None or q is None else p.cross(q))
@@ -655,6 +667,20 @@ class ICRPlan:
             elif step.method == "same" and step.same in h:
                 h[step.pair] = h[step.same]
         return h
+
+
+def _given_line(chain: Chain, k: int, local: Array, axes: Array) -> tuple[Array, Array]:
+    """Pair k's line-valued primary centre (unit) and its error: a normal through a point is
+    as exact as its inputs; a join of two points loses what their closeness costs."""
+    line, norm = unit(_primary(chain, k, local, axes))
+    error = np.full(len(local), SAFETY * EPS)
+    pair = chain.pairs[k]
+    how, p, q = pair.joint_kind.line(pair)
+    if how == "join":
+        hp, hq = (np.hypot(np.hypot(local[:, i, 0], local[:, i, 1]), 1.0) for i in (p, q))
+        with np.errstate(divide="ignore"):
+            error *= np.maximum(1.0, hp * hq / norm)
+    return line, error
 
 
 def _primary(chain: Chain, source: int, local: Array, axes: Array) -> Array:

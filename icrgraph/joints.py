@@ -4,8 +4,9 @@ Each kind is a class in :data:`KINDS`, looked up by the ``type`` a mechanism fil
 declares its freedoms (Grübler's f: the relative motions it allows), its joint variable (the
 angle or slide an actuator drives), what its primary centre is (a point, a point at infinity
 or a line on which the centre lies), whether it has an axis and how many links it may join;
-it writes its velocity-constraint rows (3 - f of them) and its primary centre. A new kind is
-one class here, its entry in the JSON Schema, and its tests.
+it writes its velocity-constraint rows (3 - f of them), its primary centre and its position
+equations (on a :class:`~icrgraph.kinematics.PositionModel`). A new kind is one class here,
+its entry in the JSON Schema, and its tests.
 
 The velocity constraints act on body twists ``(ω, vx, vy)``, the velocity of the body point at
 the origin; a body point p moves at ``(vx - ω p_y, vy + ω p_x)``.
@@ -13,16 +14,22 @@ the origin; a body point p moves at ``(vx - ω p_y, vy + ω p_x)``.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import numpy.typing as npt
 
+from .geometry import wrap
+
 if TYPE_CHECKING:
     from .chain import Chain, Pair
+    from .kinematics import PositionModel
+    from .model import Joint, Mechanism
 
-__all__ = ["KINDS", "Gear", "JointKind", "PinInSlot", "Prismatic", "Revolute", "Rolling",
-           "kind"]
+__all__ = ["KINDS", "Cam", "Gear", "JointKind", "PinInSlot", "Point", "Prismatic", "Profile",
+           "Revolute", "Rolling", "kind"]
 
 Array = npt.NDArray[np.float64]
 
@@ -42,11 +49,14 @@ class JointKind:
         The joint variable an actuator on it drives: ``"angle"`` or ``"slide"``.
     centre : str
         Its primary centre: ``"point"`` (the pin), ``"direction"`` (a point at infinity,
-        normal to the slide) or ``"line"`` (the common normal: the centre lies on it).
+        normal to the slide), ``"line"`` (the common normal: the centre lies on it) or
+        ``"none"`` (a point of one link, which joins no pair).
     axis : bool
         Whether it has an axis (a slide or slot direction) in the file.
     max_links : int or None
         How many links it may join (None: any, a multiple joint).
+    min_links : int
+        How many it must join (1 for a point, which joins nothing).
     """
 
     code: ClassVar[str]
@@ -56,6 +66,9 @@ class JointKind:
     centre: ClassVar[str]
     axis: ClassVar[bool] = False
     max_links: ClassVar[int | None] = 2
+    min_links: ClassVar[int] = 2
+    #: how a line-valued centre is said, ``{}`` the joint's name
+    line_words: ClassVar[str] = ""
 
     @property
     def constraints(self) -> int:
@@ -71,6 +84,11 @@ class JointKind:
         """Whether the joint's axis is a direction fixed in ``link``."""
         return False
 
+    def carries(self, links: tuple[str, ...], link: str) -> bool:
+        """Whether the joint's ``at`` moves with ``link`` (a pin of it, or the point of a
+        slider, of a pin in a slot or of a cam's follower)."""
+        return self.fixes_point(links, link) or (self.axis and link == links[1])
+
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
@@ -80,6 +98,30 @@ class JointKind:
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         """The primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``."""
         raise NotImplementedError
+
+    def line(self, pair: Pair) -> tuple[str, int, int]:
+        """What a ``"line"`` primary centre is, for the plan's closed forms and compiled
+        programs: ``("normal", p, a)``, the line through joint p's point normal to joint a's
+        axis, or ``("join", p, q)``, the line through joints p's and q's points."""
+        raise NotImplementedError(f"a {self.title} has no line for its centre")
+
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        """The joint's position equations on ``model`` (joint ``j``), in the model's frame:
+        residuals ``(N, k)`` and their Jacobian ``(N, k, unknowns)``, or None if it writes
+        none (a pin held by one rigid link only)."""
+        raise NotImplementedError
+
+    def profile(self, mechanism: Mechanism, j: int) -> Profile | None:
+        """What a pair of this kind carries besides its point and axis (a cam's profile)."""
+        return None
+
+    def configured(self, mechanism: Mechanism, j: int, points: Array, axes: Array) -> Joint:
+        """Joint ``j`` of ``mechanism`` in the configuration of ``points`` and ``axes``
+        ``(joints, 2)`` each."""
+        joint = mechanism.joints[j]
+        axis = (float(axes[j, 0]), float(axes[j, 1])) if self.axis else None
+        return replace(joint, at=(float(points[j, 0]), float(points[j, 1])), axis=axis)
 
     def __repr__(self) -> str:
         return f"<joint kind {self.code}: {self.title}>"
@@ -132,6 +174,48 @@ class Revolute(JointKind):
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         return _homogeneous(points[:, pair.point])
 
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        # the bodies sharing the pin agree on where it is
+        owners = [name for name in model.mechanism.joints[j].links if name in model.rigid]
+        if len(owners) < 2:
+            return None   # the pin of actuated lengths alone: its own unknowns place it
+        p, jp = model.body_point(z, platform, owners[0], model.reference[j])
+        rows, jacs = [], []
+        for other in owners[1:]:
+            q, jq = model.body_point(z, platform, other, model.reference[j])
+            rows.append(q - p)
+            jacs.append(jq - jp)
+        return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
+
+
+def _on_line(model: PositionModel, j: int, z: Array, platform: Array, point: Array,
+             anchor: Array, offset: float, turns: bool) -> tuple[Array, Array]:
+    """A point of the second link (``point``, reference) kept at ``offset`` from the line of
+    the first through ``anchor`` (reference) along the joint's axis; with ``turns`` false,
+    the two links also keep their relative angle (a slide)."""
+    guide, slider = model.mechanism.joints[j].links
+    _, thg, kg = model.pose(z, platform, guide)
+    _, ths, ks = model.pose(z, platform, slider)
+    jac = np.zeros((len(z), 2, model.unknowns))
+    if ks is not None:
+        jac[:, 0, ks + 2] += 1.0
+    if kg is not None:
+        jac[:, 0, kg + 2] -= 1.0
+    ps, jps = model.body_point(z, platform, slider, point)
+    pg, jpg = model.body_point(z, platform, guide, anchor)
+    n0 = np.array([-model.reference_axes[j][1], model.reference_axes[j][0]])
+    c, s = np.cos(thg), np.sin(thg)
+    normal = np.stack([c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]], axis=-1)
+    w = ps - pg
+    jac[:, 1] = np.einsum("nk,nkj->nj", normal, jps - jpg)
+    if kg is not None:
+        jac[:, 1, kg + 2] += w[:, 0] * -normal[:, 1] + w[:, 1] * normal[:, 0]
+    gap = (w * normal).sum(-1) - offset
+    if turns:
+        return gap[:, None], jac[:, 1:]
+    return np.stack([ths - thg, gap], axis=-1), jac
+
 
 class Prismatic(JointKind):
     """A slide: the second link (the slider) translates along an axis fixed in the first."""
@@ -160,6 +244,12 @@ class Prismatic(JointKind):
         return np.stack([-direction[:, 1], direction[:, 0], np.zeros(direction.shape[0])],
                         axis=-1)
 
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        # no relative turn, and the slider's point on the guide's line
+        a = model.reference[j]
+        return _on_line(model, j, z, platform, a, a, 0.0, turns=False)
+
 
 class PinInSlot(JointKind):
     """A pin on the second link running in a straight slot of the first: the slot is the line
@@ -169,6 +259,7 @@ class PinInSlot(JointKind):
 
     code = "slot"
     title = "pin in slot"
+    line_words = "the normal to slot {} through its pin"
     freedoms = 2
     variable = None
     centre = "line"
@@ -190,9 +281,22 @@ class PinInSlot(JointKind):
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         # the points x with d·x = d·p: the normal to the slot through the pin
         direction, _ = chain.slide(pair, points, axes)
-        pin = points[:, pair.point]
-        return np.stack([direction[:, 0], direction[:, 1],
-                         -(direction * pin).sum(axis=-1)], axis=-1)
+        return _normal_line(direction, points[:, pair.point])
+
+    def line(self, pair: Pair) -> tuple[str, int, int]:
+        return ("normal", pair.point, pair.axis_joint)
+
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        # the pin on the slot's line
+        a = model.reference[j]
+        return _on_line(model, j, z, platform, a, a, 0.0, turns=True)
+
+
+def _normal_line(direction: Array, point: Array) -> Array:
+    """The line ``(N, 3)`` through ``point`` normal to ``direction``: the x with d·x = d·p."""
+    return np.stack([direction[:, 0], direction[:, 1], -(direction * point).sum(axis=-1)],
+                    axis=-1)
 
 
 class Rolling(Revolute):
@@ -219,6 +323,45 @@ class Rolling(Revolute):
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         return _homogeneous(pair.contact(points))
+
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        return _contact_equations(model, j, z, platform, touching=True)
+
+
+def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
+                       touching: bool) -> tuple[Array, Array]:
+    """A gear mesh's equation (no slip: r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn of
+    the line of the centres) and, with ``touching`` (a rolling contact), its profiles held
+    together (|c_b - c_a| = |r_a + r_b|, in model units): ``(N, 1 or 2)`` and their
+    Jacobian."""
+    m = model.mechanism
+    joint = m.joints[j]
+    a, b = joint.links
+    ra, rb = joint.radii
+    ja, jb = (m.joint_index(c) for c in joint.centres)
+    pa, dpa = model.joint_point(z, platform, ja)
+    pb, dpb = model.joint_point(z, platform, jb)
+    d, dd = pb - pa, dpb - dpa                                   # (N, 2), (N, 2, n)
+    norm2 = (d * d).sum(-1)
+    phi = np.arctan2(d[:, 1], d[:, 0])
+    dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
+    ref = model.reference[jb] - model.reference[ja]
+    turn = wrap(phi - math.atan2(ref[1], ref[0]))
+    _, tha, ka = model.pose(z, platform, a)
+    _, thb, kb = model.pose(z, platform, b)
+    residual = [ra * (tha - turn) + rb * (thb - turn)]
+    jac = -(ra + rb) * dphi
+    if ka is not None:
+        jac[:, ka + 2] += ra
+    if kb is not None:
+        jac[:, kb + 2] += rb
+    jacs = [jac]
+    if touching:
+        length = np.sqrt(norm2)
+        residual.append(length - abs(ra + rb) / model.scale)
+        jacs.append((d[:, 0, None] * dd[:, 0] + d[:, 1, None] * dd[:, 1]) / length[:, None])
+    return np.stack(residual, axis=-1), np.stack(jacs, axis=1)
 
 
 class Gear(JointKind):
@@ -248,10 +391,123 @@ class Gear(JointKind):
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         return False
 
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        return _contact_equations(model, j, z, platform, touching=False)
+
+
+class Point(JointKind):
+    """A point of one link that joins nothing: no freedoms, no constraints, no pair. It
+    places what a link carries besides its joints: the centre of a cam's circular profile, a
+    point of its flat face, or any point to follow as the mechanism moves."""
+
+    code = "point"
+    title = "point"
+    freedoms = 0
+    variable = None
+    centre = "none"
+    max_links = 1
+    min_links = 1
+
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return link in links
+
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        return None   # placed by its link, like a pin of one link
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A cam's profile on its first link: a circle of ``radius`` about joint ``at``'s point,
+    or a flat face (``radius`` None) through it along the cam joint's axis; ``roller`` is the
+    radius of the follower's circle (0 for a point)."""
+
+    at: int
+    radius: float | None
+    roller: float
+
+
+class Cam(JointKind):
+    """A cam contact: the follower's circle (``radius`` about ``at``, a point of the second
+    link; 0 for a knife edge or a point) sliding and rolling on a profile of the first link,
+    a circle (``profile: {centre: POINT, radius: R}``) or a flat face (``profile: {point:
+    POINT, axis: [ux, uy]}``), POINT a point or pin of the first link. Two freedoms, one
+    constraint: no relative velocity along the common normal (the line through ``at`` normal
+    to the face, or through the circle's centre), on which the centre lies. A roller on a
+    flat face is a pin in a slot offset by the roller's radius."""
+
+    code = "cam"
+    title = "cam contact"
+    line_words = "the common normal of cam {}"
+    freedoms = 2
+    variable = None
+    centre = "line"
+    axis = True   # a flat face's direction (none for a circle)
+
+    def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
+        return link == links[1]   # the follower's point (its roller's centre)
+
+    def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
+        return link == links[0]
+
+    def profile(self, mechanism: Mechanism, j: int) -> Profile | None:
+        joint = mechanism.joints[j]
+        return Profile(mechanism.joint_index(joint.profile), joint.profile_radius,
+                       joint.radius or 0.0)
+
+    def normal(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        """The unit common normal ``(N, 2)`` at the follower's point."""
+        if pair.profile.radius is None:
+            direction, _ = chain.slide(pair, points, axes)
+            return np.stack([-direction[:, 1], direction[:, 0]], axis=-1)
+        w = points[:, pair.point] - points[:, pair.profile.at]
+        norm = np.hypot(w[:, 0], w[:, 1])[:, None]
+        return w / np.where(norm > 0, norm, 1.0)
+
+    def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
+              axes: Array) -> None:
+        n = self.normal(pair, chain, points, axes)
+        at = points[:, pair.point]
+        _velocity_along(rows, start, pair, at[:, 0], at[:, 1], n[:, 0], n[:, 1])
+
+    def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
+        n = self.normal(pair, chain, points, axes)
+        return _normal_line(np.stack([n[:, 1], -n[:, 0]], axis=-1), points[:, pair.point])
+
+    def line(self, pair: Pair) -> tuple[str, int, int]:
+        if pair.profile.radius is None:
+            return ("normal", pair.point, pair.axis_joint)
+        return ("join", pair.point, pair.profile.at)
+
+    def equations(self, model: PositionModel, j: int, z: Array, platform: Array
+                  ) -> tuple[Array, Array] | None:
+        m = model.mechanism
+        joint = m.joints[j]
+        at = model.reference[j]
+        c = m.joint_index(joint.profile)
+        if joint.profile_radius is None:   # the roller's centre at its offset from the face
+            n0 = np.array([-model.reference_axes[j][1], model.reference_axes[j][0]])
+            centre = model.reference[c]
+            return _on_line(model, j, z, platform, at, centre, float(n0 @ (at - centre)),
+                            turns=True)
+        # the roller's centre at its distance from the circle's
+        p, jp = model.body_point(z, platform, joint.links[1], at)
+        q, jq = model.joint_point(z, platform, c)
+        w = p - q
+        length = np.hypot(w[:, 0], w[:, 1])
+        jac = np.einsum("nk,nkj->nj", w / length[:, None], jp - jq)
+        gap = float(np.hypot(*(at - model.reference[c])))
+        return (length - gap)[:, None], jac[:, None]
+
+    def configured(self, mechanism: Mechanism, j: int, points: Array, axes: Array) -> Joint:
+        moved = super().configured(mechanism, j, points, axes)
+        return moved if mechanism.joints[j].profile_radius is None else replace(moved, axis=None)
+
 
 #: Every joint kind, by its ``type`` in a mechanism file.
 KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinInSlot(),
-                                                   Rolling(), Gear())}
+                                                   Rolling(), Gear(), Cam(), Point())}
 
 
 def kind(code: str) -> JointKind:

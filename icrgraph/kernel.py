@@ -188,9 +188,19 @@ class CentreKernel:
                     raise ValueError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
                 lines = []
-                for k in step.lines[:2]:   # a slot normal through the pin: u x + v y = u px + v py
+                for k in step.lines[:2]:
                     pair = chain.pairs[k]
-                    p, u = pair.point, pair.axis_joint
+                    how, p, u = pair.joint_kind.line(pair)
+                    if how == "join":   # through two input points: as a line of two pins
+                        ends = [(x[e], y[e], one) for e in (p, u)]
+                        line = t.cross(*ends)
+                        norm = t.sqrt(t.norm2(line))
+                        pn, qn = (t.sqrt(t.norm2(e)) for e in ends)
+                        lines.append((line, norm, t.add(t.mul(t.add(rounding, rounding),
+                                                              t.mul(pn, qn)),
+                                                        t.mul(rounding, norm))))
+                        continue
+                    # the normal through the pin: u x + v y = u px + v py
                     line = (ux[u], uy[u],
                             t.sub(zero, t.add(t.mul(x[p], ux[u]), t.mul(y[p], uy[u]))))
                     norm = t.sqrt(t.norm2(line))

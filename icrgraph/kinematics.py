@@ -23,7 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, NoPlatformError, UnreachableError, UnsupportedJointError
-from .geometry import Frame
+from .geometry import Frame, wrap
 from .joints import KINDS
 from .model import Joint, Mechanism
 
@@ -95,11 +95,6 @@ PLACE_COMPILED_AT = 4096
 def _rotate(theta: float, p: Array) -> Array:
     c, s = math.cos(theta), math.sin(theta)
     return np.array([c * p[0] - s * p[1], s * p[0] + c * p[1]])
-
-
-def _wrap(angle: Any) -> Any:
-    """An angle, or an array of them, into [-π, π)."""
-    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 class PositionModel:
@@ -188,7 +183,7 @@ class PositionModel:
             platform = np.broadcast_to(platform, (z.shape[0], 3))
         return z, platform
 
-    def _pose(self, z: Array, platform: Array, body: str) -> tuple[Array, Array, int | None]:
+    def pose(self, z: Array, platform: Array, body: str) -> tuple[Array, Array, int | None]:
         """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``."""
         if body == self.mechanism.ground:
             return np.zeros((len(z), 2)), np.zeros(len(z)), None
@@ -197,11 +192,11 @@ class PositionModel:
         k = self.body_slot[body]
         return z[:, k : k + 2], z[:, k + 2], k
 
-    def _body_point(self, z: Array, platform: Array, body: str,
+    def body_point(self, z: Array, platform: Array, body: str,
                     p: Array, jacobian: bool = True) -> tuple[Array, Any]:
         """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
         ``(N, 2, n)`` (None without ``jacobian``)."""
-        t, theta, k = self._pose(z, platform, body)
+        t, theta, k = self.pose(z, platform, body)
         c, s = np.cos(theta), np.sin(theta)
         rp = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1)
         if not jacobian:
@@ -213,7 +208,7 @@ class PositionModel:
             jac[:, 1, k + 2] = rp[:, 0]
         return rp + t, jac
 
-    def _joint_point(self, z: Array, platform: Array, j: int,
+    def joint_point(self, z: Array, platform: Array, j: int,
                      jacobian: bool = True) -> tuple[Array, Any]:
         owner = self.owner[j]
         if owner is None:
@@ -223,13 +218,13 @@ class PositionModel:
             jac = np.zeros((len(z), 2, self.unknowns))
             jac[:, 0, k] = jac[:, 1, k + 1] = 1.0
             return self.reference[j] + z[:, k : k + 2], jac
-        return self._body_point(z, platform, owner, self.reference[j], jacobian)
+        return self.body_point(z, platform, owner, self.reference[j], jacobian)
 
     def in_body_frame(self, state: State, body: str, world: npt.ArrayLike) -> Array:
         """World points ``(N, 2)`` of a batch of states carried back with ``body`` to where
         it is in the file's configuration: the points in the frame of that body."""
         z, platform = self.as_batch(state)
-        t, theta, _ = self._pose(z, platform, body)
+        t, theta, _ = self.pose(z, platform, body)
         local = (np.asarray(world, dtype=np.float64) - self.centre) / self.scale - t
         c, s = np.cos(-theta), np.sin(-theta)
         back = np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]],
@@ -351,7 +346,7 @@ class PositionModel:
         without ``jacobian``)."""
         m = self.mechanism
         if link in self.rigid:
-            _, theta, k = self._pose(z, platform, link)
+            _, theta, k = self.pose(z, platform, link)
             if not jacobian:
                 return theta + self._reference_direction(link, joint), None
             jac = np.zeros((len(z), self.unknowns))
@@ -361,8 +356,8 @@ class PositionModel:
         a, b = (m.joint_index(p.name) for p in m.pins_of(link))
         here = m.joint_index(joint.name)
         start, end = (a, b) if here == a else (b, a)
-        p, jp = self._joint_point(z, platform, start, jacobian)
-        q, jq = self._joint_point(z, platform, end, jacobian)
+        p, jp = self.joint_point(z, platform, start, jacobian)
+        q, jq = self.joint_point(z, platform, end, jacobian)
         d = q - p
         if not jacobian:
             return np.arctan2(d[:, 1], d[:, 0]), None
@@ -400,8 +395,8 @@ class PositionModel:
         m = self.mechanism
         if parameter.kind == "length":
             a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
-            p, jp = self._joint_point(z, platform, a, jacobian)
-            q, jq = self._joint_point(z, platform, b, jacobian)
+            p, jp = self.joint_point(z, platform, a, jacobian)
+            q, jq = self.joint_point(z, platform, b, jacobian)
             d = q - p
             length = np.hypot(d[:, 0], d[:, 1])
             if not jacobian:
@@ -415,9 +410,9 @@ class PositionModel:
             return second - first, (js - jf if jacobian else None)
         guide, slider = joint.links
         j = m.joint_index(joint.name)
-        ps, jps = self._body_point(z, platform, slider, self.reference[j], jacobian)
-        origin, jo = self._body_point(z, platform, guide, self.origin, jacobian)
-        _, theta, k = self._pose(z, platform, guide)
+        ps, jps = self.body_point(z, platform, slider, self.reference[j], jacobian)
+        origin, jo = self.body_point(z, platform, guide, self.origin, jacobian)
+        _, theta, k = self.pose(z, platform, guide)
         u0 = self.reference_axes[j]
         u = np.stack([np.cos(theta) * u0[0] - np.sin(theta) * u0[1],
                       np.sin(theta) * u0[0] + np.cos(theta) * u0[1]], axis=-1)
@@ -479,88 +474,16 @@ class PositionModel:
 
     # -- constraints ------------------------------------------------------------------------
     def _constraints(self, z: Array, platform: Array) -> tuple[Array, Array]:
-        m = self.mechanism
-        rigid = set(self.rigid)
         rows: list[Array] = []
         jacs: list[Array] = []
-        for j, joint in enumerate(m.joints):
-            if joint.type in ("gear", "rolling"):
-                found = self._contact_equations(z, platform, joint)
+        for j, joint in enumerate(self.mechanism.joints):
+            found = KINDS[joint.type].equations(self, j, z, platform)
+            if found is not None:
                 rows.append(found[0])
                 jacs.append(found[1])
-                continue
-            if joint.type == "R":
-                owners = [name for name in joint.links if name in rigid]
-                if len(owners) < 2:
-                    continue
-                p, jp = self._body_point(z, platform, owners[0], self.reference[j])
-                for other in owners[1:]:
-                    q, jq = self._body_point(z, platform, other, self.reference[j])
-                    rows.append(q - p)
-                    jacs.append(jq - jp)
-                continue
-            # A slide: no relative turn, and the slider's point stays on the guide's line;
-            # a pin in a slot: only the second.
-            turns = KINDS[joint.type].freedoms == 1
-            guide, slider = joint.links
-            _, thg, kg = self._pose(z, platform, guide)
-            _, ths, ks = self._pose(z, platform, slider)
-            jac = np.zeros((len(z), 2, self.unknowns))
-            if ks is not None:
-                jac[:, 0, ks + 2] += 1.0
-            if kg is not None:
-                jac[:, 0, kg + 2] -= 1.0
-            a = self.reference[j]
-            ps, jps = self._body_point(z, platform, slider, a)
-            pg, jpg = self._body_point(z, platform, guide, a)
-            n0 = np.array([-self.reference_axes[j][1], self.reference_axes[j][0]])
-            c, s = np.cos(thg), np.sin(thg)
-            normal = np.stack([c * n0[0] - s * n0[1], s * n0[0] + c * n0[1]], axis=-1)
-            w = ps - pg
-            jac[:, 1] = np.einsum("nk,nkj->nj", normal, jps - jpg)
-            if kg is not None:
-                jac[:, 1, kg + 2] += w[:, 0] * -normal[:, 1] + w[:, 1] * normal[:, 0]
-            if turns:
-                rows.append(np.stack([ths - thg, (w * normal).sum(-1)], axis=-1))
-                jacs.append(jac)
-            else:
-                rows.append((w * normal).sum(-1)[:, None])
-                jacs.append(jac[:, 1:])
         if not rows:
             return np.zeros((len(z), 0)), np.zeros((len(z), 0, self.unknowns))
         return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
-
-    def _contact_equations(self, z: Array, platform: Array, joint: Joint
-                           ) -> tuple[Array, Array]:
-        """A gear mesh's equation (no slip: r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn
-        of the line of the centres) and, for a rolling contact, its profiles touching
-        (|c_b - c_a| = |r_a + r_b|, in model units): ``(N, 1 or 2)`` and their Jacobian."""
-        m = self.mechanism
-        a, b = joint.links
-        ra, rb = joint.radii
-        ja, jb = (m.joint_index(c) for c in joint.centres)
-        pa, dpa = self._joint_point(z, platform, ja)
-        pb, dpb = self._joint_point(z, platform, jb)
-        d, dd = pb - pa, dpb - dpa                                   # (N, 2), (N, 2, n)
-        norm2 = (d * d).sum(-1)
-        phi = np.arctan2(d[:, 1], d[:, 0])
-        dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
-        ref = self.reference[jb] - self.reference[ja]
-        turn = _wrap(phi - math.atan2(ref[1], ref[0]))
-        _, tha, ka = self._pose(z, platform, a)
-        _, thb, kb = self._pose(z, platform, b)
-        residual = [ra * (tha - turn) + rb * (thb - turn)]
-        jac = -(ra + rb) * dphi
-        if ka is not None:
-            jac[:, ka + 2] += ra
-        if kb is not None:
-            jac[:, kb + 2] += rb
-        jacs = [jac]
-        if joint.type == "rolling":   # and the profiles held together
-            length = np.sqrt(norm2)
-            residual.append(length - abs(ra + rb) / self.scale)
-            jacs.append((d[:, 0, None] * dd[:, 0] + d[:, 1, None] * dd[:, 1]) / length[:, None])
-        return np.stack(residual, axis=-1), np.stack(jacs, axis=1)
 
     def constraints(self, state: State) -> tuple[Array, Array]:
         """Residuals of the joint equations and their Jacobian with respect to ``z``."""
@@ -590,13 +513,13 @@ class PositionModel:
         # per unit of the world value of each parameter (a length in file units)
         per_unit = basis @ np.linalg.inv(rows @ basis) / self._unit(self.redundant)  # (n, r)
         z, platform = self.as_batch(state)
-        jac = np.stack([self._joint_point(z, platform, j)[1][0]
+        jac = np.stack([self.joint_point(z, platform, j)[1][0]
                         for j in range(len(self.owner))])       # (joints, 2, n)
         axes = self.axes(state)
         turning = np.zeros((len(self.owner), self.unknowns))
         for j, joint in enumerate(self.mechanism.joints):
             if KINDS[joint.type].axis:
-                _, _, k = self._pose(z, platform, joint.links[0])
+                _, _, k = self.pose(z, platform, joint.links[0])
                 if k is not None:
                     turning[j, k + 2] = 1.0
         spin = np.stack([-axes[:, 1], axes[:, 0]], axis=-1)     # d(axis)/d(angle)
@@ -1018,7 +941,7 @@ class PositionModel:
         begin_values = self._local_values(*self.as_batch(start), parameters)[0]
         begin_pose = start.platform
         end_pose = begin_pose if pose is None else self.platform_state(pose)
-        gaps = np.array([_wrap(t - v) if p.angular else t - v
+        gaps = np.array([wrap(t - v) if p.angular else t - v
                          for t, v, p in zip(targets, begin_values, parameters, strict=True)])
         size = self.size
         scales = np.array([max_step if p.angular else max_step * size for p in parameters])

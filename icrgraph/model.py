@@ -62,6 +62,12 @@ class Joint:
     #: a rolling contact's profile centres (a pin of each link) and radii
     centres: tuple[str, str] | None = None
     radii: tuple[float, float] | None = None
+    #: a cam's follower circle about ``at`` (0 for a point), and its profile on the first
+    #: link: the point (or pin) at the circle's centre and its radius, or the point of the
+    #: face (``profile_radius`` None; the face runs along ``axis``)
+    radius: float | None = None
+    profile: str | None = None
+    profile_radius: float | None = None
 
 
 @dataclass(frozen=True)
@@ -228,15 +234,9 @@ class Mechanism:
         if new_points.shape != self.points.shape:
             raise ValueError(f"points must have shape {self.points.shape}, got {new_points.shape}")
         new_axes = self.axes if axes is None else np.asarray(axes, dtype=np.float64)
-        joints = []
-        for joint, point, axis in zip(self.joints, new_points, new_axes, strict=True):
-            direction = None
-            if KINDS[joint.type].axis:
-                direction = (float(axis[0]), float(axis[1]))
-            joints.append(
-                replace(joint, at=(float(point[0]), float(point[1])), axis=direction)
-            )
-        return replace(self, joints=tuple(joints))
+        joints = tuple(KINDS[joint.type].configured(self, j, new_points, new_axes)
+                       for j, joint in enumerate(self.joints))
+        return replace(self, joints=joints)
 
     # -- actuators ----------------------------------------------------------------------------
     @property

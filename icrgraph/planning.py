@@ -62,6 +62,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError, NoRedundancyError, UnreachableError
+from .geometry import wrap
 from .kinematics import Parameter, State
 from .measures import DEFAULT_MAXIMISE
 from .measures import measure as lookup
@@ -99,10 +100,6 @@ _CHUNK = 50_000
 
 class NoPlanError(IcrGraphError, ValueError):
     """No plan meets the clearance asked for, at the resolution stated in the message."""
-
-
-def _wrap(x: Array) -> Array:
-    return (x + math.pi) % (2 * math.pi) - math.pi
 
 
 def _unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:
@@ -235,7 +232,7 @@ class Plan:
             return math.nan
         poses = self.robot.positions.platform_pose(self.states[np.flatnonzero(ok)])
         gap = poses - self.path.poses[ok]
-        gap[:, 2] = _wrap(gap[:, 2])
+        gap[:, 2] = wrap(gap[:, 2])
         size = self.robot.mechanism.size
         return float(np.max(np.abs(gap[:, :2])) / size + np.max(np.abs(gap[:, 2])))
 
@@ -804,7 +801,7 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
         if method == "lambda":
             target = _lambda_target(robot, nxt, held, pose, lam, here)
             gap = target - here
-            gap = np.where(angular, _wrap(gap), gap)
+            gap = np.where(angular, wrap(gap), gap)
             gap = np.clip(gap, -rates[k - 1], rates[k - 1])
             moved = _local_step(robot, nxt, here + gap, pose) if np.any(gap != 0) else nxt
             if moved is not None and sign != 0 and _sign_at(robot, moved) != sign:
@@ -915,7 +912,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             f"{criterion} defined ({grid.describe()})")
     windows = np.floor(rates / grid.steps[None] + 1e-9).astype(int)
     here = robot.positions.values(first, params)
-    home = tuple(int(np.argmin(np.abs(_wrap(a - v) if p.angular else a - v)))
+    home = tuple(int(np.argmin(np.abs(wrap(a - v) if p.angular else a - v)))
                  for a, v, p in zip(grid.axes, here, params, strict=True))
     start_node = home if begin == "current" else None
     if begin == "arc":   # only the singularity-free region of the first grid that holds it
@@ -1021,7 +1018,7 @@ def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criteri
 
     def allowed(k: int) -> Array:
         gap = cand[k + 1][:, None, :] - cand[k][None, :, :]
-        gap = np.where(angular, _wrap(gap), gap)
+        gap = np.where(angular, wrap(gap), gap)
         inside = (np.abs(gap) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
         return inside & (signs[k + 1][:, None] == signs[k][None, :])
 

@@ -121,21 +121,14 @@ def plot_mechanism(
                         ha="center", fontsize=8, color=colour, fontweight="bold",
                         bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour,
                               "lw": 0.6, "alpha": 0.85})
-    size = m.size
     for joint in m.joints:
-        if joint.type == "P":
-            _draw_slide(ax, joint, size, on_ground=joint.links[0] == m.ground)
-        elif joint.type == "slot":
-            _draw_slot(ax, joint, size)
-        elif joint.type in ("rolling", "gear") and joint.centres and joint.radii:
-            for pin, radius in zip(joint.centres, joint.radii, strict=True):
-                centre = np.array(m.joint(pin).at)
-                ax.add_patch(_pyplot().Circle(centre, abs(radius), fill=False, lw=1.2,
-                                              ls="-" if radius > 0 else "--", color="0.3",
-                                              gid=f"profile:{joint.name}"))
+        draw = _DRAWINGS.get(joint.type)
+        if draw is not None:
+            draw(ax, m, joint)
+    size = m.size
     for joint in ground_pins:
         _draw_ground(ax, np.array(joint.at), size)
-    shown = [j for j in m.joints if KINDS[j.type].centre != "direction"]   # pins
+    shown = [j for j in m.joints if KINDS[j.type].centre not in ("direction", "none")]  # pins
     ax.plot(*points[[m.joint_index(j.name) for j in shown]].T, "o", ms=7, mfc="white",
             mec="black", mew=1.4, zorder=5, gid="joints", linestyle="none")
     if labels:
@@ -174,10 +167,12 @@ def _draw_ground(ax: Axes, at: Array, size: float) -> None:
             gid="ground")
 
 
-def _draw_slide(ax: Axes, joint: Any, size: float, on_ground: bool) -> None:
+def _draw_slide(ax: Axes, m: Mechanism, joint: Any) -> None:
+    """A slide: a block on its dashed guide (hatched when the guide is the ground)."""
     import matplotlib.patches as patches
     import matplotlib.transforms as transforms
 
+    size, on_ground = m.size, joint.links[0] == m.ground
     u = np.array(joint.axis) / math.hypot(*joint.axis)
     at = np.array(joint.at)
     reach = 0.35 * size
@@ -197,8 +192,9 @@ def _draw_slide(ax: Axes, joint: Any, size: float, on_ground: bool) -> None:
     ax.add_patch(block)
 
 
-def _draw_slot(ax: Axes, joint: Any, size: float) -> None:
+def _draw_slot(ax: Axes, m: Mechanism, joint: Any) -> None:
     """A slot: an open outline along its axis, about the pin."""
+    size = m.size
     u = np.array(joint.axis) / math.hypot(*joint.axis)
     n = np.array([-u[1], u[0]]) * 0.025 * size
     at, reach = np.array(joint.at), 0.12 * size
@@ -206,6 +202,43 @@ def _draw_slot(ax: Axes, joint: Any, size: float) -> None:
                         at - reach * u - n, at - reach * u + n])
     ax.fill(*outline.T, facecolor="white", edgecolor="black", lw=1.1, zorder=4,
             gid=f"slot:{joint.name}")
+
+
+def _draw_profiles(ax: Axes, m: Mechanism, joint: Any) -> None:
+    """A rolling contact's or gear mesh's two circles (dashed: internal)."""
+    for pin, radius in zip(joint.centres or (), joint.radii or (), strict=True):
+        ax.add_patch(_pyplot().Circle(np.array(m.joint(pin).at), abs(radius), fill=False,
+                                      lw=1.2, ls="-" if radius > 0 else "--", color="0.3",
+                                      gid=f"profile:{joint.name}"))
+
+
+def _draw_cam(ax: Axes, m: Mechanism, joint: Any) -> None:
+    """A cam: its profile (a circle, or a stretch of flat face about the contact) and the
+    follower's roller."""
+    at, r = np.array(joint.at), joint.radius or 0.0
+    p = np.array(m.joint(joint.profile).at)
+    style = {"color": "0.3", "lw": 1.4, "gid": f"profile:{joint.name}"}
+    if joint.profile_radius is not None:
+        ax.add_patch(_pyplot().Circle(p, joint.profile_radius, fill=False, **style))
+    else:
+        u = np.array(joint.axis) / math.hypot(*joint.axis)
+        n = np.array([-u[1], u[0]])
+        contact = at - float(n @ (at - p)) * n   # the foot of the roller's centre
+        reach = 0.15 * m.size
+        ax.plot(*np.array([contact - reach * u, contact + reach * u]).T, **style)
+    if r > 0:
+        ax.add_patch(_pyplot().Circle(at, r, fill=False, color="0.3", lw=1.2,
+                                      gid=f"roller:{joint.name}"))
+
+
+def _draw_point(ax: Axes, m: Mechanism, joint: Any) -> None:
+    """A point of a link: a small cross."""
+    ax.plot(*joint.at, "+", color="0.25", ms=7, mew=1.2, zorder=5, gid=f"point:{joint.name}")
+
+
+# How each joint kind is drawn beyond its pin (the kinds with nothing more are not here).
+_DRAWINGS = {"P": _draw_slide, "slot": _draw_slot, "rolling": _draw_profiles,
+             "gear": _draw_profiles, "cam": _draw_cam, "point": _draw_point}
 
 
 def _centre_label(plan: ICRPlan, pair: tuple[int, int]) -> str:

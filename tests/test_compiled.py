@@ -339,7 +339,7 @@ def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_place
                   rng.normal(scale=0.2, size=(count, 3)))
     # one joint at a time, from each one's owner's pose (the placement's definition)
     z, platform = model.as_batch(state)
-    one_by_one = np.stack([model._joint_point(z, platform, j, False)[0]
+    one_by_one = np.stack([model.joint_point(z, platform, j, False)[0]
                            for j in range(len(m.joints))], axis=1)
     expected = m.points + model.scale * (one_by_one - model.reference)
     fast = model.points(state)

@@ -218,7 +218,8 @@ joints:
     ("  A: {type: slot, links: [3, 2, 1], at: [1, 1], axis: [1, 0]}", ["joins exactly two"]),
     ("  A: {type: slot, links: [3, 2], at: [1, 1], axis: [1, 0], actuated: true}",
      ["no single joint variable"]),
-    ("  A: {type: cam, links: [3, 2], at: [1, 1]}", ["cam"]),
+    ("  A: {type: cam, links: [3, 2], at: [1, 1]}", ["profile"]),
+    ("  A: {type: gadget, links: [3, 2], at: [1, 1]}", ["gadget", "one of"]),
 ])
 def test_bad_slots_are_located_and_exit_2(tmp_path, capsys, line, words):
     _located_at_line_7(tmp_path, BASE + line + "\n", words)

@@ -40,13 +40,23 @@ def test_every_bundled_mechanism_draws(name, tmp_path):
         with_centres = False
     ax = plotting.plot_mechanism(m, centres=with_centres, kennedy_lines=with_centres)
     joints = by_gid(ax, "joints")[0]
-    # pins, in slots too, and contact points
-    r_joints = [j for j in m.joints if j.type in ("R", "slot", "rolling", "gear")]
+    # pins, in slots too, contact points and cam followers (a point of one link is a cross)
+    r_joints = [j for j in m.joints if j.type in ("R", "slot", "rolling", "gear", "cam")]
     assert len(joints.get_xdata()) == len(r_joints)          # one marker per pin
     np.testing.assert_allclose(np.column_stack([joints.get_xdata(), joints.get_ydata()]),
                                [j.at for j in r_joints])
     slides = [a for a in ax.patches if str(a.get_gid()).startswith("slide:")]
     assert len(slides) == sum(j.type == "P" for j in m.joints)
+    for j in m.joints:   # a cam's profile about its centre, its roller about the follower
+        if j.type == "cam" and j.profile_radius:
+            (circle,) = [a for a in ax.patches if a.get_gid() == f"profile:{j.name}"]
+            np.testing.assert_allclose(circle.center, m.joint(j.profile).at)
+            assert circle.radius == j.profile_radius
+        if j.type == "cam" and j.radius:
+            (roller,) = [a for a in ax.patches if a.get_gid() == f"roller:{j.name}"]
+            np.testing.assert_allclose(roller.center, j.at)
+        if j.type == "point":
+            assert by_gid(ax, f"point:{j.name}")
     assert by_gid(ax, "ground")
     saved(ax, tmp_path / f"{name}.png")
 

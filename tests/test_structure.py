@@ -26,6 +26,9 @@ BY_HAND = {
     # geared five-bar: L = 5, J = 6, F = 5 + 2 (the mesh) -> 1; crank welded: L = 4, J = 5,
     # F = 4 + 2 -> 0; no platform: no task freedom, no redundancy
     "geared-fivebar": (7 - 3 * (6 - 5 + 1), 6 - 3 * (5 - 4 + 1), 1, 0, 0),
+    # cam and roller follower: L = 3, J = 3 (the point C joins nothing), F = 1 + 2 (the cam
+    # contact) + 1 -> 1; cam welded: L = 2, J = 2, F = 2 + 1 -> 0; the follower slides
+    "cam-follower": (4 - 3 * (3 - 3 + 1), 3 - 3 * (2 - 2 + 1), 1, 1, 0),
     "slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "offset-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
     "inverted-slider-crank": (4 - 3 * (4 - 4 + 1), 3 - 3 * (3 - 3 + 1), 1, 1, 0),
