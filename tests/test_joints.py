@@ -3,7 +3,9 @@
 The oracle: every link a body with twist (ω, vx, vy), the ground at rest; an R joint makes the
 velocities of its pin equal in both links (two rows), a P joint makes the links turn together
 and the slider's point keep to the guide's line (two rows), a pin in a slot keeps the pin's
-velocity relative to the slotted link along the slot (one row). Its null space (mobility 1)
+velocity relative to the slotted link along the slot (one row), and so does a cam's follower
+point relative to the cam along the common normal (one row: normal to a flat face, or through
+a circle's centre); a point of one link writes nothing. Its null space (mobility 1)
 gives every relative twist, and ICR(i, j) is where that twist has no velocity: the
 homogeneous point (-vy, vx, ω). Mechanisms with slots: the bundled quick-return, and every
 bundled R-only linkage with one binary link replaced by a pin in a slot between its two
@@ -51,7 +53,8 @@ def oracle_centres(m, points, axes):
 
         for j, joint in enumerate(m.joints):
             at = p[j]
-            direction = u[j] / np.linalg.norm(u[j]) if joint.type in ("P", "slot") else None
+            direction = (u[j] / np.linalg.norm(u[j]) if joint.type in ("P", "slot") or (
+                joint.type == "cam" and joint.profile_radius is None) else None)
             for other in joint.links[1:]:
                 a, b = joint.links[0], other
                 if joint.type in ("R", "rolling"):   # no slip, no parting: a pin at the contact
@@ -63,6 +66,13 @@ def oracle_centres(m, points, axes):
                 elif joint.type == "P":
                     rows += [row(a, b, at, None, turn=True),
                              row(a, b, at, (-direction[1], direction[0]))]
+                elif joint.type == "cam":   # nothing along the common normal
+                    if direction is None:   # a circle: the normal through its centre
+                        w = at - p[m.joint_index(joint.profile)]
+                        normal = w / np.linalg.norm(w)
+                    else:                   # a flat face: the normal to it
+                        normal = (-direction[1], direction[0])
+                    rows.append(row(a, b, at, normal))
                 else:   # slot
                     rows.append(row(a, b, at, (-direction[1], direction[0])))
         matrix = np.array(rows)
@@ -387,3 +397,169 @@ def test_a_wheel_rolling_on_a_wheel_traces_both_profiles():
     np.testing.assert_allclose(np.hypot(*(curve.moving - w).T), radii[1], atol=1e-9)
     fixed, moving = curve.arc_steps()
     np.testing.assert_allclose(fixed, moving, rtol=1e-3)
+
+
+# -- cams -----------------------------------------------------------------------------------
+def _cam_text(rng, follower, profile, roller):
+    """A cam (link 2, pivot O) and a follower (link 3) at random: an eccentric circle on the
+    cam against the follower's roller or point, or the cam's circle against a flat face of
+    the follower; the follower translating on a guide or turning about a ground pivot."""
+    e, alpha = rng.uniform(0.3, 1.2), rng.uniform(0, 2 * np.pi)
+    c = e * np.array([np.cos(alpha), np.sin(alpha)])
+    big = rng.uniform(1.5, 3.0)
+    r = rng.uniform(0.2, 0.8) if roller else 0.0
+    lines = ["name: random-cam", "ground: 1", "links: {1: {}, 2: {}, 3: {}}", "joints:",
+             "  O: {type: R, links: [1, 2], at: [0, 0], actuated: true}"]
+    if profile == "circle":
+        gamma = rng.uniform(0, 2 * np.pi)
+        k = c + (big + r) * np.array([np.cos(gamma), np.sin(gamma)])
+        lines += [f"  C: {{type: point, links: [2], at: [{float(c[0])!r}, {float(c[1])!r}]}}",
+                  f"  K: {{type: cam, links: [2, 3], at: [{float(k[0])!r}, {float(k[1])!r}], radius: {float(r)!r}, "
+                  f"profile: {{centre: C, radius: {float(big)!r}}}}}"]
+        face = None
+    else:   # the cam's circle (about C, a point of the cam) on the follower's face
+        nu = rng.uniform(0, 2 * np.pi)
+        n = np.array([np.cos(nu), np.sin(nu)])
+        face = np.array([-n[1], n[0]])
+        k = c + big * n + rng.uniform(-1, 1) * face
+        length = rng.uniform(0.5, 2.0)
+        lines += [f"  F: {{type: point, links: [3], at: [{float(k[0])!r}, {float(k[1])!r}]}}",
+                  f"  K: {{type: cam, links: [3, 2], at: [{float(c[0])!r}, {float(c[1])!r}], radius: {float(big)!r},"
+                  f" profile: {{point: F, axis: [{float(length * face[0])!r}, {float(length * face[1])!r}]}}}}"]
+    if follower == "translating":
+        while True:   # a guide not along the face (the follower would be free on it)
+            beta = rng.uniform(0, np.pi)
+            g = np.array([np.cos(beta), np.sin(beta)])
+            if face is None or abs(g[0] * face[1] - g[1] * face[0]) > 0.3:
+                break
+        lines.append(f"  G: {{type: P, links: [1, 3], at: [{float(k[0])!r}, {float(k[1])!r}], "
+                     f"axis: [{float(g[0])!r}, {float(g[1])!r}]}}")
+    else:
+        delta = rng.uniform(0, 2 * np.pi)
+        a = k + rng.uniform(2, 4) * np.array([np.cos(delta), np.sin(delta)])
+        lines.append(f"  A: {{type: R, links: [1, 3], at: [{float(a[0])!r}, {float(a[1])!r}]}}")
+    return "\n".join(lines) + "\n"
+
+
+CAMS = [Mechanism.from_yaml(_cam_text(np.random.default_rng(seed), follower, profile, roller))
+        for seed, (follower, profile, roller) in enumerate(
+            [(f, p, r) for f in ("translating", "oscillating") for p in ("circle", "face")
+             for r in (True, False)] * 3)]
+
+
+def test_the_cam_family_is_what_it_claims():
+    assert len(CAMS) == 24
+    for m in CAMS:
+        chain = kinematic_chain(m, actuators="free")
+        # by hand: L = 3, J = 3 (O, the cam, the guide or pivot; a point joins nothing),
+        # F = 1 + 2 + 1
+        assert (len(chain.bodies), len(chain.pairs), chain.freedoms) == (3, 3, 4)
+        assert chain.grubler == 4 - 3 * (3 - 3 + 1) == 1
+    assert KINDS["cam"].freedoms == 2 and KINDS["cam"].constraints == 1
+    assert KINDS["point"].freedoms == 0
+
+
+@pytest.mark.parametrize("m", [icrgraph.load("cam-follower"), *CAMS],
+                         ids=["cam-follower", *(f"cam{i}" for i in range(len(CAMS)))])
+def test_kennedy_equals_the_velocity_analysis_with_cams(m):
+    plan = icr_plan(m, actuators="free")
+    rng = np.random.default_rng(5)
+    count = 64
+    # at the file's configuration and at random joint positions and face directions: the
+    # velocity constraints hold whether or not the profiles touch there
+    points = m.points + rng.uniform(-1, 1, (count, *m.points.shape)) * m.size / 6
+    points[0] = m.points
+    turn = rng.uniform(-0.8, 0.8, (count, len(m.joints)))
+    turn[0] = 0
+    c, s = np.cos(turn), np.sin(turn)
+    axes = np.stack([c * m.axes[:, 0] - s * m.axes[:, 1], s * m.axes[:, 0] + c * m.axes[:, 1]],
+                    axis=-1)
+    expected = oracle_centres(m, points, axes)
+    order = _oracle_order(m, plan.evaluate(points[:1], axes[:1]))
+    for backend in ("numpy", "numba"):   # the general path and the compiled program
+        found = plan.evaluate(points, axes, backend=backend)
+        plain = found.flags[:, order] == 0
+        assert plain.mean() > 0.95 and plain[0].all()
+        gap = local_distance(found.homogeneous[:, order], expected, points)
+        assert np.nanmax(np.where(plain, gap, 0.0)) < 1e-7
+    # the cam-follower centre comes from the cam's common normal
+    assert any(step.lines for step in plan.steps)
+
+
+def test_the_cam_drives_the_follower_as_the_closed_form_says():
+    from icrgraph.kinematics import PositionModel
+
+    m = icrgraph.load("cam-follower")
+    model = PositionModel(m, driven=True)
+    crank = model.parameter("O")
+    # O's angle is that of OC (the cam's one other point), 53.13 degrees here
+    start = float(model.values(model.initial, [crank])[0])
+    assert start == pytest.approx(np.arctan2(0.8, 0.6), abs=1e-12)
+    values, states = model.drive(crank, start + np.linspace(0, 2 * np.pi, 73))
+    assert len(states) == 73
+    k = m.joint_index("K")
+    for value, state in zip(values, states, strict=True):
+        c = np.array([np.cos(value), np.sin(value)])   # |OC| = 1
+        # the roller's centre on the guide x = 0.6, at R + r = 3 from C, above it
+        y = c[1] + np.sqrt(9 - (0.6 - c[0]) ** 2)
+        np.testing.assert_allclose(model.points(state)[k], [0.6, y], atol=1e-9)
+        # the follower's speed per unit cam speed, dy/dθ, is ICR(2, 3)'s x (on the line
+        # through O normal to the guide)
+        dy = c[0] + (0.6 - c[0]) * -c[1] / np.sqrt(9 - (0.6 - c[0]) ** 2)
+        centre = icrgraph.instant_centres(model.configuration(state), actuators="free")
+        np.testing.assert_allclose(centre.xy("2", "3"), [dy, 0.0], atol=1e-9)
+
+
+def test_the_follower_dwells_where_the_closed_form_has_its_extremes(capsys):
+    from icrgraph.transmission import io_singularities
+
+    found = io_singularities(icrgraph.load("cam-follower"))
+    phi = np.linspace(-np.pi, np.pi, 200001)
+    y = np.sin(phi) + np.sqrt(9 - (0.6 - np.cos(phi)) ** 2)
+    top, bottom = phi[np.argmax(y)], phi[np.argmin(y)]
+    got = sorted((s.input_value, s.output_value) for s in found)
+    assert [s.kind for s in found] == ["output locked"] * 2
+    np.testing.assert_allclose([g[0] for g in got], sorted([bottom, top]), atol=1e-4)
+    np.testing.assert_allclose([g[1] for g in got], sorted([y.min(), y.max()]), atol=1e-8)
+
+
+CAM_BASE = """name: bad
+ground: 1
+links: {1: {}, 2: {}, 3: {}}
+joints:
+  O: {type: R, links: [1, 2], at: [0, 0]}
+  C: {type: point, links: [2], at: [0.6, 0.8]}
+"""
+
+
+@pytest.mark.parametrize("line, words", [
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: C, radius: 0}}", ["radius", "above 0"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: C, radius: -2.5}}", ["radius", "above 0"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: -0.5, "
+     "profile: {centre: C, radius: 2.5}}", ["radius", "0 or more"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.9], radius: 0.5, "
+     "profile: {centre: C, radius: 2.5}}", ["does not touch"]),
+    ("  K: {type: cam, links: [3, 2], at: [0.6, 0.8], radius: 1, "
+     "profile: {point: C, axis: [0, 0]}}", ["face axis"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 2.9], radius: 2, "
+     "profile: {point: C, axis: [1, 0]}}", ["does not touch"]),
+    ("  K: {type: cam, links: [3, 2], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: C, radius: 2.5}}", ["not a point of link '3'"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: C}}", ["neither a circle nor a flat face"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: C, radius: 2.5}, axis: [1, 0]}", ["has an axis"]),
+    ("  K: {type: point, links: [2, 3], at: [1, 1]}", ["a point is a point of one link"]),
+    ("  K: {type: R, links: [2, 3], at: [1, 1], radius: 2}", ["only cam joints"]),
+])
+def test_bad_cams_are_located_and_exit_2(tmp_path, line, words):
+    text = CAM_BASE + line + "\n  G: {type: P, links: [1, 3], at: [0.6, 3.8], axis: [0, 1]}\n"
+    _located_at_line_7(tmp_path, text, words)
+
+
+def test_a_cam_is_written_back_as_it_was_read(tmp_path):
+    for m in (icrgraph.load("cam-follower"), *CAMS[:8]):
+        again = Mechanism.from_yaml(m.to_yaml())
+        assert again.joints == m.joints
