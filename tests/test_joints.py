@@ -400,6 +400,10 @@ def test_a_wheel_rolling_on_a_wheel_traces_both_profiles():
 
 
 # -- cams -----------------------------------------------------------------------------------
+def _xy(v):
+    return f"[{float(v[0])!r}, {float(v[1])!r}]"
+
+
 def _cam_text(rng, follower, profile, roller):
     """A cam (link 2, pivot O) and a follower (link 3) at random: an eccentric circle on the
     cam against the follower's roller or point, or the cam's circle against a flat face of
@@ -413,8 +417,8 @@ def _cam_text(rng, follower, profile, roller):
     if profile == "circle":
         gamma = rng.uniform(0, 2 * np.pi)
         k = c + (big + r) * np.array([np.cos(gamma), np.sin(gamma)])
-        lines += [f"  C: {{type: point, links: [2], at: [{float(c[0])!r}, {float(c[1])!r}]}}",
-                  f"  K: {{type: cam, links: [2, 3], at: [{float(k[0])!r}, {float(k[1])!r}], radius: {float(r)!r}, "
+        lines += [f"  C: {{type: point, links: [2], at: {_xy(c)}}}",
+                  f"  K: {{type: cam, links: [2, 3], at: {_xy(k)}, radius: {float(r)!r}, "
                   f"profile: {{centre: C, radius: {float(big)!r}}}}}"]
         face = None
     else:   # the cam's circle (about C, a point of the cam) on the follower's face
@@ -423,21 +427,21 @@ def _cam_text(rng, follower, profile, roller):
         face = np.array([-n[1], n[0]])
         k = c + big * n + rng.uniform(-1, 1) * face
         length = rng.uniform(0.5, 2.0)
-        lines += [f"  F: {{type: point, links: [3], at: [{float(k[0])!r}, {float(k[1])!r}]}}",
-                  f"  K: {{type: cam, links: [3, 2], at: [{float(c[0])!r}, {float(c[1])!r}], radius: {float(big)!r},"
-                  f" profile: {{point: F, axis: [{float(length * face[0])!r}, {float(length * face[1])!r}]}}}}"]
+        lines += [f"  F: {{type: point, links: [3], at: {_xy(k)}}}",
+                  f"  K: {{type: cam, links: [3, 2], at: {_xy(c)}, radius: {float(big)!r},"
+                  f" profile: {{point: F, axis: {_xy(length * face)}}}}}"]
     if follower == "translating":
         while True:   # a guide not along the face (the follower would be free on it)
             beta = rng.uniform(0, np.pi)
             g = np.array([np.cos(beta), np.sin(beta)])
             if face is None or abs(g[0] * face[1] - g[1] * face[0]) > 0.3:
                 break
-        lines.append(f"  G: {{type: P, links: [1, 3], at: [{float(k[0])!r}, {float(k[1])!r}], "
-                     f"axis: [{float(g[0])!r}, {float(g[1])!r}]}}")
+        lines.append(f"  G: {{type: P, links: [1, 3], at: {_xy(k)}, "
+                     f"axis: {_xy(g)}}}")
     else:
         delta = rng.uniform(0, 2 * np.pi)
         a = k + rng.uniform(2, 4) * np.array([np.cos(delta), np.sin(delta)])
-        lines.append(f"  A: {{type: R, links: [1, 3], at: [{float(a[0])!r}, {float(a[1])!r}]}}")
+        lines.append(f"  A: {{type: R, links: [1, 3], at: {_xy(a)}}}")
     return "\n".join(lines) + "\n"
 
 
