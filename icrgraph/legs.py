@@ -12,8 +12,14 @@ the other two. An RRR leg stretched or folded straight has its elbow on the line
 pins; an RPR leg reaches it only at zero length; a PRR leg when its distal link is normal to
 the slide.
 
-Legs of other shapes (three or more bodies, a pin in a slot) have no geometric distance here:
-the direct Jacobian's existence says whether the configuration is inverse-singular.
+A leg of one body (a slotted lever: a pin to F and a slot in which a pin of the platform
+runs) moves only where its two centres with F coincide: its pivot on the slot's normal
+through the platform's pin. Its distance is the pivot's from that line (a lever whose slot
+runs through its pivot reaches it only with the pin at the pivot).
+
+Legs of other shapes (three or more bodies, a two-body leg with a line-valued centre) have
+no geometric distance here: the direct Jacobian's existence says whether the configuration
+is inverse-singular.
 """
 
 from __future__ import annotations
@@ -24,34 +30,41 @@ from functools import lru_cache
 import numpy as np
 import numpy.typing as npt
 
+from .chain import Chain, kinematic_chain
 from .geometry import join
 from .graphs import connected_parts
 from .kinematics import Parameter
 from .model import Mechanism
 
-__all__ = ["Leg", "leg_distances", "legs"]
+__all__ = ["Leg", "chain_of", "leg_distances", "legs"]
 
 Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
 class Leg:
-    """One leg: its links and, for a leg of two bodies, its three primary centres in order
-    from the fixed body, each as ``(kind, joint index, joint index)``: ``("pin", j, -1)``,
-    ``("slide", j, -1)`` (the slide of joint j), or ``("length", a, b)`` (the slide of an
-    actuated length between pins a and b)."""
+    """One leg: its links and, where it has a geometric distance, its primary centres as
+    indices in the pairs of the robot's chain with its actuators free (:func:`chain_of`): for
+    a leg of two bodies a, b, ICR(F, a), ICR(a, b) and ICR(b, F) in order; for a leg of one
+    body (a slotted lever), the two centres it has with F."""
 
     links: tuple[str, ...]
-    centres: tuple[tuple[str, int, int], ...] = ()
+    centres: tuple[int, ...] = ()
 
     @property
     def geometric(self) -> bool:
-        """Whether the leg has a geometric distance (two bodies, R and P joints)."""
-        return len(self.centres) == 3
+        """Whether the leg has a geometric distance (see :mod:`icrgraph.legs`)."""
+        return bool(self.centres)
 
     @property
     def label(self) -> str:
         return "leg " + ", ".join(self.links)
+
+
+@lru_cache(maxsize=64)
+def chain_of(mechanism: Mechanism) -> Chain:
+    """The chain of the robot with its actuators free, whose pairs the legs' centres index."""
+    return kinematic_chain(mechanism, actuators="free")
 
 
 @lru_cache(maxsize=64)
@@ -67,65 +80,52 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, .
     [('2', '5'), ('3', '6'), ('4', '7')]
     """
     m = mechanism
-    split = {link.name for link in m.links if link.actuated == "length"}
-    # bodies: links, and each actuated length as its two halves at its pins
-    def body(link: str, joint: str) -> str:
-        return f"{link}@{joint}" if link in split else link
-
-    fixed = {m.ground, m.platform}
-    welds: list[tuple[str, str]] = []
-    for p in redundant:   # a held joint variable welds its two sides
-        if p.kind == "length":
-            a, b = (pin.name for pin in m.pins_of(p.name))
-            welds.append((body(p.name, a), body(p.name, b)))
-        else:
-            joint = m.joint(p.name)
-            welds.append((body(joint.links[0], joint.name), body(joint.links[1], joint.name)))
-    names = sorted({body(link, j.name) for j in m.joints for link in j.links})
-    groups = connected_parts(names, welds)
+    chain = chain_of(m)
+    held_names = {p.name for p in redundant}
+    # a held joint variable (or length) welds the two bodies of its pair
+    welds = [tuple(chain.bodies[b] for b in pair.bodies) for pair in chain.pairs
+             if pair.source in held_names]
+    groups = connected_parts(list(chain.bodies), welds)
     group_of = {n: k for k, part in enumerate(groups) for n in part}
-    held = {group_of[body(f, j.name)] for j in m.joints for f in j.links if f in fixed}
-    # primary pairs between groups: (group, group, centre)
-    pairs: list[tuple[int, int, tuple[str, int, int]]] = []
-    for index, joint in enumerate(m.joints):
-        members = list(dict.fromkeys(group_of[body(link, joint.name)] for link in joint.links))
-        centre = ("pin", index, -1) if joint.type == "R" else (
-            ("slide", index, -1) if joint.type == "P" else ("other", index, -1))
-        if any(g in held for g in members):   # a pin of the fixed body is fixed
-            pairs += [(-1, g, centre) for g in members if g not in held]
-        else:
-            pairs += [(members[0], g, centre) for g in members[1:]]
-    for link in sorted(split):
-        a, b = (pin.name for pin in m.pins_of(link))
-        ga, gb = group_of[body(link, a)], group_of[body(link, b)]
-        if ga != gb:
-            pairs.append((-1 if ga in held else ga, -1 if gb in held else gb,
-                          ("length", m.joint_index(a), m.joint_index(b))))
+    held = {group_of[chain.bodies[chain.body_of(f)]] for f in (m.ground, m.platform)}
+    # primary pairs between groups: (group, group, pair), -1 the fixed body F
+    pairs: list[tuple[int, int, int]] = []
+    by_joint: dict[str, list[int]] = {}
+    for k, pair in enumerate(chain.pairs):
+        by_joint.setdefault(pair.source, []).append(k)
+    for ks in by_joint.values():
+        sides = [tuple(group_of[chain.bodies[i]] for i in chain.pairs[k].bodies) for k in ks]
+        if any(g in held for side in sides for g in side):
+            # a pin of the fixed body (a multiple joint there) is fixed for every link on it
+            seen: set[int] = set()
+            for k, side in zip(ks, sides, strict=True):
+                for g in side:
+                    if g not in held and g not in seen:
+                        seen.add(g)
+                        pairs.append((-1, g, k))
+            continue
+        pairs += [(a, b, k) for k, (a, b) in zip(ks, sides, strict=True) if a != b]
     moving = sorted({g for g in group_of.values() if g not in held})
     edges = [(a, b) for a, b, _ in pairs if a >= 0 and b >= 0]
     found = []
     for part in connected_parts(moving, edges):
         inside = set(part)
         links = tuple(dict.fromkeys(n.split("@")[0] for k in part for n in groups[k]))
-        touching = [(a, b, c) for a, b, c in pairs if a in inside or b in inside]
-        centres: tuple[tuple[str, int, int], ...] = ()
-        if len(part) == 2 and len(touching) == 3 and all(c[0] != "other" for *_, c in touching):
+        touching = [(a, b, k) for a, b, k in pairs if a in inside or b in inside]
+        kinds = [chain.pairs[k].joint_kind.centre for *_, k in touching]
+        centres: tuple[int, ...] = ()
+        if len(part) == 2 and len(touching) == 3 and "line" not in kinds:
             a = next(iter(part))
             first = [t for t in touching if -1 in t[:2] and a in t[:2]]
             middle = [t for t in touching if -1 not in t[:2]]
             last = [t for t in touching if -1 in t[:2] and a not in t[:2]]
             if len(first) == len(middle) == len(last) == 1:
                 centres = (first[0][2], middle[0][2], last[0][2])
+        elif len(part) == 1 and len(touching) == 2 and sorted(kinds) in (
+                ["point", "point"], ["line", "point"]):
+            centres = tuple(k for *_, k in touching)
         found.append(Leg(tuple(sorted(links, key=m.link_index)), centres))
     return tuple(sorted(found, key=lambda leg: m.link_index(leg.links[0])))
-
-
-def _centre(kind: tuple[str, int, int], points: Array, axes: Array) -> Array:
-    what, a, b = kind
-    if what == "pin":
-        return np.concatenate([points[:, a], np.ones((len(points), 1))], axis=-1)
-    u = axes[:, a] if what == "slide" else points[:, b] - points[:, a]
-    return np.stack([-u[:, 1], u[:, 0], np.zeros(len(points))], axis=-1)
 
 
 def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
@@ -144,17 +144,27 @@ def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     """
     m = mechanism
     single, batch, axes_batch = m.batch(points, axes)
+    chain = chain_of(m)
     found = legs(m, tuple(redundant))
     out = np.full((len(batch), len(found)), np.nan)
     for k, leg in enumerate(found):
         if not leg.geometric:
             continue
-        h = [_centre(c, batch, axes_batch) for c in leg.centres]
-        # the middle centre if finite, else the last: tested against the line of the others
-        test = 1 if leg.centres[1][0] == "pin" else (2 if leg.centres[2][0] == "pin" else 0)
-        others = [h[i] for i in range(3) if i != test]
-        line = join(others[0], others[1])
-        point = h[test]
+        pairs = [chain.pairs[i] for i in leg.centres]
+        h = [pair.joint_kind.primary(pair, chain, batch, axes_batch) for pair in pairs]
+        finite = [pair.joint_kind.centre == "point" for pair in pairs]
+        if len(h) == 2:   # one body: its two centres with F must meet (a point on a line)
+            point, line = (h[0], h[1]) if finite[0] else (h[1], h[0])
+            if all(finite):   # two pins: they must coincide
+                out[:, k] = np.hypot(*(point[:, :2] / point[:, 2:] - line[:, :2]
+                                       / line[:, 2:]).T)
+                continue
+        else:
+            # the middle centre if finite, else the last: tested against the line of the
+            # others
+            test = 1 if finite[1] else (2 if finite[2] else 0)
+            others = [h[i] for i in range(3) if i != test]
+            line, point = join(others[0], others[1]), h[test]
         with np.errstate(invalid="ignore", divide="ignore"):
             distance = np.abs((line * point).sum(-1)) / (np.hypot(line[:, 0], line[:, 1])
                                                          * np.abs(point[:, 2]))

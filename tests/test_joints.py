@@ -521,10 +521,11 @@ def test_the_follower_dwells_where_the_closed_form_has_its_extremes(capsys):
     phi = np.linspace(-np.pi, np.pi, 200001)
     y = np.sin(phi) + np.sqrt(9 - (0.6 - np.cos(phi)) ** 2)
     top, bottom = phi[np.argmax(y)], phi[np.argmin(y)]
-    got = sorted((s.input_value, s.output_value) for s in found)
+    got = sorted((s.output_value, s.input_value) for s in found)   # bottom, then top
     assert [s.kind for s in found] == ["output locked"] * 2
-    np.testing.assert_allclose([g[0] for g in got], sorted([bottom, top]), atol=1e-4)
-    np.testing.assert_allclose([g[1] for g in got], sorted([y.min(), y.max()]), atol=1e-8)
+    turn = np.array([g[1] for g in got]) - [bottom, top]
+    np.testing.assert_allclose((turn + np.pi) % (2 * np.pi) - np.pi, 0, atol=1e-4)
+    np.testing.assert_allclose([g[0] for g in got], [y.min(), y.max()], atol=1e-8)
 
 
 CAM_BASE = """name: bad

@@ -7,7 +7,7 @@ import numpy as np
 import icrgraph
 from icrgraph.jacobian import jacobian_indices, velocity_jacobian
 from icrgraph.kinematics import PositionModel
-from icrgraph.legs import leg_distances, legs
+from icrgraph.legs import chain_of, leg_distances, legs
 from icrgraph.robot import Robot
 
 
@@ -77,8 +77,9 @@ def test_prr_legs_are_singular_with_the_distal_link_normal_to_the_slide():
     assert all(leg.geometric for leg in found) and len(found) == 3
     got = leg_distances(m, PositionModel(m).redundant)
     p = m.points
+    pairs = chain_of(m).pairs
     for k, leg in enumerate(found):
-        first, middle, last = (c[1] for c in leg.centres)
+        first, middle, last = (pairs[c].point for c in leg.centres)
         assert np.isclose(got[k], _line_distance(p[middle], p[first], p[last]), rtol=1e-12)
 
 

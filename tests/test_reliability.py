@@ -16,7 +16,7 @@ import mpmath
 import numpy as np
 import pytest
 from conftest import local_unit
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import icrgraph
@@ -239,6 +239,7 @@ def test_every_number_written_is_read_back_exactly(coordinates, lengths, degrees
     m = icrgraph.load("baron2018-rpr")
     points = np.array(coordinates[:7 * 2] + [0.0] * (14 - len(coordinates))).reshape(7, 2)
     points[:, 0] += np.arange(7) * 10.0      # keep the pins of each link apart
+    assume(len({tuple(p) for p in points}) == 7)   # unless the coordinates undo that
     text = m.to_yaml().replace("3: {label: leg, actuated: length}",
                                f"3: {{label: leg, actuated: length, range: "
                                f"[{min(lengths)!r}, {max(lengths)!r}]}}")

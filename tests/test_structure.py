@@ -45,6 +45,9 @@ BY_HAND = {
     "3prrr": (12 - 3 * (12 - 11 + 1), 6 - 3 * (6 - 5 + 1), 6, 3, 3),
     # 3-RRR with one RRRR leg: L = 9, J = 10 -> 4; four welds: L = 5, J = 6 -> 0; task 3
     "3rrr-redundant": (10 - 3 * (10 - 9 + 1), 6 - 3 * (6 - 5 + 1), 4, 3, 1),
+    # slotted 3-RPR: L = 6, J = 7, F = 4 (D, A1, A2, A3) + 3 x 2 (slots) -> 4; four welds:
+    # L = 2, J = 3, F = 6 -> 0; task 3
+    "slotted-3rpr": (10 - 3 * (7 - 6 + 1), 6 - 3 * (3 - 2 + 1), 4, 3, 1),
     # 4-RPR: L = 6 + 4, J = 8 + 4 -> 3; locked L = 6, J = 8 -> -1 (over-constrained by one)
     "4rpr": (12 - 3 * (12 - 10 + 1), 8 - 3 * (8 - 6 + 1), 4, 3, 0),
 }
