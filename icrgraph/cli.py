@@ -727,7 +727,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plans = [plan_between(robot, _pose(args.start_pose, "--from"),
                               _pose(args.end_pose, "--to"), clearance=args.clearance,
                               measure=args.measure, redundancy=args.grid, degrees=True,
-                              progress=show)]
+                              inverse_clearance=args.inverse_clearance, progress=show)]
     else:
         path = PlatformPath.read(args.path)
         methods = list(METHODS) if args.method == "all" else [args.method]
@@ -739,6 +739,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plans = list(compare(robot, path, methods=methods, clearance=args.clearance,
                              measure=args.measure, rate=rate, per_second=args.per_second,
                              grid=args.grid, lam=args.lam, begin=args.begin,
+                             inverse_clearance=args.inverse_clearance,
                              progress=show).values())
     chosen = plans[-1] if between else next(
         (p for p in plans if p.method == ("dp" if args.method == "all" else args.method)),
@@ -751,6 +752,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
             + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
             + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
                else "")
+            + ("" if chosen.inverse_ok else
+               f", a leg nearer than {args.inverse_clearance:g} to its inverse-kinematic "
+               "singularity")
             + "; nothing written. Try --method dp (the global planner), a smaller "
             "--clearance or a larger --rate")
     figure = None
@@ -790,7 +794,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
         return 0
     first = plans[0]
     print(f"{m.name}: {len(first)} samples, clearance {first.measure} >= "
-          f"{args.clearance:g}")
+          f"{args.clearance:g}" + ("" if args.inverse_clearance is None else
+                                   f", legs >= {args.inverse_clearance:g}"
+                                   f"{f' {m.units}' if m.units else ''} from their "
+                                   "inverse-kinematic singularities"))
     rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)",
              "nearest inverse singularity", "crossed", "meets")]
     for plan in plans:
@@ -955,6 +962,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        help="point to point: the last pose")
         p.add_argument("--clearance", type=float, default=0.0, metavar="C",
                        help="the smallest clearance allowed, in the measure's unit (default 0)")
+        p.add_argument("--inverse-clearance", type=float, default=None, metavar="C",
+                       help="also keep every leg at least C (the file's length unit) from its "
+                       "inverse-kinematic singularity: dp, jacobian and --from/--to keep it, "
+                       "the local methods report it")
         p.add_argument("--method", default="dp", choices=["fixed", "lambda", "gradient", "dp",
                                                            "jacobian", "all"],
                        help="fixed (baseline), lambda (the paper's, per sample), gradient "

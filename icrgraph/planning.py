@@ -128,6 +128,9 @@ class Plan:
         The clearance's measure (a name in the registry).
     clearance : float
         The clearance asked for.
+    inverse_clearance : float or None
+        The distance asked for from inverse-kinematic (leg) singularities, in the file's
+        units (None: none asked for).
     states : State
         One configuration per sample (NaN from a sample where a local method could not go
         on: see :attr:`failed`).
@@ -148,6 +151,7 @@ class Plan:
     failed: int | None = None
     criterion: str = ""
     meta: dict[str, Any] = field(default_factory=dict)
+    inverse_clearance: float | None = None
 
     def __len__(self) -> int:
         return len(self.path)
@@ -183,15 +187,8 @@ class Plan:
         """The nearest leg's distance to an inverse-kinematic singularity at every sample
         (see :mod:`icrgraph.legs`), in the file's units; NaN where not assembled or where
         no leg has a geometric distance."""
-        import warnings
-
-        from .legs import leg_distances
-
         evaluation = self.evaluation
-        with warnings.catch_warnings():   # a row of NaN (not assembled) stays NaN
-            warnings.simplefilter("ignore", RuntimeWarning)
-            nearest = np.nanmin(leg_distances(self.robot.mechanism, self.robot.redundant,
-                                              evaluation.points, evaluation.axes), axis=-1)
+        nearest = _nearest_leg(self.robot, evaluation.points, evaluation.axes)
         return np.where(np.isfinite(self.states.z).all(axis=1), nearest, np.nan)
 
     @property
@@ -217,11 +214,20 @@ class Plan:
         return bool((steps <= self.rate[: len(steps)] * (1 + 1e-9) + 1e-12).all())
 
     @property
+    def inverse_ok(self) -> bool:
+        """Whether every sample is at least :attr:`inverse_clearance` from an
+        inverse-kinematic singularity (true when none was asked for)."""
+        if self.inverse_clearance is None:
+            return True
+        return bool((np.nan_to_num(self.inverse, nan=-np.inf) >= self.inverse_clearance).all())
+
+    @property
     def meets(self) -> bool:
-        """Whether the plan is whole, never crosses a singularity, keeps to the rate limit
-        and has clearance at least :attr:`clearance` at every sample."""
+        """Whether the plan is whole, never crosses a singularity, keeps to the rate limit,
+        has clearance at least :attr:`clearance` at every sample and, if asked for, keeps
+        :attr:`inverse_clearance` from the legs' singularities."""
         return (self.failed is None and self.crossed == 0 and self.rate_ok
-                and self.smallest[0] >= self.clearance)
+                and self.smallest[0] >= self.clearance and self.inverse_ok)
 
     @property
     def pose_error(self) -> float:
@@ -269,6 +275,8 @@ class Plan:
             "smallest_reciprocal_condition": float(finite.min()) if finite.size else None,
             "smallest_inverse_distance": (float(np.nanmin(self.inverse))
                                           if np.isfinite(self.inverse).any() else None),
+            "inverse_clearance_required": self.inverse_clearance,
+            "inverse_ok": self.inverse_ok,
             "singularities_crossed": self.crossed,
             "within_rate": self.rate_ok,
             "meets": self.meets,
@@ -346,10 +354,12 @@ def _jacobian(robot: Robot, states: State) -> Any:
     return JacobianIndices(det, rc, vol, shape, length, reference)
 
 
-def _scores(robot: Robot, states: State, name: str | None = None) -> tuple[Array, Array]:
+def _scores(robot: Robot, states: State, name: str | None = None,
+            inverse: float | None = None) -> tuple[Array, Array]:
     """The clearance ``name`` of every state (``-inf`` where undefined, unassembled or out of
-    range; none asked: all ``-inf``) and the sign of its singularity function (0 where not
-    assembled), the joint positions computed once per block."""
+    range, NaN with ``inverse`` where nearer than that to a leg's singularity; none asked:
+    all ``-inf``) and the sign of its singularity function (0 where not assembled), the joint
+    positions computed once per block."""
     positions = robot.positions
     values = np.full(len(states), -np.inf)
     signs = np.zeros(len(states))
@@ -368,8 +378,25 @@ def _scores(robot: Robot, states: State, name: str | None = None) -> tuple[Array
         else:
             found = robot.measure(points, axes, measures=[name]).values[name]
         found = np.where(positions.in_range(part), found, np.nan)
-        values[block] = np.where(np.isfinite(found), found, -np.inf)
+        found = np.where(np.isfinite(found), found, -np.inf)
+        if inverse is not None:   # too near a leg's singularity: not a node to use (NaN)
+            near = ~(_nearest_leg(robot, points, axes) >= inverse)
+            found = np.where(near & np.isfinite(found), np.nan, found)
+        values[block] = found
     return values, signs
+
+
+def _nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
+    """The nearest leg's distance to an inverse-kinematic singularity ``(N,)`` (NaN where
+    no leg has a geometric distance or the configuration is undefined)."""
+    import warnings
+
+    from .legs import leg_distances
+
+    with warnings.catch_warnings():   # a row of NaN stays NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmin(leg_distances(robot.mechanism, robot.redundant, points, axes),
+                         axis=-1)
 
 
 # -- the bottleneck dynamic programme ------------------------------------------------------
@@ -675,7 +702,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
               measure: str = DEFAULT_MAXIMISE, rate: npt.ArrayLike | None = None,
               per_second: bool = False, grid: int | Sequence[int] | None = None,
               refine: int = 8, lam: float = 2.0, start: State | None = None,
-              begin: str = "arc", progress: Progress | None = None) -> Plan:
+              begin: str = "arc", inverse_clearance: float | None = None,
+              progress: Progress | None = None) -> Plan:
     """Plan the redundant parameters along a platform path.
 
     Parameters
@@ -711,6 +739,11 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         the default: the singularity-free region of the grid that holds it), held at the
         start's (``"current"``), or anything (``"free"``: the robot may have to be assembled
         in another working mode).
+    inverse_clearance : float, optional
+        The smallest distance of every leg from its inverse-kinematic singularity, in the
+        file's units (:mod:`icrgraph.legs`): dp, jacobian and :func:`plan_between` drop the
+        configurations nearer than that; the local methods (fixed, lambda, gradient) report
+        where they come nearer (:attr:`Plan.inverse_ok`).
     progress : callable, optional
         Called as ``progress(done, total, label)``.
 
@@ -736,6 +769,7 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         raise NoRedundancyError(robot.no_redundancy())
     if not math.isfinite(clearance):
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
+    _check_inverse(robot, inverse_clearance)
     rates = _rates(robot, path, rate, per_second)
     from .compiled import NEWTON, POINTS, determinant_kernel, prepare
 
@@ -745,13 +779,30 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
             if method in ("dp", "jacobian") else len(path))
     first = _place_start(robot, path, start)
     common = dict(robot=robot, path=path, measure=measure, clearance=float(clearance),
-                  rate=rates)
+                  rate=rates, inverse_clearance=inverse_clearance)
     if method in ("dp", "jacobian"):
         return _plan_dp(first, rates, method, grid, refine, begin, progress, common)
     if method == "lambda" and len(robot.redundant) != 1:
         raise NoRedundancyError(f"the lambda method moves one redundant parameter; "
                                 f"{robot.mechanism.name} has {len(robot.redundant)}")
     return _plan_local(first, rates, method, lam, progress, common)
+
+
+def _check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
+    """An inverse clearance is a finite length of a robot with a leg that has a geometric
+    distance."""
+    if inverse_clearance is None:
+        return
+    from .legs import legs
+
+    if not math.isfinite(inverse_clearance) or inverse_clearance < 0:
+        raise IcrGraphError("the inverse clearance must be a finite length of 0 or more; got "
+                            f"{inverse_clearance}")
+    if not any(leg.geometric for leg in legs(robot.mechanism, robot.redundant)):
+        raise IcrGraphError(
+            f"no leg of {robot.mechanism.name} has a geometric distance to its "
+            "inverse-kinematic singularity (docs/kinematics.md), so an inverse clearance "
+            "cannot be kept: leave it out")
 
 
 def _local_step(robot: Robot, state: State, targets: Array, pose: Array) -> State | None:
@@ -900,11 +951,19 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             progress(k + 1, K, f"{method}: configurations")
     flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
     shape = (K, *grid.shape)
-    values, signs = (a.reshape(shape) for a in _scores(robot, flat, criterion))
+    inverse = common["inverse_clearance"]
+    values, signs = (a.reshape(shape) for a in _scores(robot, flat, criterion, inverse))
     empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
     if empty.size:
         k = int(empty[0])
         pose = path.poses[k]
+        if np.isnan(values[k]).any():
+            raise NoPlanError(
+                f"no plan of {robot.mechanism.name} keeps its legs {inverse:g} from their "
+                f"inverse-kinematic singularities at sample {k} (pose {pose[0]:.6g}, "
+                f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): every value of the "
+                f"redundancy on the grid that assembles there comes nearer "
+                f"({grid.describe()}); ask for a smaller inverse clearance, or change the path")
         raise UnreachableError(
             f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
             f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the redundancy on "
@@ -929,25 +988,30 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
         raise NoPlanError(
             f"no singularity-free plan of {robot.mechanism.name} along the path at this "
             f"resolution ({grid.describe()}; {K} samples): every redundancy trajectory "
-            "within the rate limit is cut by a singularity or leaves the actuator ranges; "
-            "relax the rate limit, refine the grid, or change the path")
+            "within the rate limit is cut by a singularity or leaves the actuator ranges"
+            + ("" if inverse is None else
+               f" or comes nearer than {inverse:g} to a leg's inverse-kinematic singularity")
+            + "; relax the rate limit, refine the grid, or change the path")
     index = [int(np.ravel_multi_index(node, grid.shape)) for node in nodes]
     chosen = State(z[np.arange(K), index], platform[np.arange(K), index])
     if refine > 0:
         chosen, better = _refine_tube(robot, chosen, grid, rates, criterion, refine,
                                       start_node is not None, begin == "arc" and
-                                      _sign_at(robot, first))
+                                      _sign_at(robot, first), inverse)
         if better:
             notes.append(f"refined in a tube of ±1 grid step at "
                          f"{2 * _levels(refine, len(params)) + 1} values per parameter")
-    final, final_signs = _scores(robot, chosen, criterion)
-    final = np.where(final_signs != 0, final, -np.inf)
+    final, final_signs = _scores(robot, chosen, criterion, inverse)
+    final = np.where((final_signs != 0) & ~np.isnan(final), final, -np.inf)
     if float(final.min()) < required:
         worst = int(np.argmin(final))
         pose = path.poses[worst]
         raise NoPlanError(
             f"no plan of {robot.mechanism.name} keeps the clearance ({criterion}) at or above "
-            f"{required:g} along the path: the best reaches {float(final.min()):.6g} "
+            f"{required:g} along the path"
+            + ("" if inverse is None else
+               f" with its legs {inverse:g} from their inverse-kinematic singularities")
+            + f": the best reaches {float(final.min()):.6g} "
             f"(the grid's {value:.6g}), lowest at sample {worst} (pose {pose[0]:.6g}, "
             f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg), at this resolution "
             f"({grid.describe()}; {K} samples); ask for less clearance, relax the rate "
@@ -988,8 +1052,8 @@ def _sign_at(robot: Robot, state: State) -> float:
 
 
 def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criterion: str,
-                 refine: int, fixed_start: bool, start_sign: float = 0.0
-                 ) -> tuple[State, bool]:
+                 refine: int, fixed_start: bool, start_sign: float = 0.0,
+                 inverse: float | None = None) -> tuple[State, bool]:
     """A second programme on a finer grid within one grid step of the plan: the same
     bottleneck with the same rate limits, so it is never worse than the plan."""
     positions = robot.positions
@@ -1003,7 +1067,7 @@ def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criteri
     starts = State(np.repeat(chosen.z, M, axis=0), np.repeat(chosen.platform, M, axis=0))
     moved, ok = positions.solve_batch(targets, start=starts, max_step=math.radians(1))
     moved.z[~ok] = np.nan
-    values, signs = (a.reshape(K, M) for a in _scores(robot, moved, criterion))
+    values, signs = (a.reshape(K, M) for a in _scores(robot, moved, criterion, inverse))
     # Explicit transitions: the rate limit between candidate values of consecutive samples.
     cand = targets.reshape(K, M, len(params))
     angular = np.array([p.angular for p in params])
@@ -1070,7 +1134,8 @@ def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHOD
 def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, clearance: float,
                  measure: str = DEFAULT_MAXIMISE, steps: int = 12, width: int = 4,
                  turns: int = 2, redundancy: int | None = None, margin: float = 0.25,
-                 degrees: bool = False, progress: Progress | None = None) -> Plan:
+                 degrees: bool = False, inverse_clearance: float | None = None,
+                 progress: Progress | None = None) -> Plan:
     """A platform path from pose A to pose B and a redundancy trajectory along it, with
     clearance at least ``clearance`` everywhere, the redundancy free at both ends.
 
@@ -1099,6 +1164,9 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         How far the lattice reaches beyond A and B, as a fraction of A-B.
     degrees : bool
         Whether φ is in degrees.
+    inverse_clearance : float, optional
+        The smallest distance of every leg from its inverse-kinematic singularity (file
+        units): nearer nodes are dropped.
     progress : callable, optional
         Called as ``progress(done, total, label)``.
 
@@ -1119,6 +1187,7 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     lookup(measure)
     if not robot.redundant:
         raise NoRedundancyError(robot.no_redundancy())
+    _check_inverse(robot, inverse_clearance)
     pa, pb = (np.array(p, dtype=np.float64) for p in (a, b))
     if degrees:
         pa[2], pb[2] = math.radians(pa[2]), math.radians(pb[2])
@@ -1189,7 +1258,8 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         if progress is not None:
             progress(solved, P, "between: configurations")
     flat = State(z.reshape(P * n, unknowns), platform.reshape(P * n, 3))
-    values, signs = (a.reshape(P, n) for a in _scores(robot, flat, measure))
+    values, signs = (a.reshape(P, n) for a in _scores(robot, flat, measure,
+                                                      inverse_clearance))
     keep = (values >= clearance) & (signs != 0)
     graph = nx.Graph()
     nb = grid.neighbours()
@@ -1233,7 +1303,10 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     if not route:
         raise NoPlanError(
             f"no path of {robot.mechanism.name} from A to B keeps the clearance ({measure}) "
-            f"at or above {clearance:g} on {resolution}"
+            f"at or above {clearance:g}"
+            + ("" if inverse_clearance is None else
+               f" and {inverse_clearance:g} from the legs' singularities")
+            + f" on {resolution}"
             + ("" if sources else ": A itself has no configuration that clear")
             + ("" if targets else ": B has no configuration that clear, reachable from A")
             + "; ask for less clearance, or a finer or wider lattice")
@@ -1246,7 +1319,8 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
                             (max(len(route) - 1, 1), len(robot.redundant)))
     return Plan(robot=robot, path=found_path, method="between", measure=measure,
                 clearance=float(clearance), states=chosen, rate=np.array(limit),
-                notes=(resolution, f"{len(route)} nodes on the path found"))
+                notes=(resolution, f"{len(route)} nodes on the path found"),
+                inverse_clearance=inverse_clearance)
 
 
 # -- writing -------------------------------------------------------------------------------

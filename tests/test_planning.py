@@ -376,3 +376,70 @@ def test_cli_progress_on_request(tmp_path):
 def test_cli_rate_refused_in_the_users_units(tmp_path):
     code, _, err = run(["plan", "baron2018-rpr", str(DOCS_PATH), "--rate", "-1"])
     assert code == 2 and "--rate -1" in err and "degrees" in err
+
+
+# -- the inverse kind kept as well ----------------------------------------------------------
+def _leg_lengths(row):
+    """The paper's four RPR legs' lengths, from the joints a plan wrote: an RPR leg meets
+    its inverse-kinematic singularity only at zero length."""
+    p = {name: np.array([float(row[f"{name}.x"]), float(row[f"{name}.y"])])
+         for name in PAPER_JOINTS}
+    return [float(np.hypot(*(p[b] - p[a])))
+            for a, b in (("P1", "P6"), ("P2", "P7"), ("P4", "P6"), ("P5", "P7"))]
+
+
+def test_an_inverse_clearance_is_kept_from_the_written_joints(paper, docs_path, plans,
+                                                               tmp_path):
+    # the dp plan of the projective clearance alone shortens a leg of the moving base below
+    # 0.2 (it nears the inverse kind); asked to keep 0.2, every written leg is longer
+    free = [min(_leg_lengths(row)) for row in read_csv(write_plans(
+        [plans["dp"]], tmp_path / "free.yaml")[1])]
+    assert min(free) < 0.2
+    for method in ("dp", "jacobian"):
+        kept = plan_path(paper, docs_path, method=method, clearance=0.005,
+                         inverse_clearance=0.2)
+        assert kept.meets and kept.inverse_ok and kept.inverse_clearance == 0.2
+        rows = read_csv(write_plans([kept], tmp_path / f"{method}.yaml")[1])
+        lengths = np.array([min(_leg_lengths(row)) for row in rows])
+        assert lengths.min() >= 0.2 - 1e-9
+        np.testing.assert_allclose(lengths, kept.inverse, rtol=1e-9)
+        assert kept.summary()["inverse_clearance_required"] == 0.2
+    # the local methods report it: the fixed redundancy keeps the file's moving base
+    fixed = plan_path(paper, docs_path, method="fixed", inverse_clearance=0.5)
+    assert fixed.inverse_ok == bool(np.nanmin(fixed.inverse) >= 0.5)
+    assert not fixed.meets
+
+
+def test_an_inverse_clearance_too_large_is_refused_with_the_reason(paper, docs_path, capsys):
+    # legs 3 and 4 stand on the fixed base: no redundancy lengthens them, and the path
+    # brings one to 0.37
+    with pytest.raises(NoPlanError, match="inverse-kinematic"):
+        plan_path(paper, docs_path, method="dp", clearance=0.0, inverse_clearance=1.0)
+    from icrgraph.cli import main
+
+    assert main(["plan", "baron2018-rpr", "docs/planning-path.yaml",
+                 "--inverse-clearance", "-1"]) == 2
+    assert "inverse clearance" in capsys.readouterr().err
+
+
+def test_point_to_point_keeps_an_inverse_clearance():
+    robot = Robot(icrgraph.load("3rrr-redundant"))
+    pose = robot.positions.platform_pose(robot.initial)
+    a, b = pose, pose + np.array([1.0, 0.5, 0.0])
+    free = plan_between(robot, a, b, clearance=0.02, steps=6, width=2, turns=1)
+    wanted = 0.9 * float(np.nanmin(free.inverse)) + 0.1 * 1.5
+    kept = plan_between(robot, a, b, clearance=0.02, steps=6, width=2, turns=1,
+                        inverse_clearance=wanted)
+    assert kept.meets and (kept.inverse >= wanted).all()
+    # the RRR legs' elbows from the lines of their end pins, computed here (the redundant
+    # A1 held welds crank 2 to the base: that leg runs B1, D1, C1)
+    m = robot.mechanism
+    points = kept.evaluation.points
+    nearest = np.full(len(points), np.inf)
+    for a, b, c in (("B1", "D1", "C1"), ("A2", "B2", "C2"), ("A3", "B3", "C3")):
+        pa, pb, pc = (points[:, m.joint_index(n)] for n in (a, b, c))
+        d = pc - pa
+        gap = np.abs(d[:, 0] * (pb - pa)[:, 1] - d[:, 1] * (pb - pa)[:, 0]) / np.hypot(*d.T)
+        nearest = np.minimum(nearest, gap)
+    assert nearest.min() >= wanted - 1e-9
+    np.testing.assert_allclose(nearest, kept.inverse, rtol=1e-9)
