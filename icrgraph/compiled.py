@@ -621,7 +621,7 @@ def determinant_kernel(chain: Any) -> Kernel | None:
     :func:`locked_determinant`), one per matrix size (a constant to the compiler, which
     unrolls the factorisation's loops); None where the matrix is not square."""
     size = 3 * (len(chain.bodies) - 1)
-    if any(p.kind not in ("R", "P") for p in chain.pairs):
+    if any(p.joint_kind.compiled not in (0, 1) for p in chain.pairs):
         return None   # the generated matrix writes R and P rows only
     if chain.row_starts[-1] != size or not size:
         return None
@@ -646,7 +646,7 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     if kernel is None:
         raise ValueError("the constraint matrix is not square: it has no determinant")
     pairs = chain.pairs
-    kinds = np.array([0 if p.kind == "R" else 1 for p in pairs], dtype=np.int64)
+    kinds = np.array([p.joint_kind.compiled for p in pairs], dtype=np.int64)
     bodies = np.array([p.bodies for p in pairs], dtype=np.int64).reshape(-1, 2)
     point = np.array([-1 if p.point is None else p.point for p in pairs], dtype=np.int64)
     ends = np.array([(-1, -1) if p.axis_pins is None else p.axis_pins for p in pairs],
@@ -1064,13 +1064,12 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
     """The pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`: kind (0 R,
     1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
     constraint rows and its bodies; None where a pair is of another kind."""
-    codes = {"R": 0, "P": 1, "slot": 2}
     kinds, bodies, point, ends, joint, first, rows, count = [], [], [], [], [], [0], [], []
     for chain in chains:
         for p in chain.pairs:
-            if p.kind not in codes:
+            if p.joint_kind.compiled is None:
                 return None   # type: ignore[return-value]
-            kinds.append(codes[p.kind])
+            kinds.append(p.joint_kind.compiled)
             bodies.append(p.bodies)
             point.append(-1 if p.point is None else p.point)
             ends.append((-1, -1) if p.axis_pins is None else p.axis_pins)

@@ -290,7 +290,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
                 len(members) > joint_kind.max_links):
             add(document.problem(
                 f"{kind} joint {name!r} connects {len(members)} links; a "
-                f"{'slide' if kind == 'P' else joint_kind.title} joins exactly "
+                f"{joint_kind.title} joint joins exactly "
                 f"{'two' if joint_kind.max_links == 2 else joint_kind.max_links}", (*path, "links"),
                 f"split it into one {kind} joint per pair of links"))
         if fields.get("actuated") and joint_kind is not None and joint_kind.variable is None:
@@ -319,36 +319,23 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
                     "give the coordinates in a larger unit (metres instead of micrometres)"))
             else:
                 point = (float(at[0]), float(at[1]))
+        own = joint_kind.fields if joint_kind is not None else ()
         axis = None
-        cam: tuple[float, str | None, float | None] = (0.0, None, None)
-        if kind == "cam":   # its axis is the face's, in its profile
+        cam: tuple[float | None, str | None, float | None] = (None, None, None)
+        if "profile" in own:   # a cam: its axis is its face's, in its profile
             cam, axis = _cam(document, path, fields, add)
-        elif joint_kind is not None and joint_kind.axis:
-            raw_axis = fields.get("axis")
-            what = "slot" if kind == "slot" else "slide"
-            if _finite_pair(raw_axis):
-                if not all(math.isfinite(v) for v in raw_axis):
-                    add(document.problem(f"joint {name!r} has a non-finite axis {raw_axis!r}",
-                                         (*path, "axis"), "give a direction such as [1, 0]"))
-                elif math.hypot(*raw_axis) == 0:
-                    add(document.problem(f"{kind} joint {name!r} has a zero axis",
-                                         (*path, "axis"),
-                                         f"give the {what} direction, e.g. axis: [1, 0]"))
-                else:
-                    axis = (float(raw_axis[0]), float(raw_axis[1]))
-            elif "axis" not in fields and not schema_checked:
-                add(document.problem(f"{kind} joint {name!r} has no axis", path,
-                                     f"give the {what} direction, e.g. axis: [1, 0]"))
-        if "axis" in fields and joint_kind is not None and (kind == "cam" or not joint_kind.axis):
-            add(document.problem(f"{kind} joint {name!r} has an axis; only P and slot joints "
-                                 "have one (a cam's flat face gives it in its profile)",
-                                 (*path, "axis"),
-                                 "remove the axis, or make it type: P or type: slot, or write "
-                                 "profile: {point: [x, y], axis: [ux, uy]} for a cam's face"))
-        for key in ("radius", "profile"):
-            if key in fields and kind != "cam" and joint_kind is not None:
-                add(document.problem(f"joint {name!r} has {key}; only cam joints have one",
-                                     (*path, key), "remove it, or make it type: cam"))
+        elif "axis" in own:
+            axis = _axis(document, path, fields, add, schema_checked)
+        for key in KIND_FIELDS:   # a field of other kinds
+            if key in fields and joint_kind is not None and key not in own:
+                having = [k.code for k in KINDS.values() if key in k.fields]
+                add(document.problem(
+                    f"{kind} joint {name!r} has the field {key!r}; only {' and '.join(having)} "
+                    "joints have it" + (" (a cam's flat face gives its axis in its profile)"
+                            if key == "axis" else ""), (*path, key),
+                    f"remove it, or make it type: {' or type: '.join(having)}"
+                    + (", or write profile: {point: POINT, axis: [ux, uy]} for a cam's face"
+                       if key == "axis" else "")))
         actuated = fields.get("actuated") is True
         bounds = _range(document, path, fields, add,
                         angle=joint_kind is not None and joint_kind.variable == "angle")
@@ -356,19 +343,14 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
             add(document.problem(f"joint {name!r} has a range but is not actuated",
                                  (*path, "range"), "add actuated: true, or remove the range"))
         centres, radii = None, None
-        if kind in ("rolling", "gear"):
+        if "centres" in own:
             centres, radii = _profiles(document, path, fields, add)
-        elif "centres" in fields or "radii" in fields:
-            key = "centres" if "centres" in fields else "radii"
-            add(document.problem(f"joint {name!r} has {key}; only rolling and gear joints "
-                                 "have them", (*path, key),
-                                 "remove it, or make it type: rolling or type: gear"))
         joints.append(Joint(name=name, type=kind if joint_kind is not None else "R",
                             links=tuple(members), at=point, axis=axis, actuated=actuated,
                             range=bounds, label=str(fields.get("label", "")),
                             description=str(fields.get("description", "")),
-                            centres=centres, radii=radii, radius=cam[0] if kind == "cam"
-                            else None, profile=cam[1], profile_radius=cam[2]))
+                            centres=centres, radii=radii, radius=cam[0], profile=cam[1],
+                            profile_radius=cam[2]))
     _check_contacts(document, joints, add)
     _check_cams(document, joints, links, add)
 
@@ -428,6 +410,31 @@ def _profiles(document: Document, path: tuple[str, ...], fields: dict[str, Any],
     return names, values
 
 
+#: the fields of a joint that only some kinds have
+KIND_FIELDS = tuple(dict.fromkeys(f for k in KINDS.values() for f in k.fields))
+
+
+def _axis(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
+          schema_checked: bool) -> tuple[float, float] | None:
+    """A slide's or slot's axis, as written."""
+    name, kind = path[-1], fields.get("type")
+    raw_axis = fields.get("axis")
+    what = KINDS[kind].title
+    if _finite_pair(raw_axis):
+        if not all(math.isfinite(v) for v in raw_axis):
+            add(document.problem(f"joint {name!r} has a non-finite axis {raw_axis!r}",
+                                 (*path, "axis"), "give a direction such as [1, 0]"))
+        elif math.hypot(*raw_axis) == 0:
+            add(document.problem(f"{kind} joint {name!r} has a zero axis", (*path, "axis"),
+                                 f"give the {what} joint's direction, e.g. axis: [1, 0]"))
+        else:
+            return (float(raw_axis[0]), float(raw_axis[1]))
+    elif "axis" not in fields and not schema_checked:
+        add(document.problem(f"{kind} joint {name!r} has no axis", path,
+                             f"give the {what} joint's direction, e.g. axis: [1, 0]"))
+    return None
+
+
 def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
          ) -> tuple[tuple[float, str | None, float | None], tuple[float, float] | None]:
     """A cam's follower radius, profile point (a joint name), profile radius (None: a flat
@@ -476,10 +483,10 @@ def _check_cams(document: Document, joints: list[Joint], links: list[Link], add:
     """A cam's profile is carried by its first link and touches the follower's circle."""
     lengths = {link.name for link in links if link.actuated == "length"}
     by_name = {j.name: j for j in joints}
-    placed = [j for j in joints if j.type not in ("rolling", "gear")]
+    placed = [j for j in joints if not KINDS[j.type].contact]
     span = _span(placed) if len(placed) > 1 else 1.0
     for joint in joints:
-        if joint.type != "cam" or joint.profile is None or len(joint.links) != 2:
+        if joint.profile is None or len(joint.links) != 2:
             continue
         path = ("joints", joint.name)
         cam = joint.links[0]
@@ -523,17 +530,17 @@ def _check_cams(document: Document, joints: list[Joint], links: list[Link], add:
 def _check_contacts(document: Document, joints: list[Joint], add: Any) -> None:
     """A rolling joint's centres are pins of its two links, and its profiles touch at it."""
     by_name = {j.name: j for j in joints}
-    placed = [j for j in joints if j.type not in ("rolling", "gear")]
+    placed = [j for j in joints if not KINDS[j.type].contact]
     span = _span(placed) if len(placed) > 1 else 1.0
     for joint in joints:
-        if joint.type not in ("rolling", "gear") or joint.centres is None or (
+        if not KINDS[joint.type].contact or joint.centres is None or (
                 joint.radii is None):
             continue
         path = ("joints", joint.name)
         centres = []
         for side, (pin, link) in enumerate(zip(joint.centres, joint.links, strict=False)):
             other = by_name.get(pin)
-            if other is None or other.type != "R" or link not in other.links:
+            if other is None or not KINDS[other.type].pin or link not in other.links:
                 add(document.problem(
                     f"{joint.type} joint {joint.name!r}: centre {pin!r} is not a pin (R joint) of "
                     f"link {link!r}", (*path, "centres", str(side)),
@@ -616,13 +623,14 @@ def _check_graph(document: Document, links: list[Link], joints: list[Joint],
             "nearer the origin"))
     scale = max(span, 1e-300)
     for link in links:
-        pins = [j for j in joints_of[link.name] if j.type == "R"]
+        pins = [j for j in joints_of[link.name] if KINDS[j.type].pin]
         if link.actuated == "length":
-            slides = [j for j in joints_of[link.name] if j.type == "P"]
-            if len(pins) != 2 or slides:
+            others = [j for j in joints_of[link.name] if not KINDS[j.type].pin]
+            if len(pins) != 2 or others:
                 add(document.problem(
                     f"link {link.name!r} has an actuated length but is not a binary link "
-                    f"between two R joints (it has {len(pins)} R and {len(slides)} P joints)",
+                    f"between two R joints (it has {len(pins)} R and {len(others)} other "
+                    "joints)",
                     ("links", link.name, "actuated"),
                     "an actuated length is an RPR leg: exactly two pins; model other drives "
                     "with actuated: true on a joint"))
@@ -732,7 +740,7 @@ def dump_mechanism(mechanism: Mechanism) -> str:
     lines.append("joints:")
     for joint in mechanism.joints:
         fields = {"type": joint.type, "links": list(joint.links), "at": list(joint.at)}
-        if joint.type == "cam":
+        if joint.profile is not None:   # a cam
             if joint.radius:
                 fields["radius"] = joint.radius
             fields["profile"] = ({"centre": joint.profile, "radius": joint.profile_radius}

@@ -69,6 +69,16 @@ class JointKind:
     min_links: ClassVar[int] = 2
     #: how a line-valued centre is said, ``{}`` the joint's name
     line_words: ClassVar[str] = ""
+    #: its code in the compiled kernels' pair tables (0 R, 1 P, 2 slot); None: not compiled
+    compiled: ClassVar[int | None] = None
+    #: whether it is a pin of its links, as an actuated length's two ends must be
+    pin: ClassVar[bool] = False
+    #: whether its ``at`` is a contact that follows its profiles (a point of neither link)
+    contact: ClassVar[bool] = False
+    #: whether it carries profiles (circles, faces), which must be on rigid links
+    profiled: ClassVar[bool] = False
+    #: the fields of a mechanism file that only this kind has (besides type, links, at)
+    fields: ClassVar[tuple[str, ...]] = ()
 
     @property
     def constraints(self) -> int:
@@ -123,6 +133,13 @@ class JointKind:
         axis = (float(axes[j, 0]), float(axes[j, 1])) if self.axis else None
         return replace(joint, at=(float(points[j, 0]), float(points[j, 1])), axis=axis)
 
+    def newton_rows(self, model: PositionModel, j: int
+                    ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
+        """The joint's equations as rows of the compiled Newton iteration's tables
+        (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`), each a code row and six
+        numbers, two equations a row; None if the compiled iteration cannot write them."""
+        return None
+
     def __repr__(self) -> str:
         return f"<joint kind {self.code}: {self.title}>"
 
@@ -163,6 +180,14 @@ class Revolute(JointKind):
     variable = "angle"
     centre = "point"
     max_links = None
+    compiled = 0
+    pin = True
+
+    def newton_rows(self, model: PositionModel, j: int
+                    ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
+        owners = [name for name in model.mechanism.joints[j].links if name in model.rigid]
+        return [((0, model.body_code(owners[0]), model.body_code(other), j), [0.0] * 6)
+                for other in owners[1:]]
 
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         return link in links
@@ -226,6 +251,15 @@ class Prismatic(JointKind):
     variable = "slide"
     centre = "direction"
     axis = True
+    compiled = 1
+    fields = ("axis",)
+
+    def newton_rows(self, model: PositionModel, j: int
+                    ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
+        guide, slider = model.mechanism.joints[j].links
+        u = model.reference_axes[j]
+        return [((1, model.body_code(guide), model.body_code(slider), j),
+                 [-float(u[1]), float(u[0]), 0.0, 0.0, 0.0, 0.0])]
 
     def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
         return link in links   # guide and slider never turn relative to each other
@@ -260,6 +294,8 @@ class PinInSlot(JointKind):
     code = "slot"
     title = "pin in slot"
     line_words = "the normal to slot {} through its pin"
+    compiled = 2
+    fields = ("axis",)
     freedoms = 2
     variable = None
     centre = "line"
@@ -312,6 +348,15 @@ class Rolling(Revolute):
     title = "rolling contact"
     variable = None
     max_links = 2
+    compiled = None
+    pin = False
+    contact = True
+    profiled = True
+    fields = ("centres", "radii")
+
+    def newton_rows(self, model: PositionModel, j: int
+                    ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
+        return None
 
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         return False
@@ -376,6 +421,9 @@ class Gear(JointKind):
     freedoms = 2
     variable = None
     centre = "point"
+    contact = True
+    profiled = True
+    fields = ("centres", "radii")
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
@@ -416,6 +464,10 @@ class Point(JointKind):
                   ) -> tuple[Array, Array] | None:
         return None   # placed by its link, like a pin of one link
 
+    def newton_rows(self, model: PositionModel, j: int
+                    ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
+        return []
+
 
 @dataclass(frozen=True)
 class Profile:
@@ -440,6 +492,8 @@ class Cam(JointKind):
     code = "cam"
     title = "cam contact"
     line_words = "the common normal of cam {}"
+    profiled = True
+    fields = ("radius", "profile")
     freedoms = 2
     variable = None
     centre = "line"

@@ -116,13 +116,13 @@ class PositionModel:
         if mechanism.platform is None and not driven:
             raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
                                 "with the platform pose given need one (add platform: LINK)")
-        rolling = [j.name for j in mechanism.joints if j.type in ("rolling", "gear")
-                   and any(link.actuated == "length" for link in mechanism.links
-                           if link.name in j.links)]
-        if rolling:
+        profiled = [j.name for j in mechanism.joints if KINDS[j.type].profiled
+                    and any(link.actuated == "length" for link in mechanism.links
+                            if link.name in j.links)]
+        if profiled:
             raise UnsupportedJointError(
-                f"{mechanism.name}: a rolling contact or gear on an actuated length "
-                f"({', '.join(rolling)}) has no position equations: put the profile on a "
+                f"{mechanism.name}: a rolling contact, gear or cam on an actuated length "
+                f"({', '.join(profiled)}) has no position equations: put the profile on a "
                 "rigid link")
         self.mechanism = mechanism
         m = mechanism
@@ -255,7 +255,7 @@ class PositionModel:
         and its direction in the file's configuration."""
         m = self.mechanism
         turned = self._layout[3]
-        guides = [self._body_code(m.joints[j].links[0]) for j in turned]
+        guides = [self.body_code(m.joints[j].links[0]) for j in turned]
         return (turned.astype(np.int64), np.array(guides, dtype=np.int64),
                 np.ascontiguousarray(self.reference_axes[turned], dtype=np.float64)
                 .reshape(-1, 2))
@@ -560,7 +560,9 @@ class PositionModel:
         return tuple(chosen)
 
     # -- solving -------------------------------------------------------------------------------
-    def _body_code(self, body: str) -> int:
+    def body_code(self, body: str) -> int:
+        """A body's code in the compiled tables: -1 the ground, -2 the held body, else the
+        first of its unknowns."""
         if body == self.mechanism.ground:
             return -1
         if body == self.held:
@@ -576,7 +578,7 @@ class PositionModel:
         kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
                         dtype=np.int64)
         slot = np.array([self.free_slot[j] if self.owner[j] is None
-                         else self._body_code(self.owner[j]) for j in range(len(m.joints))],
+                         else self.body_code(self.owner[j]) for j in range(len(m.joints))],
                         dtype=np.int64)
         return kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64)
 
@@ -590,26 +592,18 @@ class PositionModel:
             return cache[key]
         m = self.mechanism
         rigid = set(self.rigid)
-        if any(j.type not in ("R", "P") for j in m.joints):
-            cache[key] = None   # the compiled iteration writes R and P equations only
+        written = [KINDS[joint.type].newton_rows(self, j) for j, joint in enumerate(m.joints)]
+        if any(w is None for w in written):
+            cache[key] = None   # a kind the compiled iteration does not write
             return None
         kind, slot, reference = self._point_tables
         rows: list[tuple[int, int, int, int]] = []
         data: list[list[float]] = []
-        count = 0
-        for j, joint in enumerate(m.joints):
-            if joint.type == "R":
-                owners = [name for name in joint.links if name in rigid]
-                for other in owners[1:]:
-                    rows.append((0, self._body_code(owners[0]), self._body_code(other), j))
-                    data.append([0.0] * 6)
-                    count += 2
-                continue
-            guide, slider = joint.links
-            u = self.reference_axes[j]
-            rows.append((1, self._body_code(guide), self._body_code(slider), j))
-            data.append([-float(u[1]), float(u[0]), 0.0, 0.0, 0.0, 0.0])
-            count += 2
+        for found in written:
+            for row, numbers in found:
+                rows.append(row)
+                data.append(numbers)
+        count = 2 * len(rows)
         wraps = [False] * count
         for c, parameter in enumerate(parameters):
             if parameter.kind == "length":
@@ -622,7 +616,7 @@ class PositionModel:
                 codes, numbers = [], [0.0] * 6
                 for side, link in enumerate(joint.links[:2]):
                     if link in rigid:
-                        codes.append(self._body_code(link))
+                        codes.append(self.body_code(link))
                         numbers[4 + side] = self._reference_direction(link, joint)
                     else:
                         a, b = (m.joint_index(p.name) for p in m.pins_of(link))
@@ -635,7 +629,7 @@ class PositionModel:
                 guide, slider = joint.links
                 j = m.joint_index(joint.name)
                 u = self.reference_axes[j]
-                rows.append((4, self._body_code(guide), self._body_code(slider), c))
+                rows.append((4, self.body_code(guide), self.body_code(slider), c))
                 data.append([float(u[0]), float(u[1]), float(j), float(self.origin[0]),
                              float(self.origin[1]), 0.0])
             wraps.append(parameter.angular)

@@ -101,8 +101,9 @@ def plot_mechanism(
             continue
         colour = LINK_COLOURS[k % len(LINK_COLOURS)]
         pins = np.array([j.at for j in m.pins_of(link.name)])
-        slides = [j for j in m.joints_of(link.name) if j.type == "P"]
-        anchor = pins.mean(axis=0) if len(pins) else np.array(slides[0].at)
+        carried = [j for j in m.joints_of(link.name) if KINDS[j.type].carries(j.links, link.name)]
+        anchor = pins.mean(axis=0) if len(pins) else np.array((carried or
+                                                                m.joints_of(link.name))[0].at)
         if link.actuated == "length" and len(pins) == 2:
             a, b = pins
             ax.plot(*np.array([a, a + 0.62 * (b - a)]).T, color=colour, lw=7, alpha=0.45,

@@ -89,7 +89,7 @@ def test_joint_with_fewer_than_two_links():
 
 def test_p_joint_with_three_links():
     text = FOURBAR + "  S: {type: P, links: [1, 2, 3], at: [0, 1], axis: [1, 0]}\n"
-    only(text, ["slide joins exactly two"], 13)
+    only(text, ["prismatic joint joins exactly two"], 13)
 
 
 def test_p_joint_with_zero_axis():

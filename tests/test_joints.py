@@ -555,9 +555,9 @@ joints:
     ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
      "profile: {centre: C}}", ["neither a circle nor a flat face"]),
     ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
-     "profile: {centre: C, radius: 2.5}, axis: [1, 0]}", ["has an axis"]),
+     "profile: {centre: C, radius: 2.5}, axis: [1, 0]}", ["'axis'", "only P and slot"]),
     ("  K: {type: point, links: [2, 3], at: [1, 1]}", ["a point is a point of one link"]),
-    ("  K: {type: R, links: [2, 3], at: [1, 1], radius: 2}", ["only cam joints"]),
+    ("  K: {type: R, links: [2, 3], at: [1, 1], radius: 2}", ["'radius'", "only cam joints"]),
 ])
 def test_bad_cams_are_located_and_exit_2(tmp_path, line, words):
     text = CAM_BASE + line + "\n  G: {type: P, links: [1, 3], at: [0.6, 3.8], axis: [0, 1]}\n"
