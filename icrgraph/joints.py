@@ -94,6 +94,11 @@ class JointKind:
         """Whether the joint's axis is a direction fixed in ``link``."""
         return False
 
+    def outlines(self, links: tuple[str, ...], link: str) -> bool:
+        """Whether the joint's ``at`` is one of the points a drawing of ``link`` joins (its
+        pins, and the pin in a slot of it)."""
+        return self.fixes_point(links, link)
+
     def carries(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` moves with ``link`` (a pin of it, or the point of a
         slider, of a pin in a slot or of a cam's follower)."""
@@ -306,6 +311,9 @@ class PinInSlot(JointKind):
 
     def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
         return link == links[0]   # the slot is a line of the first
+
+    def outlines(self, links: tuple[str, ...], link: str) -> bool:
+        return link in links      # the pin, and where the slotted link's slot holds it
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:

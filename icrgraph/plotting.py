@@ -100,7 +100,8 @@ def plot_mechanism(
         if link.name == m.ground or link.name in removed:
             continue
         colour = LINK_COLOURS[k % len(LINK_COLOURS)]
-        pins = np.array([j.at for j in m.pins_of(link.name)])
+        pins = np.array([j.at for j in m.joints_of(link.name)
+                         if KINDS[j.type].outlines(j.links, link.name)])
         carried = [j for j in m.joints_of(link.name) if KINDS[j.type].carries(j.links, link.name)]
         anchor = pins.mean(axis=0) if len(pins) else np.array((carried or
                                                                 m.joints_of(link.name))[0].at)
