@@ -19,7 +19,7 @@ from .icr import icr_plan
 from .kinematics import Parameter, PositionModel, State
 from .model import Mechanism
 
-__all__ = ["Centrode", "centrode"]
+__all__ = ["Centrode", "centrode", "drive_linkage"]
 
 Array = npt.NDArray[np.float64]
 
@@ -69,6 +69,68 @@ class Centrode:
                 np.hypot(*np.diff(self.moving, axis=0).T))
 
 
+def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
+                  values: npt.ArrayLike | None = None, count: int = 73,
+                  degrees: bool = False) -> tuple[PositionModel, Parameter, Array, State]:
+    """Drive a linkage of mobility 1 by one joint variable: its position model, the input,
+    the values reached and the batch of states there.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A linkage of mobility 1 with its actuators free.
+    input : str, optional
+        The joint (or actuated link) driven; default: the mechanism's actuator, else its
+        first joint variable that moves.
+    values : array_like, optional
+        The input's values, in order (default: ``count`` values over a turn for an angle,
+        from the file's value; over ± the mechanism's size for a length or slide). Samples
+        past the first that cannot be assembled end the drive there.
+    count : int
+        How many default values.
+    degrees : bool
+        Whether angular ``values`` are in degrees.
+
+    Returns
+    -------
+    tuple
+        ``(model, parameter, reached, states)``.
+
+    Raises
+    ------
+    IcrGraphError
+        If there is nothing to drive, or ``input`` is not a joint variable.
+    UnreachableError
+        If not even the first value can be assembled.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> model, crank, reached, states = drive_linkage(icrgraph.load("fourbar"), count=5)
+    >>> crank.name, len(reached), states.z.shape[0]
+    ('O2', 5, 5)
+    """
+    m = mechanism
+    model = PositionModel(m, driven=True)
+    if input is None:
+        driven = [p for p in model.actuators] or list(model.redundant)
+        if not driven:
+            raise IcrGraphError(f"{m.name} does not move: there is no input to drive")
+        parameter = driven[0]
+    else:
+        parameter = model.parameter(input)
+    here = float(model.values(model.initial, [parameter])[0])
+    if values is None:
+        span = (np.linspace(0, 2 * math.pi, count) if parameter.angular
+                else np.linspace(-m.size, m.size, count))
+        values = here + span
+    values = np.asarray(values, dtype=np.float64).reshape(-1)
+    if degrees and parameter.angular:
+        values = np.radians(values)
+    reached, states = model.drive(parameter, values)
+    return model, parameter, reached, State.stack(states)
+
+
 def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
              input: str | None = None, values: npt.ArrayLike | None = None,
              degrees: bool = False) -> Centrode:
@@ -112,24 +174,8 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
     """
     m = mechanism
     plan = icr_plan(m, actuators="free")
-    model = PositionModel(m, driven=True)
-    if input is None:
-        driven = [p for p in model.actuators] or list(model.redundant)
-        if not driven:
-            raise IcrGraphError(f"{m.name} does not move: there is no input to drive")
-        parameter = driven[0]
-    else:
-        parameter = model.parameter(input)
-    here = float(model.values(model.initial, [parameter])[0])
-    if values is None:
-        span = (np.linspace(0, 2 * math.pi, 73) if parameter.angular
-                else np.linspace(-m.size, m.size, 73))
-        values = here + span
-    values = np.asarray(values, dtype=np.float64).reshape(-1)
-    if degrees and parameter.angular:
-        values = np.radians(values)
-    reached, states = model.drive(parameter, values)
-    batch = State.stack(states)
+    model, parameter, reached, batch = drive_linkage(m, input=input, values=values,
+                                                     degrees=degrees)
     points, axes = model.points(batch), model.axes(batch)
     found = plan.evaluate(points, axes)
     world = found.xy(a, b)

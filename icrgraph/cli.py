@@ -502,6 +502,25 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    from .measures import measure as lookup
+    from .viewer import view
+
+    m = _load(args.mechanism)
+    lookup(args.measure)
+    _check_written(args, [args.output], [(".html", ".htm")])
+    page = view(m, frames=args.frames, measure=args.measure)
+    page.write(args.output, overwrite=args.overwrite)
+    frames = len(page.data["frames"])
+    if args.json:
+        _print_json({"mechanism": m.name, "written": [args.output], "frames": frames,
+                     "kind": page.data["kind"], "parameter": page.data["parameter"]})
+        return 0
+    print(f"written: {args.output} ({frames} frames of {m.name}, "
+          f"{page.data['kind']} along {page.data['parameter']}; open it in a browser)")
+    return 0
+
+
 def _check_written(args: argparse.Namespace, paths: list[Any], suffixes: list[Any]) -> None:
     """Check the files a command will write before it works (see
     :func:`~icrgraph.outputs.check_outputs`), the mechanism file among its inputs."""
@@ -904,6 +923,19 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_centrode)
+
+    p = commands.add_parser(
+        "view", help="an interactive viewer: one self-contained HTML file with a slider")
+    p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+    p.add_argument("-o", "--output", metavar="FILE.html", required=True,
+                   help="the page to write")
+    p.add_argument("--frames", type=int, default=121, metavar="N",
+                   help="at most N frames (default 121)")
+    p.add_argument("--measure", default="distance", metavar="M",
+                   help="a robot's measure on the curve (default distance, in length units)")
+    p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=cmd_view)
 
     p = commands.add_parser(
         "toggles", help="input-output singularities of a linkage: output locked, input stalls")
