@@ -3,7 +3,7 @@
 :func:`analyze` gathers, for one configuration, the platform centres of every mobility-1
 sub-mechanism, which of them move under the self-motion, the paper's vector d, every measure
 and the Jacobian indices. :func:`avoid` moves the redundant parameter(s), the platform pose
-held fixed, either to push the chosen moving centre to R* = S + λ d (the paper's method,
+held fixed, either to push the chosen moving centre to ``R* = S + λ d`` (the paper's method,
 generalised) or to maximise a measure over the reachable range. Both work on a
 :class:`~icrgraph.robot.Robot` (or a mechanism, whose robot is built once and cached), so
 that before and after are measured in the robot's one frame.
@@ -427,8 +427,8 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
     robot : Robot or Mechanism
         The robot, at the configuration to start from.
     lam : float, optional
-        With λ > 1, the moving centre goes to R* = S + λ d: the redundant parameter is the
-        root of f = (R - S)·d / |d|² - λ nearest the current configuration along the
+        With λ > 1, the moving centre goes to ``R* = S + λ d``: the redundant parameter is
+        the root of ``f = (R - S)·d / |d|² - λ`` nearest the current configuration along the
         self-motion and inside the actuator ranges (sign changes at poles, where a centre
         passes through infinity, are rejected).
     maximize : str, optional
