@@ -96,7 +96,8 @@ class Analysis:
 
     def rows(self) -> list[tuple[str, str]]:
         """(label, value) rows describing the configuration, as ``icrgraph analyze`` prints
-        them (and a notebook shows them)."""
+        them (and a notebook shows them).
+        """
         robot, positions = self.robot, self.robot.positions
         m = robot.mechanism
         unit = m.units or ""
@@ -152,7 +153,8 @@ class Analysis:
     @cached_property
     def legs(self) -> tuple[tuple[str, ...], ...]:
         """The links of each leg, the platform and the redundancy held (see
-        :func:`~icrgraph.legs.legs`)."""
+        :func:`~icrgraph.legs.legs`).
+        """
         from .legs import legs
 
         return tuple(leg.links for leg in legs(self.robot.mechanism, self.redundant))
@@ -162,7 +164,8 @@ class Analysis:
         """The distance of each leg from its inverse-kinematic singularity ``(legs,)``, in
         the file's units (NaN for a leg with no geometric distance): with the platform and
         the redundancy held, the leg's three primary centres are collinear there (see
-        :mod:`icrgraph.legs`)."""
+        :mod:`icrgraph.legs`).
+        """
         from .legs import leg_distances
 
         positions = self.robot.positions
@@ -172,7 +175,8 @@ class Analysis:
     @cached_property
     def arcs(self) -> tuple[Arc, ...]:
         """The singularity-free arc of the self-motion holding this configuration, along
-        each redundant parameter (the others held); none without kinematic redundancy."""
+        each redundant parameter (the others held); none without kinematic redundancy.
+        """
         return tuple(self.robot.arc(self.state, which=k)
                      for k in range(len(self.robot.redundant)))
 
@@ -193,7 +197,8 @@ class Analysis:
 
     def value(self, name: str) -> float:
         """Measure ``name`` at this configuration (NaN where undefined; see
-        :meth:`Evaluation.undefined`)."""
+        :meth:`Evaluation.undefined`).
+        """
         return self.evaluation[name]
 
     @property
@@ -213,7 +218,8 @@ class Analysis:
     @property
     def d(self) -> Array | None:
         """The vector from the fixed centre to the moving one (the paper's d), or None where
-        it does not exist (see :attr:`d_undefined`)."""
+        it does not exist (see :attr:`d_undefined`).
+        """
         if self.d_undefined:
             return None
         a, b = self.centres[[self.fixed_group, self.moving_group]]
@@ -226,7 +232,8 @@ class Analysis:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON: undefined values are None, their reasons under
-        ``"undefined"`` (keyed by the path of the value)."""
+        ``"undefined"`` (keyed by the path of the value).
+        """
         robot, positions = self.robot, self.robot.positions
         undefined: dict[str, str] = {}
         groups = []
@@ -295,7 +302,8 @@ def _default_groups(robot: Robot, speeds: Array, fixed: int | None,
                     moving: int | None) -> tuple[int | None, int | None]:
     """The fixed centre (the first that does not move) and the moving one (the one the
     redundancy moves fastest), unless given; where nothing stays put, the fixed one is the
-    centre nearest the moving one."""
+    centre nearest the moving one.
+    """
     groups = range(robot.groups)
     still = speeds <= 1e-6 * robot.mechanism.size
     given = fixed is not None
@@ -369,7 +377,8 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
 @dataclass(frozen=True)
 class Reconfiguration:
     """The result of :func:`avoid`: the analyses before and after, in one frame, and the
-    new configuration as a mechanism."""
+    new configuration as a mechanism.
+    """
 
     before: Analysis
     after: Analysis
@@ -508,7 +517,8 @@ def _finish(before: Analysis, state: State, method: str, jacobian_length: float,
 
 def _gap(robot: Robot, fixed: int, moving: int, states: State) -> Array:
     """Moving centre minus fixed centre ``(..., 2)`` at one state or a batch (infinite where
-    either is at infinity)."""
+    either is at infinity).
+    """
     positions = robot.positions
     single = not states.batched
     points, axes = positions.points(states), positions.axes(states)
@@ -624,7 +634,8 @@ def _refine(robot: Robot, sweep: SelfMotion, i: int, residual: Any) -> tuple[flo
 def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
                    jacobian_length: float, cross: bool = False) -> Reconfiguration:
     """Several redundant parameters: the smallest change (Gauss–Newton, minimum norm) that
-    makes the moving centre minus the fixed one equal λ d."""
+    makes the moving centre minus the fixed one equal λ d.
+    """
     robot = before.robot
     positions = robot.positions
     parameters = robot.redundant
@@ -667,7 +678,8 @@ def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
 
 def _score(robot: Robot, name: str, states: State) -> Array | float:
     """Measure ``name`` at states, -inf where it is undefined or an actuator leaves its
-    range."""
+    range.
+    """
     values = np.atleast_1d(robot.evaluate_states(states, measures=[name]).values[name])
     values = np.where(np.isfinite(values), values, -np.inf)
     return values if states.batched else float(values[0])
@@ -757,7 +769,8 @@ def _path_signs(robot: Robot, start: State, targets: Array) -> Array:
     """The sign of the singularity function along the straight path (in the redundant
     parameters, platform held) from ``start`` to each target ``(N, r)``, every half degree
     (or 0.5% of the size) of the largest change: ``(N, K)``, NaN where the path cannot be
-    assembled."""
+    assembled.
+    """
     positions = robot.positions
     begin = positions.values(start, robot.redundant)
     unit = np.array([math.radians(0.5) if p.angular else 0.005 * robot.mechanism.size
@@ -780,7 +793,8 @@ def _free_of_singularities(robot: Robot, start: State, targets: Array) -> Array:
 
 def _crossings(robot: Robot, start: State, target: Array) -> int:
     """How many sign changes of the singularity function the straight path from ``start``
-    to ``target`` shows (the singularities it crosses, at the path's resolution)."""
+    to ``target`` shows (the singularities it crosses, at the path's resolution).
+    """
     signs = _path_signs(robot, start, np.atleast_2d(np.asarray(target, dtype=np.float64)))[0]
     signs = signs[np.isfinite(signs) & (signs != 0)]
     return int((np.diff(signs) != 0).sum())
@@ -790,7 +804,8 @@ def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
                           fixed_group: int, moving_group: int) -> State | None:
     """The λ step in one compiled call (:attr:`Robot.lambda_kernel`) where it is loaded and
     the robot's equations have a compiled form; None where it does not run or does not
-    settle (the caller then takes the general way, which says why)."""
+    settle (the caller then takes the general way, which says why).
+    """
     from .compiled import choose
 
     kernel = robot.lambda_kernel

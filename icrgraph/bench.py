@@ -47,7 +47,8 @@ def _spread(values: list[float], scale: float = 1.0, unit: str = "", digits: int
 
 def assembled(n: int, seed: int = 1) -> tuple[Any, np.ndarray, np.ndarray]:
     """``n`` random assembled configurations of the paper's robot: platform poses near the
-    file's and random turns of the moving base, placed by the robot's pipeline."""
+    file's and random turns of the moving base, placed by the robot's pipeline.
+    """
     from .library import load
     from .robot import Robot
 
@@ -74,7 +75,8 @@ def _general(robot: Any, points: np.ndarray, axes: np.ndarray) -> Any:
 
 def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
     """Check the compiled path against the general path, and the batched Jacobian against
-    one configuration at a time, on a sample; raise if they differ."""
+    one configuration at a time, on a sample; raise if they differ.
+    """
     from .jacobian import jacobian_indices
 
     sample = np.random.default_rng(7).choice(len(points), size=min(200, len(points)),
@@ -106,7 +108,8 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
 def check_single_configuration(robot: Any) -> str:
     """Check the compiled single-configuration paths (analyze with its velocity check, the
     direct Jacobian, the centres' speeds, the λ step) against the numpy ones; raise if they
-    differ."""
+    differ.
+    """
     import os
 
     from .avoidance import analyze, avoid, lambda_step
@@ -145,7 +148,8 @@ def check_single_configuration(robot: Any) -> str:
 
 def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
     """Check the hand-written baselines against icrgraph on a sample (so that the ratios
-    compare equal outputs); raise if they differ."""
+    compare equal outputs); raise if they differ.
+    """
     from .jacobian import jacobian_indices
 
     m = robot.mechanism
@@ -175,7 +179,8 @@ def handwritten_measures(points: np.ndarray, centre: np.ndarray, scale: float,
     """The fair baseline of the measures: the paper's robot's three distinct centres (its
     equations 2-4 as line meets: S, R, and R' of the sub-mechanism without leg 3) and the
     five measures, written by hand in structure-of-arrays numpy, the fastest way a user
-    would write them for this one robot. Finite centres assumed, no error estimates."""
+    would write them for this one robot. Finite centres assumed, no error estimates.
+    """
     x = (points[..., 0] - centre[0]) / scale
     y = (points[..., 1] - centre[1]) / scale
     p = {name: (x[:, i], y[:, i]) for name, i in index.items()}
@@ -214,7 +219,8 @@ def handwritten_measures(points: np.ndarray, centre: np.ndarray, scale: float,
 def handwritten_jacobian(points: np.ndarray, index: dict[str, int]) -> np.ndarray:
     """The fair baseline of the Jacobian: J (q̇ = J ẋ, ``(N, 4, 4)``) of the paper's robot
     written directly, each leg's rate from the platform twist at the centroid of P6 and P7
-    and the moving base's turn about P3 (outputs vx, vy, ω, θ̇3; rows legs 3, 4, 5, 6)."""
+    and the moving base's turn about P3 (outputs vx, vy, ω, θ̇3; rows legs 3, 4, 5, 6).
+    """
     P = {name: points[:, i] for name, i in index.items()}
     c = 0.5 * (P["P6"] + P["P7"])
 
@@ -238,7 +244,8 @@ def handwritten_jacobian(points: np.ndarray, index: dict[str, int]) -> np.ndarra
 def k_rpr(k: int, seed: int = 0) -> Any:
     """A k-RPR planar parallel robot: k actuated legs from a base circle to a platform,
     generic (no two legs parallel or three concurrent). For k > 3 it is actuation-redundant;
-    its C(k, 2) sub-mechanisms keep two legs each and have C(k, 2) distinct centres."""
+    its C(k, 2) sub-mechanisms keep two legs each and have C(k, 2) distinct centres.
+    """
     from .model import Mechanism
 
     rng = np.random.default_rng(seed + k)
@@ -259,7 +266,8 @@ def k_rpr(k: int, seed: int = 0) -> Any:
 
 def chain_of_dyads(dyads: int) -> Any:
     """A four-bar with ``dyads`` RRR dyads added, each between the last link and the
-    ground: 4 + 2 dyads links, mobility 1 throughout, the last link the platform."""
+    ground: 4 + 2 dyads links, mobility 1 throughout, the last link the platform.
+    """
     from .model import Mechanism
 
     rng = np.random.default_rng(dyads)
@@ -284,6 +292,9 @@ def chain_of_dyads(dyads: int) -> Any:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark (``python -m icrgraph.bench [--quick]``); exit status 1 if a target
+    is not met.
+    """
     parser = argparse.ArgumentParser(prog="python -m icrgraph.bench")
     parser.add_argument("--quick", action="store_true", help="small sizes: proves it runs")
     args = parser.parse_args(argv)

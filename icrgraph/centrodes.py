@@ -64,7 +64,8 @@ class Centrode:
 
     def arc_steps(self) -> tuple[Array, Array]:
         """The lengths of the chords between consecutive samples of each centrode: equal
-        where the centrodes roll without slipping (to the sampling's second order)."""
+        where the centrodes roll without slipping (to the sampling's second order).
+        """
         return (np.hypot(*np.diff(self.fixed, axis=0).T),
                 np.hypot(*np.diff(self.moving, axis=0).T))
 

@@ -108,6 +108,7 @@ class Chain:
 
     @cached_property
     def body_index(self) -> dict[str, int]:
+        """Each body's index, by its name."""
         return {name: i for i, name in enumerate(self.bodies)}
 
     def body_of(self, link: str | int) -> int:
@@ -157,6 +158,7 @@ class Chain:
 
     @cached_property
     def pair_position(self) -> dict[tuple[int, int], int]:
+        """Each body pair's index in :attr:`body_pairs`."""
         return {pair: k for k, pair in enumerate(self.body_pairs)}
 
     def position(self, a: int, b: int) -> int:

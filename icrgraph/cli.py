@@ -82,6 +82,7 @@ def _table(rows: Sequence[tuple[str, ...]], indent: str = "  ") -> list[str]:
 # -- commands ---------------------------------------------------------------------------------
 
 def cmd_list(args: argparse.Namespace) -> int:
+    """``icrgraph list``: the bundled mechanisms."""
     from .library import bundled_names
 
     rows = [(name, _load(name).title) for name in bundled_names()]
@@ -93,11 +94,13 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
+    """``icrgraph show``: a mechanism in the file format."""
     print(_load(args.mechanism).to_yaml(), end="")
     return 0
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    """``icrgraph validate``: every problem of each file."""
     from .library import bundled_names, bundled_path
     from .model import Mechanism
 
@@ -129,6 +132,7 @@ def _grubler_line(chain: Any) -> str:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
+    """``icrgraph info``: topology: mobility, actuators, redundancy, sub-mechanisms."""
     from .model import Link
     from .structure import topology
 
@@ -185,6 +189,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_icr(args: argparse.Namespace) -> int:
+    """``icrgraph icr``: every centre of a mobility-1 (sub-)mechanism."""
     from .icr import icr_plan
 
     if args.mechanism is None:
@@ -239,6 +244,7 @@ def cmd_icr(args: argparse.Namespace) -> int:
 
 
 def cmd_derive(args: argparse.Namespace) -> int:
+    """``icrgraph derive``: the closed form of a centre."""
     import sympy
 
     from .icr import PointAtInfinity, closed_form, icr_plan
@@ -284,6 +290,7 @@ def cmd_derive(args: argparse.Namespace) -> int:
 
 
 def cmd_centrode(args: argparse.Namespace) -> int:
+    """``icrgraph centrode``: the fixed and moving centrodes of a centre."""
     import numpy as np
 
     from .centrodes import centrode
@@ -352,6 +359,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
 
 
 def cmd_toggles(args: argparse.Namespace) -> int:
+    """``icrgraph toggles``: a linkage's input-output singularities."""
     import math
 
     from .avoidance import value_text
@@ -412,6 +420,7 @@ def _robot_header(robot: Any) -> list[str]:
 
 
 def cmd_analyze(args: argparse.Namespace) -> int:
+    """``icrgraph analyze``: the distance to singularity of a robot."""
     from .avoidance import analyze, value_text
     from .robot import Robot
 
@@ -446,6 +455,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 
 def cmd_avoid(args: argparse.Namespace) -> int:
+    """``icrgraph avoid``: reconfigure a redundant robot, the platform held."""
     from .avoidance import avoid, value_text
     from .robot import Robot
 
@@ -503,6 +513,7 @@ def cmd_avoid(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
+    """``icrgraph view``: the interactive viewer's page."""
     from .measures import measure as lookup
     from .viewer import view
 
@@ -523,7 +534,8 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 def _check_written(args: argparse.Namespace, paths: list[Any], suffixes: list[Any]) -> None:
     """Check the files a command will write before it works (see
-    :func:`~icrgraph.outputs.check_outputs`), the mechanism file among its inputs."""
+    :func:`~icrgraph.outputs.check_outputs`), the mechanism file among its inputs.
+    """
     from .outputs import check_outputs
 
     inputs = [args.mechanism] if _is_file(getattr(args, "mechanism", None)) else []
@@ -537,6 +549,7 @@ def _figure_path(args: argparse.Namespace, default: str) -> str:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
+    """``icrgraph plot``: draw a mechanism, its centres or its circle diagram."""
     from . import plotting
 
     m = _load(args.mechanism)
@@ -568,7 +581,8 @@ def _numbers(text: str) -> list[float]:
 
 def _from_to_count(parts: list[float], least: int, most: int) -> Any:
     """``np.linspace(FROM, TO, COUNT)`` of FROM:TO:COUNT, or None if it is not one (COUNT a
-    whole number from ``least`` to ``most``)."""
+    whole number from ``least`` to ``most``).
+    """
     import numpy as np
 
     if (len(parts) == 3 and all(np.isfinite(parts)) and float(parts[2]).is_integer()
@@ -594,6 +608,7 @@ def _orientation(text: str | None) -> Any:
 
 
 def cmd_map(args: argparse.Namespace) -> int:
+    """``icrgraph map``: a measure over platform positions."""
     import numpy as np
 
     from . import plotting
@@ -636,6 +651,7 @@ def cmd_map(args: argparse.Namespace) -> int:
 
 
 def cmd_self_motion(args: argparse.Namespace) -> int:
+    """``icrgraph self-motion``: a measure along the self-motion."""
     from . import plotting
     from .maps import self_motion_curve
     from .robot import Robot
@@ -658,6 +674,7 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    """``icrgraph sweep``: a parameter study in resumable chunks."""
     import numpy as np
 
     from .sweep import SweepSpec, executor_for, run_sweep
@@ -716,6 +733,7 @@ def _pose(text: str, option: str) -> tuple[float, float, float]:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
+    """``icrgraph plan``: plan the redundancy along a platform path."""
     from .outputs import check_outputs
     from .paths import PlatformPath
     from .planning import METHODS, compare, csv_beside, plan_between, plans_to_dict, write_plans
@@ -853,7 +871,8 @@ def _registry() -> tuple[list[str], Any, str]:
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The argument parser of the ``icrgraph`` command; with ``command``, the options of the
     other commands are left out (their names and one-line help stay), so that ``--help``
-    and a command that takes no measure never import the measures and numpy."""
+    and a command that takes no measure never import the measures and numpy.
+    """
 
     def want(name: str) -> bool:
         return command is None or command == name
@@ -1094,7 +1113,8 @@ _NEGATIVE = re.compile(r"^-\.?\d")
 
 def _join_negative_values(parser: argparse.ArgumentParser, argv: list[str]) -> list[str]:
     """``--option -10:10:5`` as ``--option=-10:10:5``: argparse would read the value, which
-    starts with a minus, as an option."""
+    starts with a minus, as an option.
+    """
     takes_value = set()
     for action in parser._actions:   # argparse keeps its actions there
         if isinstance(action, argparse._SubParsersAction):
@@ -1119,7 +1139,8 @@ _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 
 class _Printable:
     """A text stream that writes control characters (from names and labels in a file) as
-    escapes, so that printing them cannot clear the screen or ring the bell."""
+    escapes, so that printing them cannot clear the screen or ring the bell.
+    """
 
     def __init__(self, stream: Any) -> None:
         self.stream = stream
@@ -1136,7 +1157,8 @@ class _Printable:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``); returns the exit
-    status."""
+    status.
+    """
     import warnings
 
     given = list(sys.argv[1:] if argv is None else argv)

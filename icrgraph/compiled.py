@@ -78,7 +78,8 @@ def available() -> bool:
 
 def _writable() -> bool:
     """Whether the cache folder exists or can be made, and can be written (auto falls back
-    to numpy where it cannot)."""
+    to numpy where it cannot).
+    """
     folder = cache_folder()
     try:
         folder.mkdir(parents=True, exist_ok=True, mode=0o700)
@@ -109,7 +110,8 @@ def _program(kernel: Any, lanes: int, estimates: bool = False) -> list[str]:
     ``program(buf)`` over ``lanes`` configurations: in ``buf``, row r (of ``lanes``) holds
     input r (x of every joint, then y, then the slide directions' x and y), then the
     centres (three rows a group), then the redo flag (1 where an error estimate passes the
-    bound or a centre is not a number)."""
+    bound or a centre is not a number).
+    """
     from .icr import BOUND
     from .kernel import Const
 
@@ -152,7 +154,8 @@ def _program(kernel: Any, lanes: int, estimates: bool = False) -> list[str]:
 
 def _centres_source(kernel: Any, estimates: bool = False) -> str:
     """The module that computes ``kernel``'s centres and which configurations to redo (and
-    with ``estimates``, each centre's error estimate)."""
+    with ``estimates``, each centre's error estimate).
+    """
     joints = kernel.joints
     groups = len(kernel.results)
     inputs = 4 * joints if kernel.slides else 2 * joints
@@ -198,7 +201,8 @@ def _centres_source(kernel: Any, estimates: bool = False) -> str:
 
 def _with_serial_twin(text: str) -> str:
     """Module source ``text``, whose last function is the parallel ``run``, followed by its
-    serial twin ``run_serial`` (for batches too small to pay for starting the threads)."""
+    serial twin ``run_serial`` (for batches too small to pay for starting the threads).
+    """
     run = text[text.index("@njit(parallel=True, "):]
     serial = run.replace("@njit(parallel=True, ", "@njit(").replace(
         "def run(", "def run_serial(").replace("prange(", "range(")
@@ -207,7 +211,8 @@ def _with_serial_twin(text: str) -> str:
 
 def _measures_source(measures: Sequence[Any]) -> str:
     """The module that computes ``measures`` (registry entries, by their scalar forms) from
-    centres ``(N, G, 3)``, for any G: one per registry, shared by every robot."""
+    centres ``(N, G, 3)``, for any G: one per registry, shared by every robot.
+    """
     from .geometry import AT_INFINITY
     from .measures import SAME_DIRECTION, SCALAR_HELPERS
 
@@ -252,7 +257,8 @@ def _measures_source(measures: Sequence[Any]) -> str:
 
 def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
     """Slide directions for a kernel, and the step of their batch index: one set broadcast
-    to the batch is passed once (step 0), not copied for every configuration."""
+    to the batch is passed once (step 0), not copied for every configuration.
+    """
     axes = np.asarray(axes, dtype=np.float64)
     if axes.ndim == 3 and axes.strides[0] == 0:
         return np.ascontiguousarray(axes[:1]), 0
@@ -261,7 +267,8 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
 
 def _write(folder: Path, name: str, text: str) -> Path:
     """``text`` to ``folder/name``, atomically; an existing file of that name (the same
-    hash, so the same text) is kept. A symlink in its place is refused."""
+    hash, so the same text) is kept. A symlink in its place is refused.
+    """
     folder.mkdir(parents=True, exist_ok=True, mode=0o700)
     path = folder / name
     if path.is_symlink():
@@ -297,7 +304,8 @@ def _configure() -> None:
 class Kernel:
     """Compiled code from generated source ``text``: written to :func:`cache_folder` under
     the hash of the text, imported once per process, its ``cache=True`` functions keeping
-    their machine code beside it (so a second process loads instead of compiling)."""
+    their machine code beside it (so a second process loads instead of compiling).
+    """
 
     def __init__(self, text: str, stem: str = "icrgraph_kernel") -> None:
         self.text = text
@@ -320,7 +328,8 @@ class Kernel:
         over the batch, or below :data:`SERIAL_BELOW` its serial twin ``run_serial``, which
         starts no threads. The first launch in a process also runs the other one on
         ``empty`` (the same arguments with zero-length batches), so that both are compiled
-        (or loaded) at once and a later batch of the other size never waits."""
+        (or loaded) at once and a later batch of the other size never waits.
+        """
         chosen = self.load(size)
         if not self._both:
             self.load(0 if size >= SERIAL_BELOW else SERIAL_BELOW)(*empty)
@@ -333,7 +342,8 @@ class Kernel:
 
     def load(self, size: int = SERIAL_BELOW) -> Any:
         """The compiled function for a batch of ``size`` (compiling it now if it is not
-        cached): see :meth:`launch`."""
+        cached): see :meth:`launch`.
+        """
         if self._module is None:
             _configure()
             module = sys.modules.get(self.name)
@@ -399,7 +409,8 @@ class MeasureKernel:
         """Centres ``(N, G, 3)``, measures ``(M, N)`` (one row per measure, in the order of
         :attr:`measures`; NaN where redone) and the redo mask ``(N,)`` of joint positions
         ``(N, joints, 2)`` with slide directions ``axes`` (one set for all, broadcast, or one
-        per configuration). The inputs are never written."""
+        per configuration). The inputs are never written.
+        """
         centres, redo = self.centres(points, axes)
         values = np.empty((len(self.measures), len(centres)))
         if len(centres):
@@ -432,7 +443,8 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
     (:class:`Kernel` or :class:`MeasureKernel`) that are cached, or all of them if the work
     pays for compiling them (``work >= COMPILE_AT``), so that its small batches (one sample
     of a plan, one row of a map) take the compiled path too. Nothing where numba is absent
-    or ``ICRGRAPH_BACKEND=numpy``."""
+    or ``ICRGRAPH_BACKEND=numpy``.
+    """
     if not available():
         return
     for kernel in kernels:
@@ -619,7 +631,8 @@ _DETERMINANTS: dict[int, Kernel] = {}
 def determinant_kernel(chain: Any) -> Kernel | None:
     """The compiled determinant of ``chain``'s constraint matrices (see
     :func:`locked_determinant`), one per matrix size (a constant to the compiler, which
-    unrolls the factorisation's loops); None where the matrix is not square."""
+    unrolls the factorisation's loops); None where the matrix is not square.
+    """
     size = 3 * (len(chain.bodies) - 1)
     if any(p.joint_kind.compiled not in (0, 1) for p in chain.pairs):
         return None   # the generated matrix writes R and P rows only
@@ -633,7 +646,7 @@ def determinant_kernel(chain: Any) -> Kernel | None:
 
 def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
                        scale: float) -> Array:
-    """det of ``chain``'s square velocity-constraint matrix at configurations ``(N, joints,
+    """Det of ``chain``'s square velocity-constraint matrix at configurations ``(N, joints,
     2)`` in the frame of ``centre`` and ``scale``, compiled: the values of
     ``np.linalg.det(chain.constraint_matrix(local, axes))`` to rounding.
 
@@ -1063,7 +1076,8 @@ DIRECT = Kernel(_DIRECT, "icrgraph_direct")
 def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
     """The pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`: kind (0 R,
     1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
-    constraint rows and its bodies; None where a pair is of another kind."""
+    constraint rows and its bodies; None where a pair is of another kind.
+    """
     kinds, bodies, point, ends, joint, first, rows, count = [], [], [], [], [], [0], [], []
     for chain in chains:
         for p in chain.pairs:
@@ -1169,7 +1183,8 @@ def lambda_kernel(kernel: Any) -> Kernel:
     """The λ step of a robot whose distinct centres ``kernel``
     (:class:`~icrgraph.kernel.CentreKernel`) traces, compiled whole: Newton's method on the
     position model (:data:`NEWTON`'s functions), the joints placed and the centres' program
-    run on each iterate of a secant method, in one call."""
+    run on each iterate of a secant method, in one call.
+    """
     joints, groups = kernel.joints, len(kernel.results)
     inputs = 4 * joints if kernel.slides else 2 * joints
     head = _NEWTON[:_NEWTON.index("@njit(parallel=True, ")].replace(
@@ -1209,7 +1224,8 @@ def plan_kernel(plan: Any) -> tuple[Any, Kernel] | None:
     """Every centre of ``plan`` compiled: its traced program
     (:class:`~icrgraph.kernel.CentreKernel` with ``every=True``, in the frame of the
     mechanism's own joints) and the module that runs it with each centre's error estimate;
-    None where the plan has no compiled form (a step by velocity analysis)."""
+    None where the plan has no compiled form (a step by velocity analysis).
+    """
     from .geometry import Frame
     from .kernel import CentreKernel
 

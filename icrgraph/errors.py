@@ -141,9 +141,11 @@ class TooLargeError(IcrGraphError, ValueError):
 
 class BackendError(IcrGraphError, RuntimeError):
     """A compute backend was asked for that cannot be used here (see
-    :mod:`icrgraph.compiled`)."""
+    :mod:`icrgraph.compiled`).
+    """
 
 
 class UnsupportedJointError(IcrGraphError, NotImplementedError):
     """A computation that a joint kind of the mechanism does not support yet (the position
-    kinematics of rolling contacts)."""
+    kinematics of rolling contacts).
+    """

@@ -69,7 +69,8 @@ def read_mechanism(source: str | Path, *, filename: str | None = None,
                    trusted: bool = False) -> Mechanism:
     """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`.
     ``trusted`` skips the JSON Schema (for the bundled files, which the test suite checks
-    against it): every other check still runs."""
+    against it): every other check still runs.
+    """
     if _looks_like_path(source):
         filename = filename or str(source)
         text, problem = read_text(source, "mechanism file")
@@ -209,7 +210,8 @@ def _finite_pair(value: Any) -> bool:
 
 def _build(document: Document, origin: str | None, schema: bool = True) -> Mechanism | None:
     """Check ``document`` (against its schema too, with ``schema``) and build the mechanism;
-    problems are collected."""
+    problems are collected.
+    """
     data = document.data
     if not isinstance(data, dict):
         document.problems.append(
@@ -438,7 +440,8 @@ def _axis(document: Document, path: tuple[str, ...], fields: dict[str, Any], add
 def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
          ) -> tuple[tuple[float, str | None, float | None], tuple[float, float] | None]:
     """A cam's follower radius, profile point (a joint name), profile radius (None: a flat
-    face) and the face's axis, as written."""
+    face) and the face's axis, as written.
+    """
     radius = fields.get("radius", 0.0)
     if not isinstance(radius, (int, float)) or isinstance(radius, bool) or not (
             math.isfinite(radius) and radius >= 0):
@@ -700,7 +703,8 @@ def _flow(fields: dict[str, Any]) -> str:
 def _degrees_read_back(radians: float) -> float:
     """The angle in degrees that the reader turns back into exactly ``radians``: the
     shortest of the few floats around ``degrees(radians)`` that does (a file's own value, such
-    as 37.3, is among them)."""
+    as 37.3, is among them).
+    """
     guess = math.degrees(radians)
     short = float(f"{guess:.12g}")
     candidates = [short, guess]

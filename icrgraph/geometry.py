@@ -66,7 +66,8 @@ def unit(v: Array) -> tuple[Array, Array]:
 
 def canonical(h: Array) -> Array:
     """Finite points as ``(x, y, 1)``; points at infinity as a unit direction ``(dx, dy, 0)``
-    pointing to the right (or up, when vertical). Zero vectors become NaN."""
+    pointing to the right (or up, when vertical). Zero vectors become NaN.
+    """
     h = np.asarray(h, dtype=np.float64)
     planar = np.hypot(h[..., 0], h[..., 1])
     infinite = np.abs(h[..., 2]) <= AT_INFINITY * planar
@@ -87,7 +88,8 @@ def canonical(h: Array) -> Array:
 
 def cartesian(h: Array) -> Array:
     """``(x, y)`` of homogeneous points; NaN for points at infinity (``w = 0`` exactly: the
-    points are expected canonical, already decided finite or not in their frame)."""
+    points are expected canonical, already decided finite or not in their frame).
+    """
     h = np.asarray(h, dtype=np.float64)
     w = h[..., 2:3]
     with np.errstate(divide="ignore", invalid="ignore"):

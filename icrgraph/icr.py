@@ -81,7 +81,8 @@ class Step:
     """How one centre is found: from a joint, by Kennedy closure through third bodies
     ``via`` (best first; the first two are used unless ill-conditioned), by velocity analysis,
     as the centre of another pair ``same`` (two bodies at relative rest share every centre),
-    or not at all (``"rest"``: the two bodies never move relative to each other)."""
+    or not at all (``"rest"``: the two bodies never move relative to each other).
+    """
 
     pair: tuple[int, int]
     method: Literal["joint", "kennedy", "velocity", "same", "rest"]
@@ -100,7 +101,8 @@ def ordered_pair(a: int, b: int) -> tuple[int, int]:
 
 def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) -> bool:
     """Whether the Kennedy lines for ICR(i, j) through k and through m always coincide:
-    k and m share one pin with i, or with j."""
+    k and m share one pin with i, or with j.
+    """
     for end in (i, j):
         a, b = pin.get(ordered_pair(end, k)), pin.get(ordered_pair(end, m))
         if a is not None and a == b:
@@ -111,7 +113,8 @@ def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) 
 def _rest_clusters(chain: Chain) -> list[int]:
     """For every body, the representative (lowest-numbered) body of its cluster of bodies at
     relative rest, found by velocity analysis at two generic configurations (random
-    displacements of the mechanism's own): a property of the topology, not a coincidence."""
+    displacements of the mechanism's own): a property of the topology, not a coincidence.
+    """
     m = chain.mechanism
     n = len(chain.bodies)
     rest = np.ones((n, n), dtype=bool)
@@ -133,7 +136,8 @@ def _rest_clusters(chain: Chain) -> list[int]:
 
 def _neighbours(n: int, known: set[tuple[int, int]]) -> list[set[int]]:
     """For each body, the bodies its centre with is known (a set intersection then gives
-    the third bodies of a Kennedy triangle, instead of a scan of every body)."""
+    the third bodies of a Kennedy triangle, instead of a scan of every body).
+    """
     out: list[set[int]] = [set() for _ in range(n)]
     for i, j in known:
         out[i].add(j)
@@ -150,7 +154,8 @@ def _closable(near: list[set[int]], pair: tuple[int, int]) -> list[int]:
 def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]],
            normals: dict[tuple[int, int], list[int]]) -> int:
     """How many of ``unknown`` closure reaches from ``known`` (both copied); ``normals``
-    gives the lines the joints put each centre on."""
+    gives the lines the joints put each centre on.
+    """
     near, unknown, found = _neighbours(n, known), list(unknown), 0
     while True:
         new = [u for u in unknown
@@ -190,6 +195,7 @@ class ICRPlan:
 
     # -- reading the plan -------------------------------------------------------------------
     def name(self, pair: tuple[int, int]) -> str:
+        """``ICR(a,b)``, the centre of a body pair named by its bodies."""
         a, b = (self.chain.bodies[i] for i in pair)
         return f"ICR({a},{b})"
 
@@ -310,7 +316,8 @@ class ICRPlan:
     def _compiled_evaluate(self, batch: Array, axes: Array, check: bool,
                            backend: str) -> tuple[Array, ...] | None:
         """:meth:`_evaluate` by the compiled program, the configurations it cannot vouch
-        for redone by the general path; None where it does not run."""
+        for redone by the general path; None where it does not run.
+        """
         from .compiled import CHECK, LOAD_AT, batch_axes, choose, pair_tables
 
         n = len(batch)
@@ -359,7 +366,8 @@ class ICRPlan:
     @cached_property
     def _methods(self) -> npt.NDArray[np.int8]:
         """How each centre is found by the plan's program (joint, Kennedy; undefined at
-        rest), in the order of the chain's body pairs."""
+        rest), in the order of the chain's body pairs.
+        """
         by_pair = {step.pair: step for step in self.steps}
         codes = {"joint": JOINT, "kennedy": KENNEDY, "rest": UNDEFINED, "velocity": VELOCITY}
 
@@ -374,7 +382,8 @@ class ICRPlan:
                check: bool = False) -> Any:
         """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
         evaluated (see :meth:`needed_for`). With ``flags=True``, also its flags (see
-        :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`."""
+        :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`.
+        """
         key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
         single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
@@ -456,7 +465,8 @@ class ICRPlan:
 
     def _evaluate_local(self, local: Array, axes: Array, check: bool) -> tuple[Array, ...]:
         """Unit homogeneous centres in the local frame, methods, error estimates, flags and
-        the singular mask, of valid configurations."""
+        the singular mask, of valid configurations.
+        """
         chain = self.chain
         batch = local.shape[0]
         pairs = len(chain.body_pairs)
@@ -510,7 +520,8 @@ class ICRPlan:
     @cached_property
     def symbols(self) -> dict[str, Any]:
         """The sympy symbols of the joint coordinates: ``x_P1``, ``y_P1``, and for P joints
-        the slide direction ``u_S``, ``v_S``."""
+        the slide direction ``u_S``, ``v_S``.
+        """
         import sympy
 
         table: dict[str, Any] = {}
@@ -671,7 +682,8 @@ class ICRPlan:
 
 def _given_line(chain: Chain, k: int, local: Array, axes: Array) -> tuple[Array, Array]:
     """Pair k's line-valued primary centre (unit) and its error: a normal through a point is
-    as exact as its inputs; a join of two points loses what their closeness costs."""
+    as exact as its inputs; a join of two points loses what their closeness costs.
+    """
     line, norm = unit(_primary(chain, k, local, axes))
     error = np.full(len(local), SAFETY * EPS)
     pair = chain.pairs[k]
@@ -692,7 +704,8 @@ def _line(chain: Chain, h: Array, error: Array, i: int, k: int,
           j: int) -> tuple[Array, Array]:
     """The Kennedy line ICR(i, k)–ICR(k, j) as a unit vector, and its error estimate: the
     ends' errors over the sine of the angle between them (their separation, near the
-    mechanism), plus its own rounding."""
+    mechanism), plus its own rounding.
+    """
     a, b = chain.position(i, k), chain.position(k, j)
     line, sine = unit(join(h[:, a], h[:, b]))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -711,7 +724,8 @@ def _kennedy(chain: Chain, h: Array, error: Array, step: Step,
              normals: list[tuple[Array, Array]] | None = None) -> tuple[Array, Array]:
     """The meet of the first two lines of ``step`` (the joints' ``normals`` first, then the
     Kennedy lines); where its error estimate passes :data:`TRY`, the best-conditioned pair
-    of all the alternatives. Returns the unit centres and their error estimates."""
+    of all the alternatives. Returns the unit centres and their error estimates.
+    """
     i, j = step.pair
     normals = normals or []
     first = (normals + [_line(chain, h, error, i, k, j)
@@ -736,7 +750,8 @@ def _kennedy(chain: Chain, h: Array, error: Array, step: Step,
 @dataclass(frozen=True)
 class _Found:
     """Velocity analysis of a batch: unit centres, their error estimates, which pairs are at
-    rest at that instant, and which configurations are singular."""
+    rest at that instant, and which configurations are singular.
+    """
 
     centres: Array
     error: Array
@@ -766,7 +781,8 @@ class _Velocity:
 def _velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
     """Velocity-analysis centres in the local frame, with error estimates: the rounding of
     the null vector grows as the gap between the zero singular value and the next closes,
-    and a centre's relative error as its bodies' relative twist is small."""
+    and a centre's relative error as its bodies' relative twist is small.
+    """
     matrix = chain.constraint_matrix(local, axes)
     n = len(local)
     if matrix.shape[-1] == 0:
@@ -1020,7 +1036,8 @@ class Centres:
 
     def rows(self) -> list[dict[str, Any]]:
         """One dict per centre of a single configuration, for tables and JSON: where it is,
-        how it was found, its estimated error, and why it is undefined or flagged."""
+        how it was found, its estimated error, and why it is undefined or flagged.
+        """
         if self.homogeneous.ndim != 2:
             raise ValueError("rows() needs the centres of a single configuration")
         out = []
@@ -1097,7 +1114,8 @@ def velocity_centres(
     actuators: ActuatorChoice = "auto",
 ) -> Centres:
     """The same centres from velocity analysis alone (the null space of the constraints),
-    with their error estimates; singular configurations and bodies at rest flagged."""
+    with their error estimates; singular configurations and bodies at rest flagged.
+    """
     chain = (mechanism if isinstance(mechanism, Chain)
              else _mobility_one_chain(mechanism, without, actuators))
     single, batch, axes_batch = chain.mechanism.batch(points, axes)
@@ -1117,7 +1135,8 @@ def velocity_centres(
 
 class PointAtInfinity(NamedTuple):
     """A closed form at infinity: the homogeneous triple ``(x, y, 0)``, the centre being
-    the point at infinity in the direction ``(x, y)`` (the normal of a slide, say)."""
+    the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
+    """
 
     x: Any
     y: Any

@@ -53,7 +53,8 @@ def _world_twists(frame: Frame, twists: Array) -> Array:
 
 def _svd(matrices: Array) -> tuple[Array, Array, Array]:
     """Batched thin SVD; where LAPACK does not converge on a matrix (extreme or
-    pathological entries), that matrix's factors are NaN instead of the batch failing."""
+    pathological entries), that matrix's factors are NaN instead of the batch failing.
+    """
     try:
         return np.linalg.svd(matrices, full_matrices=False)
     except np.linalg.LinAlgError:
@@ -181,7 +182,8 @@ def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
                    length: float) -> tuple[Array, ...] | None:
     """The free chain and its rates as the tables of the compiled direct Jacobian
     (:data:`~icrgraph.compiled.DIRECT`): the outputs' rates first, then the actuators'; None
-    where the chain has a pair the kernel does not write, or the outputs do not match."""
+    where the chain has a pair the kernel does not write, or the outputs do not match.
+    """
     from .compiled import pair_tables
 
     m = mechanism
@@ -228,7 +230,8 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
     ``(N, 3 (bodies - 1), outputs)`` (the free chain's bodies, in the frame of the
     mechanism's own joints, ``Frame.of(mechanism.points)``), compiled; None where
     ``backend`` says numpy or the chain has no compiled form. NaN where the outputs do not
-    determine the motion."""
+    determine the motion.
+    """
     from .compiled import DIRECT, batch_axes, choose
 
     if choose(backend, len(points), DIRECT) != "numba":
@@ -273,7 +276,8 @@ def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, ba
            redundant: Sequence[Parameter], reference: npt.ArrayLike | None,
            length: float) -> tuple[Array, Array]:
     """Actuator rates ``Q`` ``(N, actuators, k)`` and outputs ``X`` ``(N, outputs, k)`` of
-    the ``k`` motions of ``basis`` ``(N, k, unknowns)``."""
+    the ``k`` motions of ``basis`` ``(N, k, unknowns)``.
+    """
     unit_axes = axes / np.maximum(np.linalg.norm(axes, axis=-1, keepdims=True), 1e-300)
     twists = _world_twists(frame, body_twists_batch(chain, basis))   # (N, k, bodies, 3)
 
@@ -350,7 +354,8 @@ class JacobianIndices:
     @classmethod
     def of(cls, jac: npt.ArrayLike, length: float = 1.0) -> JacobianIndices:
         """The indices of Jacobians ``(actuators, outputs)`` or ``(N, actuators, outputs)``
-        (of :func:`velocity_jacobian`, NaN where J does not exist)."""
+        (of :func:`velocity_jacobian`, NaN where J does not exist).
+        """
         jac = np.asarray(jac, dtype=np.float64)
         if jac.ndim == 2 and jac.size and np.isfinite(jac).all():   # one: no batch to mask
             values = np.linalg.svd(jac, compute_uv=False)
@@ -386,7 +391,8 @@ class JacobianIndices:
 
     def undefined(self, name: str, index: int = 0) -> str:
         """Why index ``name`` has no finite value at configuration ``index`` ('' if it
-        has one)."""
+        has one).
+        """
         value = np.atleast_1d(getattr(self, name))[index]
         if np.isfinite(value):
             return ""
@@ -402,7 +408,8 @@ class JacobianIndices:
     def to_dict(self, undefined: dict[str, str] | None = None,
                 prefix: str = "jacobian") -> dict[str, Any]:
         """Plain data for one configuration; reasons for missing values go to
-        ``undefined``."""
+        ``undefined``.
+        """
         from .report import number
 
         undefined = {} if undefined is None else undefined
@@ -418,7 +425,7 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
                      axes: npt.ArrayLike | None = None, *,
                      redundant: Sequence[Parameter] | None = None,
                      length: float = 1.0) -> JacobianIndices:
-    """det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ), for one configuration or a
+    """Det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ), for one configuration or a
     batch.
 
     Parameters

@@ -87,7 +87,8 @@ class JointKind:
 
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` is a point fixed in ``link`` (a pin of it, one of the
-        points that give the link its shape)."""
+        points that give the link its shape).
+        """
         return False
 
     def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
@@ -96,18 +97,21 @@ class JointKind:
 
     def outlines(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` is one of the points a drawing of ``link`` joins (its
-        pins, and the pin in a slot of it)."""
+        pins, and the pin in a slot of it).
+        """
         return self.fixes_point(links, link)
 
     def carries(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` moves with ``link`` (a pin of it, or the point of a
-        slider, of a pin in a slot or of a cam's follower)."""
+        slider, of a pin in a slot or of a cam's follower).
+        """
         return self.fixes_point(links, link) or (self.axis and link == links[1])
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
-        axis last) from row ``start``."""
+        axis last) from row ``start``.
+        """
         raise NotImplementedError
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
@@ -117,14 +121,16 @@ class JointKind:
     def line(self, pair: Pair) -> tuple[str, int, int]:
         """What a ``"line"`` primary centre is, for the plan's closed forms and compiled
         programs: ``("normal", p, a)``, the line through joint p's point normal to joint a's
-        axis, or ``("join", p, q)``, the line through joints p's and q's points."""
+        axis, or ``("join", p, q)``, the line through joints p's and q's points.
+        """
         raise NotImplementedError(f"a {self.title} has no line for its centre")
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:
         """The joint's position equations on ``model`` (joint ``j``), in the model's frame:
         residuals ``(N, k)`` and their Jacobian ``(N, k, unknowns)``, or None if it writes
-        none (a pin held by one rigid link only)."""
+        none (a pin held by one rigid link only).
+        """
         raise NotImplementedError
 
     def profile(self, mechanism: Mechanism, j: int) -> Profile | None:
@@ -133,7 +139,8 @@ class JointKind:
 
     def configured(self, mechanism: Mechanism, j: int, points: Array, axes: Array) -> Joint:
         """Joint ``j`` of ``mechanism`` in the configuration of ``points`` and ``axes``
-        ``(joints, 2)`` each."""
+        ``(joints, 2)`` each.
+        """
         joint = mechanism.joints[j]
         axis = (float(axes[j, 0]), float(axes[j, 1])) if self.axis else None
         return replace(joint, at=(float(points[j, 0]), float(points[j, 1])), axis=axis)
@@ -142,7 +149,8 @@ class JointKind:
                     ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
         """The joint's equations as rows of the compiled Newton iteration's tables
         (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`), each a code row and six
-        numbers, two equations a row; None if the compiled iteration cannot write them."""
+        numbers, two equations a row; None if the compiled iteration cannot write them.
+        """
         return None
 
     def __repr__(self) -> str:
@@ -166,7 +174,8 @@ def _homogeneous(xy: Array) -> Array:
 
 def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
     """Two rows: the two bodies' velocities at (x, y) are equal, v_b(p) - v_a(p) = 0 with
-    v(p) = (vx - omega y, vy + omega x)."""
+    v(p) = (vx - omega y, vy + omega x).
+    """
     a, b = pair.bodies
     for body, sign in ((b, 1.0), (a, -1.0)):
         rows[start, 3 * body] = -sign * y
@@ -177,7 +186,8 @@ def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
 
 class Revolute(JointKind):
     """A pin: the two links turn about a common point (a multiple joint of k links is k - 1
-    pairs at one pin)."""
+    pairs at one pin).
+    """
 
     code = "R"
     title = "revolute"
@@ -223,7 +233,8 @@ def _on_line(model: PositionModel, j: int, z: Array, platform: Array, point: Arr
              anchor: Array, offset: float, turns: bool) -> tuple[Array, Array]:
     """A point of the second link (``point``, reference) kept at ``offset`` from the line of
     the first through ``anchor`` (reference) along the joint's axis; with ``turns`` false,
-    the two links also keep their relative angle (a slide)."""
+    the two links also keep their relative angle (a slide).
+    """
     guide, slider = model.mechanism.joints[j].links
     _, thg, kg = model.pose(z, platform, guide)
     _, ths, ks = model.pose(z, platform, slider)
@@ -294,7 +305,8 @@ class PinInSlot(JointKind):
     """A pin on the second link running in a straight slot of the first: the slot is the line
     through ``at`` along ``axis``, and the pin is at ``at`` in the file's configuration. The
     pin may turn and slide (two freedoms); its centre lies on the line through the pin
-    normal to the slot."""
+    normal to the slot.
+    """
 
     code = "slot"
     title = "pin in slot"
@@ -350,7 +362,8 @@ class Rolling(Revolute):
     concave profile, as a ring gear's). At the instant, the links' relative velocity vanishes
     at the contact point: the constraints and the centre of a pin there (one freedom, as the
     issue of rolling without slip has it); the contact point moves along both profiles, so
-    it is a point of neither link."""
+    it is a point of neither link.
+    """
 
     code = "rolling"
     title = "rolling contact"
@@ -387,7 +400,8 @@ def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
     """A gear mesh's equation (no slip: r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn of
     the line of the centres) and, with ``touching`` (a rolling contact), its profiles held
     together (|c_b - c_a| = |r_a + r_b|, in model units): ``(N, 1 or 2)`` and their
-    Jacobian."""
+    Jacobian.
+    """
     m = model.mechanism
     joint = m.joints[j]
     a, b = joint.links
@@ -422,7 +436,8 @@ class Gear(JointKind):
     one of each link; ``radii``, negative for an internal gear) touch at the pitch point
     ``at``. The teeth roll and slide: two freedoms, one constraint (no slip along the
     common tangent; the centre distance is the links' to hold). Its centre is the pitch
-    point."""
+    point.
+    """
 
     code = "gear"
     title = "gear mesh"
@@ -455,7 +470,8 @@ class Gear(JointKind):
 class Point(JointKind):
     """A point of one link that joins nothing: no freedoms, no constraints, no pair. It
     places what a link carries besides its joints: the centre of a cam's circular profile, a
-    point of its flat face, or any point to follow as the mechanism moves."""
+    point of its flat face, or any point to follow as the mechanism moves.
+    """
 
     code = "point"
     title = "point"
@@ -481,7 +497,8 @@ class Point(JointKind):
 class Profile:
     """A cam's profile on its first link: a circle of ``radius`` about joint ``at``'s point,
     or a flat face (``radius`` None) through it along the cam joint's axis; ``roller`` is the
-    radius of the follower's circle (0 for a point)."""
+    radius of the follower's circle (0 for a point).
+    """
 
     at: int
     radius: float | None
@@ -495,7 +512,8 @@ class Cam(JointKind):
     POINT, axis: [ux, uy]}``), POINT a point or pin of the first link. Two freedoms, one
     constraint: no relative velocity along the common normal (the line through ``at`` normal
     to the face, or through the circle's centre), on which the centre lies. A roller on a
-    flat face is a pin in a slot offset by the roller's radius."""
+    flat face is a pin in a slot offset by the roller's radius.
+    """
 
     code = "cam"
     title = "cam contact"

@@ -271,7 +271,8 @@ class CentreKernel:
     def __call__(self, points: Array, axes: Array | None = None,
                  chunk: int = 4096) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Centres ``(N, G, 3)`` (unit homogeneous, in the frame) and the redo mask ``(N,)``
-        of the configurations ``points`` ``(N, joints, 2)`` with slide directions ``axes``."""
+        of the configurations ``points`` ``(N, joints, 2)`` with slide directions ``axes``.
+        """
         points = np.asarray(points, dtype=np.float64)
         n, groups = len(points), len(self.results)
         centres = np.empty((n, groups, 3))

@@ -52,9 +52,11 @@ class Parameter:
 
     @property
     def angular(self) -> bool:
+        """Whether the parameter is an angle (radians inside, degrees at the edges)."""
         return self.kind == "angle"
 
     def format(self, value: float) -> str:
+        """The value as the command line prints it (degrees for an angle)."""
         if self.angular:
             return f"{math.degrees(value):.6g} deg"
         return f"{value:.6g}"
@@ -63,7 +65,8 @@ class Parameter:
 @dataclass(frozen=True)
 class State:
     """Where every body is: the unknowns ``z`` and the platform's pose ``(tx, ty, θ)``,
-    both relative to the model's reference configuration."""
+    both relative to the model's reference configuration.
+    """
 
     z: Array
     platform: Array
@@ -195,7 +198,8 @@ class PositionModel:
     def body_point(self, z: Array, platform: Array, body: str,
                     p: Array, jacobian: bool = True) -> tuple[Array, Any]:
         """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
-        ``(N, 2, n)`` (None without ``jacobian``)."""
+        ``(N, 2, n)`` (None without ``jacobian``).
+        """
         t, theta, k = self.pose(z, platform, body)
         c, s = np.cos(theta), np.sin(theta)
         rp = np.stack([c * p[0] - s * p[1], s * p[0] + c * p[1]], axis=-1)
@@ -210,6 +214,9 @@ class PositionModel:
 
     def joint_point(self, z: Array, platform: Array, j: int,
                      jacobian: bool = True) -> tuple[Array, Any]:
+        """World position ``(N, 2)`` of joint ``j``'s point (model frame) and its Jacobian
+        ``(N, 2, n)``, as :meth:`body_point`.
+        """
         owner = self.owner[j]
         if owner is None:
             k = self.free_slot[j]
@@ -222,7 +229,8 @@ class PositionModel:
 
     def in_body_frame(self, state: State, body: str, world: npt.ArrayLike) -> Array:
         """World points ``(N, 2)`` of a batch of states carried back with ``body`` to where
-        it is in the file's configuration: the points in the frame of that body."""
+        it is in the file's configuration: the points in the frame of that body.
+        """
         z, platform = self.as_batch(state)
         t, theta, _ = self.pose(z, platform, body)
         local = (np.asarray(world, dtype=np.float64) - self.centre) / self.scale - t
@@ -235,7 +243,8 @@ class PositionModel:
     def _layout(self) -> tuple[Array, ...]:
         """Where each joint's point and axis are held, for the batched placement: the index
         of its owner (and of its guide) in the table of poses (ground, held body, the moving
-        bodies in slot order), and the joints that are free points with their slots."""
+        bodies in slot order), and the joints that are free points with their slots.
+        """
         m = self.mechanism
         order = {self.held: 1, m.ground: 0}   # the ground first, when it is the held body
         order.update({name: 2 + slot // 3 for name, slot in self.body_slot.items()})
@@ -252,7 +261,8 @@ class PositionModel:
     def axis_tables(self) -> tuple[Array, Array, Array]:
         """The joints whose axis turns (slides and slots), the code of each one's guide as
         in :meth:`newton_tables` (-1 the ground, -2 the held body, else its first unknown)
-        and its direction in the file's configuration."""
+        and its direction in the file's configuration.
+        """
         m = self.mechanism
         turned = self._layout[3]
         guides = [self.body_code(m.joints[j].links[0]) for j in turned]
@@ -262,7 +272,8 @@ class PositionModel:
 
     def _poses(self, z: Array, platform: Array) -> Array:
         """Every body's pose ``(N, 2 + moving bodies, 3)``: the ground, the held body, the
-        moving bodies."""
+        moving bodies.
+        """
         moving = len(self.body_slot)
         poses = np.zeros((len(z), 2 + moving, 3))
         poses[:, 1] = platform
@@ -280,7 +291,8 @@ class PositionModel:
 
     def _local_points(self, z: Array, platform: Array) -> Array:
         """Joint positions ``(N, joints, 2)`` in the model's frame (compiled for a large
-        batch where :func:`~icrgraph.compiled.choose` says so: the same to rounding)."""
+        batch where :func:`~icrgraph.compiled.choose` says so: the same to rounding).
+        """
         if len(z) >= PLACE_COMPILED_AT:
             from .compiled import POINTS, choose
 
@@ -324,7 +336,8 @@ class PositionModel:
     @cached_property
     def parameters(self) -> tuple[Parameter, ...]:
         """Every joint variable, joints at the ground first, then the others, then the
-        actuated lengths; the order in which redundant parameters are sought."""
+        actuated lengths; the order in which redundant parameters are sought.
+        """
         m = self.mechanism
         at_ground = [j for j in m.joints if m.ground in j.links]
         others = [j for j in m.joints if m.ground not in j.links]
@@ -335,6 +348,7 @@ class PositionModel:
 
     @cached_property
     def actuators(self) -> tuple[Parameter, ...]:
+        """The actuated joint variables (and actuated lengths)."""
         m = self.mechanism
         out = [Parameter(link.name, "length") for link in m.links if link.actuated]
         out += [Parameter(j.name, KINDS[j.type].variable) for j in m.joints if j.actuated]
@@ -343,7 +357,8 @@ class PositionModel:
     def _direction(self, z: Array, platform: Array, link: str,
                    joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
         """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)`` (None
-        without ``jacobian``)."""
+        without ``jacobian``).
+        """
         m = self.mechanism
         if link in self.rigid:
             _, theta, k = self.pose(z, platform, link)
@@ -391,7 +406,8 @@ class PositionModel:
     def _value(self, z: Array, platform: Array, parameter: Parameter,
                jacobian: bool = True) -> tuple[Array, Any]:
         """A joint variable ``(N,)`` in model units and its Jacobian ``(N, n)`` (None without
-        ``jacobian``)."""
+        ``jacobian``).
+        """
         m = self.mechanism
         if parameter.kind == "length":
             a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
@@ -426,12 +442,14 @@ class PositionModel:
 
     def _unit(self, parameters: Sequence[Parameter]) -> Array:
         """The world value of one model unit of each parameter: the scale for lengths and
-        slides, 1 for angles."""
+        slides, 1 for angles.
+        """
         return np.array([1.0 if p.angular else self.scale for p in parameters])
 
     def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
         """A joint variable's value (radians, or file units) and its Jacobian with respect
-        to ``z`` (batched like the state)."""
+        to ``z`` (batched like the state).
+        """
         z, platform = self.as_batch(state)
         value, jac = self._value(z, platform, parameter)
         unit = self._unit([parameter])[0]
@@ -503,7 +521,8 @@ class PositionModel:
 
     def velocities(self, state: State) -> tuple[Array, Array]:
         """How the joints (``(joints, 2, r)``) and slide directions move per unit change of
-        each redundant parameter along the self-motion at ``state`` (one configuration)."""
+        each redundant parameter along the self-motion at ``state`` (one configuration).
+        """
         basis = self.tangent(state)
         z, platform = self.as_batch(state)
         rows = np.array([self._value(z, platform, p)[1][0] for p in self.redundant])
@@ -530,7 +549,8 @@ class PositionModel:
     def redundant(self) -> tuple[Parameter, ...]:
         """The redundant parameters: named in the file (``redundant:``), or else the first
         joint variables, ground joints first, that move independently under the
-        self-motion."""
+        self-motion.
+        """
         m = self.mechanism
         basis = self.tangent(self.initial)
         r = basis.shape[1]
@@ -562,7 +582,8 @@ class PositionModel:
     # -- solving -------------------------------------------------------------------------------
     def body_code(self, body: str) -> int:
         """A body's code in the compiled tables: -1 the ground, -2 the held body, else the
-        first of its unknowns."""
+        first of its unknowns.
+        """
         if body == self.mechanism.ground:
             return -1
         if body == self.held:
@@ -573,7 +594,8 @@ class PositionModel:
     def _point_tables(self) -> tuple[Array, Array, Array]:
         """Where each joint's point is held, as the compiled kernels read it: kind (0 a
         point of a body, 3 a free point), slot (the body's code, or the point's first
-        unknown) and the reference positions."""
+        unknown) and the reference positions.
+        """
         m = self.mechanism
         kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
                         dtype=np.int64)
@@ -585,7 +607,8 @@ class PositionModel:
     def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[Array, ...] | None:
         """The joint equations and the equations of ``parameters`` as the tables of the
         compiled Newton iteration (:data:`~icrgraph.compiled.NEWTON`), or None where the
-        system is not square (the numpy path, with its pseudo-inverse, solves those)."""
+        system is not square (the numpy path, with its pseudo-inverse, solves those).
+        """
         key = tuple(parameters)
         cache = self.__dict__.setdefault("_tables", {})
         if key in cache:
@@ -646,7 +669,8 @@ class PositionModel:
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
         """Newton's method on every element at once; returns ``z`` and which converged.
         Compiled where :func:`~icrgraph.compiled.choose` says so, with the configurations
-        whose step it cannot take (a singular Jacobian) redone here."""
+        whose step it cannot take (a singular Jacobian) redone here.
+        """
         from .compiled import NEWTON, choose
 
         tables = self.newton_tables(parameters)
@@ -780,7 +804,8 @@ class PositionModel:
         converge, or converges farther from the prediction than half the way from
         ``previous`` to ``start`` (the error of a secant step is of second order: farther
         is another branch, or a previous off the continuation), it is solved from
-        ``start``."""
+        ``start``.
+        """
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
         if previous is not None:
@@ -856,7 +881,8 @@ class PositionModel:
     def platform_state(self, pose: npt.ArrayLike) -> Array:
         """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``: the centroid
         of the platform's pins and the direction from its first pin to its second. Poses
-        ``(N, 3)`` give ``(N, 3)``."""
+        ``(N, 3)`` give ``(N, 3)``.
+        """
         pose = np.asarray(pose, dtype=np.float64)
         p = self.platform_reference
         if pose.ndim == 1:   # one pose: the same arithmetic on numbers
@@ -980,7 +1006,8 @@ class PositionModel:
 
     def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Array]]:
         """For each ranged actuator: its range, its values (angles brought into the range's
-        turn) ``(N,)`` and whether each is inside."""
+        turn) ``(N,)`` and whether each is inside.
+        """
         values = self.actuator_values(state)
         batch = values if values.ndim == 2 else values[None]
         out = []

@@ -46,7 +46,8 @@ class Leg:
     """One leg: its links and, where it has a geometric distance, its primary centres as
     indices in the pairs of the robot's chain with its actuators free (:func:`chain_of`): for
     a leg of two bodies a, b, ICR(F, a), ICR(a, b) and ICR(b, F) in order; for a leg of one
-    body (a slotted lever), the two centres it has with F."""
+    body (a slotted lever), the two centres it has with F.
+    """
 
     links: tuple[str, ...]
     centres: tuple[int, ...] = ()
@@ -58,6 +59,7 @@ class Leg:
 
     @property
     def label(self) -> str:
+        """``leg A, B``: the leg named by its links."""
         return "leg " + ", ".join(self.links)
 
 

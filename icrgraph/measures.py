@@ -48,7 +48,8 @@ def _pairs(groups: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
 
 def _split(local: Array) -> tuple[Array, Array, Array]:
     """Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit
-    directions ``(N, G, 2)`` (for the points at infinity) of homogeneous points."""
+    directions ``(N, G, 2)`` (for the points at infinity) of homogeneous points.
+    """
     xy, w = local[..., :2], local[..., 2]
     # sqrt of the sum of squares, not hypot: in the frame no coordinate is near overflow;
     # one reciprocal per point, then products (the scalar form does the same arithmetic)
@@ -63,7 +64,8 @@ def _split(local: Array) -> tuple[Array, Array, Array]:
 def _euclidean_gaps(local: Array) -> Array:
     """Pairwise Euclidean distances ``(N, pairs)`` in the frame's unit. Two points at
     infinity in one direction are the same point (0); a finite point and a point at
-    infinity, or two in different directions, are infinitely far apart."""
+    infinity, or two in different directions, are infinitely far apart.
+    """
     i, j = _pairs(local.shape[-2])
     finite, xy, direction = _split(local)
     fi, fj = finite[:, i], finite[:, j]
@@ -89,7 +91,8 @@ def _sine_gaps(local: Array) -> Array:
 
 class CentreSet:
     """Distinct centres ``(N, G, 3)`` in a robot's frame of unit ``scale``, with the pairwise
-    gaps every measure shares computed once, on first use."""
+    gaps every measure shares computed once, on first use.
+    """
 
     def __init__(self, local: Array, scale: float) -> None:
         self.local = local
@@ -185,7 +188,8 @@ def scalar_centre(c: Array, i: int, work: Array) -> None:
     """What the measures need of centre ``i``, into row ``i`` of ``work`` ``(G, 11)``:
     whether it is undefined (NaN) and finite, its Cartesian coordinates, its direction and
     its unit 3-vector (as :func:`_split` and :func:`_sine_gaps`); columns 9 and 10 are
-    scratch."""
+    scratch.
+    """
     x, y, w = c[i, 0], c[i, 1], c[i, 2]
     planar = math.sqrt(x * x + y * y)
     norm = math.sqrt(x * x + y * y + w * w)
@@ -201,7 +205,8 @@ def scalar_centre(c: Array, i: int, work: Array) -> None:
 
 def pair_euclidean(work: Array, i: int, j: int) -> float:
     """The Euclidean gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
-    :func:`_euclidean_gaps`."""
+    :func:`_euclidean_gaps`.
+    """
     if work[i, 0] != 0.0 or work[j, 0] != 0.0:
         return math.nan
     fi, fj = work[i, 1] != 0.0, work[j, 1] != 0.0
@@ -217,7 +222,8 @@ def pair_euclidean(work: Array, i: int, j: int) -> float:
 
 def pair_sine(work: Array, i: int, j: int) -> float:
     """The projective gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
-    :func:`_sine_gaps`."""
+    :func:`_sine_gaps`.
+    """
     a0, a1, a2 = work[i, 6], work[i, 7], work[i, 8]
     b0, b1, b2 = work[j, 6], work[j, 7], work[j, 8]
     x, y, z = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
@@ -227,7 +233,8 @@ def pair_sine(work: Array, i: int, j: int) -> float:
 def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
     """Fill ``euclidean`` and ``sine`` ``(pairs,)`` with the gaps of every pair ``i < j`` of
     one configuration's centres ``(G, 3)``, in the order of :func:`_pairs` (as
-    :class:`CentreSet`), and ``work`` ``(G, 11)`` with :func:`scalar_centre`'s rows."""
+    :class:`CentreSet`), and ``work`` ``(G, 11)`` with :func:`scalar_centre`'s rows.
+    """
     g = c.shape[0]
     for i in range(g):
         scalar_centre(c, i, work)
@@ -241,7 +248,8 @@ def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
 
 def extreme(gaps: Array, largest: bool) -> float:
     """The smallest or largest of ``gaps``; NaN if one is NaN or there is none (as
-    :func:`_reduce`)."""
+    :func:`_reduce`).
+    """
     best = math.nan
     for k in range(gaps.shape[0]):
         v = gaps[k]
@@ -255,7 +263,8 @@ def extreme(gaps: Array, largest: bool) -> float:
 def scalar_hull_area(work: Array) -> float:
     """Area of the convex hull of the finite centres of :func:`scalar_centre`'s rows (their
     Cartesian coordinates in columns 2 and 3), as :func:`hull_area`; columns 9 and 10 hold
-    the sort order and the chain (indices, as floats: no allocation per configuration)."""
+    the sort order and the chain (indices, as floats: no allocation per configuration).
+    """
     g = work.shape[0]
     x, y, order, stack = work[:, 2], work[:, 3], work[:, 9], work[:, 10]
     for k in range(g):   # insertion sort by x, then y (stable, as lexsort)
@@ -385,14 +394,16 @@ class Measure:
 
     def __call__(self, centres: CentreSet | Array, scale: float = 1.0) -> Array:
         """The values ``(N,)`` of :class:`CentreSet`, or of centres ``(N, G, 3)`` in a frame
-        of unit ``scale``."""
+        of unit ``scale``.
+        """
         if not isinstance(centres, CentreSet):
             centres = CentreSet(np.asarray(centres, dtype=np.float64), scale)
         return self.function(centres)
 
     def scalar_value(self, c: Array, scale: float = 1.0) -> float:
         """The value at one configuration's centres ``c`` ``(G, 3)`` by the scalar form,
-        gaps included: the one-configuration reference of the vectorised function."""
+        gaps included: the one-configuration reference of the vectorised function.
+        """
         pairs = c.shape[0] * (c.shape[0] - 1) // 2
         euclidean, sine = np.empty(pairs), np.empty(pairs)
         work = np.empty((c.shape[0], 11))

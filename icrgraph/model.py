@@ -132,16 +132,20 @@ class Mechanism:
 
     @property
     def link_names(self) -> tuple[str, ...]:
+        """The links' names, in file order."""
         return tuple(link.name for link in self.links)
 
     @property
     def joint_names(self) -> tuple[str, ...]:
+        """The joints' names, in file order."""
         return tuple(joint.name for joint in self.joints)
 
     def link(self, name: str | int) -> Link:
+        """The link named ``name`` (see :meth:`link_index` for the error)."""
         return self.links[self.link_index(name)]
 
     def joint(self, name: str | int) -> Joint:
+        """The joint named ``name`` (see :meth:`joint_index` for the error)."""
         return self.joints[self.joint_index(name)]
 
     def link_index(self, name: str | int) -> int:
@@ -179,7 +183,8 @@ class Mechanism:
 
     def pins_of(self, link: str | int) -> tuple[Joint, ...]:
         """The pins of ``link`` (its R joints, and the pins it carries in slots): the points
-        that define its shape."""
+        that define its shape.
+        """
         name = str(link)
         return tuple(joint for joint in self.joints_of(name)
                      if KINDS[joint.type].fixes_point(joint.links, name))
@@ -214,7 +219,8 @@ class Mechanism:
     def batch(self, points: npt.ArrayLike | None = None, axes: npt.ArrayLike | None = None
               ) -> tuple[bool, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Joint positions and slide directions as a batch ``(N, joints, 2)`` each (default:
-        this configuration), and whether one configuration ``(joints, 2)`` was given."""
+        this configuration), and whether one configuration ``(joints, 2)`` was given.
+        """
         raw = self.points if points is None else np.asarray(points, dtype=np.float64)
         single = raw.ndim == 2
         batch = raw[None] if single else raw

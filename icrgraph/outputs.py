@@ -1,4 +1,4 @@
-"""Output files: checked before any long computation starts, written atomically.
+r"""Output files: checked before any long computation starts, written atomically.
 
 :func:`check_outputs` refuses, with a message naming the path and the fix, an output whose
 folder does not exist or cannot be written, a path that is a folder, an existing file
@@ -12,9 +12,9 @@ Examples
 --------
 >>> import tempfile, pathlib
 >>> folder = pathlib.Path(tempfile.mkdtemp())
->>> write_atomic(folder / "out.txt", "hello\\n")
+>>> write_atomic(folder / "out.txt", "hello\n")
 >>> (folder / "out.txt").read_text()
-'hello\\n'
+'hello\n'
 >>> try:
 ...     check_outputs([folder / "missing" / "x.png"])
 ... except OutputPathError as error:

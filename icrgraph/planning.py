@@ -186,7 +186,8 @@ class Plan:
     def inverse(self) -> Array:
         """The nearest leg's distance to an inverse-kinematic singularity at every sample
         (see :mod:`icrgraph.legs`), in the file's units; NaN where not assembled or where
-        no leg has a geometric distance."""
+        no leg has a geometric distance.
+        """
         evaluation = self.evaluation
         nearest = _nearest_leg(self.robot, evaluation.points, evaluation.axes)
         return np.where(np.isfinite(self.states.z).all(axis=1), nearest, np.nan)
@@ -194,7 +195,8 @@ class Plan:
     @property
     def smallest(self) -> tuple[float, int]:
         """The smallest clearance and the sample where it occurs (0 for an undefined one,
-        which is a singular or unassembled configuration)."""
+        which is a singular or unassembled configuration).
+        """
         values = np.where(np.isfinite(self.values), self.values, 0.0)
         k = int(np.argmin(values))
         return float(values[k]), k
@@ -202,7 +204,8 @@ class Plan:
     @property
     def crossed(self) -> int:
         """How many times the sign of the singularity function changes along the plan (a
-        crossed singularity), or of det J where the singularity function is undefined."""
+        crossed singularity), or of det J where the singularity function is undefined.
+        """
         signs = self.signs[self.signs != 0]
         return int(np.count_nonzero(signs[1:] != signs[:-1]))
 
@@ -216,7 +219,8 @@ class Plan:
     @property
     def inverse_ok(self) -> bool:
         """Whether every sample is at least :attr:`inverse_clearance` from an
-        inverse-kinematic singularity (true when none was asked for)."""
+        inverse-kinematic singularity (true when none was asked for).
+        """
         if self.inverse_clearance is None:
             return True
         return bool((np.nan_to_num(self.inverse, nan=-np.inf) >= self.inverse_clearance).all())
@@ -225,14 +229,16 @@ class Plan:
     def meets(self) -> bool:
         """Whether the plan is whole, never crosses a singularity, keeps to the rate limit,
         has clearance at least :attr:`clearance` at every sample and, if asked for, keeps
-        :attr:`inverse_clearance` from the legs' singularities."""
+        :attr:`inverse_clearance` from the legs' singularities.
+        """
         return (self.failed is None and self.crossed == 0 and self.rate_ok
                 and self.smallest[0] >= self.clearance and self.inverse_ok)
 
     @property
     def pose_error(self) -> float:
         """The largest gap between the platform's pose and the path's, over the samples,
-        relative to the robot's size (angles times the size)."""
+        relative to the robot's size (angles times the size).
+        """
         ok = np.isfinite(self.states.platform).all(axis=1)
         if not ok.any():
             return math.nan
@@ -295,7 +301,8 @@ class Plan:
 
     def rows(self) -> list[dict[str, Any]]:
         """One mapping per sample: pose, redundant parameters, actuators, joint positions,
-        measures, det J, 1/cond and the singularity function's sign (angles in degrees)."""
+        measures, det J, 1/cond and the singularity function's sign (angles in degrees).
+        """
         robot = self.robot
         positions = robot.positions
         actuators = positions.actuators
@@ -359,7 +366,8 @@ def _scores(robot: Robot, states: State, name: str | None = None,
     """The clearance ``name`` of every state (``-inf`` where undefined, unassembled or out of
     range, NaN with ``inverse`` where nearer than that to a leg's singularity; none asked:
     all ``-inf``) and the sign of its singularity function (0 where not assembled), the joint
-    positions computed once per block."""
+    positions computed once per block.
+    """
     positions = robot.positions
     values = np.full(len(states), -np.inf)
     signs = np.zeros(len(states))
@@ -388,7 +396,8 @@ def _scores(robot: Robot, states: State, name: str | None = None,
 
 def _nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
     """The nearest leg's distance to an inverse-kinematic singularity ``(N,)`` (NaN where
-    no leg has a geometric distance or the configuration is undefined)."""
+    no leg has a geometric distance or the configuration is undefined).
+    """
     import warnings
 
     from .legs import leg_distances
@@ -420,7 +429,8 @@ def _offsets(window: Sequence[int]) -> Array:
 def _predecessor(score: Array, sign: Array, node: tuple[int, ...], window: Sequence[int],
                  wrap: Sequence[bool], want: float) -> tuple[int, ...]:
     """The best node within the window of ``node`` at the previous sample, with the same
-    sign: the highest score, the smallest move among equals."""
+    sign: the highest score, the smallest move among equals.
+    """
     shape = score.shape
     best, key = None, None
     for offset in _offsets(window):
@@ -622,7 +632,8 @@ def _solve_grid(robot: Robot, grid: _Grid, start: State, pose: Array | None,
                 base: State | None) -> State:
     """States at every grid node: from ``base`` (one state per node, the previous sample)
     moved to ``pose``, or all from ``start``; nodes that fail are reached from solved
-    neighbours, layer by layer."""
+    neighbours, layer by layer.
+    """
     positions = robot.positions
     targets = grid.values
     n = len(targets)
@@ -790,7 +801,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
 
 def _check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
     """An inverse clearance is a finite length of a robot with a leg that has a geometric
-    distance."""
+    distance.
+    """
     if inverse_clearance is None:
         return
     from .legs import legs
@@ -875,7 +887,8 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
 def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: float,
                    here: Array) -> Array:
     """The redundant parameter that puts the moving centre at S + λ d, with d the gap the
-    robot has at this pose with the redundancy ``held``; ``here`` if there is none."""
+    robot has at this pose with the redundancy ``held``; ``here`` if there is none.
+    """
     from .avoidance import analyze, lambda_step
 
     fixed_state = _local_step(robot, state, held, pose)
@@ -893,7 +906,8 @@ def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: fl
 
 def _gradient(robot: Robot, state: State, name: str, h: Array) -> Array:
     """d(clearance)/d(redundant parameters) at ``state``, the pose held: central
-    differences along the analytic joint rates of the self-motion (no position solve)."""
+    differences along the analytic joint rates of the self-motion (no position solve).
+    """
     positions = robot.positions
     rates, axis_rates = positions.velocities(state)
     points, axes = positions.points(state), positions.axes(state)
@@ -1022,13 +1036,15 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
 
 def _levels(refine: int, r: int) -> int:
     """Tube levels each side per parameter: ``refine`` for one parameter, fewer for several
-    (the tube has (2 levels + 1)^r candidates a sample)."""
+    (the tube has (2 levels + 1)^r candidates a sample).
+    """
     return refine if r == 1 else max(1, min(refine, 2 if r == 2 else 1))
 
 
 def _region(grid: _Grid, sign: Array, value: Array, home: int) -> Array:
     """The nodes of one sample's grid joined to ``home`` through neighbours of its sign
-    that assemble: the singularity-free region that holds it."""
+    that assemble: the singularity-free region that holds it.
+    """
     sign, value = sign.ravel(), value.ravel()
     usable = (sign == sign[home]) & (sign != 0) & np.isfinite(value)
     reach = np.zeros(len(sign), dtype=bool)
@@ -1055,7 +1071,8 @@ def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criteri
                  refine: int, fixed_start: bool, start_sign: float = 0.0,
                  inverse: float | None = None) -> tuple[State, bool]:
     """A second programme on a finer grid within one grid step of the plan: the same
-    bottleneck with the same rate limits, so it is never worse than the plan."""
+    bottleneck with the same rate limits, so it is never worse than the plan.
+    """
     positions = robot.positions
     params = robot.redundant
     K = len(chosen)
@@ -1326,7 +1343,8 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
 # -- writing -------------------------------------------------------------------------------
 def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
     """Plain data of one or more plans on one path: summaries and every sample (angles in
-    degrees; undefined numbers as null with a reason)."""
+    degrees; undefined numbers as null with a reason).
+    """
     from .report import clean
 
     first = plans[0]

@@ -216,7 +216,8 @@ def _draw_profiles(ax: Axes, m: Mechanism, joint: Any) -> None:
 
 def _draw_cam(ax: Axes, m: Mechanism, joint: Any) -> None:
     """A cam: its profile (a circle, or a stretch of flat face about the contact) and the
-    follower's roller."""
+    follower's roller.
+    """
     at, r = np.array(joint.at), joint.radius or 0.0
     p = np.array(m.joint(joint.profile).at)
     style = {"color": "0.3", "lw": 1.4, "gid": f"profile:{joint.name}"}
@@ -352,7 +353,8 @@ def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
                         target: tuple[str | int, str | int] | None = None) -> Axes:
     """The circle diagram, as in the paper's Fig. 2: bodies on a circle, centres known from
     the joints as solid chords, derived centres dashed and numbered in the order found, the
-    sought centre (default ICR(ground, platform)) dotted with its two triangles shaded."""
+    sought centre (default ICR(ground, platform)) dotted with its two triangles shaded.
+    """
     ax = _axes(ax)
     if isinstance(plan, Mechanism):
         plan = icr_plan(plan, without=tuple(without))
@@ -421,7 +423,8 @@ def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
     """The original and reconfigured robot side by side (the paper's Fig. 3), with the
     sub-mechanisms' platform centres, d and the measures on each panel.
 
-    ``ax`` is a pair of Axes (default: a new figure of two); the pair is returned."""
+    ``ax`` is a pair of Axes (default: a new figure of two); the pair is returned.
+    """
     axes = ax
     if axes is None:
         _, axes = _pyplot().subplots(1, 2, figsize=(12, 5.2))
@@ -446,7 +449,8 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
                          draw_mechanism: bool = True) -> Axes:
     """Draw a map of :func:`~icrgraph.maps.singularity_map`: colours with a colour bar in
     the measure's unit, unreachable points left blank, and the near-singular curves as a
-    contour."""
+    contour.
+    """
     ax = _axes(ax)
     plt = _pyplot()
     masked = np.ma.masked_invalid(result.values)
@@ -487,7 +491,8 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any]) -> Any:
     """Draw a linkage at each of its input-output singularities
     (:func:`~icrgraph.transmission.io_singularities`), one panel each, with the centres
     that coincide there (the centre of the input and output links, and the pivot it
-    reaches) marked; returns the array of Axes."""
+    reaches) marked; returns the array of Axes.
+    """
     plt = _pyplot()
     count = max(1, len(found))
     figure, axes = plt.subplots(1, count, figsize=(4.2 * count, 3.8), squeeze=False)
@@ -522,7 +527,8 @@ def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
     """Draw a :class:`~icrgraph.centrodes.Centrode`: the fixed centrode (in the frame of its
     first link) and the moving one (in the frame of its second), each as that link sits in
     the file's configuration, with the mechanism there; the two touch at the file's
-    centre."""
+    centre.
+    """
     ax = _axes(ax)
     a, b = curve.pair
     m = curve.mechanism
@@ -545,7 +551,8 @@ def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
 
 def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
     """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`: the measure along the
-    self-motion, with 1/cond(J) on a second axis, the two indices side by side."""
+    self-motion, with 1/cond(J) on a second axis, the two indices side by side.
+    """
     ax = _axes(ax)
     parameter = curve.parameter
     xs = np.degrees(curve.values) if parameter.angular else curve.values
@@ -578,7 +585,8 @@ METHOD_COLOURS = {"fixed": "#7f7f7f", "lambda": "#9467bd", "gradient": "#ff7f0e"
 def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
     """Draw the clearance along the path for each plan on one Axes, with the clearance asked
     for as a dashed line and the singular level (0) as a solid one; a cross marks each
-    crossed singularity."""
+    crossed singularity.
+    """
     ax = _axes(ax)
     plans = list(plans)
     first = plans[0]
@@ -611,7 +619,8 @@ def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
 def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = None,
                    ax: Axes | None = None) -> Axes:
     """Draw the platform path (its pins' centroid) of each plan, over a singularity map if
-    one is given, with the robot at the first sample."""
+    one is given, with the robot at the first sample.
+    """
     ax = _axes(ax)
     plans = list(plans)
     if background is not None:
@@ -642,7 +651,8 @@ def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = No
 
 def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None) -> Any:
     """A figure of two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`;
-    returns the two Axes."""
+    returns the two Axes.
+    """
     plt = _pyplot()
     plans = list(plans)
     _, axes = plt.subplots(1, 2, figsize=(12, 4.8))
@@ -653,7 +663,8 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None) 
 
 def animation_suffixes() -> tuple[str, ...]:
     """The animation formats this machine can write: GIF always (through pillow), MP4 where
-    ffmpeg is on the path."""
+    ffmpeg is on the path.
+    """
     import shutil
 
     return (".gif", ".mp4") if shutil.which("ffmpeg") else (".gif",)
@@ -709,7 +720,8 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
 def _write_frames(figure: Any, draw: Any, keys: list[int], path: str | os.PathLike[str],
                   duration: float) -> None:
     """Draw ``figure`` with ``draw(k)`` for each of ``keys`` and write the frames to
-    ``path``: a GIF through pillow, or an MP4 through ffmpeg; atomically."""
+    ``path``: a GIF through pillow, or an MP4 through ffmpeg; atomically.
+    """
     from .outputs import write_with
 
     fps = max(1.0, len(keys) / duration)

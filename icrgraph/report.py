@@ -38,7 +38,8 @@ __all__ = ["clean", "dumps", "number", "point_text", "progress", "text"]
 
 def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
     """``value`` as a float, or None with ``reason`` recorded under ``key`` in
-    ``undefined`` when it is not a finite number."""
+    ``undefined`` when it is not a finite number.
+    """
     value = float(value)
     if math.isfinite(value):
         return value
@@ -48,7 +49,8 @@ def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> floa
 
 def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") -> Any:
     """Plain JSON-able data from ``data`` (numpy scalars and arrays included), with every
-    non-finite float replaced by None and its path recorded in ``undefined``."""
+    non-finite float replaced by None and its path recorded in ``undefined``.
+    """
     undefined = {} if undefined is None else undefined
     if isinstance(data, Mapping):
         return {str(k): clean(v, undefined, f"{path}.{k}" if path else str(k))
@@ -70,7 +72,8 @@ def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") ->
 
 def dumps(data: Any) -> str:
     """``data`` as strict JSON (two-space indent): no NaN, no Infinity. Non-finite values a
-    caller left in become null, their paths listed under ``"undefined"``."""
+    caller left in become null, their paths listed under ``"undefined"``.
+    """
     found: dict[str, str] = {}
     cleaned = clean(data, found)
     if found:
@@ -84,7 +87,8 @@ def dumps(data: Any) -> str:
 
 def text(value: Any, reason: str = "", digits: int = 6) -> str:
     """A number as the command line prints it: ``digits`` decimals with trailing zeros
-    dropped, never ``-0``; an undefined or infinite value in words, with ``reason``."""
+    dropped, never ``-0``; an undefined or infinite value in words, with ``reason``.
+    """
     value = float(value)
     if math.isnan(value):
         return "undefined" + (f" ({reason})" if reason else "")

@@ -171,7 +171,8 @@ class Evaluation:
     @property
     def centres(self) -> Array:
         """The distinct centres in world coordinates, canonical: ``(x, y, 1)``, or a unit
-        direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``."""
+        direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``.
+        """
         return self._out(self.robot.frame.canonical_world(self.local))
 
     @property
@@ -185,7 +186,8 @@ class Evaluation:
 
     def undefined(self, name: str, index: int = 0) -> str:
         """Why measure ``name`` has no finite value at configuration ``index`` ('' if it
-        has one)."""
+        has one).
+        """
         value = float(self.values[name][index])
         if math.isfinite(value):
             return ""
@@ -369,7 +371,8 @@ class Robot:
 
     def variant(self, mechanism: Mechanism) -> Robot:
         """A design variant (the same topology, other joint positions), measured in this
-        robot's frame."""
+        robot's frame.
+        """
         return Robot(mechanism, frame=self.frame)
 
     # -- what it is ----------------------------------------------------------------------------
@@ -411,7 +414,8 @@ class Robot:
     @cached_property
     def kernel(self) -> Any:
         """The compiled centres (:class:`~icrgraph.kernel.CentreKernel`), or None where a
-        plan cannot compile."""
+        plan cannot compile.
+        """
         from .kernel import CentreKernel
 
         m = self.mechanism
@@ -547,7 +551,8 @@ class Robot:
     def evaluate_states(self, states: State, *,
                         measures: Iterable[str] | None = None) -> Evaluation:
         """Measure configurations already placed by the position model (one or a batch),
-        masking those outside the actuator ranges."""
+        masking those outside the actuator ranges.
+        """
         single = not states.batched
         batch = states if states.batched else State(states.z[None], states.platform[None])
         codes = np.zeros(len(batch), dtype=np.int8)
@@ -566,7 +571,8 @@ class Robot:
         ``check=True`` each configuration also has the velocity check of every
         sub-mechanism (slower: the general path), which finds those at singular
         configurations of their own. ``backend`` is ``"auto"``, ``"numba"`` or ``"numpy"``
-        (see :func:`~icrgraph.compiled.choose`): the results are the same."""
+        (see :func:`~icrgraph.compiled.choose`): the results are the same.
+        """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         # codes None: the inputs' finiteness is checked where it is cheapest (after the
         # compiled kernel, only on the configurations it could not do)
@@ -649,7 +655,8 @@ class Robot:
     def compiled(self) -> Any:
         """The compiled centres and measures (:class:`~icrgraph.compiled.MeasureKernel`),
         or None where the plans have no compiled form; built on first use, compiled (or
-        loaded from the cache) on its first call."""
+        loaded from the cache) on its first call.
+        """
         from .compiled import MeasureKernel
 
         return None if self.kernel is None else MeasureKernel(self.kernel, REGISTRY.values())
@@ -657,7 +664,8 @@ class Robot:
     @cached_property
     def lambda_kernel(self) -> Any:
         """The compiled λ step (:func:`~icrgraph.compiled.lambda_kernel`), or None where the
-        centres have no compiled form."""
+        centres have no compiled form.
+        """
         from .compiled import lambda_kernel
 
         return None if self.kernel is None else lambda_kernel(self.kernel)
@@ -665,7 +673,8 @@ class Robot:
     @cached_property
     def _check_tables(self) -> tuple[Array, ...] | None:
         """The distinct centres' sub-mechanisms as the tables of the compiled velocity check
-        (:data:`~icrgraph.compiled.CHECK`), or None where one has a pair it does not write."""
+        (:data:`~icrgraph.compiled.CHECK`), or None where one has a pair it does not write.
+        """
         from .compiled import pair_tables
 
         singularity = self.singularity
@@ -686,7 +695,8 @@ class Robot:
     def _check(self, points: Array, axes: Array) -> npt.NDArray[np.bool_]:
         """The configurations where some sub-mechanism is not plainly regular (it may be at
         a singular configuration of its own, or its platform at rest: the general path's
-        velocity check decides), by the compiled check."""
+        velocity check decides), by the compiled check.
+        """
         from .compiled import CHECK, batch_axes
 
         points = np.ascontiguousarray(points, dtype=np.float64)
@@ -709,7 +719,8 @@ class Robot:
 
     def _compiled(self, backend: str, size: int) -> Any:
         """The compiled kernel if ``backend`` (see :func:`~icrgraph.compiled.choose`) runs a
-        batch of ``size`` there, else None."""
+        batch of ``size`` there, else None.
+        """
         from .compiled import LOAD_AT, choose
 
         if backend == "numpy":
@@ -735,7 +746,8 @@ class Robot:
         configurations it flags redone by the general path. With ``flags=True``, also which
         configurations have a centre that is ill-conditioned even there ``(N,)``; with
         ``check=True`` every configuration takes the general path with its velocity check,
-        which also flags a sub-mechanism at a singular configuration of its own."""
+        which also flags a sub-mechanism at a singular configuration of its own.
+        """
         kernel = self.kernel
         compiled = None if check else self._compiled(backend, len(points))
         if compiled is not None:
@@ -810,7 +822,8 @@ class Robot:
         """How fast each distinct centre moves along the self-motion at ``state``: length
         per radian (or per unit length) of the redundant parameters, the norm over them;
         infinite for a centre at infinity, zero without redundancy. By central differences
-        along the self-motion's tangent, in one batch of 1 + 2r configurations."""
+        along the self-motion's tangent, in one batch of 1 + 2r configurations.
+        """
         positions = self.positions
         state = self.initial if state is None else state
         if not self.redundant:
@@ -819,7 +832,8 @@ class Robot:
 
     def speeds_at(self, state: State, points: Array, axes: Array) -> Array:
         """:meth:`centre_speeds` of ``state``, whose joint positions and slide directions
-        are given (one configuration)."""
+        are given (one configuration).
+        """
         if not self.redundant:
             return np.zeros(self.groups)
         rates, axis_rates = self.self_motion_rates(state, points, axes)
@@ -843,14 +857,16 @@ class Robot:
     @cached_property
     def _speed_steps(self) -> Array:
         """The steps of the central differences of :meth:`centre_speeds`: 1e-6 radians, or
-        1e-6 of the size for a length, of each redundant parameter."""
+        1e-6 of the size for a length, of each redundant parameter.
+        """
         return np.array([1e-6 if p.angular else 1e-6 * self.mechanism.size
                          for p in self.redundant])
 
     @cached_property
     def _joint_bodies(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
         """For each joint, a body of the free chain its point is fixed in, and the body its
-        axis turns with (the guide; the ground for a joint with no axis)."""
+        axis turns with (the guide; the ground for a joint with no axis).
+        """
         from .chain import kinematic_chain
 
         chain = kinematic_chain(self.mechanism, actuators="free")
@@ -871,7 +887,8 @@ class Robot:
     def _direct(self, points: Array, axes: Array) -> tuple[Array, Array] | None:
         """The compiled direct Jacobian and its twists at one configuration (see
         :func:`~icrgraph.jacobian.direct_twists`, with L = 1), or None where it does not
-        run; the last one is kept (an analysis asks twice: for J and for the self-motion)."""
+        run; the last one is kept (an analysis asks twice: for J and for the self-motion).
+        """
         from .compiled import DIRECT, choose
         from .jacobian import direct_twists
 
@@ -890,7 +907,8 @@ class Robot:
         """How the joints and slide directions move per unit of each redundant parameter
         along the self-motion (see :meth:`PositionModel.velocities`): from the compiled
         direct Jacobian's body twists where it is loaded (its columns for the redundant
-        outputs are the self-motion, the platform still), else from the position model."""
+        outputs are the self-motion, the platform still), else from the position model.
+        """
         found = self._direct(points, axes)
         if found is None or not np.isfinite(found[1]).all():
             return self.positions.velocities(state)
@@ -911,7 +929,8 @@ class Robot:
     @cached_property
     def locked_chain(self) -> Any:
         """The kinematic chain of the robot with its actuators locked (rigid when it is
-        not at a singularity): the chain of :meth:`singularity_function`."""
+        not at a singularity): the chain of :meth:`singularity_function`.
+        """
         from .chain import kinematic_chain
 
         return kinematic_chain(self.mechanism, actuators="locked")
@@ -928,7 +947,8 @@ class Robot:
         robot's frame. For an over-constrained (actuation-redundant) robot, which has no
         sign, the product of its singular values (never negative). ``backend`` as for
         :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
-        one at a time instead of as a batch (the same values to rounding)."""
+        one at a time instead of as a batch (the same values to rounding).
+        """
         from .compiled import choose, determinant_kernel, locked_determinant
 
         points = np.asarray(points, dtype=np.float64)
@@ -1041,14 +1061,16 @@ class Robot:
 
     def jacobian(self, states: State | None = None, *, length: float = 1.0) -> Any:
         """Jacobian indices at ``states`` (one or a batch; default the file's), with the
-        robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`)."""
+        robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`).
+        """
         state = self.initial if states is None else states
         return self.jacobian_at(self.positions.points(state), self.positions.axes(state),
                                 length=length)
 
     def jacobian_at(self, points: Array, axes: Array, *, length: float = 1.0) -> Any:
         """:meth:`jacobian` of joint positions and slide directions given (one
-        configuration or a batch)."""
+        configuration or a batch).
+        """
         from .jacobian import JacobianIndices, jacobian_indices
 
         if points.ndim == 2 and length == 1.0:

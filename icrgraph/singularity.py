@@ -32,7 +32,8 @@ Array = npt.NDArray[np.float64]
 class SingularityModel:
     """The mobility-1 sub-mechanisms of a robot, their closure plans, and which of them
     share their platform centre. Built once from the topology; evaluated on any
-    configuration or batch."""
+    configuration or batch.
+    """
 
     mechanism: Mechanism
     submechanisms: tuple[SubMechanism, ...]
@@ -106,6 +107,7 @@ class SingularityModel:
         return out[0] if single else out
 
     def group_label(self, group: int) -> str:
+        """The sub-mechanisms that share distinct centre ``group``, as ``without 5 = ...``."""
         return " = ".join(self.submechanisms[s].label for s in self.groups[group])
 
     def distinct(self, points: npt.ArrayLike | None = None,
@@ -115,7 +117,8 @@ class SingularityModel:
         the general path (every alternative of every Kennedy step, velocity analysis where
         none is well conditioned), in world coordinates. With ``flags=True``, also each
         centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`); with
-        ``check=True`` a sub-mechanism at a singular configuration of its own is flagged."""
+        ``check=True`` a sub-mechanism at a singular configuration of its own is flagged.
+        """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         m = self.mechanism
         found = [self.plans[g[0]].centre(m.ground, m.platform, batch, axes_batch, flags=True,

@@ -151,6 +151,7 @@ class SubMechanism:
 
     @property
     def label(self) -> str:
+        """``without LINKS``: the sub-mechanism named by the links it removes."""
         return "without " + ", ".join(self.removed)
 
 
@@ -376,7 +377,8 @@ class Topology:
     @property
     def kinematic_redundancy(self) -> int:
         """Mobility with the actuators free less the task freedom: the dimension of the
-        self-motion with the platform held (0 without a platform)."""
+        self-motion with the platform held (0 without a platform).
+        """
         if self.mechanism.platform is None:
             return 0
         return max(self.instantaneous_free - self.task_freedom, 0)
@@ -384,7 +386,8 @@ class Topology:
     @property
     def actuation_redundancy(self) -> int:
         """Actuators less the mobility with them free, where positive: how many more
-        actuators than freedoms."""
+        actuators than freedoms.
+        """
         return max(len(self.actuators) - self.instantaneous_free, 0)
 
     @property

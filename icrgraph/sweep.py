@@ -240,7 +240,8 @@ def _design(spec: SweepSpec, index: int) -> tuple[tuple[str, float], ...]:
 def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
     """The robot of one design variant, cached per worker process so that every chunk after
     a worker's first reuses it. Variants are measured in the frame of the original robot,
-    so that their values compare."""
+    so that their values compare.
+    """
     from .library import load
     from .robot import Robot
 
@@ -258,7 +259,8 @@ def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
 
 def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
     """The measure at points ``start`` to ``stop`` of the sweep (NaN where unreachable or
-    outside the actuator ranges). A plain function of plain arguments, for any executor."""
+    outside the actuator ranges). A plain function of plain arguments, for any executor.
+    """
     spec = SweepSpec.from_dict(json.loads(spec_json))
     _, poses, values = spec.shape()
     flat = np.arange(start, stop)
@@ -464,7 +466,8 @@ def _axes_arrays(spec: SweepSpec) -> dict[str, Array]:
 
 def executor_for(workers: int | None = None, dask: str | None = None) -> tuple[Any, Any]:
     """An executor and what to close afterwards: a process pool of ``workers``, or a Dask
-    client (``dask="local"`` starts a local cluster of ``workers`` processes)."""
+    client (``dask="local"`` starts a local cluster of ``workers`` processes).
+    """
     if dask:
         try:
             from distributed import Client, LocalCluster

@@ -172,7 +172,8 @@ def _linkage_frames(m: Mechanism, frames: int) -> dict[str, Any]:
 @dataclass(frozen=True)
 class View:
     """An interactive view: its data and the self-contained page; it shows itself in a
-    notebook (in a frame of its own, so that its script runs there)."""
+    notebook (in a frame of its own, so that its script runs there).
+    """
 
     data: dict[str, Any]
 
@@ -212,7 +213,7 @@ def view(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance") 
     --------
     >>> import icrgraph
     >>> page = view(icrgraph.load("fourbar"), frames=5).html
-    >>> "<svg" in page and "http" not in page.split("<body>")[1]
+    >>> "<svg" in page and "src=" not in page and "href=" not in page   # nothing fetched
     True
     """
     return View(view_data(mechanism, frames=frames, measure=measure))

@@ -182,7 +182,8 @@ class _Walker:
 
 def _scan(text: str) -> Problem | None:
     """The first structural problem of the event stream (too deep, too many values, a
-    recursive alias), found without recursion, before anything is composed."""
+    recursive alias), found without recursion, before anything is composed.
+    """
     depth, count = 0, 0
     open_anchors: list[str | None] = []
     try:
@@ -215,7 +216,7 @@ def _scan(text: str) -> Problem | None:
 
 
 def compose_document(text: str) -> Document:
-    """Read ``text`` as one YAML document without constructing anything but plain values.
+    r"""Read ``text`` as one YAML document without constructing anything but plain values.
 
     Problems (syntax errors, duplicate keys, refused tags, nesting too deep, recursive or
     exploding aliases, an empty or null document) are collected in
@@ -223,7 +224,7 @@ def compose_document(text: str) -> Document:
 
     Examples
     --------
-    >>> compose_document("at: [1:30, 1e-05]\\nname: 2001-12-14\\n").data
+    >>> compose_document("at: [1:30, 1e-05]\nname: 2001-12-14\n").data
     {'at': ['1:30', 1e-05], 'name': '2001-12-14'}
     """
     document = Document(data=None)
