@@ -34,7 +34,25 @@ AT_INFINITY = 1e-12
 
 
 def join(p: Array, q: Array) -> Array:
-    """The line through points ``p`` and ``q`` (also: the meet of two lines)."""
+    """The line through points ``p`` and ``q`` (also: the meet of two lines).
+
+    Parameters
+    ----------
+    p, q : array_like, shape (..., 3)
+        Homogeneous points (or lines), ``w = 0`` at infinity.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Their cross product: the line (or the meet), not normalised.
+
+    Examples
+    --------
+    >>> join([0, 0, 1], [1, 1, 1])                   # the line y = x
+    array([-1,  1,  0])
+    >>> join([1, -1, 0], [0, 1, 0])                  # x = y meets x = 0 at the origin
+    array([0, 0, 1])
+    """
     # Written out: np.cross costs ~20 us of axis handling a call, the general path's
     # Kennedy steps make thousands of calls, and the products are the same.
     p, q = np.asarray(p), np.asarray(q)
@@ -48,6 +66,16 @@ meet = join
 
 def wrap(angle: Any) -> Any:
     """An angle, or an array of them, into [-π, π).
+
+    Parameters
+    ----------
+    angle : float or array_like
+        Radians.
+
+    Returns
+    -------
+    float or ndarray
+        The same angle, wrapped.
 
     Examples
     --------
@@ -67,6 +95,23 @@ def unit(v: Array) -> tuple[Array, Array]:
 def canonical(h: Array) -> Array:
     """Finite points as ``(x, y, 1)``; points at infinity as a unit direction ``(dx, dy, 0)``
     pointing to the right (or up, when vertical). Zero vectors become NaN.
+
+    Parameters
+    ----------
+    h : array_like, shape (..., 3)
+        Homogeneous points.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        The same points, canonical.
+
+    Examples
+    --------
+    >>> canonical([2.0, 4.0, 2.0])
+    array([1., 2., 1.])
+    >>> canonical([0.0, -3.0, 0.0])                  # vertical: pointing up
+    array([0., 1., 0.])
     """
     h = np.asarray(h, dtype=np.float64)
     planar = np.hypot(h[..., 0], h[..., 1])
@@ -78,7 +123,7 @@ def canonical(h: Array) -> Array:
     # Rounding leaves a vertical direction with dx = +-1e-17: treat such dx as zero.
     level = np.abs(direction[..., 0]) <= AT_INFINITY
     flip = np.where(level, direction[..., 1] < 0, direction[..., 0] < 0)
-    direction = np.where(flip[..., None], -direction, direction)
+    direction = np.where(flip[..., None], -direction, direction) + 0.0   # no -0
     direction[..., 2] = 0.0
     out[...] = np.where(infinite[..., None], direction, finite)
     undefined = (planar == 0) & (h[..., 2] == 0)
@@ -132,6 +177,27 @@ class Frame:
     has shape ``(N, joints, 2)``: one frame per configuration, centred on its joints and
     scaled by their root-mean-square distance from that centre. A frame built from one
     configuration ``(1, joints, 2)`` applies to a whole batch (:meth:`of`).
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, joints, 2)
+        The configurations.
+
+    Attributes
+    ----------
+    centre : ndarray, shape (N, 2)
+        Each configuration's centroid.
+    scale : ndarray, shape (N,)
+        Its joints' root-mean-square distance from it (1 where they coincide).
+
+    Examples
+    --------
+    >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])
+    >>> frame.centre, frame.scale
+    (array([[1., 0.]]), array([1.]))
+    >>> frame.to_local(np.array([[[0.0, 0.0], [2.0, 0.0]]]))
+    array([[[-1.,  0.],
+            [ 1.,  0.]]])
     """
 
     def __init__(self, points: Array) -> None:

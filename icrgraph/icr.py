@@ -1093,6 +1093,28 @@ def instant_centres(
     some links) at its own configuration, at ``points`` ``(joints, 2)``, or at a batch
     ``(N, joints, 2)``.
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+    points, axes : array_like, optional
+        Joint positions and slide directions, ``(joints, 2)`` or a batch ``(N, joints, 2)``
+        (default: the file's configuration).
+    without : collection of str or int, optional
+        Links removed (a sub-mechanism).
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked (see :func:`~icrgraph.chain.locked_actuators`).
+
+    Returns
+    -------
+    Centres
+        Every centre, how it was found, its error estimate and flags.
+
+    Raises
+    ------
+    MobilityError
+        If the chain has not mobility 1.
+
     Examples
     --------
     >>> import icrgraph

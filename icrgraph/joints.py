@@ -593,6 +593,17 @@ KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinI
 def kind(code: str) -> JointKind:
     """The joint kind of a file's ``type``.
 
+    Parameters
+    ----------
+    code : str
+        A key of :data:`KINDS`: ``"R"``, ``"P"``, ``"slot"``, ``"rolling"``, ``"gear"``,
+        ``"cam"`` or ``"point"``.
+
+    Returns
+    -------
+    JointKind
+        The kind's one instance.
+
     Raises
     ------
     KeyError

@@ -136,6 +136,21 @@ def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     """The distance of each leg from its inverse-kinematic singularity ``(..., legs)``, in
     the file's units; NaN for a leg with no geometric distance (see :class:`Leg`).
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot.
+    redundant : tuple of Parameter
+        The redundant parameters, held with the platform.
+    points, axes : array_like, optional
+        Joint positions and slide directions, one configuration or a batch (default: the
+        file's).
+
+    Returns
+    -------
+    ndarray, shape (..., legs)
+        The distances, in the order of :func:`legs`.
+
     Examples
     --------
     >>> import icrgraph

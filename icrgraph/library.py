@@ -29,6 +29,11 @@ def _bundled_dir() -> Path:
 def bundled_names() -> list[str]:
     """Names of the mechanisms that ship with icrgraph.
 
+    Returns
+    -------
+    list of str
+        The names, sorted: each one loads with :func:`load`.
+
     Examples
     --------
     >>> import icrgraph
@@ -55,6 +60,24 @@ def bundled_path(name: str) -> Path:
 
 def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
     """A mechanism from a file path or a bundled name (``None``: the paper's robot).
+
+    Parameters
+    ----------
+    mechanism : str, Path, Mechanism or None
+        A YAML file, the name of a bundled mechanism (:func:`bundled_names`), or a
+        mechanism (returned as it is).
+
+    Returns
+    -------
+    Mechanism
+        Checked: an invalid file raises with every problem located.
+
+    Raises
+    ------
+    MechanismFileError
+        If the file has problems (each with its line, column and fix).
+    UnknownMechanismError
+        If the name is neither a file nor a bundled mechanism.
 
     Examples
     --------

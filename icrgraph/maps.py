@@ -162,6 +162,13 @@ def singularity_map(
         If the work would exceed :data:`MAX_GRID_POINTS` evaluations.
     UnknownNameError
         If the measure is unknown.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> found = singularity_map(icrgraph.load("3rpr"), grid=12)
+    >>> found.values.shape, bool(np.nanmin(found.values) >= 0)
+    ((12, 12), True)
     """
     robot = _robot(robot)
     lookup(measure)

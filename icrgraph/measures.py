@@ -462,10 +462,25 @@ DEFAULT_MAXIMISE = "projective"
 def measure(name: str) -> Measure:
     """The measure called ``name``.
 
+    Parameters
+    ----------
+    name : str
+        A name in :data:`REGISTRY`.
+
+    Returns
+    -------
+    Measure
+        What it measures, its unit, whether it vanishes at every singularity.
+
     Raises
     ------
     UnknownNameError
         If there is none; the message lists them.
+
+    Examples
+    --------
+    >>> measure("projective").at_every_singularity
+    True
     """
     try:
         return REGISTRY[name]

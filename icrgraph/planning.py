@@ -770,6 +770,17 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         If the path leaves the workspace (no configuration assembles at some sample).
     NoPlanError
         dp: if no plan has clearance ``clearance`` at the grid's resolution.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> pose = robot.positions.platform_pose(robot.initial)
+    >>> path = PlatformPath(pose + np.linspace([0, 0, 0], [0.5, 0.5, 0], 6))
+    >>> plan = plan_path(robot, path, clearance=0.1, grid=72)
+    >>> plan.meets, plan.crossed
+    (True, 0)
     """
     if method not in METHODS:
         raise IcrGraphError(f"unknown method {method!r}; the methods are {', '.join(METHODS)}")
@@ -1134,10 +1145,34 @@ def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHOD
 
     The lambda method is left out for a robot with more than one redundant parameter.
 
+    Parameters
+    ----------
+    robot : Robot
+        A kinematically redundant robot.
+    path : PlatformPath
+        The platform poses.
+    methods : sequence of str
+        Methods of :data:`METHODS`, in the order wanted.
+    progress : callable, optional
+        Called as ``progress(done, total, label)``.
+    **options
+        The options of :func:`plan_path` (clearance, measure, rate, ...).
+
     Returns
     -------
     dict of str to Plan
         By method, in the order asked.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> pose = robot.positions.platform_pose(robot.initial)
+    >>> path = PlatformPath(pose + np.linspace([0, 0, 0], [0.5, 0.5, 0], 6))
+    >>> plans = compare(robot, path, methods=["fixed", "dp"], clearance=0.1, grid=72)
+    >>> {method: plan.crossed for method, plan in plans.items()}
+    {'fixed': 0, 'dp': 0}
     """
     out = {}
     for method in methods:
@@ -1198,6 +1233,16 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         If no path exists on the lattice (the message states the lattice and clearance).
     UnreachableError
         If A cannot be reached from the robot's configuration.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> a = robot.positions.platform_pose(robot.initial)
+    >>> plan = plan_between(robot, a, a + [1, 0, 0], clearance=0.1, steps=4, width=1,
+    ...                     turns=0)
+    >>> plan.meets, plan.method
+    (True, 'between')
     """
     import networkx as nx
 

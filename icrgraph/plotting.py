@@ -90,6 +90,37 @@ def plot_mechanism(
     ``platform_centres`` adds ICR(ground, platform) of every mobility-1 sub-mechanism and the
     paper's vector d (from ``analysis`` if given). Centres at infinity are arrows at the
     border pointing their way.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        What to draw, at its own configuration.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    centres, kennedy_lines, platform_centres : bool
+        What to add (see above).
+    without : collection of str or int
+        The sub-mechanism whose centres ``centres`` draws.
+    analysis : Analysis, optional
+        The analysis whose centres and d ``platform_centres`` draws.
+    labels : bool
+        Whether to name the links and joints.
+    title : str, optional
+        The title (default: the mechanism's name).
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked for ``centres``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> ax = plot_mechanism(icrgraph.load("fourbar"), centres=True)
+    >>> ax.get_title()
+    'fourbar'
     """
     ax = _axes(ax)
     m = mechanism
@@ -354,6 +385,29 @@ def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
     """The circle diagram, as in the paper's Fig. 2: bodies on a circle, centres known from
     the joints as solid chords, derived centres dashed and numbered in the order found, the
     sought centre (default ICR(ground, platform)) dotted with its two triangles shaded.
+
+    Parameters
+    ----------
+    plan : ICRPlan or Mechanism
+        The plan (or a mechanism, planned ``without`` links).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    without : collection of str or int
+        Links removed, for a mechanism.
+    target : (str or int, str or int), optional
+        The sought centre's two links.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> ax = plot_circle_diagram(icrgraph.load("baron2018-rpr"), without=[4])
+    >>> len(ax.texts) > 0
+    True
     """
     ax = _axes(ax)
     if isinstance(plan, Mechanism):
@@ -423,7 +477,24 @@ def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
     """The original and reconfigured robot side by side (the paper's Fig. 3), with the
     sub-mechanisms' platform centres, d and the measures on each panel.
 
-    ``ax`` is a pair of Axes (default: a new figure of two); the pair is returned.
+    Parameters
+    ----------
+    result : Reconfiguration
+        What :func:`~icrgraph.avoidance.avoid` returned.
+    ax : pair of matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure of two).
+
+    Returns
+    -------
+    ndarray of matplotlib.axes.Axes
+        The two Axes, before and after.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> axes = plot_before_after(icrgraph.avoid(icrgraph.load("baron2018-rpr"), lam=2.0))
+    >>> len(axes)
+    2
     """
     axes = ax
     if axes is None:
@@ -450,6 +521,28 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     """Draw a map of :func:`~icrgraph.maps.singularity_map`: colours with a colour bar in
     the measure's unit, unreachable points left blank, and the near-singular curves as a
     contour.
+
+    Parameters
+    ----------
+    result : SingularityMap
+        The map.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+    draw_mechanism : bool
+        Whether to draw the robot at its file configuration over the map.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.maps import singularity_map
+    >>> ax = plot_singularity_map(singularity_map(icrgraph.load("3rpr"), grid=12))
+    >>> ax.get_xlabel().startswith("x")
+    True
     """
     ax = _axes(ax)
     plt = _pyplot()
@@ -552,6 +645,26 @@ def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
 def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
     """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`: the measure along the
     self-motion, with 1/cond(J) on a second axis, the two indices side by side.
+
+    Parameters
+    ----------
+    curve : SelfMotionCurve
+        The curve.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes of the measure (1/cond(J) is on its twin).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.maps import self_motion_curve
+    >>> ax = plot_self_motion(self_motion_curve(icrgraph.load("baron2018-rpr")))
+    >>> len(ax.lines) >= 1
+    True
     """
     ax = _axes(ax)
     parameter = curve.parameter

@@ -176,6 +176,25 @@ def submechanisms(
     refuses to visit more than ``limit`` partial removals; bound ``max_removed`` to go
     on.
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot (or any mechanism with a ground and a platform).
+    max_removed : int, optional
+        Remove at most this many links (default: any number).
+    limit : int
+        The most partial removals visited.
+
+    Returns
+    -------
+    tuple of SubMechanism
+        Each with the links it removes (``removed``) and keeps, in a fixed order.
+
+    Raises
+    ------
+    TooLargeError
+        If the search would visit more than ``limit`` partial removals.
+
     Examples
     --------
     >>> import icrgraph

@@ -209,6 +209,20 @@ class View:
 def view(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance") -> View:
     """The interactive view of ``mechanism`` (see :func:`view_data`).
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A kinematically redundant robot or a linkage of mobility 1.
+    frames : int
+        At most this many frames.
+    measure : str
+        The robot's measure on the curve.
+
+    Returns
+    -------
+    View
+        Its ``html`` page, ``write(path)``, and a notebook display.
+
     Examples
     --------
     >>> import icrgraph

@@ -1,0 +1,35 @@
+"""The API reference's docstrings are numpydoc: every function it lists documents its
+parameters and what it returns, and has a runnable example (the doctests run them); every
+class documents its parameters or attributes. Checked with numpydoc's own validation
+(skipped where numpydoc, a docs dependency, is not installed)."""
+
+from __future__ import annotations
+
+import inspect
+import re
+from pathlib import Path
+
+import pytest
+
+validate = pytest.importorskip("numpydoc.validate")
+API = Path(__file__).resolve().parents[1] / "docs" / "api.rst"
+NAMES = ["icrgraph." + n for n in re.findall(r"^   (\S+)$", API.read_text(), re.M)]
+
+
+def test_the_reference_lists_the_main_entry_points():
+    for name in ("load", "icr_plan", "Robot", "avoidance.analyze", "planning.plan_path",
+                 "viewer.view", "joints.JointKind"):
+        assert f"icrgraph.{name}" in NAMES
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_entry_has_a_numpydoc_docstring(name):
+    obj = validate.Validator._load_obj(name)
+    found = validate.validate(name)
+    codes = {code for code, _ in found["errors"]}
+    if inspect.isclass(obj):
+        doc = validate.Validator(validate.get_doc_object(obj))
+        assert doc.doc["Parameters"] or doc.doc["Attributes"] or not codes & {"PR01"}, name
+        return
+    missing = codes & {"PR01", "PR02", "RT01", "EX01", "GL08"}
+    assert not missing, (name, [m for c, m in found["errors"] if c in missing])
