@@ -346,7 +346,8 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     if args.plot:
         from . import plotting
 
-        plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite)
+        plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite,
+                      dpi=args.dpi)
         if not args.json:
             print(f"written: {args.plot}")
     if args.animate:
@@ -372,7 +373,8 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     if args.plot:
         from . import plotting
 
-        plotting.save(plotting.plot_toggles(m, found), args.plot, overwrite=args.overwrite)
+        plotting.save(plotting.plot_toggles(m, found), args.plot, overwrite=args.overwrite,
+                      dpi=args.dpi)
 
     def shown(parameter: Any, value: float) -> float:
         return math.degrees(value) if parameter.angular else value
@@ -476,7 +478,7 @@ def cmd_avoid(args: argparse.Namespace) -> int:
     if figure is not None:
         from . import plotting
 
-        plotting.save(figure, args.plot, overwrite=args.overwrite)
+        plotting.save(figure, args.plot, overwrite=args.overwrite, dpi=args.dpi)
     if args.json:
         data = result.to_dict()
         data["written"] = [p for p in (args.output, args.plot) if p]
@@ -566,7 +568,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
         ax = plotting.plot_mechanism(m, centres=args.icr, without=without,
                                      kennedy_lines=args.icr, platform_centres=args.centres,
                                      actuators=actuators)
-    plotting.save(ax, path, overwrite=args.overwrite)
+    plotting.save(ax, path, overwrite=args.overwrite, dpi=args.dpi)
     print(f"written: {path}")
     return 0
 
@@ -624,7 +626,7 @@ def cmd_map(args: argparse.Namespace) -> int:
                              mode="maximize" if args.maximize else "fixed",
                              measure=args.measure, kind=args.type)
     ax = plotting.plot_singularity_map(result)
-    plotting.save(ax, path, overwrite=args.overwrite)
+    plotting.save(ax, path, overwrite=args.overwrite, dpi=args.dpi)
     reachable = np.isfinite(result.values)
     summary = {"mechanism": m.name, "measure": args.measure, "type": args.type,
                "grid": args.grid,
@@ -659,7 +661,8 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
     m = _load(args.mechanism)
     path = _figure_path(args, f"{m.name}-self-motion.png")
     curve = self_motion_curve(Robot.of(m), measure=args.measure, jacobian_length=args.length)
-    plotting.save(plotting.plot_self_motion(curve), path, overwrite=args.overwrite)
+    plotting.save(plotting.plot_self_motion(curve), path, overwrite=args.overwrite,
+                  dpi=args.dpi)
     if args.json:
         from .avoidance import edge_value
 
@@ -815,7 +818,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if figure is not None:
         from . import plotting
 
-        plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite)
+        plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite, dpi=args.dpi)
         written.append(args.plot)
     if args.animate:
         from . import plotting
@@ -850,6 +853,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
     for name in written:
         print(f"written: {name}")
     return 0
+
+
+def _figure_options(p: argparse.ArgumentParser) -> None:
+    """The options of the commands that write figures."""
+    p.add_argument("--dpi", type=int, default=130, metavar="N",
+                   help="resolution of a PNG, dots per inch (default 130; 300 for print)")
+    p.add_argument("--style", default="screen", choices=["screen", "paper"],
+                   help="screen (default) or paper: serif, small type, thin lines, for a "
+                   "journal column")
 
 
 def _centre_options(p: argparse.ArgumentParser) -> None:
@@ -941,6 +953,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                    help="an animation of them rolling (GIF, or MP4 where ffmpeg exists)")
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
+    _figure_options(p)
     p.set_defaults(run=cmd_centrode)
 
     p = commands.add_parser(
@@ -967,6 +980,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                    help="draw the linkage at each one (PNG, SVG or PDF)")
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
+    _figure_options(p)
     p.set_defaults(run=cmd_toggles)
 
     p = commands.add_parser(
@@ -997,6 +1011,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="print JSON")
         _centre_options(p)
         p.add_argument("--plot", metavar="FILE", help="the before/after figure (PNG, SVG, PDF)")
+        _figure_options(p)
         p.set_defaults(run=cmd_avoid)
 
     p = commands.add_parser(
@@ -1045,6 +1060,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("--overwrite", action="store_true", help="replace files that exist")
         p.add_argument("--progress", action="store_true", help="show progress on standard error")
         p.add_argument("--json", action="store_true", help="print a JSON summary")
+        _figure_options(p)
         p.set_defaults(run=cmd_plan)
 
     p = commands.add_parser("plot", help="draw a mechanism, its centres or a circle diagram")
@@ -1058,6 +1074,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     p.add_argument("--without", metavar="LINKS", help="a sub-mechanism: links removed")
     _actuator_options(p)
     p.add_argument("--circle-diagram", action="store_true", help="the circle diagram instead")
+    _figure_options(p)
     p.set_defaults(run=cmd_plot)
 
     p = commands.add_parser("map", help="distance to singularity over platform positions")
@@ -1079,6 +1096,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
         p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
         p.add_argument("--json", action="store_true", help="print a JSON summary")
+        _figure_options(p)
         p.set_defaults(run=cmd_map)
 
     p = commands.add_parser("self-motion",
@@ -1093,6 +1111,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
         p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
         p.add_argument("--json", action="store_true", help="print the curve as JSON")
+        _figure_options(p)
         p.set_defaults(run=cmd_self_motion)
 
     p = commands.add_parser("sweep", help="a parameter study from a YAML spec, in chunks")
@@ -1171,7 +1190,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # library warnings are noise, never output
-            return int(args.run(args) or 0)
+            if getattr(args, "style", None) is None:
+                return int(args.run(args) or 0)
+            from .plotting import style
+
+            if not 30 <= args.dpi <= 1200:
+                raise IcrGraphError(f"--dpi {args.dpi}: give a resolution from 30 to 1200")
+            with style(args.style):   # the figures a command draws, in that style
+                return int(args.run(args) or 0)
     except FileProblemsError as exc:
         print(exc, file=sys.stderr)
         return USAGE_ERROR

@@ -43,6 +43,7 @@ __all__ = [
     "plot_self_motion",
     "plot_singularity_map",
     "save",
+    "style",
     "svg",
 ]
 
@@ -65,7 +66,12 @@ def _pyplot() -> Any:
 def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
-    _, ax = _pyplot().subplots(figsize=(7, 5.5))
+    import matplotlib
+
+    # icrgraph's size, unless a style (such as "paper") chose one
+    size = matplotlib.rcParams["figure.figsize"]
+    default = matplotlib.rcParamsDefault["figure.figsize"]
+    _, ax = _pyplot().subplots(figsize=(7, 5.5) if list(size) == list(default) else size)
     return ax
 
 
@@ -81,6 +87,7 @@ def plot_mechanism(
     labels: bool = True,
     title: str | None = None,
     actuators: Any = "auto",
+    legend: bool = True,
 ) -> Axes:
     """Draw the mechanism: bars, plates for links of three or more pins, actuated lengths as
     cylinder and rod, pins as circles, slides as blocks on their guides, the ground hatched.
@@ -109,11 +116,15 @@ def plot_mechanism(
         The title (default: the mechanism's name).
     actuators : {"auto", "free", "locked"} or collection of str
         Which actuators are locked for ``centres``.
+    legend : bool
+        Whether to add a legend of every marker and line drawn (below the drawing).
 
     Returns
     -------
     matplotlib.axes.Axes
-        The Axes drawn on.
+        The Axes drawn on. Labels are moved apart so that none overlaps another; Kennedy
+        lines are drawn whole across the view (clipped to it), also through centres at
+        infinity, which are arrows at the border in their exact direction.
 
     Examples
     --------
@@ -164,14 +175,20 @@ def plot_mechanism(
     shown = [j for j in m.joints if KINDS[j.type].centre not in ("direction", "none")]  # pins
     ax.plot(*points[[m.joint_index(j.name) for j in shown]].T, "o", ms=7, mfc="white",
             mec="black", mew=1.4, zorder=5, gid="joints", linestyle="none")
+    driven = [j for j in m.joints if j.actuated and j.name not in removed]
+    if driven:   # a driven joint: a ring about it (a slide's block is drawn shaded)
+        ax.plot(*np.array([j.at for j in driven]).T, "o", ms=13, mfc="none", mec="#b2182b",
+                mew=1.6, zorder=5, gid="actuated", linestyle="none")
     if labels:
         for joint in m.joints:
             ax.annotate(joint.name, joint.at, textcoords="offset points", xytext=(6, -11),
                         fontsize=8, color="0.25")
     infinite: list[tuple[Array, str]] = []
+    lines: list[tuple[Array, Array]] = []
     if centres:
         plan = icr_plan(m, without=tuple(removed), actuators=actuators)
-        infinite += _draw_centres(ax, plan, kennedy_lines)
+        found, lines = _draw_centres(ax, plan, kennedy_lines)
+        infinite += found
     if platform_centres:
         infinite += _draw_platform_centres(ax, m, analysis)
     # The view: the joints and whatever was drawn near them, with a margin; limits set
@@ -187,8 +204,97 @@ def plot_mechanism(
     ax.set_ylabel(f"y{f' ({m.units})' if m.units else ''}")
     ax.set_title(title if title is not None else (
         m.name + (f" without {', '.join(sorted(removed))}" if removed else "")), fontsize=10)
+    for p, q in lines:   # whole lines, clipped to the view (a centre at infinity too)
+        a = p[:2] / p[2] if p[2] != 0 else None
+        b = q[:2] / q[2] if q[2] != 0 else None
+        if a is None and b is None:
+            continue
+        start, end = (a, b) if a is not None and b is not None else (
+            (a, a + q[:2]) if a is not None else (b, b + p[:2]))
+        ax.axline(start, end, color="0.45", lw=0.8, ls=":", zorder=1, gid="kennedy-line")
     _draw_infinite(ax, infinite)
+    if legend:
+        _legend(ax)
+    _declutter(ax)
     return ax
+
+
+def _legend(ax: Axes) -> None:
+    """A legend of what was drawn (by the artists' gids), below the drawing."""
+    from matplotlib.lines import Line2D
+
+    drawn = {a.get_gid() for a in ax.get_children()}
+    entries = [
+        ("joints", Line2D([], [], ls="none", marker="o", ms=7, mfc="white", mec="black"),
+         "joint"),
+        ("actuated", Line2D([], [], ls="none", marker="o", ms=11, mfc="none", mec="#b2182b",
+                            mew=1.6), "driven joint"),
+        ("centres", Line2D([], [], ls="none", marker="x", ms=6, mew=1.5, color="#b2182b"),
+         "centre ICR(i,j)"),
+        ("platform-centre", Line2D([], [], ls="none", marker="*", ms=11, mfc="gold",
+                                   mec="black"), "ICR(ground, platform) of a sub-mechanism"),
+        ("vector-d", Line2D([], [], color="#b2182b", lw=1.8), "d"),
+        ("kennedy-line", Line2D([], [], color="0.45", lw=0.8, ls=":"), "Kennedy line"),
+        ("infinite-centre", Line2D([], [], color="#2166ac", lw=1.5, marker=">", ms=5),
+         "centre at infinity or far (its direction)"),
+    ]
+    handles = [(h, text) for gid, h, text in entries if gid in drawn]
+    if len(handles) < 2:
+        return
+    ax.legend([h for h, _ in handles], [t for _, t in handles], loc="upper center",
+              bbox_to_anchor=(0.5, -0.22), ncol=min(3, len(handles)), fontsize=7,
+              frameon=False, handlelength=2.2)
+
+
+def _declutter(ax: Axes) -> None:
+    """Place the labels drawn at an offset from their points (annotations in offset points)
+    so that no two overlap: in the order drawn, each keeps its offset if it is clear of the
+    ones placed before it, else takes the nearest clear offset on rings about its point (8
+    directions, rings 9 points apart).
+    """
+    figure = ax.figure
+    texts = [t for t in ax.texts if t.get_visible() and t.get_text()
+             and getattr(t, "anncoords", None) == "offset points"]
+    if len(texts) < 2:
+        return
+    figure.draw_without_rendering()   # the layout as drawn: the equal aspect applied
+    renderer = figure.canvas.get_renderer()
+    angles = np.radians(np.arange(0, 360, 45))
+    placed: list[Any] = []
+    # the markers (joints, centres) are obstacles too: a label beside its point, not on one
+    from matplotlib.transforms import Bbox
+
+    per_point = figure.dpi / 72.0
+    for line in ax.lines:
+        if line.get_marker() in (None, "None", "none", "") or line.get_linestyle() not in (
+                "None", "none", "", " "):
+            continue
+        half = 0.5 * line.get_markersize() * per_point
+        for x, y in ax.transData.transform(np.column_stack([line.get_xdata(),
+                                                             line.get_ydata()])):
+            placed.append(Bbox([[x - half, y - half], [x + half, y + half]]))
+
+    def covered(box: Any) -> float:
+        """The area of ``box`` that markers and placed labels cover."""
+        return sum(max(0.0, min(box.x1, p.x1) - max(box.x0, p.x0))
+                   * max(0.0, min(box.y1, p.y1) - max(box.y0, p.y0)) for p in placed)
+
+    for text in texts:
+        base = tuple(float(v) for v in text.xyann)
+        candidates = [base] + [(base[0] + r * math.cos(a), base[1] + r * math.sin(a))
+                               for r in np.arange(9.0, 120.0, 9.0) for a in angles]
+        best = None
+        for offset in candidates:
+            text.xyann = offset
+            box = text.get_window_extent(renderer).expanded(1.06, 1.12)
+            cost = covered(box)
+            if best is None or cost < best[0]:
+                best = (cost, offset, box)
+            if cost == 0:
+                break
+        # nowhere clear near it: where it is covered least
+        text.xyann = best[1]
+        placed.append(best[2])
 
 
 def _draw_ground(ax: Axes, at: Array, size: float) -> None:
@@ -280,7 +386,12 @@ def _centre_label(plan: ICRPlan, pair: tuple[int, int]) -> str:
     return f"{a},{b}"
 
 
-def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool) -> list[tuple[Array, str]]:
+def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
+                  ) -> tuple[list[tuple[Array, str]], list[tuple[Array, Array]]]:
+    """Every finite centre near the joints as a cross and its label; the far and infinite
+    ones (to be drawn as arrows), and with ``kennedy_lines`` the pairs of centres whose
+    lines located ICR(ground, platform).
+    """
     m = plan.chain.mechanism
     result = plan.evaluate()
     target = (plan.chain.body_of(m.ground), plan.chain.body_of(m.platform)) if (
@@ -304,6 +415,7 @@ def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool) -> list[tuple[Ar
     if finite:
         ax.plot(*np.array(finite).T, "x", color="#b2182b", ms=6, mew=1.5, zorder=6,
                 gid="centres", linestyle="none")
+    lines: list[tuple[Array, Array]] = []
     if kennedy_lines and target is not None:
         needed = plan.needed_for([tuple(sorted(target))])
         for step in needed.steps:
@@ -313,18 +425,9 @@ def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool) -> list[tuple[Ar
             for k in step.via[:2]:
                 p = result[plan.chain.bodies[i], plan.chain.bodies[k]]
                 q = result[plan.chain.bodies[k], plan.chain.bodies[j]]
-                c = result[plan.chain.bodies[i], plan.chain.bodies[j]]
-                ends = [v for v in (p, q, c) if v[2] != 0 and not np.isnan(v).any()
-                        and (np.abs(v[:2] - middle) < 2 * m.size).all()]
-                if len(ends) >= 2:
-                    xs = np.array([e[:2] for e in ends])
-                    order = np.argsort(xs[:, 0] if np.ptp(xs[:, 0]) > np.ptp(xs[:, 1])
-                                       else xs[:, 1])
-                    xs = xs[order]
-                    span = xs[-1] - xs[0]
-                    ax.plot(*np.array([xs[0] - 0.05 * span, xs[-1] + 0.05 * span]).T,
-                            color="0.4", lw=0.8, ls=":", zorder=1, gid="kennedy-line")
-    return infinite
+                if not (np.isnan(p).any() or np.isnan(q).any()):
+                    lines.append((p, q))
+    return infinite, lines
 
 
 def _draw_platform_centres(ax: Axes, m: Mechanism,
@@ -918,11 +1021,23 @@ def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 
 
 def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False,
          dpi: int = 130) -> None:
-    """Save the figure holding ``ax_or_axes`` (PNG, SVG or PDF by the file's suffix).
+    """Save the figure holding ``ax_or_axes`` (PNG, SVG or PDF by the file's suffix),
+    cropped to what is drawn (a margin of 0.04 in).
 
     The path is checked first (:func:`~icrgraph.outputs.check_outputs`): an existing file is
     kept unless ``overwrite``. The image is written to a temporary file beside it and moved
     into place, so no half-written file is left.
+
+    Parameters
+    ----------
+    ax_or_axes : Axes or sequence of Axes
+        Any Axes of the figure.
+    path : str or path-like
+        The file (.png, .svg or .pdf).
+    overwrite : bool
+        Whether to replace an existing file.
+    dpi : int
+        Dots per inch of a PNG.
 
     Raises
     ------
@@ -936,9 +1051,59 @@ def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = Fal
         ax_or_axes)
     figure = first.figure
     figure.tight_layout()
+    for ax in figure.axes:   # the layout moved the points: labels apart again
+        _declutter(ax)
     fmt = os.path.splitext(str(path))[1].lower().lstrip(".")
-    write_with(path, lambda temporary: figure.savefig(temporary, dpi=dpi, format=fmt))
+    write_with(path, lambda temporary: figure.savefig(temporary, dpi=dpi, format=fmt,
+                                                      bbox_inches="tight", pad_inches=0.04))
     _pyplot().close(figure)
+
+
+#: Figure styles: ``screen`` (the default look) and ``paper`` (a journal column: serif, small
+#: type, thin lines), as matplotlib rcParams.
+STYLES: dict[str, dict[str, Any]] = {
+    "screen": {},
+    "paper": {"font.family": "serif", "font.size": 8, "axes.titlesize": 9,
+               "axes.labelsize": 8, "xtick.labelsize": 7, "ytick.labelsize": 7,
+               "legend.fontsize": 7, "lines.linewidth": 1.0, "axes.linewidth": 0.6,
+               "figure.figsize": (5.0, 4.0), "savefig.dpi": 300},
+}
+
+
+@contextlib.contextmanager
+def style(name: str) -> Any:
+    """Draw in style ``name`` of :data:`STYLES` inside a ``with`` block.
+
+    Parameters
+    ----------
+    name : {"screen", "paper"}
+        The style.
+
+    Yields
+    ------
+    None
+
+    Raises
+    ------
+    IcrGraphError
+        If there is no such style.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> with style("paper"):
+    ...     ax = plot_mechanism(icrgraph.load("fourbar"))
+    >>> ax.xaxis.label.get_fontfamily()
+    ['serif']
+    """
+    import matplotlib
+
+    if name not in STYLES:
+        from .errors import IcrGraphError
+
+        raise IcrGraphError(f"unknown style {name!r}; the styles are: {', '.join(STYLES)}")
+    with matplotlib.rc_context(STYLES[name]):
+        yield
 
 
 def svg(mechanism: Mechanism) -> str:

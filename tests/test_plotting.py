@@ -228,3 +228,91 @@ def test_map_over_a_sweep_of_orientations_is_the_worst_of_them(robot, tmp_path):
     assert main(["map", "--grid", "6", "--orientation=-10:15:3", "-o",
                  str(tmp_path / "cli.png")]) == 0
     assert main(["map", "--orientation", "sideways", "-o", str(tmp_path / "x.png")]) == 2
+
+
+# -- publication quality: checked from the artists -------------------------------------------
+def _label_boxes(ax):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    # the figure as saved (save lays it out, places the labels, and closes it)
+    renderer = FigureCanvasAgg(ax.figure).get_renderer()
+    return [(t.get_text(), t.get_window_extent(renderer)) for t in ax.texts
+            if t.get_visible() and t.get_text()]
+
+
+def test_no_two_labels_overlap_on_the_papers_fig_1(robot, tmp_path):
+    ax = plotting.plot_mechanism(robot, centres=True, without=[4], kennedy_lines=True)
+    plotting.save(ax, tmp_path / "fig1.png")   # after the layout, as written
+    boxes = _label_boxes(ax)
+    assert len(boxes) > 20
+    for i, (a, p) in enumerate(boxes):
+        for b, q in boxes[i + 1:]:
+            overlap = min(p.x1, q.x1) - max(p.x0, q.x0), min(p.y1, q.y1) - max(p.y0, q.y0)
+            assert min(overlap) <= 0, (a, b)
+
+
+def test_the_legend_names_every_marker_and_line_drawn(robot):
+    ax = plotting.plot_mechanism(robot, centres=True, without=[4], kennedy_lines=True)
+    names = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert names == ["joint", "centre ICR(i,j)", "Kennedy line",
+                     "centre at infinity or far (its direction)"]
+    ax = plotting.plot_mechanism(icrgraph.load("fourbar"), platform_centres=False)
+    assert "driven joint" in [t.get_text() for t in ax.get_legend().get_texts()]
+    ax = plotting.plot_mechanism(robot, platform_centres=True)
+    names = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "ICR(ground, platform) of a sub-mechanism" in names and "d" in names
+
+
+def test_driven_joints_are_drawn_apart_from_the_others():
+    m = icrgraph.load("3rrr")
+    ax = plotting.plot_mechanism(m)
+    (ring,) = by_gid(ax, "actuated")
+    np.testing.assert_allclose(np.column_stack([ring.get_xdata(), ring.get_ydata()]),
+                               [j.at for j in m.joints if j.actuated])
+
+
+def test_a_centre_at_infinity_points_its_true_way_and_keeps_its_kennedy_line():
+    m = icrgraph.load("slider-crank")
+    ax = plotting.plot_mechanism(m, centres=True, kennedy_lines=True)
+    (arrow,) = [a for a in by_gid(ax, "infinite-centre") if a.get_text().startswith("1,4")]
+    tip, tail = np.array(arrow.xy), np.array(arrow.xyann)
+    drawn = (tip - tail) / np.linalg.norm(tip - tail)
+    expected = icrgraph.instant_centres(m, actuators="free")["1", "4"][:2]   # (0, 1)
+    angle = np.degrees(np.arccos(np.clip(abs(drawn @ expected), -1, 1)))
+    assert angle < 1.0
+    # the inverted slider-crank's ICR(1,3) is on the line through ICR(1,4) (the pivot O4)
+    # and ICR(3,4), at infinity normal to the slide: drawn whole, through O4 that way
+    m = icrgraph.load("inverted-slider-crank")
+    ax = plotting.plot_mechanism(m, centres=True, kennedy_lines=True)
+    o4 = np.array(m.joint("O4").at)
+    way = icrgraph.instant_centres(m, actuators="free")["3", "4"][:2]
+    found = []
+    for line in by_gid(ax, "kennedy-line"):
+        a, b = (np.array(xy, dtype=float) for xy in (line.get_xy1(), line.get_xy2()))
+        d = (b - a) / np.linalg.norm(b - a)
+        through = abs(d[0] * (o4 - a)[1] - d[1] * (o4 - a)[0]) < 1e-9 * m.size
+        found.append(through and np.degrees(np.arccos(min(1.0, abs(d @ way)))) < 1.0)
+    assert any(found)
+
+
+def test_figures_are_cropped_to_what_is_drawn(robot, tmp_path):
+    ax = plotting.plot_mechanism(robot, centres=True, without=[4], kennedy_lines=True)
+    image = saved(ax, tmp_path / "crop.png")
+    white = (image[..., :3] > 0.99).all(axis=-1)
+    rows, cols = np.flatnonzero(~white.all(axis=1)), np.flatnonzero(~white.all(axis=0))
+    # what is blank at the borders: a few pixels, not a third of the image
+    assert rows[0] + (len(white) - 1 - rows[-1]) < 0.05 * len(white)
+    assert cols[0] + (white.shape[1] - 1 - cols[-1]) < 0.05 * white.shape[1]
+
+
+def test_the_paper_style_and_the_resolution_are_chosen(tmp_path):
+    from PIL import Image
+
+    with plotting.style("paper"):
+        ax = plotting.plot_mechanism(icrgraph.load("fourbar"))
+        plotting.save(ax, tmp_path / "paper.png", dpi=300)
+    assert ax.xaxis.label.get_fontfamily() == ["serif"]
+    with Image.open(tmp_path / "paper.png") as image:
+        assert abs(image.info["dpi"][0] - 300) < 1
+    with pytest.raises(icrgraph.IcrGraphError, match="styles are"), plotting.style("poster"):
+        pass
