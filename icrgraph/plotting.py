@@ -656,22 +656,37 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
                          vmin=0.0, vmax=top)
     entry = measure(result.measure)
     label = entry.meaning
-    bar = plt.colorbar(mesh, ax=ax)
-    bar.set_label(entry.label(result.robot.groups, result.mechanism.units))
+    # the scale: linear from 0, clipped at the 98th percentile (so that a few large values
+    # do not wash out the rest), the colour bar extended to say so
+    clipped = bool(finite.size) and float(finite.max()) > top
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    # beside the map and as tall as it (the map keeps its equal aspect)
+    cax = make_axes_locatable(ax).append_axes("right", size="4%", pad=0.12)
+    bar = plt.colorbar(mesh, cax=cax, extend="max" if clipped else "neither")
+    text = entry.label(result.robot.groups, result.mechanism.units)
     if result.kind != "direct":
         unit = result.mechanism.units or "length"
         label = ("the nearest leg's distance to an inverse-kinematic singularity"
                  if result.kind == "inverse" else
                  f"the smaller of {result.measure} and the legs' inverse distance")
-        bar.set_label(f"{'inverse distance' if result.kind == 'inverse' else 'both'} "
-                      f"({unit})")
+        text = f"{'inverse distance' if result.kind == 'inverse' else 'both'} ({unit})"
+    bar.set_label(text + (f"\nclipped at the 98th percentile, {top:.3g}" if clipped else ""))
     if finite.size:
-        level = 0.02 * top
+        # the near-singular curve at 2% of the scale, on the field refined 4 times (cubic)
+        # and masked where unreachable: whole curves, not the grid's fragments
+        from scipy.ndimage import zoom
+
+        filled = np.where(np.isfinite(result.values), result.values, 0.0)
+        fine = zoom(filled, 4, order=3)
+        reach = zoom(np.isfinite(result.values).astype(float), 4, order=1) > 0.5
+        xs = np.linspace(result.xs[0], result.xs[-1], fine.shape[1])
+        ys = np.linspace(result.ys[0], result.ys[-1], fine.shape[0])
         with contextlib.suppress(ValueError):   # no contour at this level
-            ax.contour(result.xs, result.ys, np.nan_to_num(result.values, nan=top),
-                       levels=[level], colors="white", linewidths=0.8)
+            ax.contour(xs, ys, np.ma.masked_where(~reach, fine), levels=[0.02 * top],
+                       colors="white", linewidths=0.8)
     if draw_mechanism:
-        plot_mechanism(result.mechanism, ax, labels=False, title="")
+        plot_mechanism(result.mechanism, ax, labels=False, title="", legend=False)
     ax.set_xlim(result.xs[0], result.xs[-1])
     ax.set_ylim(result.ys[0], result.ys[-1])
     mode = ("redundancy as in the file" if result.mode == "fixed"

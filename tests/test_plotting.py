@@ -316,3 +316,17 @@ def test_the_paper_style_and_the_resolution_are_chosen(tmp_path):
         assert abs(image.info["dpi"][0] - 300) < 1
     with pytest.raises(icrgraph.IcrGraphError, match="styles are"), plotting.style("poster"):
         pass
+
+
+def test_a_map_says_where_its_colour_scale_is_clipped():
+    from icrgraph.maps import singularity_map
+
+    robot = icrgraph.load("baron2018-rpr")
+    found = singularity_map(robot, grid=30)
+    ax = plotting.plot_singularity_map(found)
+    bar = ax.collections[0].colorbar
+    top = float(np.nanpercentile(found.values, 98))
+    assert bar.extend == "max" and bar.vmax == pytest.approx(top)   # values above it exist
+    assert "98th percentile" in bar.ax.get_ylabel()
+    assert float(np.nanmax(found.values)) > top
+    assert ax.get_legend() is None   # the robot over the map: no legend of its own
