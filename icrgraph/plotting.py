@@ -698,17 +698,23 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     return ax
 
 
-def plot_toggles(mechanism: Mechanism, found: Sequence[Any]) -> Any:
+def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> Any:
     """Draw a linkage at each of its input-output singularities
     (:func:`~icrgraph.transmission.io_singularities`), one panel each, with the centres
     that coincide there (the centre of the input and output links, and the pivot it
-    reaches) marked; returns the array of Axes.
+    reaches) marked; returns the array of Axes (``ax``: as many Axes to draw on, default a
+    new figure).
     """
     plt = _pyplot()
     count = max(1, len(found))
-    figure, axes = plt.subplots(1, count, figsize=(4.2 * count, 3.8), squeeze=False)
+    if ax is None:
+        figure, grid = plt.subplots(1, count, figsize=(4.2 * count, 3.8), squeeze=False)
+        axes = grid[0]
+    else:
+        axes = np.ravel(ax)
+        figure = axes[0].figure
     m = mechanism
-    for ax, singularity in zip(axes[0], found, strict=False):
+    for ax, singularity in zip(axes, found, strict=False):
         shown = m.with_configuration(singularity.points)
         plot_mechanism(shown, ax, labels=False, title="")
         ends = [m.joint(p.name).links for p in (singularity.input, singularity.output)]
@@ -728,10 +734,10 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any]) -> Any:
         ax.set_title(f"{singularity.kind}: {singularity.input.name} = {shown_value}\n"
                      f"{singularity.centres}", fontsize=9)
         ax.set_aspect("equal", adjustable="box")
-    for ax in axes[0][len(found):]:
+    for ax in axes[len(found):]:
         ax.set_axis_off()
     figure.tight_layout()
-    return axes[0]
+    return axes
 
 
 def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
@@ -880,13 +886,14 @@ def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = No
     return ax
 
 
-def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None) -> Any:
-    """A figure of two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`;
-    returns the two Axes.
+def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
+               ax: Any = None) -> Any:
+    """Two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`; returns the two
+    Axes (``ax``: a pair to draw on, default a new figure).
     """
     plt = _pyplot()
     plans = list(plans)
-    _, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    axes = plt.subplots(1, 2, figsize=(12, 4.8))[1] if ax is None else np.ravel(ax)
     plot_plan_clearance(plans, axes[0])
     plot_plan_path(plans, background, axes[1])
     return axes

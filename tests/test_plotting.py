@@ -330,3 +330,18 @@ def test_a_map_says_where_its_colour_scale_is_clipped():
     assert "98th percentile" in bar.ax.get_ylabel()
     assert float(np.nanmax(found.values)) > top
     assert ax.get_legend() is None   # the robot over the map: no legend of its own
+
+
+def test_every_figure_function_draws_on_the_axes_it_is_given():
+    import matplotlib.pyplot as plt
+
+    from icrgraph.transmission import io_singularities
+
+    m = icrgraph.load("fourbar")
+    found = io_singularities(m)
+    _, axes = plt.subplots(1, len(found))
+    assert list(plotting.plot_toggles(m, found, ax=axes)) == list(axes)
+    _, ax = plt.subplots()
+    assert plotting.plot_mechanism(m, ax=ax) is ax
+    assert plotting.plot_circle_diagram(m, ax=ax) is ax
+    plt.close("all")
