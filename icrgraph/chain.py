@@ -215,6 +215,20 @@ def locked_actuators(mechanism: Mechanism, actuators: ActuatorChoice = "auto",
     al. define it: links removed, actuators locked) and none otherwise; ``"free"`` locks none,
     ``"locked"`` all, and a collection of actuator names locks those and frees the others.
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+    actuators : {"auto", "free", "locked"} or collection of str
+        The choice.
+    without : collection of str or int
+        Links removed (for ``"auto"``).
+
+    Returns
+    -------
+    frozenset of str
+        The actuators locked.
+
     Raises
     ------
     UnknownNameError

@@ -70,6 +70,32 @@ def read_mechanism(source: str | Path, *, filename: str | None = None,
     """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`.
     ``trusted`` skips the JSON Schema (for the bundled files, which the test suite checks
     against it): every other check still runs.
+
+    Parameters
+    ----------
+    source : str or Path
+        A file, or the YAML text itself.
+    filename : str, optional
+        The name messages give text read from a string.
+    trusted : bool
+        Whether to skip the schema.
+
+    Returns
+    -------
+    Mechanism
+        The mechanism.
+
+    Raises
+    ------
+    MechanismFileError
+        Listing every problem, each with its line, column and fix.
+
+    Examples
+    --------
+    >>> m = read_mechanism("{name: two, ground: 1, links: {1: {}, 2: {}}, "
+    ...                    "joints: {O: {type: R, links: [1, 2], at: [0, 0]}}}")
+    >>> m.joint("O").links
+    ('1', '2')
     """
     if _looks_like_path(source):
         filename = filename or str(source)
@@ -777,6 +803,27 @@ def write_mechanism(mechanism: Mechanism, path: str | Path | None = None, *,
 
     The text is written to a temporary file beside the target and moved into place, so a
     reader never sees a half-written file (see :mod:`icrgraph.outputs`).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        What to write.
+    path : str or Path, optional
+        The file (default: none, only the text is returned).
+    overwrite : bool
+        Whether to replace an existing file.
+
+    Returns
+    -------
+    str
+        The text, which :func:`read_mechanism` reads back to the same mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> text = write_mechanism(icrgraph.load("fourbar"))
+    >>> read_mechanism(text).joints == icrgraph.load("fourbar").joints
+    True
 
     Raises
     ------

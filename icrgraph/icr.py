@@ -1137,6 +1137,28 @@ def velocity_centres(
 ) -> Centres:
     """The same centres from velocity analysis alone (the null space of the constraints),
     with their error estimates; singular configurations and bodies at rest flagged.
+
+    Parameters
+    ----------
+    mechanism : Mechanism or Chain
+        The mechanism (or its chain).
+    points, axes : array_like, optional
+        Joint positions and slide directions, one configuration or a batch.
+    without : collection of str or int, optional
+        Links removed.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked.
+
+    Returns
+    -------
+    Centres
+        Every centre, by the velocity analysis.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> velocity_centres(icrgraph.load("baron2018-rpr"), without=[5]).xy(1, 7).round(2)
+    array([8.  , 7.33])
     """
     chain = (mechanism if isinstance(mechanism, Chain)
              else _mobility_one_chain(mechanism, without, actuators))

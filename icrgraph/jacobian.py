@@ -92,6 +92,40 @@ def velocity_jacobian(
     motion (relative to the factorisation, below 1e-12 of the largest pivot row), J is NaN.
     The direct form runs compiled where ``backend`` (see :func:`~icrgraph.compiled.choose`)
     says so: the same numbers to rounding.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot.
+    points, axes : array_like, optional
+        Joint positions and slide directions, one configuration or a batch (default: the
+        file's).
+    redundant : sequence of Parameter
+        The redundant parameters whose rates are outputs too.
+    reference : array_like, optional
+        The platform point whose velocity is output, per configuration or one for all.
+    length : float
+        The characteristic length L that scales the angular entries.
+    method : {"auto", "direct", "nullspace"}
+        How J is solved (see above).
+    backend : {"auto", "numba", "numpy"}
+        Where the direct form runs.
+
+    Returns
+    -------
+    ndarray, shape (..., actuators, 3 + len(redundant))
+        J, NaN where the outputs do not determine the motion (an inverse singularity).
+
+    Raises
+    ------
+    IcrGraphError
+        If ``method`` is unknown.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> velocity_jacobian(icrgraph.load("3rpr")).shape
+    (3, 3)
     """
     if method not in ("auto", "direct", "nullspace"):
         raise ValueError(f"method must be 'auto', 'direct' or 'nullspace', not {method!r}")

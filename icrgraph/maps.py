@@ -315,6 +315,13 @@ def self_motion_curve(robot: Robot | Mechanism, *, measure: str = "distance",
     ------
     NoRedundancyError
         If the robot has no self-motion.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> curve = self_motion_curve(icrgraph.load("baron2018-rpr"))
+    >>> curve.parameter.name, len(curve.values) > 100
+    ('P3', True)
     """
     robot = _robot(robot)
     lookup(measure)

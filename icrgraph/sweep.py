@@ -369,10 +369,38 @@ def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any =
     ``client.get_executor()`` (or the Dask ``Client`` itself); None runs serially.
     ``max_chunks`` stops after that many new chunks (the rest is left for a later run).
 
+    Parameters
+    ----------
+    spec : SweepSpec
+        What to sweep.
+    output : str or Path
+        The folder of the chunks (created if its parent exists).
+    executor : executor, optional
+        Where chunks run (see above; default: here, serially).
+    progress : bool, optional
+        Whether to show progress (default: on a terminal).
+    max_chunks : int, optional
+        Stop after this many new chunks.
+    log : callable, optional
+        Told of every chunk recomputed because it did not verify.
+
+    Returns
+    -------
+    ndarray
+        The values, shape ``spec.shape()`` (designs × poses × redundant values).
+
     Raises
     ------
     IcrGraphError
         If the folder holds another sweep, the mechanism changed, or chunks are left to do.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> spec = SweepSpec.from_dict({"mechanism": "baron2018-rpr",
+    ...                             "poses": {"x": [7.0, 8.0]}, "redundant": {"P3": [130.0]}})
+    >>> run_sweep(spec, pathlib.Path(tempfile.mkdtemp()) / "s", progress=False).shape
+    (1, 2, 1)
     """
     from .outputs import write_atomic
 
