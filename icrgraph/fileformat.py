@@ -197,6 +197,10 @@ def _explain(document: Document, error: Any, path: tuple[str, ...]) -> Problem:
             "write it as [x, y] (or [min, max] for a range)",
         )
     if kind == "minProperties":
+        if path and path[-1] == "profile":
+            return document.problem(f"{place} is empty", path,
+                                    "write profile: {centre: POINT, radius: R} for a circle or "
+                                    "profile: {point: POINT, axis: [ux, uy]} for a flat face")
         return document.problem(f"{place} is empty", path, "add at least two links and a joint")
     return document.problem(f"{place}: {error.message}", path,
                             "see docs/format.md for what the field holds")
@@ -214,7 +218,7 @@ def _describe(path: tuple[str, ...]) -> str:
     if not path:
         return "the mechanism"
     if path[0] == "joints" and len(path) >= 2:
-        rest = f" field {path[2]!r}" if len(path) >= 3 else ""
+        rest = f" field {'.'.join(path[2:4])!r}" if len(path) >= 3 else ""
         return f"joint {path[1]!r}{rest}"
     if path[0] == "links" and len(path) >= 2:
         rest = f" field {path[2]!r}" if len(path) >= 3 else ""
@@ -469,12 +473,23 @@ def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add:
     face) and the face's axis, as written.
     """
     radius = fields.get("radius", 0.0)
-    if not isinstance(radius, (int, float)) or isinstance(radius, bool) or not (
-            math.isfinite(radius) and radius >= 0):
+    if not isinstance(radius, (int, float)) or isinstance(radius, bool):
+        radius = math.nan   # the schema says what is wrong
+    elif not (math.isfinite(radius) and radius >= 0):
         add(document.problem(f"cam joint {path[-1]!r} has radius {radius!r}: the follower's "
                              "circle needs a finite radius of 0 or more", (*path, "radius"),
                              "give the roller's radius, or 0 for a knife edge or a point"))
-        radius = 0.0
+        radius = math.nan
+    (radius, name, size), axis = _cam_profile(document, path, fields, add, float(radius))
+    if math.isnan(radius):   # no touching to check without the roller's radius
+        return (0.0, None, None), None
+    return (radius, name, size), axis
+
+
+def _cam_profile(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
+                 radius: float) -> tuple[tuple[float, str | None, float | None],
+                                         tuple[float, float] | None]:
+    """A cam's profile, as :func:`_cam` returns it with the follower's ``radius``."""
     profile = fields.get("profile")
     if not isinstance(profile, dict):
         return (float(radius), None, None), None   # the schema says it is missing
@@ -490,8 +505,9 @@ def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add:
     name = _name(document, (*where, key), profile[key])
     if circle:
         size = profile["radius"]
-        if not isinstance(size, (int, float)) or isinstance(size, bool) or not (
-                math.isfinite(size) and size > 0):
+        if not isinstance(size, (int, float)) or isinstance(size, bool):
+            return (float(radius), None, None), None   # the schema says what is wrong
+        if not (math.isfinite(size) and size > 0):
             add(document.problem(f"cam joint {path[-1]!r}: its profile's radius {size!r} "
                                  "must be a finite number above 0", (*where, "radius"),
                                  "give the circle's radius, e.g. radius: 2"))

@@ -556,6 +556,11 @@ joints:
      "profile: {centre: C}}", ["neither a circle nor a flat face"]),
     ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
      "profile: {centre: C, radius: 2.5}, axis: [1, 0]}", ["'axis'", "only P and slot"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: big, "
+     "profile: {centre: C, radius: 2.5}}", ["'radius'", "should be a number"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], profile: {}}", ["'profile'", "empty"]),
+    ("  K: {type: cam, links: [2, 3], at: [0.6, 3.8], radius: 0.5, "
+     "profile: {centre: Z, radius: 2.5}}", ["'Z' is not a point of link '2'"]),
     ("  K: {type: point, links: [2, 3], at: [1, 1]}", ["a point is a point of one link"]),
     ("  K: {type: R, links: [2, 3], at: [1, 1], radius: 2}", ["'radius'", "only cam joints"]),
 ])
