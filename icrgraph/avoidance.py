@@ -38,12 +38,34 @@ Array = npt.NDArray[np.float64]
 
 
 def as_robot(robot: Robot | Mechanism) -> Robot:
-    """``robot`` itself, or the (cached) robot of a mechanism."""
+    """``robot`` itself, or the (cached) robot of a mechanism.
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        A robot, or a mechanism to model (built once, cached).
+
+    Returns
+    -------
+    Robot
+        The robot model.
+    """
     return robot if isinstance(robot, Robot) else Robot.of(robot)
 
 
 def degrees(value: float) -> float:
-    """An angle as users read it: degrees in (-180, 180], never -0."""
+    """An angle as users read it: degrees in (-180, 180], never -0.
+
+    Parameters
+    ----------
+    value : float
+        Radians.
+
+    Returns
+    -------
+    float
+        Degrees, rounded so that printing shows no noise digits.
+    """
     return 0.0 - ((-math.degrees(value) + 180.0) % 360.0 - 180.0)
 
 

@@ -89,7 +89,13 @@ def _writable() -> bool:
 
 
 def cache_folder() -> Path:
-    """The folder that holds the generated modules and their compiled code."""
+    """The folder that holds the generated modules and their compiled code.
+
+    Returns
+    -------
+    Path
+        Where numba keeps the compiled modules.
+    """
     given = os.environ.get("ICRGRAPH_CACHE_DIR")
     if given:
         return Path(given)
@@ -258,6 +264,17 @@ def _measures_source(measures: Sequence[Any]) -> str:
 def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
     """Slide directions for a kernel, and the step of their batch index: one set broadcast
     to the batch is passed once (step 0), not copied for every configuration.
+
+    Parameters
+    ----------
+    axes : array_like
+        Slide directions, one configuration (joints, 2) or a batch (N, joints, 2).
+
+    Returns
+    -------
+    tuple of (ndarray, int)
+        The directions, contiguous, and the batch stride (0 for one set shared by every
+        configuration).
     """
     axes = np.asarray(axes, dtype=np.float64)
     if axes.ndim == 3 and axes.strides[0] == 0:
@@ -444,6 +461,13 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
     pays for compiling them (``work >= COMPILE_AT``), so that its small batches (one sample
     of a plan, one row of a map) take the compiled path too. Nothing where numba is absent
     or ``ICRGRAPH_BACKEND=numpy``.
+
+    Parameters
+    ----------
+    kernels : sequence of Kernel or None
+        The kernels a long computation will call.
+    work : int
+        How many configurations it will evaluate.
     """
     if not available():
         return
@@ -455,6 +479,20 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
 
 def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
     """The backend that runs a batch of ``size``: ``"numba"`` or ``"numpy"``.
+
+    Parameters
+    ----------
+    backend : {"auto", "numba", "numpy"}
+        What was asked.
+    size : int
+        The batch size.
+    kernel : Kernel, optional
+        The kernel (auto chooses numba only if it is compiled or the batch is large).
+
+    Returns
+    -------
+    str
+        "numba" or "numpy".
 
     Raises
     ------
@@ -632,6 +670,16 @@ def determinant_kernel(chain: Any) -> Kernel | None:
     """The compiled determinant of ``chain``'s constraint matrices (see
     :func:`locked_determinant`), one per matrix size (a constant to the compiler, which
     unrolls the factorisation's loops); None where the matrix is not square.
+
+    Parameters
+    ----------
+    chain : Chain
+        A chain of R and P pairs.
+
+    Returns
+    -------
+    Kernel or None
+        The compiled determinant, None where the matrix is not square or has other kinds.
     """
     size = 3 * (len(chain.bodies) - 1)
     if any(p.joint_kind.compiled not in (0, 1) for p in chain.pairs):
@@ -649,6 +697,22 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     """Det of ``chain``'s square velocity-constraint matrix at configurations ``(N, joints,
     2)`` in the frame of ``centre`` and ``scale``, compiled: the values of
     ``np.linalg.det(chain.constraint_matrix(local, axes))`` to rounding.
+
+    Parameters
+    ----------
+    chain : Chain
+        The locked chain.
+    points, axes : ndarray, shape (N, joints, 2)
+        Joint positions and slide directions.
+    centre : ndarray, shape (2,)
+        The frame's centre.
+    scale : float
+        The frame's scale.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The determinants.
 
     Raises
     ------
@@ -1077,6 +1141,16 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
     """The pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`: kind (0 R,
     1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
     constraint rows and its bodies; None where a pair is of another kind.
+
+    Parameters
+    ----------
+    chains : sequence of Chain
+        The chains.
+
+    Returns
+    -------
+    tuple of ndarray or None
+        The tables, None where a pair has no compiled form.
     """
     kinds, bodies, point, ends, joint, first, rows, count = [], [], [], [], [], [0], [], []
     for chain in chains:

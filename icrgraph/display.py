@@ -12,6 +12,20 @@ def html_table(title: str, rows: Sequence[Sequence[str]],
                header: Sequence[str] | None = None) -> str:
     """An HTML table with a caption, every cell escaped.
 
+    Parameters
+    ----------
+    title : str
+        The caption.
+    rows : sequence of sequence of str
+        The cells.
+    header : sequence of str, optional
+        The column heads.
+
+    Returns
+    -------
+    str
+        An HTML table, its text escaped.
+
     Examples
     --------
     >>> html_table("a <b>", [("x", "1")])

@@ -46,6 +46,11 @@ def schema() -> dict[str, Any]:
     """The JSON Schema of the mechanism format, as a new dict on every call (editing it
     changes nothing in icrgraph).
 
+    Returns
+    -------
+    dict
+        The JSON Schema of the mechanism file format.
+
     Examples
     --------
     >>> schema()["properties"]["ground"]["description"]

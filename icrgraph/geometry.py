@@ -86,7 +86,18 @@ def wrap(angle: Any) -> Any:
 
 
 def unit(v: Array) -> tuple[Array, Array]:
-    """``v`` scaled to unit length along the last axis, and the lengths (zero stays zero)."""
+    """``v`` scaled to unit length along the last axis, and the lengths (zero stays zero).
+
+    Parameters
+    ----------
+    v : array_like, shape (..., k)
+        Vectors.
+
+    Returns
+    -------
+    tuple of ndarray
+        The unit vectors (zero stays zero) and the lengths.
+    """
     norm = np.sqrt(np.einsum("...i,...i->...", v, v))
     safe = np.where(norm > 0, norm, 1.0)
     return v / safe[..., None], norm
@@ -134,6 +145,16 @@ def canonical(h: Array) -> Array:
 def cartesian(h: Array) -> Array:
     """``(x, y)`` of homogeneous points; NaN for points at infinity (``w = 0`` exactly: the
     points are expected canonical, already decided finite or not in their frame).
+
+    Parameters
+    ----------
+    h : array_like, shape (..., 3)
+        Homogeneous points.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        X, y (NaN for points at infinity).
     """
     h = np.asarray(h, dtype=np.float64)
     w = h[..., 2:3]
@@ -142,7 +163,18 @@ def cartesian(h: Array) -> Array:
 
 
 def convex_hull(points: Array) -> Array:
-    """The convex hull of a few 2-D points, counter-clockwise (monotone chain)."""
+    """The convex hull of a few 2-D points, counter-clockwise (monotone chain).
+
+    Parameters
+    ----------
+    points : ndarray, shape (n, 2)
+        Points.
+
+    Returns
+    -------
+    ndarray, shape (m, 2)
+        The hull's corners, counter-clockwise.
+    """
     order = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
     if len(order) < 3:
         return np.array(order).reshape(-1, 2)
@@ -164,6 +196,16 @@ def projective_distance(p: Array, q: Array) -> Array:
 
     For points in a frame where the mechanism has size about 1 this is close to their
     distance near the mechanism, and compares points at infinity by their direction.
+
+    Parameters
+    ----------
+    p, q : array_like, shape (..., 3)
+        Homogeneous points.
+
+    Returns
+    -------
+    ndarray, shape (...)
+        The sine of the angle between them as unit 3-vectors, in [0, 1].
     """
     pu, _ = unit(p)
     qu, _ = unit(q)

@@ -16,6 +16,18 @@ def connected_parts(nodes: Iterable[Hashable],
     """The connected components of the graph of ``nodes`` and ``edges``, in the order their
     first nodes come (as ``networkx.connected_components``, by union-find).
 
+    Parameters
+    ----------
+    nodes : iterable of hashable
+        The nodes.
+    edges : iterable of (hashable, hashable)
+        The edges.
+
+    Returns
+    -------
+    list of set
+        The connected parts, in the order of their first node.
+
     Examples
     --------
     >>> [sorted(part) for part in connected_parts("abcd", [("a", "b"), ("c", "c")])]

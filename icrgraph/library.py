@@ -44,7 +44,18 @@ def bundled_names() -> list[str]:
 
 
 def bundled_path(name: str) -> Path:
-    """The file of a bundled mechanism."""
+    """The file of a bundled mechanism.
+
+    Parameters
+    ----------
+    name : str
+        A bundled mechanism's name.
+
+    Returns
+    -------
+    Path
+        Its file.
+    """
     path = _bundled_dir() / f"{name}.yaml"
     if not path.is_file():
         import difflib

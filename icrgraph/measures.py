@@ -121,6 +121,16 @@ def hull_area(xy: Array) -> Array:
     Andrew's monotone chain, with the stack of every batch element held in one array: the
     cost grows as G times the number of pops, never with a Python loop over the batch.
 
+    Parameters
+    ----------
+    xy : ndarray, shape (N, G, 2)
+        Points.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The area of each set's convex hull.
+
     Examples
     --------
     >>> hull_area(np.array([[[0, 0], [2, 0], [2, 1], [0, 1], [1, 0.5]]], dtype=float))
@@ -490,7 +500,13 @@ def measure(name: str) -> Measure:
 
 
 def markdown_table() -> str:
-    """The registry as the Markdown table of the documentation (docs/singularity.md)."""
+    """The registry as the Markdown table of the documentation (docs/singularity.md).
+
+    Returns
+    -------
+    str
+        The registry as a Markdown table (docs/singularity.md holds it).
+    """
     rows = ["| measure | meaning | unit | vanishes at every singularity, at infinity too | "
             "where it misleads |", "|---|---|---|---|---|"]
     for m in REGISTRY.values():
@@ -503,5 +519,11 @@ def markdown_table() -> str:
 
 
 def fit_for_maximising() -> tuple[Measure, ...]:
-    """The measures that vanish at every singularity, at infinity included."""
+    """The measures that vanish at every singularity, at infinity included.
+
+    Returns
+    -------
+    tuple of Measure
+        The measures that vanish at every singularity.
+    """
     return tuple(m for m in REGISTRY.values() if m.at_every_singularity)

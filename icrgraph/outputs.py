@@ -120,6 +120,13 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
 
     The temporary is created exclusively (``O_EXCL``, by :func:`tempfile.mkstemp`) in the
     target's folder; on any failure it is removed and the target is left as it was.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    writer : callable
+        Writes the content to the temporary path it is given.
     """
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
@@ -135,7 +142,15 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
 
 
 def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
-    """Write ``data`` (text as UTF-8) to ``path`` atomically (see :func:`write_with`)."""
+    """Write ``data`` (text as UTF-8) to ``path`` atomically (see :func:`write_with`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    data : str or bytes
+        What to write (text as UTF-8).
+    """
     payload = data.encode("utf-8") if isinstance(data, str) else data
 
     def write(temporary: str) -> None:

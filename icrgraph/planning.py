@@ -1389,6 +1389,16 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
 def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
     """Plain data of one or more plans on one path: summaries and every sample (angles in
     degrees; undefined numbers as null with a reason).
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans on one path.
+
+    Returns
+    -------
+    dict
+        Plain data, undefined numbers null with their reason.
     """
     from .report import clean
 
@@ -1409,7 +1419,18 @@ def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
 
 
 def csv_beside(path: str | Any) -> str:
-    """The CSV that :func:`write_plans` writes beside the YAML ``path``."""
+    """The CSV that :func:`write_plans` writes beside the YAML ``path``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The plans' YAML file.
+
+    Returns
+    -------
+    str
+        The CSV file beside it, the same stem.
+    """
     from pathlib import Path
 
     return str(Path(path).with_suffix(".csv"))
@@ -1423,6 +1444,15 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     -------
     list of str
         The files written.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans on one path.
+    path : str or path-like
+        The YAML file.
+    overwrite : bool
+        Whether to replace existing files.
 
     Raises
     ------

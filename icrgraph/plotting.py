@@ -823,6 +823,18 @@ def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
     """Draw the clearance along the path for each plan on one Axes, with the clearance asked
     for as a dashed line and the singular level (0) as a solid one; a cross marks each
     crossed singularity.
+
+    Parameters
+    ----------
+    plans : iterable of Plan
+        Plans on one path.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
     """
     ax = _axes(ax)
     plans = list(plans)
@@ -857,6 +869,20 @@ def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = No
                    ax: Axes | None = None) -> Axes:
     """Draw the platform path (its pins' centroid) of each plan, over a singularity map if
     one is given, with the robot at the first sample.
+
+    Parameters
+    ----------
+    plans : iterable of Plan
+        Plans on one path.
+    background : SingularityMap, optional
+        A map to draw under it.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The Axes drawn on.
     """
     ax = _axes(ax)
     plans = list(plans)
@@ -890,6 +916,20 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
                ax: Any = None) -> Any:
     """Two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`; returns the two
     Axes (``ax``: a pair to draw on, default a new figure).
+
+    Parameters
+    ----------
+    plans : iterable of Plan
+        Plans on one path.
+    background : SingularityMap, optional
+        A map under the path.
+    ax : pair of matplotlib.axes.Axes, optional
+        Where to draw.
+
+    Returns
+    -------
+    ndarray of matplotlib.axes.Axes
+        The two Axes.
     """
     plt = _pyplot()
     plans = list(plans)
@@ -902,6 +942,11 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
 def animation_suffixes() -> tuple[str, ...]:
     """The animation formats this machine can write: GIF always (through pillow), MP4 where
     ffmpeg is on the path.
+
+    Returns
+    -------
+    tuple of str
+        The suffixes this machine can write.
     """
     import shutil
 
@@ -912,6 +957,19 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
                  duration: float = 6.0, overwrite: bool = False) -> None:
     """Write an animation of the robot along a plan, with its platform-base centres and d at
     each frame: a GIF (through pillow), or an MP4 where ffmpeg exists; atomically.
+
+    Parameters
+    ----------
+    plan : Plan
+        The plan.
+    path : str or path-like
+        A .gif (or .mp4 where ffmpeg exists).
+    frames : int
+        How many frames.
+    duration : float
+        Seconds.
+    overwrite : bool
+        Whether to replace an existing file.
 
     Raises
     ------
@@ -1129,7 +1187,18 @@ def style(name: str) -> Any:
 
 
 def svg(mechanism: Mechanism) -> str:
-    """The mechanism drawn as SVG text (for notebooks)."""
+    """The mechanism drawn as SVG text (for notebooks).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        What to draw.
+
+    Returns
+    -------
+    str
+        The SVG text.
+    """
     import io
 
     ax = plot_mechanism(mechanism)

@@ -39,6 +39,22 @@ __all__ = ["clean", "dumps", "number", "point_text", "progress", "text"]
 def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
     """``value`` as a float, or None with ``reason`` recorded under ``key`` in
     ``undefined`` when it is not a finite number.
+
+    Parameters
+    ----------
+    value : object
+        A number.
+    key : str
+        Where it goes.
+    reason : str
+        Why it would be undefined.
+    undefined : dict
+        Filled with ``key: reason`` where the number is not finite.
+
+    Returns
+    -------
+    float or None
+        The number, or None where it is not finite.
     """
     value = float(value)
     if math.isfinite(value):
@@ -50,6 +66,20 @@ def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> floa
 def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") -> Any:
     """Plain JSON-able data from ``data`` (numpy scalars and arrays included), with every
     non-finite float replaced by None and its path recorded in ``undefined``.
+
+    Parameters
+    ----------
+    data : object
+        Plain data (dicts, lists, numbers, arrays).
+    undefined : dict, optional
+        Filled with the path and reason of every number left undefined.
+    path : str
+        Where ``data`` is, for those paths.
+
+    Returns
+    -------
+    object
+        The same data, JSON-safe: NaN and infinities as null.
     """
     undefined = {} if undefined is None else undefined
     if isinstance(data, Mapping):
@@ -73,6 +103,16 @@ def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") ->
 def dumps(data: Any) -> str:
     """``data`` as strict JSON (two-space indent): no NaN, no Infinity. Non-finite values a
     caller left in become null, their paths listed under ``"undefined"``.
+
+    Parameters
+    ----------
+    data : object
+        Plain data.
+
+    Returns
+    -------
+    str
+        Strict JSON text (no NaN or Infinity).
     """
     found: dict[str, str] = {}
     cleaned = clean(data, found)
@@ -88,6 +128,20 @@ def dumps(data: Any) -> str:
 def text(value: Any, reason: str = "", digits: int = 6) -> str:
     """A number as the command line prints it: ``digits`` decimals with trailing zeros
     dropped, never ``-0``; an undefined or infinite value in words, with ``reason``.
+
+    Parameters
+    ----------
+    value : object
+        A number.
+    reason : str
+        Said in words where the number is undefined.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The number as the command line prints it (no -0).
     """
     value = float(value)
     if math.isnan(value):
@@ -99,7 +153,17 @@ def text(value: Any, reason: str = "", digits: int = 6) -> str:
 
 
 def progress(done: int, total: int, label: str, *, always: bool = False) -> None:
-    """A progress bar on standard error, drawn where it is a terminal (or ``always``)."""
+    """A progress bar on standard error, drawn where it is a terminal (or ``always``).
+
+    Parameters
+    ----------
+    done, total : int
+        How far along.
+    label : str
+        What is being done.
+    always : bool
+        Show it even when standard error is not a terminal.
+    """
     import sys
 
     if total > 0 and (always or sys.stderr.isatty()):
@@ -113,6 +177,16 @@ def progress(done: int, total: int, label: str, *, always: bool = False) -> None
 def point_text(h: Any) -> str:
     """A homogeneous point as users read it: ``(x, y)``, a direction at infinity, or
     undefined.
+
+    Parameters
+    ----------
+    h : array_like, shape (3,)
+        A homogeneous point.
+
+    Returns
+    -------
+    str
+        ``(x, y)``, or ``at infinity, direction (dx, dy)``, or ``undefined``.
 
     Examples
     --------

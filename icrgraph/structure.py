@@ -48,6 +48,16 @@ def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
     A multiple joint of k links gives k - 1 edges from its first link, keyed by the joint's
     name, as in the mobility count.
 
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+
+    Returns
+    -------
+    networkx.MultiGraph
+        Links as nodes, one edge per pair of a joint.
+
     Examples
     --------
     >>> import icrgraph

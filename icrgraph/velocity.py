@@ -28,6 +28,18 @@ def null_space(chain: Chain, points: Array, axes: Array) -> tuple[Array, Array]:
     ``points`` and ``axes`` are ``(N, joints, 2)`` in a frame of size about 1. Returns the
     basis ``(N, 3 * (bodies - 1), 3 * (bodies - 1))`` (right singular vectors, the last
     ``dimension`` of them span the null space) and ``dimension`` ``(N,)``.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    points, axes : ndarray, shape (N, joints, 2)
+        Configurations in a unit frame.
+
+    Returns
+    -------
+    tuple of ndarray
+        The null-space basis of the constraints and its dimension, per configuration.
     """
     matrix = chain.constraint_matrix(points, axes)
     unknowns = matrix.shape[-1]
@@ -50,7 +62,20 @@ def body_twists(chain: Chain, flat: Array) -> Array:
 
 
 def centres_from_twists(chain: Chain, twists: Array) -> Array:
-    """Homogeneous centres ``(N, pairs, 3)`` of every body pair from body twists."""
+    """Homogeneous centres ``(N, pairs, 3)`` of every body pair from body twists.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    twists : ndarray, shape (N, bodies, 3)
+        Body twists.
+
+    Returns
+    -------
+    ndarray, shape (N, pairs, 3)
+        Every relative centre, homogeneous.
+    """
     i, j = np.array(chain.body_pairs, dtype=int).reshape(-1, 2).T
     relative = twists[:, j, :] - twists[:, i, :]
     omega, vx, vy = relative[..., 0], relative[..., 1], relative[..., 2]
@@ -58,7 +83,22 @@ def centres_from_twists(chain: Chain, twists: Array) -> Array:
 
 
 def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
-    """Rank ``(N,)`` of the twists that ``body`` can have over all motions of the chain."""
+    """Rank ``(N,)`` of the twists that ``body`` can have over all motions of the chain.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    points, axes : ndarray, shape (N, joints, 2)
+        Configurations in a unit frame.
+    body : int
+        The body.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The rank of that body's twists over the null space.
+    """
     vh, dimension = null_space(chain, points, axes)
     ranks = np.zeros(points.shape[0], dtype=int)
     if body == 0 or vh.shape[-1] == 0:

@@ -222,6 +222,16 @@ def compose_document(text: str) -> Document:
     exploding aliases, an empty or null document) are collected in
     :attr:`Document.problems` rather than raised.
 
+    Parameters
+    ----------
+    text : str
+        YAML text.
+
+    Returns
+    -------
+    Document
+        The plain values, their places in the text, and every problem.
+
     Examples
     --------
     >>> compose_document("at: [1:30, 1e-05]\nname: 2001-12-14\n").data
@@ -274,6 +284,18 @@ def read_text(path: str | os.PathLike[str],
 
     Only a regular file of at most :data:`MAX_BYTES` is read (a FIFO or a device would block
     or never end); it must be UTF-8, and a bad byte is located by line and column.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    what : str
+        What it is, for messages.
+
+    Returns
+    -------
+    tuple
+        The text (None if unreadable) and the problem (None if read).
     """
     target = Path(path)
     try:

@@ -33,3 +33,35 @@ def test_every_entry_has_a_numpydoc_docstring(name):
         return
     missing = codes & {"PR01", "PR02", "RT01", "EX01", "GL08"}
     assert not missing, (name, [m for c, m in found["errors"] if c in missing])
+
+
+def _public_functions():
+    import importlib
+    import pkgutil
+
+    import icrgraph
+
+    found = []
+    for info in pkgutil.iter_modules(icrgraph.__path__):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"icrgraph.{info.name}")
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name, None)
+            if inspect.isfunction(obj) and obj.__module__ == module.__name__:
+                found.append(f"icrgraph.{info.name}.{name}")
+    return found
+
+
+PUBLIC = _public_functions()
+
+
+def test_there_are_public_functions_to_check():
+    assert len(PUBLIC) > 60
+
+
+@pytest.mark.parametrize("name", PUBLIC)
+def test_every_public_function_documents_its_parameters_and_what_it_returns(name):
+    found = validate.validate(name)
+    missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "GL08"}
+    assert not missing, (name, [m for c, m in found["errors"] if c in missing])
