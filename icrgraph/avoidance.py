@@ -49,6 +49,12 @@ def as_robot(robot: Robot | Mechanism) -> Robot:
     -------
     Robot
         The robot model.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> as_robot(icrgraph.load("3rpr")).groups
+    3
     """
     return robot if isinstance(robot, Robot) else Robot.of(robot)
 
@@ -65,6 +71,12 @@ def degrees(value: float) -> float:
     -------
     float
         Degrees, rounded so that printing shows no noise digits.
+
+    Examples
+    --------
+    >>> import math
+    >>> degrees(math.pi / 3)
+    60.0
     """
     return 0.0 - ((-math.degrees(value) + 180.0) % 360.0 - 180.0)
 
@@ -890,6 +902,14 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
         If the robot does not have exactly one redundant parameter.
     UnreachableError
         If the iteration does not settle.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> moved = lambda_step(robot, 1.1)       # R pushed 10% further from S
+    >>> bool(robot.positions.platform_pose(moved)[0] == 8.0)
+    True
     """
     robot = as_robot(robot)
     positions = robot.positions

@@ -95,6 +95,11 @@ def cache_folder() -> Path:
     -------
     Path
         Where numba keeps the compiled modules.
+
+    Examples
+    --------
+    >>> cache_folder().name != ""
+    True
     """
     given = os.environ.get("ICRGRAPH_CACHE_DIR")
     if given:
@@ -275,6 +280,13 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
     tuple of (ndarray, int)
         The directions, contiguous, and the batch stride (0 for one set shared by every
         configuration).
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> axes = np.broadcast_to(icrgraph.load("slider-crank").axes, (5, 4, 2))
+    >>> batch_axes(axes)[1]                   # one set, shared: not copied
+    0
     """
     axes = np.asarray(axes, dtype=np.float64)
     if axes.ndim == 3 and axes.strides[0] == 0:
@@ -468,6 +480,10 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
         The kernels a long computation will call.
     work : int
         How many configurations it will evaluate.
+
+    Examples
+    --------
+    >>> prepare([], 10)                    # nothing to compile
     """
     if not available():
         return
@@ -499,6 +515,11 @@ def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
     BackendError
         If ``backend`` is not one of :data:`BACKENDS`, or is ``"numba"`` where numba
         cannot be imported.
+
+    Examples
+    --------
+    >>> choose("numpy", 10_000)
+    'numpy'
     """
     if backend not in BACKENDS:
         raise BackendError(f"unknown backend {backend!r}; the backends are "
@@ -680,6 +701,13 @@ def determinant_kernel(chain: Any) -> Kernel | None:
     -------
     Kernel or None
         The compiled determinant, None where the matrix is not square or has other kinds.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> determinant_kernel(kinematic_chain(icrgraph.load("3rpr"), actuators="locked")) is None
+    False
     """
     size = 3 * (len(chain.bodies) - 1)
     if any(p.joint_kind.compiled not in (0, 1) for p in chain.pairs):
@@ -718,6 +746,16 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     ------
     ValueError
         If the matrix is not square.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.chain import kinematic_chain
+    >>> m = icrgraph.load("3rpr")
+    >>> chain = kinematic_chain(m, actuators="locked")
+    >>> value = locked_determinant(chain, m.points[None], m.axes[None], m.points.mean(0), m.size)
+    >>> value.shape, bool(value[0] != 0)
+    ((1,), True)
     """
     kernel = determinant_kernel(chain)
     if kernel is None:
@@ -1151,6 +1189,14 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
     -------
     tuple of ndarray or None
         The tables, None where a pair has no compiled form.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> tables = pair_tables([kinematic_chain(icrgraph.load("fourbar"), actuators="free")])
+    >>> tables[0].tolist()               # four pins: kind 0
+    [0, 0, 0, 0]
     """
     kinds, bodies, point, ends, joint, first, rows, count = [], [], [], [], [], [0], [], []
     for chain in chains:

@@ -97,6 +97,12 @@ def unit(v: Array) -> tuple[Array, Array]:
     -------
     tuple of ndarray
         The unit vectors (zero stays zero) and the lengths.
+
+    Examples
+    --------
+    >>> unit(np.array([[3.0, 4.0], [0.0, 0.0]]))
+    (array([[0.6, 0.8],
+           [0. , 0. ]]), array([5., 0.]))
     """
     norm = np.sqrt(np.einsum("...i,...i->...", v, v))
     safe = np.where(norm > 0, norm, 1.0)
@@ -155,6 +161,12 @@ def cartesian(h: Array) -> Array:
     -------
     ndarray, shape (..., 2)
         X, y (NaN for points at infinity).
+
+    Examples
+    --------
+    >>> cartesian([[2.0, 4.0, 2.0], [1.0, 0.0, 0.0]])
+    array([[ 1.,  2.],
+           [nan, nan]])
     """
     h = np.asarray(h, dtype=np.float64)
     w = h[..., 2:3]
@@ -174,6 +186,14 @@ def convex_hull(points: Array) -> Array:
     -------
     ndarray, shape (m, 2)
         The hull's corners, counter-clockwise.
+
+    Examples
+    --------
+    >>> convex_hull(np.array([[0, 0], [2, 0], [1, 1], [0, 2], [2, 2]], dtype=float))
+    array([[0., 0.],
+           [2., 0.],
+           [2., 2.],
+           [0., 2.]])
     """
     order = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
     if len(order) < 3:
@@ -206,6 +226,11 @@ def projective_distance(p: Array, q: Array) -> Array:
     -------
     ndarray, shape (...)
         The sine of the angle between them as unit 3-vectors, in [0, 1].
+
+    Examples
+    --------
+    >>> float(projective_distance([0.0, 0.0, 1.0], [1.0, 0.0, 1.0]).round(6))
+    0.707107
     """
     pu, _ = unit(p)
     qu, _ = unit(q)

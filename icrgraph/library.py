@@ -55,6 +55,11 @@ def bundled_path(name: str) -> Path:
     -------
     Path
         Its file.
+
+    Examples
+    --------
+    >>> bundled_path("fourbar").name
+    'fourbar.yaml'
     """
     path = _bundled_dir() / f"{name}.yaml"
     if not path.is_file():

@@ -506,6 +506,11 @@ def markdown_table() -> str:
     -------
     str
         The registry as a Markdown table (docs/singularity.md holds it).
+
+    Examples
+    --------
+    >>> markdown_table().splitlines()[0].startswith("|")
+    True
     """
     rows = ["| measure | meaning | unit | vanishes at every singularity, at infinity too | "
             "where it misleads |", "|---|---|---|---|---|"]
@@ -525,5 +530,10 @@ def fit_for_maximising() -> tuple[Measure, ...]:
     -------
     tuple of Measure
         The measures that vanish at every singularity.
+
+    Examples
+    --------
+    >>> [m.name for m in fit_for_maximising()]
+    ['projective', 'projective_spread']
     """
     return tuple(m for m in REGISTRY.values() if m.at_every_singularity)

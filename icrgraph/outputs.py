@@ -59,6 +59,13 @@ def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: 
     ------
     OutputPathError
         If any cannot be written; the message names the path and the fix.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> check_outputs([folder / "plot.png"], suffixes=[(".png",)])[0].name
+    'plot.png'
     """
     given = list(paths)
     allowed = list(suffixes) if suffixes is not None else [None] * len(given)
@@ -127,6 +134,14 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
         The file.
     writer : callable
         Writes the content to the temporary path it is given.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "note.txt"
+    >>> write_with(target, lambda temporary: pathlib.Path(temporary).write_text("ok"))
+    >>> target.read_text()
+    'ok'
     """
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
@@ -150,6 +165,14 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         The file.
     data : str or bytes
         What to write (text as UTF-8).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "note.txt"
+    >>> write_atomic(target, "ok")
+    >>> target.read_text()
+    'ok'
     """
     payload = data.encode("utf-8") if isinstance(data, str) else data
 

@@ -1399,6 +1399,16 @@ def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
     -------
     dict
         Plain data, undefined numbers null with their reason.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> data = plans_to_dict([plan_path(robot, path, method="fixed")])
+    >>> data["samples"], list(data["methods"])
+    (3, ['fixed'])
     """
     from .report import clean
 
@@ -1430,6 +1440,11 @@ def csv_beside(path: str | Any) -> str:
     -------
     str
         The CSV file beside it, the same stem.
+
+    Examples
+    --------
+    >>> csv_beside("out/plan.yaml")
+    'out/plan.csv'
     """
     from pathlib import Path
 
@@ -1458,6 +1473,17 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     ------
     OutputPathError
         If either file cannot be written (nothing is written then).
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np, pathlib, tempfile
+    >>> from icrgraph.paths import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> plan = plan_path(robot, path, method="fixed")
+    >>> [pathlib.Path(f).name for f in write_plans([plan], folder / "p.yaml")]
+    ['p.yaml', 'p.csv']
     """
     import yaml
 

@@ -835,6 +835,17 @@ def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
     -------
     matplotlib.axes.Axes
         The Axes drawn on.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> from icrgraph.planning import plan_path
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> ax = plot_plan_clearance([plan_path(robot, path, method="fixed")])
+    >>> len(ax.lines) >= 1
+    True
     """
     ax = _axes(ax)
     plans = list(plans)
@@ -883,6 +894,17 @@ def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = No
     -------
     matplotlib.axes.Axes
         The Axes drawn on.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> from icrgraph.planning import plan_path
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> ax = plot_plan_path([plan_path(robot, path, method="fixed")])
+    >>> len(ax.lines) >= 1
+    True
     """
     ax = _axes(ax)
     plans = list(plans)
@@ -930,6 +952,16 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
     -------
     ndarray of matplotlib.axes.Axes
         The two Axes.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> from icrgraph.planning import plan_path
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> len(plot_plans([plan_path(robot, path, method="fixed")]))
+    2
     """
     plt = _pyplot()
     plans = list(plans)
@@ -947,6 +979,11 @@ def animation_suffixes() -> tuple[str, ...]:
     -------
     tuple of str
         The suffixes this machine can write.
+
+    Examples
+    --------
+    >>> ".gif" in animation_suffixes()
+    True
     """
     import shutil
 
@@ -976,6 +1013,18 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
     OutputPathError
         If the file cannot be written there (or exists, without ``overwrite``), or its
         format cannot be written on this machine (MP4 without ffmpeg).
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np, pathlib, tempfile
+    >>> from icrgraph.paths import PlatformPath
+    >>> from icrgraph.planning import plan_path
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "plan.gif"
+    >>> animate_plan(plan_path(robot, path, method="fixed"), target, frames=3)
+    >>> target.stat().st_size > 0
+    True
     """
     from .outputs import check_outputs
 
@@ -1123,6 +1172,14 @@ def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = Fal
     ------
     OutputPathError
         If the file cannot be written there.
+
+    Examples
+    --------
+    >>> import icrgraph, pathlib, tempfile
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "fourbar.svg"
+    >>> save(plot_mechanism(icrgraph.load("fourbar")), target)
+    >>> target.read_text().startswith("<?xml")
+    True
     """
     from .outputs import check_outputs, write_with
 
@@ -1198,6 +1255,12 @@ def svg(mechanism: Mechanism) -> str:
     -------
     str
         The SVG text.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> "<svg" in svg(icrgraph.load("fourbar"))
+    True
     """
     import io
 

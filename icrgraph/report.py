@@ -55,6 +55,12 @@ def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> floa
     -------
     float or None
         The number, or None where it is not finite.
+
+    Examples
+    --------
+    >>> undefined = {}
+    >>> number(float("inf"), "d", "the centres coincide", undefined), undefined
+    (None, {'d': 'the centres coincide'})
     """
     value = float(value)
     if math.isfinite(value):
@@ -80,6 +86,12 @@ def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") ->
     -------
     object
         The same data, JSON-safe: NaN and infinities as null.
+
+    Examples
+    --------
+    >>> undefined = {}
+    >>> clean({"x": [1.0, float("nan")]}, undefined), undefined
+    ({'x': [1.0, None]}, {'x[1]': 'not a number'})
     """
     undefined = {} if undefined is None else undefined
     if isinstance(data, Mapping):
@@ -113,6 +125,13 @@ def dumps(data: Any) -> str:
     -------
     str
         Strict JSON text (no NaN or Infinity).
+
+    Examples
+    --------
+    >>> print(dumps({"x": 1.5}))
+    {
+      "x": 1.5
+    }
     """
     found: dict[str, str] = {}
     cleaned = clean(data, found)
@@ -142,6 +161,11 @@ def text(value: Any, reason: str = "", digits: int = 6) -> str:
     -------
     str
         The number as the command line prints it (no -0).
+
+    Examples
+    --------
+    >>> text(-0.0), text(1 / 3), text(float("nan"), "no centre")
+    ('0', '0.333333', 'undefined (no centre)')
     """
     value = float(value)
     if math.isnan(value):
@@ -163,6 +187,10 @@ def progress(done: int, total: int, label: str, *, always: bool = False) -> None
         What is being done.
     always : bool
         Show it even when standard error is not a terminal.
+
+    Examples
+    --------
+    >>> progress(1, 2, "map")              # quiet: standard error is not a terminal
     """
     import sys
 

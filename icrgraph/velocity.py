@@ -40,6 +40,16 @@ def null_space(chain: Chain, points: Array, axes: Array) -> tuple[Array, Array]:
     -------
     tuple of ndarray
         The null-space basis of the constraints and its dimension, per configuration.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> m = icrgraph.load("fourbar")
+    >>> chain = kinematic_chain(m, actuators="free")
+    >>> basis, dimension = null_space(chain, m.points[None], m.axes[None])
+    >>> dimension.tolist()          # mobility 1
+    [1]
     """
     matrix = chain.constraint_matrix(points, axes)
     unknowns = matrix.shape[-1]
@@ -75,6 +85,17 @@ def centres_from_twists(chain: Chain, twists: Array) -> Array:
     -------
     ndarray, shape (N, pairs, 3)
         Every relative centre, homogeneous.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> m = icrgraph.load("fourbar")
+    >>> chain = kinematic_chain(m, actuators="free")
+    >>> basis, _ = null_space(chain, m.points[None], m.axes[None])
+    >>> twists = body_twists(chain, basis[:, -1])            # the null vector
+    >>> centres_from_twists(chain, twists).shape             # every body pair
+    (1, 6, 3)
     """
     i, j = np.array(chain.body_pairs, dtype=int).reshape(-1, 2).T
     relative = twists[:, j, :] - twists[:, i, :]
@@ -98,6 +119,15 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
     -------
     ndarray, shape (N,)
         The rank of that body's twists over the null space.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> m = icrgraph.load("fourbar")
+    >>> chain = kinematic_chain(m, actuators="free")
+    >>> twist_rank(chain, m.points[None], m.axes[None], 1).tolist()   # the crank moves
+    [1]
     """
     vh, dimension = null_space(chain, points, axes)
     ranks = np.zeros(points.shape[0], dtype=int)

@@ -296,6 +296,12 @@ def read_text(path: str | os.PathLike[str],
     -------
     tuple
         The text (None if unreadable) and the problem (None if read).
+
+    Examples
+    --------
+    >>> text, problem = read_text("no-such-file.yaml", "mechanism file")
+    >>> text is None, problem.message
+    (True, 'no such mechanism file')
     """
     target = Path(path)
     try:

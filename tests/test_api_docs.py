@@ -1,7 +1,7 @@
-"""The API reference's docstrings are numpydoc: every function it lists documents its
-parameters and what it returns, and has a runnable example (the doctests run them); every
-class documents its parameters or attributes. Checked with numpydoc's own validation
-(skipped where numpydoc, a docs dependency, is not installed)."""
+"""The docstrings are numpydoc: every function the API reference lists, and every public
+function of every module (its ``__all__``), documents its parameters and what it returns and
+has a runnable example (the doctests run them); every class of the reference documents its
+parameters or attributes. Checked with numpydoc's own validation (a test dependency)."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ def test_there_are_public_functions_to_check():
 
 
 @pytest.mark.parametrize("name", PUBLIC)
-def test_every_public_function_documents_its_parameters_and_what_it_returns(name):
+def test_every_public_function_documents_its_parameters_returns_and_an_example(name):
     found = validate.validate(name)
-    missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "GL08"}
+    missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "EX01", "GL08"}
     assert not missing, (name, [m for c, m in found["errors"] if c in missing])
