@@ -39,7 +39,17 @@ __all__ = [
 
 
 class IcrGraphError(Exception):
-    """Base class of every error raised by icrgraph."""
+    """Base class of every error raised by icrgraph.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.load("no-such-mechanism")
+    ... except icrgraph.IcrGraphError as error:
+    ...     print(type(error).__name__)
+    UnknownMechanismError
+    """
 
 
 @dataclass(frozen=True)

@@ -989,6 +989,15 @@ class Centres:
     singular : ndarray of bool, shape (...)
         Configurations with more than one instantaneous motion (found only with
         ``check=True``).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = icrgraph.instant_centres(icrgraph.load("slider-crank"), actuators="free")
+    >>> found["1", "4"]                                   # the slide: at infinity, up
+    array([0., 1., 0.])
+    >>> found.method("2", "4"), found.flags.tolist()
+    ('kennedy', [0, 0, 0, 0, 0, 0])
     """
 
     chain: Chain

@@ -57,6 +57,14 @@ class JointKind:
         How many links it may join (None: any, a multiple joint).
     min_links : int
         How many it must join (1 for a point, which joins nothing).
+
+    Examples
+    --------
+    >>> cam = KINDS["cam"]
+    >>> cam.freedoms, cam.constraints, cam.centre
+    (2, 1, 'line')
+    >>> sorted(KINDS)
+    ['P', 'R', 'cam', 'gear', 'point', 'rolling', 'slot']
     """
 
     code: ClassVar[str]

@@ -27,6 +27,25 @@ class Link:
     """A rigid link. ``actuated="length"`` marks a binary link whose pin distance is driven.
 
     ``range`` is the actuator range (a length) when the link is actuated.
+
+    Attributes
+    ----------
+    name : str
+        Its name in the file.
+    label : str
+        A short description (``base``, ``crank``).
+    actuated : {"length"} or None
+        Whether its length is driven.
+    range : (float, float) or None
+        The actuated length's range.
+    description : str
+        Free text.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> icrgraph.load("3rpr").link("2")
+    Link(name='2', label='leg', actuated='length', range=(1.0, 12.0), description='')
     """
 
     name: str
@@ -39,15 +58,26 @@ class Link:
 @dataclass(frozen=True)
 class Joint:
     """A joint between two or more links, of a kind in :data:`~icrgraph.joints.KINDS`:
-    revolute (``"R"``), prismatic (``"P"``), pin in a slot (``"slot"``) or rolling contact
-    (``"rolling"``, with ``centres`` and ``radii``).
+    revolute (``"R"``), prismatic (``"P"``), pin in a slot (``"slot"``), rolling contact
+    (``"rolling"``, with ``centres`` and ``radii``), gear mesh (``"gear"``), cam contact
+    (``"cam"``, with ``radius`` and a ``profile``), or a point of one link (``"point"``, which
+    joins nothing: a cam profile's centre, or any point to follow).
 
     ``at`` is the pin centre of an R joint, a point on the slide of a P joint (fixed in its
-    second link, the slider), or the pin of a slot joint (a point of its second link, on the
-    slot of its first). ``axis`` is the direction of a P joint's slide or of a slot, as
-    written (any non-zero length; :attr:`Mechanism.axes` gives unit vectors). An R joint
-    with k links is a multiple joint, k - 1 joints in the mobility count. ``range`` is the
-    actuator range: radians for an R joint, a displacement along the slide for a P joint.
+    second link, the slider), the pin of a slot joint (a point of its second link, on the
+    slot of its first), the contact point of a rolling or gear joint, or the follower's
+    point of a cam. ``axis`` is the direction of a P joint's slide, of a slot or of a cam's
+    flat face, as written (any non-zero length; :attr:`Mechanism.axes` gives unit vectors).
+    An R joint with k links is a multiple joint, k - 1 joints in the mobility count.
+    ``range`` is the actuator range: radians for an R joint; for a P joint the slide's value,
+    the coordinate of ``at`` along the axis from the origin.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> cam = icrgraph.load("cam-follower").joint("K")
+    >>> cam.type, cam.links, cam.radius, cam.profile, cam.profile_radius
+    ('cam', ('2', '3'), 0.5, 'C', 2.5)
     """
 
     name: str

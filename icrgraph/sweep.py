@@ -125,6 +125,24 @@ class SweepSpec:
     ``design``: offsets added to joint coordinates, keyed ``JOINT.x`` or ``JOINT.y``; the
     product of all design axes gives the variants. The result's dimensions follow the axes
     in the order given.
+
+    Attributes
+    ----------
+    mechanism : str
+        A mechanism file or bundled name.
+    poses, redundant, design : dict of str to list of float
+        The axes.
+    measure : str
+        The measure computed.
+    chunk : int
+        Configurations per chunk.
+
+    Examples
+    --------
+    >>> spec = SweepSpec.from_dict({"mechanism": "baron2018-rpr",
+    ...                             "poses": {"x": [7.0, 8.0, 9.0]}, "redundant": {"P3": [120.0]}})
+    >>> spec.shape()
+    (1, 3, 1)
     """
 
     mechanism: str

@@ -30,6 +30,7 @@ def test_every_entry_has_a_numpydoc_docstring(name):
     if inspect.isclass(obj):
         doc = validate.Validator(validate.get_doc_object(obj))
         assert doc.doc["Parameters"] or doc.doc["Attributes"] or not codes & {"PR01"}, name
+        assert "EX01" not in codes, (name, "no example")
         return
     missing = codes & {"PR01", "PR02", "RT01", "EX01", "GL08"}
     assert not missing, (name, [m for c, m in found["errors"] if c in missing])
