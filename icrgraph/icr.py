@@ -195,17 +195,68 @@ class ICRPlan:
 
     # -- reading the plan -------------------------------------------------------------------
     def name(self, pair: tuple[int, int]) -> str:
-        """``ICR(a,b)``, the centre of a body pair named by its bodies."""
+        """``ICR(a,b)``, the centre of a body pair named by its bodies.
+
+        Parameters
+        ----------
+        pair : (int, int)
+            Two bodies of the chain.
+
+        Returns
+        -------
+        str
+            ``ICR(a,b)`` by the bodies' names.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.icr_plan(icrgraph.load("fourbar")).name((0, 2))
+        'ICR(1,3)'
+        """
         a, b = (self.chain.bodies[i] for i in pair)
         return f"ICR({a},{b})"
 
     def step_for(self, a: str | int, b: str | int) -> Step:
-        """The step that finds ICR(a, b)."""
+        """The step that finds ICR(a, b).
+
+        Parameters
+        ----------
+        a, b : str or int
+            Two links.
+
+        Returns
+        -------
+        Step
+            The step that finds their centre.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.icr_plan(icrgraph.load("fourbar")).step_for(1, 3).method
+        'kennedy'
+        """
         key = self.chain.pair_of(a, b)
         return next(step for step in self.steps if step.pair == key)
 
     def explain(self, a: str | int, b: str | int) -> str:
-        """One line saying how ICR(a, b) is found."""
+        """One line saying how ICR(a, b) is found.
+
+        Parameters
+        ----------
+        a, b : str or int
+            Two links.
+
+        Returns
+        -------
+        str
+            How their centre is found, in words.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> print(icrgraph.icr_plan(icrgraph.load("fourbar")).explain(1, 2))
+        ICR(1,2) = joint O2 (pin)
+        """
         step = self.step_for(a, b)
         i, j = step.pair
         if step.method == "joint":
@@ -249,6 +300,17 @@ class ICRPlan:
 
         Each edge has ``method`` (joint, kennedy, velocity), ``order`` and, for derived
         centres, ``triangles``: the two triangles (i, k, j) and (i, l, j) that gave it.
+
+        Returns
+        -------
+        networkx.Graph
+            Bodies as nodes, an edge per centre known, with how and in what order it is found.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.icr_plan(icrgraph.load("fourbar")).circle_diagram().number_of_edges()
+        6
         """
         import networkx as nx
 
@@ -383,6 +445,24 @@ class ICRPlan:
         """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
         evaluated (see :meth:`needed_for`). With ``flags=True``, also its flags (see
         :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`.
+
+        Parameters
+        ----------
+        a, b : str or int
+            Two links.
+        points, axes : array_like, optional
+            A configuration or a batch (default: the file's).
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            Their centre, homogeneous, canonical.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.icr_plan(icrgraph.load("baron2018-rpr"), without=[4]).centre(1, 7).round(3)
+        array([9.334, 8.223, 1.   ])
         """
         key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
@@ -410,10 +490,32 @@ class ICRPlan:
             h, m, e, f, sing = self._evaluate_local(frame.to_local(batch[rows]), axes[rows],
                                                     check)
             found = frame.canonical_world(h)
+            for at, pin in self._pins:   # a pin's centre is the pin, exactly as given
+                found[:, at, :2] = batch[rows, pin]
+                found[:, at, 2] = 1.0
             found[m == UNDEFINED] = np.nan
             world[rows], methods[rows], error[rows], flags[rows] = found, m, e, f
             singular[rows] = sing
         return world, methods, error, flags, singular
+
+    @cached_property
+    def _pins(self) -> tuple[tuple[int, int], ...]:
+        """The body pairs whose centre is a pin (found by its joint, or the same as one
+        that is), as (index in :attr:`Chain.body_pairs`, joint index).
+        """
+        chain = self.chain
+        by_pair = {step.pair: step for step in self.steps}
+        out = []
+        for step in self.steps:
+            source = step
+            while source.method == "same" and source.same in by_pair:
+                source = by_pair[source.same]
+            if source.method != "joint":
+                continue
+            pair = chain.pairs[source.source]
+            if pair.joint_kind.centre == "point" and pair.ratio is None:
+                out.append((chain.position(*step.pair), pair.point))
+        return tuple(out)
 
     def _valid_rows(self, batch: Array, axes: Array) -> npt.NDArray[np.bool_]:
         """Configurations that can be evaluated: finite, with every slide used a direction."""
@@ -430,7 +532,26 @@ class ICRPlan:
         return ok
 
     def needed_for(self, pairs: Iterable[tuple[int, int]]) -> ICRPlan:
-        """The plan cut down to the steps that ``pairs`` depend on (cached)."""
+        """The plan cut down to the steps that ``pairs`` depend on (cached).
+
+        Parameters
+        ----------
+        pairs : iterable of (int, int)
+            Body pairs whose centres are wanted.
+
+        Returns
+        -------
+        ICRPlan
+            The plan with only the steps they need.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> plan = icrgraph.icr_plan(icrgraph.load("baron2018-rpr"), without=[4])
+        >>> wanted = plan.chain.pair_of(1, 7)
+        >>> len(plan.needed_for([wanted]).steps) < len(plan.steps)
+        True
+        """
         key = tuple(sorted(pairs))
         cache = self.__dict__.setdefault("_needed", {})
         if key in cache:
@@ -543,6 +664,18 @@ class ICRPlan:
         ``l × m`` the meet of two lines (homogeneous coordinates: see :meth:`symbolic` for
         the expanded form).
 
+        Parameters
+        ----------
+        a, b : str or int
+            Two links.
+        latex : bool
+            Whether to write LaTeX.
+
+        Returns
+        -------
+        list of (str, str)
+            Each centre the plan takes, named, and how it is found.
+
         Examples
         --------
         >>> import icrgraph
@@ -630,6 +763,18 @@ class ICRPlan:
         """Homogeneous sympy 3-vectors of every centre closure reaches, keyed by body pair.
 
         The same steps as :meth:`evaluate`, with the first two alternatives of each.
+
+        Returns
+        -------
+        dict of (int, int) to sympy.Matrix
+            The homogeneous closed form of every centre closure reaches.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> forms = icrgraph.icr_plan(icrgraph.load("fourbar")).symbolic()
+        >>> forms[(0, 1)].T
+        Matrix([[x_O2, y_O2, 1]])
         """
         import sympy
 
@@ -1022,22 +1167,91 @@ class Centres:
         return self.homogeneous[..., self._position(*pair), :]
 
     def xy(self, a: str | int, b: str | int) -> Array:
-        """Cartesian centre ``(..., 2)``; NaN where it is at infinity."""
+        """Cartesian centre ``(..., 2)``; NaN where it is at infinity.
+
+        Parameters
+        ----------
+        a, b : str or int
+            The two links.
+
+        Returns
+        -------
+        ndarray, shape (..., 2)
+            The centre's coordinates (NaN at infinity or where there is none).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.instant_centres(icrgraph.load("fourbar"), actuators="free").xy(1, 2)
+        array([0., 0.])
+        """
         return cartesian(self.homogeneous[..., self._position(a, b), :])
 
     def at_infinity(self, a: str | int, b: str | int) -> npt.NDArray[np.bool_] | bool:
-        """Whether ICR(a, b) is at infinity."""
+        """Whether ICR(a, b) is at infinity.
+
+        Parameters
+        ----------
+        a, b : str or int
+            The two links.
+
+        Returns
+        -------
+        bool or ndarray of bool
+            Whether the centre is at infinity.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.instant_centres(icrgraph.load("slider-crank"), actuators="free")
+        >>> found.at_infinity(1, 4)
+        True
+        """
         w = self.homogeneous[..., self._position(a, b), 2]
         return w == 0 if np.ndim(w) else bool(w == 0)
 
     def method(self, a: str | int, b: str | int) -> str | npt.NDArray[np.str_]:
-        """How ICR(a, b) was found: ``joint``, ``kennedy``, ``velocity`` or ``undefined``."""
+        """How ICR(a, b) was found: ``joint``, ``kennedy``, ``velocity`` or ``undefined``.
+
+        Parameters
+        ----------
+        a, b : str or int
+            The two links.
+
+        Returns
+        -------
+        str or ndarray of str
+            How it was found, a name of :data:`METHODS`.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.instant_centres(icrgraph.load("fourbar"), actuators="free").method(1, 3)
+        'kennedy'
+        """
         codes = self.methods[..., self._position(a, b)]
         names = np.array(METHODS)[codes]
         return str(names) if names.ndim == 0 else names
 
     def flag(self, a: str | int, b: str | int) -> str | npt.NDArray[np.str_]:
-        """Why ICR(a, b) is not a plain result ('' where it is): see :data:`FLAGS`."""
+        """Why ICR(a, b) is not a plain result ('' where it is): see :data:`FLAGS`.
+
+        Parameters
+        ----------
+        a, b : str or int
+            The two links.
+
+        Returns
+        -------
+        str or ndarray of str
+            Why it is not a plain result, a name of :data:`FLAGS`.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.instant_centres(icrgraph.load("fourbar"), actuators="free").flag(1, 3)
+        ''
+        """
         if self.flags is None:
             return ""
         names = np.array(FLAGS)[self.flags[..., self._position(a, b)]]
@@ -1046,6 +1260,17 @@ class Centres:
     def rows(self) -> list[dict[str, Any]]:
         """One dict per centre of a single configuration, for tables and JSON: where it is,
         how it was found, its estimated error, and why it is undefined or flagged.
+
+        Returns
+        -------
+        list of dict
+            One per centre: its pair, how it was found, x and y or its direction, and its error.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.instant_centres(icrgraph.load("fourbar"), actuators="free").rows()[0]["method"]
+        'joint'
         """
         if self.homogeneous.ndim != 2:
             raise ValueError("rows() needs the centres of a single configuration")

@@ -137,6 +137,25 @@ class Mechanism:
 
         Raises :class:`~icrgraph.errors.MechanismFileError` listing every problem, each with
         its line and column.
+
+        Parameters
+        ----------
+        source : str or Path
+            A file, or the YAML text itself.
+        filename : str, optional
+            The name messages give text read from a string.
+
+        Returns
+        -------
+        Mechanism
+            The mechanism, checked.
+
+        Examples
+        --------
+        >>> m = Mechanism.from_yaml("{name: bar, ground: 1, links: {1: {}, 2: {}}, "
+        ...                          "joints: {O: {type: R, links: [1, 2], at: [0, 0]}}}")
+        >>> m.link_names
+        ('1', '2')
         """
         from .fileformat import read_mechanism
 
@@ -146,6 +165,25 @@ class Mechanism:
         """The mechanism in the file format, as text; also written to ``path`` if given.
 
         An existing file is never replaced unless ``overwrite=True``.
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            A file to write it to as well.
+        overwrite : bool
+            Whether to replace an existing file.
+
+        Returns
+        -------
+        str
+            The text, which :meth:`from_yaml` reads back to the same mechanism.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> m = icrgraph.load("fourbar")
+        >>> Mechanism.from_yaml(m.to_yaml()) == m
+        True
         """
         from .fileformat import write_mechanism
 
@@ -171,20 +209,70 @@ class Mechanism:
         return tuple(joint.name for joint in self.joints)
 
     def link(self, name: str | int) -> Link:
-        """The link named ``name`` (see :meth:`link_index` for the error)."""
+        """The link named ``name`` (see :meth:`link_index` for the error).
+
+        Parameters
+        ----------
+        name : str or int
+            The link's name.
+
+        Returns
+        -------
+        Link
+            The link.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.load("3rpr").link("2").actuated
+        'length'
+        """
         return self.links[self.link_index(name)]
 
     def joint(self, name: str | int) -> Joint:
-        """The joint named ``name`` (see :meth:`joint_index` for the error)."""
+        """The joint named ``name`` (see :meth:`joint_index` for the error).
+
+        Parameters
+        ----------
+        name : str or int
+            The joint's name.
+
+        Returns
+        -------
+        Joint
+            The joint.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.load("fourbar").joint("O2").actuated
+        True
+        """
         return self.joints[self.joint_index(name)]
 
     def link_index(self, name: str | int) -> int:
         """Position of link ``name`` in :attr:`links`.
 
+        Parameters
+        ----------
+        name : str or int
+            The link's name.
+
+        Returns
+        -------
+        int
+            Its position in :attr:`links`.
+
         Raises
         ------
         UnknownNameError
             If there is no such link; the message lists the links.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.load("fourbar").link_index("3")
+        2
         """
         try:
             return self._link_index[str(name)]
@@ -195,10 +283,26 @@ class Mechanism:
     def joint_index(self, name: str | int) -> int:
         """Position of joint ``name`` in :attr:`joints`.
 
+        Parameters
+        ----------
+        name : str or int
+            The joint's name.
+
+        Returns
+        -------
+        int
+            Its position in :attr:`joints`.
+
         Raises
         ------
         UnknownNameError
             If there is no such joint; the message lists the joints.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.load("fourbar").joint_index("A")
+        1
         """
         try:
             return self._joint_index[str(name)]
@@ -207,13 +311,46 @@ class Mechanism:
                                    f"{', '.join(self.joint_names)}") from None
 
     def joints_of(self, link: str | int) -> tuple[Joint, ...]:
-        """The joints that touch ``link``, in file order."""
+        """The joints that touch ``link``, in file order.
+
+        Parameters
+        ----------
+        link : str or int
+            The link.
+
+        Returns
+        -------
+        tuple of Joint
+            The joints touching it.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> [j.name for j in icrgraph.load("fourbar").joints_of("3")]
+        ['A', 'B']
+        """
         name = str(link)
         return tuple(joint for joint in self.joints if name in joint.links)
 
     def pins_of(self, link: str | int) -> tuple[Joint, ...]:
         """The pins of ``link`` (its R joints, and the pins it carries in slots): the points
         that define its shape.
+
+        Parameters
+        ----------
+        link : str or int
+            The link.
+
+        Returns
+        -------
+        tuple of Joint
+            The joints whose point is fixed in it.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> [j.name for j in icrgraph.load("cam-follower").pins_of("2")]
+        ['O', 'C']
         """
         name = str(link)
         return tuple(joint for joint in self.joints_of(name)
@@ -250,6 +387,25 @@ class Mechanism:
               ) -> tuple[bool, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Joint positions and slide directions as a batch ``(N, joints, 2)`` each (default:
         this configuration), and whether one configuration ``(joints, 2)`` was given.
+
+        Parameters
+        ----------
+        points, axes : array_like, optional
+            Joint positions and slide directions, one configuration or a batch (default: this
+            one).
+
+        Returns
+        -------
+        tuple
+            Whether one configuration was given, and the positions and directions as batches
+            ``(N, joints, 2)``.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> single, points, axes = icrgraph.load("fourbar").batch()
+        >>> single, points.shape
+        (True, (1, 4, 2))
         """
         raw = self.points if points is None else np.asarray(points, dtype=np.float64)
         single = raw.ndim == 2
@@ -265,7 +421,27 @@ class Mechanism:
     def with_configuration(
         self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None
     ) -> Mechanism:
-        """The same mechanism with new joint positions (and slide directions)."""
+        """The same mechanism with new joint positions (and slide directions).
+
+        Parameters
+        ----------
+        points : array_like, shape (joints, 2)
+            The new joint positions.
+        axes : array_like, shape (joints, 2), optional
+            The new slide directions (default: these).
+
+        Returns
+        -------
+        Mechanism
+            The same topology in the new configuration.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> m = icrgraph.load("fourbar")
+        >>> m.with_configuration(m.points + 1.0).joint("O2").at
+        (1.0, 1.0)
+        """
         new_points = np.asarray(points, dtype=np.float64)
         if new_points.shape != self.points.shape:
             raise ValueError(f"points must have shape {self.points.shape}, got {new_points.shape}")

@@ -1,7 +1,8 @@
 """The docstrings are numpydoc: every function the API reference lists, and every public
 function of every module (its ``__all__``), documents its parameters and what it returns and
 has a runnable example (the doctests run them); every class of the reference documents its
-parameters or attributes and has an example. Checked with numpydoc's own validation (a test dependency)."""
+parameters or attributes and has an example. Checked with numpydoc's own validation (a test
+dependency)."""
 
 from __future__ import annotations
 
