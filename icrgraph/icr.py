@@ -358,6 +358,15 @@ class ICRPlan:
             The centres, how each was found, its estimated error and flags; the batch axis
             of the input is kept. Invalid rows (NaN, inf, a zero slide axis) are flagged,
             never raised.
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> m = icrgraph.load("fourbar")
+        >>> plan = icrgraph.icr_plan(m)
+        >>> plan.evaluate(np.stack([m.points, m.points + 1.0])).xy(1, 2)   # a batch of two
+        array([[0., 0.],
+               [1., 1.]])
         """
         single, batch, axes_batch = self.chain.mechanism.batch(points, axes)
         fast = self._compiled_evaluate(batch, axes_batch, check, backend)
@@ -452,11 +461,15 @@ class ICRPlan:
             Two links.
         points, axes : array_like, optional
             A configuration or a batch (default: the file's).
+        flags : bool
+            Whether to return its flags too.
+        check : bool
+            Whether to add the velocity check (as for :meth:`evaluate`).
 
         Returns
         -------
         ndarray, shape (..., 3)
-            Their centre, homogeneous, canonical.
+            Their centre, homogeneous, canonical (and its flags with ``flags``).
 
         Examples
         --------

@@ -366,12 +366,47 @@ class Robot:
 
     @classmethod
     def of(cls, mechanism: Mechanism) -> Robot:
-        """The robot of ``mechanism``, built once and reused (cached per mechanism)."""
+        """The robot of ``mechanism``, built once and reused (cached per mechanism).
+
+        Parameters
+        ----------
+        mechanism : Mechanism
+            The robot's file.
+
+        Returns
+        -------
+        Robot
+            The model, built once per mechanism.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> Robot.of(icrgraph.load("baron2018-rpr")) is Robot.of(icrgraph.load("baron2018-rpr"))
+        True
+        """
         return _cached(mechanism)
 
     def variant(self, mechanism: Mechanism) -> Robot:
         """A design variant (the same topology, other joint positions), measured in this
         robot's frame.
+
+        Parameters
+        ----------
+        mechanism : Mechanism
+            The same topology with other joint positions.
+
+        Returns
+        -------
+        Robot
+            Its model, in this robot's frame (so that measures compare).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> robot.variant(m.with_configuration(m.points * 1.1)).groups
+        3
         """
         return Robot(mechanism, frame=self.frame)
 
@@ -469,6 +504,14 @@ class Robot:
             A batch of states (NaN where not placed).
         codes : ndarray of int8, shape (N,)
             Why each configuration is invalid, as an index into :data:`REASONS` (0: valid).
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> states, codes = robot.place([[8.0, 6.0, 0.0]], [[135.0]], degrees=True)
+        >>> codes.tolist()                              # 0: placed
+        [0]
         """
         positions = self.positions
         parameters = self.redundant
@@ -541,6 +584,14 @@ class Robot:
         ------
         UnknownNameError
             If a measure is unknown.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> found = robot.evaluate([[8.0, 6.0, 0.0]])
+        >>> found.valid.tolist(), found["distance"].round(4).tolist()
+        ([True], [1.5073])
         """
         single = all(v is None or np.ndim(v) <= 1 for v in (poses, redundant)) and (
             start is None or not start.batched)
@@ -552,6 +603,25 @@ class Robot:
                         measures: Iterable[str] | None = None) -> Evaluation:
         """Measure configurations already placed by the position model (one or a batch),
         masking those outside the actuator ranges.
+
+        Parameters
+        ----------
+        states : State
+            Configurations placed by :attr:`positions`.
+        measures : iterable of str, optional
+            The measures (default: all).
+
+        Returns
+        -------
+        Evaluation
+            The centres and measures, invalid where an actuator is out of range.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> round(float(robot.evaluate_states(robot.initial)["projective"]), 4)
+        0.2018
         """
         single = not states.batched
         batch = states if states.batched else State(states.z[None], states.platform[None])
@@ -572,6 +642,31 @@ class Robot:
         sub-mechanism (slower: the general path), which finds those at singular
         configurations of their own. ``backend`` is ``"auto"``, ``"numba"`` or ``"numpy"``
         (see :func:`~icrgraph.compiled.choose`): the results are the same.
+
+        Parameters
+        ----------
+        points : array_like
+            Joint positions, ``(joints, 2)`` or ``(N, joints, 2)``.
+        axes : array_like, optional
+            Slide directions (default: the file's).
+        measures : iterable of str, optional
+            The measures (default: all).
+        check : bool
+            Whether to add the velocity check of every sub-mechanism.
+        backend : {"auto", "numba", "numpy"}
+            Where the centres are computed.
+
+        Returns
+        -------
+        Evaluation
+            The centres and measures.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.measure(robot.mechanism.points).values["distance"].round(4).tolist()
+        [1.5073]
         """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         # codes None: the inputs' finiteness is checked where it is cheapest (after the
@@ -747,6 +842,30 @@ class Robot:
         configurations have a centre that is ill-conditioned even there ``(N,)``; with
         ``check=True`` every configuration takes the general path with its velocity check,
         which also flags a sub-mechanism at a singular configuration of its own.
+
+        Parameters
+        ----------
+        points, axes : ndarray, shape (N, joints, 2)
+            Configurations.
+        flags : bool
+            Whether to return each centre's flags too.
+        check : bool
+            Whether to add the velocity check.
+        backend : {"auto", "numba", "numpy"}
+            Where they are computed.
+
+        Returns
+        -------
+        ndarray, shape (N, G, 3)
+            The centres (and their flags with ``flags``).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> robot.centres_local(m.points[None], m.axes[None]).shape
+        (1, 3, 3)
         """
         kernel = self.kernel
         compiled = None if check else self._compiled(backend, len(points))
@@ -769,10 +888,33 @@ class Robot:
         ``which`` (any others held), until it cannot be assembled, or half a turn each way
         (angles), or ``span`` each way (lengths and slides, default twice the size).
 
+        Parameters
+        ----------
+        state : State, optional
+            Where to start (default: the file's configuration).
+        which : int
+            The redundant parameter followed.
+        step : float, optional
+            The step (default 1 degree, or 1% of the size).
+        span : float, optional
+            How far each way.
+
+        Returns
+        -------
+        SelfMotion
+            The values, states and range flags along it.
+
         Raises
         ------
         NoRedundancyError
             If the robot has no kinematic redundancy.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> sweep = Robot.of(icrgraph.load("baron2018-rpr")).self_motion()
+        >>> sweep.parameter.name, len(sweep.values)
+        ('P3', 361)
         """
         positions = self.positions
         if not self.redundant:
@@ -823,6 +965,23 @@ class Robot:
         per radian (or per unit length) of the redundant parameters, the norm over them;
         infinite for a centre at infinity, zero without redundancy. By central differences
         along the self-motion's tangent, in one batch of 1 + 2r configurations.
+
+        Parameters
+        ----------
+        state : State, optional
+            The configuration (default: the file's).
+
+        Returns
+        -------
+        ndarray, shape (G,)
+            Each distinct centre's speed along the self-motion.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> speeds = Robot.of(icrgraph.load("baron2018-rpr")).centre_speeds()
+        >>> speeds.shape, bool((speeds >= 0).all())
+        ((3,), True)
         """
         positions = self.positions
         state = self.initial if state is None else state
@@ -833,6 +992,26 @@ class Robot:
     def speeds_at(self, state: State, points: Array, axes: Array) -> Array:
         """:meth:`centre_speeds` of ``state``, whose joint positions and slide directions
         are given (one configuration).
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+        points, axes : ndarray, shape (joints, 2)
+            Its joint positions and slide directions.
+
+        Returns
+        -------
+        ndarray, shape (G,)
+            The centres' speeds.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> p = robot.positions
+        >>> robot.speeds_at(robot.initial, p.points(robot.initial), p.axes(robot.initial)).shape
+        (3,)
         """
         if not self.redundant:
             return np.zeros(self.groups)
@@ -908,6 +1087,28 @@ class Robot:
         along the self-motion (see :meth:`PositionModel.velocities`): from the compiled
         direct Jacobian's body twists where it is loaded (its columns for the redundant
         outputs are the self-motion, the platform still), else from the position model.
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+        points, axes : ndarray, shape (joints, 2)
+            Its joint positions and slide directions.
+
+        Returns
+        -------
+        tuple of ndarray
+            The joints' and the directions' rates, ``(joints, 2, r)`` each.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> p = robot.positions
+        >>> moves, turns = robot.self_motion_rates(robot.initial, p.points(robot.initial),
+        ...                                       p.axes(robot.initial))
+        >>> moves.shape
+        (7, 2, 1)
         """
         found = self._direct(points, axes)
         if found is None or not np.isfinite(found[1]).all():
@@ -948,6 +1149,26 @@ class Robot:
         sign, the product of its singular values (never negative). ``backend`` as for
         :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
         one at a time instead of as a batch (the same values to rounding).
+
+        Parameters
+        ----------
+        points, axes : ndarray, shape (N, joints, 2)
+            Configurations.
+        backend : {"auto", "numba", "numpy"}
+            Where it is computed.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            Its values, zero at a forward singularity.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> bool(robot.singularity_function(m.points[None], m.axes[None])[0] != 0)
+        True
         """
         from .compiled import choose, determinant_kernel, locked_determinant
 
@@ -985,10 +1206,31 @@ class Robot:
         infinity while the others do not, is never taken for one: the function has no
         poles).
 
+        Parameters
+        ----------
+        state : State, optional
+            The configuration (default: the file's).
+        which : int
+            The redundant parameter.
+        sweep : SelfMotion, optional
+            A sweep already followed from ``state``.
+
+        Returns
+        -------
+        Arc
+            Its ends, what ends them, and the margins.
+
         Raises
         ------
         NoRedundancyError
             If the robot has no self-motion.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> arc = Robot.of(icrgraph.load("baron2018-rpr")).arc()
+        >>> arc.low_end, arc.high_end
+        ('singularity', 'singularity')
         """
         state = self.initial if state is None else state
         positions = self.positions
@@ -1048,7 +1290,19 @@ class Robot:
         return Arc(sweep.parameter, here, low, high, low_end, high_end, tuple(sorted(roots)))
 
     def no_redundancy(self) -> str:
-        """Why the robot has no self-motion, in words (for messages)."""
+        """Why the robot has no self-motion, in words (for messages).
+
+        Returns
+        -------
+        str
+            The message.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> Robot.of(icrgraph.load("3rpr")).no_redundancy().startswith("3rpr has no kinematic")
+        True
+        """
         m = self.mechanism
         text = (f"{m.name} has no kinematic redundancy: with its platform held it cannot "
                 "move (its self-motion is a single configuration), so there is nothing to "
@@ -1062,6 +1316,25 @@ class Robot:
     def jacobian(self, states: State | None = None, *, length: float = 1.0) -> Any:
         """Jacobian indices at ``states`` (one or a batch; default the file's), with the
         robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`).
+
+        Parameters
+        ----------
+        states : State, optional
+            Configurations (default: the file's).
+        length : float
+            The characteristic length of the angular entries.
+
+        Returns
+        -------
+        JacobianIndices
+            Det J, 1/cond(J) and the rest.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = Robot.of(icrgraph.load("baron2018-rpr")).jacobian()
+        >>> round(float(found.determinant), 3)
+        -5.656
         """
         state = self.initial if states is None else states
         return self.jacobian_at(self.positions.points(state), self.positions.axes(state),
@@ -1070,6 +1343,26 @@ class Robot:
     def jacobian_at(self, points: Array, axes: Array, *, length: float = 1.0) -> Any:
         """:meth:`jacobian` of joint positions and slide directions given (one
         configuration or a batch).
+
+        Parameters
+        ----------
+        points, axes : ndarray
+            Joint positions and slide directions, one configuration or a batch.
+        length : float
+            The characteristic length of the angular entries.
+
+        Returns
+        -------
+        JacobianIndices
+            Det J, 1/cond(J) and the rest.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> round(float(robot.jacobian_at(m.points, m.axes).determinant), 3)
+        -5.656
         """
         from .jacobian import JacobianIndices, jacobian_indices
 

@@ -67,3 +67,26 @@ def test_every_public_function_documents_its_parameters_returns_and_an_example(n
     found = validate.validate(name)
     missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "EX01", "GL08"}
     assert not missing, (name, [m for c, m in found["errors"] if c in missing])
+
+
+def _methods(*classes):
+    out = []
+    for name in classes:
+        cls = validate.Validator._load_obj(name)
+        for attr, value in vars(cls).items():
+            if attr.startswith("_") or isinstance(value, property):
+                continue
+            if callable(getattr(value, "__func__", value)):
+                out.append(f"{name}.{attr}")
+    return out
+
+
+METHODS = _methods("icrgraph.model.Mechanism", "icrgraph.icr.ICRPlan", "icrgraph.icr.Centres",
+                   "icrgraph.robot.Robot")
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_the_main_classes_methods_are_documented_with_examples(name):
+    found = validate.validate(name)
+    missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "EX01"}
+    assert not missing, (name, [m for c, m in found["errors"] if c in missing])
