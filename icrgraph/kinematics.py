@@ -179,7 +179,26 @@ class PositionModel:
     # -- bodies and points (batched: a state holds one configuration or a batch) ---------
     @staticmethod
     def as_batch(state: State) -> tuple[Array, Array]:
-        """The unknowns ``(N, n)`` and platform poses ``(N, 3)`` of a state, as a batch."""
+        """The unknowns ``(N, n)`` and platform poses ``(N, 3)`` of a state, as a batch.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        tuple of ndarray
+            The unknowns ``(N, n)`` and the platform poses ``(N, 3)``.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> [a.shape for a in model.as_batch(state)]
+        [(1, 3), (1, 3)]
+        """
         z = state.z if state.z.ndim == 2 else state.z[None]
         platform = state.platform if state.platform.ndim == 2 else state.platform[None]
         if platform.shape[0] != z.shape[0]:
@@ -187,7 +206,32 @@ class PositionModel:
         return z, platform
 
     def pose(self, z: Array, platform: Array, body: str) -> tuple[Array, Array, int | None]:
-        """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``."""
+        """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``.
+
+        Parameters
+        ----------
+        z : ndarray, shape (N, n)
+            The unknowns.
+        platform : ndarray, shape (N, 3)
+            The held body's poses.
+        body : str
+            A rigid link.
+
+        Returns
+        -------
+        tuple
+            Its translation ``(N, 2)``, angle ``(N,)`` and first unknown (None for the ground
+            and the held body).
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> z, platform = model.as_batch(state)
+        >>> model.pose(z, platform, "2")[2]          # the moving base: unknowns from 0
+        0
+        """
         if body == self.mechanism.ground:
             return np.zeros((len(z), 2)), np.zeros(len(z)), None
         if body == self.held:
@@ -199,6 +243,34 @@ class PositionModel:
                     p: Array, jacobian: bool = True) -> tuple[Array, Any]:
         """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
         ``(N, 2, n)`` (None without ``jacobian``).
+
+        Parameters
+        ----------
+        z : ndarray, shape (N, n)
+            The unknowns.
+        platform : ndarray, shape (N, 3)
+            The held body's poses.
+        body : str
+            A rigid link.
+        p : ndarray, shape (2,)
+            The point, where it is in the file's configuration (model frame).
+        jacobian : bool
+            Whether to return the Jacobian.
+
+        Returns
+        -------
+        tuple
+            The point's positions ``(N, 2)`` and their Jacobian ``(N, 2, n)`` (None without
+            ``jacobian``).
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> z, platform = model.as_batch(state)
+        >>> [a.shape for a in model.body_point(z, platform, "2", model.reference[2])]
+        [(1, 2), (1, 2, 3)]
         """
         t, theta, k = self.pose(z, platform, body)
         c, s = np.cos(theta), np.sin(theta)
@@ -216,6 +288,31 @@ class PositionModel:
                      jacobian: bool = True) -> tuple[Array, Any]:
         """World position ``(N, 2)`` of joint ``j``'s point (model frame) and its Jacobian
         ``(N, 2, n)``, as :meth:`body_point`.
+
+        Parameters
+        ----------
+        z : ndarray, shape (N, n)
+            The unknowns.
+        platform : ndarray, shape (N, 3)
+            The held body's poses.
+        j : int
+            The joint.
+        jacobian : bool
+            Whether to return the Jacobian.
+
+        Returns
+        -------
+        tuple
+            The joint's positions ``(N, 2)`` and their Jacobian ``(N, 2, n)``.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> z, platform = model.as_batch(state)
+        >>> model.joint_point(z, platform, 2)[0].shape
+        (1, 2)
         """
         owner = self.owner[j]
         if owner is None:
@@ -230,6 +327,29 @@ class PositionModel:
     def in_body_frame(self, state: State, body: str, world: npt.ArrayLike) -> Array:
         """World points ``(N, 2)`` of a batch of states carried back with ``body`` to where
         it is in the file's configuration: the points in the frame of that body.
+
+        Parameters
+        ----------
+        state : State
+            A batch of configurations (or one).
+        body : str
+            A rigid link.
+        world : array_like, shape (N, 2)
+            World points.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The points where ``body`` carries them back to in the file's configuration.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> turned = model.solve([math.radians(140)])   # the moving base about P3
+        >>> model.in_body_frame(turned, "2", [[9.0, 1.0]])  # P3 stays where it was
+        array([[9., 1.]])
         """
         z, platform = self.as_batch(state)
         t, theta, _ = self.pose(z, platform, body)
@@ -281,7 +401,26 @@ class PositionModel:
         return poses
 
     def points(self, state: State) -> Array:
-        """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch."""
+        """Joint positions ``(joints, 2)``, or ``(N, joints, 2)`` for a batch.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        ndarray
+            Joint positions ``(joints, 2)``, or ``(N, joints, 2)``.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.points(state)[6]                   # P7
+        array([10.,  6.])
+        """
         z, platform = self.as_batch(state)
         # As a change from the file's configuration: a joint that has not moved is exactly
         # where the file puts it.
@@ -316,7 +455,26 @@ class PositionModel:
         return out
 
     def axes(self, state: State) -> Array:
-        """Slide directions ``(joints, 2)`` (zero rows for R joints), batched like points."""
+        """Slide directions ``(joints, 2)`` (zero rows for R joints), batched like points.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        ndarray
+            Slide directions, shaped like :meth:`points`.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.axes(state).shape
+        (7, 2)
+        """
         z, platform = self.as_batch(state)
         _, _, _, turned, guides = self._layout
         out = np.zeros((len(z), *self.reference.shape))
@@ -329,7 +487,26 @@ class PositionModel:
         return out if state.z.ndim == 2 else out[0]
 
     def configuration(self, state: State) -> Mechanism:
-        """The mechanism in ``state`` (one configuration), as a new :class:`Mechanism`."""
+        """The mechanism in ``state`` (one configuration), as a new :class:`Mechanism`.
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+
+        Returns
+        -------
+        Mechanism
+            The mechanism there.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.configuration(model.solve([math.radians(140)])).joint("P6").at
+        (6.0, 6.0)
+        """
         return self.mechanism.with_configuration(self.points(state), self.axes(state))
 
     # -- joint variables ------------------------------------------------------------------
@@ -449,6 +626,27 @@ class PositionModel:
     def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
         """A joint variable's value (radians, or file units) and its Jacobian with respect
         to ``z`` (batched like the state).
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+        parameter : Parameter
+            A joint variable.
+
+        Returns
+        -------
+        tuple
+            Its value and its Jacobian with respect to the unknowns.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> value, jacobian = model.value(state, model.parameter("P3"))
+        >>> round(math.degrees(value), 3), jacobian.shape
+        (143.767, (3,))
         """
         z, platform = self.as_batch(state)
         value, jac = self._value(z, platform, parameter)
@@ -457,7 +655,28 @@ class PositionModel:
         return (value, jac) if state.z.ndim == 2 else (float(value[0]), jac[0])
 
     def values(self, state: State, parameters: Sequence[Parameter]) -> Array:
-        """Joint variables ``(len(parameters),)``, or ``(N, len(parameters))`` for a batch."""
+        """Joint variables ``(len(parameters),)``, or ``(N, len(parameters))`` for a batch.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+        parameters : sequence of Parameter
+            Joint variables.
+
+        Returns
+        -------
+        ndarray
+            Their values, ``(len(parameters),)`` or ``(N, len(parameters))``.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.values(state, model.redundant).round(4)
+        array([2.5092])
+        """
         z, platform = self.as_batch(state)
         out = self._local_values(z, platform, parameters) * self._unit(parameters)
         return out if state.z.ndim == 2 else out[0]
@@ -487,7 +706,26 @@ class PositionModel:
                 for link in m.links if link.actuated == "length"}
 
     def actuator_values(self, state: State) -> Array:
-        """The actuated joint variables, as :meth:`values`."""
+        """The actuated joint variables, as :meth:`values`.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        ndarray
+            The actuated joint variables.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.actuator_values(state).round(3)       # the four leg lengths
+        array([7.211, 7.211, 3.019, 6.202])
+        """
         return self.values(state, self.actuators)
 
     # -- constraints ------------------------------------------------------------------------
@@ -504,13 +742,52 @@ class PositionModel:
         return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
 
     def constraints(self, state: State) -> tuple[Array, Array]:
-        """Residuals of the joint equations and their Jacobian with respect to ``z``."""
+        """Residuals of the joint equations and their Jacobian with respect to ``z``.
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        tuple of ndarray
+            The residuals and their Jacobian.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> residual, jacobian = model.constraints(state)
+        >>> float(abs(residual).max()), jacobian.shape
+        (0.0, (2, 3))
+        """
         z, platform = self.as_batch(state)
         residual, jac = self._constraints(z, platform)
         return (residual, jac) if state.z.ndim == 2 else (residual[0], jac[0])
 
     def tangent(self, state: State) -> Array:
-        """A basis ``(n, r)`` of the self-motion at ``state`` (platform fixed)."""
+        """A basis ``(n, r)`` of the self-motion at ``state`` (platform fixed).
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+
+        Returns
+        -------
+        ndarray, shape (n, r)
+            The self-motion's tangent basis.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.tangent(state).shape
+        (3, 1)
+        """
         _, jac = self.constraints(state)
         if jac.shape[0] == 0:
             return np.eye(self.unknowns)
@@ -522,6 +799,24 @@ class PositionModel:
     def velocities(self, state: State) -> tuple[Array, Array]:
         """How the joints (``(joints, 2, r)``) and slide directions move per unit change of
         each redundant parameter along the self-motion at ``state`` (one configuration).
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+
+        Returns
+        -------
+        tuple of ndarray
+            The joints' and slide directions' rates, ``(joints, 2, r)`` each.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.velocities(state)[0].shape
+        (7, 2, 1)
         """
         basis = self.tangent(state)
         z, platform = self.as_batch(state)
@@ -583,6 +878,24 @@ class PositionModel:
     def body_code(self, body: str) -> int:
         """A body's code in the compiled tables: -1 the ground, -2 the held body, else the
         first of its unknowns.
+
+        Parameters
+        ----------
+        body : str
+            A rigid link.
+
+        Returns
+        -------
+        int
+            Its code.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.body_code("1"), model.body_code("7"), model.body_code("2")
+        (-1, -2, 0)
         """
         if body == self.mechanism.ground:
             return -1
@@ -608,6 +921,24 @@ class PositionModel:
         """The joint equations and the equations of ``parameters`` as the tables of the
         compiled Newton iteration (:data:`~icrgraph.compiled.NEWTON`), or None where the
         system is not square (the numpy path, with its pseudo-inverse, solves those).
+
+        Parameters
+        ----------
+        parameters : sequence of Parameter
+            The variables held with the joints' equations.
+
+        Returns
+        -------
+        tuple of ndarray or None
+            The tables, or None.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.newton_tables(model.redundant) is None
+        False
         """
         key = tuple(parameters)
         cache = self.__dict__.setdefault("_tables", {})
@@ -753,10 +1084,28 @@ class PositionModel:
     def parameter(self, name: str) -> Parameter:
         """The joint variable of the joint (or actuated link) ``name``.
 
+        Parameters
+        ----------
+        name : str
+            A joint or actuated link.
+
+        Returns
+        -------
+        Parameter
+            Its variable.
+
         Raises
         ------
         IcrGraphError
             If it is not one, naming those there are.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.parameter("P3")
+        Parameter(name='P3', kind='angle')
         """
         for p in self.parameters:
             if p.name == name:
@@ -770,10 +1119,34 @@ class PositionModel:
         them: a driven linkage), each by continuation from the one before, until one cannot
         be reached: the values reached and their states.
 
+        Parameters
+        ----------
+        parameter : Parameter
+            The variable driven.
+        values : array_like
+            Its values, in order.
+        start : State, optional
+            Where to start (default: the file's configuration).
+
+        Returns
+        -------
+        tuple
+            The values reached and their states.
+
         Raises
         ------
         UnreachableError
             If not even the first value can be reached.
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> model = PositionModel(icrgraph.load("fourbar"), driven=True)
+        >>> crank = model.parameter("O2")
+        >>> here = float(model.values(model.initial, [crank])[0])
+        >>> reached, states = model.drive(crank, here + np.radians([0, 10, 20]))
+        >>> len(states)
+        3
         """
         values = np.asarray(values, dtype=np.float64).reshape(-1)
         states: list[State] = []
@@ -805,6 +1178,35 @@ class PositionModel:
         ``previous`` to ``start`` (the error of a secant step is of second order: farther
         is another branch, or a previous off the continuation), it is solved from
         ``start``.
+
+        Parameters
+        ----------
+        targets : array_like, shape (N, r)
+            The values of ``parameters`` (radians for angles).
+        poses : array_like, shape (N, 3), optional
+            Platform poses (default: where the platform is).
+        start : State, optional
+            Where each is reached from (default: the file's configuration).
+        parameters : sequence of Parameter, optional
+            The variables set (default: the redundant parameters).
+        max_step : float
+            The largest step of an angle (radians; 5% of the size for a length).
+        previous : State, optional
+            The sample before ``start``, for the secant prediction.
+
+        Returns
+        -------
+        tuple of (State, ndarray of bool)
+            The states (NaN where not assembled) and which assembled.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> states, ok = model.solve_batch([[math.radians(140)], [math.radians(150)]])
+        >>> ok.tolist()
+        [True, True]
         """
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
@@ -882,6 +1284,24 @@ class PositionModel:
         """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``: the centroid
         of the platform's pins and the direction from its first pin to its second. Poses
         ``(N, 3)`` give ``(N, 3)``.
+
+        Parameters
+        ----------
+        pose : array_like
+            A platform pose ``(x, y, φ)``, or ``(N, 3)``.
+
+        Returns
+        -------
+        ndarray
+            The held body's pose, its change from the file's configuration.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.platform_state([8.0, 6.0, 0.0])         # where the file has it
+        array([0., 0., 0.])
         """
         pose = np.asarray(pose, dtype=np.float64)
         p = self.platform_reference
@@ -900,7 +1320,26 @@ class PositionModel:
                         axis=-1)
 
     def platform_pose(self, state: State) -> Array:
-        """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch)."""
+        """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch).
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        ndarray
+            The platform pose ``(x, y, φ)``, or ``(N, 3)``.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.platform_pose(state)
+        array([8., 6., 0.])
+        """
         _, platform = self.as_batch(state)
         theta = platform[:, 2]
         c, s = np.cos(theta), np.sin(theta)
@@ -944,6 +1383,15 @@ class PositionModel:
         ------
         UnreachableError
             Where the path cannot go on.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> moved = model.solve([math.radians(140)])
+        >>> round(math.degrees(float(model.values(moved, model.redundant)[0])), 6)
+        140.0
         """
         parameters = tuple(self.redundant if parameters is None else parameters)
         start = self.initial if start is None else start
@@ -998,7 +1446,25 @@ class PositionModel:
         return state
 
     def range_of(self, parameter: Parameter) -> tuple[float, float] | None:
-        """The range the file gives the link or joint behind ``parameter`` (or None)."""
+        """The range the file gives the link or joint behind ``parameter`` (or None).
+
+        Parameters
+        ----------
+        parameter : Parameter
+            A joint variable.
+
+        Returns
+        -------
+        (float, float) or None
+            Its range.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = PositionModel(icrgraph.load("3rpr"))
+        >>> model.range_of(model.actuators[0])
+        (1.0, 12.0)
+        """
         m = self.mechanism
         holder = m.link(parameter.name) if parameter.kind == "length" else (
             m.joint(parameter.name))
@@ -1027,14 +1493,52 @@ class PositionModel:
         return [(k, p, bounds) for k, p, bounds in found if bounds is not None]
 
     def in_range(self, state: State) -> Array:
-        """Whether every actuator is inside its range, per element of a batch (or one)."""
+        """Whether every actuator is inside its range, per element of a batch (or one).
+
+        Parameters
+        ----------
+        state : State
+            One configuration or a batch.
+
+        Returns
+        -------
+        ndarray of bool or bool
+            Whether every actuator is inside its range.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> bool(model.in_range(state))
+        True
+        """
         ok = np.ones(len(self.as_batch(state)[0]), dtype=bool)
         for _, _, _, inside in self._checked(state):
             ok &= inside
         return ok if state.z.ndim == 2 else bool(ok[0])
 
     def out_of_range(self, state: State) -> list[str]:
-        """Why ``state`` (one configuration) leaves an actuator range (empty if it does not)."""
+        """Why ``state`` (one configuration) leaves an actuator range (empty if it does not).
+
+        Parameters
+        ----------
+        state : State
+            One configuration.
+
+        Returns
+        -------
+        list of str
+            One sentence per actuator out of its range.
+
+        Examples
+        --------
+        >>> import icrgraph, math
+        >>> model = PositionModel(icrgraph.load("baron2018-rpr"))
+        >>> state = model.initial
+        >>> model.out_of_range(state)
+        []
+        """
         reasons = []
         for parameter, (low, high), value, inside in self._checked(state):
             if not inside[0]:

@@ -82,7 +82,7 @@ def _methods(*classes):
 
 
 METHODS = _methods("icrgraph.model.Mechanism", "icrgraph.icr.ICRPlan", "icrgraph.icr.Centres",
-                   "icrgraph.robot.Robot")
+                   "icrgraph.robot.Robot", "icrgraph.kinematics.PositionModel")
 
 
 @pytest.mark.parametrize("name", METHODS)
