@@ -660,9 +660,15 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
 
     m = _load(args.mechanism)
     path = _figure_path(args, f"{m.name}-self-motion.png")
+    if args.animate:
+        _check_written(args, [args.animate], [plotting.animation_suffixes()])
     curve = self_motion_curve(Robot.of(m), measure=args.measure, jacobian_length=args.length)
     plotting.save(plotting.plot_self_motion(curve), path, overwrite=args.overwrite,
                   dpi=args.dpi)
+    written = [path]
+    if args.animate:
+        plotting.animate_self_motion(Robot.of(m), args.animate, overwrite=args.overwrite)
+        written.append(args.animate)
     if args.json:
         from .avoidance import edge_value
 
@@ -670,9 +676,10 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
                      "values": [edge_value(curve.parameter, v) for v in curve.values],
                      "measure": args.measure, "measured": curve.measured,
                      "reciprocal_condition": curve.rcn, "in_range": curve.in_range,
-                     "start": curve.start, "written": path})
+                     "start": curve.start, "written": written})
         return 0
-    print(f"written: {path}")
+    for name in written:
+        print(f"written: {name}")
     return 0
 
 
@@ -1109,6 +1116,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("--length", type=float, default=1.0, metavar="L",
                        help="characteristic length for the Jacobian's angular entries (default 1)")
         p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")
+        p.add_argument("--animate", metavar="FILE", default=None,
+                       help="also an animation of the robot along it (GIF, or MP4 where "
+                       "ffmpeg exists)")
         p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
         p.add_argument("--json", action="store_true", help="print the curve as JSON")
         _figure_options(p)

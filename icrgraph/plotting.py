@@ -33,6 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = [
     "animate_plan",
+    "animate_self_motion",
     "animation_suffixes",
     "plot_before_after",
     "plot_circle_diagram",
@@ -1054,6 +1055,78 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
         ax.set_aspect("equal", adjustable="box")
         ax.set_title(f"{plan.robot.mechanism.name}, {plan.method}: sample {k}, "
                      f"{plan.measure} {plan.values[k]:.3g}", fontsize=9)
+        figure.tight_layout()
+
+    try:
+        _write_frames(figure, draw, picks, path, duration)
+    finally:
+        plt.close(figure)
+
+
+def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int = 60,
+                        duration: float = 6.0, overwrite: bool = False) -> None:
+    """Write an animation of a robot along its self-motion (the platform held, the first
+    redundant parameter moving over its reachable range inside the actuator ranges), with
+    its sub-mechanisms' platform centres and d at each frame: a GIF (through pillow), or an
+    MP4 where ffmpeg exists; atomically.
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        A kinematically redundant robot.
+    path : str or path-like
+        A .gif (or .mp4 where ffmpeg exists).
+    frames : int
+        At most this many frames.
+    duration : float
+        Seconds.
+    overwrite : bool
+        Whether to replace an existing file.
+
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there (or exists, without ``overwrite``).
+    NoRedundancyError
+        If the robot has no self-motion.
+
+    Examples
+    --------
+    >>> import icrgraph, pathlib, tempfile
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "self-motion.gif"
+    >>> animate_self_motion(icrgraph.load("baron2018-rpr"), target, frames=4)
+    >>> from PIL import Image
+    >>> Image.open(target).n_frames
+    4
+    """
+    from .avoidance import analyze, as_robot, degrees
+    from .outputs import check_outputs
+
+    check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
+    robot = as_robot(robot)
+    sweep = robot.self_motion()
+    usable = np.flatnonzero(sweep.in_range & np.isfinite(sweep.states.z).all(axis=1))
+    picks = usable[np.unique(np.linspace(0, len(usable) - 1, min(frames, len(usable)))
+                             .round().astype(int))].tolist()
+    points = robot.positions.points(sweep.states[usable])
+    lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
+    pad = 0.15 * float(max(hi - lo))
+    plt = _pyplot()
+    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+    parameter = sweep.parameter
+
+    def draw(k: int) -> None:
+        ax.clear()
+        analysis = analyze(robot, state=sweep.states[k])
+        plot_mechanism(analysis.mechanism, ax, labels=False, platform_centres=True,
+                       analysis=analysis, title="", legend=False)
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set_aspect("equal", adjustable="box")
+        value = sweep.values[k]
+        shown = f"{degrees(value):.4g} deg" if parameter.angular else f"{value:.4g}"
+        ax.set_title(f"{robot.mechanism.name}, the platform held: {parameter.name} = {shown}",
+                     fontsize=9)
         figure.tight_layout()
 
     try:

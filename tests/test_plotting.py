@@ -345,3 +345,18 @@ def test_every_figure_function_draws_on_the_axes_it_is_given():
     assert plotting.plot_mechanism(m, ax=ax) is ax
     assert plotting.plot_circle_diagram(m, ax=ax) is ax
     plt.close("all")
+
+
+def test_the_self_motion_animates_with_the_platform_held(tmp_path):
+    from PIL import Image
+
+    from icrgraph.cli import main
+
+    gif = tmp_path / "self-motion.gif"
+    assert main(["self-motion", "baron2018-rpr", "-o", str(tmp_path / "curve.png"),
+                 "--animate", str(gif)]) == 0
+    with Image.open(gif) as image:
+        assert image.n_frames > 30   # a frame per sample, up to 60, inside the ranges
+    assert main(["self-motion", "baron2018-rpr", "-o", str(tmp_path / "c2.png"), "--animate",
+                 str(tmp_path / "x.avi")]) == 2
+    assert not (tmp_path / "c2.png").exists()   # refused before anything is written
