@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+import threading
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
@@ -122,11 +123,26 @@ def _key(path: Path) -> str:
         return str(path.absolute())
 
 
+def _umask() -> int:
+    """The process's umask. Reading it means setting it: for that instant it is the strict
+    ``077``, so that a file another thread creates then is private, never too open.
+    """
+    with _UMASK_LOCK:
+        mask = os.umask(0o077)
+        os.umask(mask)
+    return mask
+
+
+_UMASK_LOCK = threading.Lock()
+
+
 def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> None:
     """Call ``writer(temporary)`` to write a file beside ``path``, then rename it into place.
 
     The temporary is created exclusively (``O_EXCL``, by :func:`tempfile.mkstemp`) in the
-    target's folder; on any failure it is removed and the target is left as it was.
+    target's folder; on any failure it is removed and the target is left as it was. The file
+    gets the permissions a new file would (``0666`` less the umask), not the temporary's
+    ``0600``.
 
     Parameters
     ----------
@@ -150,6 +166,7 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
     os.close(descriptor)
     try:
         writer(temporary)
+        os.chmod(temporary, 0o666 & ~_umask())
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)

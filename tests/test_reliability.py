@@ -312,3 +312,17 @@ def test_a_watt_six_bar_at_toggle_flags_the_bodies_it_stops():
     np.testing.assert_allclose(centres.xy(1, 6), d, atol=1e-9)
     np.testing.assert_allclose(centres.xy(1, 5), b0, atol=1e-9)
     assert centres.flag(1, 6) == "" and centres.flag(5, 6) == ""
+
+
+def test_files_written_get_the_permissions_of_a_new_file(tmp_path):
+    import os
+    import stat
+
+    from icrgraph.outputs import write_atomic
+
+    umask = os.umask(0o022)
+    try:
+        write_atomic(tmp_path / "out.txt", "ok")
+    finally:
+        os.umask(umask)
+    assert stat.S_IMODE((tmp_path / "out.txt").stat().st_mode) == 0o644
