@@ -112,6 +112,13 @@ class Analysis:
         The Jacobian indices there.
     out_of_range : tuple of str
         Why an actuator is outside its range, if any is.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+    >>> found.fixed_group, found.moving_group, len(found.centres)
+    (2, 1, 3)
     """
 
     robot: Robot
@@ -412,6 +419,13 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
 class Reconfiguration:
     """The result of :func:`avoid`: the analyses before and after, in one frame, and the
     new configuration as a mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> moved = icrgraph.avoid(icrgraph.load("baron2018-rpr"), lam=2.0)
+    >>> moved.method, moved.pose_change < 1e-9
+    ('lambda=2', True)
     """
 
     before: Analysis

@@ -48,6 +48,14 @@ class Centrode:
         The linkage, in the file's configuration.
     points, axes : ndarray, shape (K, joints, 2)
         The joint positions and slide directions at each value.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.centrodes import centrode
+    >>> curve = centrode(icrgraph.load("fourbar"), "1", "3")
+    >>> curve.fixed.shape, curve.moving.shape
+    ((73, 2), (73, 2))
     """
 
     pair: tuple[str, str]

@@ -33,6 +33,13 @@ class Pair:
     ``point`` is the index (in the mechanism's joints) of its pin (an R pair, or the pin of a
     pin-in-slot). The slide (or slot) of a P pair is the axis of joint ``axis_joint``, or the
     line through the pins ``axis_pins`` (the slide of an actuated-length link).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> pair = kinematic_chain(icrgraph.load("fourbar"), actuators="free").pairs[0]
+    >>> pair.kind, pair.bodies, pair.source
+    ('R', (0, 1), 'O2')
     """
 
     kind: str
@@ -65,6 +72,13 @@ class Chain:
     ``bodies[0]`` is the ground. ``members[b]`` lists the mechanism links in body ``b``.
     ``locked`` names the locked actuators (rigid lengths, welded joints); the others are
     free, like any joint.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> chain = kinematic_chain(icrgraph.load("fourbar"), actuators="free")
+    >>> chain.bodies, chain.grubler
+    (('1', '2', '3', '4'), 1)
     """
 
     mechanism: Mechanism

@@ -334,6 +334,11 @@ class Kernel:
     """Compiled code from generated source ``text``: written to :func:`cache_folder` under
     the hash of the text, imported once per process, its ``cache=True`` functions keeping
     their machine code beside it (so a second process loads instead of compiling).
+
+    Examples
+    --------
+    >>> NEWTON.name.startswith("icrgraph_newton_")
+    True
     """
 
     def __init__(self, text: str, stem: str = "icrgraph_kernel") -> None:
@@ -410,6 +415,12 @@ class MeasureKernel:
     robot's frame), the measures ``(M, N)`` (NaN where redone) and the redo mask ``(N,)``,
     exactly as the numpy path of :class:`~icrgraph.kernel.CentreKernel` followed by the
     registry's vectorised functions on the rows it keeps.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> type(icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).compiled).__name__
+    'MeasureKernel'
     """
 
     def __init__(self, kernel: Any, measures: Sequence[Any]) -> None:

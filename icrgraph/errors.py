@@ -66,6 +66,12 @@ class Problem:
         How to fix it.
     line, column : int or None
         1-based position in the file, when the description came from one.
+
+    Examples
+    --------
+    >>> problem = Problem("the ground is not a link", ("ground",), "name a link", 3, 9)
+    >>> problem.line, problem.hint
+    (3, 'name a link')
     """
 
     message: str
@@ -88,7 +94,17 @@ class Problem:
 
 
 class FileProblemsError(IcrGraphError, ValueError):
-    """A file has one or more problems; all of them are in :attr:`problems`, located."""
+    """A file has one or more problems; all of them are in :attr:`problems`, located.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.Mechanism.from_yaml("name: x")
+    ... except FileProblemsError as error:
+    ...     print(len(error.problems) > 0)
+    True
+    """
 
     def __init__(self, problems: list[Problem], filename: str | None = None) -> None:
         self.problems = sorted(problems, key=lambda p: (p.line or 0, p.column or 0))
@@ -99,15 +115,45 @@ class FileProblemsError(IcrGraphError, ValueError):
 
 
 class MechanismFileError(FileProblemsError):
-    """A mechanism description has one or more problems; all of them are in :attr:`problems`."""
+    """A mechanism description has one or more problems; all of them are in :attr:`problems`.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.Mechanism.from_yaml("name: x")
+    ... except MechanismFileError as error:
+    ...     print(error.problems[0].line, error.problems[0].column)
+    1 1
+    """
 
 
 class SweepSpecError(FileProblemsError):
-    """A sweep spec has one or more problems; all of them are in :attr:`problems`."""
+    """A sweep spec has one or more problems; all of them are in :attr:`problems`.
+
+    Examples
+    --------
+    >>> from icrgraph.sweep import SweepSpec
+    >>> try:
+    ...     SweepSpec.from_dict({"mechanism": 3})
+    ... except SweepSpecError as error:
+    ...     print(error.problems[0].message)
+    mechanism is 3, not a name
+    """
 
 
 class UnknownMechanismError(IcrGraphError, LookupError):
-    """A name is neither a file nor a bundled mechanism."""
+    """A name is neither a file nor a bundled mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.load("fourbars")
+    ... except UnknownMechanismError as error:
+    ...     print("did you mean fourbar" in str(error))
+    True
+    """
 
 
 class UnknownNameError(IcrGraphError, KeyError):
@@ -115,6 +161,15 @@ class UnknownNameError(IcrGraphError, KeyError):
 
     It is also a :class:`KeyError`, so ``except KeyError`` keeps working; its text is the
     message itself, without the quotes :class:`KeyError` adds.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.load("fourbar").link("9")
+    ... except UnknownNameError as error:
+    ...     print(error)
+    fourbar has no link '9'; links: 1, 2, 3, 4
     """
 
     def __str__(self) -> str:
@@ -122,40 +177,117 @@ class UnknownNameError(IcrGraphError, KeyError):
 
 
 class MobilityError(IcrGraphError, ValueError):
-    """An operation needs a mobility-1 mechanism and was given another."""
+    """An operation needs a mobility-1 mechanism and was given another.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.icr_plan(icrgraph.load("3rpr"))
+    ... except MobilityError as error:
+    ...     print(str(error)[:37])
+    3rpr (actuators free) has mobility 3;
+    """
 
 
 class IndeterminateCentreError(IcrGraphError, ValueError):
-    """A centre has no closed form: closure cannot reach it, only velocity analysis can."""
+    """A centre has no closed form: closure cannot reach it, only velocity analysis can.
+
+    Examples
+    --------
+    >>> issubclass(IndeterminateCentreError, IcrGraphError)
+    True
+    """
 
 
 class NoPlatformError(IcrGraphError, ValueError):
-    """A robot analysis needs a platform (``platform: LINK`` in the file) or a usable one."""
+    """A robot analysis needs a platform (``platform: LINK`` in the file) or a usable one.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.kinematics import PositionModel
+    >>> try:
+    ...     PositionModel(icrgraph.load("geared-fivebar"))
+    ... except NoPlatformError as error:
+    ...     print(str(error)[:33])
+    geared-fivebar names no platform:
+    """
 
 
 class NoRedundancyError(IcrGraphError, ValueError):
-    """A reconfiguration or self-motion needs kinematic redundancy, which the robot lacks."""
+    """A reconfiguration or self-motion needs kinematic redundancy, which the robot lacks.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.Robot.of(icrgraph.load("fourbar")).self_motion()
+    ... except NoRedundancyError as error:
+    ...     print(str(error)[:36])
+    fourbar has no kinematic redundancy:
+    """
 
 
 class UnreachableError(IcrGraphError, ValueError):
-    """A pose or parameter value that the mechanism cannot reach; the message says why."""
+    """A pose or parameter value that the mechanism cannot reach; the message says why.
+
+    Examples
+    --------
+    >>> issubclass(UnreachableError, IcrGraphError)
+    True
+    """
 
 
 class OutputPathError(IcrGraphError, OSError):
-    """An output file cannot be written where asked; checked before any long computation."""
+    """An output file cannot be written where asked; checked before any long computation.
+
+    Examples
+    --------
+    >>> from icrgraph.outputs import check_outputs
+    >>> try:
+    ...     check_outputs(["/no/such/folder/plot.png"])
+    ... except OutputPathError as error:
+    ...     print(str(error)[:42])
+    /no/such/folder/plot.png: the folder /no/s
+    """
 
 
 class TooLargeError(IcrGraphError, ValueError):
-    """An enumeration would exceed its bound; the message says how to narrow it."""
+    """An enumeration would exceed its bound; the message says how to narrow it.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> try:
+    ...     icrgraph.submechanisms(icrgraph.load("baron2018-rpr"), limit=1)
+    ... except TooLargeError:
+    ...     print("bound max_removed to go on")
+    bound max_removed to go on
+    """
 
 
 class BackendError(IcrGraphError, RuntimeError):
     """A compute backend was asked for that cannot be used here (see
     :mod:`icrgraph.compiled`).
+
+    Examples
+    --------
+    >>> from icrgraph.compiled import choose
+    >>> try:
+    ...     choose("cuda", 10)
+    ... except BackendError as error:
+    ...     print(error)
+    unknown backend 'cuda'; the backends are auto, numba, numpy
     """
 
 
 class UnsupportedJointError(IcrGraphError, NotImplementedError):
     """A computation that a joint kind of the mechanism does not support yet (the position
     kinematics of rolling contacts).
+
+    Examples
+    --------
+    >>> issubclass(UnsupportedJointError, IcrGraphError)
+    True
     """

@@ -82,6 +82,12 @@ class Step:
     ``via`` (best first; the first two are used unless ill-conditioned), by velocity analysis,
     as the centre of another pair ``same`` (two bodies at relative rest share every centre),
     or not at all (``"rest"``: the two bodies never move relative to each other).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> icr_plan(icrgraph.load("fourbar")).step_for(1, 3).method
+    'kennedy'
     """
 
     pair: tuple[int, int]
@@ -1427,6 +1433,12 @@ def velocity_centres(
 class PointAtInfinity(NamedTuple):
     """A closed form at infinity: the homogeneous triple ``(x, y, 0)``, the centre being
     the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> closed_form(icrgraph.load("slider-crank"), 1, 4)     # the slide's normal
+    PointAtInfinity(x=-v_S, y=u_S, w=0)
     """
 
     x: Any

@@ -376,6 +376,13 @@ class JacobianIndices:
         The characteristic length of the angular entries.
     reference : str
         The platform point whose velocity is the first output.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = jacobian_indices(icrgraph.load("3rpr"))
+    >>> round(float(found.determinant), 4), found.shape
+    (1.8948, (3, 3))
     """
 
     determinant: Array

@@ -195,6 +195,11 @@ def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
 class Revolute(JointKind):
     """A pin: the two links turn about a common point (a multiple joint of k links is k - 1
     pairs at one pin).
+
+    Examples
+    --------
+    >>> KINDS["R"].freedoms, KINDS["R"].centre
+    (1, 'point')
     """
 
     code = "R"
@@ -267,7 +272,13 @@ def _on_line(model: PositionModel, j: int, z: Array, platform: Array, point: Arr
 
 
 class Prismatic(JointKind):
-    """A slide: the second link (the slider) translates along an axis fixed in the first."""
+    """A slide: the second link (the slider) translates along an axis fixed in the first.
+
+    Examples
+    --------
+    >>> KINDS["P"].freedoms, KINDS["P"].centre
+    (1, 'direction')
+    """
 
     code = "P"
     title = "prismatic"
@@ -314,6 +325,11 @@ class PinInSlot(JointKind):
     through ``at`` along ``axis``, and the pin is at ``at`` in the file's configuration. The
     pin may turn and slide (two freedoms); its centre lies on the line through the pin
     normal to the slot.
+
+    Examples
+    --------
+    >>> KINDS["slot"].freedoms, KINDS["slot"].centre
+    (2, 'line')
     """
 
     code = "slot"
@@ -371,6 +387,11 @@ class Rolling(Revolute):
     at the contact point: the constraints and the centre of a pin there (one freedom, as the
     issue of rolling without slip has it); the contact point moves along both profiles, so
     it is a point of neither link.
+
+    Examples
+    --------
+    >>> KINDS["rolling"].freedoms, KINDS["rolling"].centre
+    (1, 'point')
     """
 
     code = "rolling"
@@ -445,6 +466,11 @@ class Gear(JointKind):
     ``at``. The teeth roll and slide: two freedoms, one constraint (no slip along the
     common tangent; the centre distance is the links' to hold). Its centre is the pitch
     point.
+
+    Examples
+    --------
+    >>> KINDS["gear"].freedoms, KINDS["gear"].centre
+    (2, 'point')
     """
 
     code = "gear"
@@ -479,6 +505,11 @@ class Point(JointKind):
     """A point of one link that joins nothing: no freedoms, no constraints, no pair. It
     places what a link carries besides its joints: the centre of a cam's circular profile, a
     point of its flat face, or any point to follow as the mechanism moves.
+
+    Examples
+    --------
+    >>> KINDS["point"].freedoms, KINDS["point"].max_links
+    (0, 1)
     """
 
     code = "point"
@@ -506,6 +537,14 @@ class Profile:
     """A cam's profile on its first link: a circle of ``radius`` about joint ``at``'s point,
     or a flat face (``radius`` None) through it along the cam joint's axis; ``roller`` is the
     radius of the follower's circle (0 for a point).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.chain import kinematic_chain
+    >>> chain = kinematic_chain(icrgraph.load("cam-follower"), actuators="free")
+    >>> chain.pairs[1].profile.radius, chain.pairs[1].profile.roller
+    (2.5, 0.5)
     """
 
     at: int
@@ -521,6 +560,11 @@ class Cam(JointKind):
     constraint: no relative velocity along the common normal (the line through ``at`` normal
     to the face, or through the circle's centre), on which the centre lies. A roller on a
     flat face is a pin in a slot offset by the roller's radius.
+
+    Examples
+    --------
+    >>> KINDS["cam"].freedoms, KINDS["cam"].fields
+    (2, ('radius', 'profile'))
     """
 
     code = "cam"

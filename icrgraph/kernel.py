@@ -140,6 +140,12 @@ class CentreKernel:
     centre's error estimate (rounding propagated through every line and meet, as the general
     path does) passes :data:`~icrgraph.icr.BOUND`, or is not a number. Its inputs are never
     written.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).kernel.groups
+    3
     """
 
     def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int,

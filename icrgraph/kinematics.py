@@ -45,6 +45,12 @@ class Parameter:
 
     ``kind`` is ``"angle"`` (radians), ``"slide"`` or ``"length"``; ``name`` is the joint's
     (or the link's) name.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> PositionModel(icrgraph.load("baron2018-rpr")).parameter("P3").angular
+    True
     """
 
     name: str
@@ -66,6 +72,13 @@ class Parameter:
 class State:
     """Where every body is: the unknowns ``z`` and the platform's pose ``(tx, ty, θ)``,
     both relative to the model's reference configuration.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> state = PositionModel(icrgraph.load("baron2018-rpr")).initial
+    >>> state.batched, state.z.shape
+    (False, (3,))
     """
 
     z: Array

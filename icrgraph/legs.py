@@ -47,6 +47,14 @@ class Leg:
     indices in the pairs of the robot's chain with its actuators free (:func:`chain_of`): for
     a leg of two bodies a, b, ICR(F, a), ICR(a, b) and ICR(b, F) in order; for a leg of one
     body (a slotted lever), the two centres it has with F.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.kinematics import PositionModel
+    >>> m = icrgraph.load("3rrr")
+    >>> legs(m, PositionModel(m).redundant)[0].label
+    'leg 2, 5'
     """
 
     links: tuple[str, ...]

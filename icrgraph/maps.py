@@ -60,6 +60,13 @@ class SingularityMap:
         Platform orientations, radians.
     robot : Robot
         The robot mapped.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = singularity_map(icrgraph.load("3rpr"), grid=6)
+    >>> found.values.shape, found.measure, found.kind
+    ((6, 6), 'distance', 'direct')
     """
 
     xs: Array
@@ -281,6 +288,13 @@ class SelfMotionCurve:
         The index of the starting configuration.
     robot : Robot
         The robot.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> curve = self_motion_curve(icrgraph.load("baron2018-rpr"))
+    >>> curve.parameter.name
+    'P3'
     """
 
     parameter: Parameter

@@ -92,6 +92,13 @@ def _sine_gaps(local: Array) -> Array:
 class CentreSet:
     """Distinct centres ``(N, G, 3)`` in a robot's frame of unit ``scale``, with the pairwise
     gaps every measure shares computed once, on first use.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> centres = CentreSet(np.array([[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0]]]), 1.0)
+    >>> measure("distance").function(centres).round(6).tolist()
+    [1.0]
     """
 
     def __init__(self, local: Array, scale: float) -> None:
@@ -392,6 +399,11 @@ class Measure:
         with loops over scalars only, so that :mod:`icrgraph.compiled` can compile it into
         the batch kernel; in plain Python it is also the one-configuration reference the
         vectorised ``function`` is tested against.
+
+    Examples
+    --------
+    >>> measure("projective").at_every_singularity, measure("distance").at_every_singularity
+    (True, False)
     """
 
     name: str

@@ -58,7 +58,16 @@ _MAX_VALUE = 1e100
 
 
 class PathFileError(FileProblemsError):
-    """A path file has one or more problems; all of them are in :attr:`problems`, located."""
+    """A path file has one or more problems; all of them are in :attr:`problems`, located.
+
+    Examples
+    --------
+    >>> try:
+    ...     PlatformPath.read("no-such-path.yaml")
+    ... except PathFileError as error:
+    ...     print(error.problems[0].message)
+    no such path file
+    """
 
 
 @dataclass(frozen=True)
@@ -73,6 +82,12 @@ class PlatformPath:
         Strictly increasing times (seconds), or None for a path given without times.
     source : str
         Where the path came from (a file name, or a description).
+
+    Examples
+    --------
+    >>> path = PlatformPath([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    >>> len(path), path.poses.shape
+    (2, (2, 3))
     """
 
     poses: Array

@@ -99,7 +99,13 @@ _CHUNK = 50_000
 
 
 class NoPlanError(IcrGraphError, ValueError):
-    """No plan meets the clearance asked for, at the resolution stated in the message."""
+    """No plan meets the clearance asked for, at the resolution stated in the message.
+
+    Examples
+    --------
+    >>> issubclass(NoPlanError, IcrGraphError)
+    True
+    """
 
 
 def _unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:
@@ -138,6 +144,17 @@ class Plan:
         How it was planned: grid resolution, rate limit, and what happened.
     failed : int or None
         The first sample a local method could not assemble.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> import numpy as np
+    >>> from icrgraph.paths import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> plan = plan_path(robot, path, method="fixed")
+    >>> len(plan), plan.crossed, plan.rate_ok
+    (3, 0, True)
     """
 
     robot: Robot

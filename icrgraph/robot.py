@@ -142,6 +142,13 @@ class Evaluation:
         The position model's states, when the configurations were placed by it.
     single : bool
         Whether one configuration was asked for: then indexing gives scalars.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = Robot.of(icrgraph.load("baron2018-rpr")).evaluate([[8.0, 6.0, 0.0]])
+    >>> found.valid.tolist(), found.centres.shape
+    ([True], (1, 3, 3))
     """
 
     robot: Robot
@@ -228,6 +235,13 @@ class SelfMotion:
     ``values`` ``(K,)`` are the redundant parameter's values, ``states`` the batch of
     configurations, ``in_range`` whether every actuator is in range, and ``start`` the index
     of the starting configuration.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> sweep = Robot.of(icrgraph.load("baron2018-rpr")).self_motion()
+    >>> sweep.parameter.name, bool(sweep.in_range.any())
+    ('P3', True)
     """
 
     parameter: Parameter
@@ -259,6 +273,13 @@ class Arc:
         The two that end the arc are refined by Brent's method to 1e-12; the others too
         while there are at most ``MAX_REFINED``, else they are the midpoints of their
         brackets (one sweep step).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> arc = Robot.of(icrgraph.load("baron2018-rpr")).arc()
+    >>> arc.low_end, arc.high_end
+    ('singularity', 'singularity')
     """
 
     parameter: Parameter

@@ -33,6 +33,12 @@ class SingularityModel:
     """The mobility-1 sub-mechanisms of a robot, their closure plans, and which of them
     share their platform centre. Built once from the topology; evaluated on any
     configuration or batch.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> SingularityModel.build(icrgraph.load("baron2018-rpr")).groups
+    ((0,), (1,), (2, 3, 4))
     """
 
     mechanism: Mechanism

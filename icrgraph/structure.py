@@ -154,7 +154,14 @@ def instantaneous_mobility(
 
 @dataclass(frozen=True)
 class SubMechanism:
-    """A mobility-1 sub-mechanism: the robot, actuators locked, without ``removed``."""
+    """A mobility-1 sub-mechanism: the robot, actuators locked, without ``removed``.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> submechanisms(icrgraph.load("baron2018-rpr"))[0].label
+    'without 3'
+    """
 
     removed: tuple[str, ...]
     links: tuple[str, ...]
@@ -377,6 +384,13 @@ class Topology:
     ``free`` and ``locked`` are its kinematic chains with actuators free and locked; the
     mobility counts come from them, the instantaneous ones from the rank of their velocity
     constraints at the file's configuration.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = topology(icrgraph.load("baron2018-rpr"))
+    >>> found.mobility_free, found.kinematic_redundancy
+    (4, 1)
     """
 
     mechanism: Mechanism

@@ -52,6 +52,12 @@ class IOSingularity:
         Their distance there, a check of the root (NaN without ``centres``).
     points : ndarray, shape (joints, 2)
         The joint positions there.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> io_singularities(icrgraph.load("fourbar"))[0].kind
+    'output locked'
     """
 
     kind: str

@@ -173,6 +173,13 @@ def _linkage_frames(m: Mechanism, frames: int) -> dict[str, Any]:
 class View:
     """An interactive view: its data and the self-contained page; it shows itself in a
     notebook (in a frame of its own, so that its script runs there).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> page = view(icrgraph.load("fourbar"), frames=3)
+    >>> page.data["kind"], page.html.startswith("<!DOCTYPE html>")
+    ('drive', True)
     """
 
     data: dict[str, Any]

@@ -77,6 +77,11 @@ class Document:
     """Plain Python data read from YAML, with the (line, column) of each path in it.
 
     ``texts`` keeps each scalar as it was written, so that a name stays a name.
+
+    Examples
+    --------
+    >>> compose_document("a: 1").data
+    {'a': 1}
     """
 
     data: Any

@@ -90,3 +90,30 @@ def test_the_main_classes_methods_are_documented_with_examples(name):
     found = validate.validate(name)
     missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "EX01"}
     assert not missing, (name, [m for c, m in found["errors"] if c in missing])
+
+
+def _public_classes():
+    import importlib
+    import pkgutil
+
+    import icrgraph
+
+    found = []
+    for info in pkgutil.iter_modules(icrgraph.__path__):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"icrgraph.{info.name}")
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name, None)
+            if inspect.isclass(obj) and obj.__module__ == module.__name__:
+                found.append(f"icrgraph.{info.name}.{name}")
+    return found
+
+
+CLASSES = _public_classes()
+
+
+@pytest.mark.parametrize("name", CLASSES)
+def test_every_public_class_has_an_example(name):
+    found = validate.validate(name)
+    assert "EX01" not in {code for code, _ in found["errors"]}, name
