@@ -138,6 +138,18 @@ class Analysis:
     def rows(self) -> list[tuple[str, str]]:
         """(label, value) rows describing the configuration, as ``icrgraph analyze`` prints
         them (and a notebook shows them).
+
+        Returns
+        -------
+        list of (str, str)
+            Each quantity and its value, as `icrgraph analyze` prints them.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> found.rows()[0]
+        ('platform pose', '(8, 6), 0 deg')
         """
         robot, positions = self.robot, self.robot.positions
         m = robot.mechanism
@@ -239,6 +251,23 @@ class Analysis:
     def value(self, name: str) -> float:
         """Measure ``name`` at this configuration (NaN where undefined; see
         :meth:`Evaluation.undefined`).
+
+        Parameters
+        ----------
+        name : str
+            A measure of the registry.
+
+        Returns
+        -------
+        float
+            Its value here (NaN where undefined).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> round(found.value("distance"), 4)
+        1.5073
         """
         return self.evaluation[name]
 
@@ -267,13 +296,43 @@ class Analysis:
         return b[:2] - a[:2]
 
     def role(self, group: int) -> str:
-        """``"fixed"``, ``"moving"`` or ``""``."""
+        """``"fixed"``, ``"moving"`` or ``""``.
+
+        Parameters
+        ----------
+        group : int
+            A distinct centre.
+
+        Returns
+        -------
+        str
+            ``moving``, ``fixed`` or empty.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> found.role(found.moving_group), found.role(found.fixed_group)
+        ('moving', 'fixed')
+        """
         return "fixed" if group == self.fixed_group else (
             "moving" if group == self.moving_group else "")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON: undefined values are None, their reasons under
         ``"undefined"`` (keyed by the path of the value).
+
+        Returns
+        -------
+        dict
+            Plain data, undefined numbers null with their reason.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> sorted(found.to_dict())[:3]
+        ['actuators', 'centres', 'characteristic_length']
         """
         robot, positions = self.robot, self.robot.positions
         undefined: dict[str, str] = {}
@@ -456,7 +515,20 @@ class Reconfiguration:
         return float(np.abs(a - b).max())
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data for JSON."""
+        """Plain data for JSON.
+
+        Returns
+        -------
+        dict
+            Plain data of both analyses and the move.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> moved = icrgraph.avoid(icrgraph.load("baron2018-rpr"), lam=2.0)
+        >>> sorted(moved.to_dict())[:3]
+        ['after', 'arc', 'before']
+        """
         out: dict[str, Any] = {"method": self.method, "before": self.before.to_dict(),
                                "after": self.after.to_dict(),
                                "platform_pose_change": self.pose_change}

@@ -73,6 +73,18 @@ class Centrode:
     def arc_steps(self) -> tuple[Array, Array]:
         """The lengths of the chords between consecutive samples of each centrode: equal
         where the centrodes roll without slipping (to the sampling's second order).
+
+        Returns
+        -------
+        tuple of ndarray
+            The lengths of each step along the fixed and the moving centrode.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> fixed, moving = centrode(icrgraph.load("fourbar"), "1", "3").arc_steps()
+        >>> fixed.shape == moving.shape
+        True
         """
         return (np.hypot(*np.diff(self.fixed, axis=0).T),
                 np.hypot(*np.diff(self.moving, axis=0).T))

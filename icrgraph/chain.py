@@ -55,7 +55,27 @@ class Pair:
     profile: Profile | None = None
 
     def contact(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """A rolling or gear contact's point ``(N, 2)`` where its profiles' centres are."""
+        """A rolling or gear contact's point ``(N, 2)`` where its profiles' centres are.
+
+        Parameters
+        ----------
+        points : ndarray, shape (N, joints, 2)
+            Joint positions.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The contact point.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("geared-fivebar")
+        >>> mesh = next(p for p in kinematic_chain(m, actuators="free").pairs if p.kind == "gear")
+        >>> mesh.contact(m.points[None])
+        array([[1.6, 0. ]])
+        """
         c1, c2 = self.axis_pins  # type: ignore[misc]
         return points[:, c1] + self.ratio * (points[:, c2] - points[:, c1])
 
@@ -129,10 +149,27 @@ class Chain:
         """The body named ``link``, or the body holding that link (for a split actuated
         link, its first end).
 
+        Parameters
+        ----------
+        link : str or int
+            A link.
+
+        Returns
+        -------
+        int
+            The body holding it.
+
         Raises
         ------
         UnknownNameError
             If the link is not in the chain (removed, or not a link of the mechanism).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> kinematic_chain(icrgraph.load("baron2018-rpr"), without=[4]).body_of("7")
+        5
         """
         name = str(link)
         if name in self.body_index:
@@ -148,11 +185,28 @@ class Chain:
     def pair_of(self, a: str | int, b: str | int) -> tuple[int, int]:
         """The bodies ``(i, j)``, ``i < j``, of links ``a`` and ``b``.
 
+        Parameters
+        ----------
+        a, b : str or int
+            Two links.
+
+        Returns
+        -------
+        (int, int)
+            Their bodies, in order.
+
         Raises
         ------
         IcrGraphError
             If ``a`` and ``b`` are the same link, or lie in one body (welded by a locked
             actuator): they have no relative motion, hence no centre.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> kinematic_chain(icrgraph.load("baron2018-rpr"), without=[4]).pair_of(1, 7)
+        (0, 5)
         """
         i, j = self.body_of(a), self.body_of(b)
         if i == j:
@@ -176,11 +230,42 @@ class Chain:
         return {pair: k for k, pair in enumerate(self.body_pairs)}
 
     def position(self, a: int, b: int) -> int:
-        """Index of the body pair ``{a, b}`` in :attr:`body_pairs`."""
+        """Index of the body pair ``{a, b}`` in :attr:`body_pairs`.
+
+        Parameters
+        ----------
+        a, b : int
+            Two bodies.
+
+        Returns
+        -------
+        int
+            The index of their pair in :attr:`body_pairs`.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> kinematic_chain(icrgraph.load("fourbar"), actuators="free").position(1, 0)
+        0
+        """
         return self.pair_position[(a, b) if a < b else (b, a)]
 
     def describe(self) -> str:
-        """``NAME without LINKS (actuators ...)``, for messages and titles."""
+        """``NAME without LINKS (actuators ...)``, for messages and titles.
+
+        Returns
+        -------
+        str
+            The mechanism, the links removed and how the actuators are held.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> kinematic_chain(icrgraph.load("baron2018-rpr"), without=[4]).describe()
+        'baron2018-rpr without 4 (actuators locked)'
+        """
         what = f"{self.mechanism.name}"
         if self.removed:
             what += f" without {', '.join(self.removed)}"
@@ -196,6 +281,25 @@ class Chain:
         ``(N, rows, 3 * (bodies - 1))``, each pair writing its kind's rows (2 for R and P, 1
         for a pin in a slot: see :attr:`row_starts`). A body's twist is ``(omega, vx, vy)``,
         the velocity of the body point at the origin; the ground's twist is zero.
+
+        Parameters
+        ----------
+        points, axes : ndarray, shape (N, joints, 2)
+            Joint positions and slide directions.
+
+        Returns
+        -------
+        ndarray, shape (N, rows, 3 * (bodies - 1))
+            The constraints on the body twists.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("fourbar")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> chain.constraint_matrix(m.points[None], m.axes[None]).shape
+        (1, 8, 9)
         """
         batch = points.shape[0]
         # Built batch axis last, so that every entry written is one contiguous run, then
@@ -209,7 +313,30 @@ class Chain:
     def slide(
         self, pair: Pair, points: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Unit direction and a point of the slide of a P pair, each ``(N, 2)``."""
+        """Unit direction and a point of the slide of a P pair, each ``(N, 2)``.
+
+        Parameters
+        ----------
+        pair : Pair
+            A slide (or slot) pair.
+        points, axes : ndarray, shape (N, joints, 2)
+            Joint positions and slide directions.
+
+        Returns
+        -------
+        tuple of ndarray
+            The unit direction and a point of the slide, ``(N, 2)`` each.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("slider-crank")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> slide = next(p for p in chain.pairs if p.kind == "P")
+        >>> chain.slide(slide, m.points[None], m.axes[None])[0]
+        array([[1., 0.]])
+        """
         if pair.axis_pins is not None:
             start, end = pair.axis_pins
             vector = points[:, end] - points[:, start]

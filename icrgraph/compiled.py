@@ -353,7 +353,18 @@ class Kernel:
         return self._module is not None or self.name in sys.modules
 
     def cached(self) -> bool:
-        """Whether compiled code of this kernel is on disk (no compiler needed to load it)."""
+        """Whether compiled code of this kernel is on disk (no compiler needed to load it).
+
+        Returns
+        -------
+        bool
+            Whether its compiled code is on disk.
+
+        Examples
+        --------
+        >>> isinstance(NEWTON.cached(), bool)
+        True
+        """
         folder = cache_folder() / "__pycache__"
         return all(any(folder.glob(f"{self.name}.{f}-*.nbi")) for f in ("run", "run_serial"))
 
@@ -363,6 +374,20 @@ class Kernel:
         starts no threads. The first launch in a process also runs the other one on
         ``empty`` (the same arguments with zero-length batches), so that both are compiled
         (or loaded) at once and a later batch of the other size never waits.
+
+        Parameters
+        ----------
+        size : int
+            The batch size.
+        args : tuple
+            The arguments of a large batch (compiled, in parallel).
+        empty : tuple
+            The same with empty arrays, to load the module without work.
+
+        Examples
+        --------
+        >>> callable(NEWTON.launch)
+        True
         """
         chosen = self.load(size)
         if not self._both:
@@ -377,6 +402,21 @@ class Kernel:
     def load(self, size: int = SERIAL_BELOW) -> Any:
         """The compiled function for a batch of ``size`` (compiling it now if it is not
         cached): see :meth:`launch`.
+
+        Parameters
+        ----------
+        size : int
+            The batch size it will run.
+
+        Returns
+        -------
+        module
+            The compiled module (compiling it on first use).
+
+        Examples
+        --------
+        >>> callable(NEWTON.load)
+        True
         """
         if self._module is None:
             _configure()
@@ -435,11 +475,32 @@ class MeasureKernel:
         return all(part.loaded for part in self.parts)
 
     def cached(self) -> bool:
-        """Whether compiled code of this kernel is on disk (no compiler needed to load it)."""
+        """Whether compiled code of this kernel is on disk (no compiler needed to load it).
+
+        Returns
+        -------
+        bool
+            Whether its compiled code is on disk.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> isinstance(robot.compiled.cached(), bool)
+        True
+        """
         return all(part.loaded or part.cached() for part in self.parts)
 
     def load(self) -> None:
-        """Load (or compile) both parts now."""
+        """Load (or compile) both parts now.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> callable(robot.compiled.load)
+        True
+        """
         for part in self.parts:
             part.load(0)
             part.load(SERIAL_BELOW)
@@ -461,7 +522,27 @@ class MeasureKernel:
 
     def centres(self, points: Array, axes: Array | None = None
                 ) -> tuple[Array, npt.NDArray[np.bool_]]:
-        """The centres and the redo mask alone (see :meth:`__call__`)."""
+        """The centres and the redo mask alone (see :meth:`__call__`).
+
+        Parameters
+        ----------
+        points : ndarray, shape (N, joints, 2)
+            Joint positions.
+        axes : ndarray, optional
+            Slide directions.
+
+        Returns
+        -------
+        tuple of ndarray
+            The centres ``(N, G, 3)`` and which rows it could not vouch for.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.compiled.centres(robot.mechanism.points[None])[0].shape
+        (1, 3, 3)
+        """
         points = np.ascontiguousarray(points, dtype=np.float64)
         n = len(points)
         if axes is None or not self.kernel.slides:

@@ -81,7 +81,25 @@ class Problem:
     column: int | None = None
 
     def format(self, filename: str | None = None) -> str:
-        """The problem as one located message, ``file:line:column: message``, and its fix."""
+        """The problem as one located message, ``file:line:column: message``, and its fix.
+
+        Parameters
+        ----------
+        filename : str, optional
+            The file it is in.
+
+        Returns
+        -------
+        str
+            ``file:line:column: message (at path)`` and the fix.
+
+        Examples
+        --------
+        >>> problem = Problem("the ground is not a link", ("ground",), "name a link", 3, 9)
+        >>> print(problem.format("robot.yaml"))
+        robot.yaml:3:9: the ground is not a link (at ground)
+            fix: name a link
+        """
         where = filename or "<mechanism>"
         if self.line is not None:
             where += f":{self.line}:{self.column or 1}"

@@ -279,11 +279,47 @@ class Frame:
 
     @classmethod
     def of(cls, points: Array) -> Frame:
-        """One frame, from one configuration ``(joints, 2)``, for any batch."""
+        """One frame, from one configuration ``(joints, 2)``, for any batch.
+
+        Parameters
+        ----------
+        points : array_like, shape (joints, 2)
+            One configuration.
+
+        Returns
+        -------
+        Frame
+            Its frame, for any batch.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])        # centre (1, 0), scale 1
+        >>> frame.centre, frame.scale
+        (array([[1., 0.]]), array([1.]))
+        """
         return cls(np.asarray(points, dtype=np.float64)[None])
 
     def to_local(self, points: Array) -> Array:
-        """Points ``(N, joints, 2)`` in this frame."""
+        """Points ``(N, joints, 2)`` in this frame.
+
+        Parameters
+        ----------
+        points : ndarray, shape (N, joints, 2)
+            Points.
+
+        Returns
+        -------
+        ndarray, shape (N, joints, 2)
+            The points in the frame.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])        # centre (1, 0), scale 1
+        >>> frame.to_local(np.array([[[2.0, 0.0]]]))
+        array([[[1., 0.]]])
+        """
         return (points - self.centre[:, None, :]) / self.scale[:, None, None]
 
     def _shaped(self, h: Array) -> tuple[Array, Array, Array]:
@@ -293,7 +329,25 @@ class Frame:
                 self.centre[:, 1].reshape(shape))
 
     def to_local_homogeneous(self, h: Array) -> Array:
-        """Homogeneous points ``(N, ..., 3)`` from world coordinates into this frame."""
+        """Homogeneous points ``(N, ..., 3)`` from world coordinates into this frame.
+
+        Parameters
+        ----------
+        h : ndarray, shape (N, ..., 3)
+            Homogeneous world points.
+
+        Returns
+        -------
+        ndarray
+            The points in the frame.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])        # centre (1, 0), scale 1
+        >>> frame.to_local_homogeneous(np.array([[[2.0, 0.0, 1.0]]]))
+        array([[[1., 0., 1.]]])
+        """
         scale, cx, cy = self._shaped(h)
         w = h[..., 2]
         return np.stack([(h[..., 0] - cx * w) / scale, (h[..., 1] - cy * w) / scale, w],
@@ -305,6 +359,23 @@ class Frame:
 
         Whether a point is at infinity is decided here, in the frame, where the mechanism has
         size about 1: the test does not depend on the mechanism's scale or position.
+
+        Parameters
+        ----------
+        h : ndarray, shape (N, ..., 3)
+            Homogeneous points of the frame.
+
+        Returns
+        -------
+        ndarray
+            Canonical world points.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])        # centre (1, 0), scale 1
+        >>> frame.canonical_world(np.array([[[1.0, 0.0, 1.0]]]))
+        array([[[2., 0., 1.]]])
         """
         local = canonical(h)     # the infinity test, in the frame
         scale, cx, cy = self._shaped(local)
@@ -315,7 +386,25 @@ class Frame:
         return out
 
     def to_world(self, h: Array) -> Array:
-        """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates."""
+        """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates.
+
+        Parameters
+        ----------
+        h : ndarray, shape (N, ..., 3)
+            Homogeneous points of the frame.
+
+        Returns
+        -------
+        ndarray
+            The same points in world coordinates.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> frame = Frame.of([[0.0, 0.0], [2.0, 0.0]])        # centre (1, 0), scale 1
+        >>> frame.to_world(np.array([[[1.0, 0.0, 1.0]]]))
+        array([[[2., 0., 1.]]])
+        """
         scale, cx, cy = self._shaped(h)
         w = h[..., 2]
         return np.stack([scale * h[..., 0] + cx * w, scale * h[..., 1] + cy * w, w], axis=-1)

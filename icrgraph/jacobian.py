@@ -396,6 +396,20 @@ class JacobianIndices:
     def of(cls, jac: npt.ArrayLike, length: float = 1.0) -> JacobianIndices:
         """The indices of Jacobians ``(actuators, outputs)`` or ``(N, actuators, outputs)``
         (of :func:`velocity_jacobian`, NaN where J does not exist).
+
+        Parameters
+        ----------
+        jac : array_like, shape (..., m, k)
+            Jacobians.
+        length : float
+            The characteristic length they were taken with.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> found = JacobianIndices.of(2 * np.eye(3))
+        >>> round(float(found.determinant), 6), float(found.reciprocal_condition)
+        (8.0, 1.0)
         """
         jac = np.asarray(jac, dtype=np.float64)
         if jac.ndim == 2 and jac.size and np.isfinite(jac).all():   # one: no batch to mask
@@ -433,6 +447,24 @@ class JacobianIndices:
     def undefined(self, name: str, index: int = 0) -> str:
         """Why index ``name`` has no finite value at configuration ``index`` ('' if it
         has one).
+
+        Parameters
+        ----------
+        name : str
+            An index.
+        index : int
+            The configuration.
+
+        Returns
+        -------
+        str
+            Why it is undefined there, or empty.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> jacobian_indices(icrgraph.load("3rpr")).undefined("determinant")
+        ''
         """
         value = np.atleast_1d(getattr(self, name))[index]
         if np.isfinite(value):
@@ -450,6 +482,24 @@ class JacobianIndices:
                 prefix: str = "jacobian") -> dict[str, Any]:
         """Plain data for one configuration; reasons for missing values go to
         ``undefined``.
+
+        Parameters
+        ----------
+        undefined : dict, optional
+            Filled with the reasons of the nulls.
+        prefix : str
+            Where they are, for those reasons.
+
+        Returns
+        -------
+        dict
+            Plain data.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> sorted(jacobian_indices(icrgraph.load("3rpr")).to_dict())[:2]
+        ['determinant', 'length']
         """
         from .report import number
 

@@ -96,22 +96,91 @@ class JointKind:
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` is a point fixed in ``link`` (a pin of it, one of the
         points that give the link its shape).
+
+        Parameters
+        ----------
+        links : tuple of str
+            The joint's links.
+        link : str
+            A link.
+
+        Returns
+        -------
+        bool
+            Whether the joint's point is fixed in that link.
+
+        Examples
+        --------
+        >>> KINDS["R"].fixes_point(("1", "2"), "2"), KINDS["slot"].fixes_point(("3", "2"), "3")
+        (True, False)
         """
         return False
 
     def fixes_axis(self, links: tuple[str, ...], link: str) -> bool:
-        """Whether the joint's axis is a direction fixed in ``link``."""
+        """Whether the joint's axis is a direction fixed in ``link``.
+
+        Parameters
+        ----------
+        links : tuple of str
+            The joint's links.
+        link : str
+            A link.
+
+        Returns
+        -------
+        bool
+            Whether its axis is fixed in that link.
+
+        Examples
+        --------
+        >>> KINDS["slot"].fixes_axis(("3", "2"), "3")
+        True
+        """
         return False
 
     def outlines(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` is one of the points a drawing of ``link`` joins (its
         pins, and the pin in a slot of it).
+
+        Parameters
+        ----------
+        links : tuple of str
+            The joint's links.
+        link : str
+            A link.
+
+        Returns
+        -------
+        bool
+            Whether a drawing of the link joins its point.
+
+        Examples
+        --------
+        >>> KINDS["slot"].outlines(("3", "2"), "3")
+        True
         """
         return self.fixes_point(links, link)
 
     def carries(self, links: tuple[str, ...], link: str) -> bool:
         """Whether the joint's ``at`` moves with ``link`` (a pin of it, or the point of a
         slider, of a pin in a slot or of a cam's follower).
+
+        Parameters
+        ----------
+        links : tuple of str
+            The joint's links.
+        link : str
+            A link.
+
+        Returns
+        -------
+        bool
+            Whether its point moves with that link.
+
+        Examples
+        --------
+        >>> KINDS["P"].carries(("1", "3"), "3"), KINDS["P"].carries(("1", "3"), "1")
+        (True, False)
         """
         return self.fixes_point(links, link) or (self.axis and link == links[1])
 
@@ -119,17 +188,88 @@ class JointKind:
               axes: Array) -> None:
         """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
         axis last) from row ``start``.
+
+        Parameters
+        ----------
+        rows : ndarray, shape (rows, 3 * bodies, N)
+            The constraint rows, batch axis last.
+        start : int
+            The pair's first row.
+        pair : Pair
+            The pair.
+        chain : Chain
+            Its chain.
+        points, axes : ndarray, shape (N, joints, 2)
+            Joint positions and slide directions.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("cam-follower")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> cam = chain.pairs[1]                             # the cam contact K
+        >>> import numpy as np
+        >>> rows = np.zeros((1, 9, 1))
+        >>> KINDS["cam"].write(rows, 0, cam, chain, m.points[None], m.axes[None])
+        >>> bool(np.abs(rows).sum() > 0)
+        True
         """
         raise NotImplementedError
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        """The primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``."""
+        """The primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``.
+
+        Parameters
+        ----------
+        pair : Pair
+            The pair.
+        chain : Chain
+            Its chain.
+        points, axes : ndarray, shape (N, joints, 2)
+            Joint positions and slide directions.
+
+        Returns
+        -------
+        ndarray, shape (N, 3)
+            The primary centre (a point, or a line).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("cam-follower")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> cam = chain.pairs[1]                             # the cam contact K
+        >>> KINDS["cam"].primary(cam, chain, m.points[None], m.axes[None]).shape
+        (1, 3)
+        """
         raise NotImplementedError
 
     def line(self, pair: Pair) -> tuple[str, int, int]:
         """What a ``"line"`` primary centre is, for the plan's closed forms and compiled
         programs: ``("normal", p, a)``, the line through joint p's point normal to joint a's
         axis, or ``("join", p, q)``, the line through joints p's and q's points.
+
+        Parameters
+        ----------
+        pair : Pair
+            A pair of a line-valued kind.
+
+        Returns
+        -------
+        (str, int, int)
+            How the line is made, and from which joints.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("cam-follower")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> cam = chain.pairs[1]                             # the cam contact K
+        >>> KINDS["cam"].line(cam)                      # through K and C
+        ('join', 2, 1)
         """
         raise NotImplementedError(f"a {self.title} has no line for its centre")
 
@@ -138,16 +278,85 @@ class JointKind:
         """The joint's position equations on ``model`` (joint ``j``), in the model's frame:
         residuals ``(N, k)`` and their Jacobian ``(N, k, unknowns)``, or None if it writes
         none (a pin held by one rigid link only).
+
+        Parameters
+        ----------
+        model : PositionModel
+            The position model.
+        j : int
+            The joint.
+        z : ndarray, shape (N, n)
+            The unknowns.
+        platform : ndarray, shape (N, 3)
+            The held body's poses.
+
+        Returns
+        -------
+        tuple of ndarray or None
+            Residuals ``(N, k)`` and their Jacobian ``(N, k, n)``.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("cam-follower")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> cam = chain.pairs[1]                             # the cam contact K
+        >>> from icrgraph.kinematics import PositionModel
+        >>> model = PositionModel(m, driven=True)
+        >>> z, platform = model.as_batch(model.initial)
+        >>> [a.shape for a in KINDS["cam"].equations(model, 2, z, platform)]
+        [(1, 1), (1, 1, 6)]
         """
         raise NotImplementedError
 
     def profile(self, mechanism: Mechanism, j: int) -> Profile | None:
-        """What a pair of this kind carries besides its point and axis (a cam's profile)."""
+        """What a pair of this kind carries besides its point and axis (a cam's profile).
+
+        Parameters
+        ----------
+        mechanism : Mechanism
+            The mechanism.
+        j : int
+            The joint.
+
+        Returns
+        -------
+        Profile or None
+            A cam's profile.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> KINDS["cam"].profile(icrgraph.load("cam-follower"), 2)
+        Profile(at=1, radius=2.5, roller=0.5)
+        """
         return None
 
     def configured(self, mechanism: Mechanism, j: int, points: Array, axes: Array) -> Joint:
         """Joint ``j`` of ``mechanism`` in the configuration of ``points`` and ``axes``
         ``(joints, 2)`` each.
+
+        Parameters
+        ----------
+        mechanism : Mechanism
+            The mechanism.
+        j : int
+            The joint.
+        points, axes : ndarray, shape (joints, 2)
+            The new configuration.
+
+        Returns
+        -------
+        Joint
+            The joint there.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> m = icrgraph.load("fourbar")
+        >>> KINDS["R"].configured(m, 0, m.points + 1.0, m.axes).at
+        (1.0, 1.0)
         """
         joint = mechanism.joints[j]
         axis = (float(axes[j, 0]), float(axes[j, 1])) if self.axis else None
@@ -158,6 +367,26 @@ class JointKind:
         """The joint's equations as rows of the compiled Newton iteration's tables
         (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`), each a code row and six
         numbers, two equations a row; None if the compiled iteration cannot write them.
+
+        Parameters
+        ----------
+        model : PositionModel
+            The position model.
+        j : int
+            The joint.
+
+        Returns
+        -------
+        list or None
+            The rows, or None where the compiled iteration cannot write the kind.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.kinematics import PositionModel
+        >>> model = PositionModel(icrgraph.load("cam-follower"), driven=True)
+        >>> KINDS["cam"].newton_rows(model, 2) is None, len(KINDS["P"].newton_rows(model, 3))
+        (True, 1)
         """
         return None
 
@@ -589,7 +818,32 @@ class Cam(JointKind):
                        joint.radius or 0.0)
 
     def normal(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        """The unit common normal ``(N, 2)`` at the follower's point."""
+        """The unit common normal ``(N, 2)`` at the follower's point.
+
+        Parameters
+        ----------
+        pair : Pair
+            The pair.
+        chain : Chain
+            Its chain.
+        points, axes : ndarray, shape (N, joints, 2)
+            Joint positions and slide directions.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The unit common normal at the follower's point.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> from icrgraph.chain import kinematic_chain
+        >>> m = icrgraph.load("cam-follower")
+        >>> chain = kinematic_chain(m, actuators="free")
+        >>> cam = chain.pairs[1]                             # the cam contact K
+        >>> KINDS["cam"].normal(cam, chain, m.points[None], m.axes[None])
+        array([[0., 1.]])
+        """
         if pair.profile.radius is None:
             direction, _ = chain.slide(pair, points, axes)
             return np.stack([-direction[:, 1], direction[:, 0]], axis=-1)

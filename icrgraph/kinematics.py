@@ -62,7 +62,25 @@ class Parameter:
         return self.kind == "angle"
 
     def format(self, value: float) -> str:
-        """The value as the command line prints it (degrees for an angle)."""
+        """The value as the command line prints it (degrees for an angle).
+
+        Parameters
+        ----------
+        value : float
+            Its value (radians for an angle).
+
+        Returns
+        -------
+        str
+            As the command line prints it.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import math
+        >>> PositionModel(icrgraph.load("baron2018-rpr")).parameter("P3").format(math.radians(140))
+        '140 deg'
+        """
         if self.angular:
             return f"{math.degrees(value):.6g} deg"
         return f"{value:.6g}"
@@ -100,7 +118,20 @@ class State:
 
     @classmethod
     def stack(cls, states: Sequence[State]) -> State:
-        """One batch from single states."""
+        """One batch from single states.
+
+        Parameters
+        ----------
+        states : sequence of State
+            Single configurations.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> state = PositionModel(icrgraph.load("baron2018-rpr")).initial
+        >>> State.stack([state, state]).z.shape
+        (2, 3)
+        """
         return cls(np.stack([s.z for s in states]), np.stack([s.platform for s in states]))
 
 

@@ -425,6 +425,27 @@ class Measure:
     def scalar_value(self, c: Array, scale: float = 1.0) -> float:
         """The value at one configuration's centres ``c`` ``(G, 3)`` by the scalar form,
         gaps included: the one-configuration reference of the vectorised function.
+
+        Parameters
+        ----------
+        c : ndarray, shape (G, 3)
+            Unit homogeneous centres in the robot's frame.
+        scale : float
+            The frame's unit.
+
+        Returns
+        -------
+        float
+            The measure of one configuration, in the frame's unit.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> centres = robot.centres_local(m.points[None], m.axes[None])[0]
+        >>> round(float(measure("distance").scalar_value(centres)), 6)
+        0.261609
         """
         pairs = c.shape[0] * (c.shape[0] - 1) // 2
         euclidean, sine = np.empty(pairs), np.empty(pairs)
@@ -434,12 +455,48 @@ class Measure:
             return self.scalar(c, work, euclidean, sine, scale)
 
     def unit(self, groups: int, length: str = "length") -> str:
-        """The unit of the measure for ``groups`` distinct centres, given the length unit."""
+        """The unit of the measure for ``groups`` distinct centres, given the length unit.
+
+        Parameters
+        ----------
+        groups : int
+            The number of distinct centres.
+        length : str
+            The length unit.
+
+        Returns
+        -------
+        str
+            The measure's unit.
+
+        Examples
+        --------
+        >>> measure("distance").unit(3, "cm"), measure("content").unit(3, "cm")
+        ('cm', 'cm²')
+        """
         power = self.power(groups)
         return {0: "1", 1: length, 2: f"{length}²"}[power]
 
     def label(self, groups: int, length: str = "") -> str:
-        """A label for plots: the meaning and the unit."""
+        """A label for plots: the meaning and the unit.
+
+        Parameters
+        ----------
+        groups : int
+            The number of distinct centres.
+        length : str
+            The length unit.
+
+        Returns
+        -------
+        str
+            Its meaning and unit, for an axis or a colour bar.
+
+        Examples
+        --------
+        >>> measure("distance").label(3, "cm")
+        'smallest distance between two distinct centres (cm)'
+        """
         unit = self.unit(groups, length or "length")
         return self.meaning + ("" if unit == "1" else f" ({unit})")
 

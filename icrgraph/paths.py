@@ -143,6 +143,12 @@ class PlatformPath:
         ------
         ValueError
             If the waypoints, times or options are not as described.
+
+        Examples
+        --------
+        >>> path = PlatformPath.from_waypoints([[0, 0, 0], [1, 0, 0]], samples=5)
+        >>> len(path), path.poses[2].tolist()
+        (5, [0.5, 0.0, 0.0])
         """
         points = np.array(waypoints, dtype=np.float64)
         if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
@@ -187,10 +193,23 @@ class PlatformPath:
     def read(cls, path: str | os.PathLike[str]) -> PlatformPath:
         """Read a path file, YAML (``.yaml``, ``.yml``) or CSV (``.csv``).
 
+        Parameters
+        ----------
+        path : str or path-like
+            A YAML or CSV file.
+
         Raises
         ------
         PathFileError
             Listing every problem of the file, located.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> file = pathlib.Path(tempfile.mkdtemp()) / "p.yaml"
+        >>> PlatformPath([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).to_yaml(file)
+        >>> len(PlatformPath.read(file))
+        2
         """
         suffix = Path(path).suffix.lower()
         if suffix == ".csv":
@@ -204,12 +223,25 @@ class PlatformPath:
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike[str]) -> PlatformPath:
-        """Read a YAML path file (see the module's description).
+        r"""Read a YAML path file (see the module's description).
+
+        Parameters
+        ----------
+        path : str or path-like
+            A YAML file (poses or waypoints).
 
         Raises
         ------
         PathFileError
             Listing every problem of the file, located.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> file = pathlib.Path(tempfile.mkdtemp()) / "p.yaml"
+        >>> _ = file.write_text("poses: [[0, 0, 0], [1, 0, 10]]\n")
+        >>> PlatformPath.from_yaml(file).poses[1].round(4).tolist()
+        [1.0, 0.0, 0.1745]
         """
         from .yamlio import compose_document, read_text
 
@@ -223,13 +255,26 @@ class PlatformPath:
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str]) -> PlatformPath:
-        """Read a CSV path file: a header with ``x, y, phi`` (or ``phi_rad``) and
+        r"""Read a CSV path file: a header with ``x, y, phi`` (or ``phi_rad``) and
         optionally ``t``, then one pose per row.
+
+        Parameters
+        ----------
+        path : str or path-like
+            A CSV file with x, y, phi_deg (and t) columns.
 
         Raises
         ------
         PathFileError
             Listing every problem of the file, located by line.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> file = pathlib.Path(tempfile.mkdtemp()) / "p.csv"
+        >>> _ = file.write_text("x,y,phi\n0,0,0\n1,0,90\n")
+        >>> PlatformPath.from_csv(file).poses[1].round(4).tolist()
+        [1.0, 0.0, 1.5708]
         """
         from .yamlio import read_text
 
@@ -296,7 +341,18 @@ class PlatformPath:
 
     # -- exporters -----------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """Plain data, angles in degrees (what :meth:`from_yaml` reads back)."""
+        """Plain data, angles in degrees (what :meth:`from_yaml` reads back).
+
+        Returns
+        -------
+        dict
+            The poses (degrees) and times, as a path file holds them.
+
+        Examples
+        --------
+        >>> sorted(PlatformPath([[0.0, 0.0, 0.0]]).to_dict())
+        ['angles', 'poses']
+        """
         poses = []
         for k, (x, y, phi) in enumerate(self.poses):
             pose = {"x": float(x), "y": float(y), "phi": math.degrees(float(phi))}
@@ -308,10 +364,25 @@ class PlatformPath:
     def to_yaml(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> None:
         """Write the samples as a YAML path file, atomically.
 
+        Parameters
+        ----------
+        path : str or path-like
+            The file.
+        overwrite : bool
+            Whether to replace an existing file.
+
         Raises
         ------
         OutputPathError
             If ``path`` cannot be written (or exists, without ``overwrite``).
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> file = pathlib.Path(tempfile.mkdtemp()) / "p.yaml"
+        >>> PlatformPath([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]).to_yaml(file)
+        >>> len(PlatformPath.read(file))
+        2
         """
         import yaml
 

@@ -268,10 +268,31 @@ class Plan:
     def analysis(self, k: int) -> Any:
         """The :class:`~icrgraph.avoidance.Analysis` of sample ``k`` (centres, d, indices).
 
+        Parameters
+        ----------
+        k : int
+            A sample.
+
+        Returns
+        -------
+        Analysis
+            The robot's analysis at that sample.
+
         Raises
         ------
         UnreachableError
             If sample ``k`` was not assembled.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.paths import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = plan_path(robot, path, method="fixed")
+        >>> type(plan.analysis(0)).__name__
+        'Analysis'
         """
         from .avoidance import analyze
 
@@ -281,7 +302,24 @@ class Plan:
         return analyze(self.robot, state=state)
 
     def summary(self) -> dict[str, Any]:
-        """Plain data: the method, what was asked, and how the plan did."""
+        """Plain data: the method, what was asked, and how the plan did.
+
+        Returns
+        -------
+        dict
+            The method, what was asked and how the plan did.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.paths import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = plan_path(robot, path, method="fixed")
+        >>> plan.summary()["meets"], plan.summary()["singularities_crossed"]
+        (True, 0)
+        """
         value, where = self.smallest
         rcond = np.asarray(self.jacobian.reciprocal_condition, dtype=np.float64)
         finite = rcond[np.isfinite(rcond)]
@@ -319,6 +357,22 @@ class Plan:
     def rows(self) -> list[dict[str, Any]]:
         """One mapping per sample: pose, redundant parameters, actuators, joint positions,
         measures, det J, 1/cond and the singularity function's sign (angles in degrees).
+
+        Returns
+        -------
+        list of dict
+            One row per sample (the CSV's).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.paths import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = plan_path(robot, path, method="fixed")
+        >>> len(plan.rows()), "P1.x" in plan.rows()[0]
+        (3, True)
         """
         robot = self.robot
         positions = robot.positions

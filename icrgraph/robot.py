@@ -188,12 +188,49 @@ class Evaluation:
         return bool(self.valid[0]) if self.single else self.valid
 
     def reason(self, index: int = 0) -> str:
-        """Why configuration ``index`` is invalid ('' if it is valid)."""
+        """Why configuration ``index`` is invalid ('' if it is valid).
+
+        Parameters
+        ----------
+        index : int
+            A configuration.
+
+        Returns
+        -------
+        str
+            Why it is invalid, or empty.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.evaluate([[8.0, 6.0, 0.0]]).reason(0)
+        ''
+        """
         return REASONS[int(self.codes[index])]
 
     def undefined(self, name: str, index: int = 0) -> str:
         """Why measure ``name`` has no finite value at configuration ``index`` ('' if it
         has one).
+
+        Parameters
+        ----------
+        name : str
+            A measure.
+        index : int
+            A configuration.
+
+        Returns
+        -------
+        str
+            Why the measure is undefined there, or empty.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.evaluate([[8.0, 6.0, 0.0]]).undefined("distance")
+        ''
         """
         value = float(self.values[name][index])
         if math.isfinite(value):
@@ -213,7 +250,25 @@ class Evaluation:
         return "undefined at this configuration"
 
     def row(self, index: int) -> Evaluation:
-        """Configuration ``index`` alone, as a single evaluation."""
+        """Configuration ``index`` alone, as a single evaluation.
+
+        Parameters
+        ----------
+        index : int
+            A configuration.
+
+        Returns
+        -------
+        Evaluation
+            That configuration alone (indexing gives scalars).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> round(robot.evaluate([[8.0, 6.0, 0.0]]).row(0)["distance"], 4)
+        1.5073
+        """
         states = None if self.states is None else self.states[index : index + 1]
         return Evaluation(self.robot, self.local[index : index + 1],
                           {k: v[index : index + 1] for k, v in self.values.items()},
@@ -222,7 +277,25 @@ class Evaluation:
                           states, True)
 
     def state(self, index: int = 0) -> State:
-        """The position model's state of configuration ``index``."""
+        """The position model's state of configuration ``index``.
+
+        Parameters
+        ----------
+        index : int
+            A configuration.
+
+        Returns
+        -------
+        State
+            Its position-model state.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.evaluate([[8.0, 6.0, 0.0]]).state(0).batched
+        False
+        """
         if self.states is None:
             raise ValueError("these configurations were given as joint positions, not placed")
         return State(self.states.z[index], self.states.platform[index])
@@ -296,16 +369,68 @@ class Arc:
         return self.value - self.low, self.high - self.value
 
     def contains(self, value: float) -> bool:
-        """Whether ``value`` lies inside the arc."""
-        return self.low <= value <= self.high
+        """Whether ``value`` lies inside the arc.
+
+        Parameters
+        ----------
+        value : float
+            A value of its parameter.
+
+        Returns
+        -------
+        bool
+            Whether it lies inside the arc.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> arc = robot.arc()
+        >>> arc.contains(arc.value)
+        True
+        """
+        return bool(self.low <= value <= self.high)
 
     def crossed(self, value: float) -> int:
-        """How many singularities lie between the configuration and ``value``."""
+        """How many singularities lie between the configuration and ``value``.
+
+        Parameters
+        ----------
+        value : float
+            A value of its parameter.
+
+        Returns
+        -------
+        int
+            The singularities a move from the arc's value to it crosses (as far as the sweep
+            saw).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> arc = robot.arc()
+        >>> arc.crossed(arc.high + 0.1)
+        1
+        """
         low, high = sorted((self.value, value))
-        return sum(low < s < high for s in self.singularities)
+        return int(sum(low < s < high for s in self.singularities))
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data (angles in degrees)."""
+        """Plain data (angles in degrees).
+
+        Returns
+        -------
+        dict
+            Plain data (degrees for an angle).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> sorted(robot.arc().to_dict())[:2]
+        ['high', 'high_end']
+        """
         unit = math.degrees if self.parameter.angular else float
         return {"parameter": self.parameter.name, "value": unit(self.value),
                 "low": unit(self.low), "high": unit(self.high), "low_end": self.low_end,

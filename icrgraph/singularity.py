@@ -68,6 +68,13 @@ class SingularityModel:
         ------
         NoPlatformError
             If the mechanism names no platform, or has no mobility-1 sub-mechanism.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = SingularityModel.build(icrgraph.load("baron2018-rpr"))
+        >>> len(model.submechanisms)
+        5
         """
         if mechanism.platform is None:
             raise NoPlatformError(f"{mechanism.name} names no platform: singularity measures "
@@ -107,13 +114,49 @@ class SingularityModel:
 
     def centres(self, points: npt.ArrayLike | None = None,
                 axes: npt.ArrayLike | None = None) -> Array:
-        """ICR(ground, platform) of every sub-mechanism, ``(..., submechanisms, 3)``."""
+        """ICR(ground, platform) of every sub-mechanism, ``(..., submechanisms, 3)``.
+
+        Parameters
+        ----------
+        points, axes : array_like, optional
+            A configuration or a batch (default: the file's).
+
+        Returns
+        -------
+        ndarray, shape (..., subs, 3)
+            Every sub-mechanism's ICR(ground, platform).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = SingularityModel.build(icrgraph.load("baron2018-rpr"))
+        >>> model.centres().shape
+        (5, 3)
+        """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         out = np.stack([_platform_centre(p, batch, axes_batch) for p in self.plans], axis=1)
         return out[0] if single else out
 
     def group_label(self, group: int) -> str:
-        """The sub-mechanisms that share distinct centre ``group``, as ``without 5 = ...``."""
+        """The sub-mechanisms that share distinct centre ``group``, as ``without 5 = ...``.
+
+        Parameters
+        ----------
+        group : int
+            A distinct centre.
+
+        Returns
+        -------
+        str
+            The sub-mechanisms that share it.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = SingularityModel.build(icrgraph.load("baron2018-rpr"))
+        >>> model.group_label(2)
+        'without 5 = without 6 = without 2, 5, 6'
+        """
         return " = ".join(self.submechanisms[s].label for s in self.groups[group])
 
     def distinct(self, points: npt.ArrayLike | None = None,
@@ -124,6 +167,27 @@ class SingularityModel:
         none is well conditioned), in world coordinates. With ``flags=True``, also each
         centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`); with
         ``check=True`` a sub-mechanism at a singular configuration of its own is flagged.
+
+        Parameters
+        ----------
+        points, axes : array_like, optional
+            A configuration or a batch.
+        flags : bool
+            Whether to return the flags too.
+        check : bool
+            Whether to add the velocity check.
+
+        Returns
+        -------
+        ndarray, shape (..., groups, 3)
+            The distinct centres (and flags).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = SingularityModel.build(icrgraph.load("baron2018-rpr"))
+        >>> model.distinct().shape
+        (3, 3)
         """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         m = self.mechanism
@@ -141,10 +205,27 @@ class SingularityModel:
     def group_of(self, removed: Iterable[str | int]) -> int:
         """The group holding the sub-mechanism without exactly the links ``removed``.
 
+        Parameters
+        ----------
+        removed : iterable of str or int
+            The links a sub-mechanism removes.
+
+        Returns
+        -------
+        int
+            The distinct centre it belongs to.
+
         Raises
         ------
         UnknownNameError
             If no mobility-1 sub-mechanism removes exactly those links.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = SingularityModel.build(icrgraph.load("baron2018-rpr"))
+        >>> model.group_of([4])
+        1
         """
         key = tuple(sorted(str(r) for r in removed))
         for g, members in enumerate(self.groups):

@@ -453,7 +453,19 @@ class Topology:
         return html_table(self.mechanism.name, rows)
 
     def to_dict(self) -> dict[str, object]:
-        """The summary as plain data (what ``icrgraph info --json`` prints)."""
+        """The summary as plain data (what ``icrgraph info --json`` prints).
+
+        Returns
+        -------
+        dict
+            Plain data of the topology.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> sorted(topology(icrgraph.load("fourbar")).to_dict())[:3]
+        ['actuators', 'ground', 'joints']
+        """
         m = self.mechanism
 
         def count(chain: Chain, instantaneous: int) -> dict[str, int]:

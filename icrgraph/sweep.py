@@ -156,10 +156,27 @@ class SweepSpec:
     def from_dict(cls, data: Mapping[str, Any], *, where: str = "sweep spec") -> SweepSpec:
         """A spec from plain data (every problem reported at once).
 
+        Parameters
+        ----------
+        data : mapping
+            The fields, as a spec file holds them.
+        where : str
+            What messages call it.
+
+        Returns
+        -------
+        SweepSpec
+            The spec.
+
         Raises
         ------
         SweepSpecError
             Listing every problem.
+
+        Examples
+        --------
+        >>> SweepSpec.from_dict({"mechanism": "baron2018-rpr", "poses": {"x": [7.0, 8.0]}}).shape()
+        (1, 2, 1)
         """
         from .yamlio import Document
 
@@ -203,12 +220,25 @@ class SweepSpec:
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> SweepSpec:
-        """Read a spec file; a mechanism file it names is found beside it.
+        r"""Read a spec file; a mechanism file it names is found beside it.
+
+        Parameters
+        ----------
+        path : str or Path
+            The spec file.
 
         Raises
         ------
         SweepSpecError
             Listing every problem of the file, located.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> file = pathlib.Path(tempfile.mkdtemp()) / "s.yaml"
+        >>> _ = file.write_text("mechanism: baron2018-rpr\nposes: {x: [7, 8, 9]}\n")
+        >>> SweepSpec.from_yaml(file).shape()
+        (1, 3, 1)
         """
         from .yamlio import compose_document, read_text
 
@@ -226,13 +256,35 @@ class SweepSpec:
         return spec
 
     def to_dict(self) -> dict[str, Any]:
-        """The spec as plain data (what a worker receives)."""
+        """The spec as plain data (what a worker receives).
+
+        Returns
+        -------
+        dict
+            The spec as a file holds it.
+
+        Examples
+        --------
+        >>> sorted(SweepSpec.from_dict({"mechanism": "baron2018-rpr"}).to_dict())[:3]
+        ['chunk', 'design', 'measure']
+        """
         return {"mechanism": self.mechanism, "poses": self.poses, "redundant": self.redundant,
                 "design": self.design, "measure": self.measure, "chunk": self.chunk}
 
     # -- the axes -------------------------------------------------------------------------------
     def shape(self) -> tuple[int, int, int]:
-        """(designs, poses, redundant values)."""
+        """(designs, poses, redundant values).
+
+        Returns
+        -------
+        (int, int, int)
+            Designs × poses × redundant values.
+
+        Examples
+        --------
+        >>> SweepSpec.from_dict({"mechanism": "baron2018-rpr", "poses": {"x": [7.0, 8.0]}}).shape()
+        (1, 2, 1)
+        """
         return (math.prod(len(v) for v in self.design.values()),
                 math.prod(len(v) for v in self.poses.values()),
                 math.prod(len(v) for v in self.redundant.values()))
@@ -243,7 +295,18 @@ class SweepSpec:
         return math.prod(self.shape())
 
     def chunks(self) -> list[tuple[int, int]]:
-        """The ``(start, stop)`` of every chunk."""
+        """The ``(start, stop)`` of every chunk.
+
+        Returns
+        -------
+        list of (int, int)
+            Each chunk's range of flat indices.
+
+        Examples
+        --------
+        >>> SweepSpec.from_dict({"mechanism": "baron2018-rpr", "poses": {"x": [7.0, 8.0]}}).chunks()
+        [(0, 2)]
+        """
         return [(start, min(self.size, start + self.chunk))
                 for start in range(0, self.size, self.chunk)]
 

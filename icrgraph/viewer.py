@@ -197,10 +197,30 @@ class View:
         """Write the page to ``path`` (atomically; an existing file is kept unless
         ``overwrite``).
 
+        Parameters
+        ----------
+        path : str or Path
+            An .html file.
+        overwrite : bool
+            Whether to replace an existing file.
+
+        Returns
+        -------
+        Path
+            The file written.
+
         Raises
         ------
         OutputPathError
             If the file cannot be written there.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import pathlib, tempfile
+        >>> target = pathlib.Path(tempfile.mkdtemp()) / "v.html"
+        >>> view(icrgraph.load("fourbar"), frames=3).write(target).name
+        'v.html'
         """
         from .outputs import check_outputs, write_atomic
 

@@ -91,7 +91,23 @@ class Document:
     exploded: bool = False
 
     def locate(self, path: tuple[str, ...]) -> tuple[int | None, int | None]:
-        """Line and column of the longest prefix of ``path`` that has a mark."""
+        r"""Line and column of the longest prefix of ``path`` that has a mark.
+
+        Parameters
+        ----------
+        path : tuple of str
+            A place in the document.
+
+        Returns
+        -------
+        (int or None, int or None)
+            Its line and column.
+
+        Examples
+        --------
+        >>> compose_document("a:\n  b: 1\n").locate(("a", "b"))
+        (2, 3)
+        """
         for end in range(len(path), -1, -1):
             mark = self.marks.get(path[:end])
             if mark is not None:
@@ -99,7 +115,27 @@ class Document:
         return None, None
 
     def problem(self, message: str, path: tuple[str, ...] = (), hint: str = "") -> Problem:
-        """A problem located at ``path`` in the document."""
+        r"""A problem located at ``path`` in the document.
+
+        Parameters
+        ----------
+        message : str
+            What is wrong.
+        path : tuple of str
+            Where.
+        hint : str
+            How to fix it.
+
+        Returns
+        -------
+        Problem
+            Located at that place.
+
+        Examples
+        --------
+        >>> compose_document("a:\n  b: 1\n").problem("b is wrong", ("a", "b"), "fix it").line
+        2
+        """
         line, column = self.locate(path)
         return Problem(message, path, hint, line, column)
 

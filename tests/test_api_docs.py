@@ -117,3 +117,25 @@ CLASSES = _public_classes()
 def test_every_public_class_has_an_example(name):
     found = validate.validate(name)
     assert "EX01" not in {code for code, _ in found["errors"]}, name
+
+
+def _all_methods():
+    out = []
+    for name in CLASSES:
+        cls = validate.Validator._load_obj(name)
+        for attr, value in vars(cls).items():
+            if attr.startswith("_") or isinstance(value, property):
+                continue
+            if callable(getattr(value, "__func__", value)):
+                out.append(f"{name}.{attr}")
+    return out
+
+
+ALL_METHODS = _all_methods()
+
+
+@pytest.mark.parametrize("name", ALL_METHODS)
+def test_every_public_method_is_documented_with_an_example(name):
+    found = validate.validate(name)
+    missing = {code for code, _ in found["errors"]} & {"PR01", "PR02", "RT01", "EX01"}
+    assert not missing, (name, [m for c, m in found["errors"] if c in missing])
