@@ -1434,6 +1434,13 @@ class PointAtInfinity(NamedTuple):
     """A closed form at infinity: the homogeneous triple ``(x, y, 0)``, the centre being
     the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
 
+    Attributes
+    ----------
+    x, y : sympy.Expr
+        The direction.
+    w : int
+        0.
+
     Examples
     --------
     >>> import icrgraph

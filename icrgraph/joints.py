@@ -767,6 +767,15 @@ class Profile:
     or a flat face (``radius`` None) through it along the cam joint's axis; ``roller`` is the
     radius of the follower's circle (0 for a point).
 
+    Attributes
+    ----------
+    at : int
+        The joint at the circle's centre, or on the face.
+    radius : float or None
+        The circle's radius; None for a flat face.
+    roller : float
+        The follower's radius.
+
     Examples
     --------
     >>> import icrgraph

@@ -717,7 +717,7 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> 
     m = mechanism
     for ax, singularity in zip(axes, found, strict=False):
         shown = m.with_configuration(singularity.points)
-        plot_mechanism(shown, ax, labels=False, title="")
+        plot_mechanism(shown, ax, labels=False, title="", legend=False)
         ends = [m.joint(p.name).links for p in (singularity.input, singularity.output)]
         if singularity.centres and all(m.ground in e for e in ends):
             x, y = (next(link for link in e if link != m.ground) for e in ends)
@@ -726,7 +726,9 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> 
             for a, b, marker in ((x, y, "x"), (m.ground, pivot, "o")):
                 xy = centres.xy(a, b)
                 if np.isfinite(xy).all():
-                    ax.plot(*xy, marker, ms=11, mfc="none", mew=2, color="#d62728")
+                    ax.plot(*xy, marker, ms=11, mfc="none", mew=2, color="#d62728",
+                            label=f"ICR({a},{b})", linestyle="none")
+            ax.legend(fontsize=7, loc="best", title="coinciding", title_fontsize=7)
         from .avoidance import degrees
 
         value = singularity.input_value

@@ -305,9 +305,18 @@ class Evaluation:
 class SelfMotion:
     """Configurations along a one-parameter self-motion, continuous with the start.
 
-    ``values`` ``(K,)`` are the redundant parameter's values, ``states`` the batch of
-    configurations, ``in_range`` whether every actuator is in range, and ``start`` the index
-    of the starting configuration.
+    Attributes
+    ----------
+    parameter : Parameter
+        The redundant parameter followed.
+    values : ndarray, shape (K,)
+        Its values.
+    states : State
+        The batch of configurations.
+    in_range : ndarray of bool, shape (K,)
+        Whether every actuator is in range.
+    start : int
+        The index of the starting configuration.
 
     Examples
     --------

@@ -34,6 +34,17 @@ class SingularityModel:
     share their platform centre. Built once from the topology; evaluated on any
     configuration or batch.
 
+    Attributes
+    ----------
+    mechanism : Mechanism
+        The robot.
+    submechanisms : tuple of SubMechanism
+        Its mobility-1 sub-mechanisms.
+    plans : tuple of ICRPlan
+        Their closure plans, one each.
+    groups : tuple of tuple of int
+        The sub-mechanisms that share one platform centre, one tuple per distinct centre.
+
     Examples
     --------
     >>> import icrgraph

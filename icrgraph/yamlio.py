@@ -78,6 +78,19 @@ class Document:
 
     ``texts`` keeps each scalar as it was written, so that a name stays a name.
 
+    Attributes
+    ----------
+    data : object
+        The plain values (dicts, lists, strings, numbers).
+    marks : dict
+        The (line, column) of each path.
+    texts : dict
+        Each scalar as written.
+    problems : list of Problem
+        Every problem found reading it.
+    exploded : bool
+        Whether an alias explosion was refused (nothing sound to check).
+
     Examples
     --------
     >>> compose_document("a: 1").data

@@ -114,9 +114,12 @@ CLASSES = _public_classes()
 
 
 @pytest.mark.parametrize("name", CLASSES)
-def test_every_public_class_has_an_example(name):
+def test_every_public_class_has_its_attributes_and_an_example(name):
     found = validate.validate(name)
     assert "EX01" not in {code for code, _ in found["errors"]}, name
+    doc = validate.Validator(validate.get_doc_object(validate.Validator._load_obj(name))).doc
+    codes = {code for code, _ in found["errors"]}
+    assert doc["Parameters"] or doc["Attributes"] or "PR01" not in codes, name
 
 
 def _all_methods():
