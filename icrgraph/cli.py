@@ -341,8 +341,12 @@ def cmd_centrode(args: argparse.Namespace) -> int:
         for r in [head, *rows]:
             print("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)))
         steps = curve.arc_steps()
-        print(f"arc lengths: fixed {_num(np.nansum(steps[0]))}, moving "
-              f"{_num(np.nansum(steps[1]))} (equal: the centrodes roll without slipping)")
+        fixed, moving = (float(np.nansum(s)) for s in steps)
+        gap = abs(fixed - moving) / max(fixed, moving, 1e-300)
+        said = ("equal: the centrodes roll without slipping" if gap <= 1e-3 else
+                f"{gap:.1%} apart, as chords of this sampling: they roll without slipping, "
+                "and a finer --range brings them together")
+        print(f"arc lengths: fixed {_num(fixed)}, moving {_num(moving)} ({said})")
     if args.plot:
         from . import plotting
 
