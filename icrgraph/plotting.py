@@ -243,7 +243,7 @@ def _legend(ax: Axes) -> None:
     if len(handles) < 2:
         return
     ax.legend([h for h, _ in handles], [t for _, t in handles], loc="upper center",
-              bbox_to_anchor=(0.5, -0.22), ncol=min(3, len(handles)), fontsize=7,
+              bbox_to_anchor=(0.5, 0.0), borderaxespad=4.8, ncol=min(3, len(handles)), fontsize=7,
               frameon=False, handlelength=2.2)
 
 
