@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Literal
 
 import numpy as np
@@ -21,7 +21,7 @@ from .errors import IcrGraphError, UnknownNameError
 from .joints import KINDS, JointKind, Profile
 from .model import Mechanism
 
-__all__ = ["ActuatorChoice", "Chain", "Pair", "kinematic_chain", "locked_actuators"]
+__all__ = ["ActuatorChoice", "Chain", "Pair", "free_chain", "kinematic_chain", "locked_actuators"]
 
 ActuatorChoice = Literal["auto", "free", "locked"] | Iterable[str]
 
@@ -528,3 +528,28 @@ def kinematic_chain(
         locked=locked,
         removed=removed,
     )
+
+
+@lru_cache(maxsize=64)
+def free_chain(mechanism: Mechanism) -> Chain:
+    """The chain of ``mechanism`` with its actuators free, built once (a mechanism is
+    immutable).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+
+    Returns
+    -------
+    Chain
+        ``kinematic_chain(mechanism, actuators="free")``, cached.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> m = icrgraph.load("fourbar")
+    >>> free_chain(m) is free_chain(m), free_chain(m).grubler
+    (True, 1)
+    """
+    return kinematic_chain(mechanism, actuators="free")

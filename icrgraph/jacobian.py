@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .chain import kinematic_chain
+from .chain import free_chain
 from .geometry import Frame
 from .joints import KINDS
 from .kinematics import Parameter
@@ -142,7 +142,7 @@ def velocity_jacobian(
                                            redundant=redundant, reference=at, length=length,
                                            method=method, backend=backend))
         return np.concatenate(parts)
-    chain = _free_chain(m)
+    chain = free_chain(m)
     outputs = 3 + len(redundant)
     unknowns = 3 * (len(chain.bodies) - 1)
     nothing = np.full((len(batch), len(m.actuators), outputs), np.nan)
@@ -221,7 +221,7 @@ def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     from .compiled import pair_tables
 
     m = mechanism
-    chain = _free_chain(m)
+    chain = free_chain(m)
     tables = pair_tables([chain])
     outputs = 3 + len(redundant)
     unknowns = 3 * (len(chain.bodies) - 1)
@@ -286,12 +286,6 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
     jac[~ok] = np.nan
     twists[~ok] = np.nan
     return jac, twists
-
-
-@lru_cache(maxsize=64)
-def _free_chain(mechanism: Mechanism) -> Any:
-    """The chain of a mechanism with its actuators free (immutable: built once)."""
-    return kinematic_chain(mechanism, actuators="free")
 
 
 def _solve(matrices: Array, right: Array) -> Array:

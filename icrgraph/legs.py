@@ -30,13 +30,13 @@ from functools import lru_cache
 import numpy as np
 import numpy.typing as npt
 
-from .chain import Chain, kinematic_chain
+from .chain import free_chain
 from .geometry import join
 from .graphs import connected_parts
 from .kinematics import Parameter
 from .model import Mechanism
 
-__all__ = ["Leg", "chain_of", "leg_distances", "legs"]
+__all__ = ["Leg", "leg_distances", "legs"]
 
 Array = npt.NDArray[np.float64]
 
@@ -44,9 +44,10 @@ Array = npt.NDArray[np.float64]
 @dataclass(frozen=True)
 class Leg:
     """One leg: its links and, where it has a geometric distance, its primary centres as
-    indices in the pairs of the robot's chain with its actuators free (:func:`chain_of`): for
-    a leg of two bodies a, b, ICR(F, a), ICR(a, b) and ICR(b, F) in order; for a leg of one
-    body (a slotted lever), the two centres it has with F.
+    indices in the pairs of the robot's chain with its actuators free
+    (:func:`~icrgraph.chain.free_chain`): for a leg of two bodies a, b, ICR(F, a), ICR(a, b)
+    and ICR(b, F) in order; for a leg of one body (a slotted lever), the two centres it has
+    with F.
 
     Examples
     --------
@@ -72,12 +73,6 @@ class Leg:
 
 
 @lru_cache(maxsize=64)
-def chain_of(mechanism: Mechanism) -> Chain:
-    """The chain of the robot with its actuators free, whose pairs the legs' centres index."""
-    return kinematic_chain(mechanism, actuators="free")
-
-
-@lru_cache(maxsize=64)
 def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, ...]:
     """The legs of a robot with its platform and ``redundant`` parameters held.
 
@@ -90,7 +85,7 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, .
     [('2', '5'), ('3', '6'), ('4', '7')]
     """
     m = mechanism
-    chain = chain_of(m)
+    chain = free_chain(m)
     held_names = {p.name for p in redundant}
     # a held joint variable (or length) welds the two bodies of its pair
     welds = [tuple(chain.bodies[b] for b in pair.bodies) for pair in chain.pairs
@@ -169,7 +164,7 @@ def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     """
     m = mechanism
     single, batch, axes_batch = m.batch(points, axes)
-    chain = chain_of(m)
+    chain = free_chain(m)
     found = legs(m, tuple(redundant))
     out = np.full((len(batch), len(found)), np.nan)
     for k, leg in enumerate(found):

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 import icrgraph
+from icrgraph.chain import free_chain
 from icrgraph.jacobian import jacobian_indices, velocity_jacobian
 from icrgraph.kinematics import PositionModel
-from icrgraph.legs import chain_of, leg_distances, legs
+from icrgraph.legs import leg_distances, legs
 from icrgraph.robot import Robot
 
 
@@ -77,7 +78,7 @@ def test_prr_legs_are_singular_with_the_distal_link_normal_to_the_slide():
     assert all(leg.geometric for leg in found) and len(found) == 3
     got = leg_distances(m, PositionModel(m).redundant)
     p = m.points
-    pairs = chain_of(m).pairs
+    pairs = free_chain(m).pairs
     for k, leg in enumerate(found):
         first, middle, last = (pairs[c].point for c in leg.centres)
         assert np.isclose(got[k], _line_distance(p[middle], p[first], p[last]), rtol=1e-12)
