@@ -1032,7 +1032,6 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
     from .outputs import check_outputs
 
     check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
-    plt = _pyplot()
     count = len(plan)
     ok = np.flatnonzero(np.isfinite(plan.states.z).all(axis=1))
     assembled = set(ok.tolist())
@@ -1040,29 +1039,15 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
                                        .round().astype(int)) if k in assembled]
     if not picks:
         raise ValueError("the plan has no assembled sample to draw")
-    points = plan.evaluation.points[ok]
-    lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
-    pad = 0.15 * float(max(hi - lo))
-    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+    xy = plan.path.poses[:, :2]
 
-    def draw(k: int) -> None:
-        ax.clear()
-        analysis = plan.analysis(k)
-        plot_mechanism(analysis.mechanism, ax, labels=False, platform_centres=True,
-                       analysis=analysis, title="")
-        xy = plan.path.poses[:, :2]
+    def path_drawn(ax: Axes, k: int) -> None:
         ax.plot(xy[:, 0], xy[:, 1], ":", color="0.4", lw=1)
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
-        ax.set_aspect("equal", adjustable="box")
-        ax.set_title(f"{plan.robot.mechanism.name}, {plan.method}: sample {k}, "
-                     f"{plan.measure} {plan.values[k]:.3g}", fontsize=9)
-        figure.tight_layout()
 
-    try:
-        _write_frames(figure, draw, picks, path, duration)
-    finally:
-        plt.close(figure)
+    _animate_analyses(plan.evaluation.points[ok], picks, plan.analysis,
+                      lambda k: f"{plan.robot.mechanism.name}, {plan.method}: sample {k}, "
+                                f"{plan.measure} {plan.values[k]:.3g}",
+                      path, duration, legend=True, extra=path_drawn)
 
 
 def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int = 60,
@@ -1110,29 +1095,44 @@ def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int
     usable = np.flatnonzero(sweep.in_range & np.isfinite(sweep.states.z).all(axis=1))
     picks = usable[np.unique(np.linspace(0, len(usable) - 1, min(frames, len(usable)))
                              .round().astype(int))].tolist()
-    points = robot.positions.points(sweep.states[usable])
+    parameter = sweep.parameter
+
+    def title(k: int) -> str:
+        value = sweep.values[k]
+        shown = f"{degrees(value):.4g} deg" if parameter.angular else f"{value:.4g}"
+        return f"{robot.mechanism.name}, the platform held: {parameter.name} = {shown}"
+
+    _animate_analyses(robot.positions.points(sweep.states[usable]), picks,
+                      lambda k: analyze(robot, state=sweep.states[k]), title, path, duration)
+
+
+def _animate_analyses(points: Array, keys: list[int], analysis_of: Any, title_of: Any,
+                      path: str | os.PathLike[str], duration: float, *, legend: bool = False,
+                      extra: Any = None) -> None:
+    """The robot of ``analysis_of(k)`` with its platform centres and d, a frame per key, in
+    one view that holds every joint of ``points`` ``(N, joints, 2)``; ``extra(ax, k)`` draws
+    more on each frame.
+    """
     lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
     pad = 0.15 * float(max(hi - lo))
     plt = _pyplot()
     figure, ax = plt.subplots(figsize=(5.5, 4.5))
-    parameter = sweep.parameter
 
     def draw(k: int) -> None:
         ax.clear()
-        analysis = analyze(robot, state=sweep.states[k])
+        analysis = analysis_of(k)
         plot_mechanism(analysis.mechanism, ax, labels=False, platform_centres=True,
-                       analysis=analysis, title="", legend=False)
+                       analysis=analysis, title="", legend=legend)
+        if extra is not None:
+            extra(ax, k)
         ax.set_xlim(lo[0] - pad, hi[0] + pad)
         ax.set_ylim(lo[1] - pad, hi[1] + pad)
         ax.set_aspect("equal", adjustable="box")
-        value = sweep.values[k]
-        shown = f"{degrees(value):.4g} deg" if parameter.angular else f"{value:.4g}"
-        ax.set_title(f"{robot.mechanism.name}, the platform held: {parameter.name} = {shown}",
-                     fontsize=9)
+        ax.set_title(title_of(k), fontsize=9)
         figure.tight_layout()
 
     try:
-        _write_frames(figure, draw, picks, path, duration)
+        _write_frames(figure, draw, keys, path, duration)
     finally:
         plt.close(figure)
 
