@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import IcrGraphError
-from .geometry import convex_hull
+from .geometry import cartesian, convex_hull
 from .joints import KINDS
 from .model import Mechanism
 
@@ -32,9 +32,8 @@ Array = npt.NDArray[np.float64]
 
 def _xy(h: Array) -> list[float] | None:
     """A canonical homogeneous point as [x, y], None at infinity or undefined."""
-    if not np.isfinite(h).all() or h[2] == 0:
-        return None
-    return [float(h[0] / h[2]), float(h[1] / h[2])]
+    xy = cartesian(h)
+    return [float(xy[0]), float(xy[1])] if np.isfinite(xy).all() else None
 
 
 def _number(value: float) -> float | None:
