@@ -60,7 +60,7 @@ def as_robot(robot: Robot | Mechanism) -> Robot:
 
 
 def degrees(value: float) -> float:
-    """An angle as users read it: degrees in (-180, 180], never -0.
+    """Return an angle as users read it: degrees in (-180, 180], never -0.
 
     Parameters
     ----------
@@ -82,12 +82,12 @@ def degrees(value: float) -> float:
 
 
 def edge_value(parameter: Parameter, value: float) -> float:
-    """A joint variable as files and users give it: degrees for angles."""
+    """Return a joint variable as files and users give it: degrees for angles."""
     return degrees(value) if parameter.angular else float(value)
 
 
 def value_text(parameter: Parameter, value: float) -> str:
-    """A joint variable as users read it: degrees, marked, for angles."""
+    """Return a joint variable as users read it: degrees, marked, for angles."""
     return text(edge_value(parameter, value)) + (" deg" if parameter.angular else "")
 
 
@@ -136,8 +136,9 @@ class Analysis:
         return self.robot.positions.configuration(self.state)
 
     def rows(self) -> list[tuple[str, str]]:
-        """(label, value) rows describing the configuration, as ``icrgraph analyze`` prints
-        them (and a notebook shows them).
+        """Describe the configuration as ``(label, value)`` rows.
+
+        As ``icrgraph analyze`` prints them (and a notebook shows them).
 
         Returns
         -------
@@ -205,8 +206,9 @@ class Analysis:
 
     @cached_property
     def legs(self) -> tuple[tuple[str, ...], ...]:
-        """The links of each leg, the platform and the redundancy held (see
-        :func:`~icrgraph.legs.legs`).
+        """The links of each leg, the platform and the redundancy held.
+
+        See :func:`~icrgraph.legs.legs`.
         """
         from .legs import legs
 
@@ -214,9 +216,10 @@ class Analysis:
 
     @cached_property
     def inverse(self) -> Array:
-        """The distance of each leg from its inverse-kinematic singularity ``(legs,)``, in
-        the file's units (NaN for a leg with no geometric distance): with the platform and
-        the redundancy held, the leg's three primary centres are collinear there (see
+        """Distance of each leg from its inverse-kinematic singularity ``(legs,)``.
+
+        In the file's units, NaN for a leg with no geometric distance: with the platform and the
+        redundancy held, the leg's three primary centres are collinear there (see
         :mod:`icrgraph.legs`).
         """
         from .legs import leg_distances
@@ -227,8 +230,9 @@ class Analysis:
 
     @cached_property
     def arcs(self) -> tuple[Arc, ...]:
-        """The singularity-free arc of the self-motion holding this configuration, along
-        each redundant parameter (the others held); none without kinematic redundancy.
+        """The singularity-free arcs of the self-motion holding this configuration.
+
+        One along each redundant parameter (the others held); none without kinematic redundancy.
         """
         return tuple(self.robot.arc(self.state, which=k)
                      for k in range(len(self.robot.redundant)))
@@ -249,8 +253,9 @@ class Analysis:
         return self.robot.redundant
 
     def value(self, name: str) -> float:
-        """Measure ``name`` at this configuration (NaN where undefined; see
-        :meth:`Evaluation.undefined`).
+        """Measure ``name`` at this configuration.
+
+        NaN where undefined; see :meth:`Evaluation.undefined`.
 
         Parameters
         ----------
@@ -287,8 +292,9 @@ class Analysis:
 
     @property
     def d(self) -> Array | None:
-        """The vector from the fixed centre to the moving one (the paper's d), or None where
-        it does not exist (see :attr:`d_undefined`).
+        """The vector from the fixed centre to the moving one (the paper's d).
+
+        None where it does not exist (see :attr:`d_undefined`).
         """
         if self.d_undefined:
             return None
@@ -296,7 +302,7 @@ class Analysis:
         return b[:2] - a[:2]
 
     def role(self, group: int) -> str:
-        """``"fixed"``, ``"moving"`` or ``""``.
+        """Return ``"fixed"``, ``"moving"`` or ``""``.
 
         Parameters
         ----------
@@ -319,8 +325,10 @@ class Analysis:
             "moving" if group == self.moving_group else "")
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data for JSON: undefined values are None, their reasons under
-        ``"undefined"`` (keyed by the path of the value).
+        """Return plain data for JSON.
+
+        Undefined values are None, their reasons under ``"undefined"`` (keyed by the path of the
+        value).
 
         Returns
         -------
@@ -400,9 +408,10 @@ class Analysis:
 
 def _default_groups(robot: Robot, speeds: Array, fixed: int | None,
                     moving: int | None) -> tuple[int | None, int | None]:
-    """The fixed centre (the first that does not move) and the moving one (the one the
-    redundancy moves fastest), unless given; where nothing stays put, the fixed one is the
-    centre nearest the moving one.
+    """Choose the fixed centre and the moving one, unless given.
+
+    The fixed one is the first that does not move and the moving one the one the redundancy moves
+    fastest; where nothing stays put, the fixed one is the centre nearest the moving one.
     """
     groups = range(robot.groups)
     still = speeds <= 1e-6 * robot.mechanism.size
@@ -476,8 +485,9 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
 
 @dataclass(frozen=True)
 class Reconfiguration:
-    """The result of :func:`avoid`: the analyses before and after, in one frame, and the
-    new configuration as a mechanism.
+    """The result of :func:`avoid`.
+
+    The analyses before and after, in one frame, and the new configuration as a mechanism.
 
     Examples
     --------
@@ -548,8 +558,7 @@ class Reconfiguration:
 def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str | None = None,
           fixed: Iterable[str | int] | None = None, move: Iterable[str | int] | None = None,
           jacobian_length: float = 1.0, cross_singularities: bool = False) -> Reconfiguration:
-    """Reconfigure a kinematically redundant robot, platform pose fixed, away from
-    singularity.
+    """Reconfigure a redundant robot away from singularity, its platform pose fixed.
 
     Parameters
     ----------
@@ -586,6 +595,9 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
         If the robot has no kinematic redundancy.
     UnreachableError
         If no reachable configuration does what is asked.
+    IcrGraphError
+        If neither or both of ``lam`` and ``maximize`` are given, λ is not above 1, or d
+        cannot be scaled (the robot is at a singularity, or a centre is at infinity).
 
     Examples
     --------
@@ -636,8 +648,9 @@ def _finish(before: Analysis, state: State, method: str, jacobian_length: float,
 
 
 def _gap(robot: Robot, fixed: int, moving: int, states: State) -> Array:
-    """Moving centre minus fixed centre ``(..., 2)`` at one state or a batch (infinite where
-    either is at infinity).
+    """Return the moving centre minus the fixed centre ``(..., 2)``.
+
+    At one state or a batch; infinite where either is at infinity.
     """
     positions = robot.positions
     single = not states.batched
@@ -718,7 +731,7 @@ def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float,
 
 
 def _reachable_interval(sweep: SelfMotion) -> tuple[float, float]:
-    """The stretch of the sweep around the start where every actuator is in range."""
+    """Return the stretch of the sweep around the start where every actuator is in range."""
     low = high = sweep.start
     if not sweep.in_range[sweep.start]:
         return (math.inf, -math.inf)
@@ -753,8 +766,10 @@ def _refine(robot: Robot, sweep: SelfMotion, i: int, residual: Any) -> tuple[flo
 
 def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
                    jacobian_length: float, cross: bool = False) -> Reconfiguration:
-    """Several redundant parameters: the smallest change (Gauss–Newton, minimum norm) that
-    makes the moving centre minus the fixed one equal λ d.
+    """Take the λ step for several redundant parameters.
+
+    The smallest change (Gauss–Newton, minimum norm) that makes the moving centre minus the fixed
+    one equal λ d.
     """
     robot = before.robot
     positions = robot.positions
@@ -797,8 +812,9 @@ def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
 
 
 def _score(robot: Robot, name: str, states: State) -> Array | float:
-    """Measure ``name`` at states, -inf where it is undefined or an actuator leaves its
-    range.
+    """Measure ``name`` at states.
+
+    -inf where it is undefined or an actuator leaves its range.
     """
     values = np.atleast_1d(robot.evaluate_states(states, measures=[name]).values[name])
     values = np.where(np.isfinite(values), values, -np.inf)
@@ -886,10 +902,11 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
 
 
 def _path_signs(robot: Robot, start: State, targets: Array) -> Array:
-    """The sign of the singularity function along the straight path (in the redundant
-    parameters, platform held) from ``start`` to each target ``(N, r)``, every half degree
-    (or 0.5% of the size) of the largest change: ``(N, K)``, NaN where the path cannot be
-    assembled.
+    """Sign the singularity function along straight paths from ``start`` to ``targets``.
+
+    The paths are straight in the redundant parameters, the platform held, one to each target ``(N,
+    r)``, sampled every half degree (or 0.5% of the size) of the largest change: ``(N, K)``, NaN
+    where the path cannot be assembled.
     """
     positions = robot.positions
     begin = positions.values(start, robot.redundant)
@@ -912,8 +929,9 @@ def _free_of_singularities(robot: Robot, start: State, targets: Array) -> Array:
 
 
 def _crossings(robot: Robot, start: State, target: Array) -> int:
-    """How many sign changes of the singularity function the straight path from ``start``
-    to ``target`` shows (the singularities it crosses, at the path's resolution).
+    """Count the singularities the straight path from ``start`` to ``target`` crosses.
+
+    The sign changes of the singularity function along it, at the path's resolution.
     """
     signs = _path_signs(robot, start, np.atleast_2d(np.asarray(target, dtype=np.float64)))[0]
     signs = signs[np.isfinite(signs) & (signs != 0)]
@@ -922,9 +940,10 @@ def _crossings(robot: Robot, start: State, target: Array) -> int:
 
 def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
                           fixed_group: int, moving_group: int) -> State | None:
-    """The λ step in one compiled call (:attr:`Robot.lambda_kernel`) where it is loaded and
-    the robot's equations have a compiled form; None where it does not run or does not
-    settle (the caller then takes the general way, which says why).
+    """Take the λ step in one compiled call (:attr:`Robot.lambda_kernel`).
+
+    Where it is loaded and the robot's equations have a compiled form; None where it does not run or
+    does not settle (the caller then takes the general way, which says why).
     """
     from .compiled import choose
 
@@ -966,7 +985,7 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
     robot : Robot or Mechanism
         A robot with one redundant parameter.
     lam : float
-        λ.
+        The factor λ of the gap: the moving centre goes to S + λ d.
     state : State, optional
         Where to start (default: the file's configuration).
     d : ndarray, shape (2,), optional

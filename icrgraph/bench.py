@@ -35,7 +35,7 @@ def _timed(fn: Callable[[], Any], repeats: int) -> list[float]:
 
 
 def _rates(fn: Callable[[], Any], count: int, repeats: int) -> list[float]:
-    """Configurations a second of ``fn`` on ``count`` configurations, once a repeat."""
+    """Return configurations a second of ``fn`` on ``count`` configurations, once a repeat."""
     return [count / t for t in _timed(fn, repeats)]
 
 
@@ -46,8 +46,10 @@ def _spread(values: list[float], scale: float = 1.0, unit: str = "", digits: int
 
 
 def assembled(n: int, seed: int = 1) -> tuple[Any, np.ndarray, np.ndarray]:
-    """``n`` random assembled configurations of the paper's robot: platform poses near the
-    file's and random turns of the moving base, placed by the robot's pipeline.
+    """Place ``n`` random assembled configurations of the paper's robot.
+
+    Platform poses near the file's and random turns of the moving base, placed by the robot's
+    pipeline.
     """
     from .library import load
     from .robot import Robot
@@ -64,7 +66,10 @@ def assembled(n: int, seed: int = 1) -> tuple[Any, np.ndarray, np.ndarray]:
 
 
 def _general(robot: Any, points: np.ndarray, axes: np.ndarray) -> Any:
-    """The measures by the general path alone (plans with every alternative), for checks."""
+    """Compute the measures by the general path alone (plans with every alternative).
+
+    For checks.
+    """
     from .geometry import canonical
     from .measures import REGISTRY
 
@@ -74,8 +79,10 @@ def _general(robot: Any, points: np.ndarray, axes: np.ndarray) -> Any:
 
 
 def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
-    """Check the compiled path against the general path, and the batched Jacobian against
-    one configuration at a time, on a sample; raise if they differ.
+    """Check the compiled path against the general path, and batched J against single.
+
+    The batched Jacobian is checked against one configuration at a time, on a sample; raise if they
+    differ.
     """
     from .jacobian import jacobian_indices
 
@@ -106,9 +113,10 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
 
 
 def check_single_configuration(robot: Any) -> str:
-    """Check the compiled single-configuration paths (analyze with its velocity check, the
-    direct Jacobian, the centres' speeds, the λ step) against the numpy ones; raise if they
-    differ.
+    """Check the compiled single-configuration paths against the numpy ones.
+
+    Analyze with its velocity check, the direct Jacobian, the centres' speeds and the λ step; raise
+    if they differ.
     """
     import os
 
@@ -147,8 +155,9 @@ def check_single_configuration(robot: Any) -> str:
 
 
 def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
-    """Check the hand-written baselines against icrgraph on a sample (so that the ratios
-    compare equal outputs); raise if they differ.
+    """Check the hand-written baselines against icrgraph on a sample.
+
+    So that the ratios compare equal outputs; raise if they differ.
     """
     from .jacobian import jacobian_indices
 
@@ -176,10 +185,11 @@ def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
 
 def handwritten_measures(points: np.ndarray, centre: np.ndarray, scale: float,
                          index: dict[str, int]) -> dict[str, np.ndarray]:
-    """The fair baseline of the measures: the paper's robot's three distinct centres (its
-    equations 2-4 as line meets: S, R, and R' of the sub-mechanism without leg 3) and the
-    five measures, written by hand in structure-of-arrays numpy, the fastest way a user
-    would write them for this one robot. Finite centres assumed, no error estimates.
+    """Compute the measures by the fair baseline, written by hand for the paper's robot.
+
+    The robot's three distinct centres (its equations 2-4 as line meets: S, R, and R' of the
+    sub-mechanism without leg 3) and the five measures, in structure-of-arrays numpy, the fastest
+    way a user would write them for this one robot. Finite centres assumed, no error estimates.
     """
     x = (points[..., 0] - centre[0]) / scale
     y = (points[..., 1] - centre[1]) / scale
@@ -217,9 +227,10 @@ def handwritten_measures(points: np.ndarray, centre: np.ndarray, scale: float,
 
 
 def handwritten_jacobian(points: np.ndarray, index: dict[str, int]) -> np.ndarray:
-    """The fair baseline of the Jacobian: J (q̇ = J ẋ, ``(N, 4, 4)``) of the paper's robot
-    written directly, each leg's rate from the platform twist at the centroid of P6 and P7
-    and the moving base's turn about P3 (outputs vx, vy, ω, θ̇3; rows legs 3, 4, 5, 6).
+    """Compute the Jacobian by the fair baseline, written directly for the paper's robot.
+
+    J (q̇ = J ẋ, ``(N, 4, 4)``), each leg's rate from the platform twist at the centroid of P6 and
+    P7 and the moving base's turn about P3 (outputs vx, vy, ω, θ̇3; rows legs 3, 4, 5, 6).
     """
     P = {name: points[:, i] for name, i in index.items()}
     c = 0.5 * (P["P6"] + P["P7"])
@@ -242,9 +253,11 @@ def handwritten_jacobian(points: np.ndarray, index: dict[str, int]) -> np.ndarra
 
 
 def k_rpr(k: int, seed: int = 0) -> Any:
-    """A k-RPR planar parallel robot: k actuated legs from a base circle to a platform,
-    generic (no two legs parallel or three concurrent). For k > 3 it is actuation-redundant;
-    its C(k, 2) sub-mechanisms keep two legs each and have C(k, 2) distinct centres.
+    """Build a k-RPR planar parallel robot.
+
+    k actuated legs from a base circle to a platform, generic (no two legs parallel or three
+    concurrent). For k > 3 it is actuation-redundant; its C(k, 2) sub-mechanisms keep two legs each
+    and have C(k, 2) distinct centres.
     """
     from .model import Mechanism
 
@@ -265,8 +278,9 @@ def k_rpr(k: int, seed: int = 0) -> Any:
 
 
 def chain_of_dyads(dyads: int) -> Any:
-    """A four-bar with ``dyads`` RRR dyads added, each between the last link and the
-    ground: 4 + 2 dyads links, mobility 1 throughout, the last link the platform.
+    """Build a four-bar with ``dyads`` RRR dyads added, each between the last link and the ground.
+
+    4 + 2 dyads links, mobility 1 throughout, the last link the platform.
     """
     from .model import Mechanism
 
@@ -292,8 +306,9 @@ def chain_of_dyads(dyads: int) -> Any:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the benchmark (``python -m icrgraph.bench [--quick]``); exit status 1 if a target
-    is not met.
+    """Run the benchmark (``python -m icrgraph.bench [--quick]``).
+
+    Exit status 1 if a target is not met.
     """
     parser = argparse.ArgumentParser(prog="python -m icrgraph.bench")
     parser.add_argument("--quick", action="store_true", help="small sizes: proves it runs")

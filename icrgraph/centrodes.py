@@ -71,8 +71,9 @@ class Centrode:
     axes: Array
 
     def arc_steps(self) -> tuple[Array, Array]:
-        """The lengths of the chords between consecutive samples of each centrode: equal
-        where the centrodes roll without slipping (to the sampling's second order).
+        """Return the lengths of the chords between consecutive samples of each centrode.
+
+        Equal where the centrodes roll without slipping (to the sampling's second order).
 
         Returns
         -------
@@ -93,8 +94,9 @@ class Centrode:
 def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
                   values: npt.ArrayLike | None = None, count: int = 73,
                   degrees: bool = False) -> tuple[PositionModel, Parameter, Array, State]:
-    """Drive a linkage of mobility 1 by one joint variable: its position model, the input,
-    the values reached and the batch of states there.
+    """Drive a linkage of mobility 1 by one joint variable.
+
+    Returns its position model, the input, the values reached and the batch of states there.
 
     Parameters
     ----------
@@ -155,7 +157,7 @@ def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
 def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
              input: str | None = None, values: npt.ArrayLike | None = None,
              degrees: bool = False) -> Centrode:
-    """The fixed and moving centrodes of ICR(a, b) as the linkage is driven.
+    """Trace the fixed and moving centrodes of ICR(a, b) as the linkage is driven.
 
     Parameters
     ----------
@@ -177,6 +179,7 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
     Returns
     -------
     Centrode
+        The two centrodes, the driven input and its values.
 
     Raises
     ------

@@ -55,7 +55,7 @@ class Pair:
     profile: Profile | None = None
 
     def contact(self, points: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """A rolling or gear contact's point ``(N, 2)`` where its profiles' centres are.
+        """Return a rolling or gear contact's point ``(N, 2)`` where its profiles' centres are.
 
         Parameters
         ----------
@@ -146,8 +146,9 @@ class Chain:
         return {name: i for i, name in enumerate(self.bodies)}
 
     def body_of(self, link: str | int) -> int:
-        """The body named ``link``, or the body holding that link (for a split actuated
-        link, its first end).
+        """Return the body named ``link``, or the body holding that link.
+
+        For a split actuated link, the body of its first end.
 
         Parameters
         ----------
@@ -183,7 +184,7 @@ class Chain:
         raise UnknownNameError(f"link {name!r} is not in {self.describe()}")
 
     def pair_of(self, a: str | int, b: str | int) -> tuple[int, int]:
-        """The bodies ``(i, j)``, ``i < j``, of links ``a`` and ``b``.
+        """Return the bodies ``(i, j)``, ``i < j``, of links ``a`` and ``b``.
 
         Parameters
         ----------
@@ -313,7 +314,7 @@ class Chain:
     def slide(
         self, pair: Pair, points: npt.NDArray[np.float64], axes: npt.NDArray[np.float64]
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Unit direction and a point of the slide of a P pair, each ``(N, 2)``.
+        """Return the unit direction and a point of the slide of a P pair, each ``(N, 2)``.
 
         Parameters
         ----------
@@ -350,7 +351,7 @@ class Chain:
 
 def locked_actuators(mechanism: Mechanism, actuators: ActuatorChoice = "auto",
                      without: Iterable[str | int] = ()) -> frozenset[str]:
-    """The names of the actuators that ``actuators`` locks.
+    """Return the names of the actuators that ``actuators`` locks.
 
     ``"auto"`` locks them all when links are removed (a sub-mechanism of a robot, as Baron et
     al. define it: links removed, actuators locked) and none otherwise; ``"free"`` locks none,
@@ -374,6 +375,8 @@ def locked_actuators(mechanism: Mechanism, actuators: ActuatorChoice = "auto",
     ------
     UnknownNameError
         If a name is not one of the mechanism's actuators.
+    ValueError
+        If ``actuators`` is neither a choice nor a collection of names.
 
     Examples
     --------
@@ -406,8 +409,9 @@ def kinematic_chain(
     actuators: ActuatorChoice = "auto",
     without: Iterable[str | int] | None = (),
 ) -> Chain:
-    """The chain of ``mechanism`` without links ``without``, actuators held as ``actuators``
-    says (see :func:`locked_actuators`).
+    """Build the chain of ``mechanism`` without links ``without``.
+
+    Actuators held as ``actuators`` says (see :func:`locked_actuators`).
 
     Parameters
     ----------
@@ -532,8 +536,9 @@ def kinematic_chain(
 
 @lru_cache(maxsize=64)
 def free_chain(mechanism: Mechanism) -> Chain:
-    """The chain of ``mechanism`` with its actuators free, built once (a mechanism is
-    immutable).
+    """Return the chain of ``mechanism`` with its actuators free, built once.
+
+    A mechanism is immutable, so the chain is cached.
 
     Parameters
     ----------

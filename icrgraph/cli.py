@@ -57,7 +57,7 @@ def _load(name: str | None) -> Any:
 
 
 def _actuators(args: argparse.Namespace, mechanism: Any) -> Any:
-    """The ``actuators=`` choice from ``--lock`` / ``--free`` (default: auto)."""
+    """Return the ``actuators=`` choice from ``--lock`` / ``--free`` (default: auto)."""
     lock, free = _links(getattr(args, "lock", None)), _links(getattr(args, "free", None))
     if lock and free:
         raise IcrGraphError("give --lock NAMES or --free NAMES, not both: --lock locks the "
@@ -539,8 +539,9 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 
 def _check_written(args: argparse.Namespace, paths: list[Any], suffixes: list[Any]) -> None:
-    """Check the files a command will write before it works (see
-    :func:`~icrgraph.outputs.check_outputs`), the mechanism file among its inputs.
+    """Check the files a command will write before it works, its mechanism among the inputs.
+
+    See :func:`~icrgraph.outputs.check_outputs`.
     """
     from .outputs import check_outputs
 
@@ -578,7 +579,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _numbers(text: str) -> list[float]:
-    """The colon-separated numbers of an option's value (none if one is not a number)."""
+    """Return the colon-separated numbers of an option's value (none if one is not a number)."""
     try:
         return [float(v) for v in text.split(":")]
     except ValueError:
@@ -586,8 +587,9 @@ def _numbers(text: str) -> list[float]:
 
 
 def _from_to_count(parts: list[float], least: int, most: int) -> Any:
-    """``np.linspace(FROM, TO, COUNT)`` of FROM:TO:COUNT, or None if it is not one (COUNT a
-    whole number from ``least`` to ``most``).
+    """Return ``np.linspace(FROM, TO, COUNT)`` of FROM:TO:COUNT, or None if it is not one.
+
+    COUNT is a whole number from ``least`` to ``most``.
     """
     import numpy as np
 
@@ -867,7 +869,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _figure_options(p: argparse.ArgumentParser) -> None:
-    """The options of the commands that write figures."""
+    """Add the options of the commands that write figures."""
     p.add_argument("--dpi", type=int, default=130, metavar="N",
                    help="resolution of a PNG, dots per inch (default 130; 300 for print)")
     p.add_argument("--style", default="screen", choices=["screen", "paper"],
@@ -876,7 +878,7 @@ def _figure_options(p: argparse.ArgumentParser) -> None:
 
 
 def _centre_options(p: argparse.ArgumentParser) -> None:
-    """The options of ``analyze`` and ``avoid`` that choose the centres and the Jacobian."""
+    """Add the options of ``analyze`` and ``avoid`` that choose the centres and the Jacobian."""
     p.add_argument("--fixed", metavar="LINKS",
                    help="the fixed centre: that of the sub-mechanism without LINKS")
     p.add_argument("--move", metavar="LINKS",
@@ -892,9 +894,11 @@ def _registry() -> tuple[list[str], Any, str]:
 
 
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The argument parser of the ``icrgraph`` command; with ``command``, the options of the
-    other commands are left out (their names and one-line help stay), so that ``--help``
-    and a command that takes no measure never import the measures and numpy.
+    """Build the argument parser of the ``icrgraph`` command.
+
+    With ``command``, the options of the other commands are left out (their names and one-line help
+    stay), so that ``--help`` and a command that takes no measure never import the measures and
+    numpy.
     """
 
     def want(name: str) -> bool:
@@ -1145,8 +1149,9 @@ _NEGATIVE = re.compile(r"^-\.?\d")
 
 
 def _join_negative_values(parser: argparse.ArgumentParser, argv: list[str]) -> list[str]:
-    """``--option -10:10:5`` as ``--option=-10:10:5``: argparse would read the value, which
-    starts with a minus, as an option.
+    """Rewrite ``--option -10:10:5`` as ``--option=-10:10:5``.
+
+    Argparse would read the value, which starts with a minus, as an option.
     """
     takes_value = set()
     for action in parser._actions:   # argparse keeps its actions there
@@ -1171,8 +1176,10 @@ _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 
 
 class _Printable:
-    """A text stream that writes control characters (from names and labels in a file) as
-    escapes, so that printing them cannot clear the screen or ring the bell.
+    """A text stream that writes control characters as escapes.
+
+    Names and labels in a file may hold them; printed as escapes they cannot clear the screen or
+    ring the bell.
     """
 
     def __init__(self, stream: Any) -> None:
@@ -1189,9 +1196,7 @@ class _Printable:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line on ``argv`` (default: ``sys.argv[1:]``); returns the exit
-    status.
-    """
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``); return the exit status."""
     import warnings
 
     given = list(sys.argv[1:] if argv is None else argv)

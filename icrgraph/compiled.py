@@ -77,8 +77,9 @@ def available() -> bool:
 
 
 def _writable() -> bool:
-    """Whether the cache folder exists or can be made, and can be written (auto falls back
-    to numpy where it cannot).
+    """Whether the cache folder exists or can be made, and can be written.
+
+    Auto falls back to numpy where it cannot.
     """
     folder = cache_folder()
     try:
@@ -89,7 +90,7 @@ def _writable() -> bool:
 
 
 def cache_folder() -> Path:
-    """The folder that holds the generated modules and their compiled code.
+    """Return the folder that holds the generated modules and their compiled code.
 
     Returns
     -------
@@ -117,11 +118,12 @@ def _literal(value: float) -> str:
 
 
 def _program(kernel: Any, lanes: int, estimates: bool = False) -> list[str]:
-    """The straight-line program of ``kernel`` as the lines of a numba function
-    ``program(buf)`` over ``lanes`` configurations: in ``buf``, row r (of ``lanes``) holds
-    input r (x of every joint, then y, then the slide directions' x and y), then the
-    centres (three rows a group), then the redo flag (1 where an error estimate passes the
-    bound or a centre is not a number).
+    """Write the straight-line program of ``kernel`` as a numba function ``program(buf)``.
+
+    Its lines run over ``lanes`` configurations: in ``buf``, row r (of ``lanes``) holds input r (x
+    of every joint, then y, then the slide directions' x and y), then the centres (three rows a
+    group), then the redo flag (1 where an error estimate passes the bound or a centre is not a
+    number).
     """
     from .icr import BOUND
     from .kernel import Const
@@ -164,8 +166,9 @@ def _program(kernel: Any, lanes: int, estimates: bool = False) -> list[str]:
 
 
 def _centres_source(kernel: Any, estimates: bool = False) -> str:
-    """The module that computes ``kernel``'s centres and which configurations to redo (and
-    with ``estimates``, each centre's error estimate).
+    """Write the module that computes ``kernel``'s centres and which configurations to redo.
+
+    With ``estimates``, also each centre's error estimate.
     """
     joints = kernel.joints
     groups = len(kernel.results)
@@ -211,8 +214,9 @@ def _centres_source(kernel: Any, estimates: bool = False) -> str:
 
 
 def _with_serial_twin(text: str) -> str:
-    """Module source ``text``, whose last function is the parallel ``run``, followed by its
-    serial twin ``run_serial`` (for batches too small to pay for starting the threads).
+    """Follow module source ``text``, whose last function is ``run``, by its serial twin.
+
+    ``run`` is parallel; ``run_serial`` is for batches too small to pay for starting the threads.
     """
     run = text[text.index("@njit(parallel=True, "):]
     serial = run.replace("@njit(parallel=True, ", "@njit(").replace(
@@ -221,8 +225,9 @@ def _with_serial_twin(text: str) -> str:
 
 
 def _measures_source(measures: Sequence[Any]) -> str:
-    """The module that computes ``measures`` (registry entries, by their scalar forms) from
-    centres ``(N, G, 3)``, for any G: one per registry, shared by every robot.
+    """Write the module that computes ``measures`` from centres ``(N, G, 3)``, for any G.
+
+    The registry entries by their scalar forms: one module per registry, shared by every robot.
     """
     from .geometry import AT_INFINITY
     from .measures import SAME_DIRECTION, SCALAR_HELPERS
@@ -267,8 +272,9 @@ def _measures_source(measures: Sequence[Any]) -> str:
 
 
 def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
-    """Slide directions for a kernel, and the step of their batch index: one set broadcast
-    to the batch is passed once (step 0), not copied for every configuration.
+    """Slide directions for a kernel, and the step of their batch index.
+
+    One set broadcast to the batch is passed once (step 0), not copied for every configuration.
 
     Parameters
     ----------
@@ -295,8 +301,10 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
 
 
 def _write(folder: Path, name: str, text: str) -> Path:
-    """``text`` to ``folder/name``, atomically; an existing file of that name (the same
-    hash, so the same text) is kept. A symlink in its place is refused.
+    """Write ``text`` to ``folder/name``, atomically.
+
+    An existing file of that name (the same hash, so the same text) is kept. A symlink in its place
+    is refused.
     """
     folder.mkdir(parents=True, exist_ok=True, mode=0o700)
     path = folder / name
@@ -331,9 +339,11 @@ def _configure() -> None:
 
 
 class Kernel:
-    """Compiled code from generated source ``text``: written to :func:`cache_folder` under
-    the hash of the text, imported once per process, its ``cache=True`` functions keeping
-    their machine code beside it (so a second process loads instead of compiling).
+    """Compiled code from generated source ``text``.
+
+    Written to :func:`cache_folder` under the hash of the text, imported once per process, its
+    ``cache=True`` functions keeping their machine code beside it (so a second process loads instead
+    of compiling).
 
     Examples
     --------
@@ -369,10 +379,11 @@ class Kernel:
         return all(any(folder.glob(f"{self.name}.{f}-*.nbi")) for f in ("run", "run_serial"))
 
     def launch(self, size: int, args: tuple, empty: tuple) -> None:
-        """Run the compiled function on a batch of ``size`` with ``args``: ``run``, parallel
-        over the batch, or below :data:`SERIAL_BELOW` its serial twin ``run_serial``, which
-        starts no threads. The first launch in a process also runs the other one on
-        ``empty`` (the same arguments with zero-length batches), so that both are compiled
+        """Run the compiled function on a batch of ``size`` with ``args``.
+
+        ``run``, parallel over the batch, or below :data:`SERIAL_BELOW` its serial twin
+        ``run_serial``, which starts no threads. The first launch in a process also runs the other
+        one on ``empty`` (the same arguments with zero-length batches), so that both are compiled
         (or loaded) at once and a later batch of the other size never waits.
 
         Parameters
@@ -400,8 +411,9 @@ class Kernel:
             chosen(*args)
 
     def load(self, size: int = SERIAL_BELOW) -> Any:
-        """The compiled function for a batch of ``size`` (compiling it now if it is not
-        cached): see :meth:`launch`.
+        """Return the compiled function for a batch of ``size``, compiling it if not cached.
+
+        See :meth:`launch`.
 
         Parameters
         ----------
@@ -412,6 +424,12 @@ class Kernel:
         -------
         module
             The compiled module (compiling it on first use).
+
+        Raises
+        ------
+        BackendError
+            If the kernel cannot be written to the cache folder (or a symlink is in its
+            place).
 
         Examples
         --------
@@ -439,8 +457,10 @@ class Kernel:
 
 
 class MeasureKernel:
-    """A robot's centres and measures, compiled: the centres from its own generated program,
-    the measures from one module shared by every robot (compiled once per machine).
+    """A robot's centres and measures, compiled.
+
+    The centres from its own generated program, the measures from one module shared by every robot
+    (compiled once per machine).
 
     Parameters
     ----------
@@ -507,10 +527,12 @@ class MeasureKernel:
 
     def __call__(self, points: Array, axes: Array | None = None
                  ) -> tuple[Array, Array, npt.NDArray[np.bool_]]:
-        """Centres ``(N, G, 3)``, measures ``(M, N)`` (one row per measure, in the order of
-        :attr:`measures`; NaN where redone) and the redo mask ``(N,)`` of joint positions
-        ``(N, joints, 2)`` with slide directions ``axes`` (one set for all, broadcast, or one
-        per configuration). The inputs are never written.
+        """Compute centres, measures and the redo mask of joint positions ``(N, joints, 2)``.
+
+        Centres ``(N, G, 3)``, measures ``(M, N)`` (one row per measure, in the order of
+        :attr:`measures`; NaN where redone) and the redo mask ``(N,)``, with slide directions
+        ``axes`` (one set for all, broadcast, or one per configuration). The inputs are never
+        written.
         """
         centres, redo = self.centres(points, axes)
         values = np.empty((len(self.measures), len(centres)))
@@ -522,7 +544,7 @@ class MeasureKernel:
 
     def centres(self, points: Array, axes: Array | None = None
                 ) -> tuple[Array, npt.NDArray[np.bool_]]:
-        """The centres and the redo mask alone (see :meth:`__call__`).
+        """Compute the centres and the redo mask alone (see :meth:`__call__`).
 
         Parameters
         ----------
@@ -560,11 +582,12 @@ class MeasureKernel:
 
 
 def prepare(kernels: Sequence[Any], work: int) -> None:
-    """Before a long computation of about ``work`` configurations: load the ``kernels``
-    (:class:`Kernel` or :class:`MeasureKernel`) that are cached, or all of them if the work
-    pays for compiling them (``work >= COMPILE_AT``), so that its small batches (one sample
-    of a plan, one row of a map) take the compiled path too. Nothing where numba is absent
-    or ``ICRGRAPH_BACKEND=numpy``.
+    """Load the kernels a long computation of about ``work`` configurations will use.
+
+    The ``kernels`` (:class:`Kernel` or :class:`MeasureKernel`) that are cached, or all of them if
+    the work pays for compiling them (``work >= COMPILE_AT``), so that its small batches (one sample
+    of a plan, one row of a map) take the compiled path too. Nothing where numba is absent or
+    ``ICRGRAPH_BACKEND=numpy``.
 
     Parameters
     ----------
@@ -586,7 +609,7 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
 
 
 def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
-    """The backend that runs a batch of ``size``: ``"numba"`` or ``"numpy"``.
+    """Choose the backend that runs a batch of ``size``: ``"numba"`` or ``"numpy"``.
 
     Parameters
     ----------
@@ -780,8 +803,9 @@ _DETERMINANTS: dict[int, Kernel] = {}
 
 
 def determinant_kernel(chain: Any) -> Kernel | None:
-    """The compiled determinant of ``chain``'s constraint matrices (see
-    :func:`locked_determinant`), one per matrix size (a constant to the compiler, which
+    """Return the compiled determinant of ``chain``'s constraint matrices.
+
+    See :func:`locked_determinant`; one kernel per matrix size (a constant to the compiler, which
     unrolls the factorisation's loops); None where the matrix is not square.
 
     Parameters
@@ -814,8 +838,9 @@ def determinant_kernel(chain: Any) -> Kernel | None:
 
 def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
                        scale: float) -> Array:
-    """Det of ``chain``'s square velocity-constraint matrix at configurations ``(N, joints,
-    2)`` in the frame of ``centre`` and ``scale``, compiled: the values of
+    """Compute det of ``chain``'s square velocity-constraint matrix, compiled.
+
+    At configurations ``(N, joints, 2)`` in the frame of ``centre`` and ``scale``: the values of
     ``np.linalg.det(chain.constraint_matrix(local, axes))`` to rounding.
 
     Parameters
@@ -1268,8 +1293,9 @@ DIRECT = Kernel(_DIRECT, "icrgraph_direct")
 
 
 def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
-    """The pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`: kind (0 R,
-    1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
+    """Write the pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`.
+
+    Kind (0 R, 1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
     constraint rows and its bodies; None where a pair is of another kind.
 
     Parameters
@@ -1392,10 +1418,11 @@ def run(z, platform, kind, slot, ref, rows, data, wraps, tolerance, iterations, 
 
 
 def lambda_kernel(kernel: Any) -> Kernel:
-    """The λ step of a robot whose distinct centres ``kernel``
-    (:class:`~icrgraph.kernel.CentreKernel`) traces, compiled whole: Newton's method on the
-    position model (:data:`NEWTON`'s functions), the joints placed and the centres' program
-    run on each iterate of a secant method, in one call.
+    """Compile the λ step of a robot whose distinct centres ``kernel`` traces, whole.
+
+    ``kernel`` is a :class:`~icrgraph.kernel.CentreKernel`. Newton's method on the position model
+    (:data:`NEWTON`'s functions), the joints placed and the centres' program run on each iterate of
+    a secant method, in one call.
     """
     joints, groups = kernel.joints, len(kernel.results)
     inputs = 4 * joints if kernel.slides else 2 * joints
@@ -1433,10 +1460,11 @@ POINTS = Kernel(_POINTS, "icrgraph_points")
 
 
 def plan_kernel(plan: Any) -> tuple[Any, Kernel] | None:
-    """Every centre of ``plan`` compiled: its traced program
-    (:class:`~icrgraph.kernel.CentreKernel` with ``every=True``, in the frame of the
-    mechanism's own joints) and the module that runs it with each centre's error estimate;
-    None where the plan has no compiled form (a step by velocity analysis).
+    """Compile every centre of ``plan``, or return None where it has no compiled form.
+
+    Its traced program (:class:`~icrgraph.kernel.CentreKernel` with ``every=True``, in the frame of
+    the mechanism's own joints) and the module that runs it with each centre's error estimate; None
+    where the plan has no compiled form (a step by velocity analysis).
     """
     from .geometry import Frame
     from .kernel import CentreKernel

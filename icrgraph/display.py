@@ -10,7 +10,7 @@ __all__ = ["html_table"]
 
 def html_table(title: str, rows: Sequence[Sequence[str]],
                header: Sequence[str] | None = None) -> str:
-    """An HTML table with a caption, every cell escaped.
+    """Return an HTML table with a caption, every cell escaped.
 
     Parameters
     ----------

@@ -1,5 +1,7 @@
-"""The exception tree of icrgraph: every error it raises for a user's mistake or an impossible
-request derives from :class:`IcrGraphError`.
+"""The exception tree of icrgraph.
+
+Every error it raises for a user's mistake or an impossible request derives from
+:class:`IcrGraphError`.
 
 The command line turns exactly these into a message and exit status 2; anything else that
 escapes is a bug in icrgraph and keeps its traceback.
@@ -81,7 +83,7 @@ class Problem:
     column: int | None = None
 
     def format(self, filename: str | None = None) -> str:
-        """The problem as one located message, ``file:line:column: message``, and its fix.
+        """Return the problem as one located message, ``file:line:column: message``, and its fix.
 
         Parameters
         ----------
@@ -286,8 +288,9 @@ class TooLargeError(IcrGraphError, ValueError):
 
 
 class BackendError(IcrGraphError, RuntimeError):
-    """A compute backend was asked for that cannot be used here (see
-    :mod:`icrgraph.compiled`).
+    """A compute backend was asked for that cannot be used here.
+
+    See :mod:`icrgraph.compiled`.
 
     Examples
     --------
@@ -301,8 +304,9 @@ class BackendError(IcrGraphError, RuntimeError):
 
 
 class UnsupportedJointError(IcrGraphError, NotImplementedError):
-    """A computation that a joint kind of the mechanism does not support yet (the position
-    kinematics of rolling contacts).
+    """A computation that a joint kind of the mechanism does not support yet.
+
+    For example the position kinematics of rolling contacts.
 
     Examples
     --------

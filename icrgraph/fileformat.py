@@ -43,8 +43,9 @@ def _schema_text() -> str:
 
 
 def schema() -> dict[str, Any]:
-    """The JSON Schema of the mechanism format, as a new dict on every call (editing it
-    changes nothing in icrgraph).
+    """Return the JSON Schema of the mechanism format, as a new dict on every call.
+
+    Editing it changes nothing in icrgraph.
 
     Returns
     -------
@@ -73,8 +74,9 @@ def _looks_like_path(source: str | Path) -> bool:
 def read_mechanism(source: str | Path, *, filename: str | None = None,
                    trusted: bool = False) -> Mechanism:
     """Read a mechanism from a path or from YAML text; see :meth:`Mechanism.from_yaml`.
-    ``trusted`` skips the JSON Schema (for the bundled files, which the test suite checks
-    against it): every other check still runs.
+
+    ``trusted`` skips the JSON Schema (for the bundled files, which the test suite checks against
+    it): every other check still runs.
 
     Parameters
     ----------
@@ -244,8 +246,9 @@ def _finite_pair(value: Any) -> bool:
 
 
 def _build(document: Document, origin: str | None, schema: bool = True) -> Mechanism | None:
-    """Check ``document`` (against its schema too, with ``schema``) and build the mechanism;
-    problems are collected.
+    """Check ``document`` and build the mechanism; problems are collected.
+
+    With ``schema``, against its schema too.
     """
     data = document.data
     if not isinstance(data, dict):
@@ -429,7 +432,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> Mecha
 
 def _profiles(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
               ) -> tuple[tuple[str, str] | None, tuple[float, float] | None]:
-    """A rolling joint's profile centres (joint names) and radii, as written."""
+    """Return a rolling joint's profile centres (joint names) and radii, as written."""
     centres = fields.get("centres")
     radii = fields.get("radii")
     names = None
@@ -453,7 +456,7 @@ KIND_FIELDS = tuple(dict.fromkeys(f for k in KINDS.values() for f in k.fields))
 
 def _axis(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
           schema_checked: bool) -> tuple[float, float] | None:
-    """A slide's or slot's axis, as written."""
+    """Return a slide's or slot's axis, as written."""
     name, kind = path[-1], fields.get("type")
     raw_axis = fields.get("axis")
     what = KINDS[kind].title
@@ -474,8 +477,9 @@ def _axis(document: Document, path: tuple[str, ...], fields: dict[str, Any], add
 
 def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
          ) -> tuple[tuple[float, str | None, float | None], tuple[float, float] | None]:
-    """A cam's follower radius, profile point (a joint name), profile radius (None: a flat
-    face) and the face's axis, as written.
+    """Return a cam's follower radius, profile point, profile radius and face axis.
+
+    As written: the profile point is a joint name, the profile radius None for a flat face.
     """
     radius = fields.get("radius", 0.0)
     if not isinstance(radius, (int, float)) or isinstance(radius, bool):
@@ -494,7 +498,7 @@ def _cam(document: Document, path: tuple[str, ...], fields: dict[str, Any], add:
 def _cam_profile(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any,
                  radius: float) -> tuple[tuple[float, str | None, float | None],
                                          tuple[float, float] | None]:
-    """A cam's profile, as :func:`_cam` returns it with the follower's ``radius``."""
+    """Return a cam's profile, as :func:`_cam` returns it with the follower's ``radius``."""
     profile = fields.get("profile")
     if not isinstance(profile, dict):
         return (float(radius), None, None), None   # the schema says it is missing
@@ -530,7 +534,7 @@ def _cam_profile(document: Document, path: tuple[str, ...], fields: dict[str, An
 
 def _check_cams(document: Document, joints: list[Joint], links: list[Link], add: Any
                 ) -> None:
-    """A cam's profile is carried by its first link and touches the follower's circle."""
+    """Check that a cam's profile is carried by its first link and touches the follower."""
     lengths = {link.name for link in links if link.actuated == "length"}
     by_name = {j.name: j for j in joints}
     placed = [j for j in joints if not KINDS[j.type].contact]
@@ -578,7 +582,7 @@ def _check_cams(document: Document, joints: list[Joint], links: list[Link], add:
 
 
 def _check_contacts(document: Document, joints: list[Joint], add: Any) -> None:
-    """A rolling joint's centres are pins of its two links, and its profiles touch at it."""
+    """Check that a rolling joint's centres are pins of its links and its profiles touch."""
     by_name = {j.name: j for j in joints}
     placed = [j for j in joints if not KINDS[j.type].contact]
     span = _span(placed) if len(placed) > 1 else 1.0
@@ -748,8 +752,9 @@ def _flow(fields: dict[str, Any]) -> str:
 
 
 def _degrees_read_back(radians: float) -> float:
-    """The angle in degrees that the reader turns back into exactly ``radians``: the
-    shortest of the few floats around ``degrees(radians)`` that does (a file's own value, such
+    """Return the angle in degrees that the reader turns back into exactly ``radians``.
+
+    The shortest of the few floats around ``degrees(radians)`` that does (a file's own value, such
     as 37.3, is among them).
     """
     guess = math.degrees(radians)
@@ -765,7 +770,7 @@ def _degrees_read_back(radians: float) -> float:
 
 
 def dump_mechanism(mechanism: Mechanism) -> str:
-    """The mechanism as text in the file format."""
+    """Write the mechanism as text in the file format."""
     lines = [f"name: {_scalar(mechanism.name)}"]
     for key in ("title", "description", "source", "units"):
         value = getattr(mechanism, key)
@@ -839,17 +844,17 @@ def write_mechanism(mechanism: Mechanism, path: str | Path | None = None, *,
     str
         The text, which :func:`read_mechanism` reads back to the same mechanism.
 
+    Raises
+    ------
+    OutputPathError
+        If the file cannot be written there.
+
     Examples
     --------
     >>> import icrgraph
     >>> text = write_mechanism(icrgraph.load("fourbar"))
     >>> read_mechanism(text).joints == icrgraph.load("fourbar").joints
     True
-
-    Raises
-    ------
-    OutputPathError
-        If the file cannot be written there.
     """
     from .outputs import check_outputs, write_atomic
 

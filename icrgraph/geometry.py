@@ -34,7 +34,7 @@ AT_INFINITY = 1e-12
 
 
 def join(p: Array, q: Array) -> Array:
-    """The line through points ``p`` and ``q`` (also: the meet of two lines).
+    """Return the line through points ``p`` and ``q`` (also: the meet of two lines).
 
     Parameters
     ----------
@@ -65,7 +65,7 @@ meet = join
 
 
 def wrap(angle: Any) -> Any:
-    """An angle, or an array of them, into [-π, π).
+    """Wrap an angle, or an array of them, into [-π, π).
 
     Parameters
     ----------
@@ -110,8 +110,10 @@ def unit(v: Array) -> tuple[Array, Array]:
 
 
 def canonical(h: Array) -> Array:
-    """Finite points as ``(x, y, 1)``; points at infinity as a unit direction ``(dx, dy, 0)``
-    pointing to the right (or up, when vertical). Zero vectors become NaN.
+    """Scale homogeneous points to their canonical form.
+
+    Finite points as ``(x, y, 1)``; points at infinity as a unit direction ``(dx, dy, 0)`` pointing
+    to the right (or up, when vertical). Zero vectors become NaN.
 
     Parameters
     ----------
@@ -149,8 +151,10 @@ def canonical(h: Array) -> Array:
 
 
 def cartesian(h: Array) -> Array:
-    """``(x, y)`` of homogeneous points; NaN for points at infinity (``w = 0`` exactly: the
-    points are expected canonical, already decided finite or not in their frame).
+    """Return ``(x, y)`` of homogeneous points; NaN for points at infinity.
+
+    Points at infinity are those with ``w = 0`` exactly: the points are expected canonical, already
+    decided finite or not in their frame.
 
     Parameters
     ----------
@@ -175,7 +179,7 @@ def cartesian(h: Array) -> Array:
 
 
 def convex_hull(points: Array) -> Array:
-    """The convex hull of a few 2-D points, counter-clockwise (monotone chain).
+    """Return the convex hull of a few 2-D points, counter-clockwise (monotone chain).
 
     Parameters
     ----------
@@ -301,7 +305,7 @@ class Frame:
         return cls(np.asarray(points, dtype=np.float64)[None])
 
     def to_local(self, points: Array) -> Array:
-        """Points ``(N, joints, 2)`` in this frame.
+        """Carry points ``(N, joints, 2)`` into this frame.
 
         Parameters
         ----------
@@ -329,7 +333,7 @@ class Frame:
                 self.centre[:, 1].reshape(shape))
 
     def to_local_homogeneous(self, h: Array) -> Array:
-        """Homogeneous points ``(N, ..., 3)`` from world coordinates into this frame.
+        """Carry homogeneous points ``(N, ..., 3)`` from world coordinates into this frame.
 
         Parameters
         ----------
@@ -354,8 +358,9 @@ class Frame:
                         axis=-1)
 
     def canonical_world(self, h: Array) -> Array:
-        """Homogeneous points ``(N, ..., 3)`` of this frame as canonical world points:
-        ``(x, y, 1)`` or a unit direction ``(dx, dy, 0)``.
+        """Carry homogeneous points ``(N, ..., 3)`` of this frame to canonical world points.
+
+        Each ``(x, y, 1)`` or a unit direction ``(dx, dy, 0)``.
 
         Whether a point is at infinity is decided here, in the frame, where the mechanism has
         size about 1: the test does not depend on the mechanism's scale or position.
@@ -386,7 +391,7 @@ class Frame:
         return out
 
     def to_world(self, h: Array) -> Array:
-        """Homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates.
+        """Carry homogeneous points ``(N, ..., 3)`` from this frame back to world coordinates.
 
         Parameters
         ----------

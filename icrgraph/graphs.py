@@ -13,8 +13,9 @@ __all__ = ["connected_parts"]
 
 def connected_parts(nodes: Iterable[Hashable],
                     edges: Iterable[tuple[Hashable, Hashable]]) -> list[set[Hashable]]:
-    """The connected components of the graph of ``nodes`` and ``edges``, in the order their
-    first nodes come (as ``networkx.connected_components``, by union-find).
+    """Return the connected components of the graph of ``nodes`` and ``edges``.
+
+    In the order their first nodes come (as ``networkx.connected_components``, by union-find).
 
     Parameters
     ----------

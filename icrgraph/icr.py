@@ -78,10 +78,12 @@ FLAGS = (
 
 @dataclass(frozen=True)
 class Step:
-    """How one centre is found: from a joint, by Kennedy closure through third bodies
-    ``via`` (best first; the first two are used unless ill-conditioned), by velocity analysis,
-    as the centre of another pair ``same`` (two bodies at relative rest share every centre),
-    or not at all (``"rest"``: the two bodies never move relative to each other).
+    """How one centre is found.
+
+    From a joint, by Kennedy closure through third bodies ``via`` (best first; the first two are
+    used unless ill-conditioned), by velocity analysis, as the centre of another pair ``same`` (two
+    bodies at relative rest share every centre), or not at all (``"rest"``: the two bodies never
+    move relative to each other).
 
     Examples
     --------
@@ -101,13 +103,14 @@ class Step:
 
 
 def ordered_pair(a: int, b: int) -> tuple[int, int]:
-    """The body pair ``{a, b}`` as its key ``(i, j)``, ``i < j``."""
+    """Return the body pair ``{a, b}`` as its key ``(i, j)``, ``i < j``."""
     return (a, b) if a < b else (b, a)
 
 
 def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) -> bool:
-    """Whether the Kennedy lines for ICR(i, j) through k and through m always coincide:
-    k and m share one pin with i, or with j.
+    """Whether the Kennedy lines for ICR(i, j) through k and through m always coincide.
+
+    They do where k and m share one pin with i, or with j.
     """
     for end in (i, j):
         a, b = pin.get(ordered_pair(end, k)), pin.get(ordered_pair(end, m))
@@ -117,9 +120,11 @@ def _same_line(pin: dict[tuple[int, int], int], i: int, j: int, k: int, m: int) 
 
 
 def _rest_clusters(chain: Chain) -> list[int]:
-    """For every body, the representative (lowest-numbered) body of its cluster of bodies at
-    relative rest, found by velocity analysis at two generic configurations (random
-    displacements of the mechanism's own): a property of the topology, not a coincidence.
+    """For every body, the representative body of its cluster of bodies at relative rest.
+
+    The representative is the lowest-numbered body; the clusters are found by velocity analysis at
+    two generic configurations (random displacements of the mechanism's own): a property of the
+    topology, not a coincidence.
     """
     m = chain.mechanism
     n = len(chain.bodies)
@@ -141,8 +146,10 @@ def _rest_clusters(chain: Chain) -> list[int]:
 
 
 def _neighbours(n: int, known: set[tuple[int, int]]) -> list[set[int]]:
-    """For each body, the bodies its centre with is known (a set intersection then gives
-    the third bodies of a Kennedy triangle, instead of a scan of every body).
+    """For each body, the bodies its centre with is known.
+
+    A set intersection then gives the third bodies of a Kennedy triangle, instead of a scan of every
+    body.
     """
     out: list[set[int]] = [set() for _ in range(n)]
     for i, j in known:
@@ -152,15 +159,16 @@ def _neighbours(n: int, known: set[tuple[int, int]]) -> list[set[int]]:
 
 
 def _closable(near: list[set[int]], pair: tuple[int, int]) -> list[int]:
-    """The third bodies k, in order, whose centres with both bodies of ``pair`` are known."""
+    """Return the third bodies k, in order, whose centres with both bodies of ``pair`` are known."""
     i, j = pair
     return sorted((near[i] & near[j]) - {i, j})
 
 
 def _close(n: int, known: set[tuple[int, int]], unknown: list[tuple[int, int]],
            normals: dict[tuple[int, int], list[int]]) -> int:
-    """How many of ``unknown`` closure reaches from ``known`` (both copied); ``normals``
-    gives the lines the joints put each centre on.
+    """Count how many of ``unknown`` closure reaches from ``known`` (both copied).
+
+    ``normals`` gives the lines the joints put each centre on.
     """
     near, unknown, found = _neighbours(n, known), list(unknown), 0
     while True:
@@ -223,7 +231,7 @@ class ICRPlan:
         return f"ICR({a},{b})"
 
     def step_for(self, a: str | int, b: str | int) -> Step:
-        """The step that finds ICR(a, b).
+        """Return the step that finds ICR(a, b).
 
         Parameters
         ----------
@@ -302,7 +310,7 @@ class ICRPlan:
         return "\n".join(lines)
 
     def circle_diagram(self) -> nx.Graph:
-        """The circle diagram: bodies as nodes, one edge per centre, in the order found.
+        """Build the circle diagram: bodies as nodes, one edge per centre, in the order found.
 
         Each edge has ``method`` (joint, kennedy, velocity), ``order`` and, for derived
         centres, ``triangles``: the two triangles (i, k, j) and (i, l, j) that gave it.
@@ -392,8 +400,9 @@ class ICRPlan:
 
     def _compiled_evaluate(self, batch: Array, axes: Array, check: bool,
                            backend: str) -> tuple[Array, ...] | None:
-        """:meth:`_evaluate` by the compiled program, the configurations it cannot vouch
-        for redone by the general path; None where it does not run.
+        """Run :meth:`_evaluate` by the compiled program, or return None where it does not run.
+
+        The configurations it cannot vouch for are redone by the general path.
         """
         from .compiled import CHECK, LOAD_AT, batch_axes, choose, pair_tables
 
@@ -442,8 +451,9 @@ class ICRPlan:
 
     @cached_property
     def _methods(self) -> npt.NDArray[np.int8]:
-        """How each centre is found by the plan's program (joint, Kennedy; undefined at
-        rest), in the order of the chain's body pairs.
+        """How each centre is found by the plan's program (joint, Kennedy; undefined at rest).
+
+        In the order of the chain's body pairs.
         """
         by_pair = {step.pair: step for step in self.steps}
         codes = {"joint": JOINT, "kennedy": KENNEDY, "rest": UNDEFINED, "velocity": VELOCITY}
@@ -457,9 +467,10 @@ class ICRPlan:
     def centre(self, a: str | int, b: str | int, points: npt.ArrayLike | None = None,
                axes: npt.ArrayLike | None = None, *, flags: bool = False,
                check: bool = False) -> Any:
-        """ICR(a, b) alone, ``(3,)`` or ``(N, 3)``: only the steps it depends on are
-        evaluated (see :meth:`needed_for`). With ``flags=True``, also its flags (see
-        :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`.
+        """Evaluate ICR(a, b) alone, ``(3,)`` or ``(N, 3)``.
+
+        Only the steps it depends on are evaluated (see :meth:`needed_for`). With ``flags=True``,
+        also its flags (see :data:`FLAGS`), ``()`` or ``(N,)``; ``check`` as for :meth:`evaluate`.
 
         Parameters
         ----------
@@ -519,8 +530,10 @@ class ICRPlan:
 
     @cached_property
     def _pins(self) -> tuple[tuple[int, int], ...]:
-        """The body pairs whose centre is a pin (found by its joint, or the same as one
-        that is), as (index in :attr:`Chain.body_pairs`, joint index).
+        """The body pairs whose centre is a pin, as (pair index, joint index).
+
+        The pair index is in :attr:`Chain.body_pairs`. A pin's centre is found by its joint, or
+        is the same as one that is.
         """
         chain = self.chain
         by_pair = {step.pair: step for step in self.steps}
@@ -537,7 +550,10 @@ class ICRPlan:
         return tuple(out)
 
     def _valid_rows(self, batch: Array, axes: Array) -> npt.NDArray[np.bool_]:
-        """Configurations that can be evaluated: finite, with every slide used a direction."""
+        """Return the configurations that can be evaluated.
+
+        Those that are finite, with every slide used a direction.
+        """
         ok = np.isfinite(batch).all(axis=(1, 2))
         slides = [p.axis_joint for p in self.chain.pairs if p.axis_joint is not None]
         if slides:
@@ -551,7 +567,7 @@ class ICRPlan:
         return ok
 
     def needed_for(self, pairs: Iterable[tuple[int, int]]) -> ICRPlan:
-        """The plan cut down to the steps that ``pairs`` depend on (cached).
+        """Cut the plan down to the steps that ``pairs`` depend on (cached).
 
         Parameters
         ----------
@@ -604,8 +620,9 @@ class ICRPlan:
         return cache[key]
 
     def _evaluate_local(self, local: Array, axes: Array, check: bool) -> tuple[Array, ...]:
-        """Unit homogeneous centres in the local frame, methods, error estimates, flags and
-        the singular mask, of valid configurations.
+        """Evaluate valid configurations in the local frame.
+
+        Unit homogeneous centres, methods, error estimates, flags and the singular mask.
         """
         chain = self.chain
         batch = local.shape[0]
@@ -659,8 +676,9 @@ class ICRPlan:
     # -- closed forms -----------------------------------------------------------------------
     @cached_property
     def symbols(self) -> dict[str, Any]:
-        """The sympy symbols of the joint coordinates: ``x_P1``, ``y_P1``, and for P joints
-        the slide direction ``u_S``, ``v_S``.
+        """The sympy symbols of the joint coordinates.
+
+        ``x_P1``, ``y_P1``, and for P joints the slide direction ``u_S``, ``v_S``.
         """
         import sympy
 
@@ -675,8 +693,9 @@ class ICRPlan:
 
     def derivation(self, a: str | int, b: str | int, *, latex: bool = False
                    ) -> list[tuple[str, str]]:
-        """ICR(a, b) as the steps the plan takes to it, each centre named (as the paper's
-        equations 2-4 write its S, Q and R): ``(centre, expression)`` pairs, in order.
+        """Derive ICR(a, b) as the steps the plan takes to it, each centre named.
+
+        As the paper's equations 2-4 write its S, Q and R: ``(centre, expression)`` pairs, in order.
 
         A joint's centre is its pin ``(x_J, y_J, 1)``, a slide's the direction at infinity
         normal to it ``(-v_J, u_J, 0)``; ``p × q`` is the line through two points and
@@ -779,7 +798,7 @@ class ICRPlan:
         return out
 
     def symbolic(self) -> dict[tuple[int, int], Any]:
-        """Homogeneous sympy 3-vectors of every centre closure reaches, keyed by body pair.
+        """Return sympy 3-vectors of every centre closure reaches, keyed by body pair.
 
         The same steps as :meth:`evaluate`, with the first two alternatives of each.
 
@@ -845,8 +864,10 @@ class ICRPlan:
 
 
 def _given_line(chain: Chain, k: int, local: Array, axes: Array) -> tuple[Array, Array]:
-    """Pair k's line-valued primary centre (unit) and its error: a normal through a point is
-    as exact as its inputs; a join of two points loses what their closeness costs.
+    """Return pair k's line-valued primary centre (unit) and its error.
+
+    A normal through a point is as exact as its inputs; a join of two points loses what their
+    closeness costs.
     """
     line, norm = unit(_primary(chain, k, local, axes))
     error = np.full(len(local), SAFETY * EPS)
@@ -866,9 +887,10 @@ def _primary(chain: Chain, source: int, local: Array, axes: Array) -> Array:
 
 def _line(chain: Chain, h: Array, error: Array, i: int, k: int,
           j: int) -> tuple[Array, Array]:
-    """The Kennedy line ICR(i, k)–ICR(k, j) as a unit vector, and its error estimate: the
-    ends' errors over the sine of the angle between them (their separation, near the
-    mechanism), plus its own rounding.
+    """Return the Kennedy line ICR(i, k)–ICR(k, j) as a unit vector, and its error estimate.
+
+    The error is the ends' errors over the sine of the angle between them (their separation, near
+    the mechanism), plus its own rounding.
     """
     a, b = chain.position(i, k), chain.position(k, j)
     line, sine = unit(join(h[:, a], h[:, b]))
@@ -877,7 +899,7 @@ def _line(chain: Chain, h: Array, error: Array, i: int, k: int,
 
 
 def _meet(first: tuple[Array, Array], second: tuple[Array, Array]) -> tuple[Array, Array]:
-    """The meet of two lines with their error estimates, and its own."""
+    """Return the meet of two lines with their error estimates, and its own."""
     point, sine = unit(join(first[0], second[0]))
     with np.errstate(divide="ignore", invalid="ignore"):
         estimate = (first[1] + second[1]) / sine + SAFETY * EPS
@@ -886,9 +908,10 @@ def _meet(first: tuple[Array, Array], second: tuple[Array, Array]) -> tuple[Arra
 
 def _kennedy(chain: Chain, h: Array, error: Array, step: Step,
              normals: list[tuple[Array, Array]] | None = None) -> tuple[Array, Array]:
-    """The meet of the first two lines of ``step`` (the joints' ``normals`` first, then the
-    Kennedy lines); where its error estimate passes :data:`TRY`, the best-conditioned pair
-    of all the alternatives. Returns the unit centres and their error estimates.
+    """Meet the first two lines of ``step``; return the unit centres and their error estimates.
+
+    The joints' ``normals`` come first, then the Kennedy lines; where the error estimate passes
+    :data:`TRY`, the best-conditioned pair of all the alternatives is taken.
     """
     i, j = step.pair
     normals = normals or []
@@ -913,8 +936,10 @@ def _kennedy(chain: Chain, h: Array, error: Array, step: Step,
 
 @dataclass(frozen=True)
 class _Found:
-    """Velocity analysis of a batch: unit centres, their error estimates, which pairs are at
-    rest at that instant, and which configurations are singular.
+    """Velocity analysis of a batch.
+
+    Unit centres, their error estimates, which pairs are at rest at that instant, and which
+    configurations are singular.
     """
 
     centres: Array
@@ -943,9 +968,10 @@ class _Velocity:
 
 
 def _velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
-    """Velocity-analysis centres in the local frame, with error estimates: the rounding of
-    the null vector grows as the gap between the zero singular value and the next closes,
-    and a centre's relative error as its bodies' relative twist is small.
+    """Velocity-analysis centres in the local frame, with error estimates.
+
+    The rounding of the null vector grows as the gap between the zero singular value and the next
+    closes, and a centre's relative error as its bodies' relative twist is small.
     """
     matrix = chain.constraint_matrix(local, axes)
     n = len(local)
@@ -999,7 +1025,7 @@ def icr_plan(
     without: Iterable[str | int] | None = (),
     actuators: ActuatorChoice = "auto",
 ) -> ICRPlan:
-    """The closure plan of a mobility-1 mechanism, or of ``mechanism`` without some links.
+    """Plan the closure of a mobility-1 mechanism, or of ``mechanism`` without some links.
 
     The plan depends on the topology only: build it once, evaluate it on any configuration.
 
@@ -1023,6 +1049,8 @@ def icr_plan(
     ------
     MobilityError
         If the chain does not have mobility 1; the message says what to change.
+    TooLargeError
+        If the chain has more bodies than :data:`MAX_BODIES`.
 
     Examples
     --------
@@ -1277,13 +1305,19 @@ class Centres:
         return str(names) if names.ndim == 0 else names
 
     def rows(self) -> list[dict[str, Any]]:
-        """One dict per centre of a single configuration, for tables and JSON: where it is,
-        how it was found, its estimated error, and why it is undefined or flagged.
+        """One dict per centre of a single configuration, for tables and JSON.
+
+        Where it is, how it was found, its estimated error, and why it is undefined or flagged.
 
         Returns
         -------
         list of dict
             One per centre: its pair, how it was found, x and y or its direction, and its error.
+
+        Raises
+        ------
+        ValueError
+            If the centres are a batch, not a single configuration.
 
         Examples
         --------
@@ -1342,9 +1376,10 @@ def instant_centres(
     without: Iterable[str | int] | None = (),
     actuators: ActuatorChoice = "auto",
 ) -> Centres:
-    """All instantaneous centres of a mobility-1 mechanism (or sub-mechanism ``without``
-    some links) at its own configuration, at ``points`` ``(joints, 2)``, or at a batch
-    ``(N, joints, 2)``.
+    """Find all instantaneous centres of a mobility-1 mechanism (or a sub-mechanism).
+
+    A sub-mechanism is the mechanism ``without`` some links. At its own configuration, at ``points``
+    ``(joints, 2)``, or at a batch ``(N, joints, 2)``.
 
     Parameters
     ----------
@@ -1388,8 +1423,9 @@ def velocity_centres(
     without: Iterable[str | int] | None = (),
     actuators: ActuatorChoice = "auto",
 ) -> Centres:
-    """The same centres from velocity analysis alone (the null space of the constraints),
-    with their error estimates; singular configurations and bodies at rest flagged.
+    """Find the same centres from velocity analysis alone, with their error estimates.
+
+    From the null space of the constraints; singular configurations and bodies at rest flagged.
 
     Parameters
     ----------
@@ -1431,8 +1467,9 @@ def velocity_centres(
 
 
 class PointAtInfinity(NamedTuple):
-    """A closed form at infinity: the homogeneous triple ``(x, y, 0)``, the centre being
-    the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
+    """A closed form at infinity: the homogeneous triple ``(x, y, 0)``.
+
+    The centre is the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
 
     Attributes
     ----------
@@ -1465,7 +1502,7 @@ def closed_form(
     without: Iterable[str | int] | None = (),
     actuators: ActuatorChoice = "auto",
 ) -> tuple[Any, Any] | PointAtInfinity:
-    """The centre ICR(a, b) as sympy expressions of the joint coordinates.
+    """Return the centre ICR(a, b) as sympy expressions of the joint coordinates.
 
     The symbols are ``x_J``, ``y_J`` for joint J and ``u_J``, ``v_J`` for the direction of
     a P joint's slide (see :attr:`ICRPlan.symbols`).
@@ -1476,8 +1513,10 @@ def closed_form(
         A mobility-1 mechanism, or one whose links ``without`` removed leave one.
     a, b : str or int
         The two links.
-    without, actuators
-        As for :func:`icr_plan`.
+    without : collection of str or int, optional
+        Links removed: a sub-mechanism (as for :func:`icr_plan`).
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked, as for :func:`icr_plan`.
 
     Returns
     -------

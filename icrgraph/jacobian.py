@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .chain import free_chain
+from .errors import IcrGraphError
 from .geometry import Frame
 from .joints import KINDS
 from .kinematics import Parameter
@@ -52,8 +53,10 @@ def _world_twists(frame: Frame, twists: Array) -> Array:
 
 
 def _svd(matrices: Array) -> tuple[Array, Array, Array]:
-    """Batched thin SVD; where LAPACK does not converge on a matrix (extreme or
-    pathological entries), that matrix's factors are NaN instead of the batch failing.
+    """Batched thin SVD, NaN for a matrix where LAPACK does not converge.
+
+    Where it does not converge on a matrix (extreme or pathological entries), that matrix's factors
+    are NaN instead of the batch failing.
     """
     try:
         return np.linalg.svd(matrices, full_matrices=False)
@@ -119,7 +122,8 @@ def velocity_jacobian(
     Raises
     ------
     IcrGraphError
-        If ``method`` is unknown.
+        If ``method`` is unknown, or ``"direct"`` where the outputs are not as many as the
+        freedoms.
 
     Examples
     --------
@@ -128,7 +132,7 @@ def velocity_jacobian(
     (3, 3)
     """
     if method not in ("auto", "direct", "nullspace"):
-        raise ValueError(f"method must be 'auto', 'direct' or 'nullspace', not {method!r}")
+        raise IcrGraphError(f"method must be 'auto', 'direct' or 'nullspace', not {method!r}")
     m = mechanism
     single, batch, axes_batch = m.batch(points, axes)
     if len(batch) > CHUNK:
@@ -158,8 +162,8 @@ def velocity_jacobian(
     rows = chain.row_starts[-1]
     if method == "direct" or (method == "auto" and rows + outputs == unknowns):
         if rows + outputs != unknowns:
-            raise ValueError(f"{m.name}: the direct Jacobian needs as many outputs as "
-                             f"freedoms ({unknowns - rows}), not {outputs}")
+            raise IcrGraphError(f"{m.name}: the direct Jacobian needs as many outputs as "
+                                f"freedoms ({unknowns - rows}), not {outputs}")
         basis = np.broadcast_to(np.eye(unknowns), (len(batch), unknowns, unknowns))
         q, x = _rates(m, chain, batch, axes_batch, frame, basis, redundant, reference, length)
         stacked = np.concatenate([chain.constraint_matrix(local, axes_batch), x], axis=1)
@@ -214,9 +218,10 @@ def velocity_jacobian(
 @lru_cache(maxsize=64)
 def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
                    length: float) -> tuple[Array, ...] | None:
-    """The free chain and its rates as the tables of the compiled direct Jacobian
-    (:data:`~icrgraph.compiled.DIRECT`): the outputs' rates first, then the actuators'; None
-    where the chain has a pair the kernel does not write, or the outputs do not match.
+    """Write the free chain and its rates as the tables of the compiled direct Jacobian.
+
+    The tables of :data:`~icrgraph.compiled.DIRECT`: the outputs' rates first, then the actuators';
+    None where the chain has a pair the kernel does not write, or the outputs do not match.
     """
     from .compiled import pair_tables
 
@@ -260,11 +265,12 @@ def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
 def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
                   redundant: tuple[Parameter, ...], length: float = 1.0,
                   backend: str = "auto") -> tuple[Array, Array] | None:
-    """The direct Jacobian ``(N, actuators, outputs)`` and the body twists of unit outputs
-    ``(N, 3 (bodies - 1), outputs)`` (the free chain's bodies, in the frame of the
-    mechanism's own joints, ``Frame.of(mechanism.points)``), compiled; None where
-    ``backend`` says numpy or the chain has no compiled form. NaN where the outputs do not
-    determine the motion.
+    """Compute the direct Jacobian and the body twists of unit outputs, compiled.
+
+    The Jacobian ``(N, actuators, outputs)`` and the twists ``(N, 3 (bodies - 1), outputs)`` (the
+    free chain's bodies, in the frame of the mechanism's own joints,
+    ``Frame.of(mechanism.points)``); None where ``backend`` says numpy or the chain has no compiled
+    form. NaN where the outputs do not determine the motion.
     """
     from .compiled import DIRECT, batch_axes, choose
 
@@ -303,14 +309,15 @@ def _solve(matrices: Array, right: Array) -> Array:
 def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, basis: Array,
            redundant: Sequence[Parameter], reference: npt.ArrayLike | None,
            length: float) -> tuple[Array, Array]:
-    """Actuator rates ``Q`` ``(N, actuators, k)`` and outputs ``X`` ``(N, outputs, k)`` of
-    the ``k`` motions of ``basis`` ``(N, k, unknowns)``.
+    """Actuator rates and outputs of the ``k`` motions of ``basis`` ``(N, k, unknowns)``.
+
+    Rates ``Q`` ``(N, actuators, k)`` and outputs ``X`` ``(N, outputs, k)``.
     """
     unit_axes = axes / np.maximum(np.linalg.norm(axes, axis=-1, keepdims=True), 1e-300)
     twists = _world_twists(frame, body_twists_batch(chain, basis))   # (N, k, bodies, 3)
 
     def rate(parameter: Parameter) -> Array:
-        """The parameter's rate along each basis motion, ``(N, k)``."""
+        """Return the parameter's rate along each basis motion, ``(N, k)``."""
         if parameter.kind == "length":
             ends = [p.name for p in m.pins_of(parameter.name)]
             a = chain.body_index[f"{parameter.name}@{ends[0]}"]
@@ -388,8 +395,9 @@ class JacobianIndices:
 
     @classmethod
     def of(cls, jac: npt.ArrayLike, length: float = 1.0) -> JacobianIndices:
-        """The indices of Jacobians ``(actuators, outputs)`` or ``(N, actuators, outputs)``
-        (of :func:`velocity_jacobian`, NaN where J does not exist).
+        """Compute the indices of Jacobians ``(actuators, outputs)`` or ``(N, ...)``.
+
+        The Jacobians of :func:`velocity_jacobian`, batched or not, NaN where J does not exist.
 
         Parameters
         ----------
@@ -439,8 +447,9 @@ class JacobianIndices:
         return self.shape[0] == self.shape[1]
 
     def undefined(self, name: str, index: int = 0) -> str:
-        """Why index ``name`` has no finite value at configuration ``index`` ('' if it
-        has one).
+        """Say why index ``name`` has no finite value at configuration ``index``.
+
+        The empty string if it has one.
 
         Parameters
         ----------
@@ -474,8 +483,9 @@ class JacobianIndices:
 
     def to_dict(self, undefined: dict[str, str] | None = None,
                 prefix: str = "jacobian") -> dict[str, Any]:
-        """Plain data for one configuration; reasons for missing values go to
-        ``undefined``.
+        """Plain data for one configuration.
+
+        Reasons for missing values go to ``undefined``.
 
         Parameters
         ----------
@@ -510,8 +520,9 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
                      axes: npt.ArrayLike | None = None, *,
                      redundant: Sequence[Parameter] | None = None,
                      length: float = 1.0) -> JacobianIndices:
-    """Det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ), for one configuration or a
-    batch.
+    """Compute det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ).
+
+    For one configuration or a batch.
 
     Parameters
     ----------

@@ -94,8 +94,9 @@ class JointKind:
         return 3 - self.freedoms
 
     def fixes_point(self, links: tuple[str, ...], link: str) -> bool:
-        """Whether the joint's ``at`` is a point fixed in ``link`` (a pin of it, one of the
-        points that give the link its shape).
+        """Whether the joint's ``at`` is a point fixed in ``link``.
+
+        A pin of it: one of the points that give the link its shape.
 
         Parameters
         ----------
@@ -139,8 +140,9 @@ class JointKind:
         return False
 
     def outlines(self, links: tuple[str, ...], link: str) -> bool:
-        """Whether the joint's ``at`` is one of the points a drawing of ``link`` joins (its
-        pins, and the pin in a slot of it).
+        """Whether the joint's ``at`` is one of the points a drawing of ``link`` joins.
+
+        Its pins, and the pin in a slot of it.
 
         Parameters
         ----------
@@ -162,8 +164,9 @@ class JointKind:
         return self.fixes_point(links, link)
 
     def carries(self, links: tuple[str, ...], link: str) -> bool:
-        """Whether the joint's ``at`` moves with ``link`` (a pin of it, or the point of a
-        slider, of a pin in a slot or of a cam's follower).
+        """Whether the joint's ``at`` moves with ``link``.
+
+        A pin of it, or the point of a slider, of a pin in a slot or of a cam's follower.
 
         Parameters
         ----------
@@ -186,8 +189,9 @@ class JointKind:
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
-        """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` (batch
-        axis last) from row ``start``.
+        """Write the pair's constraint rows into ``rows`` ``(rows, 3 * bodies, N)`` from ``start``.
+
+        The batch axis is last.
 
         Parameters
         ----------
@@ -218,7 +222,7 @@ class JointKind:
         raise NotImplementedError
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        """The primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``.
+        """Return the primary centre ``(N, 3)``, homogeneous: a point, or a line for ``"line"``.
 
         Parameters
         ----------
@@ -247,9 +251,10 @@ class JointKind:
         raise NotImplementedError
 
     def line(self, pair: Pair) -> tuple[str, int, int]:
-        """What a ``"line"`` primary centre is, for the plan's closed forms and compiled
-        programs: ``("normal", p, a)``, the line through joint p's point normal to joint a's
-        axis, or ``("join", p, q)``, the line through joints p's and q's points.
+        """Say what a ``"line"`` primary centre is, for closed forms and compiled programs.
+
+        ``("normal", p, a)``, the line through joint p's point normal to joint a's axis, or
+        ``("join", p, q)``, the line through joints p's and q's points.
 
         Parameters
         ----------
@@ -275,9 +280,10 @@ class JointKind:
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:
-        """The joint's position equations on ``model`` (joint ``j``), in the model's frame:
-        residuals ``(N, k)`` and their Jacobian ``(N, k, unknowns)``, or None if it writes
-        none (a pin held by one rigid link only).
+        """Write the joint's position equations on ``model`` (joint ``j``), in the model's frame.
+
+        Residuals ``(N, k)`` and their Jacobian ``(N, k, unknowns)``, or None if it writes none (a
+        pin held by one rigid link only).
 
         Parameters
         ----------
@@ -311,7 +317,7 @@ class JointKind:
         raise NotImplementedError
 
     def profile(self, mechanism: Mechanism, j: int) -> Profile | None:
-        """What a pair of this kind carries besides its point and axis (a cam's profile).
+        """Return what a pair of this kind carries besides its point and axis (a cam's profile).
 
         Parameters
         ----------
@@ -334,8 +340,9 @@ class JointKind:
         return None
 
     def configured(self, mechanism: Mechanism, j: int, points: Array, axes: Array) -> Joint:
-        """Joint ``j`` of ``mechanism`` in the configuration of ``points`` and ``axes``
-        ``(joints, 2)`` each.
+        """Move joint ``j`` of ``mechanism`` to the configuration of ``points`` and ``axes``.
+
+        Each ``(joints, 2)``.
 
         Parameters
         ----------
@@ -364,9 +371,10 @@ class JointKind:
 
     def newton_rows(self, model: PositionModel, j: int
                     ) -> list[tuple[tuple[int, int, int, int], list[float]]] | None:
-        """The joint's equations as rows of the compiled Newton iteration's tables
-        (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`), each a code row and six
-        numbers, two equations a row; None if the compiled iteration cannot write them.
+        """Write the joint's equations as rows of the compiled Newton iteration's tables.
+
+        The tables of :meth:`~icrgraph.kinematics.PositionModel.newton_tables`, each row a code row
+        and six numbers, two equations a row; None if the compiled iteration cannot write them.
 
         Parameters
         ----------
@@ -410,8 +418,9 @@ def _homogeneous(xy: Array) -> Array:
 
 
 def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
-    """Two rows: the two bodies' velocities at (x, y) are equal, v_b(p) - v_a(p) = 0 with
-    v(p) = (vx - omega y, vy + omega x).
+    """Write two rows: the two bodies' velocities at (x, y) are equal.
+
+    v_b(p) - v_a(p) = 0 with v(p) = (vx - omega y, vy + omega x).
     """
     a, b = pair.bodies
     for body, sign in ((b, 1.0), (a, -1.0)):
@@ -422,8 +431,9 @@ def _pin_rows(rows: Array, start: int, pair: Pair, x: Array, y: Array) -> None:
 
 
 class Revolute(JointKind):
-    """A pin: the two links turn about a common point (a multiple joint of k links is k - 1
-    pairs at one pin).
+    """A pin: the two links turn about a common point.
+
+    A multiple joint of k links is k - 1 pairs at one pin.
 
     Examples
     --------
@@ -473,9 +483,10 @@ class Revolute(JointKind):
 
 def _on_line(model: PositionModel, j: int, z: Array, platform: Array, point: Array,
              anchor: Array, offset: float, turns: bool) -> tuple[Array, Array]:
-    """A point of the second link (``point``, reference) kept at ``offset`` from the line of
-    the first through ``anchor`` (reference) along the joint's axis; with ``turns`` false,
-    the two links also keep their relative angle (a slide).
+    """Hold a point of the second link at ``offset`` from a line of the first.
+
+    ``point`` (reference) is kept at ``offset`` from the line through ``anchor`` (reference) along
+    the joint's axis; with ``turns`` false, the two links also keep their relative angle (a slide).
     """
     guide, slider = model.mechanism.joints[j].links
     _, thg, kg = model.pose(z, platform, guide)
@@ -550,10 +561,11 @@ class Prismatic(JointKind):
 
 
 class PinInSlot(JointKind):
-    """A pin on the second link running in a straight slot of the first: the slot is the line
-    through ``at`` along ``axis``, and the pin is at ``at`` in the file's configuration. The
-    pin may turn and slide (two freedoms); its centre lies on the line through the pin
-    normal to the slot.
+    """A pin on the second link running in a straight slot of the first.
+
+    The slot is the line through ``at`` along ``axis``, and the pin is at ``at`` in the file's
+    configuration. The pin may turn and slide (two freedoms); its centre lies on the line through
+    the pin normal to the slot.
 
     Examples
     --------
@@ -603,19 +615,20 @@ class PinInSlot(JointKind):
 
 
 def _normal_line(direction: Array, point: Array) -> Array:
-    """The line ``(N, 3)`` through ``point`` normal to ``direction``: the x with d·x = d·p."""
+    """Return the line ``(N, 3)`` through ``point`` normal to ``direction``: d·x = d·p."""
     return np.stack([direction[:, 0], direction[:, 1], -(direction * point).sum(axis=-1)],
                     axis=-1)
 
 
 class Rolling(Revolute):
-    """Two circular profiles rolling on each other without slipping (friction wheels, the
-    pitch circles of gears): ``at`` is the contact point, ``centres`` the pins at the two
-    profiles' centres (one of each link) and ``radii`` their radii (negative for an internal,
-    concave profile, as a ring gear's). At the instant, the links' relative velocity vanishes
-    at the contact point: the constraints and the centre of a pin there (one freedom, as the
-    issue of rolling without slip has it); the contact point moves along both profiles, so
-    it is a point of neither link.
+    """Two circular profiles rolling on each other without slipping.
+
+    Friction wheels, or the pitch circles of gears: ``at`` is the contact point, ``centres`` the
+    pins at the two profiles' centres (one of each link) and ``radii`` their radii (negative for an
+    internal, concave profile, as a ring gear's). At the instant, the links' relative velocity
+    vanishes at the contact point: the constraints and the centre of a pin there (one freedom, as
+    the issue of rolling without slip has it); the contact point moves along both profiles, so it is
+    a point of neither link.
 
     Examples
     --------
@@ -655,10 +668,11 @@ class Rolling(Revolute):
 
 def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
                        touching: bool) -> tuple[Array, Array]:
-    """A gear mesh's equation (no slip: r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn of
-    the line of the centres) and, with ``touching`` (a rolling contact), its profiles held
-    together (|c_b - c_a| = |r_a + r_b|, in model units): ``(N, 1 or 2)`` and their
-    Jacobian.
+    """Write a gear mesh's equation and, with ``touching``, its profiles held together.
+
+    The mesh: no slip, r_a (θ_a - Δφ) + r_b (θ_b - Δφ) = 0, Δφ the turn of the line of the centres;
+    a rolling contact also holds |c_b - c_a| = |r_a + r_b|, in model units. Returns ``(N, 1 or 2)``
+    and their Jacobian.
     """
     m = model.mechanism
     joint = m.joints[j]
@@ -690,11 +704,11 @@ def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
 
 
 class Gear(JointKind):
-    """A gear mesh: the pitch circles of two gears (``centres``: the pins at their centres,
-    one of each link; ``radii``, negative for an internal gear) touch at the pitch point
-    ``at``. The teeth roll and slide: two freedoms, one constraint (no slip along the
-    common tangent; the centre distance is the links' to hold). Its centre is the pitch
-    point.
+    """A gear mesh: the pitch circles of two gears touch at the pitch point ``at``.
+
+    ``centres`` are the pins at their centres, one of each link; ``radii`` are negative for an
+    internal gear. The teeth roll and slide: two freedoms, one constraint (no slip along the common
+    tangent; the centre distance is the links' to hold). Its centre is the pitch point.
 
     Examples
     --------
@@ -731,8 +745,9 @@ class Gear(JointKind):
 
 
 class Point(JointKind):
-    """A point of one link that joins nothing: no freedoms, no constraints, no pair. It
-    places what a link carries besides its joints: the centre of a cam's circular profile, a
+    """A point of one link that joins nothing: no freedoms, no constraints, no pair.
+
+    It places what a link carries besides its joints: the centre of a cam's circular profile, a
     point of its flat face, or any point to follow as the mechanism moves.
 
     Examples
@@ -763,9 +778,10 @@ class Point(JointKind):
 
 @dataclass(frozen=True)
 class Profile:
-    """A cam's profile on its first link: a circle of ``radius`` about joint ``at``'s point,
-    or a flat face (``radius`` None) through it along the cam joint's axis; ``roller`` is the
-    radius of the follower's circle (0 for a point).
+    """A cam's profile on its first link: a circle, or a flat face.
+
+    A circle of ``radius`` about joint ``at``'s point, or a flat face (``radius`` None) through it
+    along the cam joint's axis; ``roller`` is the radius of the follower's circle (0 for a point).
 
     Attributes
     ----------
@@ -791,12 +807,13 @@ class Profile:
 
 
 class Cam(JointKind):
-    """A cam contact: the follower's circle (``radius`` about ``at``, a point of the second
-    link; 0 for a knife edge or a point) sliding and rolling on a profile of the first link,
-    a circle (``profile: {centre: POINT, radius: R}``) or a flat face (``profile: {point:
-    POINT, axis: [ux, uy]}``), POINT a point or pin of the first link. Two freedoms, one
-    constraint: no relative velocity along the common normal (the line through ``at`` normal
-    to the face, or through the circle's centre), on which the centre lies. A roller on a
+    """A cam contact: the follower's circle sliding and rolling on a profile of the first link.
+
+    The follower's circle is ``radius`` about ``at``, a point of the second link (0 for a knife edge
+    or a point). The profile is a circle (``profile: {centre: POINT, radius: R}``) or a flat face
+    (``profile: {point: POINT, axis: [ux, uy]}``), POINT a point or pin of the first link. Two
+    freedoms, one constraint: no relative velocity along the common normal (the line through ``at``
+    normal to the face, or through the circle's centre), on which the centre lies. A roller on a
     flat face is a pin in a slot offset by the roller's radius.
 
     Examples
@@ -827,7 +844,7 @@ class Cam(JointKind):
                        joint.radius or 0.0)
 
     def normal(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        """The unit common normal ``(N, 2)`` at the follower's point.
+        """Return the unit common normal ``(N, 2)`` at the follower's point.
 
         Parameters
         ----------
@@ -906,7 +923,7 @@ KINDS: dict[str, JointKind] = {k.code: k for k in (Revolute(), Prismatic(), PinI
 
 
 def kind(code: str) -> JointKind:
-    """The joint kind of a file's ``type``.
+    """Return the joint kind of a file's ``type``.
 
     Parameters
     ----------

@@ -110,7 +110,7 @@ class _Tracer:
 
 
 def _primary(point: tuple) -> bool:
-    """A pin of the input: ``(x, y, 1)`` with x and y input registers."""
+    """Return a pin of the input: ``(x, y, 1)`` with x and y input registers."""
     return isinstance(point[2], Const) and point[2].value == 1.0
 
 
@@ -276,8 +276,10 @@ class CentreKernel:
 
     def __call__(self, points: Array, axes: Array | None = None,
                  chunk: int = 4096) -> tuple[Array, npt.NDArray[np.bool_]]:
-        """Centres ``(N, G, 3)`` (unit homogeneous, in the frame) and the redo mask ``(N,)``
-        of the configurations ``points`` ``(N, joints, 2)`` with slide directions ``axes``.
+        """Compute centres and the redo mask of configurations ``points`` ``(N, joints, 2)``.
+
+        Centres ``(N, G, 3)`` (unit homogeneous, in the frame) and the redo mask ``(N,)``, with
+        slide directions ``axes``.
         """
         points = np.asarray(points, dtype=np.float64)
         n, groups = len(points), len(self.results)

@@ -62,7 +62,7 @@ class Parameter:
         return self.kind == "angle"
 
     def format(self, value: float) -> str:
-        """The value as the command line prints it (degrees for an angle).
+        """Return the value as the command line prints it (degrees for an angle).
 
         Parameters
         ----------
@@ -88,8 +88,9 @@ class Parameter:
 
 @dataclass(frozen=True)
 class State:
-    """Where every body is: the unknowns ``z`` and the platform's pose ``(tx, ty, θ)``,
-    both relative to the model's reference configuration.
+    """Where every body is: the unknowns ``z`` and the platform's pose ``(tx, ty, θ)``.
+
+    Both are relative to the model's reference configuration.
 
     Examples
     --------
@@ -223,7 +224,7 @@ class PositionModel:
     # -- bodies and points (batched: a state holds one configuration or a batch) ---------
     @staticmethod
     def as_batch(state: State) -> tuple[Array, Array]:
-        """The unknowns ``(N, n)`` and platform poses ``(N, 3)`` of a state, as a batch.
+        """Return the unknowns ``(N, n)`` and platform poses ``(N, 3)`` of a state, as a batch.
 
         Parameters
         ----------
@@ -250,7 +251,7 @@ class PositionModel:
         return z, platform
 
     def pose(self, z: Array, platform: Array, body: str) -> tuple[Array, Array, int | None]:
-        """Translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``.
+        """Return translation ``(N, 2)``, angle ``(N,)`` and unknown slot of ``body``.
 
         Parameters
         ----------
@@ -285,8 +286,9 @@ class PositionModel:
 
     def body_point(self, z: Array, platform: Array, body: str,
                     p: Array, jacobian: bool = True) -> tuple[Array, Any]:
-        """World position ``(N, 2)`` of the body point at ``p`` (reference), Jacobian
-        ``(N, 2, n)`` (None without ``jacobian``).
+        """Return the world position ``(N, 2)`` of the body point at ``p`` and its Jacobian.
+
+        ``p`` is a reference position; the Jacobian is ``(N, 2, n)`` (None without ``jacobian``).
 
         Parameters
         ----------
@@ -330,8 +332,9 @@ class PositionModel:
 
     def joint_point(self, z: Array, platform: Array, j: int,
                      jacobian: bool = True) -> tuple[Array, Any]:
-        """World position ``(N, 2)`` of joint ``j``'s point (model frame) and its Jacobian
-        ``(N, 2, n)``, as :meth:`body_point`.
+        """Return the world position ``(N, 2)`` of joint ``j``'s point and its Jacobian.
+
+        The point in the model frame; the Jacobian ``(N, 2, n)``, as :meth:`body_point`.
 
         Parameters
         ----------
@@ -369,8 +372,9 @@ class PositionModel:
         return self.body_point(z, platform, owner, self.reference[j], jacobian)
 
     def in_body_frame(self, state: State, body: str, world: npt.ArrayLike) -> Array:
-        """World points ``(N, 2)`` of a batch of states carried back with ``body`` to where
-        it is in the file's configuration: the points in the frame of that body.
+        """Carry world points ``(N, 2)`` of a batch of states back with ``body``.
+
+        Back to where the body is in the file's configuration: the points in the frame of that body.
 
         Parameters
         ----------
@@ -405,9 +409,10 @@ class PositionModel:
 
     @cached_property
     def _layout(self) -> tuple[Array, ...]:
-        """Where each joint's point and axis are held, for the batched placement: the index
-        of its owner (and of its guide) in the table of poses (ground, held body, the moving
-        bodies in slot order), and the joints that are free points with their slots.
+        """Where each joint's point and axis are held, for the batched placement.
+
+        The index of its owner (and of its guide) in the table of poses (ground, held body, the
+        moving bodies in slot order), and the joints that are free points with their slots.
         """
         m = self.mechanism
         order = {self.held: 1, m.ground: 0}   # the ground first, when it is the held body
@@ -423,9 +428,10 @@ class PositionModel:
 
     @cached_property
     def axis_tables(self) -> tuple[Array, Array, Array]:
-        """The joints whose axis turns (slides and slots), the code of each one's guide as
-        in :meth:`newton_tables` (-1 the ground, -2 the held body, else its first unknown)
-        and its direction in the file's configuration.
+        """The joints whose axis turns (slides and slots), with their guides and directions.
+
+        The code of each one's guide as in :meth:`newton_tables` (-1 the ground, -2 the held body,
+        else its first unknown) and its direction in the file's configuration.
         """
         m = self.mechanism
         turned = self._layout[3]
@@ -435,8 +441,9 @@ class PositionModel:
                 .reshape(-1, 2))
 
     def _poses(self, z: Array, platform: Array) -> Array:
-        """Every body's pose ``(N, 2 + moving bodies, 3)``: the ground, the held body, the
-        moving bodies.
+        """Every body's pose ``(N, 2 + moving bodies, 3)``.
+
+        The ground, the held body, the moving bodies.
         """
         moving = len(self.body_slot)
         poses = np.zeros((len(z), 2 + moving, 3))
@@ -473,8 +480,10 @@ class PositionModel:
         return out if state.z.ndim == 2 else out[0]
 
     def _local_points(self, z: Array, platform: Array) -> Array:
-        """Joint positions ``(N, joints, 2)`` in the model's frame (compiled for a large
-        batch where :func:`~icrgraph.compiled.choose` says so: the same to rounding).
+        """Joint positions ``(N, joints, 2)`` in the model's frame.
+
+        Compiled for a large batch where :func:`~icrgraph.compiled.choose` says so: the same to
+        rounding.
         """
         if len(z) >= PLACE_COMPILED_AT:
             from .compiled import POINTS, choose
@@ -531,7 +540,7 @@ class PositionModel:
         return out if state.z.ndim == 2 else out[0]
 
     def configuration(self, state: State) -> Mechanism:
-        """The mechanism in ``state`` (one configuration), as a new :class:`Mechanism`.
+        """Return the mechanism in ``state`` (one configuration), as a new :class:`Mechanism`.
 
         Parameters
         ----------
@@ -556,8 +565,9 @@ class PositionModel:
     # -- joint variables ------------------------------------------------------------------
     @cached_property
     def parameters(self) -> tuple[Parameter, ...]:
-        """Every joint variable, joints at the ground first, then the others, then the
-        actuated lengths; the order in which redundant parameters are sought.
+        """Every joint variable, in the order in which redundant parameters are sought.
+
+        Joints at the ground first, then the others, then the actuated lengths.
         """
         m = self.mechanism
         at_ground = [j for j in m.joints if m.ground in j.links]
@@ -577,8 +587,9 @@ class PositionModel:
 
     def _direction(self, z: Array, platform: Array, link: str,
                    joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
-        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)`` (None
-        without ``jacobian``).
+        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)``.
+
+        The Jacobian is None without ``jacobian``.
         """
         m = self.mechanism
         if link in self.rigid:
@@ -626,8 +637,9 @@ class PositionModel:
 
     def _value(self, z: Array, platform: Array, parameter: Parameter,
                jacobian: bool = True) -> tuple[Array, Any]:
-        """A joint variable ``(N,)`` in model units and its Jacobian ``(N, n)`` (None without
-        ``jacobian``).
+        """Return a joint variable ``(N,)`` in model units and its Jacobian ``(N, n)``.
+
+        The Jacobian is None without ``jacobian``.
         """
         m = self.mechanism
         if parameter.kind == "length":
@@ -662,14 +674,16 @@ class PositionModel:
         return (w * u).sum(-1), jac
 
     def _unit(self, parameters: Sequence[Parameter]) -> Array:
-        """The world value of one model unit of each parameter: the scale for lengths and
-        slides, 1 for angles.
+        """Return the world value of one model unit of each parameter.
+
+        The scale for lengths and slides, 1 for angles.
         """
         return np.array([1.0 if p.angular else self.scale for p in parameters])
 
     def value(self, state: State, parameter: Parameter) -> tuple[Any, Array]:
-        """A joint variable's value (radians, or file units) and its Jacobian with respect
-        to ``z`` (batched like the state).
+        """Return a joint variable's value and its Jacobian with respect to ``z``.
+
+        The value in radians, or file units; batched like the state.
 
         Parameters
         ----------
@@ -750,7 +764,7 @@ class PositionModel:
                 for link in m.links if link.actuated == "length"}
 
     def actuator_values(self, state: State) -> Array:
-        """The actuated joint variables, as :meth:`values`.
+        """Return the actuated joint variables, as :meth:`values`.
 
         Parameters
         ----------
@@ -786,7 +800,7 @@ class PositionModel:
         return np.concatenate(rows, axis=1), np.concatenate(jacs, axis=1)
 
     def constraints(self, state: State) -> tuple[Array, Array]:
-        """Residuals of the joint equations and their Jacobian with respect to ``z``.
+        """Return the residuals of the joint equations and their Jacobian by ``z``.
 
         Parameters
         ----------
@@ -812,7 +826,7 @@ class PositionModel:
         return (residual, jac) if state.z.ndim == 2 else (residual[0], jac[0])
 
     def tangent(self, state: State) -> Array:
-        """A basis ``(n, r)`` of the self-motion at ``state`` (platform fixed).
+        """Return a basis ``(n, r)`` of the self-motion at ``state`` (platform fixed).
 
         Parameters
         ----------
@@ -841,8 +855,10 @@ class PositionModel:
         return vh[rank:].T
 
     def velocities(self, state: State) -> tuple[Array, Array]:
-        """How the joints (``(joints, 2, r)``) and slide directions move per unit change of
-        each redundant parameter along the self-motion at ``state`` (one configuration).
+        """How the joints and slide directions move along the self-motion at ``state``.
+
+        Per unit change of each redundant parameter, at one configuration: the joints ``(joints, 2,
+        r)`` and the slide directions.
 
         Parameters
         ----------
@@ -886,9 +902,10 @@ class PositionModel:
 
     @cached_property
     def redundant(self) -> tuple[Parameter, ...]:
-        """The redundant parameters: named in the file (``redundant:``), or else the first
-        joint variables, ground joints first, that move independently under the
-        self-motion.
+        """The redundant parameters: named in the file, or else found from the self-motion.
+
+        Named by ``redundant:``, or else the first joint variables, ground joints first, that move
+        independently under the self-motion.
         """
         m = self.mechanism
         basis = self.tangent(self.initial)
@@ -920,8 +937,9 @@ class PositionModel:
 
     # -- solving -------------------------------------------------------------------------------
     def body_code(self, body: str) -> int:
-        """A body's code in the compiled tables: -1 the ground, -2 the held body, else the
-        first of its unknowns.
+        """Return a body's code in the compiled tables.
+
+        -1 the ground, -2 the held body, else the first of its unknowns.
 
         Parameters
         ----------
@@ -949,8 +967,9 @@ class PositionModel:
 
     @cached_property
     def _point_tables(self) -> tuple[Array, Array, Array]:
-        """Where each joint's point is held, as the compiled kernels read it: kind (0 a
-        point of a body, 3 a free point), slot (the body's code, or the point's first
+        """Where each joint's point is held, as the compiled kernels read it.
+
+        Kind (0 a point of a body, 3 a free point), slot (the body's code, or the point's first
         unknown) and the reference positions.
         """
         m = self.mechanism
@@ -962,9 +981,11 @@ class PositionModel:
         return kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64)
 
     def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[Array, ...] | None:
-        """The joint equations and the equations of ``parameters`` as the tables of the
-        compiled Newton iteration (:data:`~icrgraph.compiled.NEWTON`), or None where the
-        system is not square (the numpy path, with its pseudo-inverse, solves those).
+        """Write the equations as the tables of the compiled Newton iteration.
+
+        The joint equations and the equations of ``parameters``, as the tables of
+        :data:`~icrgraph.compiled.NEWTON`; None where the system is not square (the numpy path, with
+        its pseudo-inverse, solves those).
 
         Parameters
         ----------
@@ -1042,9 +1063,10 @@ class PositionModel:
 
     def _newton_batch(self, z: Array, platform: Array, parameters: Sequence[Parameter],
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
-        """Newton's method on every element at once; returns ``z`` and which converged.
-        Compiled where :func:`~icrgraph.compiled.choose` says so, with the configurations
-        whose step it cannot take (a singular Jacobian) redone here.
+        """Run Newton's method on every element at once; return ``z`` and which converged.
+
+        Compiled where :func:`~icrgraph.compiled.choose` says so, with the configurations whose step
+        it cannot take (a singular Jacobian) redone here.
         """
         from .compiled import NEWTON, choose
 
@@ -1126,7 +1148,7 @@ class PositionModel:
         return State(z[0], platform[0]) if ok[0] else None
 
     def parameter(self, name: str) -> Parameter:
-        """The joint variable of the joint (or actuated link) ``name``.
+        """Return the joint variable of the joint (or actuated link) ``name``.
 
         Parameters
         ----------
@@ -1159,9 +1181,10 @@ class PositionModel:
 
     def drive(self, parameter: Parameter, values: npt.ArrayLike, *,
               start: State | None = None) -> tuple[Array, list[State]]:
-        """The states along ``values`` of ``parameter`` (the others as the motion takes
-        them: a driven linkage), each by continuation from the one before, until one cannot
-        be reached: the values reached and their states.
+        """Drive the linkage along ``values`` of ``parameter``; return values and states reached.
+
+        The other variables as the motion takes them, each state by continuation from the one
+        before, until one cannot be reached.
 
         Parameters
         ----------
@@ -1210,10 +1233,11 @@ class PositionModel:
                     start: State | None = None, parameters: Sequence[Parameter] | None = None,
                     max_step: float = math.radians(5), previous: State | None = None
                     ) -> tuple[State, Array]:
-        """Inverse kinematics for a batch: ``targets`` ``(N, r)`` and platform ``poses``
-        ``(N, 3)`` (default: where the platform is), each reached from ``start`` along a
-        straight path in a common number of steps. Returns the states and which of them
-        assembled (the others are NaN).
+        """Solve the inverse kinematics of a batch; return the states and which assembled.
+
+        ``targets`` ``(N, r)`` and platform ``poses`` ``(N, 3)`` (default: where the platform is),
+        each reached from ``start`` along a straight path in a common number of steps. The states
+        that did not assemble are NaN.
 
         With ``previous``, the sample before ``start`` on a continuation (batched like it),
         each is first solved from the secant prediction ``2 start - previous``, where Newton's
@@ -1325,9 +1349,10 @@ class PositionModel:
         return State(z, end_pose), ok
 
     def platform_state(self, pose: npt.ArrayLike) -> Array:
-        """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``: the centroid
-        of the platform's pins and the direction from its first pin to its second. Poses
-        ``(N, 3)`` give ``(N, 3)``.
+        """Platform body pose ``(tx, ty, θ)`` from a platform pose ``(x, y, φ)``.
+
+        The pose is the centroid of the platform's pins and the direction from its first pin to its
+        second. Poses ``(N, 3)`` give ``(N, 3)``.
 
         Parameters
         ----------
@@ -1364,7 +1389,7 @@ class PositionModel:
                         axis=-1)
 
     def platform_pose(self, state: State) -> Array:
-        """The platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch).
+        """Return the platform pose ``(x, y, φ)`` of ``state`` (``(N, 3)`` for a batch).
 
         Parameters
         ----------
@@ -1396,8 +1421,10 @@ class PositionModel:
     def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,
               start: State | None = None, parameters: Sequence[Parameter] | None = None,
               max_step: float = math.radians(5), degrees: bool = False) -> State:
-        """Inverse kinematics: the state with the platform at ``pose`` (default: where it is)
-        and the redundant ``parameters`` at ``targets``, continuous with ``start``.
+        """Solve the inverse kinematics, continuous with ``start``.
+
+        The state with the platform at ``pose`` (default: where it is) and the redundant
+        ``parameters`` at ``targets``.
 
         The path from ``start`` is followed in steps (at most ``max_step`` radians, or as
         much of the mechanism's size for lengths), each corrected by Newton's method; a step
@@ -1427,6 +1454,8 @@ class PositionModel:
         ------
         UnreachableError
             Where the path cannot go on.
+        ValueError
+            If ``targets`` is not one value per redundant parameter.
 
         Examples
         --------
@@ -1490,7 +1519,7 @@ class PositionModel:
         return state
 
     def range_of(self, parameter: Parameter) -> tuple[float, float] | None:
-        """The range the file gives the link or joint behind ``parameter`` (or None).
+        """Return the range the file gives the link or joint behind ``parameter`` (or None).
 
         Parameters
         ----------
@@ -1515,8 +1544,9 @@ class PositionModel:
         return holder.range
 
     def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Array]]:
-        """For each ranged actuator: its range, its values (angles brought into the range's
-        turn) ``(N,)`` and whether each is inside.
+        """For each ranged actuator: its range, its values and whether each is inside.
+
+        The values ``(N,)`` have angles brought into the range's turn.
         """
         values = self.actuator_values(state)
         batch = values if values.ndim == 2 else values[None]

@@ -1,5 +1,6 @@
-"""Inverse-kinematic (leg) singularities: where, the platform and the redundancy held, a
-leg can still move.
+"""Inverse-kinematic (leg) singularities.
+
+Where, the platform and the redundancy held, a leg can still move.
 
 With the platform's pose and the redundant parameters held, every body they fix is one
 fixed body F, and each leg (the bodies joined to one another without passing through F) is
@@ -43,11 +44,11 @@ Array = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class Leg:
-    """One leg: its links and, where it has a geometric distance, its primary centres as
-    indices in the pairs of the robot's chain with its actuators free
-    (:func:`~icrgraph.chain.free_chain`): for a leg of two bodies a, b, ICR(F, a), ICR(a, b)
-    and ICR(b, F) in order; for a leg of one body (a slotted lever), the two centres it has
-    with F.
+    """One leg: its links and, where it has a geometric distance, its primary centres.
+
+    The centres are indices in the pairs of the robot's chain with its actuators free
+    (:func:`~icrgraph.chain.free_chain`): for a leg of two bodies a, b, ICR(F, a), ICR(a, b) and
+    ICR(b, F) in order; for a leg of one body (a slotted lever), the two centres it has with F.
 
     Examples
     --------
@@ -74,7 +75,7 @@ class Leg:
 
 @lru_cache(maxsize=64)
 def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, ...]:
-    """The legs of a robot with its platform and ``redundant`` parameters held.
+    """Return the legs of a robot with its platform and ``redundant`` parameters held.
 
     Examples
     --------
@@ -136,8 +137,9 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, .
 def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
                   points: npt.ArrayLike | None = None,
                   axes: npt.ArrayLike | None = None) -> Array:
-    """The distance of each leg from its inverse-kinematic singularity ``(..., legs)``, in
-    the file's units; NaN for a leg with no geometric distance (see :class:`Leg`).
+    """Compute each leg's distance from its inverse-kinematic singularity ``(..., legs)``.
+
+    In the file's units; NaN for a leg with no geometric distance (see :class:`Leg`).
 
     Parameters
     ----------

@@ -27,7 +27,7 @@ def _bundled_dir() -> Path:
 
 
 def bundled_names() -> list[str]:
-    """Names of the mechanisms that ship with icrgraph.
+    """Return the names of the mechanisms that ship with icrgraph.
 
     Returns
     -------
@@ -44,7 +44,7 @@ def bundled_names() -> list[str]:
 
 
 def bundled_path(name: str) -> Path:
-    """The file of a bundled mechanism.
+    """Return the file of a bundled mechanism.
 
     Parameters
     ----------
@@ -55,6 +55,11 @@ def bundled_path(name: str) -> Path:
     -------
     Path
         Its file.
+
+    Raises
+    ------
+    UnknownMechanismError
+        If no bundled mechanism has that name (the message suggests close ones).
 
     Examples
     --------
@@ -75,7 +80,7 @@ def bundled_path(name: str) -> Path:
 
 
 def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
-    """A mechanism from a file path or a bundled name (``None``: the paper's robot).
+    """Load a mechanism from a file path or a bundled name (``None``: the paper's robot).
 
     Parameters
     ----------

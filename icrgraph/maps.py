@@ -1,5 +1,7 @@
-"""Maps and curves of a robot's distance to singularity, computed through its one pipeline
-(:meth:`~icrgraph.robot.Robot.evaluate`), for :mod:`icrgraph.plotting` to draw.
+"""Maps and curves of a robot's distance to singularity.
+
+Computed through its one pipeline (:meth:`~icrgraph.robot.Robot.evaluate`), for
+:mod:`icrgraph.plotting` to draw.
 
 :func:`singularity_map` gives a measure over a grid of platform positions, at one
 orientation or the worst over several, with the redundancy as in the file or chosen for the
@@ -41,8 +43,9 @@ def _robot(robot: Robot | Mechanism) -> Robot:
 
 @dataclass(frozen=True)
 class SingularityMap:
-    """A measure over a grid of platform positions, at one orientation or the worst over
-    several.
+    """A measure over a grid of platform positions.
+
+    At one orientation, or the worst over several.
 
     Attributes
     ----------
@@ -92,7 +95,7 @@ class SingularityMap:
 
 
 def _choices(robot: Robot, mode: str, samples: int) -> Array:
-    """The values of the redundant parameters tried at each grid point, the file's first."""
+    """Return the values of the redundant parameters tried at each grid point, the file's first."""
     current = robot.positions.values(robot.initial, robot.redundant)
     if mode == "fixed" or not robot.redundant:
         return current[None]
@@ -122,7 +125,7 @@ def singularity_map(
     degrees: bool = False,
     kind: Literal["direct", "inverse", "both"] = "direct",
 ) -> SingularityMap:
-    """A measure over platform positions (its pins' centroid), in batches.
+    """Map a measure over platform positions (its pins' centroid), in batches.
 
     Each grid point is reached from the file's configuration along a straight path of the
     platform (the assembly branch continuous with it). Given several orientations, the value
@@ -215,7 +218,7 @@ def singularity_map(
     maximise = mode == "maximize" and bool(robot.redundant)
 
     def mapped(result: Any) -> Array:
-        """The value mapped at each configuration of an evaluation."""
+        """Return the value mapped at each configuration of an evaluation."""
         if kind == "direct":
             return result.values[measure]
         with warnings.catch_warnings():   # a row of NaN (not placed) stays NaN
@@ -267,8 +270,9 @@ def singularity_map(
 
 @dataclass(frozen=True)
 class SelfMotionCurve:
-    """A measure and 1/cond(J) along the self-motion of a robot (its first redundant
-    parameter).
+    """A measure and 1/cond(J) along the self-motion of a robot.
+
+    Along its first redundant parameter.
 
     Attributes
     ----------
@@ -309,7 +313,7 @@ class SelfMotionCurve:
 
 def self_motion_curve(robot: Robot | Mechanism, *, measure: str = "distance",
                       jacobian_length: float = 1.0) -> SelfMotionCurve:
-    """A measure and 1/cond(J) along the self-motion (the first redundant parameter).
+    """Trace a measure and 1/cond(J) along the self-motion (the first redundant parameter).
 
     Parameters
     ----------

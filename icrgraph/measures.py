@@ -1,5 +1,6 @@
-"""The singularity measures: one registry, from which the command line, sweeps, plots, JSON
-and the documentation all take their names.
+"""The singularity measures, in one registry.
+
+The command line, sweeps, plots, JSON and the documentation all take their names from it.
 
 Every measure is a function of a robot's distinct platform centres ICR(ground, platform),
 one per group of sub-mechanisms, given as homogeneous points ``(N, G, 3)`` in the robot's own
@@ -47,8 +48,10 @@ def _pairs(groups: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
 
 
 def _split(local: Array) -> tuple[Array, Array, Array]:
-    """Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit
-    directions ``(N, G, 2)`` (for the points at infinity) of homogeneous points.
+    """Split homogeneous points into a finite mask, Cartesian points and directions.
+
+    Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit directions ``(N, G,
+    2)`` (for the points at infinity).
     """
     xy, w = local[..., :2], local[..., 2]
     # sqrt of the sum of squares, not hypot: in the frame no coordinate is near overflow;
@@ -62,8 +65,9 @@ def _split(local: Array) -> tuple[Array, Array, Array]:
 
 
 def _euclidean_gaps(local: Array) -> Array:
-    """Pairwise Euclidean distances ``(N, pairs)`` in the frame's unit. Two points at
-    infinity in one direction are the same point (0); a finite point and a point at
+    """Pairwise Euclidean distances ``(N, pairs)`` in the frame's unit.
+
+    Two points at infinity in one direction are the same point (0); a finite point and a point at
     infinity, or two in different directions, are infinitely far apart.
     """
     i, j = _pairs(local.shape[-2])
@@ -90,8 +94,9 @@ def _sine_gaps(local: Array) -> Array:
 
 
 class CentreSet:
-    """Distinct centres ``(N, G, 3)`` in a robot's frame of unit ``scale``, with the pairwise
-    gaps every measure shares computed once, on first use.
+    """Distinct centres ``(N, G, 3)`` in a robot's frame of unit ``scale``.
+
+    The pairwise gaps every measure shares are computed once, on first use.
 
     Examples
     --------
@@ -202,10 +207,10 @@ def _content(centres: CentreSet) -> Array:
 # compiled backend can take their source as it is; SCALAR_HELPERS lists what they call.
 
 def scalar_centre(c: Array, i: int, work: Array) -> None:
-    """What the measures need of centre ``i``, into row ``i`` of ``work`` ``(G, 11)``:
-    whether it is undefined (NaN) and finite, its Cartesian coordinates, its direction and
-    its unit 3-vector (as :func:`_split` and :func:`_sine_gaps`); columns 9 and 10 are
-    scratch.
+    """Write what the measures need of centre ``i`` into row ``i`` of ``work`` ``(G, 11)``.
+
+    Whether it is undefined (NaN) and finite, its Cartesian coordinates, its direction and its unit
+    3-vector (as :func:`_split` and :func:`_sine_gaps`); columns 9 and 10 are scratch.
     """
     x, y, w = c[i, 0], c[i, 1], c[i, 2]
     planar = math.sqrt(x * x + y * y)
@@ -221,8 +226,9 @@ def scalar_centre(c: Array, i: int, work: Array) -> None:
 
 
 def pair_euclidean(work: Array, i: int, j: int) -> float:
-    """The Euclidean gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
-    :func:`_euclidean_gaps`.
+    """Return the Euclidean gap of centres ``i`` and ``j``, as :func:`_euclidean_gaps`.
+
+    The centres are rows of :func:`scalar_centre`.
     """
     if work[i, 0] != 0.0 or work[j, 0] != 0.0:
         return math.nan
@@ -238,8 +244,9 @@ def pair_euclidean(work: Array, i: int, j: int) -> float:
 
 
 def pair_sine(work: Array, i: int, j: int) -> float:
-    """The projective gap of centres ``i`` and ``j`` (rows of :func:`scalar_centre`), as
-    :func:`_sine_gaps`.
+    """Return the projective gap of centres ``i`` and ``j``, as :func:`_sine_gaps`.
+
+    The centres are rows of :func:`scalar_centre`.
     """
     a0, a1, a2 = work[i, 6], work[i, 7], work[i, 8]
     b0, b1, b2 = work[j, 6], work[j, 7], work[j, 8]
@@ -248,9 +255,10 @@ def pair_sine(work: Array, i: int, j: int) -> float:
 
 
 def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
-    """Fill ``euclidean`` and ``sine`` ``(pairs,)`` with the gaps of every pair ``i < j`` of
-    one configuration's centres ``(G, 3)``, in the order of :func:`_pairs` (as
-    :class:`CentreSet`), and ``work`` ``(G, 11)`` with :func:`scalar_centre`'s rows.
+    """Fill ``euclidean`` and ``sine`` ``(pairs,)`` with one configuration's gaps.
+
+    The gaps of every pair ``i < j`` of the centres ``(G, 3)``, in the order of :func:`_pairs` (as
+    :class:`CentreSet`); ``work`` ``(G, 11)`` is filled with :func:`scalar_centre`'s rows.
     """
     g = c.shape[0]
     for i in range(g):
@@ -264,8 +272,9 @@ def scalar_gaps(c: Array, euclidean: Array, sine: Array, work: Array) -> None:
 
 
 def extreme(gaps: Array, largest: bool) -> float:
-    """The smallest or largest of ``gaps``; NaN if one is NaN or there is none (as
-    :func:`_reduce`).
+    """Return the smallest or largest of ``gaps``; NaN if one is NaN or there is none.
+
+    As :func:`_reduce`.
     """
     best = math.nan
     for k in range(gaps.shape[0]):
@@ -278,8 +287,9 @@ def extreme(gaps: Array, largest: bool) -> float:
 
 
 def scalar_hull_area(work: Array) -> float:
-    """Area of the convex hull of the finite centres of :func:`scalar_centre`'s rows (their
-    Cartesian coordinates in columns 2 and 3), as :func:`hull_area`; columns 9 and 10 hold
+    """Area of the convex hull of the finite centres of :func:`scalar_centre`'s rows.
+
+    Their Cartesian coordinates are in columns 2 and 3, as :func:`hull_area`; columns 9 and 10 hold
     the sort order and the chain (indices, as floats: no allocation per configuration).
     """
     g = work.shape[0]
@@ -415,16 +425,18 @@ class Measure:
     scalar: Callable[[Array, Array, Array, Array, float], float]
 
     def __call__(self, centres: CentreSet | Array, scale: float = 1.0) -> Array:
-        """The values ``(N,)`` of :class:`CentreSet`, or of centres ``(N, G, 3)`` in a frame
-        of unit ``scale``.
+        """Return the values ``(N,)`` of a :class:`CentreSet` or of centres ``(N, G, 3)``.
+
+        The centres in a frame of unit ``scale``.
         """
         if not isinstance(centres, CentreSet):
             centres = CentreSet(np.asarray(centres, dtype=np.float64), scale)
         return self.function(centres)
 
     def scalar_value(self, c: Array, scale: float = 1.0) -> float:
-        """The value at one configuration's centres ``c`` ``(G, 3)`` by the scalar form,
-        gaps included: the one-configuration reference of the vectorised function.
+        """Return the value at one configuration's centres ``c`` ``(G, 3)`` by the scalar form.
+
+        Gaps included: the one-configuration reference of the vectorised function.
 
         Parameters
         ----------
@@ -455,7 +467,7 @@ class Measure:
             return self.scalar(c, work, euclidean, sine, scale)
 
     def unit(self, groups: int, length: str = "length") -> str:
-        """The unit of the measure for ``groups`` distinct centres, given the length unit.
+        """Return the unit of the measure for ``groups`` distinct centres, given the length unit.
 
         Parameters
         ----------
@@ -478,7 +490,7 @@ class Measure:
         return {0: "1", 1: length, 2: f"{length}²"}[power]
 
     def label(self, groups: int, length: str = "") -> str:
-        """A label for plots: the meaning and the unit.
+        """Return a label for plots: the meaning and the unit.
 
         Parameters
         ----------
@@ -539,7 +551,7 @@ DEFAULT_MAXIMISE = "projective"
 
 
 def measure(name: str) -> Measure:
-    """The measure called ``name``.
+    """Return the measure called ``name``.
 
     Parameters
     ----------
@@ -569,7 +581,7 @@ def measure(name: str) -> Measure:
 
 
 def markdown_table() -> str:
-    """The registry as the Markdown table of the documentation (docs/singularity.md).
+    """Write the registry as the Markdown table of the documentation (docs/singularity.md).
 
     Returns
     -------
@@ -593,7 +605,7 @@ def markdown_table() -> str:
 
 
 def fit_for_maximising() -> tuple[Measure, ...]:
-    """The measures that vanish at every singularity, at infinity included.
+    """Return the measures that vanish at every singularity, at infinity included.
 
     Returns
     -------

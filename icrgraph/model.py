@@ -57,11 +57,12 @@ class Link:
 
 @dataclass(frozen=True)
 class Joint:
-    """A joint between two or more links, of a kind in :data:`~icrgraph.joints.KINDS`:
-    revolute (``"R"``), prismatic (``"P"``), pin in a slot (``"slot"``), rolling contact
-    (``"rolling"``, with ``centres`` and ``radii``), gear mesh (``"gear"``), cam contact
-    (``"cam"``, with ``radius`` and a ``profile``), or a point of one link (``"point"``, which
-    joins nothing: a cam profile's centre, or any point to follow).
+    """A joint between two or more links, of a kind in :data:`~icrgraph.joints.KINDS`.
+
+    Revolute (``"R"``), prismatic (``"P"``), pin in a slot (``"slot"``), rolling contact
+    (``"rolling"``, with ``centres`` and ``radii``), gear mesh (``"gear"``), cam contact (``"cam"``,
+    with ``radius`` and a ``profile``), or a point of one link (``"point"``, which joins nothing: a
+    cam profile's centre, or any point to follow).
 
     ``at`` is the pin centre of an R joint, a point on the slide of a P joint (fixed in its
     second link, the slider), the pin of a slot joint (a point of its second link, on the
@@ -162,7 +163,7 @@ class Mechanism:
         return read_mechanism(source, filename=filename)
 
     def to_yaml(self, path: str | Path | None = None, *, overwrite: bool = False) -> str:
-        """The mechanism in the file format, as text; also written to ``path`` if given.
+        """Return the mechanism in the file format, as text; also write it to ``path`` if given.
 
         An existing file is never replaced unless ``overwrite=True``.
 
@@ -209,7 +210,7 @@ class Mechanism:
         return tuple(joint.name for joint in self.joints)
 
     def link(self, name: str | int) -> Link:
-        """The link named ``name`` (see :meth:`link_index` for the error).
+        """Return the link named ``name`` (see :meth:`link_index` for the error).
 
         Parameters
         ----------
@@ -230,7 +231,7 @@ class Mechanism:
         return self.links[self.link_index(name)]
 
     def joint(self, name: str | int) -> Joint:
-        """The joint named ``name`` (see :meth:`joint_index` for the error).
+        """Return the joint named ``name`` (see :meth:`joint_index` for the error).
 
         Parameters
         ----------
@@ -311,7 +312,7 @@ class Mechanism:
                                    f"{', '.join(self.joint_names)}") from None
 
     def joints_of(self, link: str | int) -> tuple[Joint, ...]:
-        """The joints that touch ``link``, in file order.
+        """Return the joints that touch ``link``, in file order.
 
         Parameters
         ----------
@@ -333,8 +334,9 @@ class Mechanism:
         return tuple(joint for joint in self.joints if name in joint.links)
 
     def pins_of(self, link: str | int) -> tuple[Joint, ...]:
-        """The pins of ``link`` (its R joints, and the pins it carries in slots): the points
-        that define its shape.
+        """Return the pins of ``link``: the points that define its shape.
+
+        Its R joints, and the pins it carries in slots.
 
         Parameters
         ----------
@@ -385,8 +387,9 @@ class Mechanism:
 
     def batch(self, points: npt.ArrayLike | None = None, axes: npt.ArrayLike | None = None
               ) -> tuple[bool, npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Joint positions and slide directions as a batch ``(N, joints, 2)`` each (default:
-        this configuration), and whether one configuration ``(joints, 2)`` was given.
+        """Return joint positions and slide directions as a batch ``(N, joints, 2)`` each.
+
+        Default: this configuration; also whether one configuration ``(joints, 2)`` was given.
 
         Parameters
         ----------
@@ -399,6 +402,11 @@ class Mechanism:
         tuple
             Whether one configuration was given, and the positions and directions as batches
             ``(N, joints, 2)``.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is neither ``(joints, 2)`` nor ``(N, joints, 2)``.
 
         Examples
         --------
@@ -421,7 +429,7 @@ class Mechanism:
     def with_configuration(
         self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None
     ) -> Mechanism:
-        """The same mechanism with new joint positions (and slide directions).
+        """Return the same mechanism with new joint positions (and slide directions).
 
         Parameters
         ----------
@@ -434,6 +442,11 @@ class Mechanism:
         -------
         Mechanism
             The same topology in the new configuration.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not ``(joints, 2)``.
 
         Examples
         --------
@@ -459,7 +472,7 @@ class Mechanism:
         return (*links, *joints)
 
     def _repr_svg_(self) -> str:
-        """A drawing of the mechanism, so that it shows itself in a notebook."""
+        """Draw the mechanism, so that it shows itself in a notebook."""
         from .plotting import svg
 
         return svg(self)

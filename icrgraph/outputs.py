@@ -124,8 +124,10 @@ def _key(path: Path) -> str:
 
 
 def _umask() -> int:
-    """The process's umask. Reading it means setting it: for that instant it is the strict
-    ``077``, so that a file another thread creates then is private, never too open.
+    """Return the process's umask.
+
+    Reading it means setting it: for that instant it is the strict ``077``, so that a file another
+    thread creates then is private, never too open.
     """
     with _UMASK_LOCK:
         mask = os.umask(0o077)

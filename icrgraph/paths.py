@@ -255,8 +255,9 @@ class PlatformPath:
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str]) -> PlatformPath:
-        r"""Read a CSV path file: a header with ``x, y, phi`` (or ``phi_rad``) and
-        optionally ``t``, then one pose per row.
+        r"""Read a CSV path file: a header, then one pose per row.
+
+        The header names ``x, y, phi`` (or ``phi_rad``) and optionally ``t``.
 
         Parameters
         ----------

@@ -1,5 +1,6 @@
-"""Planning the redundancy along a platform path, and paths between two poses, with the ICR
-clearance (the paper's future work: "geometric planners of singularity-free paths").
+"""Planning the redundancy along a platform path, and paths between two poses.
+
+With the ICR clearance: the paper's future work, "geometric planners of singularity-free paths".
 
 The *clearance* of a configuration is a measure of the registry that vanishes at every
 singularity (default :data:`~icrgraph.measures.DEFAULT_MAXIMISE`, the projective spread of
@@ -201,9 +202,10 @@ class Plan:
 
     @cached_property
     def inverse(self) -> Array:
-        """The nearest leg's distance to an inverse-kinematic singularity at every sample
-        (see :mod:`icrgraph.legs`), in the file's units; NaN where not assembled or where
-        no leg has a geometric distance.
+        """The nearest leg's distance to an inverse-kinematic singularity at every sample.
+
+        See :mod:`icrgraph.legs`; in the file's units; NaN where not assembled or where no leg has a
+        geometric distance.
         """
         evaluation = self.evaluation
         nearest = _nearest_leg(self.robot, evaluation.points, evaluation.axes)
@@ -211,8 +213,9 @@ class Plan:
 
     @property
     def smallest(self) -> tuple[float, int]:
-        """The smallest clearance and the sample where it occurs (0 for an undefined one,
-        which is a singular or unassembled configuration).
+        """The smallest clearance and the sample where it occurs.
+
+        0 for an undefined one, which is a singular or unassembled configuration.
         """
         values = np.where(np.isfinite(self.values), self.values, 0.0)
         k = int(np.argmin(values))
@@ -220,8 +223,10 @@ class Plan:
 
     @property
     def crossed(self) -> int:
-        """How many times the sign of the singularity function changes along the plan (a
-        crossed singularity), or of det J where the singularity function is undefined.
+        """How many times the plan crosses a singularity.
+
+        The sign changes of the singularity function along it, or of det J where the singularity
+        function is undefined.
         """
         signs = self.signs[self.signs != 0]
         return int(np.count_nonzero(signs[1:] != signs[:-1]))
@@ -235,8 +240,9 @@ class Plan:
 
     @property
     def inverse_ok(self) -> bool:
-        """Whether every sample is at least :attr:`inverse_clearance` from an
-        inverse-kinematic singularity (true when none was asked for).
+        """Whether every sample keeps :attr:`inverse_clearance` from the legs' singularities.
+
+        True when none was asked for.
         """
         if self.inverse_clearance is None:
             return True
@@ -244,17 +250,20 @@ class Plan:
 
     @property
     def meets(self) -> bool:
-        """Whether the plan is whole, never crosses a singularity, keeps to the rate limit,
-        has clearance at least :attr:`clearance` at every sample and, if asked for, keeps
-        :attr:`inverse_clearance` from the legs' singularities.
+        """Whether the plan meets everything asked of it.
+
+        It is whole, never crosses a singularity, keeps to the rate limit, has clearance at least
+        :attr:`clearance` at every sample and, if asked for, keeps :attr:`inverse_clearance` from
+        the legs' singularities.
         """
         return (self.failed is None and self.crossed == 0 and self.rate_ok
                 and self.smallest[0] >= self.clearance and self.inverse_ok)
 
     @property
     def pose_error(self) -> float:
-        """The largest gap between the platform's pose and the path's, over the samples,
-        relative to the robot's size (angles times the size).
+        """The largest gap between the platform's pose and the path's, over the samples.
+
+        Relative to the robot's size (angles times the size).
         """
         ok = np.isfinite(self.states.platform).all(axis=1)
         if not ok.any():
@@ -266,7 +275,7 @@ class Plan:
         return float(np.max(np.abs(gap[:, :2])) / size + np.max(np.abs(gap[:, 2])))
 
     def analysis(self, k: int) -> Any:
-        """The :class:`~icrgraph.avoidance.Analysis` of sample ``k`` (centres, d, indices).
+        """Return the :class:`~icrgraph.avoidance.Analysis` of sample ``k`` (centres, d, indices).
 
         Parameters
         ----------
@@ -355,8 +364,10 @@ class Plan:
         return html_table(f"{self.robot.mechanism.name}: {self.method} plan", rows)
 
     def rows(self) -> list[dict[str, Any]]:
-        """One mapping per sample: pose, redundant parameters, actuators, joint positions,
-        measures, det J, 1/cond and the singularity function's sign (angles in degrees).
+        """One mapping per sample, angles in degrees.
+
+        Pose, redundant parameters, actuators, joint positions, measures, det J, 1/cond and the
+        singularity function's sign.
 
         Returns
         -------
@@ -434,10 +445,11 @@ def _jacobian(robot: Robot, states: State) -> Any:
 
 def _scores(robot: Robot, states: State, name: str | None = None,
             inverse: float | None = None) -> tuple[Array, Array]:
-    """The clearance ``name`` of every state (``-inf`` where undefined, unassembled or out of
-    range, NaN with ``inverse`` where nearer than that to a leg's singularity; none asked:
-    all ``-inf``) and the sign of its singularity function (0 where not assembled), the joint
-    positions computed once per block.
+    """Score every state by clearance ``name`` and sign its singularity function.
+
+    The clearance is ``-inf`` where undefined, unassembled or out of range, and NaN with ``inverse``
+    where nearer than that to a leg's singularity (none asked: all ``-inf``); the sign is 0 where
+    not assembled. The joint positions are computed once per block.
     """
     positions = robot.positions
     values = np.full(len(states), -np.inf)
@@ -466,8 +478,9 @@ def _scores(robot: Robot, states: State, name: str | None = None,
 
 
 def _nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
-    """The nearest leg's distance to an inverse-kinematic singularity ``(N,)`` (NaN where
-    no leg has a geometric distance or the configuration is undefined).
+    """Return the nearest leg's distance to an inverse-kinematic singularity ``(N,)``.
+
+    NaN where no leg has a geometric distance or the configuration is undefined.
     """
     import warnings
 
@@ -499,8 +512,9 @@ def _offsets(window: Sequence[int]) -> Array:
 
 def _predecessor(score: Array, sign: Array, node: tuple[int, ...], window: Sequence[int],
                  wrap: Sequence[bool], want: float) -> tuple[int, ...]:
-    """The best node within the window of ``node`` at the previous sample, with the same
-    sign: the highest score, the smallest move among equals.
+    """Return the best node within the window of ``node`` at the previous sample.
+
+    Of the same sign: the highest score, the smallest move among equals.
     """
     shape = score.shape
     best, key = None, None
@@ -525,8 +539,9 @@ def _predecessor(score: Array, sign: Array, node: tuple[int, ...], window: Seque
 def bottleneck_path(clearance: npt.ArrayLike, sign: npt.ArrayLike, window: npt.ArrayLike, *,
                     wrap: Sequence[bool] | None = None,
                     start: tuple[int, ...] | None = None) -> tuple[list[tuple[int, ...]], float]:
-    """The path through a grid of states, one per sample, that maximises the smallest
-    clearance; among those, the largest total clearance.
+    """Find the path through a grid of states that maximises the smallest clearance.
+
+    One state per sample; among those paths, the one of largest total clearance.
 
     A step from sample k to k + 1 may change grid index a by at most ``window[k, a]``
     (a rate limit), and joins only states of the same sign (the singularity function's:
@@ -647,7 +662,7 @@ class _Grid:
 
 
 def _bounds(robot: Robot, state: State, k: int) -> tuple[float, float, bool]:
-    """The interval of redundant parameter ``k`` to grid, and whether it wraps."""
+    """Return the interval of redundant parameter ``k`` to grid, and whether it wraps."""
     p = robot.redundant[k]
     positions = robot.positions
     bounds = positions.range_of(p)
@@ -701,9 +716,10 @@ def _grid(robot: Robot, state: State, rate: Array, counts: Sequence[int] | None)
 
 def _solve_grid(robot: Robot, grid: _Grid, start: State, pose: Array | None,
                 base: State | None) -> State:
-    """States at every grid node: from ``base`` (one state per node, the previous sample)
-    moved to ``pose``, or all from ``start``; nodes that fail are reached from solved
-    neighbours, layer by layer.
+    """Solve states at every grid node.
+
+    From ``base`` (one state per node, the previous sample) moved to ``pose``, or all from
+    ``start``; nodes that fail are reached from solved neighbours, layer by layer.
     """
     positions = robot.positions
     targets = grid.values
@@ -747,7 +763,7 @@ def _solve_grid(robot: Robot, grid: _Grid, start: State, pose: Array | None,
 # -- planning along a path -----------------------------------------------------------------
 def _rates(robot: Robot, path: PlatformPath, rate: npt.ArrayLike | None,
            per_second: bool) -> Array:
-    """The largest change of each redundant parameter at each step ``(K - 1, r)``."""
+    """Return the largest change of each redundant parameter at each step ``(K - 1, r)``."""
     params = robot.redundant
     if rate is None:
         limit = np.array([math.radians(5) if p.angular else 0.05 * robot.mechanism.size
@@ -809,10 +825,10 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         Grid values per redundant parameter for dp and jacobian (default 360 for one, about
         4096 nodes in all for several, whose step is then at most the rate).
     refine : int
-        dp and jacobian: the finer grid in a tube around the grid's result has
+        For dp and jacobian, the finer grid in a tube around the grid's result has
         ``2 * refine + 1`` values per parameter within one grid step (0: no refinement).
     lam : float
-        λ of the lambda method.
+        The λ of the lambda method.
     start : State, optional
         The configuration to start from (default: the file's).
     begin : {"arc", "current", "free"}
@@ -832,6 +848,7 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     Returns
     -------
     Plan
+        The planned redundancy along ``path``, with its clearances and checks.
 
     Raises
     ------
@@ -841,6 +858,9 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         If the path leaves the workspace (no configuration assembles at some sample).
     NoPlanError
         dp: if no plan has clearance ``clearance`` at the grid's resolution.
+    IcrGraphError
+        If ``method``, ``begin``, the clearance, the rate limit, the redundancy grid or the
+        inverse clearance is not one the planner can use (the message says which).
 
     Examples
     --------
@@ -882,9 +902,7 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
 
 
 def _check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
-    """An inverse clearance is a finite length of a robot with a leg that has a geometric
-    distance.
-    """
+    """Check that an inverse clearance is a finite length and a leg has a geometric distance."""
     if inverse_clearance is None:
         return
     from .legs import legs
@@ -968,8 +986,9 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
 
 def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: float,
                    here: Array) -> Array:
-    """The redundant parameter that puts the moving centre at S + λ d, with d the gap the
-    robot has at this pose with the redundancy ``held``; ``here`` if there is none.
+    """Return the redundant parameter that puts the moving centre at S + λ d.
+
+    d is the gap the robot has at this pose with the redundancy ``held``; ``here`` if there is none.
     """
     from .avoidance import analyze, lambda_step
 
@@ -987,8 +1006,9 @@ def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: fl
 
 
 def _gradient(robot: Robot, state: State, name: str, h: Array) -> Array:
-    """d(clearance)/d(redundant parameters) at ``state``, the pose held: central
-    differences along the analytic joint rates of the self-motion (no position solve).
+    """Differentiate the clearance by the redundant parameters at ``state``, the pose held.
+
+    Central differences along the analytic joint rates of the self-motion (no position solve).
     """
     positions = robot.positions
     rates, axis_rates = positions.velocities(state)
@@ -1117,15 +1137,17 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
 
 
 def _levels(refine: int, r: int) -> int:
-    """Tube levels each side per parameter: ``refine`` for one parameter, fewer for several
-    (the tube has (2 levels + 1)^r candidates a sample).
+    """Tube levels each side per parameter: ``refine`` for one parameter, fewer for several.
+
+    The tube has (2 levels + 1)^r candidates a sample.
     """
     return refine if r == 1 else max(1, min(refine, 2 if r == 2 else 1))
 
 
 def _region(grid: _Grid, sign: Array, value: Array, home: int) -> Array:
-    """The nodes of one sample's grid joined to ``home`` through neighbours of its sign
-    that assemble: the singularity-free region that holds it.
+    """Return the nodes of one sample's grid joined to ``home`` through neighbours.
+
+    Neighbours of its sign that assemble: the singularity-free region that holds it.
     """
     sign, value = sign.ravel(), value.ravel()
     usable = (sign == sign[home]) & (sign != 0) & np.isfinite(value)
@@ -1152,8 +1174,9 @@ def _sign_at(robot: Robot, state: State) -> float:
 def _refine_tube(robot: Robot, chosen: State, grid: _Grid, rates: Array, criterion: str,
                  refine: int, fixed_start: bool, start_sign: float = 0.0,
                  inverse: float | None = None) -> tuple[State, bool]:
-    """A second programme on a finer grid within one grid step of the plan: the same
-    bottleneck with the same rate limits, so it is never worse than the plan.
+    """Run a second programme on a finer grid within one grid step of the plan.
+
+    The same bottleneck with the same rate limits, so it is never worse than the plan.
     """
     positions = robot.positions
     params = robot.redundant
@@ -1259,8 +1282,9 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
                  turns: int = 2, redundancy: int | None = None, margin: float = 0.25,
                  degrees: bool = False, inverse_clearance: float | None = None,
                  progress: Progress | None = None) -> Plan:
-    """A platform path from pose A to pose B and a redundancy trajectory along it, with
-    clearance at least ``clearance`` everywhere, the redundancy free at both ends.
+    """Plan a platform path from pose A to pose B and a redundancy trajectory along it.
+
+    With clearance at least ``clearance`` everywhere, the redundancy free at both ends.
 
     The search runs on a lattice of poses: ``steps`` intervals from A to B (and a quarter
     as many beyond each end), ``2 * width + 1`` lines across (spaced as the steps), and
@@ -1273,6 +1297,7 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     Parameters
     ----------
     robot : Robot
+        A kinematically redundant robot, at the configuration to start from.
     a, b : (x, y, φ)
         The two poses.
     clearance : float
@@ -1304,6 +1329,10 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         If no path exists on the lattice (the message states the lattice and clearance).
     UnreachableError
         If A cannot be reached from the robot's configuration.
+    NoRedundancyError
+        If the robot has no kinematic redundancy.
+    IcrGraphError
+        If the lattice or the inverse clearance is not one the planner can use.
 
     Examples
     --------
@@ -1458,8 +1487,9 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
 
 # -- writing -------------------------------------------------------------------------------
 def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
-    """Plain data of one or more plans on one path: summaries and every sample (angles in
-    degrees; undefined numbers as null with a reason).
+    """Return plain data of one or more plans on one path: summaries and every sample.
+
+    Angles in degrees; undefined numbers as null with a reason.
 
     Parameters
     ----------
@@ -1500,7 +1530,7 @@ def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
 
 
 def csv_beside(path: str | Any) -> str:
-    """The CSV that :func:`write_plans` writes beside the YAML ``path``.
+    """Return the CSV that :func:`write_plans` writes beside the YAML ``path``.
 
     Parameters
     ----------
@@ -1523,13 +1553,10 @@ def csv_beside(path: str | Any) -> str:
 
 
 def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = False) -> list[str]:
-    """Write plans as YAML (``path``, summaries and samples) and CSV (beside it, the same
-    stem: one row per method and sample), each atomically. Both paths are checked first.
+    """Write plans as YAML and CSV, each atomically; both paths are checked first.
 
-    Returns
-    -------
-    list of str
-        The files written.
+    The YAML at ``path`` holds summaries and samples; the CSV beside it, of the same stem, one row
+    per method and sample.
 
     Parameters
     ----------
@@ -1539,6 +1566,11 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
         The YAML file.
     overwrite : bool
         Whether to replace existing files.
+
+    Returns
+    -------
+    list of str
+        The files written.
 
     Raises
     ------

@@ -9,6 +9,7 @@ here, and the Agg backend is used when no display is available.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import math
 import os
 import sys
@@ -64,15 +65,32 @@ def _pyplot() -> Any:
     return plt
 
 
+def _figsize(width: float, height: float) -> tuple[float, float]:
+    """Size a figure drawn ``width`` by ``height`` inches on screen for the current style.
+
+    A style (such as "paper") that sets a figure size scales every figure by its width over
+    icrgraph's one-panel width (7 in), as :func:`_fs` scales the type: the layout stays the
+    screen's.
+    """
+    import matplotlib
+
+    size = matplotlib.rcParams["figure.figsize"]
+    if list(size) == list(matplotlib.rcParamsDefault["figure.figsize"]):
+        return width, height
+    return width * size[0] / 7, height * size[0] / 7
+
+
+def _fs(points: float) -> float:
+    """Scale a font size of ``points`` on screen (10-point type) to the current style's type."""
+    import matplotlib
+
+    return points * matplotlib.rcParams["font.size"] / 10
+
+
 def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
-    import matplotlib
-
-    # icrgraph's size, unless a style (such as "paper") chose one
-    size = matplotlib.rcParams["figure.figsize"]
-    default = matplotlib.rcParamsDefault["figure.figsize"]
-    _, ax = _pyplot().subplots(figsize=(7, 5.5) if list(size) == list(default) else size)
+    _, ax = _pyplot().subplots(figsize=_figsize(7, 5.5))
     return ax
 
 
@@ -90,8 +108,10 @@ def plot_mechanism(
     actuators: Any = "auto",
     legend: bool = True,
 ) -> Axes:
-    """Draw the mechanism: bars, plates for links of three or more pins, actuated lengths as
-    cylinder and rod, pins as circles, slides as blocks on their guides, the ground hatched.
+    """Draw the mechanism.
+
+    Bars, plates for links of three or more pins, actuated lengths as cylinder and rod, pins as
+    circles, slides as blocks on their guides, the ground hatched.
 
     ``centres`` adds every centre of the mechanism (or of the sub-mechanism ``without``
     links) and ``kennedy_lines`` the lines that located ICR(ground, platform);
@@ -105,10 +125,12 @@ def plot_mechanism(
         What to draw, at its own configuration.
     ax : matplotlib.axes.Axes, optional
         Where to draw (default: a new figure).
-    centres, kennedy_lines, platform_centres : bool
-        What to add (see above).
+    centres : bool
+        Whether to add every centre (see above).
     without : collection of str or int
         The sub-mechanism whose centres ``centres`` draws.
+    kennedy_lines, platform_centres : bool
+        What else to add (see above).
     analysis : Analysis, optional
         The analysis whose centres and d ``platform_centres`` draws.
     labels : bool
@@ -163,7 +185,7 @@ def plot_mechanism(
                     gid=f"link:{link.name}")
         if labels:
             ax.annotate(link.name, anchor, textcoords="offset points", xytext=(0, 7),
-                        ha="center", fontsize=8, color=colour, fontweight="bold",
+                        ha="center", fontsize=_fs(8), color=colour, fontweight="bold",
                         bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour,
                               "lw": 0.6, "alpha": 0.85})
     for joint in m.joints:
@@ -183,7 +205,7 @@ def plot_mechanism(
     if labels:
         for joint in m.joints:
             ax.annotate(joint.name, joint.at, textcoords="offset points", xytext=(6, -11),
-                        fontsize=8, color="0.25")
+                        fontsize=_fs(8), color="0.25")
     infinite: list[tuple[Array, str]] = []
     lines: list[tuple[Array, Array]] = []
     if centres:
@@ -204,7 +226,7 @@ def plot_mechanism(
     ax.set_xlabel(f"x{f' ({m.units})' if m.units else ''}")
     ax.set_ylabel(f"y{f' ({m.units})' if m.units else ''}")
     ax.set_title(title if title is not None else (
-        m.name + (f" without {', '.join(sorted(removed))}" if removed else "")), fontsize=10)
+        m.name + (f" without {', '.join(sorted(removed))}" if removed else "")), fontsize=_fs(10))
     for p, q in lines:   # whole lines, clipped to the view (a centre at infinity too)
         a = p[:2] / p[2] if p[2] != 0 else None
         b = q[:2] / q[2] if q[2] != 0 else None
@@ -221,7 +243,7 @@ def plot_mechanism(
 
 
 def _legend(ax: Axes) -> None:
-    """A legend of what was drawn (by the artists' gids), below the drawing."""
+    """Draw a legend of what was drawn (by the artists' gids), below the drawing."""
     from matplotlib.lines import Line2D
 
     drawn = {a.get_gid() for a in ax.get_children()}
@@ -243,42 +265,64 @@ def _legend(ax: Axes) -> None:
     if len(handles) < 2:
         return
     ax.legend([h for h, _ in handles], [t for _, t in handles], loc="upper center",
-              bbox_to_anchor=(0.5, 0.0), borderaxespad=4.8, ncol=min(3, len(handles)), fontsize=7,
-              frameon=False, handlelength=2.2)
+              bbox_to_anchor=(0.5, 0.0), borderaxespad=4.8, ncol=min(3, len(handles)),
+              fontsize=_fs(7), frameon=False, handlelength=2.2)
 
 
 def _declutter(ax: Axes) -> None:
-    """Place the labels drawn at an offset from their points (annotations in offset points)
-    so that no two overlap: in the order drawn, each keeps its offset if it is clear of the
-    ones placed before it, else takes the nearest clear offset on rings about its point (8
-    directions, rings 9 points apart).
+    """Place the labels and the summary box so that they cover no label, marker or ground.
+
+    The labels are annotations in offset points. In the order drawn, each keeps its offset if it
+    is clear of the ones placed before it, else takes the nearest clear offset on rings about its
+    point (8 directions, rings 9 points apart). Drawn lines (links, bars, guides) are obstacles
+    of less weight: a label may cross one where nothing else is clear. A summary box (a text of
+    gid ``"info"``) then takes the corner of the axes where it covers least, or, where none is
+    clear, a place below the drawing.
     """
     figure = ax.figure
-    texts = [t for t in ax.texts if t.get_visible() and t.get_text()
+    infos = [t for t in ax.texts if t.get_gid() == "info"]
+    texts = [t for t in ax.texts if t.get_visible() and t.get_text() and t not in infos
              and getattr(t, "anncoords", None) == "offset points"]
-    if len(texts) < 2:
+    if len(texts) < 2 and not infos:
         return
     figure.draw_without_rendering()   # the layout as drawn: the equal aspect applied
     renderer = figure.canvas.get_renderer()
     angles = np.radians(np.arange(0, 360, 45))
-    placed: list[Any] = []
-    # the markers (joints, centres) are obstacles too: a label beside its point, not on one
-    from matplotlib.transforms import Bbox
+    # obstacles as rows (x0, y0, x1, y1, weight) in display coordinates
+    rows: list[tuple[float, ...]] = []
 
+    def block(box: Any, weight: float = 1.0) -> None:
+        rows.append((box.x0, box.y0, box.x1, box.y1, weight))
+
+    for patch in ax.patches:   # the ground: a label beside a pivot, not on its hatching
+        if patch.get_gid() == "ground":
+            block(patch.get_window_extent(renderer))
     per_point = figure.dpi / 72.0
     for line in ax.lines:
-        if line.get_marker() in (None, "None", "none", "") or line.get_linestyle() not in (
-                "None", "none", "", " "):
+        xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
+        if line.get_marker() not in (None, "None", "none", ""):   # joints, centres
+            half = 0.5 * line.get_markersize() * per_point
+            rows += [(x - half, y - half, x + half, y + half, 1.0) for x, y in xy]
+        if line.get_linestyle() in ("None", "none", "", " ") or line.get_gid() == (
+                "kennedy-line") or len(xy) < 2:
             continue
-        half = 0.5 * line.get_markersize() * per_point
-        for x, y in ax.transData.transform(np.column_stack([line.get_xdata(),
-                                                             line.get_ydata()])):
-            placed.append(Bbox([[x - half, y - half], [x + half, y + half]]))
+        half = max(0.5 * line.get_linewidth() * per_point, 1.0)
+        for a, b in itertools.pairwise(xy):   # a bar: boxes every few pixels along it
+            count = int(np.hypot(*(b - a)) // (4 * half)) + 2
+            for x, y in np.linspace(a, b, count):
+                rows.append((x - half, y - half, x + half, y + half, 0.25))
+    obstacles = np.array(rows, dtype=np.float64).reshape(-1, 5)
 
     def covered(box: Any) -> float:
-        """The area of ``box`` that markers and placed labels cover."""
-        return sum(max(0.0, min(box.x1, p.x1) - max(box.x0, p.x0))
-                   * max(0.0, min(box.y1, p.y1) - max(box.y0, p.y0)) for p in placed)
+        """Return the weighted area of ``box`` that obstacles and placed labels cover."""
+        o = obstacles
+        w = np.minimum(box.x1, o[:, 2]) - np.maximum(box.x0, o[:, 0])
+        h = np.minimum(box.y1, o[:, 3]) - np.maximum(box.y0, o[:, 1])
+        return float((np.clip(w, 0, None) * np.clip(h, 0, None) * o[:, 4]).sum())
+
+    def place(box: Any) -> None:
+        nonlocal obstacles
+        obstacles = np.vstack([obstacles, [box.x0, box.y0, box.x1, box.y1, 1.0]])
 
     for text in texts:
         base = tuple(float(v) for v in text.xyann)
@@ -295,20 +339,50 @@ def _declutter(ax: Axes) -> None:
                 break
         # nowhere clear near it: where it is covered least
         text.xyann = best[1]
-        placed.append(best[2])
+        place(best[2])
+    if infos:   # every other text is in the summary box's way (the label d, say)
+        for t in ax.texts:
+            if t not in texts and t not in infos and t.get_visible() and t.get_text():
+                place(t.get_window_extent(renderer))
+    corners = [(0.02, 0.02, "left", "bottom"), (0.98, 0.02, "right", "bottom"),
+               (0.02, 0.98, "left", "top"), (0.98, 0.98, "right", "top")]
+    for info in infos:
+        best = None
+        for x, y, ha, va in corners:
+            _anchor(info, "axes fraction", (x, y), ha, va)
+            box = info.get_window_extent(renderer).expanded(1.1, 1.25)
+            cost = covered(box)
+            if best is None or cost < best[0]:
+                best = (cost, (x, y, ha, va), box)
+        if best[0] > 0:   # no corner is clear: below the drawing, under its legend
+            below = ax.get_legend() or ax.xaxis.label
+            _anchor(info, below, (0.5, 0.0), "center", "top", offset=(0, -4))
+        else:
+            x, y, ha, va = best[1]
+            _anchor(info, "axes fraction", (x, y), ha, va)
+            place(best[2])
+
+
+def _anchor(info: Any, coords: Any, xy: tuple[float, float], ha: str, va: str,
+            offset: tuple[float, float] = (0, 0)) -> None:
+    info.xycoords = coords
+    info.xy = xy
+    info.xyann = offset
+    info.set_horizontalalignment(ha)
+    info.set_verticalalignment(va)
 
 
 def _draw_ground(ax: Axes, at: Array, size: float) -> None:
     s = 0.035 * size
     triangle = at + s * np.array([[0, 0], [-1, -1.4], [1, -1.4]])
-    ax.fill(*triangle.T, facecolor="white", edgecolor="black", lw=1, zorder=3)
+    ax.fill(*triangle.T, facecolor="white", edgecolor="black", lw=1, zorder=3, gid="ground")
     ax.fill(*(at + s * np.array([[-1.6, -1.4], [1.6, -1.4], [1.6, -2.0], [-1.6, -2.0]])).T,
             facecolor="none", edgecolor="black", hatch="////", lw=0.8, zorder=3,
             gid="ground")
 
 
 def _draw_slide(ax: Axes, m: Mechanism, joint: Any) -> None:
-    """A slide: a block on its dashed guide (hatched when the guide is the ground)."""
+    """Draw a slide: a block on its dashed guide (hatched when the guide is the ground)."""
     import matplotlib.patches as patches
     import matplotlib.transforms as transforms
 
@@ -333,7 +407,7 @@ def _draw_slide(ax: Axes, m: Mechanism, joint: Any) -> None:
 
 
 def _draw_slot(ax: Axes, m: Mechanism, joint: Any) -> None:
-    """A slot: an open outline along its axis, about the pin."""
+    """Draw a slot: an open outline along its axis, about the pin."""
     size = m.size
     u = np.array(joint.axis) / math.hypot(*joint.axis)
     n = np.array([-u[1], u[0]]) * 0.025 * size
@@ -345,7 +419,7 @@ def _draw_slot(ax: Axes, m: Mechanism, joint: Any) -> None:
 
 
 def _draw_profiles(ax: Axes, m: Mechanism, joint: Any) -> None:
-    """A rolling contact's or gear mesh's two circles (dashed: internal)."""
+    """Draw a rolling contact's or gear mesh's two circles (dashed: internal)."""
     for pin, radius in zip(joint.centres or (), joint.radii or (), strict=True):
         ax.add_patch(_pyplot().Circle(np.array(m.joint(pin).at), abs(radius), fill=False,
                                       lw=1.2, ls="-" if radius > 0 else "--", color="0.3",
@@ -353,8 +427,9 @@ def _draw_profiles(ax: Axes, m: Mechanism, joint: Any) -> None:
 
 
 def _draw_cam(ax: Axes, m: Mechanism, joint: Any) -> None:
-    """A cam: its profile (a circle, or a stretch of flat face about the contact) and the
-    follower's roller.
+    """Draw a cam: its profile and the follower's roller.
+
+    The profile is a circle, or a stretch of flat face about the contact.
     """
     at, r = np.array(joint.at), joint.radius or 0.0
     p = np.array(m.joint(joint.profile).at)
@@ -373,7 +448,7 @@ def _draw_cam(ax: Axes, m: Mechanism, joint: Any) -> None:
 
 
 def _draw_point(ax: Axes, m: Mechanism, joint: Any) -> None:
-    """A point of a link: a small cross."""
+    """Draw a point of a link: a small cross."""
     ax.plot(*joint.at, "+", color="0.25", ms=7, mew=1.2, zorder=5, gid=f"point:{joint.name}")
 
 
@@ -389,9 +464,10 @@ def _centre_label(plan: ICRPlan, pair: tuple[int, int]) -> str:
 
 def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
                   ) -> tuple[list[tuple[Array, str]], list[tuple[Array, Array]]]:
-    """Every finite centre near the joints as a cross and its label; the far and infinite
-    ones (to be drawn as arrows), and with ``kennedy_lines`` the pairs of centres whose
-    lines located ICR(ground, platform).
+    """Draw every finite centre near the joints as a cross and its label.
+
+    Returns the far and infinite ones (to be drawn as arrows), and with ``kennedy_lines`` the pairs
+    of centres whose lines located ICR(ground, platform).
     """
     m = plan.chain.mechanism
     result = plan.evaluate()
@@ -412,7 +488,7 @@ def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
             continue
         finite.append(h[:2])
         ax.annotate(_centre_label(plan, (i, j)), h[:2], textcoords="offset points",
-                    xytext=(4, 4), fontsize=7, color="#b2182b")
+                    xytext=(4, 4), fontsize=_fs(7), color="#b2182b")
     if finite:
         ax.plot(*np.array(finite).T, "x", color="#b2182b", ms=6, mew=1.5, zorder=6,
                 gid="centres", linestyle="none")
@@ -448,7 +524,7 @@ def _draw_platform_centres(ax: Axes, m: Mechanism,
             continue
         ax.plot(*h[:2], "*", ms=13, mfc="gold", mec="black", zorder=7, gid="platform-centre")
         ax.annotate(f"ICR({m.ground},{m.platform}) {label}{role}", h[:2],
-                    textcoords="offset points", xytext=(7, 5), fontsize=7)
+                    textcoords="offset points", xytext=(7, 5), fontsize=_fs(7))
     if analysis.fixed_group is not None and analysis.moving_group is not None:
         a, b = centres[analysis.fixed_group], centres[analysis.moving_group]
         if a[2] != 0 and b[2] != 0:
@@ -456,7 +532,7 @@ def _draw_platform_centres(ax: Axes, m: Mechanism,
                         arrowprops={"arrowstyle": "-|>", "color": "#b2182b", "lw": 1.8})
             mid = (a[:2] + b[:2]) / 2
             ax.annotate("d", mid, textcoords="offset points", xytext=(-10, 2),
-                        color="#b2182b", fontsize=10, fontweight="bold")
+                        color="#b2182b", fontsize=_fs(10), fontweight="bold")
     return infinite
 
 
@@ -476,7 +552,7 @@ def _draw_infinite(ax: Axes, items: list[tuple[Array, str]]) -> None:
         tip = centre + t * d + side
         text = label if " at (" in label else f"{label} at ∞"
         tail = tip - 0.2 * t * d
-        ax.annotate(text, xy=tip, xytext=tail, fontsize=7,
+        ax.annotate(text, xy=tip, xytext=tail, fontsize=_fs(7),
                     ha="right" if d[0] > 0.3 else "left" if d[0] < -0.3 else "center",
                     va="top" if d[1] > 0.3 else "bottom" if d[1] < -0.3 else "center",
                     arrowprops={"arrowstyle": "-|>", "color": "#2166ac", "lw": 1.5},
@@ -486,9 +562,11 @@ def _draw_infinite(ax: Axes, items: list[tuple[Array, str]]) -> None:
 def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
                         without: Iterable[str | int] = (),
                         target: tuple[str | int, str | int] | None = None) -> Axes:
-    """The circle diagram, as in the paper's Fig. 2: bodies on a circle, centres known from
-    the joints as solid chords, derived centres dashed and numbered in the order found, the
-    sought centre (default ICR(ground, platform)) dotted with its two triangles shaded.
+    """Draw the circle diagram, as in the paper's Fig. 2.
+
+    Bodies on a circle, centres known from the joints as solid chords, derived centres dashed and
+    numbered in the order found, the sought centre (default ICR(ground, platform)) dotted with its
+    two triangles shaded.
 
     Parameters
     ----------
@@ -542,11 +620,11 @@ def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
             style = "--" if data["method"] == "kennedy" else "-."
             ax.plot(*np.array([a, b]).T, ls=style, color="0.5", lw=1, gid="derived")
             mid = (a + b) / 2
-            ax.annotate(str(data["order"]), mid, fontsize=6, color="0.35", ha="center")
+            ax.annotate(str(data["order"]), mid, fontsize=_fs(6), color="0.35", ha="center")
     ax.plot(*xy.T, "o", ms=22, mfc="white", mec="black", zorder=5, linestyle="none",
             gid="bodies")
     for name, p in zip(chain.bodies, xy, strict=True):
-        ax.annotate(name, p, ha="center", va="center", fontsize=8, zorder=6)
+        ax.annotate(name, p, ha="center", va="center", fontsize=_fs(8), zorder=6)
     ax.set_aspect("equal")
     ax.set_xlim(-1.3, 1.3)
     ax.set_ylim(-1.3, 1.3)
@@ -554,7 +632,7 @@ def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,
     title = "circle diagram of " + chain.describe()
     if goal is not None:
         title += f"\n{plan.explain(chain.bodies[goal[0]], chain.bodies[goal[1]])}"
-    ax.set_title(title, fontsize=8)
+    ax.set_title(title, fontsize=_fs(8))
     return ax
 
 
@@ -578,8 +656,9 @@ def _summary(analysis: Analysis) -> str:
 
 
 def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
-    """The original and reconfigured robot side by side (the paper's Fig. 3), with the
-    sub-mechanisms' platform centres, d and the measures on each panel.
+    """Draw the original and reconfigured robot side by side (the paper's Fig. 3).
+
+    With the sub-mechanisms' platform centres, d and the measures on each panel.
 
     Parameters
     ----------
@@ -602,14 +681,17 @@ def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
     """
     axes = ax
     if axes is None:
-        _, axes = _pyplot().subplots(1, 2, figsize=(12, 5.2))
+        _, axes = _pyplot().subplots(1, 2, figsize=_figsize(12, 5.2))
     for ax, analysis, name in ((axes[0], result.before, "original"),
                                (axes[1], result.after, f"after {result.method}")):
         plot_mechanism(analysis.mechanism, ax,
                        platform_centres=True, analysis=analysis,
                        title=f"{result.before.mechanism.name}: {name}")
-        ax.text(0.02, 0.02, _summary(analysis), transform=ax.transAxes, fontsize=8,
-                va="bottom", bbox={"fc": "white", "ec": "0.6", "alpha": 0.9})
+        ax.annotate(_summary(analysis), (0.02, 0.02), xycoords="axes fraction",
+                    textcoords="offset points", xytext=(0, 0), fontsize=_fs(8), va="bottom",
+                    bbox={"fc": "white", "ec": "0.6", "alpha": 0.9}, gid="info",
+                    annotation_clip=False)
+        _declutter(ax)
     lims = np.array([axes[0].get_xlim(), axes[1].get_xlim()])
     ylims = np.array([axes[0].get_ylim(), axes[1].get_ylim()])
     for ax in axes:
@@ -622,9 +704,10 @@ def plot_before_after(result: Reconfiguration, ax: Any = None) -> Any:
 
 def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
                          draw_mechanism: bool = True) -> Axes:
-    """Draw a map of :func:`~icrgraph.maps.singularity_map`: colours with a colour bar in
-    the measure's unit, unreachable points left blank, and the near-singular curves as a
-    contour.
+    """Draw a map of :func:`~icrgraph.maps.singularity_map`.
+
+    Colours with a colour bar in the measure's unit, unreachable points left blank, and the
+    near-singular curves as a contour.
 
     Parameters
     ----------
@@ -695,21 +778,21 @@ def plot_singularity_map(result: SingularityMap, ax: Axes | None = None, *,
     turns = [math.degrees(a) for a in result.orientations]
     where = (f"platform at {turns[0]:.4g} deg" if len(turns) == 1 else
              f"worst over platform angles {min(turns):.4g} to {max(turns):.4g} deg")
-    ax.set_title(f"{result.mechanism.name}: {label}\n{where}, {mode}", fontsize=9)
+    ax.set_title(f"{result.mechanism.name}: {label}\n{where}, {mode}", fontsize=_fs(9))
     return ax
 
 
 def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> Any:
-    """Draw a linkage at each of its input-output singularities
-    (:func:`~icrgraph.transmission.io_singularities`), one panel each, with the centres
-    that coincide there (the centre of the input and output links, and the pivot it
-    reaches) marked; returns the array of Axes (``ax``: as many Axes to draw on, default a
-    new figure).
+    """Draw a linkage at each of its input-output singularities, one panel each.
+
+    The singularities of :func:`~icrgraph.transmission.io_singularities`, with the centres that
+    coincide there (the centre of the input and output links, and the pivot it reaches) marked;
+    returns the array of Axes (``ax``: as many Axes to draw on, default a new figure).
     """
     plt = _pyplot()
     count = max(1, len(found))
     if ax is None:
-        figure, grid = plt.subplots(1, count, figsize=(4.2 * count, 3.8), squeeze=False)
+        figure, grid = plt.subplots(1, count, figsize=_figsize(4.2 * count, 3.8), squeeze=False)
         axes = grid[0]
     else:
         axes = np.ravel(ax)
@@ -728,14 +811,14 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> 
                 if np.isfinite(xy).all():
                     ax.plot(*xy, marker, ms=11, mfc="none", mew=2, color="#d62728",
                             label=f"ICR({a},{b})", linestyle="none")
-            ax.legend(fontsize=7, loc="best", title="coinciding", title_fontsize=7)
+            ax.legend(fontsize=_fs(7), loc="best", title="coinciding", title_fontsize=_fs(7))
         from .avoidance import degrees
 
         value = singularity.input_value
         shown_value = (f"{degrees(value):.4g} deg" if singularity.input.angular
                        else f"{value:.4g}")
         ax.set_title(f"{singularity.kind}: {singularity.input.name} = {shown_value}\n"
-                     f"{singularity.centres}", fontsize=9)
+                     f"{singularity.centres}", fontsize=_fs(9))
         ax.set_aspect("equal", adjustable="box")
     for ax in axes[len(found):]:
         ax.set_axis_off()
@@ -744,10 +827,11 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> 
 
 
 def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
-    """Draw a :class:`~icrgraph.centrodes.Centrode`: the fixed centrode (in the frame of its
-    first link) and the moving one (in the frame of its second), each as that link sits in
-    the file's configuration, with the mechanism there; the two touch at the file's
-    centre.
+    """Draw a :class:`~icrgraph.centrodes.Centrode` with the mechanism.
+
+    The fixed centrode (in the frame of its first link) and the moving one (in the frame of its
+    second), each as that link sits in the file's configuration, with the mechanism there; the two
+    touch at the file's centre.
     """
     ax = _axes(ax)
     a, b = curve.pair
@@ -763,15 +847,17 @@ def plot_centrode(curve: Any, ax: Axes | None = None) -> Axes:
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_aspect("equal", adjustable="box")
-    ax.legend(fontsize=8, loc="best")
+    ax.legend(fontsize=_fs(8), loc="best")
     ax.set_title(f"centrodes of ICR({a},{b}), {curve.input.name} driven (view: the linkage "
-                 f"± 1.5 its size)", fontsize=9)
+                 f"± 1.5 its size)", fontsize=_fs(9))
     return ax
 
 
 def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
-    """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`: the measure along the
-    self-motion, with 1/cond(J) on a second axis, the two indices side by side.
+    """Draw a curve of :func:`~icrgraph.maps.self_motion_curve`.
+
+    The measure along the self-motion, with 1/cond(J) on a second axis, the two indices side by
+    side.
 
     Parameters
     ----------
@@ -814,7 +900,7 @@ def plot_self_motion(curve: SelfMotionCurve, ax: Axes | None = None) -> Axes:
     twin.set_ylabel("1/cond(J)", color="#d62728")
     twin.set_ylim(0, None)
     ax.set_title(f"{curve.robot.mechanism.name}: along the self-motion (dashed: the file's "
-                 "configuration)", fontsize=9)
+                 "configuration)", fontsize=_fs(9))
     return ax
 
 
@@ -823,9 +909,10 @@ METHOD_COLOURS = {"fixed": "#7f7f7f", "lambda": "#9467bd", "gradient": "#ff7f0e"
 
 
 def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
-    """Draw the clearance along the path for each plan on one Axes, with the clearance asked
-    for as a dashed line and the singular level (0) as a solid one; a cross marks each
-    crossed singularity.
+    """Draw the clearance along the path for each plan on one Axes.
+
+    The clearance asked for is a dashed line and the singular level (0) a solid one; a cross marks
+    each crossed singularity.
 
     Parameters
     ----------
@@ -873,16 +960,17 @@ def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
     ax.set_ylabel(entry.label(first.robot.groups, first.robot.mechanism.units))
     ax.set_ylim(bottom=-0.02 * max(1e-12, float(np.nanmax([np.nanmax(
         np.where(np.isfinite(p.values), p.values, 0.0)) for p in plans]))))
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=_fs(7), loc="best")
     ax.set_title(f"{first.robot.mechanism.name}: clearance along the path (x: a singularity "
-                 "crossed)", fontsize=9)
+                 "crossed)", fontsize=_fs(9))
     return ax
 
 
 def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = None,
                    ax: Axes | None = None) -> Axes:
-    """Draw the platform path (its pins' centroid) of each plan, over a singularity map if
-    one is given, with the robot at the first sample.
+    """Draw the platform path (its pins' centroid) of each plan, with the robot at the first sample.
+
+    Over a singularity map if one is given.
 
     Parameters
     ----------
@@ -932,15 +1020,16 @@ def plot_plan_path(plans: Iterable[Plan], background: SingularityMap | None = No
         plot_mechanism(first.robot.positions.configuration(first.states[k]), ax,
                        labels=False, title="")
     ax.set_title(f"{first.robot.mechanism.name}: the platform path (o start, square end)",
-                 fontsize=9)
+                 fontsize=_fs(9))
     ax.set_aspect("equal", adjustable="box")
     return ax
 
 
 def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
                ax: Any = None) -> Any:
-    """Two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`; returns the two
-    Axes (``ax``: a pair to draw on, default a new figure).
+    """Draw two panels: :func:`plot_plan_clearance` and :func:`plot_plan_path`.
+
+    Returns the two Axes (``ax``: a pair to draw on, default a new figure).
 
     Parameters
     ----------
@@ -968,15 +1057,16 @@ def plot_plans(plans: Iterable[Plan], background: SingularityMap | None = None,
     """
     plt = _pyplot()
     plans = list(plans)
-    axes = plt.subplots(1, 2, figsize=(12, 4.8))[1] if ax is None else np.ravel(ax)
+    axes = plt.subplots(1, 2, figsize=_figsize(12, 4.8))[1] if ax is None else np.ravel(ax)
     plot_plan_clearance(plans, axes[0])
     plot_plan_path(plans, background, axes[1])
     return axes
 
 
 def animation_suffixes() -> tuple[str, ...]:
-    """The animation formats this machine can write: GIF always (through pillow), MP4 where
-    ffmpeg is on the path.
+    """Return the animation formats this machine can write.
+
+    GIF always (through pillow), MP4 where ffmpeg is on the path.
 
     Returns
     -------
@@ -995,8 +1085,10 @@ def animation_suffixes() -> tuple[str, ...]:
 
 def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
                  duration: float = 6.0, overwrite: bool = False) -> None:
-    """Write an animation of the robot along a plan, with its platform-base centres and d at
-    each frame: a GIF (through pillow), or an MP4 where ffmpeg exists; atomically.
+    """Write an animation of the robot along a plan, atomically.
+
+    With its platform-base centres and d at each frame: a GIF (through pillow), or an MP4 where
+    ffmpeg exists.
 
     Parameters
     ----------
@@ -1016,6 +1108,8 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
     OutputPathError
         If the file cannot be written there (or exists, without ``overwrite``), or its
         format cannot be written on this machine (MP4 without ffmpeg).
+    ValueError
+        If no sample of the plan is assembled.
 
     Examples
     --------
@@ -1052,10 +1146,11 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
 
 def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int = 60,
                         duration: float = 6.0, overwrite: bool = False) -> None:
-    """Write an animation of a robot along its self-motion (the platform held, the first
-    redundant parameter moving over its reachable range inside the actuator ranges), with
-    its sub-mechanisms' platform centres and d at each frame: a GIF (through pillow), or an
-    MP4 where ffmpeg exists; atomically.
+    """Write an animation of a robot along its self-motion, atomically.
+
+    The platform held, the first redundant parameter moving over its reachable range inside the
+    actuator ranges, with its sub-mechanisms' platform centres and d at each frame: a GIF (through
+    pillow), or an MP4 where ffmpeg exists.
 
     Parameters
     ----------
@@ -1109,14 +1204,15 @@ def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int
 def _animate_analyses(points: Array, keys: list[int], analysis_of: Any, title_of: Any,
                       path: str | os.PathLike[str], duration: float, *, legend: bool = False,
                       extra: Any = None) -> None:
-    """The robot of ``analysis_of(k)`` with its platform centres and d, a frame per key, in
-    one view that holds every joint of ``points`` ``(N, joints, 2)``; ``extra(ax, k)`` draws
-    more on each frame.
+    """Animate the robot of ``analysis_of(k)`` with its platform centres and d, a frame per key.
+
+    In one view that holds every joint of ``points`` ``(N, joints, 2)``; ``extra(ax, k)`` draws more
+    on each frame.
     """
     lo, hi = np.nanmin(points, axis=(0, 1)), np.nanmax(points, axis=(0, 1))
     pad = 0.15 * float(max(hi - lo))
     plt = _pyplot()
-    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+    figure, ax = plt.subplots(figsize=_figsize(5.5, 4.5))
 
     def draw(k: int) -> None:
         ax.clear()
@@ -1128,7 +1224,7 @@ def _animate_analyses(points: Array, keys: list[int], analysis_of: Any, title_of
         ax.set_xlim(lo[0] - pad, hi[0] + pad)
         ax.set_ylim(lo[1] - pad, hi[1] + pad)
         ax.set_aspect("equal", adjustable="box")
-        ax.set_title(title_of(k), fontsize=9)
+        ax.set_title(title_of(k), fontsize=_fs(9))
         figure.tight_layout()
 
     try:
@@ -1139,8 +1235,9 @@ def _animate_analyses(points: Array, keys: list[int], analysis_of: Any, title_of
 
 def _write_frames(figure: Any, draw: Any, keys: list[int], path: str | os.PathLike[str],
                   duration: float) -> None:
-    """Draw ``figure`` with ``draw(k)`` for each of ``keys`` and write the frames to
-    ``path``: a GIF through pillow, or an MP4 through ffmpeg; atomically.
+    """Draw ``figure`` with ``draw(k)`` for each of ``keys`` and write the frames to ``path``.
+
+    A GIF through pillow, or an MP4 through ffmpeg; atomically.
     """
     from .outputs import write_with
 
@@ -1172,9 +1269,10 @@ def _write_frames(figure: Any, draw: Any, keys: list[int], path: str | os.PathLi
 
 def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 60,
                      duration: float = 6.0, overwrite: bool = False) -> None:
-    """Write an animation of a :class:`~icrgraph.centrodes.Centrode`: the linkage driven,
-    the fixed centrode, and the moving centrode carried with its link, rolling on it; a GIF
-    (through pillow), or an MP4 where ffmpeg exists; atomically.
+    """Write an animation of a :class:`~icrgraph.centrodes.Centrode`, atomically.
+
+    The linkage driven, the fixed centrode, and the moving centrode carried with its link, rolling
+    on it; a GIF (through pillow), or an MP4 where ffmpeg exists.
 
     Raises
     ------
@@ -1193,7 +1291,7 @@ def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 
                                        .round().astype(int))]
     pins = [m.joint_index(p.name) for p in m.pins_of(b)][:2]
     lo, hi = m.points.min(axis=0) - 1.5 * m.size, m.points.max(axis=0) + 1.5 * m.size
-    figure, ax = plt.subplots(figsize=(5.5, 4.5))
+    figure, ax = plt.subplots(figsize=_figsize(5.5, 4.5))
 
     def draw(k: int) -> None:
         ax.clear()
@@ -1214,7 +1312,7 @@ def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 
         ax.set_ylim(lo[1], hi[1])
         ax.set_aspect("equal", adjustable="box")
         ax.set_title(f"{m.name}: ICR({a},{b}), {curve.input.name} driven (fixed: solid, "
-                     "moving: dashed)", fontsize=9)
+                     "moving: dashed)", fontsize=_fs(9))
         figure.tight_layout()
 
     try:
@@ -1225,8 +1323,9 @@ def animate_centrode(curve: Any, path: str | os.PathLike[str], *, frames: int = 
 
 def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = False,
          dpi: int = 130) -> None:
-    """Save the figure holding ``ax_or_axes`` (PNG, SVG or PDF by the file's suffix),
-    cropped to what is drawn (a margin of 0.04 in).
+    """Save the figure holding ``ax_or_axes``, cropped to what is drawn.
+
+    PNG, SVG or PDF by the file's suffix, with a margin of 0.04 in.
 
     The path is checked first (:func:`~icrgraph.outputs.check_outputs`): an existing file is
     kept unless ``overwrite``. The image is written to a temporary file beside it and moved
@@ -1272,13 +1371,12 @@ def save(ax_or_axes: Any, path: str | os.PathLike[str], *, overwrite: bool = Fal
 
 
 #: Figure styles: ``screen`` (the default look) and ``paper`` (a journal column: serif, small
-#: type, thin lines), as matplotlib rcParams.
+#: type, thin lines: every figure at 0.8 of its screen size, one panel 5.6 in wide, with 8-point
+#: type, so that the layout is the screen's), as matplotlib rcParams.
 STYLES: dict[str, dict[str, Any]] = {
     "screen": {},
-    "paper": {"font.family": "serif", "font.size": 8, "axes.titlesize": 9,
-               "axes.labelsize": 8, "xtick.labelsize": 7, "ytick.labelsize": 7,
-               "legend.fontsize": 7, "lines.linewidth": 1.0, "axes.linewidth": 0.6,
-               "figure.figsize": (5.0, 4.0), "savefig.dpi": 300},
+    "paper": {"font.family": "serif", "font.size": 8, "lines.linewidth": 1.0,
+              "axes.linewidth": 0.6, "figure.figsize": (5.6, 4.4), "savefig.dpi": 300},
 }
 
 
@@ -1319,7 +1417,7 @@ def style(name: str) -> Any:
 
 
 def svg(mechanism: Mechanism) -> str:
-    """The mechanism drawn as SVG text (for notebooks).
+    """Draw the mechanism as SVG text (for notebooks).
 
     Parameters
     ----------

@@ -37,8 +37,9 @@ __all__ = ["clean", "dumps", "number", "point_text", "progress", "text"]
 
 
 def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
-    """``value`` as a float, or None with ``reason`` recorded under ``key`` in
-    ``undefined`` when it is not a finite number.
+    """Return ``value`` as a float, or None with ``reason`` recorded.
+
+    The reason is recorded under ``key`` in ``undefined`` when the value is not a finite number.
 
     Parameters
     ----------
@@ -70,8 +71,9 @@ def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> floa
 
 
 def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") -> Any:
-    """Plain JSON-able data from ``data`` (numpy scalars and arrays included), with every
-    non-finite float replaced by None and its path recorded in ``undefined``.
+    """Return plain JSON-able data from ``data``, every non-finite float replaced by None.
+
+    Numpy scalars and arrays included; the path of each replaced value is recorded in ``undefined``.
 
     Parameters
     ----------
@@ -113,8 +115,9 @@ def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") ->
 
 
 def dumps(data: Any) -> str:
-    """``data`` as strict JSON (two-space indent): no NaN, no Infinity. Non-finite values a
-    caller left in become null, their paths listed under ``"undefined"``.
+    """Write ``data`` as strict JSON (two-space indent): no NaN, no Infinity.
+
+    Non-finite values a caller left in become null, their paths listed under ``"undefined"``.
 
     Parameters
     ----------
@@ -145,8 +148,10 @@ def dumps(data: Any) -> str:
 
 
 def text(value: Any, reason: str = "", digits: int = 6) -> str:
-    """A number as the command line prints it: ``digits`` decimals with trailing zeros
-    dropped, never ``-0``; an undefined or infinite value in words, with ``reason``.
+    """Return a number as the command line prints it.
+
+    ``digits`` decimals with trailing zeros dropped, never ``-0``; an undefined or infinite value in
+    words, with ``reason``.
 
     Parameters
     ----------
@@ -177,7 +182,7 @@ def text(value: Any, reason: str = "", digits: int = 6) -> str:
 
 
 def progress(done: int, total: int, label: str, *, always: bool = False) -> None:
-    """A progress bar on standard error, drawn where it is a terminal (or ``always``).
+    """Draw a progress bar on standard error, where it is a terminal (or ``always``).
 
     Parameters
     ----------
@@ -203,8 +208,9 @@ def progress(done: int, total: int, label: str, *, always: bool = False) -> None
 
 
 def point_text(h: Any) -> str:
-    """A homogeneous point as users read it: ``(x, y)``, a direction at infinity, or
-    undefined.
+    """Return a homogeneous point as users read it.
+
+    ``(x, y)``, a direction at infinity, or undefined.
 
     Parameters
     ----------

@@ -1,5 +1,7 @@
-"""The robot model: one immutable object holding what every analysis of a robot needs, and
-the one pipeline that places, reconfigures and measures it.
+"""The robot model and its one pipeline.
+
+One immutable object holding what every analysis of a robot needs, and the one pipeline that places,
+reconfigures and measures it.
 
 A :class:`Robot` is built once from a :class:`~icrgraph.model.Mechanism` (in the manner of
 pinocchio's Model, kept apart from the states and results computed on it). It holds the
@@ -74,10 +76,11 @@ REASONS = (
 
 def bracketed_root(f: Any, a: float, b: float, fa: float, fb: float, *,
                    xtol: float = 1e-12, iterations: int = 100) -> float:
-    """A root of ``f`` between ``a`` and ``b``, where ``fa = f(a)`` and ``fb = f(b)`` have
-    opposite signs, to ``xtol``: regula falsi with the Illinois modification (superlinear,
-    and never leaves the bracket). Where ``f`` is not a number inside the bracket, or does
-    not converge, the middle of what is left of the bracket.
+    """Find a root of ``f`` between ``a`` and ``b`` to ``xtol``.
+
+    ``fa = f(a)`` and ``fb = f(b)`` have opposite signs: regula falsi with the Illinois modification
+    (superlinear, and never leaves the bracket). Where ``f`` is not a number inside the bracket, or
+    does not converge, the middle of what is left of the bracket.
 
     Examples
     --------
@@ -168,7 +171,7 @@ class Evaluation:
         return array[0] if self.single else array
 
     def __getitem__(self, name: str) -> Any:
-        """The values of measure ``name``: a float for one configuration, else ``(N,)``."""
+        """Return the values of measure ``name``: a float for one configuration, else ``(N,)``."""
         if name not in self.values:
             measure(name)   # an unknown name raises, listing the measures
             raise KeyError(f"{name!r} was not asked for; asked: {', '.join(self.values)}")
@@ -177,8 +180,9 @@ class Evaluation:
 
     @property
     def centres(self) -> Array:
-        """The distinct centres in world coordinates, canonical: ``(x, y, 1)``, or a unit
-        direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``.
+        """The distinct centres in world coordinates, canonical.
+
+        ``(x, y, 1)``, or a unit direction ``(dx, dy, 0)`` at infinity; ``(G, 3)`` or ``(N, G, 3)``.
         """
         return self._out(self.robot.frame.canonical_world(self.local))
 
@@ -210,8 +214,9 @@ class Evaluation:
         return REASONS[int(self.codes[index])]
 
     def undefined(self, name: str, index: int = 0) -> str:
-        """Why measure ``name`` has no finite value at configuration ``index`` ('' if it
-        has one).
+        """Say why measure ``name`` has no finite value at configuration ``index``.
+
+        The empty string if it has one.
 
         Parameters
         ----------
@@ -250,7 +255,7 @@ class Evaluation:
         return "undefined at this configuration"
 
     def row(self, index: int) -> Evaluation:
-        """Configuration ``index`` alone, as a single evaluation.
+        """Return configuration ``index`` alone, as a single evaluation.
 
         Parameters
         ----------
@@ -277,7 +282,7 @@ class Evaluation:
                           states, True)
 
     def state(self, index: int = 0) -> State:
-        """The position model's state of configuration ``index``.
+        """Return the position model's state of configuration ``index``.
 
         Parameters
         ----------
@@ -288,6 +293,11 @@ class Evaluation:
         -------
         State
             Its position-model state.
+
+        Raises
+        ------
+        ValueError
+            If the configurations were given as joint positions, not placed.
 
         Examples
         --------
@@ -335,8 +345,9 @@ class SelfMotion:
 
 @dataclass(frozen=True)
 class Arc:
-    """The singularity-free stretch of the self-motion that holds a configuration, along one
-    redundant parameter (the others held).
+    """The singularity-free stretch of the self-motion that holds a configuration.
+
+    Along one redundant parameter (the others held).
 
     Attributes
     ----------
@@ -521,7 +532,7 @@ class Robot:
 
     @classmethod
     def of(cls, mechanism: Mechanism) -> Robot:
-        """The robot of ``mechanism``, built once and reused (cached per mechanism).
+        """Return the robot of ``mechanism``, built once and reused (cached per mechanism).
 
         Parameters
         ----------
@@ -542,8 +553,9 @@ class Robot:
         return _cached(mechanism)
 
     def variant(self, mechanism: Mechanism) -> Robot:
-        """A design variant (the same topology, other joint positions), measured in this
-        robot's frame.
+        """Return a design variant, measured in this robot's frame.
+
+        The same topology, other joint positions.
 
         Parameters
         ----------
@@ -603,8 +615,9 @@ class Robot:
 
     @cached_property
     def kernel(self) -> Any:
-        """The compiled centres (:class:`~icrgraph.kernel.CentreKernel`), or None where a
-        plan cannot compile.
+        """The compiled centres (:class:`~icrgraph.kernel.CentreKernel`).
+
+        None where a plan cannot compile.
         """
         from .kernel import CentreKernel
 
@@ -723,11 +736,20 @@ class Robot:
 
         Parameters
         ----------
-        poses, redundant, start, degrees, previous
-            As for :meth:`place`; with neither poses nor redundant parameters, the
-            configuration of ``start`` (default: the file's) is measured.
+        poses : array_like, shape (N, 3) or (3,), optional
+            Platform poses ``(x, y, φ)``, as for :meth:`place`. With neither poses nor
+            redundant parameters, the configuration of ``start`` (default: the file's) is
+            measured.
+        redundant : array_like, shape (N, r) or (r,), optional
+            Values of the redundant parameters (default: as they are).
         measures : iterable of str, optional
             Names in :data:`~icrgraph.measures.REGISTRY` (default: all).
+        start : State, optional
+            Where to start from, one state or a batch.
+        degrees : bool
+            Whether the angles given (φ and angular redundant parameters) are in degrees.
+        previous : State, optional
+            The samples before ``start`` on a continuation, as for :meth:`place`.
 
         Returns
         -------
@@ -756,8 +778,9 @@ class Robot:
 
     def evaluate_states(self, states: State, *,
                         measures: Iterable[str] | None = None) -> Evaluation:
-        """Measure configurations already placed by the position model (one or a batch),
-        masking those outside the actuator ranges.
+        """Measure configurations already placed by the position model (one or a batch).
+
+        Those outside the actuator ranges are masked.
 
         Parameters
         ----------
@@ -791,12 +814,13 @@ class Robot:
     def measure(self, points: npt.ArrayLike, axes: npt.ArrayLike | None = None, *,
                 measures: Iterable[str] | None = None, check: bool = False,
                 backend: str = "auto") -> Evaluation:
-        """Measure joint positions ``(joints, 2)`` or ``(N, joints, 2)`` given directly (no
-        placement and no range check: any geometry with the robot's topology). With
-        ``check=True`` each configuration also has the velocity check of every
-        sub-mechanism (slower: the general path), which finds those at singular
-        configurations of their own. ``backend`` is ``"auto"``, ``"numba"`` or ``"numpy"``
-        (see :func:`~icrgraph.compiled.choose`): the results are the same.
+        """Measure joint positions ``(joints, 2)`` or ``(N, joints, 2)`` given directly.
+
+        No placement and no range check: any geometry with the robot's topology. With ``check=True``
+        each configuration also has the velocity check of every sub-mechanism (slower: the general
+        path), which finds those at singular configurations of their own. ``backend`` is ``"auto"``,
+        ``"numba"`` or ``"numpy"`` (see :func:`~icrgraph.compiled.choose`): the results are the
+        same.
 
         Parameters
         ----------
@@ -903,9 +927,10 @@ class Robot:
 
     @cached_property
     def compiled(self) -> Any:
-        """The compiled centres and measures (:class:`~icrgraph.compiled.MeasureKernel`),
-        or None where the plans have no compiled form; built on first use, compiled (or
-        loaded from the cache) on its first call.
+        """The compiled centres and measures (:class:`~icrgraph.compiled.MeasureKernel`).
+
+        None where the plans have no compiled form; built on first use, compiled (or loaded from the
+        cache) on its first call.
         """
         from .compiled import MeasureKernel
 
@@ -913,8 +938,9 @@ class Robot:
 
     @cached_property
     def lambda_kernel(self) -> Any:
-        """The compiled λ step (:func:`~icrgraph.compiled.lambda_kernel`), or None where the
-        centres have no compiled form.
+        """The compiled λ step (:func:`~icrgraph.compiled.lambda_kernel`).
+
+        None where the centres have no compiled form.
         """
         from .compiled import lambda_kernel
 
@@ -922,8 +948,10 @@ class Robot:
 
     @cached_property
     def _check_tables(self) -> tuple[Array, ...] | None:
-        """The distinct centres' sub-mechanisms as the tables of the compiled velocity check
-        (:data:`~icrgraph.compiled.CHECK`), or None where one has a pair it does not write.
+        """The distinct centres' sub-mechanisms as the tables of the compiled velocity check.
+
+        The tables of :data:`~icrgraph.compiled.CHECK`, or None where one has a pair it does not
+        write.
         """
         from .compiled import pair_tables
 
@@ -943,9 +971,10 @@ class Robot:
                 and self._compiled(backend, size) is not None)
 
     def _check(self, points: Array, axes: Array) -> npt.NDArray[np.bool_]:
-        """The configurations where some sub-mechanism is not plainly regular (it may be at
-        a singular configuration of its own, or its platform at rest: the general path's
-        velocity check decides), by the compiled check.
+        """Find where a sub-mechanism is not plainly regular, by the compiled check.
+
+        It may be at a singular configuration of its own, or its platform at rest: the general
+        path's velocity check decides.
         """
         from .compiled import CHECK, batch_axes
 
@@ -968,8 +997,9 @@ class Robot:
                 *self._check_tables, 1e3 * RANK_TOLERANCE, 1e6 * EPS)
 
     def _compiled(self, backend: str, size: int) -> Any:
-        """The compiled kernel if ``backend`` (see :func:`~icrgraph.compiled.choose`) runs a
-        batch of ``size`` there, else None.
+        """Return the compiled kernel if ``backend`` runs a batch of ``size`` there, else None.
+
+        ``backend`` as for :func:`~icrgraph.compiled.choose`.
         """
         from .compiled import LOAD_AT, choose
 
@@ -990,13 +1020,14 @@ class Robot:
 
     def centres_local(self, points: Array, axes: Array, *, flags: bool = False,
                       check: bool = False, backend: str = "auto") -> Any:
-        """The distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``, as unit
-        homogeneous vectors in the robot's frame: by the compiled kernel (numba, or its
-        numpy form: ``backend`` as for :func:`~icrgraph.compiled.choose`), with the
-        configurations it flags redone by the general path. With ``flags=True``, also which
-        configurations have a centre that is ill-conditioned even there ``(N,)``; with
-        ``check=True`` every configuration takes the general path with its velocity check,
-        which also flags a sub-mechanism at a singular configuration of its own.
+        """Compute the distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``.
+
+        As unit homogeneous vectors in the robot's frame: by the compiled kernel (numba, or its
+        numpy form: ``backend`` as for :func:`~icrgraph.compiled.choose`), with the configurations
+        it flags redone by the general path. With ``flags=True``, also which configurations have a
+        centre that is ill-conditioned even there ``(N,)``; with ``check=True`` every configuration
+        takes the general path with its velocity check, which also flags a sub-mechanism at a
+        singular configuration of its own.
 
         Parameters
         ----------
@@ -1039,9 +1070,10 @@ class Robot:
     # -- along the self-motion ------------------------------------------------------------
     def self_motion(self, state: State | None = None, *, which: int = 0,
                     step: float | None = None, span: float | None = None) -> SelfMotion:
-        """Follow the self-motion both ways from ``state`` along redundant parameter
-        ``which`` (any others held), until it cannot be assembled, or half a turn each way
-        (angles), or ``span`` each way (lengths and slides, default twice the size).
+        """Follow the self-motion both ways from ``state`` along redundant parameter ``which``.
+
+        Any others held, until it cannot be assembled, or half a turn each way (angles), or ``span``
+        each way (lengths and slides, default twice the size).
 
         Parameters
         ----------
@@ -1116,10 +1148,11 @@ class Robot:
         return SelfMotion(parameter, values, states, positions.in_range(states), reach[0])
 
     def centre_speeds(self, state: State | None = None) -> Array:
-        """How fast each distinct centre moves along the self-motion at ``state``: length
-        per radian (or per unit length) of the redundant parameters, the norm over them;
-        infinite for a centre at infinity, zero without redundancy. By central differences
-        along the self-motion's tangent, in one batch of 1 + 2r configurations.
+        """Measure how fast each distinct centre moves along the self-motion at ``state``.
+
+        Length per radian (or per unit length) of the redundant parameters, the norm over them;
+        infinite for a centre at infinity, zero without redundancy. By central differences along the
+        self-motion's tangent, in one batch of 1 + 2r configurations.
 
         Parameters
         ----------
@@ -1145,8 +1178,9 @@ class Robot:
         return self.speeds_at(state, positions.points(state), positions.axes(state))
 
     def speeds_at(self, state: State, points: Array, axes: Array) -> Array:
-        """:meth:`centre_speeds` of ``state``, whose joint positions and slide directions
-        are given (one configuration).
+        """Run :meth:`centre_speeds` of a state given by its joint positions and slide directions.
+
+        One configuration.
 
         Parameters
         ----------
@@ -1190,16 +1224,18 @@ class Robot:
 
     @cached_property
     def _speed_steps(self) -> Array:
-        """The steps of the central differences of :meth:`centre_speeds`: 1e-6 radians, or
-        1e-6 of the size for a length, of each redundant parameter.
+        """The steps of the central differences of :meth:`centre_speeds`.
+
+        1e-6 radians, or 1e-6 of the size for a length, of each redundant parameter.
         """
         return np.array([1e-6 if p.angular else 1e-6 * self.mechanism.size
                          for p in self.redundant])
 
     @cached_property
     def _joint_bodies(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-        """For each joint, a body of the free chain its point is fixed in, and the body its
-        axis turns with (the guide; the ground for a joint with no axis).
+        """For each joint, a body of the free chain its point is fixed in, and its axis's guide.
+
+        The guide is the body its axis turns with (the ground for a joint with no axis).
         """
         from .chain import kinematic_chain
 
@@ -1219,9 +1255,10 @@ class Robot:
         return float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0])
 
     def _direct(self, points: Array, axes: Array) -> tuple[Array, Array] | None:
-        """The compiled direct Jacobian and its twists at one configuration (see
-        :func:`~icrgraph.jacobian.direct_twists`, with L = 1), or None where it does not
-        run; the last one is kept (an analysis asks twice: for J and for the self-motion).
+        """Return the compiled direct Jacobian and its twists at one configuration.
+
+        See :func:`~icrgraph.jacobian.direct_twists`, with L = 1; None where it does not run. The
+        last one is kept (an analysis asks twice: for J and for the self-motion).
         """
         from .compiled import DIRECT, choose
         from .jacobian import direct_twists
@@ -1238,9 +1275,10 @@ class Robot:
 
     def self_motion_rates(self, state: State, points: Array, axes: Array
                            ) -> tuple[Array, Array]:
-        """How the joints and slide directions move per unit of each redundant parameter
-        along the self-motion (see :meth:`PositionModel.velocities`): from the compiled
-        direct Jacobian's body twists where it is loaded (its columns for the redundant
+        """How the joints and slide directions move along the self-motion.
+
+        Per unit of each redundant parameter (see :meth:`PositionModel.velocities`): from the
+        compiled direct Jacobian's body twists where it is loaded (its columns for the redundant
         outputs are the self-motion, the platform still), else from the position model.
 
         Parameters
@@ -1284,8 +1322,9 @@ class Robot:
 
     @cached_property
     def locked_chain(self) -> Any:
-        """The kinematic chain of the robot with its actuators locked (rigid when it is
-        not at a singularity): the chain of :meth:`singularity_function`.
+        """The kinematic chain of the robot with its actuators locked.
+
+        Rigid when it is not at a singularity: the chain of :meth:`singularity_function`.
         """
         from .chain import kinematic_chain
 
@@ -1297,12 +1336,13 @@ class Robot:
 
     def singularity_function(self, points: Array, axes: Array, *,
                              backend: str = "auto") -> Array:
-        """A function of configurations ``(N, joints, 2)`` that vanishes exactly at forward
-        singularities and changes sign through them: the determinant of the locked robot's
-        velocity constraints (square for a robot whose locked mobility is zero), in the
-        robot's frame. For an over-constrained (actuation-redundant) robot, which has no
-        sign, the product of its singular values (never negative). ``backend`` as for
-        :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
+        """Return a function of configurations that vanishes exactly at forward singularities.
+
+        The function takes ``(N, joints, 2)`` and changes sign through the singularities: the
+        determinant of the locked robot's velocity constraints (square for a robot whose locked
+        mobility is zero), in the robot's frame. For an over-constrained (actuation-redundant)
+        robot, which has no sign, the product of its singular values (never negative). ``backend``
+        as for :func:`~icrgraph.compiled.choose`: compiled, the matrices are built and factorised
         one at a time instead of as a batch (the same values to rounding).
 
         Parameters
@@ -1352,8 +1392,9 @@ class Robot:
 
     def arc(self, state: State | None = None, *, which: int = 0,
             sweep: SelfMotion | None = None) -> Arc:
-        """The singularity-free arc of the self-motion that holds ``state``, along redundant
-        parameter ``which``.
+        """Find the singularity-free arc of the self-motion that holds ``state``.
+
+        Along redundant parameter ``which``.
 
         The singular configurations are found as roots: sign changes of
         :meth:`singularity_function` along the sampled self-motion, each refined within
@@ -1469,8 +1510,9 @@ class Robot:
         return text + f"; `icrgraph analyze {m.name}` still gives its distance to singularity"
 
     def jacobian(self, states: State | None = None, *, length: float = 1.0) -> Any:
-        """Jacobian indices at ``states`` (one or a batch; default the file's), with the
-        robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`).
+        """Compute Jacobian indices at ``states`` (one or a batch; default the file's).
+
+        With the robot's redundant parameters as outputs (see :func:`~icrgraph.jacobian_indices`).
 
         Parameters
         ----------
@@ -1496,8 +1538,9 @@ class Robot:
                                 length=length)
 
     def jacobian_at(self, points: Array, axes: Array, *, length: float = 1.0) -> Any:
-        """:meth:`jacobian` of joint positions and slide directions given (one
-        configuration or a batch).
+        """Run :meth:`jacobian` on joint positions and slide directions given.
+
+        One configuration or a batch.
 
         Parameters
         ----------

@@ -1,5 +1,6 @@
-"""The sub-mechanisms a robot's distance to singularity compares (Baron, Philippides & Rojas
-2018, sections 2 and 3).
+"""The sub-mechanisms a robot's distance to singularity compares.
+
+Baron, Philippides & Rojas 2018, sections 2 and 3.
 
 Each mobility-1 sub-mechanism of a robot has a centre ICR(ground, platform). At a forward
 kinematic singularity they all coincide, so how far apart they are measures how far the robot
@@ -30,8 +31,9 @@ Array = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class SingularityModel:
-    """The mobility-1 sub-mechanisms of a robot, their closure plans, and which of them
-    share their platform centre. Built once from the topology; evaluated on any
+    """The mobility-1 sub-mechanisms of a robot and their closure plans.
+
+    Also which of them share their platform centre. Built once from the topology; evaluated on any
     configuration or batch.
 
     Attributes
@@ -149,7 +151,7 @@ class SingularityModel:
         return out[0] if single else out
 
     def group_label(self, group: int) -> str:
-        """The sub-mechanisms that share distinct centre ``group``, as ``without 5 = ...``.
+        """Name the sub-mechanisms that share distinct centre ``group``, as ``without 5 = ...``.
 
         Parameters
         ----------
@@ -173,11 +175,12 @@ class SingularityModel:
     def distinct(self, points: npt.ArrayLike | None = None,
                  axes: npt.ArrayLike | None = None, *, flags: bool = False,
                  check: bool = False) -> Any:
-        """ICR(ground, platform) of each distinct centre (group), ``(..., groups, 3)``, by
-        the general path (every alternative of every Kennedy step, velocity analysis where
-        none is well conditioned), in world coordinates. With ``flags=True``, also each
-        centre's flags ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`); with
-        ``check=True`` a sub-mechanism at a singular configuration of its own is flagged.
+        """Compute ICR(ground, platform) of each distinct centre (group), ``(..., groups, 3)``.
+
+        By the general path (every alternative of every Kennedy step, velocity analysis where none
+        is well conditioned), in world coordinates. With ``flags=True``, also each centre's flags
+        ``(..., groups)`` (see :data:`~icrgraph.icr.FLAGS`); with ``check=True`` a sub-mechanism at
+        a singular configuration of its own is flagged.
 
         Parameters
         ----------
@@ -214,7 +217,7 @@ class SingularityModel:
         return (out, marks) if flags else out
 
     def group_of(self, removed: Iterable[str | int]) -> int:
-        """The group holding the sub-mechanism without exactly the links ``removed``.
+        """Return the group holding the sub-mechanism without exactly the links ``removed``.
 
         Parameters
         ----------

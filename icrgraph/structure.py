@@ -43,7 +43,7 @@ MAX_SUBSETS = 1 << 22
 
 
 def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
-    """The graph of the kinematic chain: links as nodes, one edge per joint pair.
+    """Build the graph of the kinematic chain: links as nodes, one edge per joint pair.
 
     A multiple joint of k links gives k - 1 edges from its first link, keyed by the joint's
     name, as in the mobility count.
@@ -121,8 +121,9 @@ def instantaneous_mobility(
     mechanism: Mechanism, *, actuators: ActuatorChoice = "auto",
     without: Iterable[str | int] = ()
 ) -> int:
-    """Mobility at the mechanism's configuration: the dimension of the null space of its
-    velocity constraints.
+    """Return the mobility at the mechanism's configuration.
+
+    The dimension of the null space of its velocity constraints.
 
     It exceeds Grübler's count where the geometry is special (parallelograms, singular
     configurations), and is never negative where the count is (an over-constrained chain).
@@ -131,8 +132,10 @@ def instantaneous_mobility(
     ----------
     mechanism : Mechanism
         The mechanism, at its own configuration.
-    actuators, without
-        As for :func:`mobility`.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked, as for :func:`mobility`.
+    without : collection of str or int, optional
+        Links removed: a sub-mechanism.
 
     Returns
     -------
@@ -175,10 +178,12 @@ class SubMechanism:
 def submechanisms(
     mechanism: Mechanism, *, max_removed: int | None = None, limit: int = MAX_SUBSETS
 ) -> tuple[SubMechanism, ...]:
-    """The mobility-1 sub-mechanisms: links removed so that the rest, actuators locked, has
-    mobility 1, is connected and has no dangling link (a link held by a single joint, which
-    would turn about it without moving the rest). The platform may hang from a single joint:
-    it then turns about it, a legitimate sub-mechanism whose centre is that joint.
+    """Find the mobility-1 sub-mechanisms.
+
+    Links removed so that the rest, actuators locked, has mobility 1, is connected and has no
+    dangling link (a link held by a single joint, which would turn about it without moving the
+    rest). The platform may hang from a single joint: it then turns about it, a legitimate
+    sub-mechanism whose centre is that joint.
 
     The ground and the platform are never removed. The removals of at most ``max_removed``
     of the r removable links are searched link by link (keep it, or remove it), and a branch
@@ -419,8 +424,9 @@ class Topology:
 
     @property
     def kinematic_redundancy(self) -> int:
-        """Mobility with the actuators free less the task freedom: the dimension of the
-        self-motion with the platform held (0 without a platform).
+        """Mobility with the actuators free less the task freedom.
+
+        The dimension of the self-motion with the platform held (0 without a platform).
         """
         if self.mechanism.platform is None:
             return 0
@@ -428,8 +434,9 @@ class Topology:
 
     @property
     def actuation_redundancy(self) -> int:
-        """Actuators less the mobility with them free, where positive: how many more
-        actuators than freedoms.
+        """Actuators less the mobility with them free, where positive.
+
+        How many more actuators than freedoms.
         """
         return max(len(self.actuators) - self.instantaneous_free, 0)
 
@@ -453,7 +460,7 @@ class Topology:
         return html_table(self.mechanism.name, rows)
 
     def to_dict(self) -> dict[str, object]:
-        """The summary as plain data (what ``icrgraph info --json`` prints).
+        """Return the summary as plain data (what ``icrgraph info --json`` prints).
 
         Returns
         -------
@@ -507,8 +514,10 @@ class Topology:
 
 
 def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topology:
-    """Mobility both ways (formula and rank), actuators, task freedom, both redundancies and
-    the mobility-1 sub-mechanisms of ``mechanism``.
+    """Summarise the topology of ``mechanism``.
+
+    Mobility both ways (formula and rank), actuators, task freedom, both redundancies and the
+    mobility-1 sub-mechanisms.
 
     The task freedom is the number of independent platform twists the mechanism allows at
     its configuration (at most 3). A warning is given where the rank of the velocity

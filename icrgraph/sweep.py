@@ -63,7 +63,7 @@ class _Checker:
         return float(value)
 
     def axis(self, values: Any, path: tuple[str, ...]) -> list[float] | None:
-        """A list of numbers, or ``{from: a, to: b, count: n}`` as an even range."""
+        """Read a list of numbers, or ``{from: a, to: b, count: n}`` as an even range."""
         if isinstance(values, Mapping):
             if set(values) != {"from", "to", "count"}:
                 self.add(f"{'.'.join(path)} has the fields {sorted(map(str, values))}", path,
@@ -154,7 +154,7 @@ class SweepSpec:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, where: str = "sweep spec") -> SweepSpec:
-        """A spec from plain data (every problem reported at once).
+        """Build a spec from plain data (every problem reported at once).
 
         Parameters
         ----------
@@ -256,7 +256,7 @@ class SweepSpec:
         return spec
 
     def to_dict(self) -> dict[str, Any]:
-        """The spec as plain data (what a worker receives).
+        """Return the spec as plain data (what a worker receives).
 
         Returns
         -------
@@ -295,7 +295,7 @@ class SweepSpec:
         return math.prod(self.shape())
 
     def chunks(self) -> list[tuple[int, int]]:
-        """The ``(start, stop)`` of every chunk.
+        """Return the ``(start, stop)`` of every chunk.
 
         Returns
         -------
@@ -319,9 +319,10 @@ def _design(spec: SweepSpec, index: int) -> tuple[tuple[str, float], ...]:
 
 @lru_cache(maxsize=16)
 def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
-    """The robot of one design variant, cached per worker process so that every chunk after
-    a worker's first reuses it. Variants are measured in the frame of the original robot,
-    so that their values compare.
+    """Return the robot of one design variant, cached per worker process.
+
+    Every chunk after a worker's first reuses it. Variants are measured in the frame of the original
+    robot, so that their values compare.
     """
     from .library import load
     from .robot import Robot
@@ -339,8 +340,10 @@ def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
 
 
 def compute_chunk(spec_json: str, start: int, stop: int) -> Array:
-    """The measure at points ``start`` to ``stop`` of the sweep (NaN where unreachable or
-    outside the actuator ranges). A plain function of plain arguments, for any executor.
+    """Compute the measure at points ``start`` to ``stop`` of the sweep.
+
+    NaN where unreachable or outside the actuator ranges. A plain function of plain arguments, for
+    any executor.
     """
     spec = SweepSpec.from_dict(json.loads(spec_json))
     _, poses, values = spec.shape()
@@ -392,7 +395,7 @@ def _digest(*parts: bytes | str) -> str:
 
 
 def _mechanism_bytes(name: str) -> bytes:
-    """The bytes of the mechanism file a spec names (a path, or a bundled name)."""
+    """Return the bytes of the mechanism file a spec names (a path, or a bundled name)."""
     from .library import bundled_names, bundled_path
     from .yamlio import read_text
 
@@ -412,7 +415,7 @@ def _stamp(values: Array, start: int, stop: int, spec_hash: str, mechanism_hash:
 
 def _verified(path: Path, start: int, stop: int, spec_hash: str,
               mechanism_hash: str) -> tuple[Array | None, str]:
-    """A chunk's values if the file is whole and belongs here; else None and why not."""
+    """Return a chunk's values if the file is whole and belongs here; else None and why not."""
     import zipfile
 
     try:
@@ -436,8 +439,9 @@ def _verified(path: Path, start: int, stop: int, spec_hash: str,
 def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any = None,
               progress: bool | None = None, max_chunks: int | None = None,
               log: Any = None) -> Array:
-    """Run ``spec``, writing each chunk under ``output`` and the whole result to
-    ``output/result.npz``; returns the values, shape ``spec.shape()``.
+    """Run ``spec``, writing each chunk under ``output``; return the values.
+
+    The whole result goes to ``output/result.npz``; the values have shape ``spec.shape()``.
 
     Chunks already on disk are not redone (resume), if they verify: each carries its range,
     the hashes of the spec and of the mechanism file, and a checksum of its values. One that
@@ -574,8 +578,10 @@ def _axes_arrays(spec: SweepSpec) -> dict[str, Array]:
 
 
 def executor_for(workers: int | None = None, dask: str | None = None) -> tuple[Any, Any]:
-    """An executor and what to close afterwards: a process pool of ``workers``, or a Dask
-    client (``dask="local"`` starts a local cluster of ``workers`` processes).
+    """Return an executor and what to close afterwards.
+
+    A process pool of ``workers``, or a Dask client (``dask="local"`` starts a local cluster of
+    ``workers`` processes).
     """
     if dask:
         try:

@@ -1,5 +1,6 @@
-"""Input–output singularities of a mobility-1 linkage: where the output locks or the input
-stalls.
+"""Input–output singularities of a mobility-1 linkage.
+
+Where the output locks or the input stalls.
 
 With one input and one output joint variable, the linkage's single motion drives both at
 rates q̇_in and q̇_out. Where q̇_out vanishes the output is *locked* (a four-bar's rocker at
@@ -85,7 +86,7 @@ def _ratio(model: PositionModel, state: State, driver: Parameter, other: Paramet
 
 def io_singularities(mechanism: Mechanism, *, input: str | None = None,
                      output: str | None = None, samples: int = 721) -> tuple[IOSingularity, ...]:
-    """The configurations where the output of a mobility-1 linkage locks or its input stalls.
+    """Find where the output of a mobility-1 linkage locks or its input stalls.
 
     Parameters
     ----------
@@ -154,7 +155,7 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
 def _roots(m: Mechanism, model: PositionModel, plan: object, driver: Parameter,
            other: Parameter, kind: str, p_in: Parameter, p_out: Parameter,
            values: Array, states: list[State], found: list[IOSingularity]) -> None:
-    """The sign changes of q̇_other along a drive, refined by bisection, into ``found``."""
+    """Find the sign changes of q̇_other along a drive, refined by bisection, into ``found``."""
     ratios = [_ratio(model, s, driver, other) for s in states]
     for k in range(len(states) - 1):
         a, b = ratios[k], ratios[k + 1]

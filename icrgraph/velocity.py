@@ -23,7 +23,7 @@ RANK_TOLERANCE = 1e-9
 
 
 def null_space(chain: Chain, points: Array, axes: Array) -> tuple[Array, Array]:
-    """Twists spanning the null space of the constraints, and its dimension per element.
+    """Find twists spanning the null space of the constraints, and its dimension.
 
     ``points`` and ``axes`` are ``(N, joints, 2)`` in a frame of size about 1. Returns the
     basis ``(N, 3 * (bodies - 1), 3 * (bodies - 1))`` (right singular vectors, the last
@@ -72,7 +72,7 @@ def body_twists(chain: Chain, flat: Array) -> Array:
 
 
 def centres_from_twists(chain: Chain, twists: Array) -> Array:
-    """Homogeneous centres ``(N, pairs, 3)`` of every body pair from body twists.
+    """Compute homogeneous centres ``(N, pairs, 3)`` of every body pair from body twists.
 
     Parameters
     ----------

@@ -31,7 +31,7 @@ Array = npt.NDArray[np.float64]
 
 
 def _xy(h: Array) -> list[float] | None:
-    """A canonical homogeneous point as [x, y], None at infinity or undefined."""
+    """Return a canonical homogeneous point as [x, y], None at infinity or undefined."""
     xy = cartesian(h)
     return [float(xy[0]), float(xy[1])] if np.isfinite(xy).all() else None
 
@@ -41,7 +41,7 @@ def _number(value: float) -> float | None:
 
 
 def _shapes(m: Mechanism) -> list[dict[str, Any]]:
-    """What is drawn of each moving link: the joints its outline joins, in hull order."""
+    """Return what is drawn of each moving link: the joints its outline joins, in hull order."""
     shapes = []
     for k, link in enumerate(m.links):
         if link.name == m.ground:
@@ -58,7 +58,9 @@ def _shapes(m: Mechanism) -> list[dict[str, Any]]:
 
 def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance"
               ) -> dict[str, Any]:
-    """The viewer's frames and what it draws, as plain data (no NaN: null where undefined).
+    """Compute the viewer's frames and what it draws, as plain data.
+
+    No NaN: null where undefined.
 
     Parameters
     ----------
@@ -170,8 +172,9 @@ def _linkage_frames(m: Mechanism, frames: int) -> dict[str, Any]:
 
 @dataclass(frozen=True)
 class View:
-    """An interactive view: its data and the self-contained page; it shows itself in a
-    notebook (in a frame of its own, so that its script runs there).
+    """An interactive view: its data and the self-contained page.
+
+    It shows itself in a notebook (in a frame of its own, so that its script runs there).
 
     Examples
     --------
@@ -193,8 +196,9 @@ class View:
         return (_PAGE.replace("@TITLE@", title).replace("@DATA@", payload))
 
     def write(self, path: str | Path, *, overwrite: bool = False) -> Path:
-        """Write the page to ``path`` (atomically; an existing file is kept unless
-        ``overwrite``).
+        """Write the page to ``path``, atomically.
+
+        An existing file is kept unless ``overwrite``.
 
         Parameters
         ----------
@@ -233,7 +237,7 @@ class View:
 
 
 def view(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance") -> View:
-    """The interactive view of ``mechanism`` (see :func:`view_data`).
+    """Build the interactive view of ``mechanism`` (see :func:`view_data`).
 
     Parameters
     ----------

@@ -128,7 +128,7 @@ class Document:
         return None, None
 
     def problem(self, message: str, path: tuple[str, ...] = (), hint: str = "") -> Problem:
-        r"""A problem located at ``path`` in the document.
+        r"""Return a problem located at ``path`` in the document.
 
         Parameters
         ----------
@@ -223,7 +223,7 @@ class _Walker:
         return result
 
     def _at(self, node: yaml.Node, message: str, path: tuple[str, ...], hint: str) -> None:
-        """A problem located where ``node`` starts."""
+        """Return a problem located where ``node`` starts."""
         self.document.problems.append(Problem(message, path, hint, node.start_mark.line + 1,
                                               node.start_mark.column + 1))
 
@@ -235,8 +235,9 @@ class _Walker:
 
 
 def _scan(text: str) -> Problem | None:
-    """The first structural problem of the event stream (too deep, too many values, a
-    recursive alias), found without recursion, before anything is composed.
+    """Find the first structural problem of the event stream, before anything is composed.
+
+    Too deep, too many values, a recursive alias; found without recursion.
     """
     depth, count = 0, 0
     open_anchors: list[str | None] = []
@@ -334,7 +335,7 @@ def compose_document(text: str) -> Document:
 
 def read_text(path: str | os.PathLike[str],
               what: str = "file") -> tuple[str | None, Problem | None]:
-    """The text of ``path``, or the problem that stops it being read.
+    """Read the text of ``path``, or return the problem that stops it being read.
 
     Only a regular file of at most :data:`MAX_BYTES` is read (a FIFO or a device would block
     or never end); it must be UTF-8, and a bad byte is located by line and column.

@@ -1,13 +1,21 @@
-"""The docstrings are numpydoc: every function the API reference lists, and every public
-function of every module (its ``__all__``), documents its parameters and what it returns and
-has a runnable example (the doctests run them); every class of the reference documents its
-parameters or attributes and has an example. Checked with numpydoc's own validation (a test
-dependency)."""
+"""The docstrings are numpydoc, checked with numpydoc's own validation (a test dependency).
+
+Every function the API reference lists, every public function of every module (its
+``__all__``) and every public method of their classes passes every check numpydoc has, but for
+a See Also section and an extended summary (optional): parameters documented in order and with
+types, a return value described, a one-line summary in the imperative, sections in order, a
+runnable example (the doctests run them). Every class documents its parameters or attributes
+and has an example. Every function that raises an exception itself names it (or a base of it)
+in its Raises section.
+"""
 
 from __future__ import annotations
 
+import ast
+import builtins
 import inspect
 import re
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -28,7 +36,11 @@ def test_every_entry_has_a_numpydoc_docstring(name):
     if inspect.isclass(validate.Validator._load_obj(name)):
         _assert_class_documented(name)
     else:
-        _assert_documented(name, {"PR01", "PR02", "RT01", "EX01", "GL08"})
+        _assert_documented(name)
+
+
+# Optional sections: "See Also" and an extended summary.
+OPTIONAL = {"SA01", "ES01"}
 
 
 def _public(kind):
@@ -64,10 +76,13 @@ def _methods(classes):
     return out
 
 
-def _assert_documented(name, codes):
-    found = validate.validate(name)
-    missing = {code for code, _ in found["errors"]} & codes
-    assert not missing, (name, [m for c, m in found["errors"] if c in missing])
+def _assert_documented(name, inherits=False):
+    """Every numpydoc check but the optional ones passes; with ``inherits``, a method without
+    a docstring of its own passes if it inherits one (Sphinx shows the base's)."""
+    obj = validate.Validator._load_obj(name)
+    allowed = OPTIONAL | ({"GL08"} if inherits and inspect.getdoc(obj) else set())
+    errors = [(c, m) for c, m in validate.validate(name)["errors"] if c not in allowed]
+    assert not errors, (name, errors)
 
 
 def _assert_class_documented(name):
@@ -92,7 +107,7 @@ def test_there_are_public_functions_classes_and_methods_to_check():
 
 @pytest.mark.parametrize("name", PUBLIC)
 def test_every_public_function_documents_its_parameters_returns_and_an_example(name):
-    _assert_documented(name, {"PR01", "PR02", "RT01", "EX01", "GL08"})
+    _assert_documented(name)
 
 
 @pytest.mark.parametrize("name", CLASSES)
@@ -102,4 +117,69 @@ def test_every_public_class_has_its_attributes_and_an_example(name):
 
 @pytest.mark.parametrize("name", ALL_METHODS)
 def test_every_public_method_is_documented_with_an_example(name):
-    _assert_documented(name, {"PR01", "PR02", "RT01", "EX01"})
+    _assert_documented(name, inherits=True)
+
+
+def _raised(obj):
+    """The exception classes ``obj``'s own body raises by name (not its nested functions)."""
+    fn = inspect.unwrap(getattr(obj, "fget", obj))
+    fn = getattr(fn, "__func__", fn)
+    tree = ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0]
+    names = set()
+    todo = list(ast.iter_child_nodes(tree))
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda)):
+            continue
+        if isinstance(node, ast.Raise) and node.exc is not None:
+            exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+            if isinstance(exc, ast.Name):
+                names.add(exc.id)
+        todo.extend(ast.iter_child_nodes(node))
+    found = {fn.__globals__.get(n, getattr(builtins, n, None)) for n in names}
+    # An abstract method's NotImplementedError is the base class's, not the user's.
+    return {c for c in found if isinstance(c, type) and issubclass(c, Exception)
+            and c is not NotImplementedError}
+
+
+def _listed(obj):
+    """The exception names a docstring's Raises section gives."""
+    doc = validate.Validator(validate.get_doc_object(obj)).doc
+    words = " ".join(f"{item.name} {item.type}" for item in doc["Raises"]).replace(",", " ")
+    return {w.split(".")[-1].strip("`~:") for w in words.split()}
+
+
+CALLABLES = sorted({n for n in NAMES + PUBLIC + ALL_METHODS
+                    if not inspect.isclass(validate.Validator._load_obj(n))})
+
+
+@pytest.mark.parametrize("name", CALLABLES)
+def test_what_a_function_raises_is_in_its_raises_section(name):
+    obj = validate.Validator._load_obj(name)
+    listed = _listed(obj)
+    missing = [c.__name__ for c in _raised(obj)
+               if not any(base.__name__ in listed for base in c.__mro__)]
+    assert not missing, (name, "raises", missing, "but its Raises section lists", listed)
+
+
+def test_the_raises_check_finds_a_raise_and_a_missing_section():
+    from icrgraph.geometry import join
+    from icrgraph.robot import Evaluation
+
+    assert _raised(Evaluation.state) == {ValueError}
+    assert _raised(join) == set()
+
+    def documented_wrongly():
+        """Do nothing.
+
+        Raises
+        ------
+        MobilityError
+            Never.
+        """
+        def inner():
+            raise KeyError("x")          # a nested function's: not this one's
+        raise ValueError("x")
+
+    assert _raised(documented_wrongly) == {ValueError}
+    assert _listed(documented_wrongly) == {"MobilityError"}

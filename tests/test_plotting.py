@@ -59,6 +59,42 @@ def test_every_bundled_mechanism_draws(name, tmp_path):
             assert by_gid(ax, f"point:{j.name}")
     assert by_gid(ax, "ground")
     saved(ax, tmp_path / f"{name}.png")
+    # as written: no label lies across a link's bar or a slide's guide, nor on a joint
+    assert _labels_on_lines(ax) == []
+
+
+def _bars(ax, renderer):
+    """Every drawn segment (links, bars, guides; not the Kennedy lines), in pixels."""
+    out = []
+    for line in ax.lines:
+        if line.get_linestyle() in ("None", "none", "", " ") or line.get_gid() == "kennedy-line":
+            continue
+        xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
+        out += list(zip(xy[:-1], xy[1:], strict=True))
+    return out
+
+
+def _labels_on_lines(ax):
+    """The labels whose box a drawn segment, or a joint's centre, passes through."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    renderer = FigureCanvasAgg(ax.figure).get_renderer()
+    samples = [np.linspace(a, b, 200) for a, b in _bars(ax, renderer)]
+    joints = by_gid(ax, "joints")
+    if joints:
+        samples.append(ax.transData.transform(
+            np.column_stack([joints[0].get_xdata(), joints[0].get_ydata()])))
+    points = np.vstack(samples) if samples else np.empty((0, 2))
+    hit = []
+    for t in ax.texts:
+        if getattr(t, "anncoords", None) != "offset points" or t.get_gid() == "info":
+            continue
+        b = t.get_window_extent(renderer)
+        inside = ((points[:, 0] > b.x0) & (points[:, 0] < b.x1) & (points[:, 1] > b.y0)
+                  & (points[:, 1] < b.y1))
+        if inside.any():
+            hit.append(t.get_text())
+    return hit
 
 
 def test_centres_are_drawn_where_they_are(robot, tmp_path):
@@ -303,6 +339,43 @@ def test_figures_are_cropped_to_what_is_drawn(robot, tmp_path):
     # what is blank at the borders: a few pixels, not a third of the image
     assert rows[0] + (len(white) - 1 - rows[-1]) < 0.05 * len(white)
     assert cols[0] + (white.shape[1] - 1 - cols[-1]) < 0.05 * white.shape[1]
+
+
+@pytest.mark.parametrize("style", ["screen", "paper"])
+def test_the_summary_box_covers_no_joint_label_or_ground(robot, style, tmp_path):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    with plotting.style(style):
+        axes = plotting.plot_before_after(avoid(robot, lam=3))
+        plotting.save(axes, tmp_path / "fig3.png")
+    for ax in axes:
+        renderer = FigureCanvasAgg(ax.figure).get_renderer()
+        (info,) = by_gid(ax, "info")
+        box = info.get_bbox_patch().get_window_extent(renderer)
+        assert "smallest distance" in info.get_text()
+        others = [t.get_window_extent(renderer) for t in ax.texts if t is not info
+                  and t.get_text()] + [p.get_window_extent(renderer)
+                                       for p in by_gid(ax, "ground")]
+        for other in others:
+            assert not box.overlaps(other)
+        joints = ax.transData.transform(np.column_stack(
+            [by_gid(ax, "joints")[0].get_xdata(), by_gid(ax, "joints")[0].get_ydata()]))
+        assert not any(box.contains(x, y) for x, y in joints)
+
+
+def test_the_paper_style_is_the_screen_layout_at_four_fifths(robot):
+    result = avoid(robot, lam=3)
+    sizes = {}
+    for name in ("screen", "paper"):
+        with plotting.style(name):
+            one = plotting.plot_mechanism(robot, platform_centres=True)
+            two = plotting.plot_before_after(result)
+            label = [t for t in one.texts if t.get_text() == "P1"][0]
+            sizes[name] = (one.figure.get_size_inches(), two[0].figure.get_size_inches(),
+                           label.get_fontsize(), one.get_legend().get_texts()[0].get_fontsize())
+    for screen, paper in zip(sizes["screen"], sizes["paper"], strict=True):
+        np.testing.assert_allclose(paper, 0.8 * np.asarray(screen))
+    np.testing.assert_allclose(sizes["paper"][0], [5.6, 4.4])
 
 
 def test_the_paper_style_and_the_resolution_are_chosen(tmp_path):

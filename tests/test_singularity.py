@@ -367,7 +367,7 @@ def test_the_jacobian_does_not_exist_at_a_leg_stretched_straight():
         for method in ("direct", "nullspace"):
             jac = velocity_jacobian(m, points, method=method)
             assert np.isfinite(jac).all() == exists
-    with pytest.raises(ValueError, match="as many outputs as freedoms"):
+    with pytest.raises(icrgraph.IcrGraphError, match="as many outputs as freedoms"):
         velocity_jacobian(icrgraph.load("fourbar"), method="direct")
 
 
