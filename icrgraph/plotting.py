@@ -13,6 +13,7 @@ import itertools
 import math
 import os
 import sys
+import weakref
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -184,10 +185,9 @@ def plot_mechanism(
             ax.plot(*pins.T, color=colour, lw=3.5, solid_capstyle="round",
                     gid=f"link:{link.name}")
         if labels:
-            ax.annotate(link.name, anchor, textcoords="offset points", xytext=(0, 7),
-                        ha="center", fontsize=_fs(8), color=colour, fontweight="bold",
-                        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour,
-                              "lw": 0.6, "alpha": 0.85})
+            _label(ax, link.name, anchor, (0, 7), ha="center", fontsize=_fs(8), color=colour,
+                   fontweight="bold", bbox={"boxstyle": "round,pad=0.15", "fc": "white",
+                                            "ec": colour, "lw": 0.6, "alpha": 0.85})
     for joint in m.joints:
         draw = _DRAWINGS.get(joint.type)
         if draw is not None:
@@ -204,8 +204,7 @@ def plot_mechanism(
                 mew=1.6, zorder=5, gid="actuated", linestyle="none")
     if labels:
         for joint in m.joints:
-            ax.annotate(joint.name, joint.at, textcoords="offset points", xytext=(6, -11),
-                        fontsize=_fs(8), color="0.25")
+            _label(ax, joint.name, joint.at, (6, -11), fontsize=_fs(8), color="0.25")
     infinite: list[tuple[Array, str]] = []
     lines: list[tuple[Array, Array]] = []
     if centres:
@@ -242,6 +241,19 @@ def plot_mechanism(
     return ax
 
 
+def _label(ax: Axes, text: str, xy: Any, offset: tuple[float, float], **style: Any) -> Any:
+    """Write ``text`` at ``offset`` points from ``xy``, with a leader line for when it is moved.
+
+    The line shows where :func:`_declutter` places the label far from its point.
+    """
+    style.setdefault("bbox", {"boxstyle": "square,pad=0.1", "fc": "none", "ec": "none"})
+    label = ax.annotate(text, xy, textcoords="offset points", xytext=offset,
+                        arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.55",
+                                    "shrinkA": 0, "shrinkB": 2}, **style)
+    label.arrow_patch.set_visible(False)
+    return label
+
+
 def _legend(ax: Axes) -> None:
     """Draw a legend of what was drawn (by the artists' gids), below the drawing."""
     from matplotlib.lines import Line2D
@@ -269,15 +281,20 @@ def _legend(ax: Axes) -> None:
               fontsize=_fs(7), frameon=False, handlelength=2.2)
 
 
+#: Each label's offset as drawn, before :func:`_declutter` moved it.
+_HOME: weakref.WeakKeyDictionary[Any, tuple[float, float]] = weakref.WeakKeyDictionary()
+
+
 def _declutter(ax: Axes) -> None:
     """Place the labels and the summary box so that they cover no label, marker or ground.
 
     The labels are annotations in offset points. In the order drawn, each keeps its offset if it
-    is clear of the ones placed before it, else takes the nearest clear offset on rings about its
-    point (8 directions, rings 9 points apart). Drawn lines (links, bars, guides) are obstacles
-    of less weight: a label may cross one where nothing else is clear. A summary box (a text of
-    gid ``"info"``) then takes the corner of the axes where it covers least, or, where none is
-    clear, a place below the drawing.
+    is clear of the ones placed before it, else the offset on rings about its point (8
+    directions, rings 9 points apart) where what it covers and how far it strays weigh least.
+    Drawn lines (links, bars, guides, outlines, arrows) are obstacles as well as labels, markers
+    and the ground. A label placed three rings or more from its point shows its leader line. A
+    summary box (a text of gid ``"info"``) then takes the corner of the axes where it covers
+    least, or, where none is clear, a place below the drawing.
     """
     figure = ax.figure
     infos = [t for t in ax.texts if t.get_gid() == "info"]
@@ -294,10 +311,28 @@ def _declutter(ax: Axes) -> None:
     def block(box: Any, weight: float = 1.0) -> None:
         rows.append((box.x0, box.y0, box.x1, box.y1, weight))
 
-    for patch in ax.patches:   # the ground: a label beside a pivot, not on its hatching
-        if patch.get_gid() == "ground":
-            block(patch.get_window_extent(renderer))
     per_point = figure.dpi / 72.0
+
+    def trace(xy: Array, half: float, weight: float) -> None:
+        """Boxes every few pixels along the polyline ``xy`` (pixels)."""
+        for a, b in itertools.pairwise(xy):
+            count = int(np.hypot(*(b - a)) // (4 * half)) + 2
+            rows.extend((x - half, y - half, x + half, y + half, weight)
+                        for x, y in np.linspace(a, b, count))
+
+    for patch in ax.patches:
+        gid = str(patch.get_gid())
+        if gid == "ground":   # a label beside a pivot, not on its hatching
+            block(patch.get_window_extent(renderer))
+        if gid == "ground" or gid.split(":")[0] in ("slide", "slot", "profile", "roller"):
+            path = patch.get_transform().transform_path(patch.get_path())
+            for polygon in path.to_polygons(closed_only=False):
+                trace(polygon, 1.5 * per_point, 2.0)
+    for text in ax.texts:   # the arrows of d and of far centres
+        if text.get_gid() in ("vector-d", "infinite-centre") and text.arrow_patch is not None:
+            path = text.arrow_patch.get_path()
+            for polygon in path.to_polygons(closed_only=False):
+                trace(polygon, 1.5 * per_point, 2.0)
     for line in ax.lines:
         xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
         if line.get_marker() not in (None, "None", "none", ""):   # joints, centres
@@ -306,11 +341,7 @@ def _declutter(ax: Axes) -> None:
         if line.get_linestyle() in ("None", "none", "", " ") or line.get_gid() == (
                 "kennedy-line") or len(xy) < 2:
             continue
-        half = max(0.5 * line.get_linewidth() * per_point, 1.0)
-        for a, b in itertools.pairwise(xy):   # a bar: boxes every few pixels along it
-            count = int(np.hypot(*(b - a)) // (4 * half)) + 2
-            for x, y in np.linspace(a, b, count):
-                rows.append((x - half, y - half, x + half, y + half, 0.25))
+        trace(xy, max(0.5 * line.get_linewidth() * per_point, 1.0), 2.0)   # a bar
     obstacles = np.array(rows, dtype=np.float64).reshape(-1, 5)
 
     def covered(box: Any) -> float:
@@ -325,32 +356,38 @@ def _declutter(ax: Axes) -> None:
         obstacles = np.vstack([obstacles, [box.x0, box.y0, box.x1, box.y1, 1.0]])
 
     for text in texts:
-        base = tuple(float(v) for v in text.xyann)
-        candidates = [base] + [(base[0] + r * math.cos(a), base[1] + r * math.sin(a))
-                               for r in np.arange(9.0, 120.0, 9.0) for a in angles]
+        # the offset it was drawn at, not where an earlier pass (before the layout) put it
+        base = _HOME.setdefault(text, tuple(float(v) for v in text.xyann))
+        candidates = [(0, base)] + [
+            (ring, (base[0] + r * math.cos(a), base[1] + r * math.sin(a)))
+            for ring, r in enumerate(np.arange(9.0, 120.0, 9.0), start=1) for a in angles]
         best = None
-        for offset in candidates:
+        for ring, offset in candidates:
             text.xyann = offset
-            box = text.get_window_extent(renderer).expanded(1.06, 1.12)
-            cost = covered(box)
+            box = _text_box(text, renderer).expanded(1.06, 1.12)
+            cover = covered(box)
+            # each ring out costs 1% of the label's area: a label crosses a little of a
+            # marker rather than stray far from it
+            cost = cover + 0.01 * ring * box.width * box.height
             if best is None or cost < best[0]:
-                best = (cost, offset, box)
-            if cost == 0:
+                best = (cost, offset, box, ring)
+            if cover == 0:   # the nearest clear place: any further out costs more
                 break
-        # nowhere clear near it: where it is covered least
         text.xyann = best[1]
         place(best[2])
+        if text.arrow_patch is not None:   # far from its point: a line to it
+            text.arrow_patch.set_visible(best[3] >= 3)
     if infos:   # every other text is in the summary box's way (the label d, say)
         for t in ax.texts:
             if t not in texts and t not in infos and t.get_visible() and t.get_text():
-                place(t.get_window_extent(renderer))
+                place(_text_box(t, renderer))
     corners = [(0.02, 0.02, "left", "bottom"), (0.98, 0.02, "right", "bottom"),
                (0.02, 0.98, "left", "top"), (0.98, 0.98, "right", "top")]
     for info in infos:
         best = None
         for x, y, ha, va in corners:
             _anchor(info, "axes fraction", (x, y), ha, va)
-            box = info.get_window_extent(renderer).expanded(1.1, 1.25)
+            box = _text_box(info, renderer).expanded(1.1, 1.25)
             cost = covered(box)
             if best is None or cost < best[0]:
                 best = (cost, (x, y, ha, va), box)
@@ -361,6 +398,15 @@ def _declutter(ax: Axes) -> None:
             x, y, ha, va = best[1]
             _anchor(info, "axes fraction", (x, y), ha, va)
             place(best[2])
+
+
+def _text_box(text: Any, renderer: Any) -> Any:
+    """Return the box of a text's letters where it is now, without a leader line."""
+    from matplotlib.text import Annotation, Text
+
+    if isinstance(text, Annotation):
+        text.update_positions(renderer)
+    return Text.get_window_extent(text, renderer)
 
 
 def _anchor(info: Any, coords: Any, xy: tuple[float, float], ha: str, va: str,
@@ -487,8 +533,8 @@ def _draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
                              f"({h[0]:.4g}, {h[1]:.4g})"))
             continue
         finite.append(h[:2])
-        ax.annotate(_centre_label(plan, (i, j)), h[:2], textcoords="offset points",
-                    xytext=(4, 4), fontsize=_fs(7), color="#b2182b")
+        _label(ax, _centre_label(plan, (i, j)), h[:2], (4, 4), fontsize=_fs(7),
+               color="#b2182b")
     if finite:
         ax.plot(*np.array(finite).T, "x", color="#b2182b", ms=6, mew=1.5, zorder=6,
                 gid="centres", linestyle="none")
@@ -523,16 +569,16 @@ def _draw_platform_centres(ax: Axes, m: Mechanism,
             infinite.append((h[:2], label))
             continue
         ax.plot(*h[:2], "*", ms=13, mfc="gold", mec="black", zorder=7, gid="platform-centre")
-        ax.annotate(f"ICR({m.ground},{m.platform}) {label}{role}", h[:2],
-                    textcoords="offset points", xytext=(7, 5), fontsize=_fs(7))
+        _label(ax, f"ICR({m.ground},{m.platform}) {label}{role}", h[:2], (7, 5),
+               fontsize=_fs(7))
     if analysis.fixed_group is not None and analysis.moving_group is not None:
         a, b = centres[analysis.fixed_group], centres[analysis.moving_group]
         if a[2] != 0 and b[2] != 0:
             ax.annotate("", xy=b[:2], xytext=a[:2], gid="vector-d",
                         arrowprops={"arrowstyle": "-|>", "color": "#b2182b", "lw": 1.8})
             mid = (a[:2] + b[:2]) / 2
-            ax.annotate("d", mid, textcoords="offset points", xytext=(-10, 2),
-                        color="#b2182b", fontsize=_fs(10), fontweight="bold")
+            _label(ax, "d", mid, (-10, 2), color="#b2182b", fontsize=_fs(10),
+                   fontweight="bold")
     return infinite
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
 import numpy as np
@@ -24,6 +26,15 @@ def saved(ax, path):
     assert image.ndim == 3 and image.shape[0] > 100 and image.shape[1] > 100
     assert image[..., :3].std() > 0.02, "the image is blank"
     return image
+
+
+def _text_box(text, renderer):
+    """The box of a text's letters as drawn (an annotation's leader line left out)."""
+    from matplotlib.text import Annotation, Text
+
+    if isinstance(text, Annotation):
+        text.update_positions(renderer)
+    return Text.get_window_extent(text, renderer)
 
 
 def by_gid(ax, gid):
@@ -70,7 +81,7 @@ def _bars(ax, renderer):
         if line.get_linestyle() in ("None", "none", "", " ") or line.get_gid() == "kennedy-line":
             continue
         xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
-        out += list(zip(xy[:-1], xy[1:], strict=True))
+        out += list(itertools.pairwise(xy))
     return out
 
 
@@ -89,7 +100,7 @@ def _labels_on_lines(ax):
     for t in ax.texts:
         if getattr(t, "anncoords", None) != "offset points" or t.get_gid() == "info":
             continue
-        b = t.get_window_extent(renderer)
+        b = _text_box(t, renderer)
         inside = ((points[:, 0] > b.x0) & (points[:, 0] < b.x1) & (points[:, 1] > b.y0)
                   & (points[:, 1] < b.y1))
         if inside.any():
@@ -272,7 +283,7 @@ def _label_boxes(ax):
 
     # the figure as saved (save lays it out, places the labels, and closes it)
     renderer = FigureCanvasAgg(ax.figure).get_renderer()
-    return [(t.get_text(), t.get_window_extent(renderer)) for t in ax.texts
+    return [(t.get_text(), _text_box(t, renderer)) for t in ax.texts
             if t.get_visible() and t.get_text()]
 
 
@@ -341,6 +352,32 @@ def test_figures_are_cropped_to_what_is_drawn(robot, tmp_path):
     assert cols[0] + (white.shape[1] - 1 - cols[-1]) < 0.05 * white.shape[1]
 
 
+def test_a_label_moved_far_from_its_point_has_a_line_to_it(tmp_path):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    ax = plotting.plot_mechanism(icrgraph.load("3prrr"), platform_centres=True)
+    plotting.save(ax, tmp_path / "crowded.png")
+    renderer = FigureCanvasAgg(ax.figure).get_renderer()
+    far = near = 0
+    for t in ax.texts:
+        if t.arrow_patch is None or not t.get_text():   # (the arrow of d is no label)
+            continue
+        point = ax.transData.transform(t.xy)
+        box = _text_box(t, renderer)
+        gap = np.hypot(max(box.x0 - point[0], 0, point[0] - box.x1),
+                       max(box.y0 - point[1], 0, point[1] - box.y1)) * 72 / ax.figure.dpi
+        if t.arrow_patch.get_visible():
+            far += 1
+            # the path as drawn at this resolution (_text_box updated the positions)
+            ends = t.arrow_patch.get_path().vertices[[0, -1]]
+            # the line runs from the label's box to (2 points short of) its point
+            assert min(np.hypot(*(ends - point).T)) * 72 / ax.figure.dpi < 3
+        else:
+            near += 1
+            assert gap < 30, t.get_text()   # beside its point, within three rings
+    assert far >= 1 and near >= 5
+
+
 @pytest.mark.parametrize("style", ["screen", "paper"])
 def test_the_summary_box_covers_no_joint_label_or_ground(robot, style, tmp_path):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -353,7 +390,7 @@ def test_the_summary_box_covers_no_joint_label_or_ground(robot, style, tmp_path)
         (info,) = by_gid(ax, "info")
         box = info.get_bbox_patch().get_window_extent(renderer)
         assert "smallest distance" in info.get_text()
-        others = [t.get_window_extent(renderer) for t in ax.texts if t is not info
+        others = [_text_box(t, renderer) for t in ax.texts if t is not info
                   and t.get_text()] + [p.get_window_extent(renderer)
                                        for p in by_gid(ax, "ground")]
         for other in others:
@@ -370,7 +407,7 @@ def test_the_paper_style_is_the_screen_layout_at_four_fifths(robot):
         with plotting.style(name):
             one = plotting.plot_mechanism(robot, platform_centres=True)
             two = plotting.plot_before_after(result)
-            label = [t for t in one.texts if t.get_text() == "P1"][0]
+            label = next(t for t in one.texts if t.get_text() == "P1")
             sizes[name] = (one.figure.get_size_inches(), two[0].figure.get_size_inches(),
                            label.get_fontsize(), one.get_legend().get_texts()[0].get_fontsize())
     for screen, paper in zip(sizes["screen"], sizes["paper"], strict=True):
