@@ -355,6 +355,9 @@ def _declutter(ax: Axes) -> None:
         nonlocal obstacles
         obstacles = np.vstack([obstacles, [box.x0, box.y0, box.x1, box.y1, 1.0]])
 
+    for t in ax.texts:   # the texts that stay where they are (a far centre's, at its arrow)
+        if t not in texts and t not in infos and t.get_visible() and t.get_text():
+            place(_text_box(t, renderer))
     for text in texts:
         # the offset it was drawn at, not where an earlier pass (before the layout) put it
         base = _HOME.setdefault(text, tuple(float(v) for v in text.xyann))
@@ -377,10 +380,6 @@ def _declutter(ax: Axes) -> None:
         place(best[2])
         if text.arrow_patch is not None:   # far from its point: a line to it
             text.arrow_patch.set_visible(best[3] >= 3)
-    if infos:   # every other text is in the summary box's way (the label d, say)
-        for t in ax.texts:
-            if t not in texts and t not in infos and t.get_visible() and t.get_text():
-                place(_text_box(t, renderer))
     corners = [(0.02, 0.02, "left", "bottom"), (0.98, 0.02, "right", "bottom"),
                (0.02, 0.98, "left", "top"), (0.98, 0.98, "right", "top")]
     for info in infos:
@@ -598,11 +597,14 @@ def _draw_infinite(ax: Axes, items: list[tuple[Array, str]]) -> None:
         tip = centre + t * d + side
         text = label if " at (" in label else f"{label} at ∞"
         tail = tip - 0.2 * t * d
-        ax.annotate(text, xy=tip, xytext=tail, fontsize=_fs(7),
-                    ha="right" if d[0] > 0.3 else "left" if d[0] < -0.3 else "center",
-                    va="top" if d[1] > 0.3 else "bottom" if d[1] < -0.3 else "center",
+        ax.annotate("", xy=tip, xytext=tail,
                     arrowprops={"arrowstyle": "-|>", "color": "#2166ac", "lw": 1.5},
-                    color="#2166ac", gid="infinite-centre")
+                    gid="infinite-centre")
+        # its label at the tail, where the placer may move it (two far centres alike)
+        _label(ax, text, tail, (0, 0), fontsize=_fs(7), color="#2166ac",
+               ha="right" if d[0] > 0.3 else "left" if d[0] < -0.3 else "center",
+               va="top" if d[1] > 0.3 else "bottom" if d[1] < -0.3 else "center",
+               gid="infinite-label")
 
 
 def plot_circle_diagram(plan: ICRPlan | Mechanism, ax: Axes | None = None, *,

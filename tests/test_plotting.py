@@ -70,8 +70,10 @@ def test_every_bundled_mechanism_draws(name, tmp_path):
             assert by_gid(ax, f"point:{j.name}")
     assert by_gid(ax, "ground")
     saved(ax, tmp_path / f"{name}.png")
-    # as written: no label lies across a link's bar or a slide's guide, nor on a joint
+    # as written: no label lies across a link's bar or a slide's guide, nor on a joint, nor
+    # on another label (far centres' labels included)
     assert _labels_on_lines(ax) == []
+    assert _overlapping_labels(ax) == []
 
 
 def _bars(ax, renderer):
@@ -120,14 +122,22 @@ def test_centres_are_drawn_where_they_are(robot, tmp_path):
         assert np.min(np.linalg.norm(xy - point, axis=1)) < 1e-9
     assert by_gid(ax, "kennedy-line")
     # ICR(3,6) is 66 units away: drawn as an arrow at the border, not squashing the view.
-    assert any("3,6 at" in a.get_text() for a in by_gid(ax, "infinite-centre"))
+    assert any("3,6 at" in a.get_text() for a in by_gid(ax, "infinite-label"))
     assert ax.get_xlim()[0] > -20
     saved(ax, tmp_path / "centres.png")
 
 
+def _arrow_of(ax, pair):
+    """The arrows of a far centre ``pair``: those whose tail holds the label naming it."""
+    tails = [label.xy for label in by_gid(ax, "infinite-label")
+             if label.get_text().startswith(pair)]
+    return [a for a in by_gid(ax, "infinite-centre")
+            if any(np.allclose(a.xyann, tail) for tail in tails)]
+
+
 def test_centre_at_infinity_is_an_arrow_its_way(tmp_path):
     ax = plotting.plot_mechanism(icrgraph.load("slider-crank"), centres=True)
-    arrows = [a for a in by_gid(ax, "infinite-centre") if a.get_text().startswith("1,4")]
+    arrows = _arrow_of(ax, "1,4")
     assert len(arrows) == 1
     tip, tail = np.array(arrows[0].xy), np.array(arrows[0].xyann)
     direction = (tip - tail) / np.linalg.norm(tip - tail)
@@ -287,15 +297,28 @@ def _label_boxes(ax):
             if t.get_visible() and t.get_text()]
 
 
+def _overlapping_labels(ax):
+    """The pairs of texts whose boxes overlap."""
+    boxes = _label_boxes(ax)
+    return [(a, b) for i, (a, p) in enumerate(boxes) for b, q in boxes[i + 1:]
+            if min(min(p.x1, q.x1) - max(p.x0, q.x0), min(p.y1, q.y1) - max(p.y0, q.y0)) > 0]
+
+
 def test_no_two_labels_overlap_on_the_papers_fig_1(robot, tmp_path):
     ax = plotting.plot_mechanism(robot, centres=True, without=[4], kennedy_lines=True)
     plotting.save(ax, tmp_path / "fig1.png")   # after the layout, as written
-    boxes = _label_boxes(ax)
-    assert len(boxes) > 20
-    for i, (a, p) in enumerate(boxes):
-        for b, q in boxes[i + 1:]:
-            overlap = min(p.x1, q.x1) - max(p.x0, q.x0), min(p.y1, q.y1) - max(p.y0, q.y0)
-            assert min(overlap) <= 0, (a, b)
+    assert len(_label_boxes(ax)) > 20
+    assert _overlapping_labels(ax) == []
+
+
+def test_labels_of_far_centres_alike_are_kept_apart(tmp_path):
+    # the slider-crank's ICR(1,3) (far) and ICR(1,4) (at infinity) point the same way: their
+    # labels at the arrows' tails overlapped before the placer could move them
+    ax = plotting.plot_mechanism(icrgraph.load("slider-crank"), centres=True)
+    plotting.save(ax, tmp_path / "far.png")
+    names = [t.get_text() for t in by_gid(ax, "infinite-label")]
+    assert any(n.startswith("1,3 at (") for n in names) and "1,4 at ∞" in names
+    assert _overlapping_labels(ax) == []
 
 
 def test_the_legend_names_every_marker_and_line_drawn(robot):
@@ -321,7 +344,7 @@ def test_driven_joints_are_drawn_apart_from_the_others():
 def test_a_centre_at_infinity_points_its_true_way_and_keeps_its_kennedy_line():
     m = icrgraph.load("slider-crank")
     ax = plotting.plot_mechanism(m, centres=True, kennedy_lines=True)
-    (arrow,) = [a for a in by_gid(ax, "infinite-centre") if a.get_text().startswith("1,4")]
+    (arrow,) = _arrow_of(ax, "1,4")
     tip, tail = np.array(arrow.xy), np.array(arrow.xyann)
     drawn = (tip - tail) / np.linalg.norm(tip - tail)
     expected = icrgraph.instant_centres(m, actuators="free")["1", "4"][:2]   # (0, 1)
