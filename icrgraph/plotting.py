@@ -305,44 +305,7 @@ def _declutter(ax: Axes) -> None:
     figure.draw_without_rendering()   # the layout as drawn: the equal aspect applied
     renderer = figure.canvas.get_renderer()
     angles = np.radians(np.arange(0, 360, 45))
-    # obstacles as rows (x0, y0, x1, y1, weight) in display coordinates
-    rows: list[tuple[float, ...]] = []
-
-    def block(box: Any, weight: float = 1.0) -> None:
-        rows.append((box.x0, box.y0, box.x1, box.y1, weight))
-
-    per_point = figure.dpi / 72.0
-
-    def trace(xy: Array, half: float, weight: float) -> None:
-        """Boxes every few pixels along the polyline ``xy`` (pixels)."""
-        for a, b in itertools.pairwise(xy):
-            count = int(np.hypot(*(b - a)) // (4 * half)) + 2
-            rows.extend((x - half, y - half, x + half, y + half, weight)
-                        for x, y in np.linspace(a, b, count))
-
-    for patch in ax.patches:
-        gid = str(patch.get_gid())
-        if gid == "ground":   # a label beside a pivot, not on its hatching
-            block(patch.get_window_extent(renderer))
-        if gid == "ground" or gid.split(":")[0] in ("slide", "slot", "profile", "roller"):
-            path = patch.get_transform().transform_path(patch.get_path())
-            for polygon in path.to_polygons(closed_only=False):
-                trace(polygon, 1.5 * per_point, 2.0)
-    for text in ax.texts:   # the arrows of d and of far centres
-        if text.get_gid() in ("vector-d", "infinite-centre") and text.arrow_patch is not None:
-            path = text.arrow_patch.get_path()
-            for polygon in path.to_polygons(closed_only=False):
-                trace(polygon, 1.5 * per_point, 2.0)
-    for line in ax.lines:
-        xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
-        if line.get_marker() not in (None, "None", "none", ""):   # joints, centres
-            half = 0.5 * line.get_markersize() * per_point
-            rows += [(x - half, y - half, x + half, y + half, 1.0) for x, y in xy]
-        if line.get_linestyle() in ("None", "none", "", " ") or line.get_gid() == (
-                "kennedy-line") or len(xy) < 2:
-            continue
-        trace(xy, max(0.5 * line.get_linewidth() * per_point, 1.0), 2.0)   # a bar
-    obstacles = np.array(rows, dtype=np.float64).reshape(-1, 5)
+    obstacles = _obstacles(ax, renderer, skip=texts + infos)
 
     def covered(box: Any) -> float:
         """Return the weighted area of ``box`` that obstacles and placed labels cover."""
@@ -355,9 +318,6 @@ def _declutter(ax: Axes) -> None:
         nonlocal obstacles
         obstacles = np.vstack([obstacles, [box.x0, box.y0, box.x1, box.y1, 1.0]])
 
-    for t in ax.texts:   # the texts that stay where they are (a far centre's, at its arrow)
-        if t not in texts and t not in infos and t.get_visible() and t.get_text():
-            place(_text_box(t, renderer))
     for text in texts:
         # the offset it was drawn at, not where an earlier pass (before the layout) put it
         base = _HOME.setdefault(text, tuple(float(v) for v in text.xyann))
@@ -397,6 +357,49 @@ def _declutter(ax: Axes) -> None:
             x, y, ha, va = best[1]
             _anchor(info, "axes fraction", (x, y), ha, va)
             place(best[2])
+
+
+def _obstacles(ax: Axes, renderer: Any, skip: Sequence[Any]) -> Array:
+    """Return what a label must not cover, as rows ``(x0, y0, x1, y1, weight)`` in pixels.
+
+    The markers (joints, centres), the ground, every drawn line (bars, guides, outlines of
+    slides, slots, profiles and rollers, the arrows of d and of far centres) as boxes every
+    few pixels along it, and the texts that stay where they are (all but ``skip``).
+    """
+    per_point = ax.figure.dpi / 72.0
+    rows: list[tuple[float, ...]] = []
+
+    def trace(xy: Array, half: float) -> None:
+        for a, b in itertools.pairwise(xy):
+            count = int(np.hypot(*(b - a)) // (4 * half)) + 2
+            rows.extend((x - half, y - half, x + half, y + half, 2.0)
+                        for x, y in np.linspace(a, b, count))
+
+    for patch in ax.patches:
+        gid = str(patch.get_gid())
+        if gid == "ground":   # a label beside a pivot, not on its hatching
+            box = patch.get_window_extent(renderer)
+            rows.append((box.x0, box.y0, box.x1, box.y1, 1.0))
+        if gid == "ground" or gid.split(":")[0] in ("slide", "slot", "profile", "roller"):
+            path = patch.get_transform().transform_path(patch.get_path())
+            for polygon in path.to_polygons(closed_only=False):
+                trace(polygon, 1.5 * per_point)
+    for text in ax.texts:
+        if text.get_gid() in ("vector-d", "infinite-centre") and text.arrow_patch is not None:
+            for polygon in text.arrow_patch.get_path().to_polygons(closed_only=False):
+                trace(polygon, 1.5 * per_point)
+        elif text not in skip and text.get_visible() and text.get_text():
+            box = _text_box(text, renderer)   # a text that stays put (a far centre's)
+            rows.append((box.x0, box.y0, box.x1, box.y1, 1.0))
+    for line in ax.lines:
+        xy = ax.transData.transform(np.column_stack([line.get_xdata(), line.get_ydata()]))
+        if line.get_marker() not in (None, "None", "none", ""):   # joints, centres
+            half = 0.5 * line.get_markersize() * per_point
+            rows += [(x - half, y - half, x + half, y + half, 1.0) for x, y in xy]
+        if line.get_linestyle() not in ("None", "none", "", " ") and line.get_gid() != (
+                "kennedy-line") and len(xy) > 1:
+            trace(xy, max(0.5 * line.get_linewidth() * per_point, 1.0))   # a bar
+    return np.array(rows, dtype=np.float64).reshape(-1, 5)
 
 
 def _text_box(text: Any, renderer: Any) -> Any:
