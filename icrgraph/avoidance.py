@@ -902,11 +902,11 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
 
 
 def _path_signs(robot: Robot, start: State, targets: Array) -> Array:
-    """Sign the singularity function along straight paths from ``start`` to ``targets``.
+    """Return the singularity function's signs along straight paths from ``start`` to targets.
 
-    The paths are straight in the redundant parameters, the platform held, one to each target ``(N,
-    r)``, sampled every half degree (or 0.5% of the size) of the largest change: ``(N, K)``, NaN
-    where the path cannot be assembled.
+    The paths are straight in the redundant parameters, the platform held, one to each target
+    ``(N, r)``, sampled every half degree (or 0.5% of the size) of the largest change:
+    ``(N, K)``, NaN where the path cannot be assembled.
     """
     positions = robot.positions
     begin = positions.values(start, robot.redundant)

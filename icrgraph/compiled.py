@@ -214,7 +214,7 @@ def _centres_source(kernel: Any, estimates: bool = False) -> str:
 
 
 def _with_serial_twin(text: str) -> str:
-    """Follow module source ``text``, whose last function is ``run``, by its serial twin.
+    """Append to module source ``text`` the serial twin of its last function, ``run``.
 
     ``run`` is parallel; ``run_serial`` is for batches too small to pay for starting the threads.
     """

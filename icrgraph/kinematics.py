@@ -857,8 +857,8 @@ class PositionModel:
     def velocities(self, state: State) -> tuple[Array, Array]:
         """How the joints and slide directions move along the self-motion at ``state``.
 
-        Per unit change of each redundant parameter, at one configuration: the joints ``(joints, 2,
-        r)`` and the slide directions.
+        Per unit change of each redundant parameter, at one configuration: the joints
+        ``(joints, 2, r)`` and the slide directions.
 
         Parameters
         ----------

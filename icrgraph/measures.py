@@ -50,8 +50,8 @@ def _pairs(groups: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
 def _split(local: Array) -> tuple[Array, Array, Array]:
     """Split homogeneous points into a finite mask, Cartesian points and directions.
 
-    Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit directions ``(N, G,
-    2)`` (for the points at infinity).
+    Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit directions
+    ``(N, G, 2)`` (for the points at infinity).
     """
     xy, w = local[..., :2], local[..., 2]
     # sqrt of the sum of squares, not hypot: in the frame no coordinate is near overflow;
