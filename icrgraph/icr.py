@@ -1443,6 +1443,11 @@ def velocity_centres(
     Centres
         Every centre, by the velocity analysis.
 
+    Raises
+    ------
+    MobilityError
+        If the chain does not have mobility 1 (as for :func:`icr_plan`).
+
     Examples
     --------
     >>> import icrgraph

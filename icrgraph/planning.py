@@ -567,6 +567,12 @@ def bottleneck_path(clearance: npt.ArrayLike, sign: npt.ArrayLike, window: npt.A
     value : float
         Its smallest clearance (``-inf`` if there is no path at all).
 
+    Raises
+    ------
+    RuntimeError
+        If a node on the path found has no predecessor of its sign: an inconsistent programme,
+        a bug (never for grids as described).
+
     Examples
     --------
     >>> c = [[1, 5, 1], [1, 1, 4], [3, 1, 1]]

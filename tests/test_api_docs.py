@@ -5,8 +5,8 @@ Every function the API reference lists, every public function of every module (i
 a See Also section and an extended summary (optional): parameters documented in order and with
 types, a return value described, a one-line summary in the imperative, sections in order, a
 runnable example (the doctests run them). Every class documents its parameters or attributes
-and has an example. Every function that raises an exception itself names it (or a base of it)
-in its Raises section.
+and has an example. Every function that raises an exception, itself or through the private
+helpers of its module, names it (or a base of it) in its Raises section.
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ import textwrap
 from pathlib import Path
 
 import pytest
+
+from icrgraph.errors import MobilityError
 
 validate = pytest.importorskip("numpydoc.validate")
 API = Path(__file__).resolve().parents[1] / "docs" / "api.rst"
@@ -120,12 +122,14 @@ def test_every_public_method_is_documented_with_an_example(name):
     _assert_documented(name, inherits=True)
 
 
-def _raised(obj):
-    """The exception classes ``obj``'s own body raises by name (not its nested functions)."""
+def _raised(obj, seen=None):
+    """The exception classes ``obj`` raises by name: in its own body (not its nested functions)
+    and in the private helpers of its module it calls, theirs in turn."""
     fn = inspect.unwrap(getattr(obj, "fget", obj))
     fn = getattr(fn, "__func__", fn)
+    seen = set() if seen is None else seen
     tree = ast.parse(textwrap.dedent(inspect.getsource(fn))).body[0]
-    names = set()
+    names, helpers = set(), set()
     todo = list(ast.iter_child_nodes(tree))
     while todo:
         node = todo.pop()
@@ -135,8 +139,16 @@ def _raised(obj):
             exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
             if isinstance(exc, ast.Name):
                 names.add(exc.id)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and (
+                node.func.id.startswith("_")):
+            helpers.add(node.func.id)
         todo.extend(ast.iter_child_nodes(node))
     found = {fn.__globals__.get(n, getattr(builtins, n, None)) for n in names}
+    for name in helpers:
+        helper = fn.__globals__.get(name)
+        if inspect.isfunction(helper) and helper not in seen:
+            seen.add(helper)
+            found |= _raised(helper, seen)
     # An abstract method's NotImplementedError is the base class's, not the user's.
     return {c for c in found if isinstance(c, type) and issubclass(c, Exception)
             and c is not NotImplementedError}
@@ -183,3 +195,20 @@ def test_the_raises_check_finds_a_raise_and_a_missing_section():
 
     assert _raised(documented_wrongly) == {ValueError}
     assert _listed(documented_wrongly) == {"MobilityError"}
+
+    def _helper():
+        raise KeyError("x")
+
+    def through_a_helper():
+        """Do nothing."""
+        _helper()
+
+    through_a_helper.__globals__["_helper"] = _helper   # a helper of "its module"
+    try:
+        assert _raised(through_a_helper) == {KeyError}
+    finally:
+        del through_a_helper.__globals__["_helper"]
+    # velocity_centres raises MobilityError only through icr's _mobility_one_chain
+    from icrgraph.icr import velocity_centres
+
+    assert MobilityError in _raised(velocity_centres)
