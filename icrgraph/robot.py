@@ -42,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import NoPlatformError, NoRedundancyError, UnreachableError
-from .geometry import AT_INFINITY, Frame
+from .geometry import Frame, canonical
 from .kinematics import Parameter, PositionModel, State
 from .measures import REGISTRY, CentreSet, measure
 from .model import Mechanism
@@ -1210,16 +1210,13 @@ class Robot:
         turns = axis_rates.transpose(2, 0, 1) * h[:, None, None]
         local = self.centres_local(np.concatenate([points + steps, points - steps]),
                                    np.concatenate([axes + turns, axes - turns]))
-        # In the frame, where the infinity test is canonical's; a difference of world points
-        # is the frame's difference scaled.
-        w = local[..., 2]
-        at_infinity = (np.abs(w) <= AT_INFINITY * np.hypot(local[..., 0], local[..., 1])).any(
-            axis=0)
+        # canonical in the frame, where the centres are decided finite or not; a difference
+        # of world points is the frame's difference scaled
+        found = canonical(local)
+        at_infinity = (found[..., 2] == 0).any(axis=0)
         r = len(h)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            xy = local[..., :2] / w[..., None]
-            gap = (xy[:r] - xy[r:]) * (self.scale / (2 * h[:, None, None]))
-            speed = np.sqrt((gap ** 2).sum(axis=(0, 2)))
+        gap = (found[:r, :, :2] - found[r:, :, :2]) * (self.scale / (2 * h[:, None, None]))
+        speed = np.sqrt((gap ** 2).sum(axis=(0, 2)))
         return np.where(at_infinity | ~np.isfinite(speed), np.inf, speed)
 
     @cached_property
@@ -1237,9 +1234,9 @@ class Robot:
 
         The guide is the body its axis turns with (the ground for a joint with no axis).
         """
-        from .chain import kinematic_chain
+        from .chain import free_chain
 
-        chain = kinematic_chain(self.mechanism, actuators="free")
+        chain = free_chain(self.mechanism)
         point = np.zeros(len(self.mechanism.joints), dtype=np.intp)
         guide = np.zeros(len(self.mechanism.joints), dtype=np.intp)
         for pair in chain.pairs:

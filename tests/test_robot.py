@@ -470,3 +470,46 @@ def test_every_public_name_resolves():
     """icrgraph's lazy exports: each name in __all__ is found in the module it names."""
     for name in icrgraph.__all__:
         assert getattr(icrgraph, name) is not None, name
+
+
+# -- how fast the centres move along the self-motion ------------------------------------------
+def _paper_turned(p, angle):
+    """The paper's self-motion by hand: the moving base (P4, P5) turned about P3."""
+    c, s = np.cos(angle), np.sin(angle)
+    out = dict(p)
+    for name in ("P4", "P5"):
+        x, y = p[name] - p["P3"]
+        out[name] = p["P3"] + np.array([c * x - s * y, s * x + c * y])
+    return out
+
+
+def test_centre_speeds_are_the_papers_centres_rates_along_its_self_motion(robot):
+    from conftest import paper_s_q_r
+
+    r = Robot.of(robot)
+    speeds = r.centre_speeds()
+    centres = r.measure(robot.points).centres[:, :2]
+    p = {j.name: np.array(j.at, dtype=float) for j in robot.joints}
+    s, _, centre_r = paper_s_q_r(p)
+    h = 1e-5   # radians of the base's turn, P3's redundant parameter
+    rate = np.linalg.norm(paper_s_q_r(_paper_turned(p, h))[2]
+                          - paper_s_q_r(_paper_turned(p, -h))[2]) / (2 * h)
+    at_s = np.flatnonzero(np.linalg.norm(centres - s, axis=1) < 1e-9 * robot.size)
+    at_r = np.flatnonzero(np.linalg.norm(centres - centre_r, axis=1) < 1e-9 * robot.size)
+    assert len(at_s) == len(at_r) == 1
+    assert speeds[at_s[0]] < 1e-6 * robot.size        # S: legs 3 and 4 do not move
+    np.testing.assert_allclose(speeds[at_r[0]], rate, rtol=1e-6)
+    assert rate > 1.0                                   # R moves: the check is not 0 = 0
+
+
+def test_a_centre_at_infinity_moves_infinitely_fast(robot):
+    # P2 moved so that leg 4 (P2-P7) is parallel to leg 3 (P1-P6), exactly: S at infinity
+    points = np.array(robot.points, dtype=float)
+    at = {j.name: k for k, j in enumerate(robot.joints)}
+    points[at["P2"]] = points[at["P7"]] - 0.5 * (points[at["P6"]] - points[at["P1"]])
+    r = Robot.of(robot.with_configuration(points))
+    infinite = r.measure(r.mechanism.points).centres[:, 2] == 0
+    assert infinite.sum() == 1                          # S, and only S
+    speeds = r.centre_speeds()
+    assert np.isinf(speeds[infinite]).all()
+    assert np.isfinite(speeds[~infinite]).all() and (speeds[~infinite] > 0).all()
