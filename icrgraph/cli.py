@@ -93,6 +93,33 @@ def cmd_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_cache(args: argparse.Namespace) -> int:
+    """``icrgraph cache``: where the compiled kernels are kept, how much, and clearing them."""
+    from .compiled import cache_files, cache_folder, clear_cache
+
+    folder = cache_folder()
+    files = cache_files()
+    modules = sum(f.suffix == ".py" for f in files)
+    size = sum(f.stat().st_size for f in files if f.exists())
+    removed = freed = 0
+    if args.clear:
+        removed, freed = clear_cache()
+    if args.json:
+        _print_json({"folder": str(folder), "kernels": modules, "files": len(files),
+                     "bytes": size, **({"removed": removed, "freed": freed}
+                                       if args.clear else {})})
+        return 0
+    print("\n".join(_table([("folder", str(folder)), ("kernels", str(modules)),
+                             ("files", str(len(files))), ("size", f"{size / 1e6:.1f} MB")],
+                            indent="")))
+    if args.clear:
+        print(f"removed {removed} files ({freed / 1e6:.1f} MB); kernels are compiled again "
+              "when next needed")
+    elif files:
+        print("`icrgraph cache --clear` removes them (ICRGRAPH_CACHE_DIR moves the folder)")
+    return 0
+
+
 def cmd_show(args: argparse.Namespace) -> int:
     """``icrgraph show``: a mechanism in the file format."""
     print(_load(args.mechanism).to_yaml(), end="")
@@ -1131,6 +1158,12 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="print the curve as JSON")
         _figure_options(p)
         p.set_defaults(run=cmd_self_motion)
+
+    p = commands.add_parser("cache", help="the compiled kernels kept on disk: where, how much")
+    p.add_argument("--clear", action="store_true",
+                   help="remove them (they are compiled again when next needed)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=cmd_cache)
 
     p = commands.add_parser("sweep", help="a parameter study from a YAML spec, in chunks")
     p.add_argument("spec", metavar="SPEC.yaml", help="the sweep spec (docs/performance.md)")

@@ -49,7 +49,8 @@ from .errors import BackendError
 
 __all__ = ["BACKENDS", "CHECK", "COMPILE_AT", "DIRECT", "NEWTON", "POINTS", "Kernel",
            "MeasureKernel",
-           "available", "batch_axes", "cache_folder", "choose", "determinant_kernel",
+           "available", "batch_axes", "cache_files", "cache_folder", "choose", "clear_cache",
+           "determinant_kernel",
            "locked_determinant", "pair_tables", "prepare"]
 
 Array = npt.NDArray[np.float64]
@@ -107,6 +108,66 @@ def cache_folder() -> Path:
         return Path(given)
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "icrgraph" / "kernels"
+
+
+def cache_files() -> list[Path]:
+    """Return icrgraph's files in :func:`cache_folder`, in name order.
+
+    Its generated modules (``icrgraph_*.py``), their bytecode and numba's machine code for them
+    (``__pycache__/icrgraph_*``); nothing else in the folder, and no symbolic link, is counted.
+
+    Returns
+    -------
+    list of Path
+        The files, none of them a symbolic link.
+
+    Examples
+    --------
+    >>> all(f.name.startswith("icrgraph_") for f in cache_files())
+    True
+    """
+    folder = cache_folder()
+    places = [folder, folder / "__pycache__"]
+    found = []
+    for place in places:
+        if place.is_symlink() or not place.is_dir():
+            continue
+        found += [f for f in place.glob("icrgraph_*") if f.is_file() and not f.is_symlink()]
+    return sorted(found)
+
+
+def clear_cache() -> tuple[int, int]:
+    """Remove icrgraph's files from the kernel cache; return how many and their bytes.
+
+    Only :func:`cache_files` are removed (never a symbolic link, nor another file of the
+    folder). A process that has a kernel loaded keeps it; the next one to need it compiles it
+    again (seconds), or takes the numpy path for a small batch.
+
+    Returns
+    -------
+    removed : int
+        The files removed.
+    freed : int
+        Their size in bytes.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> os.environ["ICRGRAPH_CACHE_DIR"] = tempfile.mkdtemp()
+    >>> clear_cache()
+    (0, 0)
+    >>> del os.environ["ICRGRAPH_CACHE_DIR"]
+    """
+    removed = freed = 0
+    for path in cache_files():
+        try:
+            size = path.stat().st_size
+            path.unlink()
+        except FileNotFoundError:   # another process removed it first
+            continue
+        removed += 1
+        freed += size
+    return removed, freed
 
 
 def _literal(value: float) -> str:

@@ -397,3 +397,47 @@ def test_every_centre_of_a_plan_compiled_equals_the_general_path(plan):
         assert (fast.error[plain] <= 1e-8).all()
     if plan.program is None:   # closure stalls (velocity analysis): the numpy path alone
         assert plan.stalled
+
+
+def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monkeypatch):
+    """A real kernel compiled into an empty cache, beside a file of the user's and a symbolic
+    link to another: `icrgraph cache` counts the kernel's files, `--clear` removes those and
+    nothing else, and the kernel is no longer cached."""
+    from icrgraph.cli import main
+
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
+    text = ("import numba\n\n@numba.njit(cache=True)\ndef run(x):\n    return x + 1\n\n"
+            "@numba.njit(cache=True)\ndef run_serial(x):\n    return x + 2\n")
+    kernel = compiled.Kernel(text, "icrgraph_cachetest")
+    assert kernel.load(10**9)(1) == 2 and kernel.load(0)(1) == 3
+    assert kernel.cached()
+    ours = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
+    mine = tmp_path / "notes.txt"
+    mine.write_text("the user's")
+    outside = tmp_path.parent / f"{tmp_path.name}-outside.py"
+    outside.write_text("x = 1\n")
+    (tmp_path / "icrgraph_link.py").symlink_to(outside)
+
+    listed = {p.relative_to(tmp_path) for p in compiled.cache_files()}
+    assert listed == ours and len(ours) >= 3     # the module, its bytecode, numba's index
+    out = _cli(main, ["cache", "--json"])
+    assert out["kernels"] == 1 and out["files"] == len(ours)
+    assert out["bytes"] == sum((tmp_path / p).stat().st_size for p in ours)
+    cleared = _cli(main, ["cache", "--clear", "--json"])
+    assert cleared["removed"] == len(ours) and cleared["freed"] == out["bytes"]
+    left = {p.name for p in tmp_path.rglob("*") if p.is_file() or p.is_symlink()}
+    assert left == {"notes.txt", "icrgraph_link.py"}
+    assert mine.read_text() == "the user's" and outside.read_text() == "x = 1\n"
+    assert not kernel.cached() and compiled.cache_files() == []
+    assert _cli(main, ["cache", "--json"])["files"] == 0
+
+
+def _cli(main, argv):
+    import contextlib
+    import io
+    import json
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(argv) == 0
+    return json.loads(out.getvalue())
