@@ -100,7 +100,7 @@ def cmd_cache(args: argparse.Namespace) -> int:
     folder = cache_folder()
     files = cache_files()
     modules = sum(f.suffix == ".py" for f in files)
-    size = sum(f.stat().st_size for f in files if f.exists())
+    size = sum(f.stat().st_size for f in files if f.exists())   # (one may go meanwhile)
     removed = freed = 0
     if args.clear:
         removed, freed = clear_cache()

@@ -121,18 +121,26 @@ def cache_files() -> list[Path]:
     list of Path
         The files, none of them a symbolic link.
 
+    Raises
+    ------
+    BackendError
+        If the folder cannot be read.
+
     Examples
     --------
     >>> all(f.name.startswith("icrgraph_") for f in cache_files())
     True
     """
     folder = cache_folder()
-    places = [folder, folder / "__pycache__"]
     found = []
-    for place in places:
-        if place.is_symlink() or not place.is_dir():
-            continue
-        found += [f for f in place.glob("icrgraph_*") if f.is_file() and not f.is_symlink()]
+    try:
+        for place in (folder, folder / "__pycache__"):
+            if place.is_symlink() or not place.is_dir():
+                continue
+            found += [f for f in place.glob("icrgraph_*") if f.is_file() and not f.is_symlink()]
+    except OSError as error:
+        raise BackendError(f"cannot read the kernel cache {folder} ({error.strerror or error}): "
+                           "set ICRGRAPH_CACHE_DIR to a folder you can read") from None
     return sorted(found)
 
 
@@ -150,6 +158,11 @@ def clear_cache() -> tuple[int, int]:
     freed : int
         Their size in bytes.
 
+    Raises
+    ------
+    BackendError
+        If the folder cannot be read, or a file cannot be removed (those before it are).
+
     Examples
     --------
     >>> import os, tempfile
@@ -165,6 +178,9 @@ def clear_cache() -> tuple[int, int]:
             path.unlink()
         except FileNotFoundError:   # another process removed it first
             continue
+        except OSError as error:
+            raise BackendError(f"cannot remove {path} ({error.strerror or error}); removed "
+                               f"{removed} files before it") from None
         removed += 1
         freed += size
     return removed, freed

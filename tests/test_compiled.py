@@ -441,3 +441,35 @@ def _cli(main, argv):
     with contextlib.redirect_stdout(out):
         assert main(argv) == 0
     return json.loads(out.getvalue())
+
+
+def test_a_cache_that_cannot_be_read_or_cleared_is_said_not_a_traceback(tmp_path, monkeypatch,
+                                                                        capsys):
+    from pathlib import Path
+
+    from icrgraph.cli import main
+
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
+    (tmp_path / "icrgraph_a_0.py").write_text("x = 1\n")
+    (tmp_path / "icrgraph_b_0.py").write_text("x = 2\n")
+    real_unlink = Path.unlink
+
+    def refuse(self, *args, **kwargs):
+        if self.name == "icrgraph_b_0.py":
+            raise PermissionError(13, "Permission denied")
+        return real_unlink(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "unlink", refuse)
+    assert main(["cache", "--clear"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot remove" in err and "icrgraph_b_0.py" in err and "removed 1 files" in err
+    assert "Traceback" not in err
+    assert [p.name for p in tmp_path.iterdir()] == ["icrgraph_b_0.py"]
+
+    def unreadable(self, pattern):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(Path, "glob", unreadable)
+    assert main(["cache"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot read the kernel cache" in err and "ICRGRAPH_CACHE_DIR" in err
