@@ -1,7 +1,8 @@
 #!/bin/sh
 # Redraw the documentation's figures from the bundled files: sh docs/figures/make.sh
 # (from the top of the repository, icrgraph installed). Every figure is one command; the
-# paper's are drawn in the paper style at 200 dpi, the others as the screen shows them.
+# paper's and the maps are drawn in the paper style at 200 dpi, the others as the screen
+# shows them.
 set -e
 cd "$(dirname "$0")"
 paper="--style paper --dpi 200 --overwrite"
@@ -16,12 +17,14 @@ icrgraph plot slotted-3rpr --centres -o slotted-3rpr-centres.png --overwrite
 icrgraph toggles fourbar --plot toggles-fourbar.png --overwrite > /dev/null
 icrgraph centrode fourbar 1,3 --range 0:360:121 --plot centrodes-fourbar.png \
     --animate centrodes-fourbar.gif --overwrite > /dev/null
-if [ "$1" = "--all" ]; then   # the maps and the plans: minutes, not seconds
-    icrgraph map --grid 200 -o baron2018-rpr-map.png --overwrite
-    icrgraph map --grid 200 --maximize -o baron2018-rpr-map-maximized.png --overwrite
-    icrgraph map 3rpr --grid 120 -o 3rpr-map.png --overwrite
-    icrgraph map 3prrr --grid 120 -o 3prrr-map.png --overwrite
-    icrgraph map 3rrr --type inverse -o map-inverse-3rrr.png --overwrite
+if [ "${1:-}" = "--all" ]; then   # the maps and the plans: a minute more
+    icrgraph map --grid 200 -o baron2018-rpr-map.png $paper
+    icrgraph map --grid 200 --maximize -o baron2018-rpr-map-maximized.png $paper
+    icrgraph map 3rpr --grid 120 -o 3rpr-map.png $paper
+    icrgraph map 3prrr --grid 120 -o 3prrr-map.png $paper
+    icrgraph map 3rrr --type inverse -o map-inverse-3rrr.png $paper
+    plans="$(mktemp -d)"   # the plans' YAML and CSV are not figures: written aside, removed
     icrgraph plan baron2018-rpr ../planning-path.yaml --clearance 0.1 --method all \
-        -o /tmp/icrgraph-plan.yaml --plot planning.png --animate planning.gif --overwrite
+        -o "$plans/plan.yaml" --plot planning.png --animate planning.gif --overwrite > /dev/null
+    rm -rf "$plans"
 fi
