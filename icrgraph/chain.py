@@ -455,48 +455,57 @@ def kinematic_chain(
     active = [link.name for link in mechanism.links if link.name not in removed]
     is_active = set(active)
 
-    # Welds: a locked actuated joint makes its two links one body.
-    parent = {name: name for name in active}
-
-    def root(name: str) -> str:
-        while parent[name] != name:
-            parent[name] = parent[parent[name]]
-            name = parent[name]
-        return name
-
-    for joint in mechanism.joints:
-        if joint.name in locked and all(m in is_active for m in joint.links):
-            a, b = (root(m) for m in joint.links)
-            if a != b:
-                parent[b] = a
+    # An actuated length that is free is two bodies, one at each end (its cylinder and rod):
+    # its parts are (link, end joint); any other link is one part, (link, None).
     split = {
         link.name
         for link in mechanism.links
         if link.actuated == "length" and link.name not in locked and link.name in is_active
     }
-    groups: dict[str, list[str]] = {}
-    for name in active:
-        groups.setdefault(root(name), []).append(name)
-    ordered = sorted(groups.values(), key=lambda g: (mechanism.ground not in g, active.index(g[0])))
+    ends = {name: [pin.name for pin in mechanism.pins_of(name)] for name in split}
+
+    def part(link: str, joint: str | None) -> tuple[str, str | None]:
+        if link not in split:
+            return (link, None)
+        # a joint at the link that is not one of its ends goes with its first end
+        return (link, joint if joint in ends[link] else ends[link][0])
+
+    parts = [(name, pin) for name in active for pin in (ends[name] if name in split else [None])]
+    # Welds: a locked actuated joint makes the parts it joins one body.
+    parent = {p: p for p in parts}
+
+    def root(p: tuple[str, str | None]) -> tuple[str, str | None]:
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    for joint in mechanism.joints:
+        if joint.name in locked and all(m in is_active for m in joint.links):
+            first, *others = (part(m, joint.name) for m in joint.links)
+            for other in others:
+                a, b = root(first), root(other)
+                if a != b:
+                    parent[b] = a
+    groups: dict[tuple[str, str | None], list[tuple[str, str | None]]] = {}
+    for p in parts:
+        groups.setdefault(root(p), []).append(p)
+    ordered = sorted(groups.values(), key=lambda g: (
+        all(link != mechanism.ground for link, _ in g), active.index(g[0][0])))
 
     bodies: list[str] = []
     members: list[tuple[str, ...]] = []
-    body_at: dict[tuple[str, str | None], int] = {}  # (link, joint) -> body; joint for split ends
+    body_at: dict[tuple[str, str | None], int] = {}   # part -> body
     for group in ordered:
-        if group[0] in split:
-            for pin in mechanism.pins_of(group[0]):
-                body_at[(group[0], pin.name)] = len(bodies)
-                bodies.append(f"{group[0]}@{pin.name}")
-                members.append((group[0],))
-            continue
-        name = mechanism.ground if mechanism.ground in group else "+".join(group)
-        for link in group:
-            body_at[(link, None)] = len(bodies)
-        bodies.append(name)
-        members.append(tuple(group))
+        names = [link if pin is None else f"{link}@{pin}" for link, pin in group]
+        links = tuple(dict.fromkeys(link for link, _ in group))
+        for p in group:
+            body_at[p] = len(bodies)
+        bodies.append(mechanism.ground if mechanism.ground in links else "+".join(names))
+        members.append(links)
 
     def body(link: str, joint: str) -> int:
-        return body_at[(link, joint)] if link in split else body_at[(link, None)]
+        return body_at[part(link, joint)]
 
     pairs: list[Pair] = []
     for index, joint in enumerate(mechanism.joints):
@@ -514,16 +523,10 @@ def kinematic_chain(
                               axis_pins=centres, ratio=ratio,
                               profile=joint_kind.profile(mechanism, index)))
     for name in sorted(split, key=active.index):
-        ends = mechanism.pins_of(name)
-        first, second = (mechanism.joint_index(pin.name) for pin in ends)
-        pairs.append(
-            Pair(
-                "P",
-                (body(name, ends[0].name), body(name, ends[1].name)),
-                name,
-                axis_pins=(first, second),
-            )
-        )
+        first, second = (mechanism.joint_index(pin) for pin in ends[name])
+        slid = (body(name, ends[name][0]), body(name, ends[name][1]))
+        if slid[0] != slid[1]:   # (both ends welded to one body: no slide left)
+            pairs.append(Pair("P", slid, name, axis_pins=(first, second)))
     return Chain(
         mechanism=mechanism,
         bodies=tuple(bodies),

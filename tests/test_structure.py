@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 
+import numpy as np
 import pytest
 
 import icrgraph
@@ -211,6 +212,37 @@ def test_locked_actuated_joints_weld_their_links():
     locked = kinematic_chain(m, actuators="locked", without=["2", "5"])
     assert locked.members[0] == ("1", "3", "4")     # the ground with its two locked cranks
     assert locked.grubler == 1
+
+
+def test_a_locked_joint_at_the_end_of_a_free_length_actuator_welds_that_end_only():
+    # The 3-RPR with its base pivots A1 and A2 driven too, those locked and the legs' lengths
+    # free: each of legs 2 and 3 is a cylinder welded to the ground and a rod sliding along
+    # it (the fuzz battery found this chain could not be built). By hand: 6 bodies (ground
+    # with two cylinders, two rods, leg 4's two parts, the platform), 4 R + 3 P pairs left,
+    # mobility 3 * 5 - 2 * 7 = 1; pins B1 and B2 slide along fixed lines, so ICR(1,5) is the
+    # meet of those lines' normals through B1 and B2.
+    import yaml
+    from conftest import meet_of_lines
+
+    from icrgraph import instant_centres, kinematic_chain
+
+    data = yaml.safe_load(icrgraph.bundled_path("3rpr").read_text())
+    for name in ("A1", "A2"):
+        data["joints"][name]["actuated"] = True
+    m = icrgraph.Mechanism.from_yaml(yaml.safe_dump(data))
+    chain = kinematic_chain(m, actuators=["A1", "A2"])
+    assert len(chain.bodies) == 6 and chain.grubler == 1
+    assert set(chain.members[0]) == {"1", "2", "3"}
+    assert sorted(p.kind for p in chain.pairs) == ["P"] * 3 + ["R"] * 4
+    at = {j.name: np.array(j.at, dtype=float) for j in m.joints}
+
+    def normal(a, b):   # two points of the normal at b to the line a-b
+        d = b - a
+        return b, b + np.array([-d[1], d[0]])
+
+    expected = meet_of_lines(*normal(at["A1"], at["B1"]), *normal(at["A2"], at["B2"]))
+    found = instant_centres(m, actuators=["A1", "A2"])["1", "5"]
+    np.testing.assert_allclose(found[:2] / found[2], expected, rtol=0, atol=1e-9 * m.size)
 
 
 def _brute_force(mechanism):
