@@ -6,6 +6,9 @@ import itertools
 
 import numpy as np
 import pytest
+from conftest import local_distance
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import icrgraph
 from icrgraph import Mechanism, TooLargeError
@@ -243,6 +246,60 @@ def test_a_locked_joint_at_the_end_of_a_free_length_actuator_welds_that_end_only
     expected = meet_of_lines(*normal(at["A1"], at["B1"]), *normal(at["A2"], at["B2"]))
     found = instant_centres(m, actuators=["A1", "A2"])["1", "5"]
     np.testing.assert_allclose(found[:2] / found[2], expected, rtol=0, atol=1e-9 * m.size)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(data=st.data())
+def test_each_locked_actuator_takes_one_freedom_whatever_else_is_driven(data):
+    """Any bundled mechanism with any of its one-variable joints made driven (or not) and any
+    of its actuators locked: the chain builds, and each lock takes at most one freedom from
+    the free count: exactly one where it welds two bodies that were apart and no other pair
+    falls inside a body (locking both joints of a cam and its follower to the ground leaves the
+    contact between them nothing to hold). Where mobility 1 is left, closure's centres are the
+    velocity analysis's."""
+    import yaml
+
+    from icrgraph import kinematic_chain
+    from icrgraph.chain import locked_actuators
+    from icrgraph.errors import IcrGraphError
+    from icrgraph.icr import icr_plan, velocity_centres
+    from icrgraph.joints import KINDS
+
+    name = data.draw(st.sampled_from(icrgraph.bundled_names()))
+    document = yaml.safe_load(icrgraph.bundled_path(name).read_text())
+    joints = document["joints"]
+    drivable = sorted(n for n, j in joints.items() if KINDS[j["type"]].variable is not None
+                      and len(j["links"]) == 2)
+    for toggled in data.draw(st.lists(st.sampled_from(drivable), unique=True, max_size=3)):
+        joints[toggled]["actuated"] = not joints[toggled].get("actuated", False)
+        joints[toggled].pop("range", None)
+    try:
+        m = icrgraph.Mechanism.from_yaml(yaml.safe_dump(document))
+    except IcrGraphError:
+        return   # (a driven joint the file format refuses, as on a cam's link)
+    names = sorted(locked_actuators(m, "locked"))
+    chosen = data.draw(st.lists(st.sampled_from(names), unique=True)) if names else []
+    free = kinematic_chain(m, actuators="free")
+    chain = kinematic_chain(m, actuators=chosen)
+    assert chain.grubler >= free.grubler - len(chosen), (name, chosen)
+    plain = (len(chain.bodies) == len(free.bodies) - len(chosen)
+             and len(chain.pairs) == len(free.pairs) - len(chosen))
+    if plain:
+        assert chain.grubler == free.grubler - len(chosen), (name, chosen)
+    if chain.grubler != 1:
+        return
+    try:
+        plan = icr_plan(m, actuators=chosen)
+    except IcrGraphError:
+        return   # (too many bodies, or bodies at rest: said, not a traceback)
+    points, axes = m.points[None], m.axes[None]
+    kennedy = plan.evaluate(points, axes)
+    velocity = velocity_centres(plan.chain, points, axes)
+    fine = ~(kennedy.flags.any() | velocity.singular.any())
+    if fine:
+        rest = np.isnan(velocity.homogeneous).any(-1)
+        gap = local_distance(kennedy.homogeneous, velocity.homogeneous, points)
+        assert np.where(rest, 0, gap).max() < 1e-7, (name, chosen)
 
 
 def _brute_force(mechanism):
