@@ -564,6 +564,13 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
                 f"constraints at this configuration allow {rank} freedom(s): special geometry "
                 "(parallel or equal links, a singular configuration) where the formula fails"
             )
+    for link in mechanism.links:
+        joined = [j.name for j in mechanism.joints_of(link.name) if len(set(j.links)) > 1]
+        if link.name != mechanism.ground and len(joined) == 1:
+            warnings.append(
+                f"link {link.name!r} is joined to the rest by one joint only ({joined[0]}): it "
+                "moves about it freely, a freedom that moves nothing else (counted in the "
+                "mobility and the redundancy); join it to another link, or remove it")
     task = 0
     if mechanism.platform is not None:
         task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform))[0])

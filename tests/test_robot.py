@@ -513,3 +513,27 @@ def test_a_centre_at_infinity_moves_infinitely_fast(robot):
     speeds = r.centre_speeds()
     assert np.isinf(speeds[infinite]).all()
     assert np.isfinite(speeds[~infinite]).all() and (speeds[~infinite] > 0).all()
+
+
+@pytest.mark.parametrize("shape", [(6, 6), (4, 7), (7, 4)])
+def test_the_newton_step_is_the_pseudo_inverses(shape):
+    """Square, more unknowns, more equations; generic, ill-conditioned and rank-deficient
+    matrices in one batch: the step is numpy's -pinv(J) r (the normal equations' shortcut
+    must hand the rows it would get wrong to the SVD)."""
+    from icrgraph.kinematics import newton_step
+
+    rng = np.random.default_rng(4)
+    k, n = shape
+    jac = rng.normal(size=(40, k, n))
+    residual = rng.normal(size=(40, k))
+    u, _, vt = np.linalg.svd(jac[:10], full_matrices=False)
+    sigma = np.ones((10, min(k, n)))
+    sigma[:, -1] = np.logspace(-3, -12, 10)          # condition numbers 1e3 to 1e12
+    jac[:10] = u @ (sigma[..., None] * vt)
+    jac[10, :, 0] = 0.0                               # a column of zeros
+    if k > 1:
+        jac[11, 1] = jac[11, 0]                       # two equal rows
+    expected = -(np.linalg.pinv(jac) @ residual[..., None])[..., 0]
+    found = newton_step(jac, residual)
+    scale = np.linalg.norm(expected, axis=1, keepdims=True)
+    assert (np.abs(found - expected) <= 1e-6 * scale + 1e-12).all()

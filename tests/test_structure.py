@@ -354,3 +354,22 @@ def test_the_search_on_leg_robots_and_chains():
         legs = [f"L{i}" for i in range(k)]
         kept = sorted(tuple(sorted(set(legs) - set(s.removed))) for s in submechanisms(m))
         assert kept == sorted(tuple(sorted(p)) for p in itertools.combinations(legs, 2))
+
+
+def test_a_link_held_by_one_joint_only_is_warned_of():
+    # the 3-PRRR with distal link 8 re-jointed to the ground at E1: proximal link 5 keeps
+    # only R1 and spins about it, a freedom the mobility and the redundancy count
+    import yaml
+
+    from icrgraph.structure import topology
+
+    data = yaml.safe_load(icrgraph.bundled_path("3prrr").read_text())
+    data["joints"]["E1"]["links"][0] = 1
+    t = topology(icrgraph.Mechanism.from_yaml(yaml.safe_dump(data)))
+    assert [w for w in t.warnings if "one joint only" in w] == [
+        w for w in t.warnings if w.startswith("link '5' is joined to the rest by one joint "
+                                              "only (R1)")]
+    assert any("one joint only" in w for w in t.warnings)
+    assert t.kinematic_redundancy == 4      # the spin among them: 3 sliders + link 5
+    for name in icrgraph.bundled_names():   # none of the bundled files has such a link
+        assert not any("one joint only" in w for w in topology(icrgraph.load(name)).warnings)
