@@ -888,9 +888,13 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
         sampled = robot.evaluate(redundant=samples, start=best_state, measures=[name])
         found = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
         best = [int(k) for k in np.argsort(-found)[:8] if found[k] > best_score]
-        if best and not cross:   # reached without passing a singularity from the start
-            free = _free_of_singularities(robot, before.state, samples[best])
-            best = [k for k, ok in zip(best, free, strict=True) if ok]
+        # reached without passing a singularity from the start: the best checked first,
+        # alone (it usually is), the others only if it is not
+        if best and not cross and not _free_of_singularities(robot, before.state,
+                                                             samples[best[:1]])[0]:
+            rest = best[1:]
+            free = _free_of_singularities(robot, before.state, samples[rest]) if rest else []
+            best = [k for k, ok in zip(rest, free, strict=True) if ok]
         if best:
             k = best[0]
             best_value, best_state, best_score = samples[k], sampled.state(k), found[k]
