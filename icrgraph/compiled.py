@@ -114,7 +114,9 @@ def cache_files() -> list[Path]:
     """Return icrgraph's files in :func:`cache_folder`, in name order.
 
     Its generated modules (``icrgraph_*.py``), their bytecode and numba's machine code for them
-    (``__pycache__/icrgraph_*``); nothing else in the folder, and no symbolic link, is counted.
+    (``__pycache__/icrgraph_*``); nothing else in the folder, and no symbolic link in it, is
+    counted. The folder itself may be a link (a cache moved to another disk): the kernels are
+    written through it.
 
     Returns
     -------
@@ -135,7 +137,7 @@ def cache_files() -> list[Path]:
     found = []
     try:
         for place in (folder, folder / "__pycache__"):
-            if place.is_symlink() or not place.is_dir():
+            if (place != folder and place.is_symlink()) or not place.is_dir():
                 continue
             found += [f for f in place.glob("icrgraph_*") if f.is_file() and not f.is_symlink()]
     except OSError as error:

@@ -430,6 +430,15 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
     assert mine.read_text() == "the user's" and outside.read_text() == "x = 1\n"
     assert not kernel.cached() and compiled.cache_files() == []
     assert _cli(main, ["cache", "--json"])["files"] == 0
+    # the folder itself a link (the cache on another disk): what is in it is counted, as the
+    # kernels are written through it; a __pycache__ that is a link is not followed
+    real = tmp_path.parent / f"{tmp_path.name}-real"
+    real.mkdir()
+    (real / "icrgraph_moved_0.py").write_text("x = 1\n")
+    (real / "__pycache__").symlink_to(tmp_path)
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path.parent / f"{tmp_path.name}-link"))
+    (tmp_path.parent / f"{tmp_path.name}-link").symlink_to(real)
+    assert [p.name for p in compiled.cache_files()] == ["icrgraph_moved_0.py"]
 
 
 def _cli(main, argv):
