@@ -949,7 +949,7 @@ def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
     Where it is loaded and the robot's equations have a compiled form; None where it does not run or
     does not settle (the caller then takes the general way, which says why).
     """
-    from .compiled import choose
+    from .compiled import choose, program_arguments
 
     kernel = robot.lambda_kernel
     positions = robot.positions
@@ -967,11 +967,11 @@ def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
     largest = math.radians(5) if parameter.angular else 0.05 * positions.size
     out = np.zeros(3)
     cx, cy = (float(c) for c in robot.kernel.centre)
-    kernel.load(1)(z, platform, kind, slot, reference, rows, data, wraps,
-                   1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
-                   positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
-                   moving_group, fixed_group, float(d[0]), float(d[1]), float(lam), value,
-                   delta, 1e-9 * (1 + abs(lam)), largest, 20, out)
+    kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
+                1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
+                positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
+                *program_arguments(robot.kernel), moving_group, fixed_group, float(d[0]),
+                float(d[1]), float(lam), value, delta, 1e-9 * (1 + abs(lam)), largest, 20, out)
     return State(z, state.platform) if out[2] == 1.0 else None
 
 

@@ -121,11 +121,19 @@ def check_single_configuration(robot: Any) -> str:
     import os
 
     from .avoidance import analyze, avoid, lambda_step
+    from .compiled import ALL
+
+    def calls() -> int:
+        return sum(k.calls for k in ALL)
 
     def both(run: Callable[[], Any]) -> tuple[Any, Any]:
+        ran = calls()
         fast = run()
+        if calls() == ran:
+            raise AssertionError("the compiled path did not run")
         before = os.environ.get("ICRGRAPH_BACKEND")
         os.environ["ICRGRAPH_BACKEND"] = "numpy"
+        ran = calls()
         try:
             slow = run()
         finally:
@@ -133,6 +141,8 @@ def check_single_configuration(robot: Any) -> str:
                 del os.environ["ICRGRAPH_BACKEND"]
             else:
                 os.environ["ICRGRAPH_BACKEND"] = before
+        if calls() != ran:
+            raise AssertionError("a compiled kernel ran on the numpy path")
         return fast, slow
 
     fast, slow = both(lambda: analyze(robot))
@@ -305,6 +315,77 @@ def chain_of_dyads(dyads: int) -> Any:
     return Mechanism.from_yaml("\n".join(lines) + "\n")
 
 
+def _child_cpu(command: list[str], env: dict[str, str]) -> float:
+    """Run ``command``; return the CPU seconds (user and system) it and its children took."""
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.run(command, check=True, capture_output=True, env=env)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def cold_start(quick: bool) -> list[Row]:
+    """Measure what a user meets first: the shared kernels' compile, then a robot never seen.
+
+    The compile, once per machine, in an empty kernel cache (``icrgraph cache --warm``, as a
+    process; not in ``--quick``); then, with the kernels cached, a robot no process has seen (the
+    paper's with one base pivot moved by a thousandth of its size) planned along a 1000-sample
+    path, and mapped on a 200 × 200 grid with its redundancy maximised, each as a process, in CPU
+    seconds (both threads counted).
+    """
+    from .library import load
+    from .paths import PlatformPath
+
+    def met(value: float, target: float) -> str:
+        return "met" if value <= target else "not met"
+
+    rows: list[Row] = []
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    icrgraph = [sys.executable, "-m", "icrgraph"]
+    with tempfile.TemporaryDirectory() as folder:
+        if not quick:
+            fresh = dict(env, ICRGRAPH_CACHE_DIR=f"{folder}/kernels")
+            compile_cpu = _child_cpu([*icrgraph, "cache", "--warm"], fresh)
+            rows.append(("compile of every shared kernel, empty cache (icrgraph cache --warm, "
+                         "once per machine), CPU", f"{compile_cpu:.1f} s", "≤ 30 s",
+                         met(compile_cpu, 30)))
+        subprocess.run([*icrgraph, "cache", "--warm"], check=True, capture_output=True, env=env)
+        text = load("baron2018-rpr").to_yaml()
+        moved = text.replace("name: baron2018-rpr", "name: baron2018-rpr-moved", 1)
+        mechanism = f"{folder}/moved.yaml"
+        with open(mechanism, "w", encoding="utf-8") as out:
+            out.write(_moved_pivot(moved))
+        samples = 100 if quick else 1000
+        PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
+                                    samples=samples).to_yaml(f"{folder}/path.yaml")
+        plan_cpu = statistics.median(_child_cpu(
+            [*icrgraph, "plan", mechanism, f"{folder}/path.yaml", "--clearance", "0.1", "-o",
+             f"{folder}/plan-{k}.yaml"], env) for k in range(1 if quick else 3))
+        rows.append((f"a robot never seen, first {samples}-sample plan (dp), as a process, CPU",
+                     f"{plan_cpu:.2f} s", "≤ 5 s (1000 samples)",
+                     met(plan_cpu, 5) if not quick else ""))
+        grid = 40 if quick else 200
+        map_cpu = statistics.median(_child_cpu(
+            [*icrgraph, "map", mechanism, "--grid", str(grid), "--maximize", "-o",
+             f"{folder}/map-{k}.png"], env) for k in range(1 if quick else 3))
+        rows.append((f"a robot never seen, icrgraph map --grid {grid} --maximize, as a process, "
+                     "CPU", f"{map_cpu:.2f} s", "≤ 2.5 s (200 × 200)",
+                     met(map_cpu, 2.5) if not quick else ""))
+    return rows
+
+
+def _moved_pivot(text: str) -> str:
+    """Return the paper robot's file with its first base pivot's x moved by a thousandth."""
+    import yaml
+
+    data = yaml.safe_load(text)
+    name = next(iter(data["joints"]))
+    at = data["joints"][name]["at"]
+    data["joints"][name]["at"] = [float(at[0]) + 0.001 * 10, float(at[1])]
+    return yaml.safe_dump(data, sort_keys=False)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark (``python -m icrgraph.bench [--quick]``).
 
@@ -319,7 +400,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[Row] = []
 
     from .avoidance import analyze, avoid, lambda_step
-    from .compiled import CHECK, COMPILE_AT, DIRECT, NEWTON, POINTS, determinant_kernel, prepare
+    from .compiled import CHECK, DIRECT, LOAD_AT, NEWTON, POINTS, determinant_kernel, prepare
     from .icr import icr_plan
     from .jacobian import jacobian_indices
     from .maps import singularity_map
@@ -327,11 +408,12 @@ def main(argv: list[str] | None = None) -> int:
     from .structure import submechanisms
     from .sweep import SweepSpec, run_sweep
 
+    rows += cold_start(quick)
     robot, points, axes = assembled(n)
     mechanism = robot.mechanism
     # A long-running program: every kernel loaded (or compiled) first, not timed.
     prepare([NEWTON, POINTS, determinant_kernel(robot.locked_chain), robot.compiled, CHECK,
-             DIRECT, robot.lambda_kernel], COMPILE_AT)
+             DIRECT, robot.lambda_kernel], LOAD_AT)
     robot.measure(points[:10], axes[:10], backend="numba")
     print(f"{len(points)} assembled configurations of {mechanism.name}")
     print(check_fast_paths(robot, points, axes))
@@ -345,7 +427,7 @@ def main(argv: list[str] | None = None) -> int:
     icr_rates = _rates(lambda: robot.measure(points, axes, backend="numba"), len(points),
                        repeats)
     rows.append(("singularity measures (compiled), configurations/s", _spread(icr_rates),
-                 "≥ 1e7", met(statistics.median(icr_rates), 1e7)))
+                 "≥ 2.5e7", met(statistics.median(icr_rates), 2.5e7)))
     index = {j.name: mechanism.joint_index(j.name) for j in mechanism.joints}
     centre = robot.frame.centre[0]
     hand_rates = _rates(lambda: handwritten_measures(points, centre, robot.scale, index),
@@ -552,7 +634,7 @@ def main(argv: list[str] | None = None) -> int:
     from .icr import instant_centres
 
     plan = icr_plan(mechanism, without=["4"])
-    prepare([plan.program[1], CHECK], COMPILE_AT)
+    prepare([plan.program[1], CHECK], LOAD_AT)
     sample = slice(0, 2000)
     fast = plan.evaluate(points[sample], axes[sample], backend="numba")
     slow = plan.evaluate(points[sample], axes[sample], backend="numpy")

@@ -97,6 +97,11 @@ def cmd_cache(args: argparse.Namespace) -> int:
     """``icrgraph cache``: where the compiled kernels are kept, how much, and clearing them."""
     from .compiled import cache_files, cache_folder, clear_cache
 
+    warmed = []
+    if args.warm:
+        from .warm import warm
+
+        warmed = warm()
     folder = cache_folder()
     files = cache_files()
     modules = sum(f.suffix == ".py" for f in files)
@@ -107,8 +112,14 @@ def cmd_cache(args: argparse.Namespace) -> int:
     if args.json:
         _print_json({"folder": str(folder), "kernels": modules, "files": len(files),
                      "bytes": size, **({"removed": removed, "freed": freed}
-                                       if args.clear else {})})
+                                       if args.clear else {}),
+                     **({"warmed": {name: round(t, 3) for name, t in warmed}}
+                        if args.warm else {})})
         return 0
+    if warmed:
+        print("\n".join(_table([(name, f"{t:.1f} s CPU") for name, t in warmed], indent="")))
+        print(f"compiled (or loaded) in {sum(t for _, t in warmed):.1f} s of CPU; every robot "
+              "uses these kernels")
     print("\n".join(_table([("folder", str(folder)), ("kernels", str(modules)),
                              ("files", str(len(files))), ("size", f"{size / 1e6:.1f} MB")],
                             indent="")))
@@ -1160,8 +1171,11 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.set_defaults(run=cmd_self_motion)
 
     p = commands.add_parser("cache", help="the compiled kernels kept on disk: where, how much")
-    p.add_argument("--clear", action="store_true",
-                   help="remove them (they are compiled again when next needed)")
+    which = p.add_mutually_exclusive_group()
+    which.add_argument("--clear", action="store_true",
+                       help="remove them (they are compiled again when next needed)")
+    which.add_argument("--warm", action="store_true",
+                       help="compile them now, once per machine (else each on its first use)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_cache)
 

@@ -20,6 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .chain import ActuatorChoice, Chain, kinematic_chain
+from .compiled import one_blas_thread
 from .errors import IndeterminateCentreError, MobilityError, TooLargeError
 from .geometry import Frame, cartesian, join, unit
 from .joints import KINDS
@@ -393,10 +394,21 @@ class ICRPlan:
 
     @cached_property
     def program(self) -> Any:
-        """Every centre compiled (:func:`~icrgraph.compiled.plan_kernel`), or None."""
-        from .compiled import plan_kernel
+        """Every centre's traced program and the kernel that runs it, or None.
 
-        return plan_kernel(self)
+        The program (:class:`~icrgraph.kernel.CentreKernel` with ``every=True``, in the frame of
+        the mechanism's own joints) runs in :data:`~icrgraph.compiled.CENTRES` with each centre's
+        error estimate; None where the plan has no compiled form (a step by velocity analysis).
+        """
+        from .compiled import CENTRES
+        from .kernel import CentreKernel
+
+        m = self.chain.mechanism
+        try:
+            traced = CentreKernel([self], m.ground, m.ground, Frame.of(m.points), every=True)
+        except ValueError:
+            return None
+        return traced, CENTRES
 
     def _compiled_evaluate(self, batch: Array, axes: Array, check: bool,
                            backend: str) -> tuple[Array, ...] | None:
@@ -404,7 +416,7 @@ class ICRPlan:
 
         The configurations it cannot vouch for are redone by the general path.
         """
-        from .compiled import CHECK, LOAD_AT, batch_axes, choose, pair_tables
+        from .compiled import CHECK, LOAD_AT, batch_axes, choose, pair_tables, run_program
 
         n = len(batch)
         if backend == "numpy" or not n or (backend == "auto" and n < LOAD_AT
@@ -416,23 +428,17 @@ class ICRPlan:
         tables = pair_tables([self.chain]) if check else None
         if check and (tables is None or choose(backend, n, CHECK) != "numba"):
             return None
-        traced, kernel = found
+        traced = found[0]
         pairs = len(self.chain.body_pairs)
         points = np.ascontiguousarray(batch, dtype=np.float64)
         turned, step = batch_axes(axes)
-        local = np.empty((n, pairs, 3))
-        redo = np.empty(n, dtype=np.bool_)
-        error = np.empty((n, pairs))
+        local, redo, error = run_program(traced, points, axes, estimates=True)
         cx, cy = (float(c) for c in traced.centre)
-        args = (step, cx, cy, traced.scale)
-        kernel.launch(n, (points, turned, *args, local, redo, error),
-                      (points[:0], turned, *args, local[:0], redo[:0], error[:0]))
         if check:
             doubtful = np.empty(n, dtype=np.bool_)
             head = (step, cx, cy, traced.scale, *tables, np.array([-1], dtype=np.int64),
                     1e3 * RANK_TOLERANCE, 1e6 * EPS)
-            CHECK.launch(n, (points, turned, *head, doubtful),
-                         (points[:0], turned, *head, doubtful[:0]))
+            CHECK.launch(n, (points, turned, *head, doubtful))
             redo |= doubtful
         redo |= ~self._valid_rows(batch, axes)
         frame = Frame.of(self.chain.mechanism.points)
@@ -1019,6 +1025,7 @@ def _mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int] | Non
         f"mechanism: {'; '.join(fixes)}")
 
 
+@one_blas_thread()
 def icr_plan(
     mechanism: Mechanism | Chain,
     *,

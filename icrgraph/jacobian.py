@@ -287,8 +287,7 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
     twists = np.empty((n, unknowns, outputs))
     ok = np.empty(n, dtype=np.bool_)
     head = (step, *tables)
-    DIRECT.launch(n, (points, axes, *head, jac, twists, ok),
-                  (points[:0], axes, *head, jac[:0], twists[:0], ok[:0]))
+    DIRECT.launch(n, (points, axes, *head, jac, twists, ok))
     jac[~ok] = np.nan
     twists[~ok] = np.nan
     return jac, twists

@@ -24,7 +24,7 @@ from .geometry import Frame
 from .icr import BOUND, EPS, SAFETY, ICRPlan, ordered_pair
 from .joints import KINDS
 
-__all__ = ["CentreKernel"]
+__all__ = ["OPCODES", "CentreKernel", "Program"]
 
 Array = npt.NDArray[np.float64]
 
@@ -112,6 +112,160 @@ class _Tracer:
 def _primary(point: tuple) -> bool:
     """Return a pin of the input: ``(x, y, 1)`` with x and y input registers."""
     return isinstance(point[2], Const) and point[2].value == 1.0
+
+
+
+#: The op codes of a :class:`Program` (as :mod:`icrgraph.backend.kernels` reads them).
+OPCODES = {"mul": 0, "add": 1, "sub": 2, "div": 3, "neg": 4, "sqrt": 5}
+
+
+@dataclass(frozen=True)
+class Program:
+    """A traced program as data: op codes over a compact register file.
+
+    The form the compiled kernels run (:func:`icrgraph.backend.kernels.centres`): one module
+    for every robot, the program its argument. Registers ``0 .. inputs - 1`` are the inputs,
+    each constant has a register of its own set before the first op, and the registers of
+    intermediate values are reused once nothing reads them any more (so that the register
+    file of a block of configurations stays in cache); ops whose values nothing reads are
+    dropped. The surviving ops run in their traced order, so the results are the same to the
+    last bit as the traced program's.
+
+    Attributes
+    ----------
+    code, dst, lhs, rhs : ndarray of int64, shape (ops,)
+        Each op's code (:data:`OPCODES`), its output register and its operands' (``rhs`` is
+        0 for one-operand ops).
+    const_reg : ndarray of int64
+        The registers of the constants.
+    const_val : ndarray of float64
+        Their values.
+    registers : int
+        The size of the register file.
+    results : ndarray of int64, shape (G, 3)
+        The registers of each centre's homogeneous coordinates.
+    checked : ndarray of bool, shape (G, 3)
+        Which of those are computed (a constant is not checked for being finite).
+    errors : ndarray of int64, shape (G,)
+        The registers of each centre's error estimate.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> program = icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).kernel.program
+    >>> program.results.shape, bool(program.registers < 4 * 15 + len(program.code))
+    ((3, 3), True)
+    """
+
+    code: npt.NDArray[np.int64]
+    dst: npt.NDArray[np.int64]
+    lhs: npt.NDArray[np.int64]
+    rhs: npt.NDArray[np.int64]
+    const_reg: npt.NDArray[np.int64]
+    const_val: Array
+    registers: int
+    results: npt.NDArray[np.int64]
+    checked: npt.NDArray[np.bool_]
+    errors: npt.NDArray[np.int64]
+
+    @classmethod
+    def assemble(cls, ops: Sequence[tuple[str, int, object, object]], inputs: int,
+                 results: Sequence[tuple[object, ...]], errors: Sequence[object]) -> Program:
+        """Lay out traced ``ops`` over ``inputs`` input registers as a :class:`Program`.
+
+        Parameters
+        ----------
+        ops : sequence of (str, int, operand, operand)
+            The traced ops (name, output register, operands: a register or a :class:`Const`).
+        inputs : int
+            How many registers are inputs (``0 .. inputs - 1``).
+        results : sequence of 3-tuples
+            Each centre's coordinates (registers or constants).
+        errors : sequence
+            Each centre's error estimate (a register or a constant).
+
+        Returns
+        -------
+        Program
+            The program as arrays.
+
+        Examples
+        --------
+        >>> p = Program.assemble([("mul", 2, 0, 1), ("sqrt", 3, 2, None)], 2,
+        ...                      [(3, Const(1.0), 0)], [Const(0.0)])
+        >>> p.code.tolist(), p.results.tolist(), p.checked.tolist()   # sqrt reuses register 4
+        ([0, 5], [[4, 2, 0]], [[True, False, True]])
+        """
+        outputs = [*[c for r in results for c in r], *errors]
+        needed = {x for x in outputs if not isinstance(x, Const)}
+        kept = []
+        for op in reversed(ops):   # dead code: values nothing reads
+            name, out, a, b = op
+            if out in needed:
+                kept.append(op)
+                needed.update(x for x in (a, b) if x is not None and not isinstance(x, Const))
+        kept.reverse()
+        constants: dict[float, int] = {}
+        places: dict[int, int] = {r: r for r in range(inputs)}
+
+        def constant(c: Const) -> int:
+            key = c.value if c.value == c.value else math.nan
+            for value, place in constants.items():   # NaN is not equal to itself
+                if value == key or (value != value and key != key):
+                    return place
+            constants[key] = inputs + len(constants)
+            return constants[key]
+
+        for op in kept:
+            for x in op[2:]:
+                if isinstance(x, Const):
+                    constant(x)
+        for x in outputs:
+            if isinstance(x, Const):
+                constant(x)
+        last: dict[int, int] = {}
+        for k, (_, _, a, b) in enumerate(kept):
+            for x in (a, b):
+                if x is not None and not isinstance(x, Const):
+                    last[x] = k
+        for x in outputs:
+            if not isinstance(x, Const):
+                last[x] = len(kept)   # live to the end
+        free: list[int] = []
+        top = inputs + len(constants)
+        rows = []
+        for k, (name, out, a, b) in enumerate(kept):
+            operands = [constant(x) if isinstance(x, Const) else (0 if x is None else places[x])
+                        for x in (a, b)]
+            for x in {a, b}:   # a value read for the last time: its register is free
+                if isinstance(x, int) and x >= inputs and last.get(x) == k:
+                    free.append(places[x])
+            if free:
+                places[out] = free.pop()
+            else:
+                places[out], top = top, top + 1
+            rows.append((OPCODES[name], places[out], *operands))
+
+        def where(x: object) -> int:
+            return constant(x) if isinstance(x, Const) else places[x]   # type: ignore[index]
+
+        table = np.array(rows, dtype=np.int64).reshape(-1, 4)
+        return cls(code=table[:, 0].copy(), dst=table[:, 1].copy(), lhs=table[:, 2].copy(),
+                   rhs=table[:, 3].copy(),
+                   const_reg=np.array(list(constants.values()), dtype=np.int64),
+                   const_val=np.array(list(constants), dtype=np.float64),
+                   registers=max(top, 1),
+                   results=np.array([[where(c) for c in r] for r in results],
+                                    dtype=np.int64).reshape(-1, 3),
+                   checked=np.array([[not isinstance(c, Const) for c in r] for r in results],
+                                    dtype=np.bool_).reshape(-1, 3),
+                   errors=np.array([where(e) for e in errors], dtype=np.int64))
+
+    @property
+    def block(self) -> int:
+        """Configurations a block of the compiled kernel takes (its registers in L2 cache)."""
+        fit = 32768 // max(self.registers, 1)
+        return int(min(1024, max(16, 1 << max(fit.bit_length() - 1, 0))))
 
 
 class CentreKernel:
@@ -239,6 +393,9 @@ class CentreKernel:
         self.registers = t.count
         self.results = tuple(results)
         self.errors = tuple(errors)
+        self.program = Program.assemble(self.ops, 4 * self.joints, self.results, self.errors)
+        #: The error estimate above which a configuration is redone by the general path.
+        self.bound = BOUND
 
     @property
     def groups(self) -> int:

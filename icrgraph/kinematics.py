@@ -22,6 +22,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from .compiled import one_blas_thread
 from .errors import IcrGraphError, NoPlatformError, UnreachableError, UnsupportedJointError
 from .geometry import Frame, wrap
 from .joints import KINDS
@@ -212,6 +213,7 @@ class PositionModel:
     array([6., 6.])
     """
 
+    @one_blas_thread()
     def __init__(self, mechanism: Mechanism, *, driven: bool = False) -> None:
         if mechanism.platform is None and not driven:
             raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
@@ -546,8 +548,7 @@ class PositionModel:
                 z = np.ascontiguousarray(z, dtype=np.float64)
                 platform = np.ascontiguousarray(np.broadcast_to(platform, (len(z), 3)),
                                                 dtype=np.float64)
-                POINTS.launch(len(z), (z, platform, kind, slot, ref, out),
-                              (z[:0], platform[:0], kind, slot, ref, out[:0]))
+                POINTS.launch(len(z), (z, platform, kind, slot, ref, out))
                 return out
         owners, free, slots, _, _ = self._layout
         poses = self._poses(z, platform)[:, owners]             # (N, joints, 3)
@@ -1135,9 +1136,7 @@ class PositionModel:
             tolerance = 1e-11 * self.size
             head = (kind, slot, reference, rows, data)
             NEWTON.launch(len(z), (z, platform, *head, targets, wraps, tolerance, iterations,
-                                   status),
-                          (z[:0], platform[:0], *head, targets[:0], wraps, tolerance,
-                           iterations, status[:0]))
+                                   status))
             if status.min(initial=0) < 0:
                 again = np.flatnonzero(status < 0)
                 z[again], redone = self._newton_numpy(start[again], platform[again],
@@ -1146,6 +1145,7 @@ class PositionModel:
             return z, status == 1
         return self._newton_numpy(z, platform, parameters, targets, iterations)
 
+    @one_blas_thread()
     def _newton_numpy(self, z: Array, platform: Array, parameters: Sequence[Parameter],
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
         """Newton's method on every element at once, in numpy (the reference)."""

@@ -982,8 +982,7 @@ class Robot:
         axes, step = batch_axes(axes)
         doubtful = np.empty(len(points), dtype=np.bool_)
         head = (step, *self._check_head)
-        CHECK.launch(len(points), (points, axes, *head, doubtful),
-                     (points[:0], axes, *head, doubtful[:0]))
+        CHECK.launch(len(points), (points, axes, *head, doubtful))
         return np.flatnonzero(doubtful)
 
     @cached_property
@@ -1001,12 +1000,12 @@ class Robot:
 
         ``backend`` as for :func:`~icrgraph.compiled.choose`.
         """
-        from .compiled import LOAD_AT, choose
+        from .compiled import CENTRES, LOAD_AT, choose
 
         if backend == "numpy":
             return None
-        if backend == "auto" and size < LOAD_AT and "compiled" not in self.__dict__:
-            return None   # not built, so not loaded: a small batch would not use it
+        if backend == "auto" and size < LOAD_AT and not (CENTRES.loaded or CENTRES.prepared):
+            return None   # a small batch would not load it (nor trace the robot's program)
         if choose(backend, size, self.compiled) == "numba" and self.compiled is not None:
             return self.compiled
         return None

@@ -130,20 +130,28 @@ def test_unknown_or_unavailable_backends_are_refused(monkeypatch):
     robot = Robot.of(icrgraph.load("3rpr"))
     with pytest.raises(BackendError, match="unknown backend 'gpu'"):
         robot.measure(robot.mechanism.points, backend="gpu")
+    # read at each call: set after the first use, it is taken at once, and unset, it is gone
+    assert compiled.available()
     monkeypatch.setenv("ICRGRAPH_BACKEND", "numpy")
-    compiled.available.cache_clear()
+    with pytest.raises(BackendError, match="ICRGRAPH_BACKEND=numpy"):
+        robot.measure(robot.mechanism.points, backend="numba")
+    assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numpy"
+    monkeypatch.delenv("ICRGRAPH_BACKEND")
+    assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numba"
+    compiled.config.backend = "numpy"
     try:
-        with pytest.raises(BackendError, match="ICRGRAPH_BACKEND=numpy"):
-            robot.measure(robot.mechanism.points, backend="numba")
-        assert compiled.choose("auto", 10**7) == "numpy"
+        assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numpy"
+        with pytest.raises(BackendError, match="numba backend was asked for"):
+            compiled.choose("numba", 10)
     finally:
-        monkeypatch.delenv("ICRGRAPH_BACKEND")
-        compiled.available.cache_clear()
+        compiled.config.backend = None
+    with pytest.raises(BackendError, match="unknown backend 'cuda'"):
+        compiled.config.backend = "cuda"
 
 
 def test_a_symlink_in_the_cache_is_refused(tmp_path, monkeypatch):
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
-    kernel = compiled.Kernel("def run():\n    return 1\n", "icrgraph_test")
+    kernel = compiled.Module("def run():\n    return 1\n", "icrgraph_test")
     target = tmp_path / "elsewhere.py"
     target.write_text("print('not ours')\n")
     (tmp_path / f"{kernel.name}.py").symlink_to(target)
@@ -216,8 +224,8 @@ def test_a_cache_folder_that_cannot_be_written(tmp_path, monkeypatch):
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder\n")
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(blocked / "kernels"))
-    kernel = compiled.Kernel("def run():\n    return 1\n\n\ndef run_serial():\n    return 1\n",
-                             "icrgraph_unwritable")
+    kernel = compiled.Kernel("run", compiled.Module("def run():\n    return 1\n",
+                                                    "icrgraph_unwritable"))
     assert compiled.choose("auto", 10**7, kernel) == "numpy"
     with pytest.raises(BackendError, match=r"cannot write compiled kernels to .*ICRGRAPH_CACHE"):
         kernel.load()
@@ -240,7 +248,7 @@ def _singular_rows(robot_name):
 
 @pytest.mark.parametrize("name", ["3rpr", "baron2018-rpr", "3rrr", "3prrr", "4rpr"])
 def test_the_compiled_velocity_check_flags_what_the_general_path_flags(name):
-    compiled.prepare([compiled.CHECK], compiled.COMPILE_AT)
+    compiled.prepare([compiled.CHECK], compiled.LOAD_AT)
     m, points = _singular_rows(name)
     robot = Robot(m)
     axes = np.broadcast_to(m.axes, points.shape)
@@ -282,7 +290,7 @@ def test_the_self_motion_from_the_direct_jacobian_is_the_position_model_s(name):
     # Two formulations: the body twists of a unit redundant rate with the platform still
     # (the direct Jacobian's columns), and the null space of the position model's joint
     # equations; the joint velocities and slide turns along the self-motion agree.
-    compiled.prepare([compiled.DIRECT], compiled.COMPILE_AT)
+    compiled.prepare([compiled.DIRECT], compiled.LOAD_AT)
     robot = Robot(icrgraph.load(name))
     positions = robot.positions
     state = positions.solve(positions.values(robot.initial, robot.redundant) + 0.05)
@@ -300,7 +308,7 @@ def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monke
 
     robot = Robot(icrgraph.load(name))
     compiled.prepare([compiled.NEWTON, robot.compiled, robot.lambda_kernel],
-                     compiled.COMPILE_AT)
+                     compiled.LOAD_AT)
     positions = robot.positions
     here = analyze(robot)
     groups, subs = robot.singularity.groups, robot.singularity.submechanisms
@@ -330,7 +338,7 @@ def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_place
         name, driven):
     from icrgraph.kinematics import PLACE_COMPILED_AT, PositionModel, State
 
-    compiled.prepare([compiled.POINTS], compiled.COMPILE_AT)
+    compiled.prepare([compiled.POINTS], compiled.LOAD_AT)
     m = icrgraph.load(name)
     model = PositionModel(m, driven=driven)
     rng = np.random.default_rng(9)
@@ -375,7 +383,7 @@ def _every_plan():
 def test_every_centre_of_a_plan_compiled_equals_the_general_path(plan):
     from conftest import local_distance
 
-    compiled.prepare([compiled.CHECK], compiled.COMPILE_AT)
+    compiled.prepare([compiled.CHECK], compiled.LOAD_AT)
     m = plan.chain.mechanism
     rng = np.random.default_rng(12)
     points = m.points + rng.uniform(-1, 1, (200, *m.points.shape)) * m.size / 6
@@ -406,10 +414,9 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
     from icrgraph.cli import main
 
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
-    text = ("import numba\n\n@numba.njit(cache=True)\ndef run(x):\n    return x + 1\n\n"
-            "@numba.njit(cache=True)\ndef run_serial(x):\n    return x + 2\n")
-    kernel = compiled.Kernel(text, "icrgraph_cachetest")
-    assert kernel.load(10**9)(1) == 2 and kernel.load(0)(1) == 3
+    text = "import numba\n\n@numba.njit(cache=True)\ndef run(x):\n    return x + 1\n"
+    kernel = compiled.Kernel("run", compiled.Module(text, "icrgraph_cachetest"))
+    assert not kernel.cached() and kernel.load()(1) == 2
     assert kernel.cached()
     ours = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
     mine = tmp_path / "notes.txt"

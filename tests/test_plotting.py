@@ -480,6 +480,7 @@ def test_every_figure_function_draws_on_the_axes_it_is_given():
     plt.close("all")
 
 
+@pytest.mark.slow
 def test_the_self_motion_animates_with_the_platform_held(tmp_path):
     from PIL import Image
 

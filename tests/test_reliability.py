@@ -227,6 +227,7 @@ def test_extreme_scales_are_refused_with_a_message():
 
 # -- the file round trip ------------------------------------------------------------------------
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(coordinates=st.lists(st.one_of(
            st.floats(-1e6, 1e6, allow_nan=False), st.sampled_from([1e-05, 0.1, 1 / 3, 2.5e-8,
