@@ -257,9 +257,9 @@ def _kernels_text() -> str:
              f"AT_INFINITY = {AT_INFINITY!r}", f"SAME_DIRECTION = {SAME_DIRECTION!r}",
              "Array = None", ""]
     parts += [inspect.getsource(f) for f in helpers]
-    parts += [f"{f.__name__} = njit(cache=True, error_model='numpy')"
+    parts += [f"{f.__name__} = njit(cache=True, error_model='numpy', inline='always')"
               f"({f.__name__})" for f in helpers]
-    parts += ["", "", "@njit(cache=True, error_model='numpy')",
+    parts += ["", "", "@njit(cache=True, error_model='numpy', inline='always')",
               "def measure_all(c, work, euclidean, sine, unit, values, i):"]
     parts += [f"    values[i, {k}] = {m.scalar.__name__}(c, work, euclidean, sine, unit)"
               for k, m in enumerate(measures)] or ["    pass"]

@@ -193,8 +193,8 @@ class Program:
         --------
         >>> p = Program.assemble([("mul", 2, 0, 1), ("sqrt", 3, 2, None)], 2,
         ...                      [(3, Const(1.0), 0)], [Const(0.0)])
-        >>> p.code.tolist(), p.results.tolist(), p.checked.tolist()   # sqrt reuses register 4
-        ([0, 5], [[4, 2, 0]], [[True, False, True]])
+        >>> p.code.tolist(), p.dst.tolist(), p.lhs.tolist()   # no op writes what it reads
+        ([0, 5], [4, 5], [0, 4])
         """
         outputs = [*[c for r in results for c in r], *errors]
         needed = {x for x in outputs if not isinstance(x, Const)}
@@ -237,13 +237,17 @@ class Program:
         for k, (name, out, a, b) in enumerate(kept):
             operands = [constant(x) if isinstance(x, Const) else (0 if x is None else places[x])
                         for x in (a, b)]
-            for x in {a, b}:   # a value read for the last time: its register is free
-                if isinstance(x, int) and x >= inputs and last.get(x) == k:
-                    free.append(places[x])
             if free:
                 places[out] = free.pop()
             else:
                 places[out], top = top, top + 1
+            # A value read for the last time frees its register, after the output has one:
+            # an op never writes a register it reads, which the compiled loops need to run
+            # on vector registers (the compiler's overlap test sends in-place loops to scalar
+            # code).
+            for x in {a, b}:
+                if isinstance(x, int) and x >= inputs and last.get(x) == k:
+                    free.append(places[x])
             rows.append((OPCODES[name], places[out], *operands))
 
         def where(x: object) -> int:

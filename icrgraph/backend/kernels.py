@@ -122,7 +122,7 @@ def determinant(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, j
     for block in range(start // 64, (stop + 63) // 64):
         m = np.empty((size, size))
         for i in range(max(start, block * 64), min(stop, block * 64 + 64)):
-            m[:, :] = 0.0
+            m.fill(0.0)
             fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
                  joint, 0, pairs)
             det = 1.0   # LU with partial pivoting, as LAPACK's getrf
@@ -189,12 +189,12 @@ def joint_point(z, platform, kind, slot, ref, j, jac, row):
 @njit(cache=True, error_model='numpy')
 def residual(z, platform, kind, slot, ref, rows, data, targets, r, jac, scratch):
     # rows (type, a, b, c) and data (6 numbers) per equation; see the encoder in Python
-    jac[:, :] = 0.0
+    jac.fill(0.0)
     n = z.shape[0]
     m = 0
     for q in range(rows.shape[0]):
         t, a, b, c = rows[q, 0], rows[q, 1], rows[q, 2], rows[q, 3]
-        scratch[:, :] = 0.0
+        scratch.fill(0.0)
         if t == 0:   # pin: point of body b minus point of body a, at joint c
             xa, ya = body_point(z, platform, a, ref[c, 0], ref[c, 1], scratch, 0)
             xb, yb = body_point(z, platform, b, ref[c, 0], ref[c, 1], scratch, 2)
@@ -246,7 +246,7 @@ def residual(z, platform, kind, slot, ref, rows, data, targets, r, jac, scratch)
                         jac[m, body + 2] += sign
                 else:            # a leg: the direction between joints data[2 side : 2 side + 2]
                     j0, j1 = int(data[q, 2 * side]), int(data[q, 2 * side + 1])
-                    scratch[:, :] = 0.0
+                    scratch.fill(0.0)
                     x0, y0 = joint_point(z, platform, kind, slot, ref, j0, scratch, 0)
                     x1, y1 = joint_point(z, platform, kind, slot, ref, j1, scratch, 2)
                     dx, dy = x1 - x0, y1 - y0
@@ -607,29 +607,45 @@ def centres(points, axes, step, slides, cx, cy, scale, code, dst, lhs, rhs, cons
     joints = points.shape[1]
     groups = results.shape[0]
     pairs = groups * (groups - 1) // 2
-    regs = np.empty((registers, block))
+    # rows one block long and a few more: a power-of-two stride between registers would map
+    # a configuration's registers to the same cache sets
+    regs = np.empty((registers, block + 8))
     for k in range(const_reg.shape[0]):
         regs[const_reg[k], :] = const_val[k]
     c = np.empty((groups, 3))
+    bad = np.empty(block, dtype=np.bool_)
     work = np.empty((groups, 11))
     euclidean = np.empty(pairs)
     sine = np.empty(pairs)
     for first in range(start, stop, block):
         size = min(n, stop, first + block) - first
-        for lane in range(size):
-            i = first + lane
-            for j in range(joints):
-                regs[j, lane] = (points[i, j, 0] - cx) / scale
-                regs[joints + j, lane] = (points[i, j, 1] - cy) / scale
+        for j in range(joints):   # register by register: each row written in order
+            x, y = regs[j], regs[joints + j]
+            for lane in range(size):
+                x[lane] = (points[first + lane, j, 0] - cx) / scale
+                y[lane] = (points[first + lane, j, 1] - cy) / scale
             if slides:
-                for j in range(joints):
-                    regs[2 * joints + j, lane] = axes[i * step, j, 0]
-                    regs[3 * joints + j, lane] = axes[i * step, j, 1]
+                u, v = regs[2 * joints + j], regs[3 * joints + j]
+                for lane in range(size):
+                    u[lane] = axes[(first + lane) * step, j, 0]
+                    v[lane] = axes[(first + lane) * step, j, 1]
         execute(code, dst, lhs, rhs, regs, size)
         for lane in range(size):
+            bad[lane] = False
+        for g in range(groups):   # an estimate above the bound or not a number, or a centre
+            e = regs[errors[g]]   # not finite
+            for lane in range(size):
+                if not e[lane] <= bound:
+                    bad[lane] = True
+            for k in range(3):
+                if checked[g, k]:
+                    v = regs[results[g, k]]
+                    for lane in range(size):
+                        if v[lane] - v[lane] != 0.0:
+                            bad[lane] = True
+        for lane in range(size):
             i = first + lane
-            bad = redone(regs, lane, results, checked, errors, bound)
-            redo[i] = bad
+            redo[i] = bad[lane]
             for g in range(groups):
                 for k in range(3):
                     c[g, k] = regs[results[g, k], lane]
@@ -637,7 +653,7 @@ def centres(points, axes, step, slides, cx, cy, scale, code, dst, lhs, rhs, cons
                 if want_estimates:
                     estimates[i, g] = regs[errors[g], lane]
             if want_values:
-                if bad:
+                if bad[lane]:
                     for m in range(values.shape[1]):
                         values[i, m] = math.nan
                 else:
@@ -718,7 +734,8 @@ def lambda_step(z, platform, kind, slot, ref, rows, data, wraps, tolerance, iter
         if bad:
             return
         if abs(f1) < ftol:
-            z[:] = trial
+            for k in range(n):   # (a loop: slice assignment compiles its error messages)
+                z[k] = trial[k]
             out[0], out[1], out[2] = v1, f1, 1.0
             return
         slope = (f1 - f0) / (v1 - v0)
