@@ -66,7 +66,9 @@ def _paper_equations():
 
 @pytest.mark.parametrize(
     ("name", "pair", "without"),
-    [("S", (1, 7), [5]), ("Q", (2, 7), [4]), ("R", (1, 7), [4])],
+    # R's sympy simplification takes about 20 s: with the long checks (pytest -m slow, CI)
+    [("S", (1, 7), [5]), ("Q", (2, 7), [4]),
+     pytest.param("R", (1, 7), [4], marks=pytest.mark.slow)],
 )
 def test_closed_forms_equal_paper_equations_2_to_4(robot, name, pair, without):
     s, q, r = _paper_equations()

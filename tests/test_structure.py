@@ -248,6 +248,7 @@ def test_a_locked_joint_at_the_end_of_a_free_length_actuator_welds_that_end_only
     np.testing.assert_allclose(found[:2] / found[2], expected, rtol=0, atol=1e-9 * m.size)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(data=st.data())
 def test_each_locked_actuator_takes_one_freedom_whatever_else_is_driven(data):
