@@ -99,7 +99,9 @@ def one_blas_thread() -> Iterator[None]:
 
     For small dense solves (a plan's null spaces, a model's build, Newton's steps on a few
     configurations): with the default threads each solve of a few hundred unknowns spends
-    more on waking and joining threads than on the arithmetic.
+    more on waking and joining threads than on the arithmetic. (Not around Newton's steps on a
+    batch: they are many small solves, which OpenBLAS runs in the calling thread anyway, and the
+    limit's own cost would be paid at every step.)
 
     Yields
     ------
@@ -378,7 +380,18 @@ class _Shared(Module):
 
     @property
     def name(self) -> str:  # type: ignore[override]
-        return f"icrgraph_kernels_{hashlib.sha256(self.text.encode()).hexdigest()[:20]}"
+        return _kernels_name()
+
+    @property
+    def imported(self) -> bool:
+        # only load() imports it (and then keeps it): no hashing of the text to answer
+        return self._module is not None
+
+
+@cache
+def _kernels_name() -> str:
+    # asked at every choice of a path: hashed once
+    return f"icrgraph_kernels_{hashlib.sha256(_kernels_text().encode()).hexdigest()[:20]}"
 
 
 #: The module of every compiled kernel (:mod:`icrgraph.backend.kernels`), shared by every robot.

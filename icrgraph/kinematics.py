@@ -1145,7 +1145,6 @@ class PositionModel:
             return z, status == 1
         return self._newton_numpy(z, platform, parameters, targets, iterations)
 
-    @one_blas_thread()
     def _newton_numpy(self, z: Array, platform: Array, parameters: Sequence[Parameter],
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
         """Newton's method on every element at once, in numpy (the reference)."""
