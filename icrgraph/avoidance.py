@@ -970,8 +970,9 @@ def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
     kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
                 1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
                 positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
-                *program_arguments(robot.kernel), moving_group, fixed_group, float(d[0]),
-                float(d[1]), float(lam), value, delta, 1e-9 * (1 + abs(lam)), largest, 20, out)
+                *program_arguments(robot.kernel), bool(robot.kernel.slides), moving_group,
+                fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
+                1e-9 * (1 + abs(lam)), largest, 20, out)
     return State(z, state.platform) if out[2] == 1.0 else None
 
 

@@ -330,7 +330,7 @@ def cold_start(quick: bool) -> list[Row]:
 
     The compile, once per machine, in an empty kernel cache (``icrgraph cache --warm``, as a
     process; not in ``--quick``); then, with the kernels cached, a robot no process has seen (the
-    paper's with one base pivot moved by a thousandth of its size) planned along a 1000-sample
+    paper's with its first joint moved by a thousandth of its size) planned along a 1000-sample
     path, and mapped on a 200 × 200 grid with its redundancy maximised, each as a process, in CPU
     seconds (both threads counted).
     """
@@ -351,11 +351,12 @@ def cold_start(quick: bool) -> list[Row]:
                          "once per machine), CPU", f"{compile_cpu:.1f} s", "≤ 30 s",
                          met(compile_cpu, 30)))
         subprocess.run([*icrgraph, "cache", "--warm"], check=True, capture_output=True, env=env)
-        text = load("baron2018-rpr").to_yaml()
+        paper = load("baron2018-rpr")
+        text = paper.to_yaml()
         moved = text.replace("name: baron2018-rpr", "name: baron2018-rpr-moved", 1)
         mechanism = f"{folder}/moved.yaml"
         with open(mechanism, "w", encoding="utf-8") as out:
-            out.write(_moved_pivot(moved))
+            out.write(_moved_pivot(moved, paper.size))
         samples = 100 if quick else 1000
         PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
                                     samples=samples).to_yaml(f"{folder}/path.yaml")
@@ -375,14 +376,14 @@ def cold_start(quick: bool) -> list[Row]:
     return rows
 
 
-def _moved_pivot(text: str) -> str:
-    """Return the paper robot's file with its first base pivot's x moved by a thousandth."""
+def _moved_pivot(text: str, size: float) -> str:
+    """Return a mechanism file with its first joint's x moved by a thousandth of ``size``."""
     import yaml
 
     data = yaml.safe_load(text)
     name = next(iter(data["joints"]))
     at = data["joints"][name]["at"]
-    data["joints"][name]["at"] = [float(at[0]) + 0.001 * 10, float(at[1])]
+    data["joints"][name]["at"] = [float(at[0]) + 1e-3 * size, float(at[1])]
     return yaml.safe_dump(data, sort_keys=False)
 
 

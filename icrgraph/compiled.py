@@ -48,7 +48,7 @@ from .errors import BackendError
 __all__ = ["ALL", "BACKENDS", "CENTRES", "CHECK", "DETERMINANT", "DIRECT", "KERNELS", "LAMBDA",
            "LOAD_AT", "NEWTON", "POINTS", "Config", "Kernel", "MeasureKernel", "Module",
            "available", "batch_axes", "cache_files", "cache_folder", "choose", "clear_cache",
-           "config", "determinant_kernel", "lambda_kernel", "locked_determinant", "one_blas_thread",
+           "config", "determinant_kernel", "locked_determinant", "one_blas_thread",
            "pair_tables",
            "prepare", "program_arguments", "run_program"]
 
@@ -97,11 +97,11 @@ def _controller() -> Any:
 def one_blas_thread() -> Iterator[None]:
     """Run the block with one BLAS thread (threadpoolctl), then as before.
 
-    For small dense solves (a plan's null spaces, a model's build, Newton's steps on a few
-    configurations): with the default threads each solve of a few hundred unknowns spends
-    more on waking and joining threads than on the arithmetic. (Not around Newton's steps on a
-    batch: they are many small solves, which OpenBLAS runs in the calling thread anyway, and the
-    limit's own cost would be paid at every step.)
+    For the few large dense solves (a plan's null spaces, a position model's build): with the
+    default threads each solve of a few hundred unknowns spends more on waking and joining
+    threads than on the arithmetic. Not around Newton's steps: they are many small solves,
+    which OpenBLAS runs in the calling thread anyway, and the limit's own cost (some
+    microseconds) would be paid at every step.
 
     Yields
     ------
@@ -422,19 +422,19 @@ def threads() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-_POOL: list[Any] = []   # the thread pool, made on first use (and dropped in a forked child)
+_POOLS: dict[int, Any] = {}   # thread pools by size, made on first use
 
 
 def _pool(size: int) -> Any:
     from concurrent.futures import ThreadPoolExecutor
 
-    if not _POOL or _POOL[0]._max_workers < size:
-        _POOL[:] = [ThreadPoolExecutor(max_workers=size, thread_name_prefix="icrgraph")]
-    return _POOL[0]
+    if size not in _POOLS:
+        _POOLS[size] = ThreadPoolExecutor(max_workers=size, thread_name_prefix="icrgraph")
+    return _POOLS[size]
 
 
 if hasattr(os, "register_at_fork"):   # a forked child (a sweep's worker) has none of the threads
-    os.register_at_fork(after_in_child=_POOL.clear)
+    os.register_at_fork(after_in_child=_POOLS.clear)
 
 
 class Kernel:
@@ -558,13 +558,8 @@ class Kernel:
         self.calls += 1
         return self.load()(*args)
 
-    def load(self, size: int = SERIAL_BELOW) -> Any:
+    def load(self) -> Any:
         """Return the compiled function (it compiles on its first call).
-
-        Parameters
-        ----------
-        size : int
-            The batch size it will run (the same function for every size).
 
         Returns
         -------
@@ -593,7 +588,9 @@ DIRECT = Kernel("direct")
 DETERMINANT = Kernel("determinant")
 #: A traced program's centres, error estimates and measures (see :class:`MeasureKernel`).
 CENTRES = Kernel("centres")
-#: The λ step of one configuration, whole (see :func:`lambda_kernel`).
+#: The λ step of one configuration, whole: Newton's method on the position model, the joints
+#: placed and the centres' program (:func:`program_arguments`) run on each iterate of a secant
+#: method, in one call.
 LAMBDA = Kernel("lambda_step", batched=False)
 #: Every kernel, in the order ``icrgraph cache --warm`` compiles them.
 ALL = (CENTRES, NEWTON, POINTS, CHECK, DIRECT, DETERMINANT, LAMBDA)
@@ -674,9 +671,7 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     errors = np.empty((n, groups) if estimates else (0, groups))
     values = np.empty((n, len(REGISTRY)) if measures else (0, len(REGISTRY)))
     cx, cy = (float(c) for c in kernel.centre)
-    head = (step, slides, cx, cy, kernel.scale, p.code, p.dst, p.lhs, p.rhs, p.const_reg,
-            p.const_val, p.registers, p.results, p.checked, p.errors, float(kernel.bound),
-            p.block)
+    head = (step, slides, cx, cy, kernel.scale, *program_arguments(kernel), p.block)
     tail = (estimates, values, measures, kernel.scale)
     CENTRES.launch(n, (points, turned, *head, out, redo, errors, *tail))
     found: tuple[Array, ...] = (out, redo)
@@ -729,9 +724,6 @@ class MeasureKernel:
         self.kernel = kernel
         self.measures = tuple(measures)
 
-    #: The kernels it runs.
-    kernels = (CENTRES,)
-
     @property
     def loaded(self) -> bool:
         """Whether the compiled code is loaded in this process."""
@@ -739,8 +731,12 @@ class MeasureKernel:
 
     @property
     def prepared(self) -> bool:
-        """Whether a long computation asked for it (:func:`prepare`)."""
+        """Whether a long computation asked for it (:func:`prepare`): :data:`CENTRES`'s."""
         return CENTRES.prepared
+
+    @prepared.setter
+    def prepared(self, value: bool) -> None:
+        CENTRES.prepared = value
 
     def cached(self) -> bool:
         """Whether compiled code of this kernel is on disk (no compiler needed to load it).
@@ -833,8 +829,7 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
         return
     for kernel in kernels:
         if kernel is not None and (work >= LOAD_AT or kernel.loaded or kernel.cached()):
-            for one in (kernel.kernels if isinstance(kernel, MeasureKernel) else (kernel,)):
-                one.prepared = True
+            kernel.prepared = True
 
 
 def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
@@ -933,7 +928,6 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
             as_int(joint), as_int(first), as_int(rows), as_int(count))
 
 
-
 def determinant_kernel(chain: Any) -> Kernel | None:
     """Return the compiled determinant of ``chain``'s constraint matrices, where it has one.
 
@@ -1006,26 +1000,18 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     kernel = determinant_kernel(chain)
     if kernel is None:
         raise ValueError("the constraint matrix is not square: it has no determinant")
-    pairs = chain.pairs
-    kinds = np.array([p.joint_kind.compiled for p in pairs], dtype=np.int64)
-    bodies = np.array([p.bodies for p in pairs], dtype=np.int64).reshape(-1, 2)
-    point = np.array([-1 if p.point is None else p.point for p in pairs], dtype=np.int64)
-    ends = np.array([(-1, -1) if p.axis_pins is None else p.axis_pins for p in pairs],
-                    dtype=np.int64).reshape(-1, 2)
-    joint = np.array([-1 if p.axis_joint is None else p.axis_joint for p in pairs],
-                     dtype=np.int64)
     points = np.ascontiguousarray(points, dtype=np.float64)
     axes, step = batch_axes(axes)
     out = np.empty(len(points))
     if len(points):
-        rest = (kinds, bodies, point, ends, joint, 3 * (len(chain.bodies) - 1))
+        rest = (*pair_tables([chain])[:5], 3 * (len(chain.bodies) - 1))
         cx, cy, scale = float(centre[0]), float(centre[1]), float(scale)
         kernel.launch(len(points), (points, axes, step, cx, cy, scale, *rest, out))
     return out
 
 
 def program_arguments(kernel: Any) -> tuple[Any, ...]:
-    """Return the arguments by which :data:`LAMBDA` reads the traced program of ``kernel``.
+    """Return the arguments by which the kernels read the traced program of ``kernel``.
 
     Parameters
     ----------
@@ -1035,44 +1021,18 @@ def program_arguments(kernel: Any) -> tuple[Any, ...]:
     Returns
     -------
     tuple
-        Op codes, registers, constants, results, their checks, the error estimates, the bound
-        and whether the slides' directions are inputs.
+        Op codes, registers, constants, results, their checks, the error estimates and the
+        bound, as :data:`CENTRES` and :data:`LAMBDA` both take them.
 
     Examples
     --------
     >>> import icrgraph
     >>> len(program_arguments(icrgraph.Robot.of(icrgraph.load("3rpr")).kernel))
-    12
+    11
     """
     p = kernel.program
     return (p.code, p.dst, p.lhs, p.rhs, p.const_reg, p.const_val, p.registers, p.results,
-            p.checked, p.errors, float(kernel.bound), bool(kernel.slides))
-
-
-def lambda_kernel(kernel: Any) -> Kernel:
-    """Return the compiled λ step of a robot whose distinct centres ``kernel`` traces.
-
-    :data:`LAMBDA`, shared by every robot: Newton's method on the position model, the joints
-    placed and the centres' program (:func:`program_arguments`) run on each iterate of a secant
-    method, in one call.
-
-    Parameters
-    ----------
-    kernel : CentreKernel
-        The traced program of the robot's distinct centres.
-
-    Returns
-    -------
-    Kernel
-        :data:`LAMBDA`.
-
-    Examples
-    --------
-    >>> import icrgraph
-    >>> lambda_kernel(icrgraph.Robot.of(icrgraph.load("3rpr")).kernel) is LAMBDA
-    True
-    """
-    return LAMBDA
+            p.checked, p.errors, float(kernel.bound))
 
 
 class Config:

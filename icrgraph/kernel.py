@@ -205,16 +205,14 @@ class Program:
                 kept.append(op)
                 needed.update(x for x in (a, b) if x is not None and not isinstance(x, Const))
         kept.reverse()
-        constants: dict[float, int] = {}
+        constants: dict[str, tuple[int, float]] = {}   # by the value's spelling: -0.0 is not 0.0
         places: dict[int, int] = {r: r for r in range(inputs)}
 
         def constant(c: Const) -> int:
-            key = c.value if c.value == c.value else math.nan
-            for value, place in constants.items():   # NaN is not equal to itself
-                if value == key or (value != value and key != key):
-                    return place
-            constants[key] = inputs + len(constants)
-            return constants[key]
+            key = repr(float(c.value))
+            if key not in constants:
+                constants[key] = (inputs + len(constants), float(c.value))
+            return constants[key][0]
 
         for op in kept:
             for x in op[2:]:
@@ -256,8 +254,8 @@ class Program:
         table = np.array(rows, dtype=np.int64).reshape(-1, 4)
         return cls(code=table[:, 0].copy(), dst=table[:, 1].copy(), lhs=table[:, 2].copy(),
                    rhs=table[:, 3].copy(),
-                   const_reg=np.array(list(constants.values()), dtype=np.int64),
-                   const_val=np.array(list(constants), dtype=np.float64),
+                   const_reg=np.array([r for r, _ in constants.values()], dtype=np.int64),
+                   const_val=np.array([v for _, v in constants.values()], dtype=np.float64),
                    registers=max(top, 1),
                    results=np.array([[where(c) for c in r] for r in results],
                                     dtype=np.int64).reshape(-1, 3),

@@ -938,13 +938,13 @@ class Robot:
 
     @cached_property
     def lambda_kernel(self) -> Any:
-        """The compiled λ step (:func:`~icrgraph.compiled.lambda_kernel`).
+        """The compiled λ step (:data:`~icrgraph.compiled.LAMBDA`, shared by every robot).
 
         None where the centres have no compiled form.
         """
-        from .compiled import lambda_kernel
+        from .compiled import LAMBDA
 
-        return None if self.kernel is None else lambda_kernel(self.kernel)
+        return None if self.kernel is None else LAMBDA
 
     @cached_property
     def _check_tables(self) -> tuple[Array, ...] | None:

@@ -9,7 +9,8 @@ the very ones later calls load.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -24,7 +25,7 @@ def _paths() -> list[tuple[str, Callable[[], object]]]:
     from .avoidance import analyze, lambda_step
     from .icr import icr_plan
     from .jacobian import velocity_jacobian
-    from .kinematics import PLACE_COMPILED_AT
+    from .kinematics import PLACE_COMPILED_AT, State
     from .library import load
     from .robot import Robot
 
@@ -34,23 +35,24 @@ def _paths() -> list[tuple[str, Callable[[], object]]]:
     axes = np.broadcast_to(m.axes, points.shape)
     positions = robot.positions
 
-    def newton() -> object:
+    @contextmanager
+    def compiled_positions() -> Iterator[None]:
         positions.backend = "numba"
         try:
-            values = positions.values(robot.initial, robot.redundant)[None]
-            return positions.solve_batch(values, poses=positions.platform_pose(robot.initial)[None])
+            yield
         finally:
             positions.backend = "auto"
 
-    def placed() -> object:
-        positions.backend = "numba"
-        try:
-            z, platform = positions.as_batch(robot.initial)
-            state = type(robot.initial)(np.repeat(z, PLACE_COMPILED_AT, axis=0),
-                                        np.repeat(platform, PLACE_COMPILED_AT, axis=0))
-            return positions.points(state)
-        finally:
-            positions.backend = "auto"
+    def newton() -> object:
+        with compiled_positions():
+            values = positions.values(robot.initial, robot.redundant)[None]
+            return positions.solve_batch(values, poses=positions.platform_pose(robot.initial)[None])
+
+    def placed() -> object:   # a batch large enough for the compiled placement
+        z, platform = positions.as_batch(robot.initial)
+        with compiled_positions():
+            return positions.points(State(np.repeat(z, PLACE_COMPILED_AT, axis=0),
+                                          np.repeat(platform, PLACE_COMPILED_AT, axis=0)))
 
     def step() -> object:
         compiled.prepare([compiled.LAMBDA, compiled.NEWTON], compiled.LOAD_AT)

@@ -8,9 +8,11 @@ determinant, the velocity check and the direct Jacobian read a chain's pairs fro
 (:func:`~icrgraph.compiled.pair_tables`); Newton's method reads a position model's equations
 from tables (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`).
 
-:mod:`icrgraph.compiled` copies this file into the kernel cache, with the registry's scalar
-measures and a serial twin of each parallel function (``NAME_serial``) appended, and numba
-keeps the machine code beside it: it is compiled once per machine, not per robot.
+:mod:`icrgraph.compiled` copies this file into the kernel cache with the registry's scalar
+measures appended, and numba keeps the machine code beside it: it is compiled once per
+machine, not per robot. A batched kernel's last two arguments are the range of configurations
+it does (``start``, ``stop``): the caller's threads take a range each (the kernels release the
+GIL).
 """
 # ruff: noqa: D103, SIM201
 # mypy: ignore-errors
@@ -79,22 +81,27 @@ def fill(m, row, i, points, axes, step, cx, cy, scale, kinds, bodies, point, end
 
 
 @njit(cache=True, error_model='numpy')
-def lu_solve(m, right):
-    # m x = right by LU with partial pivoting, in place; False where a pivot vanishes.
+def lu_factor(m, right):
+    # m = LU by partial pivoting (as LAPACK's getrf), in place, the rows of ``right`` swapped
+    # and eliminated with it; returns (False, det so far) at a pivot that vanishes (or is not
+    # a number), else (True, det).
     size = m.shape[0]
+    det = 1.0
     for c in range(size):
         p = c
         for r in range(c + 1, size):
             if abs(m[r, c]) > abs(m[p, c]):
                 p = r
         if p != c:
+            det = -det
             for q in range(size):
                 m[c, q], m[p, q] = m[p, q], m[c, q]
             for q in range(right.shape[1]):
                 right[c, q], right[p, q] = right[p, q], right[c, q]
         pivot = m[c, c]
+        det *= pivot
         if pivot == 0.0 or pivot != pivot:
-            return False
+            return False, det
         for r in range(c + 1, size):
             f = m[r, c] / pivot
             if f != 0.0:
@@ -102,6 +109,16 @@ def lu_solve(m, right):
                     m[r, q] -= f * m[c, q]
                 for q in range(right.shape[1]):
                     right[r, q] -= f * right[c, q]
+    return True, det
+
+
+@njit(cache=True, error_model='numpy')
+def lu_solve(m, right):
+    # m x = right by LU with partial pivoting, in place; False where a pivot vanishes.
+    ok, _ = lu_factor(m, right)
+    if not ok:
+        return False
+    size = m.shape[0]
     for c in range(size - 1, -1, -1):
         for q in range(right.shape[1]):
             total = right[c, q]
@@ -119,31 +136,14 @@ def determinant(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, j
     # factorised in a scratch of its own: the numpy path builds the whole batch of matrices
     # first, and that copy is most of its time.
     pairs = kinds.shape[0]
+    none = np.empty((size, 0))   # no right-hand side
     for block in range(start // 64, (stop + 63) // 64):
         m = np.empty((size, size))
         for i in range(max(start, block * 64), min(stop, block * 64 + 64)):
             m.fill(0.0)
             fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
                  joint, 0, pairs)
-            det = 1.0   # LU with partial pivoting, as LAPACK's getrf
-            for c in range(size):
-                p = c
-                for r in range(c + 1, size):
-                    if abs(m[r, c]) > abs(m[p, c]):
-                        p = r
-                if p != c:
-                    det = -det
-                    for q in range(size):
-                        m[c, q], m[p, q] = m[p, q], m[c, q]
-                pivot = m[c, c]
-                det *= pivot
-                if pivot == 0.0 or pivot != pivot:
-                    break
-                for r in range(c + 1, size):
-                    f = m[r, c] / pivot
-                    if f != 0.0:
-                        for q in range(c + 1, size):
-                            m[r, q] -= f * m[c, q]
+            _, det = lu_factor(m, none)
             out[i] = det
 
 
@@ -574,17 +574,22 @@ def execute(code, dst, lhs, rhs, regs, size):
 
 
 @njit(cache=True, error_model='numpy')
-def redone(regs, lane, results, checked, errors, bound):
-    # an error estimate above the bound or not a number, or a centre not finite
+def redone(regs, size, results, checked, errors, bound, bad):
+    # bad[lane] for lanes 0..size-1: an error estimate above the bound or not a number, or a
+    # centre not finite (row by row, each register's row read in order)
+    for lane in range(size):
+        bad[lane] = False
     for g in range(errors.shape[0]):
-        e = regs[errors[g], lane]
-        if not e <= bound:
-            return True
-        for c in range(3):
-            v = regs[results[g, c], lane]
-            if checked[g, c] and v - v != 0.0:
-                return True
-    return False
+        e = regs[errors[g]]
+        for lane in range(size):
+            if not e[lane] <= bound:
+                bad[lane] = True
+        for k in range(3):
+            if checked[g, k]:
+                v = regs[results[g, k]]
+                for lane in range(size):
+                    if v[lane] - v[lane] != 0.0:
+                        bad[lane] = True
 
 
 def measure_all(c, work, euclidean, sine, unit, values, i):
@@ -630,19 +635,7 @@ def centres(points, axes, step, slides, cx, cy, scale, code, dst, lhs, rhs, cons
                     u[lane] = axes[(first + lane) * step, j, 0]
                     v[lane] = axes[(first + lane) * step, j, 1]
         execute(code, dst, lhs, rhs, regs, size)
-        for lane in range(size):
-            bad[lane] = False
-        for g in range(groups):   # an estimate above the bound or not a number, or a centre
-            e = regs[errors[g]]   # not finite
-            for lane in range(size):
-                if not e[lane] <= bound:
-                    bad[lane] = True
-            for k in range(3):
-                if checked[g, k]:
-                    v = regs[results[g, k]]
-                    for lane in range(size):
-                        if v[lane] - v[lane] != 0.0:
-                            bad[lane] = True
+        redone(regs, size, results, checked, errors, bound, bad)
         for lane in range(size):
             i = first + lane
             redo[i] = bad[lane]
@@ -665,7 +658,7 @@ def centres(points, axes, step, slides, cx, cy, scale, code, dst, lhs, rhs, cons
 @njit(cache=True, error_model='numpy')
 def gap(z, platform, kind, slot, ref, world0, mscale, turned, guide, u0, cx, cy, cs, moving,
         fixed, dx, dy, dd, lam, code, dst, lhs, rhs, results, checked, errors, bound, slides,
-        regs, scratch):
+        regs, flags, scratch):
     # f at the configuration z: 0 and f, or 1 where a centre is ill-conditioned or at
     # infinity (the general path decides)
     joints = world0.shape[0]
@@ -684,8 +677,8 @@ def gap(z, platform, kind, slot, ref, world0, mscale, turned, guide, u0, cx, cy,
             regs[3 * joints + turned[q], 0] = s * u0[q, 0] + c * u0[q, 1]
     execute(code, dst, lhs, rhs, regs, 1)
     a, b = results[moving], results[fixed]
-    if (redone(regs, 0, results, checked, errors, bound) or regs[a[2], 0] == 0.0
-            or regs[b[2], 0] == 0.0):
+    redone(regs, 1, results, checked, errors, bound, flags)
+    if flags[0] or regs[a[2], 0] == 0.0 or regs[b[2], 0] == 0.0:
         return 1, 0.0
     gx = cs * (regs[a[0], 0] / regs[a[2], 0] - regs[b[0], 0] / regs[b[2], 0])
     gy = cs * (regs[a[1], 0] / regs[a[2], 0] - regs[b[1], 0] / regs[b[2], 0])
@@ -708,12 +701,13 @@ def lambda_step(z, platform, kind, slot, ref, rows, data, wraps, tolerance, iter
     regs = np.empty((registers, 1))
     for k in range(const_reg.shape[0]):
         regs[const_reg[k], 0] = const_val[k]
+    flags = np.empty(1, dtype=np.bool_)
     targets = np.empty(1)
     dd = dx * dx + dy * dy
     out[2] = 0.0
     bad, f0 = gap(z, platform, kind, slot, ref, world0, mscale, turned, guide, u0, cx, cy,
                   cs, moving, fixed, dx, dy, dd, lam, code, dst, lhs, rhs, results, checked,
-                  errors, bound, slides, regs, scratch)
+                  errors, bound, slides, regs, flags, scratch)
     if bad:
         return
     v0 = value0
@@ -730,7 +724,7 @@ def lambda_step(z, platform, kind, slot, ref, rows, data, wraps, tolerance, iter
             return
         bad, f1 = gap(trial, platform, kind, slot, ref, world0, mscale, turned, guide, u0,
                       cx, cy, cs, moving, fixed, dx, dy, dd, lam, code, dst, lhs, rhs, results,
-                      checked, errors, bound, slides, regs, scratch)
+                      checked, errors, bound, slides, regs, flags, scratch)
         if bad:
             return
         if abs(f1) < ftol:
