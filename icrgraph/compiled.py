@@ -477,12 +477,16 @@ class Kernel:
         self.prepared = False
         #: How many times it has run in this process (so a check can tell which path ran).
         self.calls = 0
+        self._function: Any = None   # the dispatcher, once its machine code is here
 
     @property
     def loaded(self) -> bool:
         """Whether its machine code is in this process (compiled or loaded from the cache)."""
-        return self.module.imported and bool(getattr(self.module.load(), self.function)
-                                             .signatures)
+        if self._function is None and self.module.imported:
+            function = getattr(self.module.load(), self.function)
+            if function.signatures:   # (numba's list, dear to build: asked once)
+                self._function = function
+        return self._function is not None
 
     def cached(self) -> bool:
         """Whether compiled code of this kernel is on disk (no compiler needed to load it).
@@ -525,11 +529,11 @@ class Kernel:
         # one compiled form a kernel: a read-only or strided input (a broadcast, a view) copied
         args = tuple(np.array(a, order="C") if isinstance(a, np.ndarray) and not (
             a.flags.writeable and a.flags.c_contiguous) else a for a in args)
-        count = threads()
-        if size < SERIAL_BELOW or count == 1:
+        count = 1 if size < SERIAL_BELOW else threads()
+        if count == 1:
             function(*args, 0, size)
             return
-        if not function.signatures:   # compiled once, in this thread, before the threads start
+        if not self.loaded:   # compiled once, in this thread, before the threads start
             function(*args, 0, 0)
         step = -(-size // count)
         step = -(-step // 1024) * 1024
@@ -571,6 +575,8 @@ class Kernel:
         >>> callable(NEWTON.load)
         True
         """
+        if self._function is not None:
+            return self._function
         return getattr(self.module.load(), self.function)
 
 
