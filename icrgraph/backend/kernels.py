@@ -322,6 +322,18 @@ def newton(z, platform, kind, slot, ref, rows, data, targets, wraps, tolerance, 
 
 
 # -- the sub-mechanisms' velocity check --------------------------------------------------------
+@njit(cache=True, error_model='numpy')
+def relative_twist(null, a, b):
+    # |twist of body b relative to body a| in a null vector of body twists (body 0, the
+    # ground, has none)
+    size = 0.0
+    for q in range(3):
+        ta = null[3 * (a - 1) + q] if a > 0 else 0.0
+        tb = null[3 * (b - 1) + q]
+        size += (tb - ta) * (tb - ta)
+    return np.sqrt(size)
+
+
 @njit(cache=True, error_model='numpy', nogil=True)
 def check(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, first, rows,
           count, platform, margin, still_below, doubtful, start, stop):
@@ -399,12 +411,7 @@ def check(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, 
             most = 0.0
             for a in range(count[g]):
                 for b in range(a + 1, count[g]):
-                    size = 0.0
-                    for q in range(3):
-                        ta = null[3 * (a - 1) + q] if a > 0 else 0.0
-                        tb = null[3 * (b - 1) + q]
-                        size += (tb - ta) * (tb - ta)
-                    most = max(most, np.sqrt(size))
+                    most = max(most, relative_twist(null, a, b))
             p = platform[g]
             if p >= 0:
                 own = 0.0
@@ -416,12 +423,7 @@ def check(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, 
                 continue
             for a in range(count[g]):   # platform -1: no pair of bodies may be at rest
                 for b in range(a + 1, count[g]):
-                    size = 0.0
-                    for q in range(3):
-                        ta = null[3 * (a - 1) + q] if a > 0 else 0.0
-                        tb = null[3 * (b - 1) + q]
-                        size += (tb - ta) * (tb - ta)
-                    if not np.sqrt(size) > still_below * most:
+                    if not relative_twist(null, a, b) > still_below * most:
                         doubtful[i] = True
             if doubtful[i]:
                 break
