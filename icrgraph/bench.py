@@ -51,8 +51,8 @@ def assembled(n: int, seed: int = 1) -> tuple[Any, np.ndarray, np.ndarray]:
     Platform poses near the file's and random turns of the moving base, placed by the robot's
     pipeline.
     """
-    from .library import load
-    from .robot import Robot
+    from icrgraph.model._library import load
+    from icrgraph.robot._robot import Robot
 
     robot = Robot.of(load("baron2018-rpr"))
     rng = np.random.default_rng(seed)
@@ -70,8 +70,8 @@ def _general(robot: Any, points: np.ndarray, axes: np.ndarray) -> Any:
 
     For checks.
     """
-    from .geometry import canonical
-    from .measures import REGISTRY
+    from icrgraph.geometry import canonical
+    from icrgraph.measures import REGISTRY
 
     local = robot.frame.to_local_homogeneous(canonical(robot.singularity.distinct(points, axes)))
     local = local / np.linalg.norm(local, axis=-1, keepdims=True)
@@ -84,7 +84,7 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
     The batched Jacobian is checked against one configuration at a time, on a sample; raise if they
     differ.
     """
-    from .jacobian import jacobian_indices
+    from icrgraph.kinematics._jacobian import jacobian_indices
 
     sample = np.random.default_rng(7).choice(len(points), size=min(200, len(points)),
                                              replace=False)
@@ -120,8 +120,8 @@ def check_single_configuration(robot: Any) -> str:
     """
     import os
 
-    from .avoidance import analyze, avoid, lambda_step
-    from .compiled import ALL
+    from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
+    from icrgraph.backend._compiled import ALL
 
     def calls() -> int:
         return sum(k.calls for k in ALL)
@@ -169,7 +169,7 @@ def check_baselines(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
 
     So that the ratios compare equal outputs; raise if they differ.
     """
-    from .jacobian import jacobian_indices
+    from icrgraph.kinematics._jacobian import jacobian_indices
 
     m = robot.mechanism
     index = {j.name: m.joint_index(j.name) for j in m.joints}
@@ -269,7 +269,7 @@ def k_rpr(k: int, seed: int = 0) -> Any:
     concurrent). For k > 3 it is actuation-redundant; its C(k, 2) sub-mechanisms keep two legs each
     and have C(k, 2) distinct centres.
     """
-    from .model import Mechanism
+    from icrgraph.model._mechanism import Mechanism
 
     rng = np.random.default_rng(seed + k)
     turn = np.sort(rng.uniform(0, 2 * math.pi, k))
@@ -292,7 +292,7 @@ def chain_of_dyads(dyads: int) -> Any:
 
     4 + 2 dyads links, mobility 1 throughout, the last link the platform.
     """
-    from .model import Mechanism
+    from icrgraph.model._mechanism import Mechanism
 
     rng = np.random.default_rng(dyads)
     names = ["G", "a", "c", "b"]
@@ -334,8 +334,8 @@ def cold_start(quick: bool) -> list[Row]:
     path, and mapped on a 200 × 200 grid with its redundancy maximised, each as a process, in CPU
     seconds (both threads counted).
     """
-    from .library import load
-    from .paths import PlatformPath
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.model._library import load
 
     def met(value: float, target: float) -> str:
         return "met" if value <= target else "not met"
@@ -400,14 +400,22 @@ def main(argv: list[str] | None = None) -> int:
     n = 20_000 if quick else 1_000_000
     rows: list[Row] = []
 
-    from .avoidance import analyze, avoid, lambda_step
-    from .compiled import CHECK, DIRECT, LOAD_AT, NEWTON, POINTS, determinant_kernel, prepare
-    from .icr import icr_plan
-    from .jacobian import jacobian_indices
-    from .maps import singularity_map
-    from .robot import Robot
-    from .structure import submechanisms
-    from .sweep import SweepSpec, run_sweep
+    from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
+    from icrgraph.analysis._maps import singularity_map
+    from icrgraph.analysis._sweep import SweepSpec, run_sweep
+    from icrgraph.backend._compiled import (
+        CHECK,
+        DIRECT,
+        LOAD_AT,
+        NEWTON,
+        POINTS,
+        determinant_kernel,
+        prepare,
+    )
+    from icrgraph.icr._plan import icr_plan
+    from icrgraph.kinematics._jacobian import jacobian_indices
+    from icrgraph.robot._robot import Robot
+    from icrgraph.structure._topology import submechanisms
 
     rows += cold_start(quick)
     robot, points, axes = assembled(n)
@@ -580,8 +588,8 @@ def main(argv: list[str] | None = None) -> int:
                  met(leg_slope, 3, below=True)))
 
     # Planning (issue 11's targets): the paper's robot along the docs' path shape.
-    from .paths import PlatformPath
-    from .planning import plan_between, plan_path
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.analysis._planning import plan_between, plan_path
 
     samples, values = (100, 90) if quick else (1000, 360)
     route = PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
@@ -632,7 +640,7 @@ def main(argv: list[str] | None = None) -> int:
     # Every centre of a plan (instant_centres), compiled with its velocity check, against
     # the general path, on the paper's sub-mechanism without link 4 (15 centres). Last: its
     # gigabyte of outputs would slow what is timed after it.
-    from .icr import instant_centres
+    from icrgraph.icr._plan import instant_centres
 
     plan = icr_plan(mechanism, without=["4"])
     prepare([plan.program[1], CHECK], LOAD_AT)

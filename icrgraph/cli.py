@@ -17,9 +17,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from . import __version__
-from .errors import FileProblemsError, IcrGraphError, MechanismFileError
-from .library import DEFAULT_MECHANISM
+from icrgraph import __version__
+from icrgraph.errors import FileProblemsError, IcrGraphError, MechanismFileError
+from icrgraph.model._library import DEFAULT_MECHANISM
 
 USAGE_ERROR = 2
 FIGURES = (".png", ".svg", ".pdf")
@@ -32,13 +32,13 @@ def _links(text: str | None) -> tuple[str, ...]:
 
 
 def _print_json(data: Any) -> None:
-    from .report import dumps
+    from icrgraph._report import dumps
 
     sys.stdout.write(dumps(data) + "\n")
 
 
 def _num(value: Any, reason: str = "") -> str:
-    from .report import text
+    from icrgraph._report import text
 
     return text(value, reason)
 
@@ -51,7 +51,7 @@ def _is_file(name: str | None) -> bool:
 
 
 def _load(name: str | None) -> Any:
-    from .library import load
+    from icrgraph.model._library import load
 
     return load(name)
 
@@ -65,7 +65,7 @@ def _actuators(args: argparse.Namespace, mechanism: Any) -> Any:
     if lock:
         return lock
     if free:
-        from .chain import locked_actuators
+        from icrgraph.structure._chain import locked_actuators
 
         locked_actuators(mechanism, free)   # unknown names raise, listing the actuators
         return tuple(a.name for a in mechanism.actuators if a.name not in free)
@@ -83,7 +83,7 @@ def _table(rows: Sequence[tuple[str, ...]], indent: str = "  ") -> list[str]:
 
 def cmd_list(args: argparse.Namespace) -> int:
     """``icrgraph list``: the bundled mechanisms."""
-    from .library import bundled_names
+    from icrgraph.model._library import bundled_names
 
     rows = [(name, _load(name).title) for name in bundled_names()]
     if args.json:
@@ -95,11 +95,11 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 def cmd_cache(args: argparse.Namespace) -> int:
     """``icrgraph cache``: where the compiled kernels are kept, how much, and clearing them."""
-    from .compiled import cache_files, cache_folder, clear_cache
+    from icrgraph.backend._compiled import cache_files, cache_folder, clear_cache
 
     warmed = []
     if args.warm:
-        from .warm import warm
+        from icrgraph._warm import warm
 
         warmed = warm()
     folder = cache_folder()
@@ -139,8 +139,8 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 def cmd_validate(args: argparse.Namespace) -> int:
     """``icrgraph validate``: every problem of each file."""
-    from .library import bundled_names, bundled_path
-    from .model import Mechanism
+    from icrgraph.model._library import bundled_names, bundled_path
+    from icrgraph.model._mechanism import Mechanism
 
     status, report = 0, []
     for path in args.files:
@@ -171,8 +171,8 @@ def _grubler_line(chain: Any) -> str:
 
 def cmd_info(args: argparse.Namespace) -> int:
     """``icrgraph info``: topology: mobility, actuators, redundancy, sub-mechanisms."""
-    from .model import Link
-    from .structure import topology
+    from icrgraph.model._parts import Link
+    from icrgraph.structure._topology import topology
 
     m = _load(args.mechanism)
     t = topology(m, max_removed=args.max_removed)
@@ -228,13 +228,13 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 def cmd_icr(args: argparse.Namespace) -> int:
     """``icrgraph icr``: every centre of a mobility-1 (sub-)mechanism."""
-    from .icr import icr_plan
+    from icrgraph.icr._plan import icr_plan
 
     if args.mechanism is None:
         m, without = _load(DEFAULT_MECHANISM), _links(args.without) or ("4",)
     else:
         m, without = _load(args.mechanism), _links(args.without)
-    from .icr import BOUND, FLAGS, SINGULAR
+    from icrgraph.icr._plan import BOUND, FLAGS, SINGULAR
 
     plan = icr_plan(m, without=without, actuators=_actuators(args, m))
     centres = plan.evaluate()
@@ -285,7 +285,7 @@ def cmd_derive(args: argparse.Namespace) -> int:
     """``icrgraph derive``: the closed form of a centre."""
     import sympy
 
-    from .icr import PointAtInfinity, closed_form, icr_plan
+    from icrgraph.icr._plan import PointAtInfinity, closed_form, icr_plan
 
     m = _load(args.mechanism)
     pair = _links(args.pair)
@@ -331,7 +331,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     """``icrgraph centrode``: the fixed and moving centrodes of a centre."""
     import numpy as np
 
-    from .centrodes import centrode
+    from icrgraph.analysis._centrodes import centrode
 
     m = _load(args.mechanism)
     pair = _links(args.pair)
@@ -340,7 +340,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     if args.plot:
         _check_written(args, [args.plot], [FIGURES])
     if args.animate:
-        from .plotting import animation_suffixes
+        from icrgraph.plots._figures import animation_suffixes
 
         _check_written(args, [args.animate], [animation_suffixes()])
     values = None
@@ -386,14 +386,14 @@ def cmd_centrode(args: argparse.Namespace) -> int:
                 "and a finer --range brings them together")
         print(f"arc lengths: fixed {_num(fixed)}, moving {_num(moving)} ({said})")
     if args.plot:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite,
                       dpi=args.dpi)
         if not args.json:
             print(f"written: {args.plot}")
     if args.animate:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.animate_centrode(curve, args.animate, overwrite=args.overwrite)
         if not args.json:
@@ -405,15 +405,15 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     """``icrgraph toggles``: a linkage's input-output singularities."""
     import math
 
-    from .avoidance import value_text
-    from .transmission import io_singularities
+    from icrgraph.analysis._avoidance import value_text
+    from icrgraph.analysis._transmission import io_singularities
 
     m = _load(args.mechanism)
     if args.plot:
         _check_written(args, [args.plot], [FIGURES])
     found = io_singularities(m, input=args.input, output=args.output)
     if args.plot:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.save(plotting.plot_toggles(m, found), args.plot, overwrite=args.overwrite,
                       dpi=args.dpi)
@@ -465,8 +465,8 @@ def _robot_header(robot: Any) -> list[str]:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     """``icrgraph analyze``: the distance to singularity of a robot."""
-    from .avoidance import analyze, value_text
-    from .robot import Robot
+    from icrgraph.analysis._avoidance import analyze, value_text
+    from icrgraph.robot._robot import Robot
 
     m = _load(args.mechanism)
     robot = Robot.of(m)
@@ -500,8 +500,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 def cmd_avoid(args: argparse.Namespace) -> int:
     """``icrgraph avoid``: reconfigure a redundant robot, the platform held."""
-    from .avoidance import avoid, value_text
-    from .robot import Robot
+    from icrgraph.analysis._avoidance import avoid, value_text
+    from icrgraph.robot._robot import Robot
 
     m = _load(args.mechanism)
     _check_written(args, [args.output, args.plot], [(".yaml", ".yml"), FIGURES])
@@ -512,13 +512,13 @@ def cmd_avoid(args: argparse.Namespace) -> int:
         print(f"icrgraph avoid: WARNING: {warning}", file=sys.stderr)
     figure = None
     if args.plot:   # drawn before anything is written, so that a failure writes nothing
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         figure = plotting.plot_before_after(result)
     if args.output:
         result.mechanism.to_yaml(args.output, overwrite=args.overwrite)
     if figure is not None:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.save(figure, args.plot, overwrite=args.overwrite, dpi=args.dpi)
     if args.json:
@@ -558,8 +558,8 @@ def cmd_avoid(args: argparse.Namespace) -> int:
 
 def cmd_view(args: argparse.Namespace) -> int:
     """``icrgraph view``: the interactive viewer's page."""
-    from .measures import measure as lookup
-    from .viewer import view
+    from icrgraph.measures import measure as lookup
+    from icrgraph.plots._viewer import view
 
     m = _load(args.mechanism)
     lookup(args.measure)
@@ -579,9 +579,9 @@ def cmd_view(args: argparse.Namespace) -> int:
 def _check_written(args: argparse.Namespace, paths: list[Any], suffixes: list[Any]) -> None:
     """Check the files a command will write before it works, its mechanism among the inputs.
 
-    See :func:`~icrgraph.outputs.check_outputs`.
+    See :func:`~icrgraph._files.check_outputs`.
     """
-    from .outputs import check_outputs
+    from icrgraph._files import check_outputs
 
     inputs = [args.mechanism] if _is_file(getattr(args, "mechanism", None)) else []
     check_outputs(paths, overwrite=args.overwrite, suffixes=suffixes, inputs=inputs)
@@ -595,7 +595,7 @@ def _figure_path(args: argparse.Namespace, default: str) -> str:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     """``icrgraph plot``: draw a mechanism, its centres or its circle diagram."""
-    from . import plotting
+    from icrgraph.plots import _figures as plotting
 
     m = _load(args.mechanism)
     without = _links(args.without)
@@ -604,7 +604,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     path = _figure_path(args, f"{m.name}{suffix}.png")
     actuators = _actuators(args, m)
     if args.circle_diagram:
-        from .icr import icr_plan
+        from icrgraph.icr._plan import icr_plan
 
         ax = plotting.plot_circle_diagram(icr_plan(m, without=without, actuators=actuators))
     else:
@@ -657,9 +657,9 @@ def cmd_map(args: argparse.Namespace) -> int:
     """``icrgraph map``: a measure over platform positions."""
     import numpy as np
 
-    from . import plotting
-    from .maps import singularity_map
-    from .robot import Robot
+    from icrgraph.analysis._maps import singularity_map
+    from icrgraph.plots import _figures as plotting
+    from icrgraph.robot._robot import Robot
 
     m = _load(args.mechanism)
     if args.grid < 2:
@@ -698,9 +698,9 @@ def cmd_map(args: argparse.Namespace) -> int:
 
 def cmd_self_motion(args: argparse.Namespace) -> int:
     """``icrgraph self-motion``: a measure along the self-motion."""
-    from . import plotting
-    from .maps import self_motion_curve
-    from .robot import Robot
+    from icrgraph.analysis._maps import self_motion_curve
+    from icrgraph.plots import _figures as plotting
+    from icrgraph.robot._robot import Robot
 
     m = _load(args.mechanism)
     path = _figure_path(args, f"{m.name}-self-motion.png")
@@ -714,7 +714,7 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
         plotting.animate_self_motion(Robot.of(m), args.animate, overwrite=args.overwrite)
         written.append(args.animate)
     if args.json:
-        from .avoidance import edge_value
+        from icrgraph.analysis._avoidance import edge_value
 
         _print_json({"mechanism": m.name, "parameter": curve.parameter.name,
                      "values": [edge_value(curve.parameter, v) for v in curve.values],
@@ -731,7 +731,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     """``icrgraph sweep``: a parameter study in resumable chunks."""
     import numpy as np
 
-    from .sweep import SweepSpec, executor_for, run_sweep
+    from icrgraph.analysis._sweep import SweepSpec, executor_for, run_sweep
 
     spec = SweepSpec.from_yaml(args.spec)
     output = args.output or str(Path(args.spec).with_suffix("")) + "-sweep"
@@ -788,11 +788,18 @@ def _pose(text: str, option: str) -> tuple[float, float, float]:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """``icrgraph plan``: plan the redundancy along a platform path."""
-    from .outputs import check_outputs
-    from .paths import PlatformPath
-    from .planning import METHODS, compare, csv_beside, plan_between, plans_to_dict, write_plans
-    from .report import progress
-    from .robot import Robot
+    from icrgraph._files import check_outputs
+    from icrgraph._report import progress
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.analysis._planning import (
+        METHODS,
+        compare,
+        csv_beside,
+        plan_between,
+        plans_to_dict,
+        write_plans,
+    )
+    from icrgraph.robot._robot import Robot
 
     m = _load(args.mechanism)
     robot = Robot.of(m)
@@ -852,8 +859,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.plot:   # drawn before anything is written
         import numpy as np
 
-        from . import plotting
-        from .maps import singularity_map
+        from icrgraph.analysis._maps import singularity_map
+        from icrgraph.plots import _figures as plotting
 
         poses = plans[0].path.poses
         low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
@@ -867,12 +874,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.output:
         written += write_plans(plans, args.output, overwrite=args.overwrite)
     if figure is not None:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite, dpi=args.dpi)
         written.append(args.plot)
     if args.animate:
-        from . import plotting
+        from icrgraph.plots import _figures as plotting
 
         plotting.animate_plan(chosen, args.animate, overwrite=args.overwrite)
         written.append(args.animate)
@@ -926,7 +933,7 @@ def _centre_options(p: argparse.ArgumentParser) -> None:
 
 
 def _registry() -> tuple[list[str], Any, str]:
-    from .measures import DEFAULT_MAXIMISE, REGISTRY
+    from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY
 
     return list(REGISTRY), REGISTRY, DEFAULT_MAXIMISE
 
@@ -1258,7 +1265,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.simplefilter("ignore")   # library warnings are noise, never output
             if getattr(args, "style", None) is None:
                 return int(args.run(args) or 0)
-            from .plotting import style
+            from icrgraph.plots._figures import style
 
             if not 30 <= args.dpi <= 1200:
                 raise IcrGraphError(f"--dpi {args.dpi}: give a resolution from 30 to 1200")

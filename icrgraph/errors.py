@@ -153,7 +153,7 @@ class SweepSpecError(FileProblemsError):
 
     Examples
     --------
-    >>> from icrgraph.sweep import SweepSpec
+    >>> from icrgraph.analysis import SweepSpec
     >>> try:
     ...     SweepSpec.from_dict({"mechanism": 3})
     ... except SweepSpecError as error:
@@ -264,7 +264,7 @@ class OutputPathError(IcrGraphError, OSError):
 
     Examples
     --------
-    >>> from icrgraph.outputs import check_outputs
+    >>> from icrgraph._files import check_outputs
     >>> try:
     ...     check_outputs(["/no/such/folder/plot.png"])
     ... except OutputPathError as error:
@@ -290,11 +290,11 @@ class TooLargeError(IcrGraphError, ValueError):
 class BackendError(IcrGraphError, RuntimeError):
     """A compute backend was asked for that cannot be used here.
 
-    See :mod:`icrgraph.compiled`.
+    See :mod:`icrgraph.backend`.
 
     Examples
     --------
-    >>> from icrgraph.compiled import choose
+    >>> from icrgraph.backend._compiled import choose
     >>> try:
     ...     choose("cuda", 10)
     ... except BackendError as error:

@@ -30,8 +30,8 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 
-from .errors import UnknownNameError
-from .geometry import AT_INFINITY
+from icrgraph.errors import UnknownNameError
+from icrgraph.geometry import AT_INFINITY
 
 __all__ = ["DEFAULT_MAXIMISE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximising",
            "hull_area", "markdown_table", "measure"]
@@ -406,7 +406,7 @@ class Measure:
         ``scalar(c, work, euclidean, sine, scale)``: the value at one configuration from its
         centres ``(G, 3)``, what :func:`scalar_gaps` found of each (``work``) and their
         pairwise gaps (shared by every measure as :class:`CentreSet` shares them), written
-        with loops over scalars only, so that :mod:`icrgraph.compiled` can compile it into
+        with loops over scalars only, so that :mod:`icrgraph.backend` can compile it into
         the batch kernel; in plain Python it is also the one-configuration reference the
         vectorised ``function`` is tested against.
 

@@ -1,7 +1,8 @@
 """The docstrings are numpydoc, checked with numpydoc's own validation (a test dependency).
 
-Every function the API reference lists, every public function of every module (its
-``__all__``) and every public method of their classes passes every check numpydoc has, but for
+Every function the API reference lists, every public function of every public module and
+subpackage (its ``__all__``) and every public method of their classes passes every check
+numpydoc has, but for
 a See Also section and an extended summary (optional): parameters documented in order and with
 types, a return value described, a one-line summary in the imperative, sections in order, a
 runnable example (the doctests run them). Every class documents its parameters or attributes
@@ -28,8 +29,8 @@ NAMES = ["icrgraph." + n for n in re.findall(r"^   (\S+)$", API.read_text(), re.
 
 
 def test_the_reference_lists_the_main_entry_points():
-    for name in ("load", "icr_plan", "Robot", "avoidance.analyze", "planning.plan_path",
-                 "viewer.view", "joints.JointKind"):
+    for name in ("load", "icr_plan", "Robot", "analysis.analyze", "analysis.plan_path",
+                 "plots.view", "model.JointKind"):
         assert f"icrgraph.{name}" in NAMES
 
 
@@ -46,8 +47,9 @@ OPTIONAL = {"SA01", "ES01"}
 
 
 def _public(kind):
-    """Every public object of ``kind`` (``inspect.isfunction``, ``inspect.isclass``) of every
-    module: its ``__all__``, defined there."""
+    """Every public object of ``kind`` (``inspect.isfunction``, ``inspect.isclass``): what each
+    public module or subpackage lists in ``__all__`` and defines (a subpackage's private
+    modules included)."""
     import importlib
     import pkgutil
 
@@ -60,7 +62,8 @@ def _public(kind):
         module = importlib.import_module(f"icrgraph.{info.name}")
         for name in getattr(module, "__all__", ()):
             obj = getattr(module, name, None)
-            if kind(obj) and obj.__module__ == module.__name__:
+            if kind(obj) and (obj.__module__ == module.__name__
+                              or obj.__module__.startswith(module.__name__ + "._")):
                 found.append(f"icrgraph.{info.name}.{name}")
     return found
 
@@ -176,7 +179,7 @@ def test_what_a_function_raises_is_in_its_raises_section(name):
 
 def test_the_raises_check_finds_a_raise_and_a_missing_section():
     from icrgraph.geometry import join
-    from icrgraph.robot import Evaluation
+    from icrgraph.robot._robot import Evaluation
 
     assert _raised(Evaluation.state) == {ValueError}
     assert _raised(join) == set()
@@ -209,6 +212,6 @@ def test_the_raises_check_finds_a_raise_and_a_missing_section():
     finally:
         del through_a_helper.__globals__["_helper"]
     # velocity_centres raises MobilityError only through icr's _mobility_one_chain
-    from icrgraph.icr import velocity_centres
+    from icrgraph.icr._plan import velocity_centres
 
     assert MobilityError in _raised(velocity_centres)

@@ -13,7 +13,7 @@ from conftest import meet_of_lines
 from scipy.optimize import brentq
 
 import icrgraph
-from icrgraph.avoidance import avoid
+from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY
 

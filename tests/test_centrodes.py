@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import icrgraph
-from icrgraph.centrodes import centrode
+from icrgraph.analysis._centrodes import centrode
 from icrgraph.cli import main
 
 
@@ -67,7 +67,7 @@ def test_the_centrodes_roll_without_slipping(name):
     both[[0, -1]] = False   # one-sided differences at the ends: first order only
     np.testing.assert_allclose(c.speed_fixed[both], c.speed_moving[both], rtol=1e-4)
     # the two touch at the centre: driven to the file's configuration, both are where it is
-    from icrgraph.kinematics import PositionModel
+    from icrgraph.kinematics._positions import PositionModel
 
     model = PositionModel(m, driven=True)
     here = float(model.values(model.initial, [c.input])[0])

@@ -69,8 +69,8 @@ def test_mistakes_get_a_message_and_status_2(args, message, tmp_path, capsys):
 
 
 def test_outputs_are_checked_before_the_computation(tmp_path, capsys, monkeypatch):
-    import icrgraph.avoidance as avoidance
-    import icrgraph.maps as maps
+    import icrgraph.analysis._avoidance as avoidance
+    import icrgraph.analysis._maps as maps
 
     def fail(*args, **kwargs):
         raise AssertionError("computed before the output was checked")

@@ -19,12 +19,12 @@ import numpy as np
 import pytest
 
 import icrgraph
-from icrgraph import compiled
+from icrgraph.backend import _compiled as compiled
 from icrgraph.bench import k_rpr
 from icrgraph.errors import BackendError
-from icrgraph.library import bundled_names
 from icrgraph.measures import REGISTRY
-from icrgraph.robot import Robot
+from icrgraph.model._library import bundled_names
+from icrgraph.robot._robot import Robot
 
 pytestmark = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
 
@@ -204,7 +204,7 @@ def test_compiled_newton_equals_numpy_newton(name):
 
 def test_the_jacobian_in_chunks_equals_it_whole(monkeypatch):
     """A batch larger than a chunk is done chunk by chunk (bounded memory): the same J."""
-    import icrgraph.jacobian as jacobian
+    import icrgraph.kinematics._jacobian as jacobian
 
     robot = Robot.of(icrgraph.load("baron2018-rpr"))
     m = robot.mechanism
@@ -269,7 +269,7 @@ def test_the_compiled_velocity_check_flags_what_the_general_path_flags(name):
 
 @pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant", "3prrr"])
 def test_the_compiled_direct_jacobian_equals_the_numpy_one(name):
-    from icrgraph.jacobian import velocity_jacobian
+    from icrgraph.kinematics._jacobian import velocity_jacobian
 
     m = icrgraph.load(name)
     robot = Robot(m)
@@ -304,7 +304,7 @@ def test_the_self_motion_from_the_direct_jacobian_is_the_position_model_s(name):
 
 @pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant"])
 def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monkeypatch):
-    from icrgraph.avoidance import analyze, lambda_step
+    from icrgraph.analysis._avoidance import analyze, lambda_step
 
     robot = Robot(icrgraph.load(name))
     compiled.prepare([compiled.NEWTON, robot.compiled, robot.lambda_kernel],
@@ -336,7 +336,7 @@ def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monke
                                           ("slider-crank", True)])
 def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_placement(
         name, driven):
-    from icrgraph.kinematics import PLACE_COMPILED_AT, PositionModel, State
+    from icrgraph.kinematics._positions import PLACE_COMPILED_AT, PositionModel, State
 
     compiled.prepare([compiled.POINTS], compiled.LOAD_AT)
     m = icrgraph.load(name)
@@ -364,8 +364,8 @@ def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_place
 
 def _every_plan():
     from icrgraph.errors import MobilityError
-    from icrgraph.icr import icr_plan
-    from icrgraph.structure import submechanisms
+    from icrgraph.icr._plan import icr_plan
+    from icrgraph.structure._topology import submechanisms
 
     cases = []
     for name in icrgraph.bundled_names():   # each mechanism's own plan, or a sub-mechanism's

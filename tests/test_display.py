@@ -8,10 +8,10 @@ import re
 import numpy as np
 
 import icrgraph
-from icrgraph.avoidance import analyze, avoid
-from icrgraph.display import html_table
-from icrgraph.icr import icr_plan, instant_centres
-from icrgraph.structure import topology
+from icrgraph._report import html_table
+from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.icr._plan import icr_plan, instant_centres
+from icrgraph.structure._topology import topology
 
 
 def _cells(text):

@@ -19,8 +19,8 @@ def test_the_measures_table_is_the_registry():
 def test_the_planning_table_is_what_a_rerun_gives():
     """docs/planning.md's side-by-side table: the fixed, gradient and dp rows recomputed."""
     import icrgraph
-    from icrgraph.paths import PlatformPath
-    from icrgraph.planning import plan_path
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.analysis._planning import plan_path
 
     text = (DOCS / "planning.md").read_text(encoding="utf-8")
     robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))

@@ -22,12 +22,12 @@ import pytest
 from conftest import local_distance
 
 import icrgraph
-from icrgraph.chain import kinematic_chain
 from icrgraph.cli import main
 from icrgraph.errors import MechanismFileError
-from icrgraph.icr import icr_plan
-from icrgraph.joints import KINDS
-from icrgraph.model import Mechanism
+from icrgraph.icr._plan import icr_plan
+from icrgraph.model._joints import KINDS
+from icrgraph.model._mechanism import Mechanism
+from icrgraph.structure._chain import kinematic_chain
 
 
 def oracle_centres(m, points, axes):
@@ -242,7 +242,7 @@ def test_the_traced_centre_program_takes_the_slot_normal(m):
     # The straight-line program the compiled backend is generated from, for ICR(ground, L)
     # of every link L, against the oracle.
     from icrgraph.geometry import Frame
-    from icrgraph.kernel import CentreKernel
+    from icrgraph.icr._trace import CentreKernel
 
     plan = icr_plan(m, actuators="free")
     rng = np.random.default_rng(7)
@@ -365,8 +365,8 @@ def test_the_geared_five_bar_has_no_toggle_between_its_gears(capsys):
 
 
 def test_gears_drive_at_the_ratio_of_their_radii_and_their_centrodes_are_the_pitch_circles():
-    from icrgraph.centrodes import centrode
-    from icrgraph.kinematics import PositionModel
+    from icrgraph.analysis._centrodes import centrode
+    from icrgraph.kinematics._positions import PositionModel
 
     m = icrgraph.load("geared-fivebar")
     model = PositionModel(m, driven=True)
@@ -387,7 +387,7 @@ def test_gears_drive_at_the_ratio_of_their_radii_and_their_centrodes_are_the_pit
 
 
 def test_a_wheel_rolling_on_a_wheel_traces_both_profiles():
-    from icrgraph.centrodes import centrode
+    from icrgraph.analysis._centrodes import centrode
 
     m = Mechanism.from_yaml(ROLLING)
     curve = centrode(m, "1", "2", input="O", values=np.linspace(30, 60, 16), degrees=True)
@@ -491,7 +491,7 @@ def test_kennedy_equals_the_velocity_analysis_with_cams(m):
 
 
 def test_the_cam_drives_the_follower_as_the_closed_form_says():
-    from icrgraph.kinematics import PositionModel
+    from icrgraph.kinematics._positions import PositionModel
 
     m = icrgraph.load("cam-follower")
     model = PositionModel(m, driven=True)
@@ -515,7 +515,7 @@ def test_the_cam_drives_the_follower_as_the_closed_form_says():
 
 
 def test_the_follower_dwells_where_the_closed_form_has_its_extremes(capsys):
-    from icrgraph.transmission import io_singularities
+    from icrgraph.analysis._transmission import io_singularities
 
     found = io_singularities(icrgraph.load("cam-follower"))
     phi = np.linspace(-np.pi, np.pi, 200001)

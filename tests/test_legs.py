@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 import icrgraph
-from icrgraph.chain import free_chain
-from icrgraph.jacobian import jacobian_indices, velocity_jacobian
-from icrgraph.kinematics import PositionModel
-from icrgraph.legs import leg_distances, legs
-from icrgraph.robot import Robot
+from icrgraph.kinematics._jacobian import jacobian_indices, velocity_jacobian
+from icrgraph.kinematics._legs import leg_distances, legs
+from icrgraph.kinematics._positions import PositionModel
+from icrgraph.robot._robot import Robot
+from icrgraph.structure._chain import free_chain
 
 
 def _line_distance(p, a, b):
@@ -98,8 +98,8 @@ def test_analyze_reports_both_kinds(capsys):
 
 
 def test_maps_of_the_inverse_kind_and_of_both():
+    from icrgraph.analysis._maps import singularity_map
     from icrgraph.errors import IcrGraphError
-    from icrgraph.maps import singularity_map
 
     robot = Robot(icrgraph.load("3rrr"))
     inverse = singularity_map(robot, grid=12, kind="inverse")

@@ -21,10 +21,16 @@ import pytest
 from conftest import PAPER_JOINTS, meet_of_lines
 
 import icrgraph
+from icrgraph.analysis._paths import PathFileError, PlatformPath
+from icrgraph.analysis._planning import (
+    NoPlanError,
+    bottleneck_path,
+    plan_between,
+    plan_path,
+    write_plans,
+)
 from icrgraph.cli import main
-from icrgraph.paths import PathFileError, PlatformPath
-from icrgraph.planning import NoPlanError, bottleneck_path, plan_between, plan_path, write_plans
-from icrgraph.robot import Robot
+from icrgraph.robot._robot import Robot
 
 DOCS_PATH = Path(__file__).resolve().parents[1] / "docs" / "planning-path.yaml"
 CLEARANCE = 0.1

@@ -11,11 +11,12 @@ import pytest
 from conftest import meet_of_lines
 
 import icrgraph
-from icrgraph import maps, plotting
-from icrgraph.avoidance import avoid
+from icrgraph.analysis import _maps as maps
+from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.errors import IcrGraphError, MobilityError
-from icrgraph.icr import icr_plan
+from icrgraph.icr._plan import icr_plan
+from icrgraph.plots import _figures as plotting
 
 ROBOTS = ["baron2018-rpr", "3rpr", "3rrr", "3prrr"]
 
@@ -452,7 +453,7 @@ def test_the_paper_style_and_the_resolution_are_chosen(tmp_path):
 
 
 def test_a_map_says_where_its_colour_scale_is_clipped():
-    from icrgraph.maps import singularity_map
+    from icrgraph.analysis._maps import singularity_map
 
     robot = icrgraph.load("baron2018-rpr")
     found = singularity_map(robot, grid=30)
@@ -468,7 +469,7 @@ def test_a_map_says_where_its_colour_scale_is_clipped():
 def test_every_figure_function_draws_on_the_axes_it_is_given():
     import matplotlib.pyplot as plt
 
-    from icrgraph.transmission import io_singularities
+    from icrgraph.analysis._transmission import io_singularities
 
     m = icrgraph.load("fourbar")
     found = io_singularities(m)

@@ -20,7 +20,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import icrgraph
-from icrgraph.icr import BOUND, INVALID, OK, REST, icr_plan
+from icrgraph.icr._plan import BOUND, INVALID, OK, REST, icr_plan
 
 mpmath.mp.dps = 60
 
@@ -319,7 +319,7 @@ def test_files_written_get_the_permissions_of_a_new_file(tmp_path):
     import os
     import stat
 
-    from icrgraph.outputs import write_atomic
+    from icrgraph._files import write_atomic
 
     umask = os.umask(0o022)
     try:

@@ -20,7 +20,7 @@ from scipy.spatial import ConvexHull
 
 import icrgraph
 from icrgraph.bench import k_rpr
-from icrgraph.robot import Robot
+from icrgraph.robot._robot import Robot
 
 
 def pinned(legs):
@@ -382,7 +382,7 @@ def test_every_sub_mechanism_centre_agrees_with_icr_without():
 
 
 def test_a_map_of_the_4rpr_against_the_oracle():
-    from icrgraph.maps import singularity_map
+    from icrgraph.analysis._maps import singularity_map
 
     m = icrgraph.load("4rpr")
     result = singularity_map(m, grid=7, measure="spread")
@@ -431,7 +431,7 @@ def test_a_fivebar_with_one_crank_locked_needs_no_edited_file(capsys):
 
 
 def test_drawn_platform_centres_are_the_sub_mechanisms_centres():
-    from icrgraph import plotting
+    from icrgraph.plots import _figures as plotting
 
     m = icrgraph.load("4rpr")
     ax = plotting.plot_mechanism(m, platform_centres=True)
@@ -446,7 +446,7 @@ def test_drawn_platform_centres_are_the_sub_mechanisms_centres():
 
 
 def test_a_sweep_of_the_4rpr_against_the_oracle(tmp_path):
-    from icrgraph.sweep import SweepSpec, run_sweep
+    from icrgraph.analysis._sweep import SweepSpec, run_sweep
 
     m = icrgraph.load("4rpr")
     spec = SweepSpec.from_dict({"mechanism": "4rpr", "measure": "spread", "chunk": 4,
@@ -520,7 +520,7 @@ def test_the_newton_step_is_the_pseudo_inverses(shape):
     """Square, more unknowns, more equations; generic, ill-conditioned and rank-deficient
     matrices in one batch: the step is numpy's -pinv(J) r (the normal equations' shortcut
     must hand the rows it would get wrong to the SVD)."""
-    from icrgraph.kinematics import newton_step
+    from icrgraph.kinematics._positions import newton_step
 
     rng = np.random.default_rng(4)
     k, n = shape

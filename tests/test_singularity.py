@@ -12,12 +12,12 @@ from conftest import meet_of_lines, paper_s_q_r, six
 from scipy.optimize import brentq
 
 import icrgraph
-from icrgraph.avoidance import analyze, avoid
+from icrgraph.analysis._avoidance import analyze, avoid
 from icrgraph.cli import main
 from icrgraph.errors import UnreachableError
-from icrgraph.jacobian import jacobian_indices, velocity_jacobian
-from icrgraph.kinematics import PositionModel, State
-from icrgraph.robot import Robot
+from icrgraph.kinematics._jacobian import jacobian_indices, velocity_jacobian
+from icrgraph.kinematics._positions import PositionModel, State
+from icrgraph.robot._robot import Robot
 
 
 def pin_distances(m, points):
@@ -340,7 +340,7 @@ def _with_platforms():
 def test_the_direct_jacobian_equals_the_null_space_one(name):
     # Two independent factorisations: [A; X] solved by LU, against Q N (X N)^+ over the
     # SVD null space of A.
-    from icrgraph.jacobian import velocity_jacobian
+    from icrgraph.kinematics._jacobian import velocity_jacobian
 
     m = icrgraph.load(name)
     redundant = PositionModel(m).redundant
@@ -357,7 +357,7 @@ def test_the_direct_jacobian_equals_the_null_space_one(name):
 def test_the_jacobian_does_not_exist_at_a_leg_stretched_straight():
     # 3-RRR, elbow B1 on the segment A1-C1: with the platform held the elbow can still move,
     # so the outputs do not determine the motion (an inverse-kinematic singularity).
-    from icrgraph.jacobian import velocity_jacobian
+    from icrgraph.kinematics._jacobian import velocity_jacobian
 
     m = icrgraph.load("3rrr")
     points = m.points.copy()

@@ -11,7 +11,7 @@ from conftest import PAPER_JOINTS, meet_of_lines, paper_s_q_r
 from scipy.optimize import brentq
 
 import icrgraph
-from icrgraph.avoidance import analyze, avoid
+from icrgraph.analysis._avoidance import analyze, avoid
 
 P = {k: np.array(v, dtype=float) for k, v in PAPER_JOINTS.items()}
 
@@ -126,7 +126,7 @@ def test_jacobian_indices_against_the_hand_built_jacobian(reconfigured, paper_so
 
 
 def test_control_loop_lambda_step_from_a_nearby_configuration(robot, reconfigured):
-    from icrgraph.avoidance import lambda_step
+    from icrgraph.analysis._avoidance import lambda_step
 
     positions = icrgraph.Robot.of(robot).positions
     solved = positions.values(reconfigured.after.state, reconfigured.after.redundant)

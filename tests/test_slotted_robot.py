@@ -13,11 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 import icrgraph
-from icrgraph.avoidance import analyze, avoid
-from icrgraph.jacobian import velocity_jacobian
-from icrgraph.legs import leg_distances
-from icrgraph.model import Mechanism
-from icrgraph.robot import Robot
+from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.kinematics._jacobian import velocity_jacobian
+from icrgraph.kinematics._legs import leg_distances
+from icrgraph.model._mechanism import Mechanism
+from icrgraph.robot._robot import Robot
 
 NAME = "slotted-3rpr"
 LEVERS = {"3": ("A1", "S1"), "4": ("A2", "S2"), "5": ("A3", "S3")}

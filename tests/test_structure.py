@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import icrgraph
 from icrgraph import Mechanism, TooLargeError
-from icrgraph.structure import submechanisms, topology, topology_graph
+from icrgraph.structure._topology import submechanisms, topology, topology_graph
 
 # Grübler, M = F - 3 (J - L + 1), a k-link joint counting as k - 1 joints, F = J (one freedom
 # each). Free: every actuated length is a slide between two bodies (one more link and one
@@ -261,10 +261,10 @@ def test_each_locked_actuator_takes_one_freedom_whatever_else_is_driven(data):
     import yaml
 
     from icrgraph import kinematic_chain
-    from icrgraph.chain import locked_actuators
     from icrgraph.errors import IcrGraphError
-    from icrgraph.icr import icr_plan, velocity_centres
-    from icrgraph.joints import KINDS
+    from icrgraph.icr._plan import icr_plan, velocity_centres
+    from icrgraph.model._joints import KINDS
+    from icrgraph.structure._chain import locked_actuators
 
     name = data.draw(st.sampled_from(icrgraph.bundled_names()))
     document = yaml.safe_load(icrgraph.bundled_path(name).read_text())
@@ -362,7 +362,7 @@ def test_a_link_held_by_one_joint_only_is_warned_of():
     # only R1 and spins about it, a freedom the mobility and the redundancy count
     import yaml
 
-    from icrgraph.structure import topology
+    from icrgraph.structure._topology import topology
 
     data = yaml.safe_load(icrgraph.bundled_path("3prrr").read_text())
     data["joints"]["E1"]["links"][0] = 1

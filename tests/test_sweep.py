@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from conftest import meet_of_lines
 
+from icrgraph.analysis._sweep import SweepSpec, run_sweep
 from icrgraph.cli import main
 from icrgraph.errors import IcrGraphError
-from icrgraph.sweep import SweepSpec, run_sweep
 
 SPEC = {
     "mechanism": "baron2018-rpr",

@@ -8,8 +8,8 @@ import math
 import numpy as np
 
 import icrgraph
+from icrgraph.analysis._transmission import io_singularities
 from icrgraph.cli import main
-from icrgraph.transmission import io_singularities
 
 
 def _lengths(m):

@@ -20,7 +20,7 @@ from conftest import meet_of_lines
 
 import icrgraph
 from icrgraph.cli import main
-from icrgraph.viewer import view, view_data
+from icrgraph.plots._viewer import view, view_data
 
 
 def _paper_centres(joints):

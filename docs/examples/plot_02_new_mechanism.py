@@ -9,7 +9,7 @@ finds every centre and draws them.
 """
 
 import icrgraph
-from icrgraph import plotting
+from icrgraph.plots import _figures as plotting
 
 text = """
 name: my-cam

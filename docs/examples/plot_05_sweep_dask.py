@@ -13,7 +13,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from icrgraph.sweep import SweepSpec, run_sweep
+from icrgraph.analysis._sweep import SweepSpec, run_sweep
 
 spec = SweepSpec.from_dict({
     "mechanism": "baron2018-rpr",

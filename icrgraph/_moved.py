@@ -1,0 +1,73 @@
+"""The flat modules of icrgraph 0.2, kept importable under their old names.
+
+``import icrgraph.avoidance`` (and every other module that moved into a subpackage) gives the
+module at its new home, the same object, with a :class:`DeprecationWarning` that names it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.machinery
+import sys
+import warnings
+from types import ModuleType
+
+__all__ = ["MOVED", "install"]
+
+#: Old module name (under ``icrgraph.``) -> the module that holds its code now.
+MOVED = {
+    "avoidance": "icrgraph.analysis",
+    "centrodes": "icrgraph.analysis",
+    "chain": "icrgraph.structure",
+    "compiled": "icrgraph.backend._compiled",
+    "display": "icrgraph._report",
+    "fileformat": "icrgraph.model",
+    "graphs": "icrgraph._graphs",
+    "jacobian": "icrgraph.kinematics",
+    "joints": "icrgraph.model",
+    "kernel": "icrgraph.icr",
+    "legs": "icrgraph.kinematics",
+    "library": "icrgraph.model",
+    "maps": "icrgraph.analysis",
+    "outputs": "icrgraph._files",
+    "paths": "icrgraph.analysis",
+    "planning": "icrgraph.analysis",
+    "plotting": "icrgraph.plots",
+    "report": "icrgraph._report",
+    "singularity": "icrgraph.robot",
+    "sweep": "icrgraph.analysis",
+    "transmission": "icrgraph.analysis",
+    "velocity": "icrgraph.structure",
+    "viewer": "icrgraph.plots",
+    "warm": "icrgraph._warm",
+    "yamlio": "icrgraph.model",
+}
+
+
+class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Find ``icrgraph.<old>`` and load it as the module at its new home."""
+
+    def find_spec(self, fullname: str, path: object = None,
+                  target: object = None) -> importlib.machinery.ModuleSpec | None:
+        prefix, _, old = fullname.partition(".")
+        if prefix != "icrgraph" or old not in MOVED:
+            return None
+        return importlib.machinery.ModuleSpec(fullname, self)
+
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
+        home = MOVED[spec.name.partition(".")[2]]
+        warnings.warn(f"{spec.name} moved to {home} (icrgraph 0.3); import it from there, "
+                      "or the names it documents from their subpackage", DeprecationWarning,
+                      stacklevel=2)
+        return importlib.import_module(home)
+
+    def exec_module(self, module: ModuleType) -> None:
+        # the module at its new home is already executed; the old name only points at it
+        pass
+
+
+def install() -> None:
+    """Put the finder of the old module names on :data:`sys.meta_path`, once."""
+    if not any(isinstance(finder, _Alias) for finder in sys.meta_path):
+        sys.meta_path.append(_Alias())

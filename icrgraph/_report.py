@@ -1,0 +1,298 @@
+"""Reporting numbers, never NaN or Infinity, in text, JSON and notebook HTML tables.
+
+A quantity that is undefined (or infinite) is reported in words in text output and as
+``null`` in JSON, with the reason beside it in an ``"undefined"`` mapping from the key's path
+to the reason. :func:`dumps` is the one way JSON leaves icrgraph: it refuses to write a bare
+``NaN`` or ``Infinity``; any that a caller missed is written as ``null`` and its path listed
+under ``"undefined"`` with what it was.
+
+Examples
+--------
+>>> undefined = {}
+>>> number(float("nan"), "d", "no centre moves", undefined)
+>>> undefined
+{'d': 'no centre moves'}
+>>> print(dumps({"a": 1.5, "b": float("inf")}))
+{
+  "a": 1.5,
+  "b": null,
+  "undefined": {
+    "b": "infinite"
+  }
+}
+>>> text(-0.0), text(2.50000001), text(float("nan"), "no centre moves")
+('0', '2.5', 'undefined (no centre moves)')
+"""
+
+from __future__ import annotations
+
+import html
+import importlib
+import json
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = ["DRAWINGS", "clean", "drawing", "dumps", "html_table", "number", "point_text", "progress",
+           "text"]
+
+#: The function that draws each kind of object a notebook shows as a picture (``_repr_svg_``),
+#: as ``"module:function"``. Resolved when the picture is shown, so that the model, which sits
+#: below the plots layer, shows a drawing of that layer without importing it.
+DRAWINGS = {"mechanism": "icrgraph.plots:svg"}
+
+
+def number(value: Any, key: str, reason: str, undefined: dict[str, str]) -> float | None:
+    """Return ``value`` as a float, or None with ``reason`` recorded.
+
+    The reason is recorded under ``key`` in ``undefined`` when the value is not a finite number.
+
+    Parameters
+    ----------
+    value : object
+        A number.
+    key : str
+        Where it goes.
+    reason : str
+        Why it would be undefined.
+    undefined : dict
+        Filled with ``key: reason`` where the number is not finite.
+
+    Returns
+    -------
+    float or None
+        The number, or None where it is not finite.
+
+    Examples
+    --------
+    >>> undefined = {}
+    >>> number(float("inf"), "d", "the centres coincide", undefined), undefined
+    (None, {'d': 'the centres coincide'})
+    """
+    value = float(value)
+    if math.isfinite(value):
+        return value
+    undefined[key] = reason or ("infinite" if math.isinf(value) else "undefined")
+    return None
+
+
+def clean(data: Any, undefined: dict[str, str] | None = None, path: str = "") -> Any:
+    """Return plain JSON-able data from ``data``, every non-finite float replaced by None.
+
+    Numpy scalars and arrays included; the path of each replaced value is recorded in ``undefined``.
+
+    Parameters
+    ----------
+    data : object
+        Plain data (dicts, lists, numbers, arrays).
+    undefined : dict, optional
+        Filled with the path and reason of every number left undefined.
+    path : str
+        Where ``data`` is, for those paths.
+
+    Returns
+    -------
+    object
+        The same data, JSON-safe: NaN and infinities as null.
+
+    Examples
+    --------
+    >>> undefined = {}
+    >>> clean({"x": [1.0, float("nan")]}, undefined), undefined
+    ({'x': [1.0, None]}, {'x[1]': 'not a number'})
+    """
+    undefined = {} if undefined is None else undefined
+    if isinstance(data, Mapping):
+        return {str(k): clean(v, undefined, f"{path}.{k}" if path else str(k))
+                for k, v in data.items()}
+    if isinstance(data, list | tuple | np.ndarray):
+        return [clean(v, undefined, f"{path}[{i}]") for i, v in enumerate(list(data))]
+    if isinstance(data, bool | np.bool_):
+        return bool(data)
+    if isinstance(data, int | np.integer):
+        return int(data)
+    if isinstance(data, float | np.floating):
+        value = float(data)
+        if math.isfinite(value):
+            return value
+        undefined.setdefault(path, "infinite" if math.isinf(value) else "not a number")
+        return None
+    return data
+
+
+def dumps(data: Any) -> str:
+    """Write ``data`` as strict JSON (two-space indent): no NaN, no Infinity.
+
+    Non-finite values a caller left in become null, their paths listed under ``"undefined"``.
+
+    Parameters
+    ----------
+    data : object
+        Plain data.
+
+    Returns
+    -------
+    str
+        Strict JSON text (no NaN or Infinity).
+
+    Examples
+    --------
+    >>> print(dumps({"x": 1.5}))
+    {
+      "x": 1.5
+    }
+    """
+    found: dict[str, str] = {}
+    cleaned = clean(data, found)
+    if found:
+        if not isinstance(cleaned, dict):
+            cleaned = {"value": cleaned}
+        given = dict(cleaned.get("undefined") or {})
+        given.update({k: v for k, v in found.items() if k not in given})
+        cleaned["undefined"] = given
+    return json.dumps(cleaned, indent=2, allow_nan=False, ensure_ascii=False)
+
+
+def text(value: Any, reason: str = "", digits: int = 6) -> str:
+    """Return a number as the command line prints it.
+
+    ``digits`` decimals with trailing zeros dropped, never ``-0``; an undefined or infinite value in
+    words, with ``reason``.
+
+    Parameters
+    ----------
+    value : object
+        A number.
+    reason : str
+        Said in words where the number is undefined.
+    digits : int
+        Significant digits.
+
+    Returns
+    -------
+    str
+        The number as the command line prints it (no -0).
+
+    Examples
+    --------
+    >>> text(-0.0), text(1 / 3), text(float("nan"), "no centre")
+    ('0', '0.333333', 'undefined (no centre)')
+    """
+    value = float(value)
+    if math.isnan(value):
+        return "undefined" + (f" ({reason})" if reason else "")
+    if math.isinf(value):
+        return ("infinite" if value > 0 else "-infinite") + (f" ({reason})" if reason else "")
+    out = f"{value:.{digits}f}".rstrip("0").rstrip(".")
+    return "0" if out in ("-0", "") else out
+
+
+def progress(done: int, total: int, label: str, *, always: bool = False) -> None:
+    """Draw a progress bar on standard error, where it is a terminal (or ``always``).
+
+    Parameters
+    ----------
+    done, total : int
+        How far along.
+    label : str
+        What is being done.
+    always : bool
+        Show it even when standard error is not a terminal.
+
+    Examples
+    --------
+    >>> progress(1, 2, "map")              # quiet: standard error is not a terminal
+    """
+    import sys
+
+    if total > 0 and (always or sys.stderr.isatty()):
+        bar = "#" * int(30 * done / total)
+        sys.stderr.write(f"\r{label} [{bar:<30}] {done}/{total}")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def point_text(h: Any) -> str:
+    """Return a homogeneous point as users read it.
+
+    ``(x, y)``, a direction at infinity, or undefined.
+
+    Parameters
+    ----------
+    h : array_like, shape (3,)
+        A homogeneous point.
+
+    Returns
+    -------
+    str
+        ``(x, y)``, or ``at infinity, direction (dx, dy)``, or ``undefined``.
+
+    Examples
+    --------
+    >>> point_text((1.5, 2.0, 1.0)), point_text((0.0, 1.0, 0.0))
+    ('(1.5, 2)', 'at infinity, direction (0, 1)')
+    """
+    if any(math.isnan(v) for v in h):
+        return "undefined"
+    if h[2] == 0:
+        return f"at infinity, direction ({text(h[0])}, {text(h[1])})"
+    return f"({text(h[0])}, {text(h[1])})"
+
+
+def html_table(title: str, rows: Sequence[Sequence[str]],
+               header: Sequence[str] | None = None) -> str:
+    """Return an HTML table with a caption, every cell escaped.
+
+    Parameters
+    ----------
+    title : str
+        The caption.
+    rows : sequence of sequence of str
+        The cells.
+    header : sequence of str, optional
+        The column heads.
+
+    Returns
+    -------
+    str
+        An HTML table, its text escaped.
+
+    Examples
+    --------
+    >>> html_table("a <b>", [("x", "1")])
+    '<table><caption>a &lt;b&gt;</caption><tr><td>x</td><td>1</td></tr></table>'
+    """
+    cells = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row)
+                    + "</tr>" for row in rows)
+    head = ("<tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>"
+            if header else "")
+    return f"<table><caption>{html.escape(title)}</caption>{head}{cells}</table>"
+
+
+def drawing(kind: str, obj: object) -> str:
+    """Return the SVG drawing of ``obj`` by the function :data:`DRAWINGS` names for ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        A key of :data:`DRAWINGS`.
+    obj : object
+        What to draw.
+
+    Returns
+    -------
+    str
+        The SVG text.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> drawing("mechanism", icrgraph.load("fourbar")).lstrip().startswith("<?xml")
+    True
+    """
+    module, _, name = DRAWINGS[kind].partition(":")
+    draw = getattr(importlib.import_module(module), name)
+    return str(draw(obj))

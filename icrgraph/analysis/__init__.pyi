@@ -1,0 +1,71 @@
+from ._avoidance import Analysis as Analysis
+from ._avoidance import Reconfiguration as Reconfiguration
+from ._avoidance import analyze as analyze
+from ._avoidance import as_robot as as_robot
+from ._avoidance import avoid as avoid
+from ._avoidance import degrees as degrees
+from ._avoidance import lambda_step as lambda_step
+from ._centrodes import Centrode as Centrode
+from ._centrodes import centrode as centrode
+from ._centrodes import drive_linkage as drive_linkage
+from ._maps import MAX_GRID_POINTS as MAX_GRID_POINTS
+from ._maps import SelfMotionCurve as SelfMotionCurve
+from ._maps import SingularityMap as SingularityMap
+from ._maps import self_motion_curve as self_motion_curve
+from ._maps import singularity_map as singularity_map
+from ._paths import MAX_SAMPLES as MAX_SAMPLES
+from ._paths import PathFileError as PathFileError
+from ._paths import PlatformPath as PlatformPath
+from ._planning import JACOBIAN as JACOBIAN
+from ._planning import MAX_GRID_NODES as MAX_GRID_NODES
+from ._planning import METHODS as METHODS
+from ._planning import NoPlanError as NoPlanError
+from ._planning import Plan as Plan
+from ._planning import bottleneck_path as bottleneck_path
+from ._planning import compare as compare
+from ._planning import csv_beside as csv_beside
+from ._planning import plan_between as plan_between
+from ._planning import plan_path as plan_path
+from ._planning import plans_to_dict as plans_to_dict
+from ._planning import write_plans as write_plans
+from ._sweep import SweepSpec as SweepSpec
+from ._sweep import run_sweep as run_sweep
+from ._transmission import IOSingularity as IOSingularity
+from ._transmission import io_singularities as io_singularities
+
+__all__ = [
+    "JACOBIAN",
+    "MAX_GRID_NODES",
+    "MAX_GRID_POINTS",
+    "MAX_SAMPLES",
+    "METHODS",
+    "Analysis",
+    "Centrode",
+    "IOSingularity",
+    "NoPlanError",
+    "PathFileError",
+    "Plan",
+    "PlatformPath",
+    "Reconfiguration",
+    "SelfMotionCurve",
+    "SingularityMap",
+    "SweepSpec",
+    "analyze",
+    "as_robot",
+    "avoid",
+    "bottleneck_path",
+    "centrode",
+    "compare",
+    "csv_beside",
+    "degrees",
+    "drive_linkage",
+    "io_singularities",
+    "lambda_step",
+    "plan_between",
+    "plan_path",
+    "plans_to_dict",
+    "run_sweep",
+    "self_motion_curve",
+    "singularity_map",
+    "write_plans",
+]

@@ -1,0 +1,1079 @@
+"""Singularity analysis of a robot and its reconfiguration through the redundancy.
+
+:func:`analyze` gathers, for one configuration, the platform centres of every mobility-1
+sub-mechanism, which of them move under the self-motion, the paper's vector d, every measure
+and the Jacobian indices. :func:`avoid` moves the redundant parameter(s), the platform pose
+held fixed, either to push the chosen moving centre to ``R* = S + λ d`` (the paper's method,
+generalised) or to maximise a measure over the reachable range. Both work on a
+:class:`~icrgraph.robot.Robot` (or a mechanism, whose robot is built once and cached), so
+that before and after are measured in the robot's one frame.
+
+The fixed and the moving centre are named, everywhere, by the links their sub-mechanism
+removes (``fixed=[5], move=[4]`` for the paper's S and R).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from icrgraph._report import number, point_text, text
+from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
+from icrgraph.kinematics._jacobian import JacobianIndices
+from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY, measure
+from icrgraph.model._mechanism import Mechanism
+from icrgraph.robot._robot import Arc, Evaluation, Robot, SelfMotion
+
+__all__ = ["Analysis", "Reconfiguration", "analyze", "as_robot", "avoid", "degrees",
+           "lambda_step"]
+
+Array = npt.NDArray[np.float64]
+
+
+def as_robot(robot: Robot | Mechanism) -> Robot:
+    """``robot`` itself, or the (cached) robot of a mechanism.
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        A robot, or a mechanism to model (built once, cached).
+
+    Returns
+    -------
+    Robot
+        The robot model.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> as_robot(icrgraph.load("3rpr")).groups
+    3
+    """
+    return robot if isinstance(robot, Robot) else Robot.of(robot)
+
+
+def degrees(value: float) -> float:
+    """Return an angle as users read it: degrees in (-180, 180], never -0.
+
+    Parameters
+    ----------
+    value : float
+        Radians.
+
+    Returns
+    -------
+    float
+        Degrees, rounded so that printing shows no noise digits.
+
+    Examples
+    --------
+    >>> import math
+    >>> degrees(math.pi / 3)
+    60.0
+    """
+    return 0.0 - ((-math.degrees(value) + 180.0) % 360.0 - 180.0)
+
+
+def edge_value(parameter: Parameter, value: float) -> float:
+    """Return a joint variable as files and users give it: degrees for angles."""
+    return degrees(value) if parameter.angular else float(value)
+
+
+def value_text(parameter: Parameter, value: float) -> str:
+    """Return a joint variable as users read it: degrees, marked, for angles."""
+    return text(edge_value(parameter, value)) + (" deg" if parameter.angular else "")
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """Singularity analysis of one configuration of a robot (see :func:`analyze`).
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot analysed.
+    state : State
+        Its configuration.
+    evaluation : Evaluation
+        The centres and every measure there (actuator ranges not applied: see
+        :attr:`out_of_range`).
+    speeds : ndarray, shape (G,)
+        How fast each distinct centre moves along the self-motion.
+    fixed_group, moving_group : int or None
+        The distinct centres the paper's d goes from and to.
+    jacobian : JacobianIndices
+        The Jacobian indices there.
+    out_of_range : tuple of str
+        Why an actuator is outside its range, if any is.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+    >>> found.fixed_group, found.moving_group, len(found.centres)
+    (2, 1, 3)
+    """
+
+    robot: Robot
+    state: State
+    evaluation: Evaluation
+    speeds: Array
+    fixed_group: int | None
+    moving_group: int | None
+    jacobian: JacobianIndices
+    out_of_range: tuple[str, ...] = ()
+
+    @property
+    def mechanism(self) -> Mechanism:
+        """The robot's mechanism in this configuration."""
+        return self.robot.positions.configuration(self.state)
+
+    def rows(self) -> list[tuple[str, str]]:
+        """Describe the configuration as ``(label, value)`` rows.
+
+        As ``icrgraph analyze`` prints them (and a notebook shows them).
+
+        Returns
+        -------
+        list of (str, str)
+            Each quantity and its value, as `icrgraph analyze` prints them.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> found.rows()[0]
+        ('platform pose', '(8, 6), 0 deg')
+        """
+        robot, positions = self.robot, self.robot.positions
+        m = robot.mechanism
+        unit = m.units or ""
+        rows: list[tuple[str, str]] = []
+        pose = positions.platform_pose(self.state)
+        rows.append(("platform pose", f"({text(pose[0])}, {text(pose[1])}), "
+                                      f"{text(degrees(pose[2]))} deg"))
+        for p, v in zip(robot.redundant, positions.values(self.state, robot.redundant),
+                        strict=True):
+            rows.append((f"redundant {p.name} ({p.kind})", value_text(p, v)))
+        for p, v in zip(robot.actuators, positions.actuator_values(self.state), strict=True):
+            rows.append((f"actuator {p.name} ({p.kind})", value_text(p, v)))
+        for reason in self.out_of_range:
+            rows.append(("out of range", reason))
+        for g in range(robot.groups):
+            role = self.role(g)
+            rows.append((f"ICR({m.ground},{m.platform}) {robot.singularity.group_label(g)}"
+                         + (f" ({role})" if role else ""), point_text(self.centres[g])))
+        d = self.d
+        rows.append(("d = moving - fixed", f"({text(d[0])}, {text(d[1])}), |d| = "
+                     f"{text(float(np.hypot(*d)))}" if d is not None else
+                     f"undefined ({self.d_undefined})"))
+        length = m.size
+        for name, entry in REGISTRY.items():
+            value = self.value(name)
+            why = self.evaluation.undefined(name)
+            shown = entry.unit(robot.groups, unit or "length")
+            line = text(value, why) + ("" if shown == "1" or why else f" {shown}")
+            power = entry.power(robot.groups)
+            if power and not why:
+                line += (f" ({text(value / length ** power)} of "
+                         f"{'L' if power == 1 else 'L²'}, L = {text(length)})")
+            rows.append((name, line))
+        jac = self.jacobian
+        if jac.square:
+            rows.append(("det J", text(float(jac.determinant), jac.undefined("determinant"))))
+        else:
+            rows.append((f"√det(JᵀJ), J {jac.shape[0]}×{jac.shape[1]}",
+                         text(float(jac.volume), jac.undefined("volume"))))
+        rows.append(("1/cond(J)", text(float(jac.reciprocal_condition),
+                                       jac.undefined("reciprocal_condition"))))
+        for links, distance in zip(self.legs, self.inverse, strict=True):
+            rows.append((f"leg {', '.join(links)}: to inverse singularity",
+                         text(distance, "no geometric distance (J's existence decides)")
+                         + ("" if not np.isfinite(distance) else f" {unit or 'length'}")))
+        return rows
+
+    def _repr_html_(self) -> str:
+        from icrgraph._report import html_table
+
+        return html_table(f"{self.robot.mechanism.name}: analysis", self.rows())
+
+    @cached_property
+    def legs(self) -> tuple[tuple[str, ...], ...]:
+        """The links of each leg, the platform and the redundancy held.
+
+        See :func:`~icrgraph.kinematics.legs`.
+        """
+        from icrgraph.kinematics._legs import legs
+
+        return tuple(leg.links for leg in legs(self.robot.mechanism, self.redundant))
+
+    @cached_property
+    def inverse(self) -> Array:
+        """Distance of each leg from its inverse-kinematic singularity ``(legs,)``.
+
+        In the file's units, NaN for a leg with no geometric distance: with the platform and the
+        redundancy held, the leg's three primary centres are collinear there (see
+        :mod:`icrgraph.kinematics`).
+        """
+        from icrgraph.kinematics._legs import leg_distances
+
+        positions = self.robot.positions
+        return leg_distances(self.robot.mechanism, self.redundant,
+                             positions.points(self.state), positions.axes(self.state))
+
+    @cached_property
+    def arcs(self) -> tuple[Arc, ...]:
+        """The singularity-free arcs of the self-motion holding this configuration.
+
+        One along each redundant parameter (the others held); none without kinematic redundancy.
+        """
+        return tuple(self.robot.arc(self.state, which=k)
+                     for k in range(len(self.robot.redundant)))
+
+    @property
+    def centres(self) -> Array:
+        """The distinct centres ``(G, 3)``, world coordinates, canonical."""
+        return self.evaluation.centres
+
+    @property
+    def moving(self) -> npt.NDArray[np.bool_]:
+        """Which distinct centres move with the redundancy."""
+        return self.speeds > 1e-6 * self.robot.mechanism.size
+
+    @property
+    def redundant(self) -> tuple[Parameter, ...]:
+        """The robot's redundant parameters."""
+        return self.robot.redundant
+
+    def value(self, name: str) -> float:
+        """Measure ``name`` at this configuration.
+
+        NaN where undefined; see :meth:`Evaluation.undefined`.
+
+        Parameters
+        ----------
+        name : str
+            A measure of the registry.
+
+        Returns
+        -------
+        float
+            Its value here (NaN where undefined).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> round(found.value("distance"), 4)
+        1.5073
+        """
+        return self.evaluation[name]
+
+    @property
+    def d_undefined(self) -> str:
+        """Why the paper's d does not exist here ('' if it does)."""
+        if self.fixed_group is None or self.moving_group is None:
+            if self.robot.groups < 2:
+                return "the robot has fewer than two distinct platform centres"
+            return "no centre moves with the redundancy (the robot has no kinematic redundancy)"
+        ends = self.centres[[self.fixed_group, self.moving_group]]
+        if np.isnan(ends).any():
+            return "a centre is undefined at this configuration"
+        if (ends[:, 2] == 0).any():
+            return "a centre is at infinity, so the vector between them is infinite"
+        return ""
+
+    @property
+    def d(self) -> Array | None:
+        """The vector from the fixed centre to the moving one (the paper's d).
+
+        None where it does not exist (see :attr:`d_undefined`).
+        """
+        if self.d_undefined:
+            return None
+        a, b = self.centres[[self.fixed_group, self.moving_group]]
+        return b[:2] - a[:2]
+
+    def role(self, group: int) -> str:
+        """Return ``"fixed"``, ``"moving"`` or ``""``.
+
+        Parameters
+        ----------
+        group : int
+            A distinct centre.
+
+        Returns
+        -------
+        str
+            ``moving``, ``fixed`` or empty.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> found.role(found.moving_group), found.role(found.fixed_group)
+        ('moving', 'fixed')
+        """
+        return "fixed" if group == self.fixed_group else (
+            "moving" if group == self.moving_group else "")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return plain data for JSON.
+
+        Undefined values are None, their reasons under ``"undefined"`` (keyed by the path of the
+        value).
+
+        Returns
+        -------
+        dict
+            Plain data, undefined numbers null with their reason.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> found = icrgraph.analyze(icrgraph.load("baron2018-rpr"))
+        >>> sorted(found.to_dict())[:3]
+        ['actuators', 'centres', 'characteristic_length']
+        """
+        robot, positions = self.robot, self.robot.positions
+        undefined: dict[str, str] = {}
+        groups = []
+        for g, members in enumerate(robot.singularity.groups):
+            h = self.centres[g]
+            entry: dict[str, Any] = {
+                "submechanisms": [list(robot.singularity.submechanisms[s].removed)
+                                  for s in members],
+                "at_infinity": bool(h[2] == 0),
+                "moves_with_redundancy": bool(self.moving[g]),
+                "speed": number(self.speeds[g], f"centres[{g}].speed",
+                                "the centre is at infinity", undefined),
+                "role": self.role(g),
+            }
+            key = "direction" if h[2] == 0 else "centre"
+            entry[key] = [number(v, f"centres[{g}].{key}", "the centre is undefined here",
+                                 undefined) for v in h[:2]]
+            groups.append(entry)
+        pose = positions.platform_pose(self.state)
+        d = self.d
+        if d is None:
+            undefined["d"] = self.d_undefined
+        measures, relative = {}, {}
+        length = robot.mechanism.size
+        for name, m in REGISTRY.items():
+            value = self.evaluation.values[name][0]
+            why = self.evaluation.undefined(name)
+            measures[name] = number(value, f"measures.{name}", why, undefined)
+            power = m.power(robot.groups)
+            relative[name] = number(value / length ** power, f"relative.{name}", why,
+                                    undefined)
+        jac = self.jacobian
+        return {
+            "mechanism": robot.mechanism.name,
+            "platform_pose": {"x": float(pose[0]), "y": float(pose[1]),
+                              "angle_deg": degrees(float(pose[2]))},
+            "redundant": {p.name: edge_value(p, v) for p, v in zip(
+                self.redundant, positions.values(self.state, self.redundant), strict=True)},
+            "actuators": {p.name: edge_value(p, v) for p, v in zip(
+                positions.actuators, positions.actuator_values(self.state), strict=True)},
+            "out_of_range": list(self.out_of_range),
+            "redundancy": {"kinematic": robot.kinematic_redundancy,
+                           "actuation": robot.actuation_redundancy},
+            "centres": groups,
+            "d": None if d is None else [float(v) for v in d],
+            "measures": measures,
+            "units": {name: m.unit(robot.groups, robot.mechanism.units or "length")
+                      for name, m in REGISTRY.items()},
+            "characteristic_length": length,
+            "relative": relative,
+            "jacobian": jac.to_dict(undefined),
+            "inverse": {"legs": [
+                {"links": list(links),
+                 "distance": number(v, f"inverse.legs[{k}].distance",
+                                    "the leg has no geometric distance (not two bodies joined "
+                                    "by R and P joints): J's existence decides", undefined)}
+                for k, (links, v) in enumerate(zip(self.legs, self.inverse, strict=True))],
+                "nearest": number(float(np.nanmin(self.inverse)) if np.isfinite(
+                    self.inverse).any() else math.nan, "inverse.nearest",
+                    "no leg has a geometric distance", undefined)},
+            "undefined": undefined,
+        }
+
+
+def _default_groups(robot: Robot, speeds: Array, fixed: int | None,
+                    moving: int | None) -> tuple[int | None, int | None]:
+    """Choose the fixed centre and the moving one, unless given.
+
+    The fixed one is the first that does not move and the moving one the one the redundancy moves
+    fastest; where nothing stays put, the fixed one is the centre nearest the moving one.
+    """
+    groups = range(robot.groups)
+    still = speeds <= 1e-6 * robot.mechanism.size
+    given = fixed is not None
+    if fixed is None:
+        fixed = next((g for g in groups if still[g] and g != moving), None)
+    if moving is None:
+        candidates = [g for g in groups if not still[g] and g != fixed]
+        moving = max(candidates, key=lambda g: speeds[g]) if candidates else None
+    if moving is None and not given:
+        fixed = None   # no d without a moving centre: no roles either
+    return fixed, moving
+
+
+def analyze(robot: Robot | Mechanism, *, state: State | None = None,
+            fixed: Iterable[str | int] | None = None, move: Iterable[str | int] | None = None,
+            jacobian_length: float = 1.0) -> Analysis:
+    """Singularity analysis of a robot at ``state`` (default: its file's configuration).
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        The robot.
+    state : State, optional
+        A configuration of its position model.
+    fixed, move : collection of str or int, optional
+        The fixed and the moving centre, each named by the links its sub-mechanism removes
+        (default: the first centre that does not move under the self-motion, and the one the
+        redundancy moves fastest).
+    jacobian_length : float
+        The characteristic length of the Jacobian's angular entries.
+
+    Returns
+    -------
+    Analysis
+        Centres, their speeds, d, every measure and the Jacobian indices.
+
+    Raises
+    ------
+    UnknownNameError
+        If ``fixed`` or ``move`` names no sub-mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> a = analyze(icrgraph.load("baron2018-rpr"))
+    >>> a.d.round(2)                   # the paper's d = R - S
+    array([1.33, 0.89])
+    """
+    robot = as_robot(robot)
+    state = robot.initial if state is None else state
+    positions = robot.positions
+    points, axes = positions.points(state), positions.axes(state)
+    evaluation = robot.measure(points, axes, check=True)
+    speeds = robot.speeds_at(state, points, axes)
+    fixed_group = None if fixed is None else robot.singularity.group_of(fixed)
+    moving_group = None if move is None else robot.singularity.group_of(move)
+    fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
+    others = [g for g in range(robot.groups) if g != moving_group]
+    if fixed_group is None and moving_group is not None and others:
+        # Nothing stays put: measure from the nearest other centre.
+        centres = evaluation.centres
+        fixed_group = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
+            *(centres[g, :2] - centres[moving_group, :2])), nan=np.inf)))
+    return Analysis(robot, state, evaluation, speeds, fixed_group, moving_group,
+                    robot.jacobian_at(points, axes, length=jacobian_length),
+                    tuple(positions.out_of_range(state)))
+
+
+# -- reconfiguration ----------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Reconfiguration:
+    """The result of :func:`avoid`.
+
+    The analyses before and after, in one frame, and the new configuration as a mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> moved = icrgraph.avoid(icrgraph.load("baron2018-rpr"), lam=2.0)
+    >>> moved.method, moved.pose_change < 1e-9
+    ('lambda=2', True)
+    """
+
+    before: Analysis
+    after: Analysis
+    mechanism: Mechanism
+    method: str
+    target: Array | None = None                 # R* (λ method)
+    rejected: tuple[float, ...] = field(default=())   # spurious roots (poles) rejected
+    alternatives: tuple[float, ...] = field(default=())  # other genuine roots
+    crossed: int = 0                            # singularities the move passes
+    arc: Arc | None = None                      # the singularity-free arc it started in
+    warnings: tuple[str, ...] = field(default=())
+
+    def _repr_html_(self) -> str:
+        from icrgraph._report import html_table
+
+        rows = [(label, before, after) for (label, before), (_, after)
+                in zip(self.before.rows(), self.after.rows(), strict=False)]
+        return html_table(f"{self.before.robot.mechanism.name}: {self.method}", rows,
+                          ("", "before", "after"))
+
+    @property
+    def pose_change(self) -> float:
+        """The largest change of the platform pose's coordinates (solver precision)."""
+        positions = self.before.robot.positions
+        a = positions.platform_pose(self.before.state)
+        b = positions.platform_pose(self.after.state)
+        return float(np.abs(a - b).max())
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON.
+
+        Returns
+        -------
+        dict
+            Plain data of both analyses and the move.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> moved = icrgraph.avoid(icrgraph.load("baron2018-rpr"), lam=2.0)
+        >>> sorted(moved.to_dict())[:3]
+        ['after', 'arc', 'before']
+        """
+        out: dict[str, Any] = {"method": self.method, "before": self.before.to_dict(),
+                               "after": self.after.to_dict(),
+                               "platform_pose_change": self.pose_change}
+        if self.target is not None:
+            out["target"] = [float(v) for v in self.target]
+        parameter = self.before.redundant[0] if len(self.before.redundant) == 1 else None
+        if parameter is not None:
+            out["rejected_poles"] = [edge_value(parameter, v) for v in self.rejected]
+            out["other_roots"] = [edge_value(parameter, v) for v in self.alternatives]
+        out["singularities_crossed"] = self.crossed
+        if self.arc is not None:
+            out["arc"] = self.arc.to_dict()
+        out["warnings"] = list(self.warnings)
+        return out
+
+
+def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str | None = None,
+          fixed: Iterable[str | int] | None = None, move: Iterable[str | int] | None = None,
+          jacobian_length: float = 1.0, cross_singularities: bool = False) -> Reconfiguration:
+    """Reconfigure a redundant robot away from singularity, its platform pose fixed.
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        The robot, at the configuration to start from.
+    lam : float, optional
+        With λ > 1, the moving centre goes to ``R* = S + λ d``: the redundant parameter is
+        the root of ``f = (R - S)·d / |d|² - λ`` nearest the current configuration along the
+        self-motion and inside the actuator ranges (sign changes at poles, where a centre
+        passes through infinity, are rejected).
+    maximize : str, optional
+        A measure of :data:`~icrgraph.measures.REGISTRY` to maximise over the reachable
+        range: a global sweep first, then a local refinement. A measure that does not vanish
+        at every singularity (the Euclidean ones, blind to singularities at infinity) is
+        used, with a warning in the result.
+    fixed, move : collection of str or int, optional
+        The fixed and moving centres, by the links their sub-mechanisms remove.
+    jacobian_length : float
+        The characteristic length of the Jacobian's angular entries.
+    cross_singularities : bool
+        Search the whole self-motion. By default the search stays inside the
+        singularity-free arc that holds the current configuration (see
+        :meth:`~icrgraph.robot.Robot.arc`): a move through a singularity cannot be made by
+        the real robot. The result counts the singularities crossed.
+
+    Returns
+    -------
+    Reconfiguration
+        Before and after, and the new configuration.
+
+    Raises
+    ------
+    NoRedundancyError
+        If the robot has no kinematic redundancy.
+    UnreachableError
+        If no reachable configuration does what is asked.
+    IcrGraphError
+        If neither or both of ``lam`` and ``maximize`` are given, λ is not above 1, or d
+        cannot be scaled (the robot is at a singularity, or a centre is at infinity).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> result = avoid(icrgraph.load("baron2018-rpr"), lam=3)
+    >>> result.after.d.round(2)                     # the paper's d* = (4, 2.67)
+    array([4.  , 2.67])
+    """
+    if (lam is None) == (maximize is None):
+        raise IcrGraphError("give either a λ (--lambda) or a measure to maximise (--maximize)")
+    robot = as_robot(robot)
+    if maximize is not None:
+        measure(maximize)   # an unknown name raises, listing the measures
+    if not robot.redundant:
+        raise NoRedundancyError(robot.no_redundancy())
+    before = analyze(robot, fixed=fixed, move=move, jacobian_length=jacobian_length)
+    if lam is not None:
+        return _avoid_lambda(before, float(lam), jacobian_length, cross_singularities)
+    return _maximize(before, str(maximize), jacobian_length, cross_singularities)
+
+
+def maximising_warning(name: str) -> str:
+    """Why maximising measure ``name`` is unsafe ('' if it is fit)."""
+    entry = measure(name)
+    if entry.at_every_singularity:
+        return ""
+    fit = ", ".join(m.name for m in REGISTRY.values() if m.at_every_singularity)
+    return (f"maximising {name!r}, which does not vanish at every singularity: {entry.note}. "
+            f"The measures fit for maximising are {fit} (the default: {DEFAULT_MAXIMISE})")
+
+
+def _finish(before: Analysis, state: State, method: str, jacobian_length: float,
+            **extra: Any) -> Reconfiguration:
+    robot = before.robot
+    reasons = robot.positions.out_of_range(state)
+    if reasons:
+        raise UnreachableError("the reconfiguration leaves the actuator ranges: "
+                               + "; ".join(reasons))
+    groups = robot.singularity.groups
+    subs = robot.singularity.submechanisms
+
+    def removed(group: int | None) -> tuple[str, ...] | None:
+        return None if group is None else subs[groups[group][0]].removed
+
+    after = analyze(robot, state=state, fixed=removed(before.fixed_group),
+                    move=removed(before.moving_group), jacobian_length=jacobian_length)
+    return Reconfiguration(before, after, robot.positions.configuration(state), method, **extra)
+
+
+def _gap(robot: Robot, fixed: int, moving: int, states: State) -> Array:
+    """Return the moving centre minus the fixed centre ``(..., 2)``.
+
+    At one state or a batch; infinite where either is at infinity.
+    """
+    positions = robot.positions
+    single = not states.batched
+    points, axes = positions.points(states), positions.axes(states)
+    if single:
+        points, axes = points[None], axes[None]
+    centres = robot.frame.canonical_world(robot.centres_local(points, axes))
+    a, b = centres[:, fixed], centres[:, moving]
+    gap = np.where(((a[:, 2] == 0) | (b[:, 2] == 0))[:, None], np.inf, b[:, :2] - a[:, :2])
+    return gap[0] if single else gap
+
+
+def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float,
+                  cross: bool = False) -> Reconfiguration:
+    if not lam > 1:
+        raise IcrGraphError(f"λ must be greater than 1 to move the centres apart; got {lam}")
+    if before.moving_group is None or before.fixed_group is None:
+        raise NoRedundancyError(f"no centre moves with the redundancy: λ cannot move it "
+                                f"({before.d_undefined})")
+    d0 = before.d
+    if d0 is None or float(d0 @ d0) == 0:
+        raise IcrGraphError(f"d cannot be scaled: {before.d_undefined or 'the centres coincide'}"
+                            " (the robot is at a singularity, or a centre is at infinity)")
+    robot = before.robot
+    positions = robot.positions
+    fixed_centre = before.centres[before.fixed_group][:2]
+    target = fixed_centre + lam * d0
+    if len(robot.redundant) > 1:
+        return _lambda_newton(before, lam, d0, target, jacobian_length, cross)
+
+    def residual(states: State) -> Array | float:
+        gap = _gap(robot, before.fixed_group, before.moving_group, states)
+        return gap @ d0 / (d0 @ d0) - lam
+
+    sweep = robot.self_motion(before.state)
+    values = np.asarray(residual(sweep.states), dtype=np.float64)
+    genuine: list[tuple[float, State]] = []
+    rejected: list[float] = []
+    for i in range(len(values) - 1):
+        a, b = values[i], values[i + 1]
+        if not (np.isfinite(a) and np.isfinite(b)) or np.sign(a) == np.sign(b):
+            continue
+        root, state = _refine(robot, sweep, i, residual)
+        if abs(float(residual(state))) > 1e-8 * (1.0 + lam):
+            rejected.append(root)     # a pole: the residual changes sign through infinity
+        else:
+            genuine.append((root, state))
+    start_value = sweep.values[sweep.start]
+    reachable = _reachable_interval(sweep)
+    arc = robot.arc(before.state, sweep=sweep)
+    in_range = [(v, s) for v, s in genuine if reachable[0] <= v <= reachable[1]]
+    inside = in_range if cross else [(v, s) for v, s in in_range if arc.contains(v)]
+    parameter = robot.redundant[0]
+    if not inside:
+        target_text = f"R* = ({target[0]:.6g}, {target[1]:.6g}) (λ = {lam:g})"
+        if in_range:
+            beyond = ", ".join(f"{parameter.format(v)} ({arc.crossed(v)} singularit"
+                               f"{'y' if arc.crossed(v) == 1 else 'ies'} away)"
+                               for v, _ in in_range)
+            raise UnreachableError(
+                f"no configuration in the singularity-free arc [{parameter.format(arc.low)}, "
+                f"{parameter.format(arc.high)}] of {parameter.name} puts the moving centre at "
+                f"{target_text}: the solutions at {beyond} lie beyond a singularity, which "
+                "the real robot cannot pass (--cross-singularities to go there anyway)")
+        where = "; ".join(f"{parameter.name} = {parameter.format(v)} ("
+                          + ("; ".join(positions.out_of_range(s)) or "beyond an unreachable "
+                             "stretch") + ")" for v, s in genuine)
+        raise UnreachableError(
+            f"no configuration reachable from the current one puts the moving centre at "
+            f"{target_text}"
+            + (f": the solutions {where} lie outside the actuator ranges" if genuine else
+               ": the self-motion never takes it there"))
+    best_value, best_state = min(inside, key=lambda vs: abs(vs[0] - start_value))
+    others = tuple(v for v, _ in genuine if v != best_value)
+    return _finish(before, best_state, f"lambda={lam:g}", jacobian_length, target=target,
+                   rejected=tuple(rejected), alternatives=others,
+                   crossed=arc.crossed(best_value), arc=arc)
+
+
+def _reachable_interval(sweep: SelfMotion) -> tuple[float, float]:
+    """Return the stretch of the sweep around the start where every actuator is in range."""
+    low = high = sweep.start
+    if not sweep.in_range[sweep.start]:
+        return (math.inf, -math.inf)
+    while low > 0 and sweep.in_range[low - 1]:
+        low -= 1
+    while high < len(sweep.values) - 1 and sweep.in_range[high + 1]:
+        high += 1
+    return float(sweep.values[low]), float(sweep.values[high])
+
+
+def _refine(robot: Robot, sweep: SelfMotion, i: int, residual: Any) -> tuple[float, State]:
+    """Brent's method between samples i and i + 1 of the sweep, states by continuation."""
+    from scipy.optimize import brentq
+
+    positions = robot.positions
+    parameter = sweep.parameter
+    base = sweep.states[i]
+
+    def at(value: float) -> State:
+        return positions.solve([value], start=base, parameters=(parameter,))
+
+    def f(value: float) -> float:
+        return float(residual(at(value)))
+
+    try:
+        root = brentq(f, float(sweep.values[i]), float(sweep.values[i + 1]), xtol=1e-14,
+                      rtol=4 * np.finfo(float).eps, maxiter=200)
+    except (ValueError, RuntimeError, UnreachableError):
+        root = float(sweep.values[i])
+    return float(root), at(float(root))
+
+
+def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
+                   jacobian_length: float, cross: bool = False) -> Reconfiguration:
+    """Take the λ step for several redundant parameters.
+
+    The smallest change (Gauss–Newton, minimum norm) that makes the moving centre minus the fixed
+    one equal λ d.
+    """
+    robot = before.robot
+    positions = robot.positions
+    parameters = robot.redundant
+    state = before.state
+    values = positions.values(state, parameters)
+    goal = lam * d0
+    size = robot.mechanism.size
+
+    def gap(s: State) -> Array:
+        return _gap(robot, before.fixed_group, before.moving_group, s)
+
+    for _ in range(60):
+        here = gap(state)
+        error = here - goal
+        # The centres are only as accurate as the assembly (Newton to 1e-11 of the size).
+        if np.linalg.norm(error) < 1e-8 * size:
+            crossed = _crossings(robot, before.state, values)
+            if crossed and not cross:
+                raise UnreachableError(
+                    f"the configuration that puts the moving centre at R* = ({target[0]:.6g}, "
+                    f"{target[1]:.6g}) lies beyond a singularity of the self-motion, which the "
+                    "real robot cannot pass (--cross-singularities to go there anyway)")
+            return _finish(before, state, f"lambda={lam:g}", jacobian_length, target=target,
+                           crossed=crossed)
+        jac = np.zeros((2, len(parameters)))
+        for k, p in enumerate(parameters):
+            h = 1e-6 if p.angular else 1e-6 * size
+            trial = values.copy()
+            trial[k] += h
+            jac[:, k] = (gap(positions.solve(trial, start=state)) - here) / h
+        step = np.linalg.lstsq(jac, -error, rcond=None)[0]
+        limit = np.array([math.radians(10) if p.angular else 0.1 * size for p in parameters])
+        step *= min(1.0, float(np.min(limit / np.maximum(np.abs(step), 1e-300))))
+        values = values + step
+        state = positions.solve(values, start=state)
+    raise UnreachableError(
+        f"the moving centre could not be brought to R* = ({target[0]:.6g}, {target[1]:.6g}) "
+        f"(λ = {lam:g}): the iteration does not converge")
+
+
+def _score(robot: Robot, name: str, states: State) -> Array | float:
+    """Measure ``name`` at states.
+
+    -inf where it is undefined or an actuator leaves its range.
+    """
+    values = np.atleast_1d(robot.evaluate_states(states, measures=[name]).values[name])
+    values = np.where(np.isfinite(values), values, -np.inf)
+    return values if states.batched else float(values[0])
+
+
+def _maximize(before: Analysis, name: str, jacobian_length: float,
+              cross: bool = False) -> Reconfiguration:
+    from scipy.optimize import minimize_scalar
+
+    robot = before.robot
+    positions = robot.positions
+    warning = maximising_warning(name)
+    warnings = (warning,) if warning else ()
+    if len(robot.redundant) == 1:
+        sweep = robot.self_motion(before.state)
+        low, high = _reachable_interval(sweep)
+        arc = robot.arc(before.state, sweep=sweep)
+        if not cross:   # inside the singularity-free arc only
+            low, high = max(low, arc.low), min(high, arc.high)
+        candidates = np.flatnonzero((sweep.values >= low) & (sweep.values <= high))
+        if not candidates.size:
+            raise UnreachableError(
+                "the configuration to start from has an actuator outside its range ("
+                + "; ".join(before.out_of_range) + "): there is no reachable stretch of the "
+                "self-motion to maximise over")
+        scores = _score(robot, name, sweep.states[candidates])
+        best = int(candidates[int(np.argmax(scores))])
+        lo = sweep.values[max(best - 1, int(candidates[0]))]
+        hi = sweep.values[min(best + 1, int(candidates[-1]))]
+        parameter = sweep.parameter
+        base = sweep.states[best]
+
+        def negative(value: float) -> float:
+            return -_score(robot, name, positions.solve([value], start=base,
+                                                        parameters=(parameter,)))
+
+        value = float(sweep.values[best])
+        if hi > lo:
+            found = minimize_scalar(negative, bounds=(float(lo), float(hi)), method="bounded",
+                                    options={"xatol": 1e-10})
+            if -found.fun >= scores.max():
+                value = float(found.x)
+        state = positions.solve([value], start=base, parameters=(parameter,))
+        return _finish(before, state, f"maximize={name}", jacobian_length,
+                       crossed=arc.crossed(value), arc=arc, warnings=warnings)
+
+    # Several parameters: random samples over the box around the current values first.
+    parameters = robot.redundant
+    start = positions.values(before.state, parameters)
+    size = robot.mechanism.size
+    half = np.array([math.pi if p.angular else 0.5 * size for p in parameters])
+    lows, highs = start - half, start + half
+    for k, p in enumerate(parameters):   # within the range, and near enough to reach
+        bounds = positions.range_of(p)
+        if bounds is not None and not p.angular:
+            lows[k], highs[k] = max(lows[k], bounds[0]), min(highs[k], bounds[1])
+            if lows[k] > highs[k]:
+                raise UnreachableError(
+                    f"{p.name} is {p.format(start[k])}, and its range "
+                    f"[{p.format(bounds[0])}, {p.format(bounds[1])}] lies beyond what the "
+                    "robot can reach from here: nothing to maximise over")
+    # Samples over the box, then rounds of samples around the best in a shrinking box: every
+    # round one batch of the pipeline (no sequential solves), so the work is bounded.
+    rng = np.random.default_rng(0)
+    best_value, best_state = start, before.state
+    best_score = _score(robot, name, before.state)
+    samples = lows + rng.random((256, len(start))) * (highs - lows)
+    radius = (highs - lows) / 4
+    for _ in range(8):
+        sampled = robot.evaluate(redundant=samples, start=best_state, measures=[name])
+        found = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
+        best = [int(k) for k in np.argsort(-found)[:8] if found[k] > best_score]
+        # reached without passing a singularity from the start: the best checked first,
+        # alone (it usually is), the others only if it is not
+        if best and not cross and not _free_of_singularities(robot, before.state,
+                                                             samples[best[:1]])[0]:
+            rest = best[1:]
+            free = _free_of_singularities(robot, before.state, samples[rest]) if rest else []
+            best = [k for k, ok in zip(rest, free, strict=True) if ok]
+        if best:
+            k = best[0]
+            best_value, best_state, best_score = samples[k], sampled.state(k), found[k]
+        samples = np.clip(best_value + rng.uniform(-1, 1, (64, len(start))) * radius,
+                          lows, highs)
+        radius = radius / 2
+    return _finish(before, best_state, f"maximize={name}", jacobian_length,
+                   crossed=_crossings(robot, before.state, best_value), warnings=warnings)
+
+
+def _path_signs(robot: Robot, start: State, targets: Array) -> Array:
+    """Return the singularity function's signs along straight paths from ``start`` to targets.
+
+    The paths are straight in the redundant parameters, the platform held, one to each target
+    ``(N, r)``, sampled every half degree (or 0.5% of the size) of the largest change:
+    ``(N, K)``, NaN where the path cannot be assembled.
+    """
+    positions = robot.positions
+    begin = positions.values(start, robot.redundant)
+    unit = np.array([math.radians(0.5) if p.angular else 0.005 * robot.mechanism.size
+                     for p in robot.redundant])
+    count = int(min(2000, max(8, np.ceil(np.max(np.abs(targets - begin) / unit)))))
+    fractions = np.linspace(0.0, 1.0, count + 1)
+    path = begin[None, None, :] + fractions[None, :, None] * (targets[:, None, :] - begin)
+    states, ok = positions.solve_batch(path.reshape(-1, len(begin)), start=start)
+    signs = np.sign(robot.singularity_function(positions.points(states),
+                                               positions.axes(states)))
+    signs[~ok] = np.nan
+    return signs.reshape(len(targets), count + 1)
+
+
+def _free_of_singularities(robot: Robot, start: State, targets: Array) -> Array:
+    """Which targets the straight path from ``start`` reaches without crossing one."""
+    signs = _path_signs(robot, start, np.atleast_2d(targets))
+    return (signs == signs[:, :1]).all(axis=1)
+
+
+def _crossings(robot: Robot, start: State, target: Array) -> int:
+    """Count the singularities the straight path from ``start`` to ``target`` crosses.
+
+    The sign changes of the singularity function along it, at the path's resolution.
+    """
+    signs = _path_signs(robot, start, np.atleast_2d(np.asarray(target, dtype=np.float64)))[0]
+    signs = signs[np.isfinite(signs) & (signs != 0)]
+    return int((np.diff(signs) != 0).sum())
+
+
+def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
+                          fixed_group: int, moving_group: int) -> State | None:
+    """Take the λ step in one compiled call (:attr:`Robot.lambda_kernel`).
+
+    Where it is loaded and the robot's equations have a compiled form; None where it does not run or
+    does not settle (the caller then takes the general way, which says why).
+    """
+    from icrgraph.backend._compiled import choose, program_arguments
+
+    kernel = robot.lambda_kernel
+    positions = robot.positions
+    tables = positions.newton_tables(robot.redundant)
+    if kernel is None or tables is None or choose("auto", 1, kernel) != "numba":
+        return None
+    kind, slot, reference, rows, data, wraps = tables
+    turned, guides, u0 = positions.axis_tables
+    z = np.array(state.z, dtype=np.float64)
+    platform = np.ascontiguousarray(state.platform, dtype=np.float64)
+    parameter = robot.redundant[0]
+    unit = 1.0 if parameter.angular else positions.scale
+    value = float(positions.values(state, robot.redundant)[0]) / unit
+    delta = 1e-6 if parameter.angular else 1e-6 * positions.size
+    largest = math.radians(5) if parameter.angular else 0.05 * positions.size
+    out = np.zeros(3)
+    cx, cy = (float(c) for c in robot.kernel.centre)
+    kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
+                1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
+                positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
+                *program_arguments(robot.kernel), bool(robot.kernel.slides), moving_group,
+                fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
+                1e-9 * (1 + abs(lam)), largest, 20, out)
+    return State(z, state.platform) if out[2] == 1.0 else None
+
+
+def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = None,
+                d: Array | None = None, fixed: Iterable[str | int] | None = None,
+                move: Iterable[str | int] | None = None, iterations: int = 20) -> State:
+    """One control-loop step of the λ method from a nearby configuration.
+
+    The local root of f = (R - S)·d / |d|² - λ by Newton's method, its derivative taken
+    along the self-motion's tangent, starting at ``state`` (no global search; use
+    :func:`avoid` for that).
+
+    Parameters
+    ----------
+    robot : Robot or Mechanism
+        A robot with one redundant parameter.
+    lam : float
+        The factor λ of the gap: the moving centre goes to S + λ d.
+    state : State, optional
+        Where to start (default: the file's configuration).
+    d : ndarray, shape (2,), optional
+        The vector to scale (default: R - S at ``state``).
+    fixed, move : collection of str or int, optional
+        The fixed and moving centres by the links their sub-mechanisms remove (default:
+        as :func:`analyze` picks them).
+    iterations : int
+        At most this many Newton steps.
+
+    Returns
+    -------
+    State
+        The configuration where f vanishes.
+
+    Raises
+    ------
+    NoRedundancyError
+        If the robot does not have exactly one redundant parameter.
+    UnreachableError
+        If the iteration does not settle.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> moved = lambda_step(robot, 1.1)       # R pushed 10% further from S
+    >>> bool(robot.positions.platform_pose(moved)[0] == 8.0)
+    True
+    """
+    robot = as_robot(robot)
+    positions = robot.positions
+    state = robot.initial if state is None else state
+    if len(robot.redundant) != 1:
+        raise NoRedundancyError(f"lambda_step needs exactly one redundant parameter; "
+                                f"{robot.mechanism.name} has {len(robot.redundant)}")
+    if fixed is not None and move is not None:   # named: no analysis needed to pick them
+        fixed_group = robot.singularity.group_of(fixed)
+        moving_group = robot.singularity.group_of(move)
+    else:
+        chosen = analyze(robot, state=state, fixed=fixed, move=move)
+        if chosen.fixed_group is None or chosen.moving_group is None:
+            raise NoRedundancyError(f"no centre to move: {chosen.d_undefined}")
+        fixed_group, moving_group = chosen.fixed_group, chosen.moving_group
+    h = 1e-6 if robot.redundant[0].angular else 1e-6 * robot.mechanism.size
+
+    def gaps(trial: State) -> tuple[Array, Array]:
+        """R - S at ``trial`` and its rate along the self-motion, in one batch."""
+        points, axes = positions.points(trial), positions.axes(trial)
+        rates, axis_rates = robot.self_motion_rates(trial, points, axes)
+        batch = np.stack([points, points + h * rates[..., 0]])
+        turned = np.stack([axes, axes + h * axis_rates[..., 0]])
+        centres = robot.frame.canonical_world(robot.centres_local(batch, turned))
+        gap = centres[:, moving_group, :2] - centres[:, fixed_group, :2]
+        return gap[0], (gap[1] - gap[0]) / h
+
+    if d is not None:
+        settled = _compiled_lambda_step(robot, lam, state, np.asarray(d, dtype=np.float64),
+                                        fixed_group, moving_group)
+        if settled is not None:
+            return settled
+    here, slope = gaps(state)
+    d = here if d is None else np.asarray(d, dtype=np.float64)
+    scale = float(d @ d)
+    value = float(positions.values(state, robot.redundant)[0])
+    f1 = float(here @ d) / scale - lam
+    current = state
+    for _ in range(iterations):
+        # The centres are as accurate as the assembly, about 1e-11 of the size: f cannot be
+        # driven much below 1e-9.
+        if abs(f1) < 1e-9 * (1 + abs(lam)):
+            return current
+        derivative = float(slope @ d) / scale
+        if derivative == 0 or not math.isfinite(derivative):
+            break
+        step = f1 / derivative
+        value -= step
+        if abs(step) < 1e-13:
+            break
+        current = positions.solve([value], start=current)
+        here, slope = gaps(current)
+        f1 = float(here @ d) / scale - lam
+    if abs(f1) < 1e-8 * (1 + abs(lam)):
+        return current
+    raise UnreachableError(f"the λ step did not settle near the current configuration "
+                           f"(residual {f1:.3g}); use avoid() for a global search")

@@ -1,0 +1,217 @@
+"""Centrodes: the loci of an instantaneous centre as a mobility-1 linkage moves.
+
+As the linkage is driven through a range of one joint variable (its input), ICR(i, j)
+traces a curve in the frame of body i (the *fixed* centrode) and another in the frame of body
+j (the *moving* centrode). The two roll on each other without slipping: at every instant
+they touch at the centre, and the centre runs along both at the same speed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from icrgraph.errors import IcrGraphError
+from icrgraph.icr._plan import icr_plan
+from icrgraph.kinematics._positions import Parameter, PositionModel, State
+from icrgraph.model._mechanism import Mechanism
+
+__all__ = ["Centrode", "centrode", "drive_linkage"]
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Centrode:
+    """ICR(a, b) along a drive of ``input`` through ``values``.
+
+    Attributes
+    ----------
+    pair : (str, str)
+        The two links.
+    input : Parameter
+        The joint variable driven.
+    values : ndarray, shape (K,)
+        Its values reached (radians, or file units), in order.
+    fixed, moving : ndarray, shape (K, 2)
+        The centre in the frame of ``a`` and of ``b`` (each as that link sits in the
+        file's configuration); NaN where it is at infinity.
+    world : ndarray, shape (K, 2)
+        The centre where it is.
+    speed_fixed, speed_moving : ndarray, shape (K,)
+        How fast the centre runs along each centrode, per unit of the input (per radian for
+        an angle), by central differences (one-sided at the ends).
+    mechanism : Mechanism
+        The linkage, in the file's configuration.
+    points, axes : ndarray, shape (K, joints, 2)
+        The joint positions and slide directions at each value.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.analysis import centrode
+    >>> curve = centrode(icrgraph.load("fourbar"), "1", "3")
+    >>> curve.fixed.shape, curve.moving.shape
+    ((73, 2), (73, 2))
+    """
+
+    pair: tuple[str, str]
+    input: Parameter
+    values: Array
+    fixed: Array
+    moving: Array
+    world: Array
+    speed_fixed: Array
+    speed_moving: Array
+    mechanism: Mechanism
+    points: Array
+    axes: Array
+
+    def arc_steps(self) -> tuple[Array, Array]:
+        """Return the lengths of the chords between consecutive samples of each centrode.
+
+        Equal where the centrodes roll without slipping (to the sampling's second order).
+
+        Returns
+        -------
+        tuple of ndarray
+            The lengths of each step along the fixed and the moving centrode.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> fixed, moving = centrode(icrgraph.load("fourbar"), "1", "3").arc_steps()
+        >>> fixed.shape == moving.shape
+        True
+        """
+        return (np.hypot(*np.diff(self.fixed, axis=0).T),
+                np.hypot(*np.diff(self.moving, axis=0).T))
+
+
+def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
+                  values: npt.ArrayLike | None = None, count: int = 73,
+                  degrees: bool = False) -> tuple[PositionModel, Parameter, Array, State]:
+    """Drive a linkage of mobility 1 by one joint variable.
+
+    Returns its position model, the input, the values reached and the batch of states there.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A linkage of mobility 1 with its actuators free.
+    input : str, optional
+        The joint (or actuated link) driven; default: the mechanism's actuator, else its
+        first joint variable that moves.
+    values : array_like, optional
+        The input's values, in order (default: ``count`` values over a turn for an angle,
+        from the file's value; over ± the mechanism's size for a length or slide). Samples
+        past the first that cannot be assembled end the drive there.
+    count : int
+        How many default values.
+    degrees : bool
+        Whether angular ``values`` are in degrees.
+
+    Returns
+    -------
+    tuple
+        ``(model, parameter, reached, states)``.
+
+    Raises
+    ------
+    IcrGraphError
+        If there is nothing to drive, or ``input`` is not a joint variable.
+    UnreachableError
+        If not even the first value can be assembled.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> model, crank, reached, states = drive_linkage(icrgraph.load("fourbar"), count=5)
+    >>> crank.name, len(reached), states.z.shape[0]
+    ('O2', 5, 5)
+    """
+    m = mechanism
+    model = PositionModel(m, driven=True)
+    if input is None:
+        driven = [p for p in model.actuators] or list(model.redundant)
+        if not driven:
+            raise IcrGraphError(f"{m.name} does not move: there is no input to drive")
+        parameter = driven[0]
+    else:
+        parameter = model.parameter(input)
+    here = float(model.values(model.initial, [parameter])[0])
+    if values is None:
+        span = (np.linspace(0, 2 * math.pi, count) if parameter.angular
+                else np.linspace(-m.size, m.size, count))
+        values = here + span
+    values = np.asarray(values, dtype=np.float64).reshape(-1)
+    if degrees and parameter.angular:
+        values = np.radians(values)
+    reached, states = model.drive(parameter, values)
+    return model, parameter, reached, State.stack(states)
+
+
+def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
+             input: str | None = None, values: npt.ArrayLike | None = None,
+             degrees: bool = False) -> Centrode:
+    """Trace the fixed and moving centrodes of ICR(a, b) as the linkage is driven.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A linkage of mobility 1 with its actuators free.
+    a, b : str or int
+        The two links: the fixed centrode is in the frame of ``a``, the moving one in that
+        of ``b``.
+    input : str, optional
+        The joint (or actuated link) driven; default: the mechanism's actuator, else its
+        first joint variable that moves.
+    values : array_like, optional
+        The input's values, in order (default: 73 values over a turn for an angle, from the
+        file's value; over ± the mechanism's size for a length or slide). Samples past the
+        first that cannot be assembled end the drive there.
+    degrees : bool
+        Whether angular ``values`` are in degrees.
+
+    Returns
+    -------
+    Centrode
+        The two centrodes, the driven input and its values.
+
+    Raises
+    ------
+    IcrGraphError
+        If the linkage has not mobility 1, or ``input`` is not one of its joint variables.
+    UnreachableError
+        If not even the first value can be assembled.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> c = centrode(icrgraph.load("fourbar"), "1", "3")
+    >>> fixed, moving = c.arc_steps()
+    >>> bool(abs(fixed.sum() - moving.sum()) < 1e-3 * fixed.sum())   # they roll
+    True
+    """
+    m = mechanism
+    plan = icr_plan(m, actuators="free")
+    model, parameter, reached, batch = drive_linkage(m, input=input, values=values,
+                                                     degrees=degrees)
+    points, axes = model.points(batch), model.axes(batch)
+    found = plan.evaluate(points, axes)
+    world = found.xy(a, b)
+    i, j = (str(x) for x in (a, b))
+    fixed = model.in_body_frame(batch, plan.chain.bodies[plan.chain.body_of(i)], world)
+    moving = model.in_body_frame(batch, plan.chain.bodies[plan.chain.body_of(j)], world)
+
+    def speed(curve: Array) -> Array:
+        if len(curve) < 2:
+            return np.full(len(curve), np.nan)
+        slope = np.gradient(curve, reached, axis=0)
+        return np.hypot(slope[:, 0], slope[:, 1])
+
+    return Centrode((i, j), parameter, reached, fixed, moving, world, speed(fixed),
+                    speed(moving), m, points, axes)

@@ -1,0 +1,12 @@
+"""Instantaneous centres of rotation.
+
+The topology-only plan of Kennedy steps, its evaluation, closed forms, and the straight-line
+program it traces for the compiled backend.
+
+Names are imported on first use (``lazy_loader``, from the stub ``__init__.pyi`` beside this file,
+which is also what a type checker reads).
+"""
+
+import lazy_loader as _lazy
+
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

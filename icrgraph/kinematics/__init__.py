@@ -1,0 +1,12 @@
+"""Positions and velocities.
+
+The position model (placement, constraints, Newton), the velocity Jacobian and its indices,
+and the legs of a parallel robot.
+
+Names are imported on first use (``lazy_loader``, from the stub ``__init__.pyi`` beside this file,
+which is also what a type checker reads).
+"""
+
+import lazy_loader as _lazy
+
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

@@ -1,0 +1,12 @@
+"""The robot: a mechanism with a platform, actuators and a redundancy.
+
+Its place-reconfigure-measure pipeline and the sub-mechanisms' platform-base centres it
+measures.
+
+Names are imported on first use (``lazy_loader``, from the stub ``__init__.pyi`` beside this file,
+which is also what a type checker reads).
+"""
+
+import lazy_loader as _lazy
+
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)

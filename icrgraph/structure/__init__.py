@@ -1,0 +1,11 @@
+"""The structure of a mechanism.
+
+Kinematic chains, topology, mobility, sub-mechanisms, and the velocity null space.
+
+Names are imported on first use (``lazy_loader``, from the stub ``__init__.pyi`` beside this file,
+which is also what a type checker reads).
+"""
+
+import lazy_loader as _lazy
+
+__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
