@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DRAWINGS", "clean", "drawing", "dumps", "html_table", "number", "point_text", "progress",
-           "text"]
+__all__ = ["DRAWINGS", "clean", "drawing", "dumps", "html_table", "number", "point_text",
+           "progress", "text"]
 
 #: The function that draws each kind of object a notebook shows as a picture (``_repr_svg_``),
 #: as ``"module:function"``. Resolved when the picture is shown, so that the model, which sits

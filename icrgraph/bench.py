@@ -640,7 +640,7 @@ def main(argv: list[str] | None = None) -> int:
     # Every centre of a plan (instant_centres), compiled with its velocity check, against
     # the general path, on the paper's sub-mechanism without link 4 (15 centres). Last: its
     # gigabyte of outputs would slow what is timed after it.
-    from icrgraph.icr._plan import instant_centres
+    from icrgraph.icr._solve import instant_centres
 
     plan = icr_plan(mechanism, without=["4"])
     prepare([plan.program[1], CHECK], LOAD_AT)

@@ -234,7 +234,7 @@ def cmd_icr(args: argparse.Namespace) -> int:
         m, without = _load(DEFAULT_MECHANISM), _links(args.without) or ("4",)
     else:
         m, without = _load(args.mechanism), _links(args.without)
-    from icrgraph.icr._plan import BOUND, FLAGS, SINGULAR
+    from icrgraph.icr._steps import BOUND, FLAGS, SINGULAR
 
     plan = icr_plan(m, without=without, actuators=_actuators(args, m))
     centres = plan.evaluate()
@@ -285,7 +285,8 @@ def cmd_derive(args: argparse.Namespace) -> int:
     """``icrgraph derive``: the closed form of a centre."""
     import sympy
 
-    from icrgraph.icr._plan import PointAtInfinity, closed_form, icr_plan
+    from icrgraph.icr._plan import icr_plan
+    from icrgraph.icr._solve import PointAtInfinity, closed_form
 
     m = _load(args.mechanism)
     pair = _links(args.pair)

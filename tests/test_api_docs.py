@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ast
 import builtins
+import functools
 import inspect
 import re
 import textwrap
@@ -127,7 +128,8 @@ def test_every_public_method_is_documented_with_an_example(name):
 
 def _raised(obj, seen=None):
     """The exception classes ``obj`` raises by name: in its own body (not its nested functions)
-    and in the private helpers of its module it calls, theirs in turn."""
+    and in the internal helpers it calls (private names, or functions of icrgraph's private
+    modules that no public face exports), theirs in turn."""
     fn = inspect.unwrap(getattr(obj, "fget", obj))
     fn = getattr(fn, "__func__", fn)
     seen = set() if seen is None else seen
@@ -142,19 +144,31 @@ def _raised(obj, seen=None):
             exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
             if isinstance(exc, ast.Name):
                 names.add(exc.id)
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and (
-                node.func.id.startswith("_")):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
             helpers.add(node.func.id)
         todo.extend(ast.iter_child_nodes(node))
     found = {fn.__globals__.get(n, getattr(builtins, n, None)) for n in names}
     for name in helpers:
         helper = fn.__globals__.get(name)
-        if inspect.isfunction(helper) and helper not in seen:
+        if inspect.isfunction(helper) and helper not in seen and _internal(name, helper):
             seen.add(helper)
             found |= _raised(helper, seen)
     # An abstract method's NotImplementedError is the base class's, not the user's.
     return {c for c in found if isinstance(c, type) and issubclass(c, Exception)
             and c is not NotImplementedError}
+
+
+def _internal(name, fn):
+    """Whether a function called by ``name`` is an internal helper, not public API."""
+    if name.startswith("_"):
+        return True
+    module = fn.__module__ or ""
+    return module.startswith("icrgraph.") and "._" in module and fn not in _public_objects()
+
+
+@functools.cache
+def _public_objects():
+    return frozenset(validate.Validator._load_obj(n) for n in PUBLIC)
 
 
 def _listed(obj):
@@ -211,7 +225,8 @@ def test_the_raises_check_finds_a_raise_and_a_missing_section():
         assert _raised(through_a_helper) == {KeyError}
     finally:
         del through_a_helper.__globals__["_helper"]
-    # velocity_centres raises MobilityError only through icr's _mobility_one_chain
-    from icrgraph.icr._plan import velocity_centres
+    # velocity_centres raises MobilityError only through the plan module's mobility_one_chain,
+    # an internal helper of another module
+    from icrgraph.icr import velocity_centres
 
     assert MobilityError in _raised(velocity_centres)

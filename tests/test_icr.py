@@ -11,7 +11,9 @@ from conftest import local_distance, meet_of_lines
 
 import icrgraph
 from icrgraph.errors import MobilityError
-from icrgraph.icr._plan import METHODS, ICRPlan, icr_plan, instant_centres, velocity_centres
+from icrgraph.icr._plan import ICRPlan, icr_plan
+from icrgraph.icr._solve import instant_centres, velocity_centres
+from icrgraph.icr._steps import METHODS
 
 
 def test_fourbar_coupler_centre_is_meet_of_crank_and_rocker_lines():

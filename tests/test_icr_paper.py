@@ -8,7 +8,8 @@ import pytest
 import sympy
 from conftest import PAPER_JOINTS, paper_s_q_r
 
-from icrgraph.icr._plan import closed_form, icr_plan, instant_centres
+from icrgraph.icr._plan import icr_plan
+from icrgraph.icr._solve import closed_form, instant_centres
 
 P = PAPER_JOINTS
 

@@ -19,7 +19,8 @@ from hypothesis import strategies as st
 import icrgraph
 from icrgraph.errors import MobilityError
 from icrgraph.geometry import Frame
-from icrgraph.icr._plan import icr_plan, velocity_centres
+from icrgraph.icr._plan import icr_plan
+from icrgraph.icr._solve import velocity_centres
 from icrgraph.structure._topology import submechanisms
 
 

@@ -20,7 +20,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import icrgraph
-from icrgraph.icr._plan import BOUND, INVALID, OK, REST, icr_plan
+from icrgraph.icr._plan import icr_plan
+from icrgraph.icr._steps import BOUND, INVALID, OK, REST
 
 mpmath.mp.dps = 60
 

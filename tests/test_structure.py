@@ -262,7 +262,8 @@ def test_each_locked_actuator_takes_one_freedom_whatever_else_is_driven(data):
 
     from icrgraph import kinematic_chain
     from icrgraph.errors import IcrGraphError
-    from icrgraph.icr._plan import icr_plan, velocity_centres
+    from icrgraph.icr._plan import icr_plan
+    from icrgraph.icr._solve import velocity_centres
     from icrgraph.model._joints import KINDS
     from icrgraph.structure._chain import locked_actuators
 

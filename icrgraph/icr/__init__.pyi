@@ -1,14 +1,18 @@
-from ._plan import BOUND as BOUND
-from ._plan import FLAGS as FLAGS
-from ._plan import METHODS as METHODS
-from ._plan import Centres as Centres
+from ._centres import (
+    Centres as Centres,
+)
 from ._plan import ICRPlan as ICRPlan
-from ._plan import PointAtInfinity as PointAtInfinity
-from ._plan import Step as Step
-from ._plan import closed_form as closed_form
 from ._plan import icr_plan as icr_plan
-from ._plan import instant_centres as instant_centres
-from ._plan import velocity_centres as velocity_centres
+from ._solve import MAX_CANCEL as MAX_CANCEL
+from ._solve import PointAtInfinity as PointAtInfinity
+from ._solve import closed_form as closed_form
+from ._solve import instant_centres as instant_centres
+from ._solve import velocity_centres as velocity_centres
+from ._steps import BOUND as BOUND
+from ._steps import FLAGS as FLAGS
+from ._steps import METHODS as METHODS
+from ._steps import Step as Step
+from ._steps import Steps as Steps
 from ._trace import OPCODES as OPCODES
 from ._trace import CentreKernel as CentreKernel
 from ._trace import Program as Program
@@ -16,6 +20,7 @@ from ._trace import Program as Program
 __all__ = [
     "BOUND",
     "FLAGS",
+    "MAX_CANCEL",
     "METHODS",
     "OPCODES",
     "CentreKernel",
@@ -24,6 +29,7 @@ __all__ = [
     "PointAtInfinity",
     "Program",
     "Step",
+    "Steps",
     "closed_form",
     "icr_plan",
     "instant_centres",

@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph.geometry import Frame
-from icrgraph.icr._plan import BOUND, EPS, SAFETY, ICRPlan, ordered_pair
+from icrgraph.icr._steps import BOUND, EPS, SAFETY, Steps, ordered_pair
 from icrgraph.model._joints import KINDS
 
 __all__ = ["OPCODES", "CentreKernel", "Program"]
@@ -304,7 +304,7 @@ class CentreKernel:
     3
     """
 
-    def __init__(self, plans: Sequence[ICRPlan], a: str | int, b: str | int,
+    def __init__(self, plans: Sequence[Steps], a: str | int, b: str | int,
                  frame: Frame, *, every: bool = False) -> None:
         m = plans[0].chain.mechanism
         self.joints = len(m.joints)

@@ -987,7 +987,7 @@ class Robot:
 
     @cached_property
     def _check_head(self) -> tuple[Any, ...]:
-        from icrgraph.icr._plan import EPS
+        from icrgraph.icr._steps import EPS
         from icrgraph.structure._velocity import RANK_TOLERANCE
 
         frame = self.frame

@@ -1,0 +1,236 @@
+"""A mechanism in, its centres out: the functions most work on centres starts from.
+
+Each builds the plan of the mobility-1 chain (``icr_plan``) and evaluates it on numbers
+(``instant_centres``), takes the centres from a velocity analysis instead
+(``velocity_centres``, the independent check), or on sympy symbols (``closed_form``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any, NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from icrgraph.errors import IndeterminateCentreError
+from icrgraph.geometry import Frame
+from icrgraph.icr._centres import Centres
+from icrgraph.icr._numeric import velocity_local
+from icrgraph.icr._plan import icr_plan, mobility_one_chain
+from icrgraph.icr._steps import (
+    BOUND,
+    INACCURATE,
+    OK,
+    SINGULAR,
+    STILL,
+    UNDEFINED,
+    VELOCITY,
+)
+from icrgraph.model._mechanism import Mechanism
+from icrgraph.structure._chain import ActuatorChoice, Chain
+
+__all__ = ["MAX_CANCEL", "PointAtInfinity", "closed_form", "instant_centres", "velocity_centres"]
+
+
+def instant_centres(
+    mechanism: Mechanism,
+    points: npt.ArrayLike | None = None,
+    axes: npt.ArrayLike | None = None,
+    *,
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
+) -> Centres:
+    """Find all instantaneous centres of a mobility-1 mechanism (or a sub-mechanism).
+
+    A sub-mechanism is the mechanism ``without`` some links. At its own configuration, at ``points``
+    ``(joints, 2)``, or at a batch ``(N, joints, 2)``.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism.
+    points, axes : array_like, optional
+        Joint positions and slide directions, ``(joints, 2)`` or a batch ``(N, joints, 2)``
+        (default: the file's configuration).
+    without : collection of str or int, optional
+        Links removed (a sub-mechanism).
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked (see :func:`~icrgraph.structure.locked_actuators`).
+
+    Returns
+    -------
+    Centres
+        Every centre, how it was found, its error estimate and flags.
+
+    Raises
+    ------
+    MobilityError
+        If the chain has not mobility 1.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.load("baron2018-rpr")
+    >>> instant_centres(robot, without=[5]).xy(1, 7).round(2)      # the paper's S
+    array([8.  , 7.33])
+    >>> instant_centres(robot, without=[4]).xy(2, 7).round(2)      # the paper's Q
+    array([9.26, 6.71])
+    """
+    return icr_plan(mechanism, without=without, actuators=actuators).evaluate(points, axes)
+
+
+def velocity_centres(
+    mechanism: Mechanism | Chain,
+    points: npt.ArrayLike | None = None,
+    axes: npt.ArrayLike | None = None,
+    *,
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
+) -> Centres:
+    """Find the same centres from velocity analysis alone, with their error estimates.
+
+    From the null space of the constraints; singular configurations and bodies at rest flagged.
+
+    Parameters
+    ----------
+    mechanism : Mechanism or Chain
+        The mechanism (or its chain).
+    points, axes : array_like, optional
+        Joint positions and slide directions, one configuration or a batch.
+    without : collection of str or int, optional
+        Links removed.
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked.
+
+    Returns
+    -------
+    Centres
+        Every centre, by the velocity analysis.
+
+    Raises
+    ------
+    MobilityError
+        If the chain does not have mobility 1 (as for :func:`icr_plan`).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> velocity_centres(icrgraph.load("baron2018-rpr"), without=[5]).xy(1, 7).round(2)
+    array([8.  , 7.33])
+    """
+    chain = (mechanism if isinstance(mechanism, Chain)
+             else mobility_one_chain(mechanism, without, actuators))
+    single, batch, axes_batch = chain.mechanism.batch(points, axes)
+    frame = Frame(batch)
+    found = velocity_local(chain, frame.to_local(batch), axes_batch)
+    world = frame.canonical_world(found.centres)
+    defined = ~found.still & ~found.singular[:, None]
+    methods = np.where(defined, VELOCITY, UNDEFINED).astype(np.int8)
+    flags = np.where(found.singular[:, None], SINGULAR, np.where(found.still, STILL, np.where(
+        found.error <= BOUND, OK, INACCURATE))).astype(np.int8)
+    world[~defined] = np.nan
+    if single:
+        return Centres(chain, world[0], methods[0], frozenset(), found.error[0], flags[0],
+                       found.singular[0])
+    return Centres(chain, world, methods, frozenset(), found.error, flags, found.singular)
+
+
+class PointAtInfinity(NamedTuple):
+    """A closed form at infinity: the homogeneous triple ``(x, y, 0)``.
+
+    The centre is the point at infinity in the direction ``(x, y)`` (the normal of a slide, say).
+
+    Attributes
+    ----------
+    x, y : sympy.Expr
+        The direction.
+    w : int
+        0.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> closed_form(icrgraph.load("slider-crank"), 1, 4)     # the slide's normal
+    PointAtInfinity(x=-v_S, y=u_S, w=0)
+    """
+
+    x: Any
+    y: Any
+    w: Any
+
+
+#: Largest symbolic centre (sympy operation count) that :func:`closed_form` cancels.
+MAX_CANCEL = 1500
+
+
+def closed_form(
+    mechanism: Mechanism,
+    a: str | int,
+    b: str | int,
+    *,
+    without: Iterable[str | int] | None = (),
+    actuators: ActuatorChoice = "auto",
+) -> tuple[Any, Any] | PointAtInfinity:
+    """Return the centre ICR(a, b) as sympy expressions of the joint coordinates.
+
+    The symbols are ``x_J``, ``y_J`` for joint J and ``u_J``, ``v_J`` for the direction of
+    a P joint's slide (see :attr:`ICRPlan.symbols`).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A mobility-1 mechanism, or one whose links ``without`` removed leave one.
+    a, b : str or int
+        The two links.
+    without : collection of str or int, optional
+        Links removed: a sub-mechanism (as for :func:`icr_plan`).
+    actuators : {"auto", "free", "locked"} or collection of str
+        Which actuators are locked, as for :func:`icr_plan`.
+
+    Returns
+    -------
+    tuple of sympy expressions, or PointAtInfinity
+        ``(x, y)`` of a finite centre; a :class:`PointAtInfinity` ``(x, y, 0)`` for a centre
+        that is at infinity whatever the configuration. Expressions are cancelled to one
+        fraction while the cross products hold at most ``MAX_CANCEL`` operations; larger
+        ones are left as the quotient of nested products (cancelling them can take
+        minutes and gives tens of thousands of terms).
+
+    Raises
+    ------
+    IndeterminateCentreError
+        If closure cannot reach the centre (only velocity analysis finds it).
+    IcrGraphError
+        If ``a`` and ``b`` are one body, or the chain does not have mobility 1.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> x, y = closed_form(icrgraph.load("fourbar"), 1, 3)
+    >>> sorted(str(s) for s in x.free_symbols)[:4]
+    ['x_A', 'x_B', 'x_O2', 'x_O4']
+    >>> closed_form(icrgraph.load("slider-crank"), 1, 4)
+    PointAtInfinity(x=-v_S, y=u_S, w=0)
+    """
+    import sympy
+
+    plan = icr_plan(mechanism, without=without, actuators=actuators)
+    step = plan.step_for(a, b)
+    h = plan.symbolic().get(step.pair)
+    if h is None:
+        raise IndeterminateCentreError(
+            f"{plan.name(step.pair)} of {plan.chain.describe()} is found by velocity analysis "
+            "(closure stalls): it has no closed form by Kennedy closure")
+    # Whether w vanishes identically, by exact evaluation at random rational points
+    # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
+    rng = np.random.default_rng(0)
+    symbols = sorted(h[2].free_symbols, key=str)
+    at_infinity = all(
+        h[2].subs({v: sympy.Rational(int(rng.integers(-10**6, 10**6)), 997)
+                   for v in symbols}) == 0 for _ in range(3))
+    small = sympy.count_ops(h) <= MAX_CANCEL
+    tidy = sympy.cancel if small else (lambda e: e)
+    if at_infinity:
+        return PointAtInfinity(tidy(h[0]), tidy(h[1]), sympy.Integer(0))
+    return tidy(h[0] / h[2]), tidy(h[1] / h[2])
