@@ -25,7 +25,7 @@ import icrgraph
 from icrgraph.cli import main
 from icrgraph.errors import MechanismFileError
 from icrgraph.icr._plan import icr_plan
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import kinematic_chain
 

@@ -264,7 +264,7 @@ def test_each_locked_actuator_takes_one_freedom_whatever_else_is_driven(data):
     from icrgraph.errors import IcrGraphError
     from icrgraph.icr._plan import icr_plan
     from icrgraph.icr._solve import velocity_centres
-    from icrgraph.model._joints import KINDS
+    from icrgraph.model._kinds import KINDS
     from icrgraph.structure._chain import locked_actuators
 
     name = data.draw(st.sampled_from(icrgraph.bundled_names()))

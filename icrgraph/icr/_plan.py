@@ -39,7 +39,7 @@ from icrgraph.icr._steps import (
     Steps,
     ordered_pair,
 )
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain, kinematic_chain
 from icrgraph.structure._velocity import (

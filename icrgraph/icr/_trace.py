@@ -22,7 +22,7 @@ import numpy.typing as npt
 
 from icrgraph.geometry import Frame
 from icrgraph.icr._steps import BOUND, EPS, SAFETY, Steps, ordered_pair
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 
 __all__ = ["OPCODES", "CentreKernel", "Program"]
 

@@ -25,7 +25,7 @@ import numpy.typing as npt
 from icrgraph.backend._compiled import one_blas_thread
 from icrgraph.errors import IcrGraphError, NoPlatformError, UnreachableError, UnsupportedJointError
 from icrgraph.geometry import Frame, wrap
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.model._parts import Joint
 

@@ -18,7 +18,7 @@ import numpy.typing as npt
 from icrgraph._files import check_outputs, write_atomic
 from icrgraph._report import drawing
 from icrgraph.errors import UnknownNameError
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
 from icrgraph.model._reader import read_fields
 from icrgraph.model._writer import dump_mechanism

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from icrgraph.errors import MechanismFileError, Problem
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
 from icrgraph.model._yaml import Document, compose_document, read_text
 

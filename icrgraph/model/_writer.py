@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 
 __all__ = ["dump_mechanism"]
 

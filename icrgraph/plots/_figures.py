@@ -23,7 +23,7 @@ import numpy.typing as npt
 from icrgraph.geometry import convex_hull
 from icrgraph.icr._plan import ICRPlan, icr_plan
 from icrgraph.measures import measure
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -22,7 +22,7 @@ import numpy.typing as npt
 
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import cartesian, convex_hull
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["View", "view", "view_data"]

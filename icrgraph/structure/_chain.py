@@ -18,7 +18,8 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph.errors import IcrGraphError, UnknownNameError
-from icrgraph.model._joints import KINDS, JointKind, Profile
+from icrgraph.model._joints import JointKind, Profile
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["ActuatorChoice", "Chain", "Pair", "free_chain", "kinematic_chain", "locked_actuators"]

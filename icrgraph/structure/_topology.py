@@ -18,7 +18,7 @@ import numpy as np
 
 from icrgraph.errors import TooLargeError
 from icrgraph.geometry import Frame
-from icrgraph.model._joints import KINDS
+from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain, kinematic_chain
 from icrgraph.structure._velocity import null_space, twist_rank

@@ -1,0 +1,119 @@
+"""The package's layout: layers in the order of the data flow, no import cycle, small modules.
+
+Read from the source with ``ast`` (every import counts, at module level or inside a function,
+and under ``TYPE_CHECKING``), so that a cycle closed by a late import is found too.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import warnings
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+import icrgraph
+from icrgraph._moved import MOVED
+
+PACKAGE = Path(icrgraph.__file__).resolve().parent
+# Bottom to top: each layer imports only layers before it (the root helpers first).
+LAYERS = ["root", "backend", "model", "structure", "icr", "kinematics", "robot", "analysis",
+          "plots", "top"]
+ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved"}
+TOP = {"cli", "bench", "_warm", "__main__", "__init__"}
+MAX_LINES = 800
+
+
+def _name(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {_name(p): p for p in PACKAGE.rglob("*.py")}
+
+
+def _imports(name: str) -> set[str]:
+    """Every module of icrgraph that module ``name`` imports, anywhere in its text."""
+    path = MODULES[name]
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        targets: list[str] = []
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            targets = [module] + [f"{module}.{alias.name}" for alias in node.names]
+        elif isinstance(node, ast.Import):
+            targets = [alias.name for alias in node.names]
+        found |= {t for t in targets if t in MODULES and t not in (name, "icrgraph")}
+    return found
+
+
+GRAPH = nx.DiGraph([(a, b) for a in MODULES for b in _imports(a)])
+
+
+def _layer(name: str) -> str:
+    parts = name.split(".")
+    if len(parts) == 1:
+        return "top"
+    if len(parts) == 2:
+        if parts[1] in ROOT_HELPERS:
+            return "root"
+        if parts[1] in TOP:
+            return "top"
+    return parts[1]
+
+
+def test_every_module_is_in_a_layer():
+    assert {_layer(m) for m in MODULES} <= set(LAYERS), sorted(
+        m for m in MODULES if _layer(m) not in LAYERS)
+
+
+def test_no_module_imports_another_in_a_loop():
+    cycles = [sorted(c) for c in nx.strongly_connected_components(GRAPH) if len(c) > 1]
+    assert not cycles
+
+
+def test_each_layer_imports_only_the_layers_below_it():
+    upward = [(a, b) for a, b in GRAPH.edges
+              if LAYERS.index(_layer(b)) > LAYERS.index(_layer(a))
+              and not a.endswith("__init__") and MODULES[a].name != "__init__.py"]
+    assert not upward
+
+
+def test_the_check_sees_an_import_inside_a_function():
+    # _warm imports the robot inside warm() only, the command line everything inside commands
+    tree = ast.parse(MODULES["icrgraph._warm"].read_text())
+    assert not any(isinstance(n, ast.ImportFrom) and "robot" in (n.module or "")
+                   for n in tree.body)
+    assert "icrgraph.robot._robot" in _imports("icrgraph._warm")
+    assert any(b.startswith("icrgraph.icr.") for b in _imports("icrgraph.cli"))
+
+
+def test_no_module_is_over_the_limit():
+    sizes = {name: len(path.read_text().splitlines()) for name, path in MODULES.items()}
+    assert not {n: s for n, s in sizes.items() if s > MAX_LINES}
+
+
+@pytest.mark.parametrize("old", sorted(MOVED))
+def test_a_moved_module_still_imports_with_a_warning_naming_its_home(old):
+    with pytest.warns(DeprecationWarning, match=MOVED[old].replace(".", r"\.")):
+        module = importlib.import_module(f"icrgraph.{old}")
+    assert module is importlib.import_module(MOVED[old])
+
+
+def test_the_public_names_import_from_the_top_and_from_their_subpackage():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for name in icrgraph.__all__:
+            value = getattr(icrgraph, name)
+            if callable(value) or isinstance(value, type(icrgraph)):
+                module = getattr(value, "__module__", None) or value.__name__
+                assert module.startswith("icrgraph"), name
+    assert icrgraph.analysis.analyze is icrgraph.analyze
+    assert icrgraph.model.Mechanism is icrgraph.Mechanism
