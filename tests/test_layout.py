@@ -59,13 +59,10 @@ GRAPH = nx.DiGraph([(a, b) for a in MODULES for b in _imports(a)])
 
 def _layer(name: str) -> str:
     parts = name.split(".")
-    if len(parts) == 1:
+    if len(parts) == 1 or parts[1] in TOP:
         return "top"
-    if len(parts) == 2:
-        if parts[1] in ROOT_HELPERS:
-            return "root"
-        if parts[1] in TOP:
-            return "top"
+    if len(parts) == 2 and parts[1] in ROOT_HELPERS:
+        return "root"
     return parts[1]
 
 
@@ -87,12 +84,12 @@ def test_each_layer_imports_only_the_layers_below_it():
 
 
 def test_the_check_sees_an_import_inside_a_function():
-    # _warm imports the robot inside warm() only, the command line everything inside commands
+    # _warm imports the robot inside warm() only, a command the centres inside itself
     tree = ast.parse(MODULES["icrgraph._warm"].read_text())
     assert not any(isinstance(n, ast.ImportFrom) and "robot" in (n.module or "")
                    for n in tree.body)
     assert "icrgraph.robot._robot" in _imports("icrgraph._warm")
-    assert any(b.startswith("icrgraph.icr.") for b in _imports("icrgraph.cli"))
+    assert any(b.startswith("icrgraph.icr.") for b in _imports("icrgraph.cli._centres"))
 
 
 def test_no_module_is_over_the_limit():

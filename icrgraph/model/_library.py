@@ -5,9 +5,12 @@ from __future__ import annotations
 from functools import cache
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from icrgraph.errors import UnknownMechanismError
-from icrgraph.model._mechanism import Mechanism, read_mechanism
+
+if TYPE_CHECKING:
+    from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["DEFAULT_MECHANISM", "bundled_names", "bundled_path", "load"]
 
@@ -117,4 +120,7 @@ def load(mechanism: str | Path | Mechanism | None = None) -> Mechanism:
     if path.suffix in (".yaml", ".yml") or exists:
         return Mechanism.from_yaml(path)
     # a bundled file: checked against the schema by the test suite, not on every load
+    # imported here so that naming the bundled files (the command line's --help) needs no numpy
+    from icrgraph.model._mechanism import read_mechanism
+
     return read_mechanism(bundled_path(str(mechanism)), trusted=True)

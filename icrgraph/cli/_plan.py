@@ -1,0 +1,205 @@
+"""The plan command: a path for the platform, planned through the redundancy."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from icrgraph.cli._common import (
+    FIGURES,
+    figure_options,
+    is_file,
+    load_mechanism,
+    num,
+    pose,
+    print_json,
+    registry,
+    table,
+)
+from icrgraph.errors import IcrGraphError
+
+__all__ = ["add_plan", "cmd_plan"]
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    """``icrgraph plan``: plan the redundancy along a platform path."""
+    from icrgraph._files import check_outputs
+    from icrgraph._report import progress
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.analysis._planning import (
+        METHODS,
+        compare,
+        csv_beside,
+        plan_between,
+        plans_to_dict,
+        write_plans,
+    )
+    from icrgraph.robot._robot import Robot
+
+    m = load_mechanism(args.mechanism)
+    robot = Robot.of(m)
+    between = args.start_pose is not None or args.end_pose is not None
+    if between and (args.start_pose is None or args.end_pose is None):
+        raise IcrGraphError("point to point needs both --from X,Y,PHI and --to X,Y,PHI")
+    if between == (args.path is not None):
+        raise IcrGraphError("give a path file (PATH), or --from and --to for point to point, "
+                            "not both and not neither")
+    inputs = [p for p in (args.mechanism, args.path) if p and is_file(p)]
+    if args.animate and Path(args.animate).suffix.lower() == ".mp4" and not shutil.which(
+            "ffmpeg"):
+        raise IcrGraphError(f"--animate {args.animate}: an MP4 needs ffmpeg, which is not on "
+                            "this machine; write a .gif instead (through pillow)")
+    check_outputs([args.output, None if args.output is None else csv_beside(args.output),
+                   args.plot, args.animate], overwrite=args.overwrite,
+                  suffixes=[(".yaml", ".yml"), (".csv",), FIGURES, (".gif", ".mp4")],
+                  inputs=inputs)
+    import functools
+
+    show = functools.partial(progress, always=args.progress)
+    if between:
+        plans = [plan_between(robot, pose(args.start_pose, "--from"),
+                              pose(args.end_pose, "--to"), clearance=args.clearance,
+                              measure=args.measure, redundancy=args.grid, degrees=True,
+                              inverse_clearance=args.inverse_clearance, progress=show)]
+    else:
+        path = PlatformPath.read(args.path)
+        methods = list(METHODS) if args.method == "all" else [args.method]
+        if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+            raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
+                                "(degrees for angles, the file's length unit for lengths)")
+        rate = None if args.rate is None else [
+            math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
+        plans = list(compare(robot, path, methods=methods, clearance=args.clearance,
+                             measure=args.measure, rate=rate, per_second=args.per_second,
+                             grid=args.grid, lam=args.lam, begin=args.begin,
+                             inverse_clearance=args.inverse_clearance,
+                             progress=show).values())
+    chosen = plans[-1] if between else next(
+        (p for p in plans if p.method == ("dp" if args.method == "all" else args.method)),
+        plans[-1])
+    if not chosen.meets:
+        value, where = chosen.smallest
+        raise IcrGraphError(
+            f"the {chosen.method} plan does not meet the clearance of {args.clearance:g}: "
+            f"smallest {value:.6g} at sample {where}"
+            + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
+            + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
+               else "")
+            + ("" if chosen.inverse_ok else
+               f", a leg nearer than {args.inverse_clearance:g} to its inverse-kinematic "
+               "singularity")
+            + "; nothing written. Try --method dp (the global planner), a smaller "
+            "--clearance or a larger --rate")
+    figure = None
+    if args.plot:   # drawn before anything is written
+        import numpy as np
+
+        from icrgraph.analysis._maps import singularity_map
+        from icrgraph.plots import _figures as plotting
+
+        poses = plans[0].path.poses
+        low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
+        pad = 0.3 * float(max(high - low)) + 0.05 * m.size
+        background = singularity_map(
+            robot, grid=60, mode="maximize", measure=plans[0].measure,
+            orientation=float(np.mean(poses[:, 2])),
+            bounds=(low[0] - pad, high[0] + pad, low[1] - pad, high[1] + pad))
+        figure = plotting.plot_plans(plans, background)[0].figure
+    written = []
+    if args.output:
+        written += write_plans(plans, args.output, overwrite=args.overwrite)
+    if figure is not None:
+        from icrgraph.plots import _figures as plotting
+
+        plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite, dpi=args.dpi)
+        written.append(args.plot)
+    if args.animate:
+        from icrgraph.plots import _figures as plotting
+
+        plotting.animate_plan(chosen, args.animate, overwrite=args.overwrite)
+        written.append(args.animate)
+    if args.json:
+        data = plans_to_dict(plans)
+        for entry in data["methods"].values():
+            entry.pop("samples")
+        data["written"] = written
+        print_json(data)
+        return 0
+    first = plans[0]
+    print(f"{m.name}: {len(first)} samples, clearance {first.measure} >= "
+          f"{args.clearance:g}" + ("" if args.inverse_clearance is None else
+                                   f", legs >= {args.inverse_clearance:g}"
+                                   f"{f' {m.units}' if m.units else ''} from their "
+                                   "inverse-kinematic singularities"))
+    rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)",
+             "nearest inverse singularity", "crossed", "meets")]
+    for plan in plans:
+        summary = plan.summary()
+        rcond = summary["smallest_reciprocal_condition"]
+        rows.append((plan.method, num(summary["smallest_clearance"]), str(summary["at_sample"]),
+                     num(rcond, "undefined"),
+                     num(summary["smallest_inverse_distance"], "undefined"),
+                     str(plan.crossed), "yes" if plan.meets else "no"))
+    print("\n".join(table(rows)))
+    for note in chosen.notes:
+        print(f"  {chosen.method}: {note}")
+    for name in written:
+        print(f"written: {name}")
+    return 0
+
+
+def add_plan(commands: Any, want: Callable[[str], bool]) -> None:
+    """Add the ``plan`` command and its options to ``commands``."""
+    p = commands.add_parser(
+        "plan", help="plan the redundancy along a platform path, or a path between two poses")
+    if want("plan"):
+        measures, REGISTRY, DEFAULT_MAXIMISE = registry()
+        p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+        p.add_argument("path", metavar="PATH", nargs="?",
+                       help="the platform path: YAML (poses or waypoints) or CSV "
+                       "(docs/planning.md)")
+        p.add_argument("--from", dest="start_pose", metavar="X,Y,PHI",
+                       help="point to point: the first pose (PHI in degrees)")
+        p.add_argument("--to", dest="end_pose", metavar="X,Y,PHI",
+                       help="point to point: the last pose")
+        p.add_argument("--clearance", type=float, default=0.0, metavar="C",
+                       help="the smallest clearance allowed, in the measure's unit (default 0)")
+        p.add_argument("--inverse-clearance", type=float, default=None, metavar="C",
+                       help="also keep every leg at least C (the file's length unit) from its "
+                       "inverse-kinematic singularity: dp, jacobian and --from/--to keep it, "
+                       "the local methods report it")
+        p.add_argument("--method", default="dp", choices=["fixed", "lambda", "gradient", "dp",
+                                                           "jacobian", "all"],
+                       help="fixed (baseline), lambda (the paper's, per sample), gradient "
+                       "(local), dp (global, default), jacobian (dp on 1/cond J), or all")
+        p.add_argument("--measure", default=DEFAULT_MAXIMISE,
+                       choices=[n for n in measures if REGISTRY[n].at_every_singularity],
+                       help=f"the clearance (default {DEFAULT_MAXIMISE})")
+        p.add_argument("--rate", type=float, default=None, metavar="R",
+                       help="largest change of each redundant parameter per sample (degrees or "
+                       "length; default 5 deg or 5%% of the size)")
+        p.add_argument("--per-second", action="store_true",
+                       help="--rate is per second (the path must have times)")
+        p.add_argument("--grid", type=int, default=None, metavar="N",
+                       help="redundancy grid values per parameter (default 360 for one)")
+        p.add_argument("--lambda", dest="lam", type=float, default=2.0, metavar="L",
+                       help="lambda of the lambda method (default 2)")
+        p.add_argument("--begin", default="arc", choices=["arc", "current", "free"],
+                       help="redundancy at the first sample: within the singularity-free region "
+                       "of the file's configuration (default), as in the file, or free")
+        p.add_argument("-o", "--output", metavar="FILE.yaml",
+                       help="write the plans here (YAML) and beside it as FILE.csv")
+        p.add_argument("--plot", metavar="FILE", help="clearance per method and the path (PNG, "
+                       "SVG, PDF)")
+        p.add_argument("--animate", metavar="FILE.gif", help="an animation of the plan (GIF; "
+                       "MP4 where ffmpeg exists)")
+        p.add_argument("--overwrite", action="store_true", help="replace files that exist")
+        p.add_argument("--progress", action="store_true", help="show progress on standard error")
+        p.add_argument("--json", action="store_true", help="print a JSON summary")
+        figure_options(p)
+        p.set_defaults(run=cmd_plan)
+
