@@ -11,12 +11,12 @@ import pytest
 from conftest import meet_of_lines
 
 import icrgraph
+from icrgraph import plots as plotting
 from icrgraph.analysis import _maps as maps
 from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.errors import IcrGraphError, MobilityError
 from icrgraph.icr._plan import icr_plan
-from icrgraph.plots import _figures as plotting
 
 ROBOTS = ["baron2018-rpr", "3rpr", "3rrr", "3prrr"]
 

@@ -431,7 +431,7 @@ def test_a_fivebar_with_one_crank_locked_needs_no_edited_file(capsys):
 
 
 def test_drawn_platform_centres_are_the_sub_mechanisms_centres():
-    from icrgraph.plots import _figures as plotting
+    from icrgraph import plots as plotting
 
     m = icrgraph.load("4rpr")
     ax = plotting.plot_mechanism(m, platform_centres=True)

@@ -11,7 +11,7 @@ reconfiguration R* = S + 2 d with the platform held.
 import matplotlib.pyplot as plt
 
 import icrgraph
-from icrgraph.plots import _figures as plotting
+from icrgraph import plots as plotting
 
 robot = icrgraph.load("baron2018-rpr")
 info = icrgraph.topology(robot)

@@ -9,7 +9,7 @@ finds every centre and draws them.
 """
 
 import icrgraph
-from icrgraph.plots import _figures as plotting
+from icrgraph import plots as plotting
 
 text = """
 name: my-cam

@@ -12,8 +12,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import icrgraph
+from icrgraph import plots as plotting
 from icrgraph.analysis._maps import singularity_map
-from icrgraph.plots import _figures as plotting
 
 robot = icrgraph.Robot.of(icrgraph.load("3rpr"))
 direct = singularity_map(robot, grid=60)

@@ -13,9 +13,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 
 import icrgraph
+from icrgraph import plots as plotting
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import compare
-from icrgraph.plots import _figures as plotting
 
 robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
 here = Path(__file__).resolve().parent if "__file__" in globals() else Path.cwd()

@@ -152,7 +152,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
     if args.plot:
         check_written(args, [args.plot], [FIGURES])
     if args.animate:
-        from icrgraph.plots._figures import animation_suffixes
+        from icrgraph.plots import animation_suffixes
 
         check_written(args, [args.animate], [animation_suffixes()])
     values = None
@@ -198,14 +198,14 @@ def cmd_centrode(args: argparse.Namespace) -> int:
                 "and a finer --range brings them together")
         print(f"arc lengths: fixed {num(fixed)}, moving {num(moving)} ({said})")
     if args.plot:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.save(plotting.plot_centrode(curve), args.plot, overwrite=args.overwrite,
                       dpi=args.dpi)
         if not args.json:
             print(f"written: {args.plot}")
     if args.animate:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.animate_centrode(curve, args.animate, overwrite=args.overwrite)
         if not args.json:
@@ -223,7 +223,7 @@ def cmd_toggles(args: argparse.Namespace) -> int:
         check_written(args, [args.plot], [FIGURES])
     found = io_singularities(m, input=args.input, output=args.output)
     if args.plot:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.save(plotting.plot_toggles(m, found), args.plot, overwrite=args.overwrite,
                       dpi=args.dpi)

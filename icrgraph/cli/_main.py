@@ -145,7 +145,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             warnings.simplefilter("ignore")   # library warnings are noise, never output
             if getattr(args, "style", None) is None:
                 return int(args.run(args) or 0)
-            from icrgraph.plots._figures import style
+            from icrgraph.plots import style
 
             if not 30 <= args.dpi <= 1200:
                 raise IcrGraphError(f"--dpi {args.dpi}: give a resolution from 30 to 1200")

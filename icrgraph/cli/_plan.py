@@ -98,8 +98,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.plot:   # drawn before anything is written
         import numpy as np
 
+        from icrgraph import plots as plotting
         from icrgraph.analysis._maps import singularity_map
-        from icrgraph.plots import _figures as plotting
 
         poses = plans[0].path.poses
         low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
@@ -113,12 +113,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.output:
         written += write_plans(plans, args.output, overwrite=args.overwrite)
     if figure is not None:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.save(figure.axes[0], args.plot, overwrite=args.overwrite, dpi=args.dpi)
         written.append(args.plot)
     if args.animate:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.animate_plan(chosen, args.animate, overwrite=args.overwrite)
         written.append(args.animate)

@@ -108,13 +108,13 @@ def cmd_avoid(args: argparse.Namespace) -> int:
         print(f"icrgraph avoid: WARNING: {warning}", file=sys.stderr)
     figure = None
     if args.plot:   # drawn before anything is written, so that a failure writes nothing
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         figure = plotting.plot_before_after(result)
     if args.output:
         result.mechanism.to_yaml(args.output, overwrite=args.overwrite)
     if figure is not None:
-        from icrgraph.plots import _figures as plotting
+        from icrgraph import plots as plotting
 
         plotting.save(figure, args.plot, overwrite=args.overwrite, dpi=args.dpi)
     if args.json:
@@ -174,7 +174,7 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 def cmd_plot(args: argparse.Namespace) -> int:
     """``icrgraph plot``: draw a mechanism, its centres or its circle diagram."""
-    from icrgraph.plots import _figures as plotting
+    from icrgraph import plots as plotting
 
     m = load_mechanism(args.mechanism)
     without = link_names(args.without)
@@ -199,8 +199,8 @@ def cmd_map(args: argparse.Namespace) -> int:
     """``icrgraph map``: a measure over platform positions."""
     import numpy as np
 
+    from icrgraph import plots as plotting
     from icrgraph.analysis._maps import singularity_map
-    from icrgraph.plots import _figures as plotting
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
@@ -240,8 +240,8 @@ def cmd_map(args: argparse.Namespace) -> int:
 
 def cmd_self_motion(args: argparse.Namespace) -> int:
     """``icrgraph self-motion``: a measure along the self-motion."""
+    from icrgraph import plots as plotting
     from icrgraph.analysis._maps import self_motion_curve
-    from icrgraph.plots import _figures as plotting
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
