@@ -20,7 +20,7 @@ MOVED = {
     "avoidance": "icrgraph.analysis",
     "centrodes": "icrgraph.analysis",
     "chain": "icrgraph.structure",
-    "compiled": "icrgraph.backend._compiled",
+    "compiled": "icrgraph.backend",
     "display": "icrgraph._report",
     "fileformat": "icrgraph.model",
     "graphs": "icrgraph._graphs",

@@ -14,7 +14,9 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from icrgraph.backend import _compiled as compiled
+from icrgraph.backend._cache import KERNELS
+from icrgraph.backend._config import LOAD_AT, available
+from icrgraph.backend._launch import LAMBDA, NEWTON, prepare
 from icrgraph.errors import BackendError
 
 __all__ = ["warm"]
@@ -55,7 +57,7 @@ def _paths() -> list[tuple[str, Callable[[], object]]]:
                                           np.repeat(platform, PLACE_COMPILED_AT, axis=0)))
 
     def step() -> object:
-        compiled.prepare([compiled.LAMBDA, compiled.NEWTON], compiled.LOAD_AT)
+        prepare([LAMBDA, NEWTON], LOAD_AT)
         return lambda_step(robot, 1.05, d=analyze(robot).d)   # R pushed 5% further from S
 
     return [
@@ -92,10 +94,10 @@ def warm() -> list[tuple[str, float]]:
     >>> names[0]
     'centres and measures'
     """
-    if not compiled.available():
+    if not available():
         raise BackendError("the compiled backend is not available: numba cannot be imported "
                            "(pip install numba), or ICRGRAPH_BACKEND=numpy is set")
-    compiled.KERNELS.load()
+    KERNELS.load()
     times = []
     for name, run in _paths():
         start = time.process_time()

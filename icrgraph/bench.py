@@ -121,7 +121,7 @@ def check_single_configuration(robot: Any) -> str:
     import os
 
     from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
-    from icrgraph.backend._compiled import ALL
+    from icrgraph.backend._launch import ALL
 
     def calls() -> int:
         return sum(k.calls for k in ALL)
@@ -403,15 +403,9 @@ def main(argv: list[str] | None = None) -> int:
     from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
     from icrgraph.analysis._maps import singularity_map
     from icrgraph.analysis._sweep import SweepSpec, run_sweep
-    from icrgraph.backend._compiled import (
-        CHECK,
-        DIRECT,
-        LOAD_AT,
-        NEWTON,
-        POINTS,
-        determinant_kernel,
-        prepare,
-    )
+    from icrgraph.backend._config import LOAD_AT
+    from icrgraph.backend._launch import CHECK, DIRECT, NEWTON, POINTS, prepare
+    from icrgraph.backend._programs import determinant_kernel
     from icrgraph.icr._plan import icr_plan
     from icrgraph.kinematics._jacobian import jacobian_indices
     from icrgraph.robot._robot import Robot

@@ -294,7 +294,7 @@ class BackendError(IcrGraphError, RuntimeError):
 
     Examples
     --------
-    >>> from icrgraph.backend._compiled import choose
+    >>> from icrgraph.backend._launch import choose
     >>> try:
     ...     choose("cuda", 10)
     ... except BackendError as error:

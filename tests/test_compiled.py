@@ -19,14 +19,17 @@ import numpy as np
 import pytest
 
 import icrgraph
-from icrgraph.backend import _compiled as compiled
+from icrgraph.backend._cache import Module, cache_files
+from icrgraph.backend._config import LOAD_AT, available, config
+from icrgraph.backend._launch import CENTRES, CHECK, DIRECT, NEWTON, POINTS, Kernel, choose, prepare
+from icrgraph.backend._programs import locked_determinant
 from icrgraph.bench import k_rpr
 from icrgraph.errors import BackendError
 from icrgraph.measures import REGISTRY
 from icrgraph.model._library import bundled_names
 from icrgraph.robot._robot import Robot
 
-pytestmark = pytest.mark.skipif(not compiled.available(), reason="numba is not installed")
+pytestmark = pytest.mark.skipif(not available(), reason="numba is not installed")
 
 ROBOTS = [n for n in bundled_names() if icrgraph.load(n).platform is not None]
 
@@ -114,7 +117,7 @@ def test_compiled_determinant_equals_numpy_lu(name):
     chain = robot.locked_chain
     if 2 * len(chain.pairs) != 3 * (len(chain.bodies) - 1):
         with pytest.raises(ValueError, match="not square"):
-            compiled.locked_determinant(chain, robot.mechanism.points[None],
+            locked_determinant(chain, robot.mechanism.points[None],
                                         robot.mechanism.axes[None], robot.frame.centre[0],
                                         robot.scale)
         return
@@ -131,27 +134,27 @@ def test_unknown_or_unavailable_backends_are_refused(monkeypatch):
     with pytest.raises(BackendError, match="unknown backend 'gpu'"):
         robot.measure(robot.mechanism.points, backend="gpu")
     # read at each call: set after the first use, it is taken at once, and unset, it is gone
-    assert compiled.available()
+    assert available()
     monkeypatch.setenv("ICRGRAPH_BACKEND", "numpy")
     with pytest.raises(BackendError, match="ICRGRAPH_BACKEND=numpy"):
         robot.measure(robot.mechanism.points, backend="numba")
-    assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numpy"
+    assert choose("auto", 10**7, CENTRES) == "numpy"
     monkeypatch.delenv("ICRGRAPH_BACKEND")
-    assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numba"
-    compiled.config.backend = "numpy"
+    assert choose("auto", 10**7, CENTRES) == "numba"
+    config.backend = "numpy"
     try:
-        assert compiled.choose("auto", 10**7, compiled.CENTRES) == "numpy"
+        assert choose("auto", 10**7, CENTRES) == "numpy"
         with pytest.raises(BackendError, match="numba backend was asked for"):
-            compiled.choose("numba", 10)
+            choose("numba", 10)
     finally:
-        compiled.config.backend = None
+        config.backend = None
     with pytest.raises(BackendError, match="unknown backend 'cuda'"):
-        compiled.config.backend = "cuda"
+        config.backend = "cuda"
 
 
 def test_a_symlink_in_the_cache_is_refused(tmp_path, monkeypatch):
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
-    kernel = compiled.Module("def run():\n    return 1\n", "icrgraph_test")
+    kernel = Module("def run():\n    return 1\n", "icrgraph_test")
     target = tmp_path / "elsewhere.py"
     target.write_text("print('not ours')\n")
     (tmp_path / f"{kernel.name}.py").symlink_to(target)
@@ -224,9 +227,9 @@ def test_a_cache_folder_that_cannot_be_written(tmp_path, monkeypatch):
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder\n")
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(blocked / "kernels"))
-    kernel = compiled.Kernel("run", compiled.Module("def run():\n    return 1\n",
+    kernel = Kernel("run", Module("def run():\n    return 1\n",
                                                     "icrgraph_unwritable"))
-    assert compiled.choose("auto", 10**7, kernel) == "numpy"
+    assert choose("auto", 10**7, kernel) == "numpy"
     with pytest.raises(BackendError, match=r"cannot write compiled kernels to .*ICRGRAPH_CACHE"):
         kernel.load()
     assert blocked.read_text() == "not a folder\n"
@@ -248,7 +251,7 @@ def _singular_rows(robot_name):
 
 @pytest.mark.parametrize("name", ["3rpr", "baron2018-rpr", "3rrr", "3prrr", "4rpr"])
 def test_the_compiled_velocity_check_flags_what_the_general_path_flags(name):
-    compiled.prepare([compiled.CHECK], compiled.LOAD_AT)
+    prepare([CHECK], LOAD_AT)
     m, points = _singular_rows(name)
     robot = Robot(m)
     axes = np.broadcast_to(m.axes, points.shape)
@@ -290,7 +293,7 @@ def test_the_self_motion_from_the_direct_jacobian_is_the_position_model_s(name):
     # Two formulations: the body twists of a unit redundant rate with the platform still
     # (the direct Jacobian's columns), and the null space of the position model's joint
     # equations; the joint velocities and slide turns along the self-motion agree.
-    compiled.prepare([compiled.DIRECT], compiled.LOAD_AT)
+    prepare([DIRECT], LOAD_AT)
     robot = Robot(icrgraph.load(name))
     positions = robot.positions
     state = positions.solve(positions.values(robot.initial, robot.redundant) + 0.05)
@@ -307,8 +310,8 @@ def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monke
     from icrgraph.analysis._avoidance import analyze, lambda_step
 
     robot = Robot(icrgraph.load(name))
-    compiled.prepare([compiled.NEWTON, robot.compiled, robot.lambda_kernel],
-                     compiled.LOAD_AT)
+    prepare([NEWTON, robot.compiled, robot.lambda_kernel],
+                     LOAD_AT)
     positions = robot.positions
     here = analyze(robot)
     groups, subs = robot.singularity.groups, robot.singularity.submechanisms
@@ -338,7 +341,7 @@ def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_place
         name, driven):
     from icrgraph.kinematics._positions import PLACE_COMPILED_AT, PositionModel, State
 
-    compiled.prepare([compiled.POINTS], compiled.LOAD_AT)
+    prepare([POINTS], LOAD_AT)
     m = icrgraph.load(name)
     model = PositionModel(m, driven=driven)
     rng = np.random.default_rng(9)
@@ -383,7 +386,7 @@ def _every_plan():
 def test_every_centre_of_a_plan_compiled_equals_the_general_path(plan):
     from conftest import local_distance
 
-    compiled.prepare([compiled.CHECK], compiled.LOAD_AT)
+    prepare([CHECK], LOAD_AT)
     m = plan.chain.mechanism
     rng = np.random.default_rng(12)
     points = m.points + rng.uniform(-1, 1, (200, *m.points.shape)) * m.size / 6
@@ -415,7 +418,7 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
 
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
     text = "import numba\n\n@numba.njit(cache=True)\ndef run(x):\n    return x + 1\n"
-    kernel = compiled.Kernel("run", compiled.Module(text, "icrgraph_cachetest"))
+    kernel = Kernel("run", Module(text, "icrgraph_cachetest"))
     assert not kernel.cached() and kernel.load()(1) == 2
     assert kernel.cached()
     ours = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
@@ -425,7 +428,7 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
     outside.write_text("x = 1\n")
     (tmp_path / "icrgraph_link.py").symlink_to(outside)
 
-    listed = {p.relative_to(tmp_path) for p in compiled.cache_files()}
+    listed = {p.relative_to(tmp_path) for p in cache_files()}
     assert listed == ours and len(ours) >= 3     # the module, its bytecode, numba's index
     out = _cli(main, ["cache", "--json"])
     assert out["kernels"] == 1 and out["files"] == len(ours)
@@ -435,7 +438,7 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
     left = {p.name for p in tmp_path.rglob("*") if p.is_file() or p.is_symlink()}
     assert left == {"notes.txt", "icrgraph_link.py"}
     assert mine.read_text() == "the user's" and outside.read_text() == "x = 1\n"
-    assert not kernel.cached() and compiled.cache_files() == []
+    assert not kernel.cached() and cache_files() == []
     assert _cli(main, ["cache", "--json"])["files"] == 0
     # the folder itself a link (the cache on another disk): what is in it is counted, as the
     # kernels are written through it; a __pycache__ that is a link is not followed
@@ -445,7 +448,7 @@ def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monk
     (real / "__pycache__").symlink_to(tmp_path)
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path.parent / f"{tmp_path.name}-link"))
     (tmp_path.parent / f"{tmp_path.name}-link").symlink_to(real)
-    assert [p.name for p in compiled.cache_files()] == ["icrgraph_moved_0.py"]
+    assert [p.name for p in cache_files()] == ["icrgraph_moved_0.py"]
 
 
 def _cli(main, argv):

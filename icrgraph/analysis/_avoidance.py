@@ -949,7 +949,8 @@ def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
     Where it is loaded and the robot's equations have a compiled form; None where it does not run or
     does not settle (the caller then takes the general way, which says why).
     """
-    from icrgraph.backend._compiled import choose, program_arguments
+    from icrgraph.backend._launch import choose
+    from icrgraph.backend._programs import program_arguments
 
     kernel = robot.lambda_kernel
     positions = robot.positions

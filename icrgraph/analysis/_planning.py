@@ -889,7 +889,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
     _check_inverse(robot, inverse_clearance)
     rates = _rates(robot, path, rate, per_second)
-    from icrgraph.backend._compiled import NEWTON, POINTS, determinant_kernel, prepare
+    from icrgraph.backend._launch import NEWTON, POINTS, prepare
+    from icrgraph.backend._programs import determinant_kernel
 
     # A plan is a long computation of small batches: the compiled kernels, where they pay
     prepare([NEWTON, POINTS, determinant_kernel(robot.locked_chain), robot.compiled],

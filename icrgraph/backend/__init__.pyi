@@ -1,12 +1,14 @@
-from ._compiled import BACKENDS as BACKENDS
-from ._compiled import Config as Config
-from ._compiled import available as available
-from ._compiled import cache_files as cache_files
-from ._compiled import cache_folder as cache_folder
-from ._compiled import clear_cache as clear_cache
-from ._compiled import config as config
-from ._compiled import one_blas_thread as one_blas_thread
-from ._compiled import prepare as prepare
+from ._cache import cache_files as cache_files
+from ._cache import cache_folder as cache_folder
+from ._cache import clear_cache as clear_cache
+from ._config import BACKENDS as BACKENDS
+from ._config import Config as Config
+from ._config import available as available
+from ._config import config as config
+from ._config import one_blas_thread as one_blas_thread
+from ._launch import (
+    prepare as prepare,
+)
 
 __all__ = [
     "BACKENDS",

@@ -5,7 +5,7 @@ codes over registers, traced once from its plans by :class:`~icrgraph.icr.Centre
 run by :func:`centres` one op at a time over a block of configurations held in a register
 file ``(registers, block)``; its measures are computed in the same pass, lane by lane. The
 determinant, the velocity check and the direct Jacobian read a chain's pairs from tables
-(:func:`~icrgraph.backend._compiled.pair_tables`); Newton's method reads a position model's
+(:func:`~icrgraph.backend._programs.pair_tables`); Newton's method reads a position model's
 equations from tables (:meth:`~icrgraph.kinematics.PositionModel.newton_tables`).
 
 :mod:`icrgraph.backend` copies this file into the kernel cache with the registry's scalar

@@ -47,7 +47,7 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 def cmd_cache(args: argparse.Namespace) -> int:
     """``icrgraph cache``: where the compiled kernels are kept, how much, and clearing them."""
-    from icrgraph.backend._compiled import cache_files, cache_folder, clear_cache
+    from icrgraph.backend._cache import cache_files, cache_folder, clear_cache
 
     warmed = []
     if args.warm:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.backend._compiled import one_blas_thread
+from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import MobilityError, TooLargeError
 from icrgraph.geometry import Frame
 from icrgraph.icr._centres import Centres
@@ -162,7 +162,7 @@ class ICRPlan(Steps):
             use velocity analysis.
         backend : {"auto", "numba", "numpy"}
             Where the plan's straight-line program runs (see
-            :func:`~icrgraph.backend._compiled.choose`); compiled, every configuration whose centres
+            :func:`~icrgraph.backend._launch.choose`); compiled, every configuration whose centres
             are not all within the bound, or (with ``check``) whose velocity analysis is not
             plainly regular, is redone by the general path: the same results to rounding.
 
@@ -196,11 +196,11 @@ class ICRPlan(Steps):
         """Every centre's traced program and the kernel that runs it, or None.
 
         The program (:class:`~icrgraph.icr.CentreKernel` with ``every=True``, in the frame of
-        the mechanism's own joints) runs in :data:`~icrgraph.backend._compiled.CENTRES` with each
+        the mechanism's own joints) runs in :data:`~icrgraph.backend._launch.CENTRES` with each
         centre's error estimate; None where the plan has no compiled form (a step by velocity
         analysis).
         """
-        from icrgraph.backend._compiled import CENTRES
+        from icrgraph.backend._launch import CENTRES
         from icrgraph.icr._trace import CentreKernel
 
         m = self.chain.mechanism
@@ -216,14 +216,9 @@ class ICRPlan(Steps):
 
         The configurations it cannot vouch for are redone by the general path.
         """
-        from icrgraph.backend._compiled import (
-            CHECK,
-            LOAD_AT,
-            batch_axes,
-            choose,
-            pair_tables,
-            run_program,
-        )
+        from icrgraph.backend._config import LOAD_AT
+        from icrgraph.backend._launch import CHECK, choose
+        from icrgraph.backend._programs import batch_axes, pair_tables, run_program
 
         n = len(batch)
         if backend == "numpy" or not n or (backend == "auto" and n < LOAD_AT

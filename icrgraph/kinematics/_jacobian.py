@@ -93,7 +93,7 @@ def velocity_jacobian(
     ``"nullspace"``: J = Q N (X N)⁺ over a null-space basis N of A from its SVD (any chain);
     or ``"auto"``, the direct one where it applies. Where the outputs do not determine the
     motion (relative to the factorisation, below 1e-12 of the largest pivot row), J is NaN.
-    The direct form runs compiled where ``backend`` (see :func:`~icrgraph.backend._compiled.choose`)
+    The direct form runs compiled where ``backend`` (see :func:`~icrgraph.backend._launch.choose`)
     says so: the same numbers to rounding.
 
     Parameters
@@ -220,11 +220,11 @@ def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
                    length: float) -> tuple[Array, ...] | None:
     """Write the free chain and its rates as the tables of the compiled direct Jacobian.
 
-    The tables of :data:`~icrgraph.backend._compiled.DIRECT`: the outputs' rates first, then the
+    The tables of :data:`~icrgraph.backend._launch.DIRECT`: the outputs' rates first, then the
     actuators'; None where the chain has a pair the kernel does not write, or the outputs do not
     match.
     """
-    from icrgraph.backend._compiled import pair_tables
+    from icrgraph.backend._programs import pair_tables
 
     m = mechanism
     chain = free_chain(m)
@@ -273,7 +273,8 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
     ``Frame.of(mechanism.points)``); None where ``backend`` says numpy or the chain has no compiled
     form. NaN where the outputs do not determine the motion.
     """
-    from icrgraph.backend._compiled import DIRECT, batch_axes, choose
+    from icrgraph.backend._launch import DIRECT, choose
+    from icrgraph.backend._programs import batch_axes
 
     if choose(backend, len(points), DIRECT) != "numba":
         return None

@@ -22,7 +22,7 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.backend._compiled import one_blas_thread
+from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import IcrGraphError, NoPlatformError, UnreachableError, UnsupportedJointError
 from icrgraph.geometry import Frame, wrap
 from icrgraph.model._kinds import KINDS
@@ -273,7 +273,7 @@ class PositionModel:
             d = self.reference[self._platform_pins[1]] - self.reference[self._platform_pins[0]]
             self.platform_angle = math.atan2(d[1], d[0])
         self.initial = State(np.zeros(self.unknowns), np.zeros(3))
-        #: The backend of the Newton iterations (see :func:`~icrgraph.backend._compiled.choose`).
+        #: The backend of the Newton iterations (see :func:`~icrgraph.backend._launch.choose`).
         self.backend = "auto"
 
     # -- bodies and points (batched: a state holds one configuration or a batch) ---------
@@ -537,11 +537,11 @@ class PositionModel:
     def _local_points(self, z: Array, platform: Array) -> Array:
         """Joint positions ``(N, joints, 2)`` in the model's frame.
 
-        Compiled for a large batch where :func:`~icrgraph.backend._compiled.choose` says so: the
+        Compiled for a large batch where :func:`~icrgraph.backend._launch.choose` says so: the
         same to rounding.
         """
         if len(z) >= PLACE_COMPILED_AT:
-            from icrgraph.backend._compiled import POINTS, choose
+            from icrgraph.backend._launch import POINTS, choose
 
             if choose(self.backend, len(z), POINTS) == "numba":
                 kind, slot, ref = self._point_tables
@@ -1038,7 +1038,7 @@ class PositionModel:
         """Write the equations as the tables of the compiled Newton iteration.
 
         The joint equations and the equations of ``parameters``, as the tables of
-        :data:`~icrgraph.backend._compiled.NEWTON`; None where the system is not square (the numpy
+        :data:`~icrgraph.backend._launch.NEWTON`; None where the system is not square (the numpy
         path, with its pseudo-inverse, solves those).
 
         Parameters
@@ -1119,10 +1119,10 @@ class PositionModel:
                       targets: Array, iterations: int = 15) -> tuple[Array, Array]:
         """Run Newton's method on every element at once; return ``z`` and which converged.
 
-        Compiled where :func:`~icrgraph.backend._compiled.choose` says so, with the configurations
+        Compiled where :func:`~icrgraph.backend._launch.choose` says so, with the configurations
         whose step it cannot take (a singular Jacobian) redone here.
         """
-        from icrgraph.backend._compiled import NEWTON, choose
+        from icrgraph.backend._launch import NEWTON, choose
 
         tables = self.newton_tables(parameters)
         if tables is not None and choose(self.backend, len(z), NEWTON) == "numba":

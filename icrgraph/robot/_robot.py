@@ -819,7 +819,7 @@ class Robot:
         No placement and no range check: any geometry with the robot's topology. With ``check=True``
         each configuration also has the velocity check of every sub-mechanism (slower: the general
         path), which finds those at singular configurations of their own. ``backend`` is ``"auto"``,
-        ``"numba"`` or ``"numpy"`` (see :func:`~icrgraph.backend._compiled.choose`): the results are
+        ``"numba"`` or ``"numpy"`` (see :func:`~icrgraph.backend._launch.choose`): the results are
         the same.
 
         Parameters
@@ -927,22 +927,22 @@ class Robot:
 
     @cached_property
     def compiled(self) -> Any:
-        """The compiled centres and measures (:class:`~icrgraph.backend._compiled.MeasureKernel`).
+        """The compiled centres and measures (:class:`~icrgraph.backend._programs.MeasureKernel`).
 
         None where the plans have no compiled form; built on first use, compiled (or loaded from the
         cache) on its first call.
         """
-        from icrgraph.backend._compiled import MeasureKernel
+        from icrgraph.backend._programs import MeasureKernel
 
         return None if self.kernel is None else MeasureKernel(self.kernel, REGISTRY.values())
 
     @cached_property
     def lambda_kernel(self) -> Any:
-        """The compiled λ step (:data:`~icrgraph.backend._compiled.LAMBDA`, shared by every robot).
+        """The compiled λ step (:data:`~icrgraph.backend._launch.LAMBDA`, shared by every robot).
 
         None where the centres have no compiled form.
         """
-        from icrgraph.backend._compiled import LAMBDA
+        from icrgraph.backend._launch import LAMBDA
 
         return None if self.kernel is None else LAMBDA
 
@@ -950,10 +950,10 @@ class Robot:
     def _check_tables(self) -> tuple[Array, ...] | None:
         """The distinct centres' sub-mechanisms as the tables of the compiled velocity check.
 
-        The tables of :data:`~icrgraph.backend._compiled.CHECK`, or None where one has a pair it
+        The tables of :data:`~icrgraph.backend._launch.CHECK`, or None where one has a pair it
         does not write.
         """
-        from icrgraph.backend._compiled import pair_tables
+        from icrgraph.backend._programs import pair_tables
 
         singularity = self.singularity
         chains = [singularity.plans[g[0]].chain for g in singularity.groups]
@@ -965,7 +965,7 @@ class Robot:
         return (*tables, platform)
 
     def _checkable(self, backend: str, size: int) -> bool:
-        from icrgraph.backend._compiled import CHECK, choose
+        from icrgraph.backend._launch import CHECK, choose
 
         return (self._check_tables is not None and choose(backend, size, CHECK) == "numba"
                 and self._compiled(backend, size) is not None)
@@ -976,7 +976,8 @@ class Robot:
         It may be at a singular configuration of its own, or its platform at rest: the general
         path's velocity check decides.
         """
-        from icrgraph.backend._compiled import CHECK, batch_axes
+        from icrgraph.backend._launch import CHECK
+        from icrgraph.backend._programs import batch_axes
 
         points = np.ascontiguousarray(points, dtype=np.float64)
         axes, step = batch_axes(axes)
@@ -998,9 +999,10 @@ class Robot:
     def _compiled(self, backend: str, size: int) -> Any:
         """Return the compiled kernel if ``backend`` runs a batch of ``size`` there, else None.
 
-        ``backend`` as for :func:`~icrgraph.backend._compiled.choose`.
+        ``backend`` as for :func:`~icrgraph.backend._launch.choose`.
         """
-        from icrgraph.backend._compiled import CENTRES, LOAD_AT, choose
+        from icrgraph.backend._config import LOAD_AT
+        from icrgraph.backend._launch import CENTRES, choose
 
         if backend == "numpy":
             return None
@@ -1022,7 +1024,7 @@ class Robot:
         """Compute the distinct centres ``(N, G, 3)`` of joint positions ``(N, joints, 2)``.
 
         As unit homogeneous vectors in the robot's frame: by the compiled kernel (numba, or its
-        numpy form: ``backend`` as for :func:`~icrgraph.backend._compiled.choose`), with the
+        numpy form: ``backend`` as for :func:`~icrgraph.backend._launch.choose`), with the
         configurations it flags redone by the general path. With ``flags=True``, also which
         configurations have a centre that is ill-conditioned even there ``(N,)``; with
         ``check=True`` every configuration takes the general path with its velocity check, which
@@ -1256,7 +1258,7 @@ class Robot:
         See :func:`~icrgraph.kinematics._jacobian.direct_twists`, with L = 1; None where it does not
         run. The last one is kept (an analysis asks twice: for J and for the self-motion).
         """
-        from icrgraph.backend._compiled import DIRECT, choose
+        from icrgraph.backend._launch import DIRECT, choose
         from icrgraph.kinematics._jacobian import direct_twists
 
         if choose("auto", 1, DIRECT) != "numba":
@@ -1338,7 +1340,7 @@ class Robot:
         determinant of the locked robot's velocity constraints (square for a robot whose locked
         mobility is zero), in the robot's frame. For an over-constrained (actuation-redundant)
         robot, which has no sign, the product of its singular values (never negative). ``backend``
-        as for :func:`~icrgraph.backend._compiled.choose`: compiled, the matrices are built and
+        as for :func:`~icrgraph.backend._launch.choose`: compiled, the matrices are built and
         factorised one at a time instead of as a batch (the same values to rounding).
 
         Parameters
@@ -1361,7 +1363,8 @@ class Robot:
         >>> bool(robot.singularity_function(m.points[None], m.axes[None])[0] != 0)
         True
         """
-        from icrgraph.backend._compiled import choose, determinant_kernel, locked_determinant
+        from icrgraph.backend._launch import choose
+        from icrgraph.backend._programs import determinant_kernel, locked_determinant
 
         points = np.asarray(points, dtype=np.float64)
         axes = np.asarray(axes, dtype=np.float64)
