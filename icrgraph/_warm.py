@@ -24,7 +24,8 @@ __all__ = ["warm"]
 
 def _paths() -> list[tuple[str, Callable[[], object]]]:
     """Return each kernel's name and a computation that runs it."""
-    from icrgraph.analysis._avoidance import analyze, lambda_step
+    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._avoidance import lambda_step
     from icrgraph.icr._plan import icr_plan
     from icrgraph.kinematics._jacobian import velocity_jacobian
     from icrgraph.kinematics._positions import PLACE_COMPILED_AT, State

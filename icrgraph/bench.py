@@ -120,7 +120,8 @@ def check_single_configuration(robot: Any) -> str:
     """
     import os
 
-    from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
+    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._avoidance import avoid, lambda_step
     from icrgraph.backend._launch import ALL
 
     def calls() -> int:
@@ -400,7 +401,8 @@ def main(argv: list[str] | None = None) -> int:
     n = 20_000 if quick else 1_000_000
     rows: list[Row] = []
 
-    from icrgraph.analysis._avoidance import analyze, avoid, lambda_step
+    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._avoidance import avoid, lambda_step
     from icrgraph.analysis._maps import singularity_map
     from icrgraph.analysis._sweep import SweepSpec, run_sweep
     from icrgraph.backend._config import LOAD_AT

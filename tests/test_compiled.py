@@ -307,7 +307,8 @@ def test_the_self_motion_from_the_direct_jacobian_is_the_position_model_s(name):
 
 @pytest.mark.parametrize("name", ["baron2018-rpr", "3rrr-redundant"])
 def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monkeypatch):
-    from icrgraph.analysis._avoidance import analyze, lambda_step
+    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._avoidance import lambda_step
 
     robot = Robot(icrgraph.load(name))
     prepare([NEWTON, robot.compiled, robot.lambda_kernel],

@@ -9,7 +9,8 @@ import numpy as np
 
 import icrgraph
 from icrgraph._report import html_table
-from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.analysis._analysis import analyze
+from icrgraph.analysis._avoidance import avoid
 from icrgraph.icr._plan import icr_plan
 from icrgraph.icr._solve import instant_centres
 from icrgraph.structure._topology import topology

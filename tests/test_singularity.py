@@ -12,7 +12,8 @@ from conftest import meet_of_lines, paper_s_q_r, six
 from scipy.optimize import brentq
 
 import icrgraph
-from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.analysis._analysis import analyze
+from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.errors import UnreachableError
 from icrgraph.kinematics._jacobian import jacobian_indices, velocity_jacobian

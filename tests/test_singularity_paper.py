@@ -11,7 +11,8 @@ from conftest import PAPER_JOINTS, meet_of_lines, paper_s_q_r
 from scipy.optimize import brentq
 
 import icrgraph
-from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.analysis._analysis import analyze
+from icrgraph.analysis._avoidance import avoid
 
 P = {k: np.array(v, dtype=float) for k, v in PAPER_JOINTS.items()}
 

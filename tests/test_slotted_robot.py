@@ -13,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 import icrgraph
-from icrgraph.analysis._avoidance import analyze, avoid
+from icrgraph.analysis._analysis import analyze
+from icrgraph.analysis._avoidance import avoid
 from icrgraph.kinematics._jacobian import velocity_jacobian
 from icrgraph.kinematics._legs import leg_distances
 from icrgraph.model._mechanism import Mechanism

@@ -1,9 +1,9 @@
-from ._avoidance import Analysis as Analysis
+from ._analysis import Analysis as Analysis
+from ._analysis import analyze as analyze
+from ._analysis import as_robot as as_robot
+from ._analysis import degrees as degrees
 from ._avoidance import Reconfiguration as Reconfiguration
-from ._avoidance import analyze as analyze
-from ._avoidance import as_robot as as_robot
 from ._avoidance import avoid as avoid
-from ._avoidance import degrees as degrees
 from ._avoidance import lambda_step as lambda_step
 from ._centrodes import Centrode as Centrode
 from ._centrodes import centrode as centrode

@@ -303,7 +303,7 @@ class Plan:
         >>> type(plan.analysis(0)).__name__
         'Analysis'
         """
-        from icrgraph.analysis._avoidance import analyze
+        from icrgraph.analysis._analysis import analyze
 
         state = self.states[k]
         if not np.isfinite(state.z).all():
@@ -996,7 +996,8 @@ def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: fl
 
     d is the gap the robot has at this pose with the redundancy ``held``; ``here`` if there is none.
     """
-    from icrgraph.analysis._avoidance import analyze, lambda_step
+    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._avoidance import lambda_step
 
     fixed_state = _local_step(robot, state, held, pose)
     if fixed_state is None:

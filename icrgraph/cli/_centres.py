@@ -215,7 +215,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
 
 def cmd_toggles(args: argparse.Namespace) -> int:
     """``icrgraph toggles``: a linkage's input-output singularities."""
-    from icrgraph.analysis._avoidance import value_text
+    from icrgraph.analysis._analysis import value_text
     from icrgraph.analysis._transmission import io_singularities
 
     m = load_mechanism(args.mechanism)

@@ -61,7 +61,7 @@ def robot_header(robot: Any) -> list[str]:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     """``icrgraph analyze``: the distance to singularity of a robot."""
-    from icrgraph.analysis._avoidance import analyze, value_text
+    from icrgraph.analysis._analysis import analyze, value_text
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
@@ -96,7 +96,8 @@ def cmd_analyze(args: argparse.Namespace) -> int:
 
 def cmd_avoid(args: argparse.Namespace) -> int:
     """``icrgraph avoid``: reconfigure a redundant robot, the platform held."""
-    from icrgraph.analysis._avoidance import avoid, value_text
+    from icrgraph.analysis._analysis import value_text
+    from icrgraph.analysis._avoidance import avoid
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
@@ -256,7 +257,7 @@ def cmd_self_motion(args: argparse.Namespace) -> int:
         plotting.animate_self_motion(Robot.of(m), args.animate, overwrite=args.overwrite)
         written.append(args.animate)
     if args.json:
-        from icrgraph.analysis._avoidance import edge_value
+        from icrgraph.analysis._analysis import edge_value
 
         print_json({"mechanism": m.name, "parameter": curve.parameter.name,
                      "values": [edge_value(curve.parameter, v) for v in curve.values],

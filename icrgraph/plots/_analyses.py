@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from icrgraph.analysis._avoidance import Analysis, Reconfiguration
+from icrgraph.analysis._analysis import Analysis
+from icrgraph.analysis._avoidance import Reconfiguration
 from icrgraph.analysis._maps import SelfMotionCurve, SingularityMap
 from icrgraph.icr._plan import icr_plan
 from icrgraph.measures import measure
@@ -231,7 +232,7 @@ def plot_toggles(mechanism: Mechanism, found: Sequence[Any], ax: Any = None) -> 
                             label=f"ICR({a},{b})", linestyle="none")
             ax.legend(fontsize=font_size(7), loc="best", title="coinciding",
             title_fontsize=font_size(7))
-        from icrgraph.analysis._avoidance import degrees
+        from icrgraph.analysis._analysis import degrees
 
         value = singularity.input_value
         shown_value = (f"{degrees(value):.4g} deg" if singularity.input.angular

@@ -144,7 +144,7 @@ def animate_self_motion(robot: Any, path: str | os.PathLike[str], *, frames: int
     4
     """
     from icrgraph._files import check_outputs
-    from icrgraph.analysis._avoidance import analyze, as_robot, degrees
+    from icrgraph.analysis._analysis import analyze, as_robot, degrees
 
     check_outputs([path], overwrite=overwrite, suffixes=[animation_suffixes()])
     robot = as_robot(robot)

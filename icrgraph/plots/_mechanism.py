@@ -32,7 +32,7 @@ from icrgraph.plots._base import (
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-    from icrgraph.analysis._avoidance import Analysis
+    from icrgraph.analysis._analysis import Analysis
 
 __all__ = ["plot_circle_diagram", "plot_mechanism", "svg"]
 
@@ -325,7 +325,7 @@ def draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
 def draw_platform_centres(ax: Axes, m: Mechanism,
                            analysis: Analysis | None) -> list[tuple[Array, str]]:
     if analysis is None:
-        from icrgraph.analysis._avoidance import analyze
+        from icrgraph.analysis._analysis import analyze
 
         analysis = analyze(m)
     centres = analysis.centres

@@ -108,7 +108,7 @@ def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = "distan
 
 
 def _robot_frames(m: Mechanism, frames: int, measure: str) -> dict[str, Any]:
-    from icrgraph.analysis._avoidance import analyze
+    from icrgraph.analysis._analysis import analyze
     from icrgraph.measures import measure as lookup
     from icrgraph.robot._robot import Robot
 
