@@ -584,8 +584,9 @@ def main(argv: list[str] | None = None) -> int:
                  met(leg_slope, 3, below=True)))
 
     # Planning (issue 11's targets): the paper's robot along the docs' path shape.
+    from icrgraph.analysis._between import plan_between
     from icrgraph.analysis._paths import PlatformPath
-    from icrgraph.analysis._planning import plan_between, plan_path
+    from icrgraph.analysis._planning import plan_path
 
     samples, values = (100, 90) if quick else (1000, 360)
     route = PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],

@@ -21,14 +21,11 @@ import pytest
 from conftest import PAPER_JOINTS, meet_of_lines
 
 import icrgraph
+from icrgraph.analysis._between import plan_between
+from icrgraph.analysis._bottleneck import bottleneck_path
 from icrgraph.analysis._paths import PathFileError, PlatformPath
-from icrgraph.analysis._planning import (
-    NoPlanError,
-    bottleneck_path,
-    plan_between,
-    plan_path,
-    write_plans,
-)
+from icrgraph.analysis._planning import plan_path
+from icrgraph.analysis._plans import NoPlanError, write_plans
 from icrgraph.cli import main
 from icrgraph.robot._robot import Robot
 

@@ -5,6 +5,12 @@ from ._analysis import degrees as degrees
 from ._avoidance import Reconfiguration as Reconfiguration
 from ._avoidance import avoid as avoid
 from ._avoidance import lambda_step as lambda_step
+from ._between import (
+    plan_between as plan_between,
+)
+from ._bottleneck import (
+    bottleneck_path as bottleneck_path,
+)
 from ._centrodes import Centrode as Centrode
 from ._centrodes import centrode as centrode
 from ._centrodes import drive_linkage as drive_linkage
@@ -16,18 +22,16 @@ from ._maps import singularity_map as singularity_map
 from ._paths import MAX_SAMPLES as MAX_SAMPLES
 from ._paths import PathFileError as PathFileError
 from ._paths import PlatformPath as PlatformPath
-from ._planning import JACOBIAN as JACOBIAN
-from ._planning import MAX_GRID_NODES as MAX_GRID_NODES
-from ._planning import METHODS as METHODS
-from ._planning import NoPlanError as NoPlanError
-from ._planning import Plan as Plan
-from ._planning import bottleneck_path as bottleneck_path
 from ._planning import compare as compare
-from ._planning import csv_beside as csv_beside
-from ._planning import plan_between as plan_between
 from ._planning import plan_path as plan_path
-from ._planning import plans_to_dict as plans_to_dict
-from ._planning import write_plans as write_plans
+from ._plans import JACOBIAN as JACOBIAN
+from ._plans import MAX_GRID_NODES as MAX_GRID_NODES
+from ._plans import METHODS as METHODS
+from ._plans import NoPlanError as NoPlanError
+from ._plans import Plan as Plan
+from ._plans import csv_beside as csv_beside
+from ._plans import plans_to_dict as plans_to_dict
+from ._plans import write_plans as write_plans
 from ._sweep import SweepSpec as SweepSpec
 from ._sweep import run_sweep as run_sweep
 from ._transmission import IOSingularity as IOSingularity

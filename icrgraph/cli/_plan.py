@@ -29,15 +29,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """``icrgraph plan``: plan the redundancy along a platform path."""
     from icrgraph._files import check_outputs
     from icrgraph._report import progress
+    from icrgraph.analysis._between import plan_between
     from icrgraph.analysis._paths import PlatformPath
-    from icrgraph.analysis._planning import (
-        METHODS,
-        compare,
-        csv_beside,
-        plan_between,
-        plans_to_dict,
-        write_plans,
-    )
+    from icrgraph.analysis._planning import compare
+    from icrgraph.analysis._plans import METHODS, csv_beside, plans_to_dict, write_plans
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.analysis._planning import Plan
+from icrgraph.analysis._plans import Plan
 from icrgraph.plots._base import (
     figure_size,
     font_size,

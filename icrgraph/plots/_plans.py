@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from icrgraph.analysis._maps import SingularityMap
-from icrgraph.analysis._planning import Plan
+from icrgraph.analysis._plans import Plan
 from icrgraph.measures import measure
 from icrgraph.plots._analyses import plot_singularity_map
 from icrgraph.plots._base import (

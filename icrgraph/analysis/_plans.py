@@ -1,0 +1,568 @@
+"""A plan: the states along a path, their clearances, how they were found; as JSON and CSV."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from icrgraph.analysis._paths import PlatformPath
+from icrgraph.errors import IcrGraphError, UnreachableError
+from icrgraph.geometry import wrap
+from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.robot._robot import Robot
+
+__all__ = [
+    "JACOBIAN",
+    "MAX_GRID_NODES",
+    "METHODS",
+    "NoPlanError",
+    "Plan",
+    "csv_beside",
+    "plans_to_dict",
+    "write_plans",
+]
+
+Array = npt.NDArray[np.float64]
+
+
+METHODS = ("fixed", "lambda", "gradient", "dp", "jacobian")
+#: The clearance name of the jacobian method.
+JACOBIAN = "reciprocal_condition"
+#: The most redundancy grid nodes per sample (several redundant parameters).
+MAX_GRID_NODES = 4096
+#: The most configurations a plan may hold (samples × grid nodes, or poses × grid nodes):
+#: each keeps its state (a few hundred bytes), so this bounds the memory to about 1 GB.
+MAX_CONFIGURATIONS = 4_000_000
+_CHUNK = 50_000
+
+
+class NoPlanError(IcrGraphError, ValueError):
+    """No plan meets the clearance asked for, at the resolution stated in the message.
+
+    Examples
+    --------
+    >>> issubclass(NoPlanError, IcrGraphError)
+    True
+    """
+
+
+def unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:
+    out = np.array(values, dtype=np.float64)
+    for k, p in enumerate(parameters):
+        if p.angular:
+            column = out[:, k]
+            good = np.isfinite(column)
+            column[good] = np.unwrap(column[good])
+    return out
+
+
+# -- the result ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Plan:
+    """A redundancy trajectory along a platform path, and everything measured on it.
+
+    Attributes
+    ----------
+    robot : Robot
+    path : PlatformPath
+        The platform poses planned for (for :func:`plan_between`, the path found).
+    method : str
+        One of :data:`METHODS`, or ``"between"``.
+    measure : str
+        The clearance's measure (a name in the registry).
+    clearance : float
+        The clearance asked for.
+    inverse_clearance : float or None
+        The distance asked for from inverse-kinematic (leg) singularities, in the file's
+        units (None: none asked for).
+    states : State
+        One configuration per sample (NaN from a sample where a local method could not go
+        on: see :attr:`failed`).
+    notes : tuple of str
+        How it was planned: grid resolution, rate limit, and what happened.
+    failed : int or None
+        The first sample a local method could not assemble.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> import numpy as np
+    >>> from icrgraph.analysis import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
+    >>> len(plan), plan.crossed, plan.rate_ok
+    (3, 0, True)
+    """
+
+    robot: Robot
+    path: PlatformPath
+    method: str
+    measure: str
+    clearance: float
+    states: State
+    rate: Array
+    notes: tuple[str, ...] = ()
+    failed: int | None = None
+    criterion: str = ""
+    meta: dict[str, Any] = field(default_factory=dict)
+    inverse_clearance: float | None = None
+
+    def __len__(self) -> int:
+        return len(self.path)
+
+    @cached_property
+    def evaluation(self) -> Any:
+        """Every measure of the registry at every sample (an :class:`Evaluation`)."""
+        return self.robot.evaluate_states(self.states)
+
+    @cached_property
+    def jacobian(self) -> Any:
+        """Jacobian indices at every sample."""
+        return plan_jacobian(self.robot, self.states)
+
+    @cached_property
+    def signs(self) -> Array:
+        """The sign of the singularity function at every sample (0 where not assembled)."""
+        return scores_of(self.robot, self.states)[1]
+
+    @cached_property
+    def redundant(self) -> Array:
+        """The redundant parameters ``(N, r)``, radians or lengths, angles unwrapped."""
+        values = self.robot.positions.values(self.states, self.robot.redundant)
+        return unwrap(values, self.robot.redundant)
+
+    @property
+    def values(self) -> Array:
+        """The clearance at every sample (NaN where undefined or not assembled)."""
+        return np.asarray(self.evaluation.values[self.measure], dtype=np.float64)
+
+    @cached_property
+    def inverse(self) -> Array:
+        """The nearest leg's distance to an inverse-kinematic singularity at every sample.
+
+        See :mod:`icrgraph.kinematics`; in the file's units; NaN where not assembled or where no leg
+        has a geometric distance.
+        """
+        evaluation = self.evaluation
+        nearest = nearest_leg(self.robot, evaluation.points, evaluation.axes)
+        return np.where(np.isfinite(self.states.z).all(axis=1), nearest, np.nan)
+
+    @property
+    def smallest(self) -> tuple[float, int]:
+        """The smallest clearance and the sample where it occurs.
+
+        0 for an undefined one, which is a singular or unassembled configuration.
+        """
+        values = np.where(np.isfinite(self.values), self.values, 0.0)
+        k = int(np.argmin(values))
+        return float(values[k]), k
+
+    @property
+    def crossed(self) -> int:
+        """How many times the plan crosses a singularity.
+
+        The sign changes of the singularity function along it, or of det J where the singularity
+        function is undefined.
+        """
+        signs = self.signs[self.signs != 0]
+        return int(np.count_nonzero(signs[1:] != signs[:-1]))
+
+    @property
+    def rate_ok(self) -> bool:
+        """Whether every change of a redundant parameter is within the rate limit."""
+        steps = np.abs(np.diff(self.redundant, axis=0))
+        steps = steps[np.isfinite(steps).all(axis=1)]
+        return bool((steps <= self.rate[: len(steps)] * (1 + 1e-9) + 1e-12).all())
+
+    @property
+    def inverse_ok(self) -> bool:
+        """Whether every sample keeps :attr:`inverse_clearance` from the legs' singularities.
+
+        True when none was asked for.
+        """
+        if self.inverse_clearance is None:
+            return True
+        return bool((np.nan_to_num(self.inverse, nan=-np.inf) >= self.inverse_clearance).all())
+
+    @property
+    def meets(self) -> bool:
+        """Whether the plan meets everything asked of it.
+
+        It is whole, never crosses a singularity, keeps to the rate limit, has clearance at least
+        :attr:`clearance` at every sample and, if asked for, keeps :attr:`inverse_clearance` from
+        the legs' singularities.
+        """
+        return (self.failed is None and self.crossed == 0 and self.rate_ok
+                and self.smallest[0] >= self.clearance and self.inverse_ok)
+
+    @property
+    def pose_error(self) -> float:
+        """The largest gap between the platform's pose and the path's, over the samples.
+
+        Relative to the robot's size (angles times the size).
+        """
+        ok = np.isfinite(self.states.platform).all(axis=1)
+        if not ok.any():
+            return math.nan
+        poses = self.robot.positions.platform_pose(self.states[np.flatnonzero(ok)])
+        gap = poses - self.path.poses[ok]
+        gap[:, 2] = wrap(gap[:, 2])
+        size = self.robot.mechanism.size
+        return float(np.max(np.abs(gap[:, :2])) / size + np.max(np.abs(gap[:, 2])))
+
+    def analysis(self, k: int) -> Any:
+        """Return the :class:`~icrgraph.analysis.Analysis` of sample ``k`` (centres, d, indices).
+
+        Parameters
+        ----------
+        k : int
+            A sample.
+
+        Returns
+        -------
+        Analysis
+            The robot's analysis at that sample.
+
+        Raises
+        ------
+        UnreachableError
+            If sample ``k`` was not assembled.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.analysis import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
+        >>> type(plan.analysis(0)).__name__
+        'Analysis'
+        """
+        from icrgraph.analysis._analysis import analyze
+
+        state = self.states[k]
+        if not np.isfinite(state.z).all():
+            raise UnreachableError(f"sample {k} of the {self.method} plan was not assembled")
+        return analyze(self.robot, state=state)
+
+    def summary(self) -> dict[str, Any]:
+        """Plain data: the method, what was asked, and how the plan did.
+
+        Returns
+        -------
+        dict
+            The method, what was asked and how the plan did.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.analysis import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
+        >>> plan.summary()["meets"], plan.summary()["singularities_crossed"]
+        (True, 0)
+        """
+        value, where = self.smallest
+        rcond = np.asarray(self.jacobian.reciprocal_condition, dtype=np.float64)
+        finite = rcond[np.isfinite(rcond)]
+        return {
+            "method": self.method,
+            "criterion": self.criterion or self.measure,
+            "measure": self.measure,
+            "clearance_required": self.clearance,
+            "smallest_clearance": value,
+            "at_sample": where,
+            "at_time": None if self.path.times is None else float(self.path.times[where]),
+            "at_pose": [float(self.path.poses[where, 0]), float(self.path.poses[where, 1]),
+                        math.degrees(float(self.path.poses[where, 2]))],
+            "smallest_reciprocal_condition": float(finite.min()) if finite.size else None,
+            "smallest_inverse_distance": (float(np.nanmin(self.inverse))
+                                          if np.isfinite(self.inverse).any() else None),
+            "inverse_clearance_required": self.inverse_clearance,
+            "inverse_ok": self.inverse_ok,
+            "singularities_crossed": self.crossed,
+            "within_rate": self.rate_ok,
+            "meets": self.meets,
+            "failed_at_sample": self.failed,
+            "samples": len(self),
+            "notes": list(self.notes),
+        }
+
+    def _repr_html_(self) -> str:
+        from icrgraph._report import html_table, text
+
+        rows = [(key, text(v) if isinstance(v, float) else str(v))
+                for key, v in self.summary().items() if key != "notes"]
+        return html_table(f"{self.robot.mechanism.name}: {self.method} plan", rows)
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One mapping per sample, angles in degrees.
+
+        Pose, redundant parameters, actuators, joint positions, measures, det J, 1/cond and the
+        singularity function's sign.
+
+        Returns
+        -------
+        list of dict
+            One row per sample (the CSV's).
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.analysis import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+        >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
+        >>> len(plan.rows()), "P1.x" in plan.rows()[0]
+        (3, True)
+        """
+        robot = self.robot
+        positions = robot.positions
+        actuators = positions.actuators
+        ok = np.isfinite(self.states.z).all(axis=1)
+        values = np.full((len(self), len(actuators)), np.nan)
+        if ok.any():
+            values[ok] = positions.actuator_values(self.states[np.flatnonzero(ok)])
+        values = unwrap(values, actuators)
+        points = self.evaluation.points
+        joints = robot.mechanism.joints
+        measures = self.evaluation.values
+        jac = self.jacobian
+        redundant = self.redundant
+        out = []
+        for k in range(len(self)):
+            row: dict[str, Any] = {"sample": k}
+            if self.path.times is not None:
+                row["t"] = float(self.path.times[k])
+            x, y, phi = self.path.poses[k]
+            row.update(x=float(x), y=float(y), phi_deg=math.degrees(float(phi)))
+            for j, p in enumerate(robot.redundant):
+                v = float(redundant[k, j])
+                row[f"redundant.{p.name}"] = math.degrees(v) if p.angular else v
+            for j, p in enumerate(actuators):
+                v = float(values[k, j])
+                row[f"actuator.{p.name}"] = math.degrees(v) if p.angular else v
+            for j, joint in enumerate(joints):
+                row[f"{joint.name}.x"] = float(points[k, j, 0])
+                row[f"{joint.name}.y"] = float(points[k, j, 1])
+            for name, array in measures.items():
+                row[name] = float(array[k])
+            row["inverse_distance"] = float(self.inverse[k])
+            row["det_J"] = float(np.atleast_1d(jac.determinant)[k])
+            row["reciprocal_condition"] = float(np.atleast_1d(jac.reciprocal_condition)[k])
+            row["singularity_sign"] = int(self.signs[k])
+            out.append(row)
+        return out
+
+
+def plan_jacobian(robot: Robot, states: State) -> Any:
+    from icrgraph.kinematics._jacobian import JacobianIndices
+
+    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
+    count = len(states)
+    det, rc, vol = (np.full(count, np.nan) for _ in range(3))
+    shape: tuple[int, int] = (0, 0)
+    reference, length = "", 1.0
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
+        if block.size == 0:
+            continue
+        found = robot.jacobian(states[block])
+        det[block] = found.determinant
+        rc[block] = found.reciprocal_condition
+        vol[block] = found.volume
+        shape, reference, length = found.shape, found.reference, found.length
+    return JacobianIndices(det, rc, vol, shape, length, reference)
+
+
+def scores_of(robot: Robot, states: State, name: str | None = None,
+            inverse: float | None = None) -> tuple[Array, Array]:
+    """Score every state by clearance ``name`` and sign its singularity function.
+
+    The clearance is ``-inf`` where undefined, unassembled or out of range, and NaN with ``inverse``
+    where nearer than that to a leg's singularity (none asked: all ``-inf``); the sign is 0 where
+    not assembled. The joint positions are computed once per block.
+    """
+    positions = robot.positions
+    values = np.full(len(states), -np.inf)
+    signs = np.zeros(len(states))
+    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
+    # small blocks: the constraint matrices of one block stay in cache
+    for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
+        if not block.size:
+            continue
+        part = states[block]
+        points, axes = positions.points(part), positions.axes(part)
+        signs[block] = np.sign(np.nan_to_num(robot.singularity_function(points, axes)))
+        if name is None:
+            continue
+        if name == JACOBIAN:
+            found = np.asarray(robot.jacobian(part).reciprocal_condition)
+        else:
+            found = robot.measure(points, axes, measures=[name]).values[name]
+        found = np.where(positions.in_range(part), found, np.nan)
+        found = np.where(np.isfinite(found), found, -np.inf)
+        if inverse is not None:   # too near a leg's singularity: not a node to use (NaN)
+            near = ~(nearest_leg(robot, points, axes) >= inverse)
+            found = np.where(near & np.isfinite(found), np.nan, found)
+        values[block] = found
+    return values, signs
+
+
+def nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
+    """Return the nearest leg's distance to an inverse-kinematic singularity ``(N,)``.
+
+    NaN where no leg has a geometric distance or the configuration is undefined.
+    """
+    import warnings
+
+    from icrgraph.kinematics._legs import leg_distances
+
+    with warnings.catch_warnings():   # a row of NaN stays NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmin(leg_distances(robot.mechanism, robot.redundant, points, axes),
+                         axis=-1)
+
+
+# -- writing -------------------------------------------------------------------------------
+def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
+    """Return plain data of one or more plans on one path: summaries and every sample.
+
+    Angles in degrees; undefined numbers as null with a reason.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans on one path.
+
+    Returns
+    -------
+    dict
+        Plain data, undefined numbers null with their reason.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.analysis import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> data = plans_to_dict([icrgraph.analysis.plan_path(robot, path, method="fixed")])
+    >>> data["samples"], list(data["methods"])
+    (3, ['fixed'])
+    """
+    from icrgraph._report import clean
+
+    first = plans[0]
+    undefined: dict[str, str] = {}
+    data = {"mechanism": first.robot.mechanism.name, "path": first.path.source,
+            "samples": len(first), "measure": first.measure,
+            "clearance_required": first.clearance,
+            "methods": {plan.method: {"summary": plan.summary(), "samples": plan.rows()}
+                        for plan in plans}}
+    out = clean(data, undefined)
+    if undefined:   # one note for all: a sample's value is null where it is not defined
+        out["undefined"] = {"values": len(undefined), "meaning": (
+            "null where not defined at that sample: not assembled (a local method that could "
+            "not go on), a centre at a singular configuration of its own, or det J of a "
+            "non-square J")}
+    return out
+
+
+def csv_beside(path: str | Any) -> str:
+    """Return the CSV that :func:`write_plans` writes beside the YAML ``path``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The plans' YAML file.
+
+    Returns
+    -------
+    str
+        The CSV file beside it, the same stem.
+
+    Examples
+    --------
+    >>> csv_beside("out/plan.yaml")
+    'out/plan.csv'
+    """
+    from pathlib import Path
+
+    return str(Path(path).with_suffix(".csv"))
+
+
+def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = False) -> list[str]:
+    """Write plans as YAML and CSV, each atomically; both paths are checked first.
+
+    The YAML at ``path`` holds summaries and samples; the CSV beside it, of the same stem, one row
+    per method and sample.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans on one path.
+    path : str or path-like
+        The YAML file.
+    overwrite : bool
+        Whether to replace existing files.
+
+    Returns
+    -------
+    list of str
+        The files written.
+
+    Raises
+    ------
+    OutputPathError
+        If either file cannot be written (nothing is written then).
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np, pathlib, tempfile
+    >>> from icrgraph.analysis import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
+    >>> [pathlib.Path(f).name for f in write_plans([plan], folder / "p.yaml")]
+    ['p.yaml', 'p.csv']
+    """
+    import yaml
+
+    from icrgraph._files import check_outputs, write_atomic
+
+    target = str(path)
+    csv_path = csv_beside(target)
+    check_outputs([target, csv_path], overwrite=overwrite, suffixes=[(".yaml", ".yml"),
+                                                                      (".csv",)])
+    data = plans_to_dict(plans)
+    columns: list[str] = ["method"]
+    rows = []
+    for plan in plans:
+        for row in plan.rows():
+            rows.append({"method": plan.method, **row})
+            for key in row:
+                if key not in columns:
+                    columns.append(key)
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if isinstance(v, float) and not math.isfinite(v) else
+                             (repr(v) if isinstance(v, float) else v))
+                         for k, v in row.items()})
+    write_atomic(target, yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
+    write_atomic(csv_path, buffer.getvalue())
+    return [target, csv_path]
