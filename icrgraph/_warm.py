@@ -28,7 +28,7 @@ def _paths() -> list[tuple[str, Callable[[], object]]]:
     from icrgraph.analysis._avoidance import lambda_step
     from icrgraph.icr._plan import icr_plan
     from icrgraph.kinematics._jacobian import velocity_jacobian
-    from icrgraph.kinematics._positions import PLACE_COMPILED_AT, State
+    from icrgraph.kinematics._state import PLACE_COMPILED_AT, State
     from icrgraph.model._library import load
     from icrgraph.robot._robot import Robot
 

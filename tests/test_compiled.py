@@ -340,7 +340,8 @@ def test_the_compiled_lambda_step_settles_where_the_general_one_does(name, monke
                                           ("slider-crank", True)])
 def test_joints_placed_by_the_kernel_and_by_numpy_equal_the_joint_by_joint_placement(
         name, driven):
-    from icrgraph.kinematics._positions import PLACE_COMPILED_AT, PositionModel, State
+    from icrgraph.kinematics._positions import PositionModel
+    from icrgraph.kinematics._state import PLACE_COMPILED_AT, State
 
     prepare([POINTS], LOAD_AT)
     m = icrgraph.load(name)

@@ -21,7 +21,8 @@ PACKAGE = Path(icrgraph.__file__).resolve().parent
 # Bottom to top: each layer imports only layers before it (the root helpers first).
 LAYERS = ["root", "backend", "model", "structure", "icr", "kinematics", "robot", "analysis",
           "plots", "top"]
-ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved"}
+ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved",
+                "_delegation"}
 TOP = {"cli", "bench", "_warm", "__main__", "__init__"}
 MAX_LINES = 800
 

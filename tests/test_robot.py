@@ -520,7 +520,7 @@ def test_the_newton_step_is_the_pseudo_inverses(shape):
     """Square, more unknowns, more equations; generic, ill-conditioned and rank-deficient
     matrices in one batch: the step is numpy's -pinv(J) r (the normal equations' shortcut
     must hand the rows it would get wrong to the SVD)."""
-    from icrgraph.kinematics._positions import newton_step
+    from icrgraph.kinematics._state import newton_step
 
     rng = np.random.default_rng(4)
     k, n = shape

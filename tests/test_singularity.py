@@ -17,7 +17,8 @@ from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
 from icrgraph.errors import UnreachableError
 from icrgraph.kinematics._jacobian import jacobian_indices, velocity_jacobian
-from icrgraph.kinematics._positions import PositionModel, State
+from icrgraph.kinematics._positions import PositionModel
+from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
 

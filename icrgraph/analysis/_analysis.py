@@ -20,7 +20,7 @@ import numpy.typing as npt
 
 from icrgraph._report import number, point_text, text
 from icrgraph.kinematics._jacobian import JacobianIndices
-from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._robot import Arc, Evaluation, Robot

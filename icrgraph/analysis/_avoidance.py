@@ -20,7 +20,7 @@ import numpy as np
 
 from icrgraph.analysis._analysis import Analysis, Array, analyze, as_robot, edge_value
 from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
-from icrgraph.kinematics._positions import State
+from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY, measure
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._robot import Arc, Robot, SelfMotion

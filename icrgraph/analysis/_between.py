@@ -18,7 +18,7 @@ from icrgraph.analysis._plans import (
     unwrap,
 )
 from icrgraph.errors import IcrGraphError, NoRedundancyError
-from icrgraph.kinematics._positions import State
+from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MAXIMISE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot

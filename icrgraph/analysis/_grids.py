@@ -14,7 +14,7 @@ from icrgraph.analysis._plans import (
     MAX_GRID_NODES,
 )
 from icrgraph.errors import IcrGraphError
-from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.robot._robot import Robot
 
 __all__: list[str] = []   # the planners' own: nothing here is public

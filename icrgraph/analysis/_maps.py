@@ -23,7 +23,7 @@ import numpy.typing as npt
 from icrgraph._report import progress
 from icrgraph.errors import IcrGraphError, TooLargeError
 from icrgraph.kinematics._legs import leg_distances
-from icrgraph.kinematics._positions import Parameter
+from icrgraph.kinematics._state import Parameter
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._robot import Robot

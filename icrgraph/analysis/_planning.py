@@ -71,7 +71,7 @@ from icrgraph.analysis._plans import (
 )
 from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import wrap
-from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import DEFAULT_MAXIMISE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot

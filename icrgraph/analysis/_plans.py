@@ -16,7 +16,7 @@ import numpy.typing as npt
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import IcrGraphError, UnreachableError
 from icrgraph.geometry import wrap
-from icrgraph.kinematics._positions import Parameter, State
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.robot._robot import Robot
 
 __all__ = [

@@ -27,7 +27,8 @@ import numpy.typing as npt
 
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
-from icrgraph.kinematics._positions import Parameter, PositionModel, State
+from icrgraph.kinematics._positions import PositionModel
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["IOSingularity", "io_singularities"]

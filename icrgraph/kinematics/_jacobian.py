@@ -27,7 +27,7 @@ import numpy.typing as npt
 
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import Frame
-from icrgraph.kinematics._positions import Parameter
+from icrgraph.kinematics._state import Parameter
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import free_chain

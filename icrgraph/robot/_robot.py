@@ -43,7 +43,8 @@ import numpy.typing as npt
 
 from icrgraph.errors import NoPlatformError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import Frame, canonical
-from icrgraph.kinematics._positions import Parameter, PositionModel, State
+from icrgraph.kinematics._positions import PositionModel
+from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY, CentreSet, measure
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._submechanisms import SingularityModel
