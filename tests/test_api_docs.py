@@ -193,7 +193,7 @@ def test_what_a_function_raises_is_in_its_raises_section(name):
 
 def test_the_raises_check_finds_a_raise_and_a_missing_section():
     from icrgraph.geometry import join
-    from icrgraph.robot._robot import Evaluation
+    from icrgraph.robot._results import Evaluation
 
     assert _raised(Evaluation.state) == {ValueError}
     assert _raised(join) == set()

@@ -23,7 +23,8 @@ from icrgraph.kinematics._jacobian import JacobianIndices
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY
 from icrgraph.model._mechanism import Mechanism
-from icrgraph.robot._robot import Arc, Evaluation, Robot
+from icrgraph.robot._results import Arc, Evaluation
+from icrgraph.robot._robot import Robot
 
 __all__ = ["Analysis", "analyze", "as_robot", "degrees"]
 

@@ -23,7 +23,8 @@ from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
 from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY, measure
 from icrgraph.model._mechanism import Mechanism
-from icrgraph.robot._robot import Arc, Robot, SelfMotion
+from icrgraph.robot._results import Arc, SelfMotion
+from icrgraph.robot._robot import Robot
 
 __all__ = ["Reconfiguration", "avoid", "lambda_step"]
 

@@ -1,7 +1,21 @@
-from ._robot import Arc as Arc
-from ._robot import Evaluation as Evaluation
-from ._robot import Robot as Robot
-from ._robot import SelfMotion as SelfMotion
+from ._core import (
+    RobotCore as RobotCore,
+)
+from ._evaluator import (
+    Evaluator as Evaluator,
+)
+from ._jacobians import (
+    Jacobians as Jacobians,
+)
+from ._motion import (
+    Motion as Motion,
+)
+from ._results import Arc as Arc
+from ._results import Evaluation as Evaluation
+from ._results import SelfMotion as SelfMotion
+from ._robot import (
+    Robot as Robot,
+)
 from ._submechanisms import (
     SingularityModel as SingularityModel,
 )
@@ -9,7 +23,11 @@ from ._submechanisms import (
 __all__ = [
     "Arc",
     "Evaluation",
+    "Evaluator",
+    "Jacobians",
+    "Motion",
     "Robot",
+    "RobotCore",
     "SelfMotion",
     "SingularityModel",
 ]

@@ -1,0 +1,141 @@
+"""The data of a robot: its mechanism, structure, position model, centres and frame."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from icrgraph.errors import NoPlatformError
+from icrgraph.geometry import Frame
+from icrgraph.kinematics._positions import PositionModel
+from icrgraph.kinematics._state import Parameter, State
+from icrgraph.model._mechanism import Mechanism
+from icrgraph.robot._submechanisms import SingularityModel
+from icrgraph.structure._topology import Topology, topology
+
+__all__ = ["RobotCore"]
+
+Array = npt.NDArray[np.float64]
+
+
+class RobotCore:
+    """The data of a robot and what follows from it directly.
+
+    The mechanism, its structure, the position model, the sub-mechanisms' centres and the one
+    frame every measure is taken in; :class:`~icrgraph.robot.Robot` adds the parts that
+    evaluate, differentiate and move it. Immutable.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot at its reference configuration.
+    frame : Frame, optional
+        The reference frame of the measures (default: the robot's own).
+    max_removed : int, optional
+        Bound on the links a sub-mechanism removes.
+
+    Attributes
+    ----------
+    mechanism : Mechanism
+        The robot at its reference configuration.
+    structure : Topology
+        Its topology.
+    positions : PositionModel
+        Its position model.
+    singularity : SingularityModel
+        Its sub-mechanisms and their platform centres.
+    frame : Frame
+        The frame of every measure.
+
+    Raises
+    ------
+    NoPlatformError
+        If the mechanism has no platform, a platform held by a single joint, or no
+        mobility-1 sub-mechanism.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> core = RobotCore(icrgraph.load("3rpr"))
+    >>> core.groups, core.kinematic_redundancy
+    (3, 0)
+    """
+
+    def __init__(self, mechanism: Mechanism, *, frame: Frame | None = None,
+                 max_removed: int | None = None) -> None:
+        m = mechanism
+        if m.platform is None:
+            raise NoPlatformError(
+                f"{m.name} names no platform: a robot's analysis compares the centres of its "
+                "platform (add platform: LINK to the file)")
+        held = m.joints_of(m.platform)
+        if len(held) < 2:
+            raise NoPlatformError(
+                f"{m.name}: the platform {m.platform!r} is held by "
+                f"{'one joint, ' + held[0].name if held else 'no joint'}: a point "
+                "end-effector, free to turn about it, so its orientation is no task freedom "
+                "and no sub-mechanism moves it. icrgraph analyses a platform link held by two "
+                "or more joints: make the platform a link that carries the end-effector's "
+                "joints (for a five-bar, one of the two distal links)")
+        structure = topology(m, max_removed=max_removed)
+        values = {
+            "mechanism": m,
+            "structure": structure,
+            "positions": PositionModel(m),
+            "singularity": SingularityModel.build(m, found=structure.submechanisms),
+            "frame": frame if frame is not None else Frame.of(m.points),
+        }
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+
+    mechanism: Mechanism
+    structure: Topology
+    positions: PositionModel
+    singularity: SingularityModel
+    frame: Frame
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("a Robot is immutable; build another one")
+
+    def __repr__(self) -> str:
+        return (f"<Robot {self.mechanism.name!r}: {len(self.singularity.submechanisms)} "
+                f"sub-mechanisms, {self.groups} distinct centres, kinematic redundancy "
+                f"{self.kinematic_redundancy}, actuation redundancy "
+                f"{self.actuation_redundancy}>")
+
+    @property
+    def groups(self) -> int:
+        """The number of distinct platform centres."""
+        return len(self.singularity.groups)
+
+    @property
+    def redundant(self) -> tuple[Parameter, ...]:
+        """The redundant parameters: one per freedom of the self-motion."""
+        return self.positions.redundant
+
+    @property
+    def actuators(self) -> tuple[Parameter, ...]:
+        """The actuated joint variables."""
+        return self.positions.actuators
+
+    @property
+    def kinematic_redundancy(self) -> int:
+        """The dimension of the self-motion with the platform held."""
+        return self.structure.kinematic_redundancy
+
+    @property
+    def actuation_redundancy(self) -> int:
+        """How many more actuators than freedoms."""
+        return self.structure.actuation_redundancy
+
+    @property
+    def initial(self) -> State:
+        """The state of the file's configuration."""
+        return self.positions.initial
+
+    @property
+    def scale(self) -> float:
+        """The length unit of the robot's frame (its joints' root-mean-square spread)."""
+        return float(self.frame.scale[0])
