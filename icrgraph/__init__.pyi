@@ -12,8 +12,6 @@ from . import plots as plots
 from . import robot as robot
 from . import structure as structure
 from .analysis import Analysis as Analysis
-from .analysis import NoPlanError as NoPlanError
-from .analysis import PathFileError as PathFileError
 from .analysis import Plan as Plan
 from .analysis import PlatformPath as PlatformPath
 from .analysis import Reconfiguration as Reconfiguration
@@ -31,9 +29,11 @@ from .errors import IcrGraphError as IcrGraphError
 from .errors import IndeterminateCentreError as IndeterminateCentreError
 from .errors import MechanismFileError as MechanismFileError
 from .errors import MobilityError as MobilityError
+from .errors import NoPlanError as NoPlanError
 from .errors import NoPlatformError as NoPlatformError
 from .errors import NoRedundancyError as NoRedundancyError
 from .errors import OutputPathError as OutputPathError
+from .errors import PathFileError as PathFileError
 from .errors import Problem as Problem
 from .errors import TooLargeError as TooLargeError
 from .errors import UnknownMechanismError as UnknownMechanismError

@@ -34,6 +34,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any, Concatenate, Generic, ParamSpec, TypeVar, overload
 
+from icrgraph.errors import ImmutableError
+
 __all__ = ["delegate", "shared"]
 
 P = ParamSpec("P")
@@ -133,5 +135,5 @@ class shared(Generic[T]):
 
     def __set__(self, obj: object, value: T) -> None:
         if not self.writable:
-            raise AttributeError(f"{self.name} is read-only (it belongs to the {self.part})")
+            raise ImmutableError(f"{self.name} is read-only (it belongs to the {self.part})")
         setattr(getattr(obj, self.part), self.name, value)

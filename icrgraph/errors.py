@@ -21,15 +21,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "ArgumentError",
+    "ArgumentTypeError",
     "BackendError",
     "FileProblemsError",
     "IcrGraphError",
+    "ImmutableError",
     "IndeterminateCentreError",
+    "InternalError",
     "MechanismFileError",
     "MobilityError",
+    "NoPlanError",
     "NoPlatformError",
     "NoRedundancyError",
     "OutputPathError",
+    "PathFileError",
     "Problem",
     "SweepSpecError",
     "TooLargeError",
@@ -311,5 +317,84 @@ class UnsupportedJointError(IcrGraphError, NotImplementedError):
     Examples
     --------
     >>> issubclass(UnsupportedJointError, IcrGraphError)
+    True
+    """
+
+
+class PathFileError(FileProblemsError):
+    """A path file has one or more problems; all of them are in :attr:`problems`, located.
+
+    Examples
+    --------
+    >>> from icrgraph.analysis import PlatformPath
+    >>> try:
+    ...     PlatformPath.read("no-such-path.yaml")
+    ... except PathFileError as error:
+    ...     print(error.problems[0].message)
+    no such path file
+    """
+
+
+class NoPlanError(IcrGraphError, ValueError):
+    """No plan meets the clearance asked for, at the resolution stated in the message.
+
+    Examples
+    --------
+    >>> issubclass(NoPlanError, IcrGraphError)
+    True
+    """
+
+
+class ArgumentError(IcrGraphError, ValueError):
+    """A function was given an argument it cannot take; the message says what it takes.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> m = icrgraph.load("fourbar")
+    >>> try:
+    ...     m.with_configuration([[0.0, 0.0]])
+    ... except ArgumentError as error:
+    ...     print(error)
+    points must have shape (4, 2), got (1, 2)
+    """
+
+
+class ArgumentTypeError(IcrGraphError, TypeError):
+    """A function was given an argument of a kind it cannot take.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> state = icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).initial
+    >>> try:
+    ...     state[0]
+    ... except ArgumentTypeError as error:
+    ...     print(error)
+    a single State cannot be indexed
+    """
+
+
+class ImmutableError(IcrGraphError, AttributeError):
+    """An object that does not change was asked to (build another one instead).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> try:
+    ...     robot.frame = None
+    ... except ImmutableError as error:
+    ...     print(error)
+    a Robot is immutable; build another one
+    """
+
+
+class InternalError(IcrGraphError, RuntimeError):
+    """A check icrgraph makes on its own work failed: a bug, to be reported with the input.
+
+    Examples
+    --------
+    >>> issubclass(InternalError, IcrGraphError)
     True
     """

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from icrgraph.errors import MobilityError
+from icrgraph.errors import ArgumentError, MobilityError
 
 validate = pytest.importorskip("numpydoc.validate")
 API = Path(__file__).resolve().parents[1] / "docs" / "api.rst"
@@ -195,7 +195,7 @@ def test_the_raises_check_finds_a_raise_and_a_missing_section():
     from icrgraph.geometry import join
     from icrgraph.robot._results import Evaluation
 
-    assert _raised(Evaluation.state) == {ValueError}
+    assert _raised(Evaluation.state) == {ArgumentError}   # a ValueError
     assert _raised(join) == set()
 
     def documented_wrongly():

@@ -143,3 +143,13 @@ def test_plan_is_topology_only_and_reusable(robot):
     np.testing.assert_allclose(plan.evaluate(moved).homogeneous,
                                icr_plan(robot.with_configuration(moved), without=[5])
                                .evaluate().homogeneous, rtol=1e-13)
+
+
+def test_a_centre_a_cut_plan_does_not_find_is_refused_by_name():
+    from icrgraph.errors import UnknownNameError
+
+    plan = icr_plan(icrgraph.load("baron2018-rpr"), without=[4])
+    cut = plan.needed_for([plan.chain.pair_of(1, 2)])
+    assert cut.step_for(1, 2).method == "joint"
+    with pytest.raises(UnknownNameError, match="not in this plan"):
+        cut.step_for(1, 7)

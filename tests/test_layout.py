@@ -115,3 +115,24 @@ def test_the_public_names_import_from_the_top_and_from_their_subpackage():
                 assert module.startswith("icrgraph"), name
     assert icrgraph.analysis.analyze is icrgraph.analyze
     assert icrgraph.model.Mechanism is icrgraph.Mechanism
+
+
+BUILT_IN_ERRORS = {"ValueError", "KeyError", "TypeError", "RuntimeError", "AttributeError",
+                   "IndexError", "LookupError", "OSError", "StopIteration"}
+
+
+def test_every_exception_class_is_in_errors_and_no_built_in_is_raised():
+    classes, raised = [], []
+    for name, path in MODULES.items():
+        if name == "icrgraph.backend._kernels":   # numba source: no icrgraph classes in it
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ClassDef) and name != "icrgraph.errors" and any(
+                    getattr(b, "id", "").endswith(("Error", "Exception")) for b in node.bases):
+                classes.append(f"{name}.{node.name}")
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+                if getattr(exc, "id", None) in BUILT_IN_ERRORS:
+                    raised.append(f"{name}:{node.lineno} {exc.id}")
+    assert not classes
+    assert not raised

@@ -23,10 +23,11 @@ from conftest import PAPER_JOINTS, meet_of_lines
 import icrgraph
 from icrgraph.analysis._between import plan_between
 from icrgraph.analysis._bottleneck import bottleneck_path
-from icrgraph.analysis._paths import PathFileError, PlatformPath
+from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import plan_path
-from icrgraph.analysis._plans import NoPlanError, write_plans
+from icrgraph.analysis._plans import write_plans
 from icrgraph.cli import main
+from icrgraph.errors import NoPlanError, PathFileError
 from icrgraph.robot._robot import Robot
 
 DOCS_PATH = Path(__file__).resolve().parents[1] / "docs" / "planning-path.yaml"

@@ -20,14 +20,12 @@ from ._maps import SingularityMap as SingularityMap
 from ._maps import self_motion_curve as self_motion_curve
 from ._maps import singularity_map as singularity_map
 from ._paths import MAX_SAMPLES as MAX_SAMPLES
-from ._paths import PathFileError as PathFileError
 from ._paths import PlatformPath as PlatformPath
 from ._planning import compare as compare
 from ._planning import plan_path as plan_path
 from ._plans import JACOBIAN as JACOBIAN
 from ._plans import MAX_GRID_NODES as MAX_GRID_NODES
 from ._plans import METHODS as METHODS
-from ._plans import NoPlanError as NoPlanError
 from ._plans import Plan as Plan
 from ._plans import csv_beside as csv_beside
 from ._plans import plans_to_dict as plans_to_dict
@@ -46,8 +44,6 @@ __all__ = [
     "Analysis",
     "Centrode",
     "IOSingularity",
-    "NoPlanError",
-    "PathFileError",
     "Plan",
     "PlatformPath",
     "Reconfiguration",

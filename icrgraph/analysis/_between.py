@@ -12,12 +12,11 @@ from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import Progress, check_inverse, place_start
 from icrgraph.analysis._plans import (
     MAX_CONFIGURATIONS,
-    NoPlanError,
     Plan,
     scores_of,
     unwrap,
 )
-from icrgraph.errors import IcrGraphError, NoRedundancyError
+from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError
 from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MAXIMISE
 from icrgraph.measures import measure as lookup

@@ -9,6 +9,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import InternalError
+
 __all__ = ["bottleneck_path"]
 
 Array = npt.NDArray[np.float64]
@@ -54,7 +56,7 @@ def _predecessor(score: Array, sign: Array, node: tuple[int, ...], window: Seque
         if key is None or k > key:
             best, key = t, k
     if best is None:
-        raise RuntimeError("no predecessor (the programme is inconsistent)")
+        raise InternalError("no predecessor (the programme is inconsistent)")
     return best
 
 

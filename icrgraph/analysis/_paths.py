@@ -46,9 +46,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import FileProblemsError, Problem
+from icrgraph.errors import ArgumentError, PathFileError, Problem
 
-__all__ = ["MAX_SAMPLES", "PathFileError", "PlatformPath"]
+__all__ = ["MAX_SAMPLES", "PlatformPath"]
 
 Array = npt.NDArray[np.float64]
 
@@ -57,17 +57,6 @@ MAX_SAMPLES = 200_000
 _MAX_VALUE = 1e100
 
 
-class PathFileError(FileProblemsError):
-    """A path file has one or more problems; all of them are in :attr:`problems`, located.
-
-    Examples
-    --------
-    >>> try:
-    ...     PlatformPath.read("no-such-path.yaml")
-    ... except PathFileError as error:
-    ...     print(error.problems[0].message)
-    no such path file
-    """
 
 
 @dataclass(frozen=True)
@@ -152,28 +141,28 @@ class PlatformPath:
         """
         points = np.array(waypoints, dtype=np.float64)
         if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
-            raise ValueError("waypoints are rows (x, y, phi), at least two of them")
+            raise ArgumentError("waypoints are rows (x, y, phi), at least two of them")
         if not np.isfinite(points).all():
-            raise ValueError("waypoints must be finite numbers")
+            raise ArgumentError("waypoints must be finite numbers")
         if interpolation not in ("linear", "cubic"):
-            raise ValueError(f"interpolation is 'linear' or 'cubic', not {interpolation!r}")
+            raise ArgumentError(f"interpolation is 'linear' or 'cubic', not {interpolation!r}")
         if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or not (
                 2 <= samples <= MAX_SAMPLES):
-            raise ValueError(f"samples must be a whole number from 2 to {MAX_SAMPLES}")
+            raise ArgumentError(f"samples must be a whole number from 2 to {MAX_SAMPLES}")
         if degrees:
             points[:, 2] = np.radians(points[:, 2])
         if times is not None:
             knots = np.array(times, dtype=np.float64).reshape(-1)
             if len(knots) != len(points) or not np.isfinite(knots).all() or (
                     np.diff(knots) <= 0).any():
-                raise ValueError("times must be finite and strictly increasing, one per "
+                raise ArgumentError("times must be finite and strictly increasing, one per "
                                  "waypoint")
         else:
             extent = float(np.ptp(points[:, :2], axis=0).max()) or 1.0
             steps = np.hypot(*np.diff(points[:, :2], axis=0).T) + extent * np.abs(
                 np.diff(points[:, 2]))
             if (steps == 0).any():
-                raise ValueError("two consecutive waypoints are the same pose: drop one, "
+                raise ArgumentError("two consecutive waypoints are the same pose: drop one, "
                                  "or give times")
             knots = np.concatenate([[0.0], np.cumsum(steps)])
         at = np.linspace(knots[0], knots[-1], int(samples))
@@ -186,7 +175,7 @@ class PlatformPath:
         out_times = at if times is not None else (
             None if duration is None else np.linspace(0.0, float(duration), int(samples)))
         if duration is not None and not (math.isfinite(duration) and duration > 0):
-            raise ValueError("duration must be a positive number of seconds")
+            raise ArgumentError("duration must be a positive number of seconds")
         return cls(poses, out_times, source)
 
     @classmethod

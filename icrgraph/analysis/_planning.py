@@ -65,11 +65,10 @@ from icrgraph.analysis._plans import (
     JACOBIAN,
     MAX_CONFIGURATIONS,
     METHODS,
-    NoPlanError,
     Plan,
     scores_of,
 )
-from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
+from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import DEFAULT_MAXIMISE

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph.analysis._paths import PlatformPath
-from icrgraph.errors import IcrGraphError, UnreachableError
+from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.robot._robot import Robot
@@ -23,7 +23,6 @@ __all__ = [
     "JACOBIAN",
     "MAX_GRID_NODES",
     "METHODS",
-    "NoPlanError",
     "Plan",
     "csv_beside",
     "plans_to_dict",
@@ -44,14 +43,6 @@ MAX_CONFIGURATIONS = 4_000_000
 _CHUNK = 50_000
 
 
-class NoPlanError(IcrGraphError, ValueError):
-    """No plan meets the clearance asked for, at the resolution stated in the message.
-
-    Examples
-    --------
-    >>> issubclass(NoPlanError, IcrGraphError)
-    True
-    """
 
 
 def unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:

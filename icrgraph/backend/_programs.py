@@ -44,6 +44,7 @@ from icrgraph.backend._launch import (
     DETERMINANT,
     Kernel,
 )
+from icrgraph.errors import ArgumentError
 
 __all__ = [
     "MeasureKernel",
@@ -187,7 +188,7 @@ class MeasureKernel:
         from icrgraph.measures import REGISTRY
 
         if [m.name for m in measures] != list(REGISTRY):
-            raise ValueError("the compiled measures are the registry's, in its order")
+            raise ArgumentError("the compiled measures are the registry's, in its order")
         self.kernel = kernel
         self.measures = tuple(measures)
 
@@ -386,7 +387,7 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     """
     kernel = determinant_kernel(chain)
     if kernel is None:
-        raise ValueError("the constraint matrix is not square: it has no determinant")
+        raise ArgumentError("the constraint matrix is not square: it has no determinant")
     points = np.ascontiguousarray(points, dtype=np.float64)
     axes, step = batch_axes(axes)
     out = np.empty(len(points))

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import ArgumentError
 from icrgraph.geometry import cartesian
 from icrgraph.icr._steps import (
     FLAGS,
@@ -190,7 +191,7 @@ class Centres:
         'joint'
         """
         if self.homogeneous.ndim != 2:
-            raise ValueError("rows() needs the centres of a single configuration")
+            raise ArgumentError("rows() needs the centres of a single configuration")
         out = []
         count = len(self.pairs)
         flags = self.flags if self.flags is not None else np.zeros(count, dtype=np.int8)

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Literal, Self
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import UnknownNameError
 from icrgraph.structure._chain import Chain
 
 if TYPE_CHECKING:
@@ -156,6 +157,12 @@ class Steps:
         Step
             The step that finds their centre.
 
+        Raises
+        ------
+        UnknownNameError
+            If a link is not in the chain, or the plan was cut (:meth:`needed_for`) to steps
+            that do not find this centre.
+
         Examples
         --------
         >>> import icrgraph
@@ -163,7 +170,11 @@ class Steps:
         'kennedy'
         """
         key = self.chain.pair_of(a, b)
-        return next(step for step in self.steps if step.pair == key)
+        for step in self.steps:
+            if step.pair == key:
+                return step
+        raise UnknownNameError(f"{self.name(key)} is not in this plan: it was cut to the centres "
+                               "others need (needed_for); ask the whole plan")
 
     def explain(self, a: str | int, b: str | int) -> str:
         """One line saying how ICR(a, b) is found.

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import ArgumentError
 from icrgraph.geometry import Frame
 from icrgraph.icr._steps import BOUND, EPS, SAFETY, Steps, ordered_pair
 from icrgraph.model._kinds import KINDS
@@ -347,7 +348,7 @@ class CentreKernel:
                     value[step.pair] = value[step.same]
                     continue
                 if step.method != "kennedy":
-                    raise ValueError(f"a plan with {step.method} steps has no compiled form")
+                    raise ArgumentError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
                 lines = []
                 for k in step.lines[:2]:

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import UnreachableError
+from icrgraph.errors import ArgumentError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._equations import Equations
 from icrgraph.kinematics._placement import Placement
@@ -431,7 +431,7 @@ class Solver:
             if pose is not None:
                 pose = (pose[0], pose[1], math.radians(pose[2]))
         if targets.shape != (len(parameters),):
-            raise ValueError(f"expected {len(parameters)} target(s) for "
+            raise ArgumentError(f"expected {len(parameters)} target(s) for "
                              f"{[p.name for p in parameters]}, got {targets.shape}")
         targets = targets / variables.unit(parameters)
         begin_values = variables.local_values(*placement.as_batch(start), parameters)[0]

@@ -15,6 +15,8 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import ArgumentTypeError
+
 __all__ = ["MAX_STEPS", "PLACE_COMPILED_AT", "Parameter", "State", "newton_step"]
 
 
@@ -100,7 +102,7 @@ class State:
     def __getitem__(self, index: Any) -> State:
         """One configuration (an integer) or a sub-batch (a slice, mask or index array)."""
         if not self.batched:
-            raise TypeError("a single State cannot be indexed")
+            raise ArgumentTypeError("a single State cannot be indexed")
         return State(self.z[index], self.platform[index])
 
     @classmethod

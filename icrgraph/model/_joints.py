@@ -21,6 +21,7 @@ from typing import Any, ClassVar, Protocol
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import UnsupportedJointError
 from icrgraph.model._parts import Joint
 
 __all__ = ["JointKind", "Profile"]
@@ -324,6 +325,11 @@ class JointKind:
         (str, int, int)
             How the line is made, and from which joints.
 
+        Raises
+        ------
+        UnsupportedJointError
+            If the kind's primary centre is a point, not a line.
+
         Examples
         --------
         >>> from icrgraph.model import KINDS
@@ -335,7 +341,7 @@ class JointKind:
         >>> KINDS["cam"].line(cam)                      # through K and C
         ('join', 2, 1)
         """
-        raise NotImplementedError(f"a {self.title} has no line for its centre")
+        raise UnsupportedJointError(f"a {self.title} has no line for its centre")
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:

@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from icrgraph._files import check_outputs, write_atomic
 from icrgraph._report import drawing
-from icrgraph.errors import UnknownNameError
+from icrgraph.errors import ArgumentError, UnknownNameError
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
 from icrgraph.model._reader import read_fields
@@ -340,7 +340,7 @@ class Mechanism:
         single = raw.ndim == 2
         batch = raw[None] if single else raw
         if batch.shape[1:] != self.points.shape:
-            raise ValueError(
+            raise ArgumentError(
                 f"points must have shape (N, {len(self.joints)}, 2) or "
                 f"({len(self.joints)}, 2) for {self.name}, got {raw.shape}")
         axes_raw = self.axes if axes is None else np.asarray(axes, dtype=np.float64)
@@ -378,7 +378,8 @@ class Mechanism:
         """
         new_points = np.asarray(points, dtype=np.float64)
         if new_points.shape != self.points.shape:
-            raise ValueError(f"points must have shape {self.points.shape}, got {new_points.shape}")
+            raise ArgumentError(f"points must have shape {self.points.shape}, "
+                                f"got {new_points.shape}")
         new_axes = self.axes if axes is None else np.asarray(axes, dtype=np.float64)
         joints = tuple(KINDS[joint.type].configured(self, j, new_points, new_axes)
                        for j, joint in enumerate(self.joints))

@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph.analysis._plans import Plan
+from icrgraph.errors import ArgumentError
 from icrgraph.plots._base import (
     figure_size,
     font_size,
@@ -94,7 +95,7 @@ def animate_plan(plan: Plan, path: str | os.PathLike[str], *, frames: int = 60,
     picks = [int(k) for k in np.unique(np.linspace(0, count - 1, min(frames, count))
                                        .round().astype(int)) if k in assembled]
     if not picks:
-        raise ValueError("the plan has no assembled sample to draw")
+        raise ArgumentError("the plan has no assembled sample to draw")
     xy = plan.path.poses[:, :2]
 
     def path_drawn(ax: Axes, k: int) -> None:

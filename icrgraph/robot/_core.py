@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import NoPlatformError
+from icrgraph.errors import ImmutableError, NoPlatformError
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
@@ -97,7 +97,7 @@ class RobotCore:
     frame: Frame
 
     def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError("a Robot is immutable; build another one")
+        raise ImmutableError("a Robot is immutable; build another one")
 
     def __repr__(self) -> str:
         return (f"<Robot {self.mechanism.name!r}: {len(self.singularity.submechanisms)} "

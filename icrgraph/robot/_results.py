@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph.errors import ArgumentError, UnknownNameError
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import measure
 from icrgraph.robot._core import RobotCore
@@ -140,7 +141,7 @@ class Evaluation:
         """Return the values of measure ``name``: a float for one configuration, else ``(N,)``."""
         if name not in self.values:
             measure(name)   # an unknown name raises, listing the measures
-            raise KeyError(f"{name!r} was not asked for; asked: {', '.join(self.values)}")
+            raise UnknownNameError(f"{name!r} was not asked for; asked: {', '.join(self.values)}")
         value = self._out(self.values[name])
         return float(value) if self.single else value
 
@@ -273,7 +274,7 @@ class Evaluation:
         False
         """
         if self.states is None:
-            raise ValueError("these configurations were given as joint positions, not placed")
+            raise ArgumentError("these configurations were given as joint positions, not placed")
         return State(self.states.z[index], self.states.platform[index])
 
 

@@ -17,7 +17,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import IcrGraphError, UnknownNameError
+from icrgraph.errors import ArgumentError, IcrGraphError, UnknownNameError
 from icrgraph.model._joints import JointKind, Profile
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
@@ -393,7 +393,7 @@ def locked_actuators(mechanism: Mechanism, actuators: ActuatorChoice = "auto",
             return frozenset(names) if tuple(without) else frozenset()
         if actuators in ("free", "locked"):
             return frozenset(names if actuators == "locked" else ())
-        raise ValueError(f"actuators={actuators!r}: give 'auto', 'free', 'locked' or a "
+        raise ArgumentError(f"actuators={actuators!r}: give 'auto', 'free', 'locked' or a "
                          "collection of actuator names to lock, such as ['A1']")
     chosen = frozenset(str(a) for a in actuators)
     unknown = sorted(chosen - set(names))
