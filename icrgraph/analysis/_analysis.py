@@ -205,9 +205,7 @@ class Analysis:
 
         See :func:`~icrgraph.kinematics.legs`.
         """
-        from icrgraph.kinematics._legs import legs
-
-        return tuple(leg.links for leg in legs(self.robot.mechanism, self.redundant))
+        return tuple(leg.links for leg in self.robot.legs)
 
     @cached_property
     def inverse(self) -> Array:
@@ -217,11 +215,9 @@ class Analysis:
         redundancy held, the leg's three primary centres are collinear there (see
         :mod:`icrgraph.kinematics`).
         """
-        from icrgraph.kinematics._legs import leg_distances
-
         positions = self.robot.positions
-        return leg_distances(self.robot.mechanism, self.redundant,
-                             positions.points(self.state), positions.axes(self.state))
+        return self.robot.leg_distances(positions.points(self.state),
+                                        positions.axes(self.state))
 
     @cached_property
     def arcs(self) -> tuple[Arc, ...]:

@@ -490,41 +490,6 @@ def _crossings(robot: Robot, start: State, target: Array) -> int:
     return int((np.diff(signs) != 0).sum())
 
 
-def _compiled_lambda_step(robot: Robot, lam: float, state: State, d: Array,
-                          fixed_group: int, moving_group: int) -> State | None:
-    """Take the λ step in one compiled call (:attr:`Robot.lambda_kernel`).
-
-    Where it is loaded and the robot's equations have a compiled form; None where it does not run or
-    does not settle (the caller then takes the general way, which says why).
-    """
-    from icrgraph.backend._launch import choose
-    from icrgraph.backend._programs import program_arguments
-
-    kernel = robot.lambda_kernel
-    positions = robot.positions
-    tables = positions.newton_tables(robot.redundant)
-    if kernel is None or tables is None or choose("auto", 1, kernel) != "numba":
-        return None
-    kind, slot, reference, rows, data, wraps = tables
-    turned, guides, u0 = positions.axis_tables
-    z = np.array(state.z, dtype=np.float64)
-    platform = np.ascontiguousarray(state.platform, dtype=np.float64)
-    parameter = robot.redundant[0]
-    unit = 1.0 if parameter.angular else positions.scale
-    value = float(positions.values(state, robot.redundant)[0]) / unit
-    delta = 1e-6 if parameter.angular else 1e-6 * positions.size
-    largest = math.radians(5) if parameter.angular else 0.05 * positions.size
-    out = np.zeros(3)
-    cx, cy = (float(c) for c in robot.kernel.centre)
-    kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
-                1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
-                positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
-                *program_arguments(robot.kernel), bool(robot.kernel.slides), moving_group,
-                fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
-                1e-9 * (1 + abs(lam)), largest, 20, out)
-    return State(z, state.platform) if out[2] == 1.0 else None
-
-
 def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = None,
                 d: Array | None = None, fixed: Iterable[str | int] | None = None,
                 move: Iterable[str | int] | None = None, iterations: int = 20) -> State:
@@ -597,7 +562,7 @@ def lambda_step(robot: Robot | Mechanism, lam: float, *, state: State | None = N
         return gap[0], (gap[1] - gap[0]) / h
 
     if d is not None:
-        settled = _compiled_lambda_step(robot, lam, state, np.asarray(d, dtype=np.float64),
+        settled = robot.motion.compiled_lambda_step(lam, state, np.asarray(d, dtype=np.float64),
                                         fixed_group, moving_group)
         if settled is not None:
             return settled

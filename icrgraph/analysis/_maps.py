@@ -22,7 +22,6 @@ import numpy.typing as npt
 
 from icrgraph._report import progress
 from icrgraph.errors import IcrGraphError, TooLargeError
-from icrgraph.kinematics._legs import leg_distances
 from icrgraph.kinematics._state import Parameter
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism
@@ -223,8 +222,7 @@ def singularity_map(
             return result.values[measure]
         with warnings.catch_warnings():   # a row of NaN (not placed) stays NaN
             warnings.simplefilter("ignore", RuntimeWarning)
-            inverse = np.nanmin(leg_distances(robot.mechanism, robot.redundant,
-                                              result.points, result.axes), axis=-1)
+            inverse = np.nanmin(robot.leg_distances(result.points, result.axes), axis=-1)
         inverse = np.where(result.valid, inverse, np.nan)
         return inverse if kind == "inverse" else np.fmin(result.values[measure], inverse)
 

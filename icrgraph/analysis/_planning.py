@@ -205,13 +205,9 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
     check_inverse(robot, inverse_clearance)
     rates = _rates(robot, path, rate, per_second)
-    from icrgraph.backend._launch import NEWTON, POINTS, prepare
-    from icrgraph.backend._programs import determinant_kernel
-
     # A plan is a long computation of small batches: the compiled kernels, where they pay
-    prepare([NEWTON, POINTS, determinant_kernel(robot.locked_chain), robot.compiled],
-            len(path) * (360 if grid is None else int(np.prod(grid)))
-            if method in ("dp", "jacobian") else len(path))
+    robot.prepare(len(path) * (360 if grid is None else int(np.prod(grid)))
+                  if method in ("dp", "jacobian") else len(path))
     first = place_start(robot, path, start)
     common = dict(robot=robot, path=path, measure=measure, clearance=float(clearance),
                   rate=rates, inverse_clearance=inverse_clearance)
@@ -227,12 +223,11 @@ def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
     """Check that an inverse clearance is a finite length and a leg has a geometric distance."""
     if inverse_clearance is None:
         return
-    from icrgraph.kinematics._legs import legs
 
     if not math.isfinite(inverse_clearance) or inverse_clearance < 0:
         raise IcrGraphError("the inverse clearance must be a finite length of 0 or more; got "
                             f"{inverse_clearance}")
-    if not any(leg.geometric for leg in legs(robot.mechanism, robot.redundant)):
+    if not any(leg.geometric for leg in robot.legs):
         raise IcrGraphError(
             f"no leg of {robot.mechanism.name} has a geometric distance to its "
             "inverse-kinematic singularity (docs/kinematics.md), so an inverse clearance "

@@ -419,12 +419,10 @@ def nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
     """
     import warnings
 
-    from icrgraph.kinematics._legs import leg_distances
 
     with warnings.catch_warnings():   # a row of NaN stays NaN
         warnings.simplefilter("ignore", RuntimeWarning)
-        return np.nanmin(leg_distances(robot.mechanism, robot.redundant, points, axes),
-                         axis=-1)
+        return np.nanmin(robot.leg_distances(points, axes), axis=-1)
 
 
 # -- writing -------------------------------------------------------------------------------

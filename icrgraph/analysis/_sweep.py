@@ -19,7 +19,6 @@ import sys
 from collections.abc import Mapping
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -317,12 +316,10 @@ def _design(spec: SweepSpec, index: int) -> tuple[tuple[str, float], ...]:
     return tuple(zip(keys, values, strict=True))
 
 
-@lru_cache(maxsize=16)
 def _robot(mechanism_name: str, design: tuple[tuple[str, float], ...]) -> Any:
-    """Return the robot of one design variant, cached per worker process.
+    """Return the robot of one design variant (the robot cache keeps it for the next chunk).
 
-    Every chunk after a worker's first reuses it. Variants are measured in the frame of the original
-    robot, so that their values compare.
+    Variants are measured in the frame of the original robot, so that their values compare.
     """
     from icrgraph.model._library import load
     from icrgraph.robot._robot import Robot

@@ -19,7 +19,6 @@ import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -30,7 +29,7 @@ from icrgraph.geometry import Frame
 from icrgraph.kinematics._state import Parameter
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
-from icrgraph.structure._chain import free_chain
+from icrgraph.structure._chain import Chain, free_chain
 from icrgraph.structure._velocity import body_twists, null_space
 
 __all__ = ["CHUNK", "JacobianIndices", "jacobian_indices", "velocity_jacobian"]
@@ -80,6 +79,8 @@ def velocity_jacobian(
     length: float = 1.0,
     method: str = "auto",
     backend: str = "auto",
+    chain: Chain | None = None,
+    tables: tuple[Any, ...] | None = None,
 ) -> Array:
     """``J`` with q̇ = J ẋ, shape ``(..., actuators, 3 + len(redundant))``.
 
@@ -113,6 +114,10 @@ def velocity_jacobian(
         How J is solved (see above).
     backend : {"auto", "numba", "numpy"}
         Where the direct form runs.
+    chain : Chain, optional
+        The chain with the actuators free (default: built here; a robot passes its own).
+    tables : tuple, optional
+        The compiled direct form's tables, :func:`direct_tables` (default: written here).
 
     Returns
     -------
@@ -144,16 +149,18 @@ def velocity_jacobian(
             at = given[part] if given is not None and given.ndim == 2 else given
             parts.append(velocity_jacobian(m, batch[part], axes_batch[part],
                                            redundant=redundant, reference=at, length=length,
-                                           method=method, backend=backend))
+                                           method=method, backend=backend, chain=chain,
+                                           tables=tables))
         return np.concatenate(parts)
-    chain = free_chain(m)
+    chain = chain if chain is not None else free_chain(m)
     outputs = 3 + len(redundant)
     unknowns = 3 * (len(chain.bodies) - 1)
     nothing = np.full((len(batch), len(m.actuators), outputs), np.nan)
     if not m.actuators:
         return nothing[0] if single else nothing
     if reference is None and method != "nullspace":
-        compiled = direct_twists(m, batch, axes_batch, tuple(redundant), length, backend)
+        compiled = direct_twists(m, batch, axes_batch, tuple(redundant), length, backend,
+                                 chain=chain, tables=tables)
         if compiled is not None:
             jac = compiled[0]
             return jac[0] if single else jac
@@ -215,19 +222,43 @@ def velocity_jacobian(
     return jac[0] if single else jac
 
 
-@lru_cache(maxsize=64)
-def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
-                   length: float) -> tuple[Array, ...] | None:
+def direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...], length: float,
+                  chain: Chain | None = None) -> tuple[Any, ...] | None:
     """Write the free chain and its rates as the tables of the compiled direct Jacobian.
 
     The tables of :data:`~icrgraph.backend._launch.DIRECT`: the outputs' rates first, then the
-    actuators'; None where the chain has a pair the kernel does not write, or the outputs do not
-    match.
+    actuators'. Written anew at each call: a robot keeps its own
+    (``robot.jacobians.direct_tables``).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot.
+    redundant : tuple of Parameter
+        The redundant parameters taken as outputs.
+    length : float
+        The characteristic length of the angular entries.
+    chain : Chain, optional
+        The chain with the actuators free (default: built here).
+
+    Returns
+    -------
+    tuple or None
+        The tables; None where the chain has a pair the kernel does not write, or the outputs
+        are not as many as its freedoms.
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> tables = direct_tables(robot.mechanism, robot.redundant, 1.0)
+    >>> tables is not None and int(tables[13]) == 4     # outputs: x, y, L ω, the redundancy
+    True
     """
     from icrgraph.backend._programs import pair_tables
 
     m = mechanism
-    chain = free_chain(m)
+    chain = chain if chain is not None else free_chain(m)
     tables = pair_tables([chain])
     outputs = 3 + len(redundant)
     unknowns = 3 * (len(chain.bodies) - 1)
@@ -265,7 +296,8 @@ def _direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...],
 
 def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
                   redundant: tuple[Parameter, ...], length: float = 1.0,
-                  backend: str = "auto") -> tuple[Array, Array] | None:
+                  backend: str = "auto", *, chain: Chain | None = None,
+                  tables: tuple[Any, ...] | None = None) -> tuple[Array, Array] | None:
     """Compute the direct Jacobian and the body twists of unit outputs, compiled.
 
     The Jacobian ``(N, actuators, outputs)`` and the twists ``(N, 3 (bodies - 1), outputs)`` (the
@@ -278,7 +310,8 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
 
     if choose(backend, len(points), DIRECT) != "numba":
         return None
-    tables = _direct_tables(mechanism, redundant, float(length))
+    if tables is None:
+        tables = direct_tables(mechanism, redundant, float(length), chain)
     if tables is None:
         return None
     points = np.ascontiguousarray(points, dtype=np.float64)
@@ -520,7 +553,8 @@ class JacobianIndices:
 def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
                      axes: npt.ArrayLike | None = None, *,
                      redundant: Sequence[Parameter] | None = None,
-                     length: float = 1.0) -> JacobianIndices:
+                     length: float = 1.0, chain: Chain | None = None,
+                     tables: tuple[Any, ...] | None = None) -> JacobianIndices:
     """Compute det J, 1/cond(J) = σ_min/σ_max (2-norm) and √det(JᵀJ).
 
     For one configuration or a batch.
@@ -537,6 +571,10 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
         model).
     length : float
         The characteristic length of the angular entries.
+    chain : Chain, optional
+        The chain with the actuators free (default: built here; a robot passes its own).
+    tables : tuple, optional
+        The compiled direct form's tables (default: written here).
 
     Returns
     -------
@@ -555,5 +593,6 @@ def jacobian_indices(mechanism: Mechanism, points: npt.ArrayLike | None = None,
         from icrgraph.kinematics._positions import PositionModel
 
         redundant = PositionModel(mechanism).redundant
-    jac = velocity_jacobian(mechanism, points, axes, redundant=redundant, length=length)
+    jac = velocity_jacobian(mechanism, points, axes, redundant=redundant, length=length,
+                            chain=chain, tables=tables)
     return JacobianIndices.of(jac, length)

@@ -26,7 +26,6 @@ is inverse-singular.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
@@ -35,7 +34,7 @@ from icrgraph._graphs import connected_parts
 from icrgraph.geometry import join
 from icrgraph.kinematics._state import Parameter
 from icrgraph.model._mechanism import Mechanism
-from icrgraph.structure._chain import free_chain
+from icrgraph.structure._chain import Chain, free_chain
 
 __all__ = ["Leg", "leg_distances", "legs"]
 
@@ -73,9 +72,25 @@ class Leg:
         return "leg " + ", ".join(self.links)
 
 
-@lru_cache(maxsize=64)
-def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, ...]:
+def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...], *,
+         chain: Chain | None = None) -> tuple[Leg, ...]:
     """Return the legs of a robot with its platform and ``redundant`` parameters held.
+
+    Found anew at each call: a :class:`~icrgraph.robot.Robot` keeps its own (``robot.legs``).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The robot.
+    redundant : tuple of Parameter
+        The redundant parameters, held.
+    chain : Chain, optional
+        Its chain with the actuators free (default: built here).
+
+    Returns
+    -------
+    tuple of Leg
+        Each leg, with the centres that make it singular.
 
     Examples
     --------
@@ -86,7 +101,7 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, .
     [('2', '5'), ('3', '6'), ('4', '7')]
     """
     m = mechanism
-    chain = free_chain(m)
+    chain = chain if chain is not None else free_chain(m)
     held_names = {p.name for p in redundant}
     # a held joint variable (or length) welds the two bodies of its pair
     welds = [tuple(chain.bodies[b] for b in pair.bodies) for pair in chain.pairs
@@ -136,7 +151,8 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...]) -> tuple[Leg, .
 
 def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
                   points: npt.ArrayLike | None = None,
-                  axes: npt.ArrayLike | None = None) -> Array:
+                  axes: npt.ArrayLike | None = None, *, chain: Chain | None = None,
+                  found: tuple[Leg, ...] | None = None) -> Array:
     """Compute each leg's distance from its inverse-kinematic singularity ``(..., legs)``.
 
     In the file's units; NaN for a leg with no geometric distance (see :class:`Leg`).
@@ -150,6 +166,10 @@ def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     points, axes : array_like, optional
         Joint positions and slide directions, one configuration or a batch (default: the
         file's).
+    chain : Chain, optional
+        Its chain with the actuators free (default: built here; a robot passes its own).
+    found : tuple of Leg, optional
+        Its legs (default: found here).
 
     Returns
     -------
@@ -166,8 +186,8 @@ def leg_distances(mechanism: Mechanism, redundant: tuple[Parameter, ...],
     """
     m = mechanism
     single, batch, axes_batch = m.batch(points, axes)
-    chain = free_chain(m)
-    found = legs(m, tuple(redundant))
+    chain = chain if chain is not None else free_chain(m)
+    found = found if found is not None else legs(m, tuple(redundant), chain=chain)
     out = np.full((len(batch), len(found)), np.nan)
     for k, leg in enumerate(found):
         if not leg.geometric:

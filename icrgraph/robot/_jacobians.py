@@ -9,8 +9,11 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph.geometry import Frame
+from icrgraph.kinematics._jacobian import direct_tables
+from icrgraph.kinematics._legs import Leg, leg_distances, legs
 from icrgraph.kinematics._state import State
 from icrgraph.robot._core import RobotCore
+from icrgraph.structure._chain import Chain, kinematic_chain
 
 __all__ = ["Jacobians"]
 
@@ -35,6 +38,69 @@ class Jacobians:
 
     def __init__(self, robot: RobotCore) -> None:
         self.robot = robot
+        self._tables: dict[float, Any] = {}
+
+    @cached_property
+    def free_chain(self) -> Chain:
+        """The robot's kinematic chain with its actuators free (built once, held here)."""
+        return kinematic_chain(self.robot.mechanism, actuators="free")
+
+    @cached_property
+    def legs(self) -> tuple[Leg, ...]:
+        """The robot's legs, its platform and redundant parameters held (found once)."""
+        return legs(self.robot.mechanism, self.robot.redundant, chain=self.free_chain)
+
+    def leg_distances(self, points: npt.ArrayLike | None = None,
+                      axes: npt.ArrayLike | None = None) -> Array:
+        """Return each leg's distance from its inverse-kinematic singularity ``(..., legs)``.
+
+        See :func:`~icrgraph.kinematics.leg_distances`, with the chain and legs held here.
+
+        Parameters
+        ----------
+        points, axes : array_like, optional
+            Joint positions and slide directions, one configuration or a batch (default: the
+            robot's file).
+
+        Returns
+        -------
+        ndarray, shape (..., legs)
+            The distances, in the file's units; NaN for a leg with no geometric distance.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("3rrr"))
+        >>> bool((robot.leg_distances() > 0).all())
+        True
+        """
+        return leg_distances(self.robot.mechanism, self.robot.redundant, points, axes,
+                             chain=self.free_chain, found=self.legs)
+
+    def direct_tables(self, length: float = 1.0) -> tuple[Any, ...] | None:
+        """Return the tables of the compiled direct Jacobian (written once for each length).
+
+        Parameters
+        ----------
+        length : float
+            The characteristic length of the angular entries.
+
+        Returns
+        -------
+        tuple or None
+            See :func:`~icrgraph.kinematics._jacobian.direct_tables`.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.jacobians.direct_tables() is robot.jacobians.direct_tables()
+        True
+        """
+        if length not in self._tables:
+            self._tables[length] = direct_tables(self.robot.mechanism, self.robot.redundant,
+                                                 float(length), self.free_chain)
+        return self._tables[length]
 
     @cached_property
     def joint_bodies(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
@@ -43,9 +109,7 @@ class Jacobians:
         The guide is the body its axis turns with (the ground for a joint with no axis).
         """
         robot = self.robot
-        from icrgraph.structure._chain import free_chain
-
-        chain = free_chain(robot.mechanism)
+        chain = self.free_chain
         point = np.zeros(len(robot.mechanism.joints), dtype=np.intp)
         guide = np.zeros(len(robot.mechanism.joints), dtype=np.intp)
         for pair in chain.pairs:
@@ -95,7 +159,8 @@ class Jacobians:
         if last is not None and last[0] == key:
             return last[1]
         robot = self.robot
-        found = direct_twists(robot.mechanism, points[None], axes[None], tuple(robot.redundant))
+        found = direct_twists(robot.mechanism, points[None], axes[None], tuple(robot.redundant),
+                              chain=self.free_chain, tables=self.direct_tables())
         self.__dict__["_last_direct"] = (key, found)
         return found
 
@@ -252,4 +317,5 @@ class Jacobians:
             if found is not None:
                 return JacobianIndices.of(found[0][0], length)
         return jacobian_indices(self.robot.mechanism, points, axes, redundant=self.robot.redundant,
-                                length=length)
+                                length=length, chain=self.free_chain,
+                                tables=self.direct_tables(length))

@@ -390,3 +390,65 @@ class Motion:
                      f"for {robot.structure.instantaneous_free} freedoms): the extra actuators "
                      "over-constrain it, they do not add a motion")
         return text + f"; `icrgraph analyze {m.name}` still gives its distance to singularity"
+
+    def compiled_lambda_step(self, lam: float, state: State, d: Array,
+                             fixed_group: int, moving_group: int) -> State | None:
+        """Take a λ step in one compiled call (:attr:`lambda_kernel`).
+
+        The local root of ``(R - S)·d / |d|² = λ`` along the self-motion, from ``state``, for a
+        robot with one redundant parameter; :func:`~icrgraph.analysis.lambda_step` takes it this
+        way where it can and the general way otherwise, which says why it could not.
+
+        Parameters
+        ----------
+        lam : float
+            The target λ.
+        state : State
+            The start, one configuration.
+        d : ndarray, shape (2,)
+            The paper's vector d, in the robot's frame.
+        fixed_group, moving_group : int
+            The centre groups of S and R.
+
+        Returns
+        -------
+        State or None
+            The configuration reached; None where the kernel is not loaded, the robot's equations
+            have no compiled form, or the iteration does not settle.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> a = icrgraph.analyze(robot)
+        >>> out = robot.motion.compiled_lambda_step(1.5, robot.initial, a.d, 0, 1)
+        >>> out is None or out.z.shape == robot.initial.z.shape
+        True
+        """
+        from icrgraph.backend._launch import choose
+        from icrgraph.backend._programs import program_arguments
+
+        robot = self.robot
+        kernel = self.lambda_kernel
+        positions = robot.positions
+        tables = positions.newton_tables(robot.redundant)
+        if kernel is None or tables is None or choose("auto", 1, kernel) != "numba":
+            return None
+        kind, slot, reference, rows, data, wraps = tables
+        turned, guides, u0 = positions.axis_tables
+        z = np.array(state.z, dtype=np.float64)
+        platform = np.ascontiguousarray(state.platform, dtype=np.float64)
+        parameter = robot.redundant[0]
+        unit = 1.0 if parameter.angular else positions.scale
+        value = float(positions.values(state, robot.redundant)[0]) / unit
+        delta = 1e-6 if parameter.angular else 1e-6 * positions.size
+        largest = math.radians(5) if parameter.angular else 0.05 * positions.size
+        out = np.zeros(3)
+        cx, cy = (float(c) for c in robot.kernel.centre)
+        kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
+                    1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
+                    positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
+                    *program_arguments(robot.kernel), bool(robot.kernel.slides), moving_group,
+                    fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
+                    1e-9 * (1 + abs(lam)), largest, 20, out)
+        return State(z, state.platform) if out[2] == 1.0 else None

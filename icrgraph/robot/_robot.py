@@ -32,7 +32,7 @@ array([ True,  True])
 
 from __future__ import annotations
 
-from functools import lru_cache
+from collections import OrderedDict
 from typing import Any
 
 from icrgraph._delegation import delegate, shared
@@ -43,7 +43,7 @@ from icrgraph.robot._evaluator import Evaluator
 from icrgraph.robot._jacobians import Jacobians
 from icrgraph.robot._motion import Motion
 
-__all__ = ["Robot"]
+__all__ = ["CACHE_SIZE", "Robot"]
 
 
 class Robot(RobotCore):
@@ -97,18 +97,24 @@ class Robot(RobotCore):
     motion: Motion
 
     @classmethod
-    def of(cls, mechanism: Mechanism) -> Robot:
-        """Return the robot of ``mechanism``, built once and reused (cached per mechanism).
+    def of(cls, mechanism: Mechanism, *, frame: Frame | None = None) -> Robot:
+        """Return the robot of ``mechanism``, built once and reused.
+
+        The last :data:`CACHE_SIZE` robots are kept, by mechanism and frame;
+        :meth:`clear_cache` empties the cache.
 
         Parameters
         ----------
         mechanism : Mechanism
             The robot's file.
+        frame : Frame, optional
+            The frame of its measures (default: its own; a design variant takes the
+            original's, see :meth:`variant`).
 
         Returns
         -------
         Robot
-            The model, built once per mechanism.
+            The model, built once per mechanism and frame.
 
         Examples
         --------
@@ -117,7 +123,37 @@ class Robot(RobotCore):
         >>> icrgraph.Robot.of(m) is Robot.of(m)
         True
         """
-        return _cached(mechanism)
+        key = (mechanism, None if frame is None else
+               (frame.centre.tobytes(), frame.scale.tobytes()))
+        robot = _ROBOTS.get(key)
+        if robot is None:
+            robot = cls(mechanism, frame=frame)
+            _ROBOTS[key] = robot
+            while len(_ROBOTS) > CACHE_SIZE:
+                _ROBOTS.popitem(last=False)
+        else:
+            _ROBOTS.move_to_end(key)
+        return robot
+
+    @staticmethod
+    def clear_cache() -> int:
+        """Empty the cache of :meth:`of`; return how many robots it held.
+
+        Returns
+        -------
+        int
+            The robots dropped.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("3rpr"))
+        >>> Robot.clear_cache() >= 1, Robot.of(robot.mechanism) is robot
+        (True, False)
+        """
+        held = len(_ROBOTS)
+        _ROBOTS.clear()
+        return held
 
     def variant(self, mechanism: Mechanism) -> Robot:
         """Return a design variant, measured in this robot's frame.
@@ -142,9 +178,35 @@ class Robot(RobotCore):
         >>> robot.variant(m.with_configuration(m.points * 1.1)).groups
         3
         """
-        return Robot(mechanism, frame=self.frame)
+        return Robot.of(mechanism, frame=self.frame)
+
+    def prepare(self, work: int) -> None:
+        """Load the compiled kernels this robot's batches run, where ``work`` makes them pay.
+
+        Placing, solving, measuring and the locked determinant; a kernel is loaded (compiled
+        once per machine) only for at least :data:`~icrgraph.backend._config.LOAD_AT`
+        configurations of work, and never where the numpy backend is chosen.
+
+        Parameters
+        ----------
+        work : int
+            How many configurations the computation ahead evaluates, in all.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> robot.prepare(10)          # too little work: nothing is loaded
+        """
+        from icrgraph.backend._launch import NEWTON, POINTS, prepare
+        from icrgraph.backend._programs import determinant_kernel
+
+        prepare([NEWTON, POINTS, determinant_kernel(self.locked_chain), self.compiled], work)
 
     # what the parts hold and do, offered here
+    free_chain = shared[Any]("jacobians")
+    legs = shared[Any]("jacobians")
+    leg_distances = delegate("jacobians", Jacobians.leg_distances)
     kernel = shared[Any]("evaluator")
     place = delegate("evaluator", Evaluator.place)
     evaluate = delegate("evaluator", Evaluator.evaluate)
@@ -165,7 +227,9 @@ class Robot(RobotCore):
     jacobian_at = delegate("jacobians", Jacobians.jacobian_at)
 
 
-@lru_cache(maxsize=64)
-def _cached(mechanism: Mechanism) -> Robot:
-    return Robot(mechanism)
+#: How many robots :meth:`Robot.of` keeps, the least recently used dropped first.
+CACHE_SIZE = 64
+# The one cache of icrgraph keyed by a mechanism: what every command and analysis of one
+# file shares. Robot.clear_cache() empties it.
+_ROBOTS: OrderedDict[tuple[Any, ...], Robot] = OrderedDict()
 

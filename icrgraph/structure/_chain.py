@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -538,11 +538,11 @@ def kinematic_chain(
     )
 
 
-@lru_cache(maxsize=64)
 def free_chain(mechanism: Mechanism) -> Chain:
-    """Return the chain of ``mechanism`` with its actuators free, built once.
+    """Return the chain of ``mechanism`` with its actuators free.
 
-    A mechanism is immutable, so the chain is cached.
+    Built anew at each call: a :class:`~icrgraph.robot.Robot` keeps its own
+    (``robot.jacobians.free_chain``), and the functions that take ``chain=`` use it.
 
     Parameters
     ----------
@@ -552,13 +552,13 @@ def free_chain(mechanism: Mechanism) -> Chain:
     Returns
     -------
     Chain
-        ``kinematic_chain(mechanism, actuators="free")``, cached.
+        ``kinematic_chain(mechanism, actuators="free")``.
 
     Examples
     --------
     >>> import icrgraph
     >>> m = icrgraph.load("fourbar")
-    >>> free_chain(m) is free_chain(m), free_chain(m).grubler
-    (True, 1)
+    >>> free_chain(m).grubler
+    1
     """
     return kinematic_chain(mechanism, actuators="free")
