@@ -54,9 +54,8 @@ from .kinematics import PositionModel as PositionModel
 from .kinematics import State as State
 from .kinematics import jacobian_indices as jacobian_indices
 from .kinematics import velocity_jacobian as velocity_jacobian
-from .measures import (
-    Measure as Measure,
-)
+from .measures import DEFAULT_MEASURE as DEFAULT_MEASURE
+from .measures import Measure as Measure
 from .model import Joint as Joint
 from .model import Link as Link
 from .model import Mechanism as Mechanism
@@ -82,6 +81,7 @@ from .structure import topology as topology
 from .structure import topology_graph as topology_graph
 
 __all__ = [
+    "DEFAULT_MEASURE",
     "METHODS",
     "Analysis",
     "Arc",

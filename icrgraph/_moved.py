@@ -45,6 +45,9 @@ MOVED = {
 }
 
 
+_HOMES_SPEC: dict[str, importlib.machinery.ModuleSpec | None] = {}
+
+
 class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     """Find ``icrgraph.<old>`` and load it as the module at its new home."""
 
@@ -60,11 +63,17 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
         warnings.warn(f"{spec.name} moved to {home} (icrgraph 0.3); import it from there, "
                       "or the names it documents from their subpackage", DeprecationWarning,
                       stacklevel=2)
-        return importlib.import_module(home)
+        module = importlib.import_module(home)
+        # the import system sets __spec__ to this alias's next: kept, to be put back
+        _HOMES_SPEC[spec.name] = module.__spec__
+        return module
 
     def exec_module(self, module: ModuleType) -> None:
-        # the module at its new home is already executed; the old name only points at it
-        pass
+        # the module at its new home is already executed; the old name only points at it, and
+        # the module keeps its own spec (a package stays a package for importlib.resources)
+        alias = module.__spec__.name if module.__spec__ is not None else ""
+        if alias in _HOMES_SPEC:
+            module.__spec__ = _HOMES_SPEC.pop(alias)
 
 
 def install() -> None:

@@ -13,10 +13,10 @@ Adding a measure is adding one :class:`Measure` to :data:`REGISTRY`.
 
 Examples
 --------
->>> from icrgraph.measures import REGISTRY, fit_for_maximising
+>>> from icrgraph.measures import REGISTRY, fit_for_maximizing
 >>> list(REGISTRY)
 ['distance', 'spread', 'content', 'projective', 'projective_spread']
->>> [m.name for m in fit_for_maximising()]
+>>> [m.name for m in fit_for_maximizing()]
 ['projective', 'projective_spread']
 """
 
@@ -26,6 +26,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -33,7 +34,7 @@ import numpy.typing as npt
 from icrgraph.errors import UnknownNameError
 from icrgraph.geometry import AT_INFINITY
 
-__all__ = ["DEFAULT_MAXIMISE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximising",
+__all__ = ["DEFAULT_MEASURE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximizing",
            "hull_area", "markdown_table", "measure"]
 
 Array = npt.NDArray[np.float64]
@@ -547,7 +548,22 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
         lambda c: _reduce(c.sine, np.max), scalar_projective_spread),
 )}
 
-DEFAULT_MAXIMISE = "projective"
+#: The measure of a robot's distance to singularity that icrgraph maximizes and plans by when
+#: none is named: it vanishes at every singularity, centres at infinity included.
+DEFAULT_MEASURE = "projective"
+
+# Names of icrgraph 0.2, kept importable with a DeprecationWarning (one spelling: maximize).
+_RENAMED = {"DEFAULT_MAXIMISE": "DEFAULT_MEASURE", "fit_for_maximising": "fit_for_maximizing"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _RENAMED:
+        import warnings
+
+        warnings.warn(f"icrgraph.measures.{name} is now {_RENAMED[name]}", DeprecationWarning,
+                      stacklevel=2)
+        return globals()[_RENAMED[name]]
+    raise AttributeError(f"module 'icrgraph.measures' has no attribute {name!r}")
 
 
 def measure(name: str) -> Measure:
@@ -604,7 +620,7 @@ def markdown_table() -> str:
     return "\n".join(rows)
 
 
-def fit_for_maximising() -> tuple[Measure, ...]:
+def fit_for_maximizing() -> tuple[Measure, ...]:
     """Return the measures that vanish at every singularity, at infinity included.
 
     Returns
@@ -614,7 +630,7 @@ def fit_for_maximising() -> tuple[Measure, ...]:
 
     Examples
     --------
-    >>> [m.name for m in fit_for_maximising()]
+    >>> [m.name for m in fit_for_maximizing()]
     ['projective', 'projective_spread']
     """
     return tuple(m for m in REGISTRY.values() if m.at_every_singularity)

@@ -15,7 +15,7 @@ from scipy.optimize import brentq
 import icrgraph
 from icrgraph.analysis._avoidance import avoid
 from icrgraph.cli import main
-from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY
+from icrgraph.measures import DEFAULT_MEASURE, REGISTRY
 
 
 def paper_points(robot, turn):
@@ -116,8 +116,8 @@ def test_maximising_inside_the_arc_finds_the_best_there(robot):
     assert result.after.value("distance") >= max(units) - 1e-6
 
 
-def test_only_measures_that_see_every_singularity_are_fit_for_maximising(capsys):
-    assert REGISTRY[DEFAULT_MAXIMISE].at_every_singularity
+def test_only_measures_that_see_every_singularity_are_fit_for_maximizing(capsys):
+    assert REGISTRY[DEFAULT_MEASURE].at_every_singularity
     assert main(["avoid", "--maximize", "distance", "--json"]) == 0
     captured = capsys.readouterr()
     assert "WARNING" in captured.err and "singularity at infinity" in captured.err
@@ -145,7 +145,7 @@ def test_the_default_measure_falls_to_zero_as_the_legs_turn_parallel():
             direction = np.array([0.6, 0.8]) + eps * spreads[k]
             points[m.joint_index(name)] = base + 4.0 * direction / np.linalg.norm(direction)
         measured = robot.measure(points)
-        defaults.append(measured[DEFAULT_MAXIMISE])
+        defaults.append(measured[DEFAULT_MEASURE])
         distances.append(measured["distance"])
         dets.append(abs(float(icrgraph.jacobian_indices(m.with_configuration(points))
                               .determinant)))

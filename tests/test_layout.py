@@ -103,6 +103,7 @@ def test_a_moved_module_still_imports_with_a_warning_naming_its_home(old):
     with pytest.warns(DeprecationWarning, match=MOVED[old].replace(".", r"\.")):
         module = importlib.import_module(f"icrgraph.{old}")
     assert module is importlib.import_module(MOVED[old])
+    assert module.__spec__.name == MOVED[old]   # the module keeps its own spec
 
 
 def test_the_public_names_import_from_the_top_and_from_their_subpackage():
@@ -126,7 +127,13 @@ def test_every_exception_class_is_in_errors_and_no_built_in_is_raised():
     for name, path in MODULES.items():
         if name == "icrgraph.backend._kernels":   # numba source: no icrgraph classes in it
             continue
-        for node in ast.walk(ast.parse(path.read_text())):
+        tree = ast.parse(path.read_text())
+        # a module's __getattr__ must raise AttributeError: Python's protocol, not a choice
+        protocol = {id(n) for f in ast.walk(tree) if isinstance(f, ast.FunctionDef)
+                    and f.name == "__getattr__" for n in ast.walk(f)}
+        for node in ast.walk(tree):
+            if id(node) in protocol:
+                continue
             if isinstance(node, ast.ClassDef) and name != "icrgraph.errors" and any(
                     getattr(b, "id", "").endswith(("Error", "Exception")) for b in node.bases):
                 classes.append(f"{name}.{node.name}")
@@ -136,3 +143,12 @@ def test_every_exception_class_is_in_errors_and_no_built_in_is_raised():
                     raised.append(f"{name}:{node.lineno} {exc.id}")
     assert not classes
     assert not raised
+
+
+def test_the_renamed_public_names_still_work_with_a_warning():
+    import icrgraph.measures as measures
+
+    with pytest.warns(DeprecationWarning, match="DEFAULT_MEASURE"):
+        assert measures.DEFAULT_MAXIMISE == measures.DEFAULT_MEASURE == icrgraph.DEFAULT_MEASURE
+    with pytest.warns(DeprecationWarning, match="fit_for_maximizing"):
+        assert measures.fit_for_maximising is measures.fit_for_maximizing

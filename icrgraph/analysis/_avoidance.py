@@ -21,7 +21,7 @@ import numpy as np
 from icrgraph.analysis._analysis import Analysis, Array, analyze, as_robot, edge_value
 from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
 from icrgraph.kinematics._state import State
-from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY, measure
+from icrgraph.measures import DEFAULT_MEASURE, REGISTRY, measure
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._results import Arc, SelfMotion
 from icrgraph.robot._robot import Robot
@@ -167,14 +167,14 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
     return _maximize(before, str(maximize), jacobian_length, cross_singularities)
 
 
-def maximising_warning(name: str) -> str:
+def maximizing_warning(name: str) -> str:
     """Why maximising measure ``name`` is unsafe ('' if it is fit)."""
     entry = measure(name)
     if entry.at_every_singularity:
         return ""
     fit = ", ".join(m.name for m in REGISTRY.values() if m.at_every_singularity)
     return (f"maximising {name!r}, which does not vanish at every singularity: {entry.note}. "
-            f"The measures fit for maximising are {fit} (the default: {DEFAULT_MAXIMISE})")
+            f"The measures fit for maximising are {fit} (the default: {DEFAULT_MEASURE})")
 
 
 def _finish(before: Analysis, state: State, method: str, jacobian_length: float,
@@ -375,7 +375,7 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
 
     robot = before.robot
     positions = robot.positions
-    warning = maximising_warning(name)
+    warning = maximizing_warning(name)
     warnings = (warning,) if warning else ()
     if len(robot.redundant) == 1:
         sweep = robot.self_motion(before.state)

@@ -18,7 +18,7 @@ from icrgraph.analysis._plans import (
 )
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError
 from icrgraph.kinematics._state import State
-from icrgraph.measures import DEFAULT_MAXIMISE
+from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
 
@@ -27,7 +27,7 @@ __all__ = ["plan_between"]
 
 # -- point to point ------------------------------------------------------------------------
 def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, clearance: float,
-                 measure: str = DEFAULT_MAXIMISE, steps: int = 12, width: int = 4,
+                 measure: str = DEFAULT_MEASURE, steps: int = 12, width: int = 4,
                  turns: int = 2, redundancy: int | None = None, margin: float = 0.25,
                  degrees: bool = False, inverse_clearance: float | None = None,
                  progress: Progress | None = None) -> Plan:

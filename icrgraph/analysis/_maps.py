@@ -214,7 +214,7 @@ def singularity_map(
     incremental = len(robot.redundant) == 1 and robot.redundant[0].angular
     blocks = range(0, gx.size, chunk)
     total, done = len(angles) * len(blocks) * len(choices), 0
-    maximise = mode == "maximize" and bool(robot.redundant)
+    maximized = mode == "maximize" and bool(robot.redundant)
 
     def mapped(result: Any) -> Array:
         """Return the value mapped at each configuration of an evaluation."""
@@ -238,7 +238,7 @@ def singularity_map(
             previous = {}
             for index, choice in enumerate(choices):
                 result = placed
-                if maximise:
+                if maximized:
                     # One angle: walk outwards from the file's value, each sample from the
                     # last one on its side, so every step of the continuation is short.
                     # Two back on the same side: the prediction of the next (see
@@ -262,7 +262,7 @@ def singularity_map(
     # The worst over the orientations; NaN (unreachable at one of them) wins.
     worst = np.minimum.reduce([best_at(phi) for phi in angles])
     values = np.where(np.isfinite(worst), worst, np.nan).reshape(gy.shape)
-    return SingularityMap(xs, ys, values, measure, "maximize" if maximise else "fixed",
+    return SingularityMap(xs, ys, values, measure, "maximize" if maximized else "fixed",
                           angles, robot, kind)
 
 

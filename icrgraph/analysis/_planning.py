@@ -3,7 +3,7 @@
 With the ICR clearance: the paper's future work, "geometric planners of singularity-free paths".
 
 The *clearance* of a configuration is a measure of the registry that vanishes at every
-singularity (default :data:`~icrgraph.measures.DEFAULT_MAXIMISE`, the projective spread of
+singularity (default :data:`~icrgraph.measures.DEFAULT_MEASURE`, the projective spread of
 the platform-base centres; see docs/singularity.md). Five methods plan the redundant
 parameters along a given path of platform poses:
 
@@ -71,7 +71,7 @@ from icrgraph.analysis._plans import (
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._state import Parameter, State
-from icrgraph.measures import DEFAULT_MAXIMISE
+from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
 
@@ -118,7 +118,7 @@ def place_start(robot: Robot, path: PlatformPath, start: State | None) -> State:
 
 
 def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance: float = 0.0,
-              measure: str = DEFAULT_MAXIMISE, rate: npt.ArrayLike | None = None,
+              measure: str = DEFAULT_MEASURE, rate: npt.ArrayLike | None = None,
               per_second: bool = False, grid: int | Sequence[int] | None = None,
               refine: int = 8, lam: float = 2.0, start: State | None = None,
               begin: str = "arc", inverse_clearance: float | None = None,

@@ -193,6 +193,6 @@ def centre_options(p: argparse.ArgumentParser) -> None:
 
 
 def registry() -> tuple[list[str], Any, str]:
-    from icrgraph.measures import DEFAULT_MAXIMISE, REGISTRY
+    from icrgraph.measures import DEFAULT_MEASURE, REGISTRY
 
-    return list(REGISTRY), REGISTRY, DEFAULT_MAXIMISE
+    return list(REGISTRY), REGISTRY, DEFAULT_MEASURE

@@ -152,7 +152,7 @@ def add_plan(commands: Any, want: Callable[[str], bool]) -> None:
     p = commands.add_parser(
         "plan", help="plan the redundancy along a platform path, or a path between two poses")
     if want("plan"):
-        measures, REGISTRY, DEFAULT_MAXIMISE = registry()
+        measures, REGISTRY, DEFAULT_MEASURE = registry()
         p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
         p.add_argument("path", metavar="PATH", nargs="?",
                        help="the platform path: YAML (poses or waypoints) or CSV "
@@ -171,9 +171,9 @@ def add_plan(commands: Any, want: Callable[[str], bool]) -> None:
                                                            "jacobian", "all"],
                        help="fixed (baseline), lambda (the paper's, per sample), gradient "
                        "(local), dp (global, default), jacobian (dp on 1/cond J), or all")
-        p.add_argument("--measure", default=DEFAULT_MAXIMISE,
+        p.add_argument("--measure", default=DEFAULT_MEASURE,
                        choices=[n for n in measures if REGISTRY[n].at_every_singularity],
-                       help=f"the clearance (default {DEFAULT_MAXIMISE})")
+                       help=f"the clearance (default {DEFAULT_MEASURE})")
         p.add_argument("--rate", type=float, default=None, metavar="R",
                        help="largest change of each redundant parameter per sample (degrees or "
                        "length; default 5 deg or 5%% of the size)")

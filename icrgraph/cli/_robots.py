@@ -333,15 +333,15 @@ def add_avoid(commands: Any, want: Callable[[str], bool]) -> None:
     p = commands.add_parser(
         "avoid", help="reconfigure through the redundancy, platform fixed, away from singularity")
     if want("avoid"):
-        measures, _, DEFAULT_MAXIMISE = registry()
+        measures, _, DEFAULT_MEASURE = registry()
         mechanism_argument(p)
         how = p.add_mutually_exclusive_group(required=True)
         how.add_argument("--lambda", dest="lam", type=float, metavar="L",
                          help="move the moving centre to R* = S + L d (L > 1)")
         how.add_argument("--maximize", metavar="MEASURE", choices=measures, nargs="?",
-                         const=DEFAULT_MAXIMISE,
+                         const=DEFAULT_MEASURE,
                          help=f"maximise a measure ({', '.join(measures)}; default "
-                         f"{DEFAULT_MAXIMISE}, which vanishes at every singularity)")
+                         f"{DEFAULT_MEASURE}, which vanishes at every singularity)")
         p.add_argument("--cross-singularities", action="store_true",
                        help="search the whole self-motion, not only the singularity-free arc of "
                        "the current configuration (the real robot cannot pass a singularity)")
