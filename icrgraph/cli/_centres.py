@@ -45,7 +45,7 @@ def cmd_icr(args: argparse.Namespace) -> int:
         m, without = load_mechanism(DEFAULT_MECHANISM), link_names(args.without) or ("4",)
     else:
         m, without = load_mechanism(args.mechanism), link_names(args.without)
-    from icrgraph.icr._steps import BOUND, FLAGS, SINGULAR
+    from icrgraph.icr._steps import BOUND, FLAGS, SINGULAR, How
 
     plan = icr_plan(m, without=without, actuators=actuator_choice(args, m))
     centres = plan.evaluate()
@@ -68,8 +68,8 @@ def cmd_icr(args: argparse.Namespace) -> int:
     lines = [("pair", "x", "y", "how")]
     for row, pair in zip(rows, plan.chain.body_pairs, strict=True):
         step = by_pair[pair]
-        step = by_pair[step.same] if step.method == "same" else step
-        how = row["method"] if step.method != "rest" else "no relative motion"
+        step = by_pair[step.same] if step.method is How.SAME else step
+        how = row["method"] if step.method is not How.REST else "no relative motion"
         if how == "joint":
             how += " " + plan.chain.pairs[step.source].source
         if row.get("at_infinity"):

@@ -11,6 +11,7 @@ from ._solve import velocity_centres as velocity_centres
 from ._steps import BOUND as BOUND
 from ._steps import FLAGS as FLAGS
 from ._steps import METHODS as METHODS
+from ._steps import How as How
 from ._steps import Step as Step
 from ._steps import Steps as Steps
 from ._trace import OPCODES as OPCODES
@@ -25,6 +26,7 @@ __all__ = [
     "OPCODES",
     "CentreKernel",
     "Centres",
+    "How",
     "ICRPlan",
     "PointAtInfinity",
     "Program",

@@ -29,6 +29,7 @@ from icrgraph.icr._steps import (
     UNDEFINED,
     VELOCITY,
     Array,
+    How,
     Step,
     Steps,
 )
@@ -210,21 +211,21 @@ def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> tuple
     singular = velocity.all().singular if check else np.zeros(batch, dtype=bool)
     for step in plan.steps:
         at = chain.position(*step.pair)
-        if step.method == "joint":
+        if step.method is How.JOINT:
             h[:, at], _ = unit(_primary(chain, step.source, local, axes))
             error[:, at] = SAFETY * EPS
             if check:   # two bodies pinned together but at rest: every point is a centre
                 flags[velocity.all().still[:, at], at] = STILL
             continue
-        if step.method == "same":
+        if step.method is How.SAME:
             other = chain.position(*step.same)
             h[:, at], methods[:, at] = h[:, other], methods[:, other]
             error[:, at], flags[:, at] = error[:, other], flags[:, other]
             continue
-        if step.method == "rest":
+        if step.method is How.REST:
             methods[:, at], flags[:, at], error[:, at] = UNDEFINED, REST, 0.0
             continue
-        if step.method == "velocity":
+        if step.method is How.VELOCITY:
             found = velocity.all()
             h[:, at], error[:, at] = found.centres[:, at], found.error[:, at]
             methods[:, at] = VELOCITY

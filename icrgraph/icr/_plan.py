@@ -35,6 +35,7 @@ from icrgraph.icr._steps import (
     UNDEFINED,
     VELOCITY,
     Array,
+    How,
     Step,
     Steps,
     ordered_pair,
@@ -264,11 +265,12 @@ class ICRPlan(Steps):
         In the order of the chain's body pairs.
         """
         by_pair = {step.pair: step for step in self.steps}
-        codes = {"joint": JOINT, "kennedy": KENNEDY, "rest": UNDEFINED, "velocity": VELOCITY}
+        codes = {How.JOINT: JOINT, How.KENNEDY: KENNEDY, How.REST: UNDEFINED,
+                 How.VELOCITY: VELOCITY}
 
         def code(pair: tuple[int, int]) -> int:
             step = by_pair[pair]
-            return code(step.same) if step.method == "same" else codes[step.method]
+            return code(step.same) if step.method is How.SAME else codes[step.method]
 
         return np.array([code(p) for p in self.chain.body_pairs], dtype=np.int8)
 
@@ -348,9 +350,9 @@ class ICRPlan(Steps):
         out = []
         for step in self.steps:
             source = step
-            while source.method == "same" and source.same in by_pair:
+            while source.method is How.SAME and source.same in by_pair:
                 source = by_pair[source.same]
-            if source.method != "joint":
+            if source.method is not How.JOINT:
                 continue
             pair = chain.pairs[source.source]
             if pair.joint_kind.centre == "point" and pair.ratio is None:
@@ -445,17 +447,17 @@ class ICRPlan(Steps):
                 continue
             used.add(pair)
             step = by_pair[pair]
-            if step.method == "kennedy":
+            if step.method is How.KENNEDY:
                 i, j = pair
                 for k in step.via[:max(0, 2 - len(step.lines))]:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
-            elif step.method == "same":
+            elif step.method is How.SAME:
                 todo.append(step.same)
         out = []
         for step in self.steps:
             if step.pair not in used:
                 continue
-            if step.method == "joint":
+            if step.method is How.JOINT:
                 pair = self.chain.pairs[step.source]
                 if pair.ratio is not None:
                     c1, c2 = (joints[k].name for k in pair.axis_pins)
@@ -474,7 +476,7 @@ class ICRPlan(Steps):
                     j = joints[pair.axis_joint].name
                     text = (f"(-{symbol('v', j)}, {symbol('u', j)}, 0): the direction normal "
                             f"to the slide {j} (at infinity)")
-            elif step.method == "kennedy":
+            elif step.method is How.KENNEDY:
                 i, j = step.pair
                 lines = [f"n_{self.chain.pairs[k].source}" for k in step.lines[:2]]
                 lines += [f"({name(ordered_pair(i, k))}{times}{name(ordered_pair(k, j))})"
@@ -494,7 +496,7 @@ class ICRPlan(Steps):
                                 f"({symbol('x', other)}, {symbol('y', other)}, 1): the common "
                                 f"normal of {pair.source}, through {pin} and {other}")
                     out.append((f"n_{pair.source}", given))
-            elif step.method == "same":
+            elif step.method is How.SAME:
                 text = f"{name(step.same)} (the two bodies at relative rest share it)"
             else:
                 text = "from velocity analysis (closure stalls here)"
@@ -524,7 +526,7 @@ class ICRPlan(Steps):
         joints = self.chain.mechanism.joints
         h: dict[tuple[int, int], Any] = {}
         for step in self.steps:
-            if step.method == "joint":
+            if step.method is How.JOINT:
                 pair = self.chain.pairs[step.source]
                 if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
                     a, b = (joints[p].name for p in pair.axis_pins)
@@ -543,7 +545,7 @@ class ICRPlan(Steps):
                 else:
                     name = joints[pair.axis_joint].name
                     h[step.pair] = sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
-            elif step.method == "kennedy":
+            elif step.method is How.KENNEDY:
                 i, j = step.pair
                 lines = []
                 for k in step.lines[:2]:
@@ -562,7 +564,7 @@ class ICRPlan(Steps):
                     lines.append(None if p is None or q is None else p.cross(q))
                 if None not in lines:
                     h[step.pair] = lines[0].cross(lines[1])
-            elif step.method == "same" and step.same in h:
+            elif step.method is How.SAME and step.same in h:
                 h[step.pair] = h[step.same]
         return h
 
@@ -624,7 +626,7 @@ def icr_plan(
     --------
     >>> import icrgraph
     >>> plan = icr_plan(icrgraph.load("fourbar"))
-    >>> [step.method for step in plan.steps]
+    >>> [str(step.method) for step in plan.steps]
     ['joint', 'joint', 'joint', 'joint', 'kennedy', 'kennedy']
     """
     chain = (mechanism if isinstance(mechanism, Chain)
@@ -668,7 +670,7 @@ def icr_plan(
                 pin.setdefault(key, pair.point)
             if key not in depth:
                 depth[key] = 0
-                steps.append(Step(key, "joint", source=index))
+                steps.append(Step(key, How.JOINT, source=index))
     unknown = [(i, j) for i, j in chain.body_pairs
                if i in reps and j in reps and (i, j) not in depth]
     stalled: tuple[tuple[int, int], ...] = ()
@@ -683,7 +685,7 @@ def icr_plan(
                 cost = sorted([0] * len(given) + [max(depth[ordered_pair(i, k)],
                                                       depth[ordered_pair(k, j)]) for k in ks])
                 depth[(i, j)] = 1 + cost[1]
-                steps.append(Step((i, j), "kennedy", tuple(ks), lines=tuple(given[:2])))
+                steps.append(Step((i, j), How.KENNEDY, tuple(ks), lines=tuple(given[:2])))
             unknown = [u for u in unknown if u not in new]
             continue
         if not stalled:
@@ -691,13 +693,13 @@ def icr_plan(
         seed = max(unknown, key=lambda u: _close(n, known | {u}, [v for v in unknown if v != u],
                                                  normals))
         depth[seed] = 0
-        steps.append(Step(seed, "velocity"))
+        steps.append(Step(seed, How.VELOCITY))
         unknown.remove(seed)
     for i, j in chain.body_pairs:   # pairs across clusters take their representatives' centre
         if rep[i] == rep[j]:
-            steps.append(Step((i, j), "rest"))
+            steps.append(Step((i, j), How.REST))
         elif (i, j) not in depth:
-            steps.append(Step((i, j), "same", same=ordered_pair(rep[i], rep[j])))
+            steps.append(Step((i, j), How.SAME, same=ordered_pair(rep[i], rep[j])))
     # Every third body whose two centres come earlier is an alternative, shallowest first.
     # (As matrices over the bodies: one comparison a step, not a scan of every body.)
     order = np.full((n, n), len(steps) + 1)
@@ -708,7 +710,7 @@ def icr_plan(
         deep[i, j] = deep[j, i] = d
     final = []
     for index, step in enumerate(steps):
-        if step.method == "kennedy":
+        if step.method is How.KENNEDY:
             i, j = step.pair
             ks = np.flatnonzero((order[i] < index) & (order[j] < index))
             ks = ks[(ks != i) & (ks != j)]
@@ -720,7 +722,7 @@ def icr_plan(
             if second is not None:
                 ks.remove(second)
                 ks.insert(1, second)
-            step = Step(step.pair, "kennedy", tuple(ks[:MAX_ALTERNATIVES]), lines=step.lines)
+            step = Step(step.pair, How.KENNEDY, tuple(ks[:MAX_ALTERNATIVES]), lines=step.lines)
         final.append(step)
     return ICRPlan(chain=chain, steps=tuple(final), stalled=stalled)
 

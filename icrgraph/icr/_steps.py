@@ -9,8 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
+from enum import StrEnum
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, Literal, Self
+from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
 import numpy.typing as npt
@@ -21,7 +22,7 @@ from icrgraph.structure._chain import Chain
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["BOUND", "FLAGS", "METHODS", "Step", "Steps"]
+__all__ = ["BOUND", "FLAGS", "METHODS", "How", "Step", "Steps"]
 
 
 Array = npt.NDArray[np.float64]
@@ -57,6 +58,35 @@ FLAGS = (
 )
 
 
+class How(StrEnum):
+    """How a step finds its centre (a string: ``How.KENNEDY == "kennedy"``).
+
+    Attributes
+    ----------
+    JOINT : str
+        The primary centre a joint gives (a pin, or the point at infinity normal to a slide).
+    KENNEDY : str
+        The meet of two lines through known centres (Aronhold–Kennedy).
+    VELOCITY : str
+        From velocity analysis, where closure stalls.
+    SAME : str
+        The centre of another pair (two bodies at relative rest share every centre).
+    REST : str
+        None: the two bodies never move relative to each other.
+
+    Examples
+    --------
+    >>> How.KENNEDY == "kennedy", [h.value for h in How]
+    (True, ['joint', 'kennedy', 'velocity', 'same', 'rest'])
+    """
+
+    JOINT = "joint"
+    KENNEDY = "kennedy"
+    VELOCITY = "velocity"
+    SAME = "same"
+    REST = "rest"
+
+
 @dataclass(frozen=True)
 class Step:
     """How one centre is found.
@@ -70,11 +100,11 @@ class Step:
     --------
     >>> import icrgraph
     >>> icrgraph.icr_plan(icrgraph.load("fourbar")).step_for(1, 3).method
-    'kennedy'
+    <How.KENNEDY: 'kennedy'>
     """
 
     pair: tuple[int, int]
-    method: Literal["joint", "kennedy", "velocity", "same", "rest"]
+    method: How
     via: tuple[int, ...] = ()
     source: int | None = None
     same: tuple[int, int] | None = None
@@ -119,7 +149,7 @@ class Steps:
     @cached_property
     def rest(self) -> frozenset[tuple[int, int]]:
         """The body pairs that never move relative to each other (no centre)."""
-        return frozenset(step.pair for step in self.steps if step.method == "rest")
+        return frozenset(step.pair for step in self.steps if step.method is How.REST)
 
     # -- reading the plan -------------------------------------------------------------------
     def name(self, pair: tuple[int, int]) -> str:
@@ -167,7 +197,7 @@ class Steps:
         --------
         >>> import icrgraph
         >>> icrgraph.icr_plan(icrgraph.load("fourbar")).step_for(1, 3).method
-        'kennedy'
+        <How.KENNEDY: 'kennedy'>
         """
         key = self.chain.pair_of(a, b)
         for step in self.steps:
@@ -197,18 +227,18 @@ class Steps:
         """
         step = self.step_for(a, b)
         i, j = step.pair
-        if step.method == "joint":
+        if step.method is How.JOINT:
             pair = self.chain.pairs[step.source]
             what = ("contact point, on the line of the profiles' centres" if pair.ratio
                     is not None else "pin" if pair.joint_kind.centre == "point"
                     else "slide (at infinity, normal to it)")
             return f"{self.name(step.pair)} = joint {pair.source} ({what})"
-        if step.method == "velocity":
+        if step.method is How.VELOCITY:
             return f"{self.name(step.pair)} = from velocity analysis (closure stalls)"
-        if step.method == "rest":
+        if step.method is How.REST:
             return (f"{self.name(step.pair)}: none (the two bodies never move relative to each "
                     "other)")
-        if step.method == "same":
+        if step.method is How.SAME:
             return (f"{self.name(step.pair)} = {self.name(step.same)} (bodies at relative rest "
                     "share their centres)")
         lines = [self.chain.pairs[k].joint_kind.line_words.format(self.chain.pairs[k].source)
@@ -258,13 +288,13 @@ class Steps:
         for order, step in enumerate(self.steps):
             i, j = step.pair
             data: dict[str, Any] = {"method": step.method, "order": order}
-            if step.method == "kennedy":
+            if step.method is How.KENNEDY:
                 data["triangles"] = tuple((names[i], names[k], names[j])
                                           for k in step.via[:max(0, 2 - len(step.lines))])
                 data["alternatives"] = tuple(names[k] for k in step.via)
                 if step.lines:
                     data["normals"] = tuple(self.chain.pairs[k].source for k in step.lines)
-            if step.method == "joint":
+            if step.method is How.JOINT:
                 data["joint"] = self.chain.pairs[step.source].source
             graph.add_edge(names[i], names[j], **data)
         return graph
@@ -303,21 +333,21 @@ class Steps:
                 continue
             keep.add(pair)
             step = by_pair[pair]
-            if step.method == "kennedy":   # every alternative: it may be the better one
+            if step.method is How.KENNEDY:   # every alternative: it may be the better one
                 i, j = step.pair
                 for k in step.via:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
-            if step.method == "same":
+            if step.method is How.SAME:
                 todo.append(step.same)
         steps = []
         for step in self.steps:
             if step.pair not in keep:
                 continue
-            if step.method == "kennedy":
+            if step.method is How.KENNEDY:
                 i, j = step.pair
                 via = tuple(k for k in step.via
                             if ordered_pair(i, k) in keep and ordered_pair(k, j) in keep)
-                step = Step(step.pair, "kennedy", via, lines=step.lines)
+                step = Step(step.pair, How.KENNEDY, via, lines=step.lines)
             steps.append(step)
         cache[key] = replace(self, steps=tuple(steps))
         return cache[key]

@@ -22,7 +22,7 @@ import numpy.typing as npt
 
 from icrgraph.errors import ArgumentError
 from icrgraph.geometry import Frame
-from icrgraph.icr._steps import BOUND, EPS, SAFETY, Steps, ordered_pair
+from icrgraph.icr._steps import BOUND, EPS, SAFETY, How, Steps, ordered_pair
 from icrgraph.model._kinds import KINDS
 
 __all__ = ["OPCODES", "CentreKernel", "Program"]
@@ -327,7 +327,7 @@ class CentreKernel:
             wanted = [k for k in keys if k not in plan.rest]
             value: dict[tuple[int, int], tuple] = {}   # pair -> (vector, its norm, error)
             for step in (plan.needed_for(wanted).steps if wanted else ()):
-                if step.method == "joint":
+                if step.method is How.JOINT:
                     pair = chain.pairs[step.source]
                     if pair.ratio is not None:   # a contact, where its centres put it
                         c1, c2 = pair.axis_pins
@@ -344,10 +344,10 @@ class CentreKernel:
                         vector = (t.sub(zero, uy[j]), ux[j], zero)
                     value[step.pair] = (vector, t.sqrt(t.norm2(vector)), rounding)
                     continue
-                if step.method == "same":
+                if step.method is How.SAME:
                     value[step.pair] = value[step.same]
                     continue
-                if step.method != "kennedy":
+                if step.method is not How.KENNEDY:
                     raise ArgumentError(f"a plan with {step.method} steps has no compiled form")
                 i, j = step.pair
                 lines = []

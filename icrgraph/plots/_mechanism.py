@@ -17,6 +17,7 @@ import numpy.typing as npt
 
 from icrgraph.geometry import convex_hull
 from icrgraph.icr._plan import ICRPlan, icr_plan
+from icrgraph.icr._steps import How
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.plots._base import (
@@ -311,7 +312,7 @@ def draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
     if kennedy_lines and target is not None:
         needed = plan.needed_for([tuple(sorted(target))])
         for step in needed.steps:
-            if step.method != "kennedy":
+            if step.method is not How.KENNEDY:
                 continue
             i, j = step.pair
             for k in step.via[:2]:
