@@ -66,6 +66,7 @@ from icrgraph.analysis._plans import (
     MAX_CONFIGURATIONS,
     METHODS,
     Plan,
+    Request,
     scores_of,
 )
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
@@ -209,14 +210,14 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     robot.prepare(len(path) * (360 if grid is None else int(np.prod(grid)))
                   if method in ("dp", "jacobian") else len(path))
     first = place_start(robot, path, start)
-    common = dict(robot=robot, path=path, measure=measure, clearance=float(clearance),
-                  rate=rates, inverse_clearance=inverse_clearance)
+    request = Request(robot=robot, path=path, measure=measure, clearance=float(clearance),
+                      rate=rates, inverse_clearance=inverse_clearance)
     if method in ("dp", "jacobian"):
-        return _plan_dp(first, rates, method, grid, refine, begin, progress, common)
+        return _plan_dp(first, rates, method, grid, refine, begin, progress, request)
     if method == "lambda" and len(robot.redundant) != 1:
         raise NoRedundancyError(f"the lambda method moves one redundant parameter; "
                                 f"{robot.mechanism.name} has {len(robot.redundant)}")
-    return _plan_local(first, rates, method, lam, progress, common)
+    return _plan_local(first, rates, method, lam, progress, request)
 
 
 def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
@@ -240,10 +241,9 @@ def _local_step(robot: Robot, state: State, targets: Array, pose: Array) -> Stat
 
 
 def _plan_local(first: State, rates: Array, method: str, lam: float,
-                progress: Progress | None, common: dict[str, Any]) -> Plan:
-    robot: Robot = common["robot"]
-    path: PlatformPath = common["path"]
-    name = common["measure"]
+                progress: Progress | None, request: Request) -> Plan:
+    robot, path = request.robot, request.path
+    name = request.measure
     positions = robot.positions
     params = robot.redundant
     angular = np.array([p.angular for p in params])
@@ -298,7 +298,7 @@ def _plan_local(first: State, rates: Array, method: str, lam: float,
     if method == "lambda":
         notes.append(f"λ = {lam:g} at every sample, d from the fixed-redundancy configuration")
     return Plan(states=State(z, platform), method=method, notes=tuple(notes), failed=failed,
-                **common)
+                **request.fields())
 
 
 def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: float,
@@ -354,11 +354,10 @@ def _describe_rate(params: Sequence[Parameter], rates: Array) -> str:
 
 
 def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
-             begin: str, progress: Progress | None, common: dict[str, Any]) -> Plan:
-    robot: Robot = common["robot"]
-    path: PlatformPath = common["path"]
-    criterion = JACOBIAN if method == "jacobian" else common["measure"]
-    required = common["clearance"] if method == "dp" else -math.inf
+             begin: str, progress: Progress | None, request: Request) -> Plan:
+    robot, path = request.robot, request.path
+    criterion = JACOBIAN if method == "jacobian" else request.measure
+    required = request.clearance if method == "dp" else -math.inf
     params = robot.redundant
     K = len(path)
     grid = redundancy_grid(robot, first, rates[0],
@@ -386,7 +385,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             progress(k + 1, K, f"{method}: configurations")
     flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
     shape = (K, *grid.shape)
-    inverse = common["inverse_clearance"]
+    inverse = request.inverse_clearance
     values, signs = (a.reshape(shape) for a in scores_of(robot, flat, criterion, inverse))
     empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
     if empty.size:
@@ -452,7 +451,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             f"({grid.describe()}; {K} samples); ask for less clearance, relax the rate "
             "limit, refine the grid, or change the path")
     return Plan(states=chosen, method=method, notes=tuple(notes), criterion=criterion,
-                meta={"grid_value": value, "grid": grid.describe()}, **common)
+                meta={"grid_value": value, "grid": grid.describe()}, **request.fields())
 
 
 def _levels(refine: int, r: int) -> int:

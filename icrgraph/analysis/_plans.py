@@ -57,6 +57,65 @@ def unwrap(values: Array, parameters: Sequence[Parameter]) -> Array:
 
 # -- the result ----------------------------------------------------------------------------
 @dataclass(frozen=True)
+class Request:
+    """What a plan is asked for, whichever method plans it.
+
+    Attributes
+    ----------
+    robot : Robot
+        The robot.
+    path : PlatformPath
+        The platform's path.
+    measure : str
+        The clearance's measure, a name in :data:`~icrgraph.measures.REGISTRY`.
+    clearance : float
+        The least clearance asked for (the dp method's).
+    rate : ndarray
+        The redundancy's rate limit between samples, one a redundant parameter.
+    inverse_clearance : float or None
+        The least leg length kept, where asked.
+
+    Examples
+    --------
+    >>> import icrgraph, numpy as np
+    >>> from icrgraph.analysis import PlatformPath
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((2, 3)))
+    >>> request = Request(robot, path, "projective", 0.1, np.array([0.5]), None)
+    >>> sorted(request.fields())[:3]
+    ['clearance', 'inverse_clearance', 'measure']
+    """
+
+    robot: Robot
+    path: PlatformPath
+    measure: str
+    clearance: float
+    rate: Array
+    inverse_clearance: float | None
+
+    def fields(self) -> dict[str, Any]:
+        """Return the request as the keyword arguments of a :class:`Plan`.
+
+        Returns
+        -------
+        dict
+            ``robot``, ``path``, ``measure``, ``clearance``, ``rate``, ``inverse_clearance``.
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> from icrgraph.analysis import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((2, 3)))
+        >>> Request(robot, path, "projective", 0.1, np.array([0.5]), None).fields()["measure"]
+        'projective'
+        """
+        return {"robot": self.robot, "path": self.path, "measure": self.measure,
+                "clearance": self.clearance, "rate": self.rate,
+                "inverse_clearance": self.inverse_clearance}
+
+
+@dataclass(frozen=True)
 class Plan:
     """A redundancy trajectory along a platform path, and everything measured on it.
 
