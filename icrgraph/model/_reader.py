@@ -263,6 +263,40 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
 
     raw_links = data.get("links") if isinstance(data.get("links"), dict) else {}
     raw_joints = data.get("joints") if isinstance(data.get("joints"), dict) else {}
+    if _too_large(document, raw_links, raw_joints):
+        return None
+    _check_names(document, raw_links, raw_joints, add)
+    links = _read_links(document, raw_links, broken, add)
+    joints: list[Joint] = []
+    # some joint's links could not be read: skip the graph-wide checks
+    complete = [True]
+    unplaced: set[str] = set()   # joints whose position means nothing
+    for name, fields in raw_joints.items():
+        joint = _read_joint(document, name, fields, raw_links, schema_checked, add, unplaced,
+                            complete)
+        if joint is None:
+            complete[0] = False
+        else:
+            joints.append(joint)
+    _check_contacts(document, joints, add)
+    _check_cams(document, joints, links, add)
+    ground, platform, redundant = _read_roles(document, data, raw_links, raw_joints, add)
+
+    if complete[0] and raw_links and raw_joints:
+        _check_graph(document, links, joints, ground, platform, add, unplaced)
+
+    document.problems.extend(problems)
+    if document.problems or ground is None:
+        return None
+    return dict(
+        name=str(data.get("name")), links=tuple(links), joints=tuple(joints), ground=ground,
+        platform=platform, title=str(data.get("title", "")),
+        description=str(data.get("description", "")), source=str(data.get("source", "")),
+        units=str(data.get("units", "")), redundant=tuple(redundant), origin=origin,
+    )
+
+
+def _too_large(document: Document, raw_links: dict[str, Any], raw_joints: dict[str, Any]) -> bool:
     for kind, table, limit in (("links", raw_links, MAX_LINKS), ("joints", raw_joints,
                                                                   MAX_JOINTS)):
         if len(table) > limit:
@@ -270,10 +304,12 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
                 f"the mechanism has {len(table):,} {kind}, more than the {limit:,} icrgraph "
                 "analyses in bounded time and memory", (kind,),
                 "split it into sub-mechanisms, or check the file was generated as meant"))
-            return None
-    link_names = list(raw_links)
+            return True
+    return False
 
-    links: list[Link] = []
+
+def _check_names(document: Document, raw_links: dict[str, Any], raw_joints: dict[str, Any],
+                 add: Any) -> None:
     for kind, table in (("link", raw_links), ("joint", raw_joints)):
         for name in table:
             if not _NAME.fullmatch(name):
@@ -283,6 +319,11 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
                     (f"{kind}s", name),
                     "rename it with letters, digits and - _ . only, e.g. "
                     f"{_suggest(name)!r}"))
+
+
+def _read_links(document: Document, raw_links: dict[str, Any], broken: set[tuple[str, ...]],
+                add: Any) -> list[Link]:
+    links: list[Link] = []
     for name, fields in raw_links.items():
         fields = fields if isinstance(fields, dict) else {}
         if ("links", name) in broken:
@@ -295,104 +336,112 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
         links.append(Link(name=name, label=str(fields.get("label", "")),
                           actuated=fields.get("actuated"), range=bounds,
                           description=str(fields.get("description", ""))))
+    return links
 
-    joints: list[Joint] = []
-    incomplete = False  # some joint's links could not be read: skip the graph-wide checks
-    unplaced: set[str] = set()
-    for name, fields in raw_joints.items():
-        path = ("joints", name)
-        if not isinstance(fields, dict):
-            incomplete = True
-            continue
-        members_raw = fields.get("links")
-        members: list[str] = []
-        if isinstance(members_raw, list):
-            members = [_name(document, (*path, "links", str(i)), v)
-                       for i, v in enumerate(members_raw)]
+
+def _read_joint(document: Document, name: str, fields: Any, raw_links: dict[str, Any],
+                schema_checked: bool, add: Any, unplaced: set[str],
+                complete: list[bool]) -> Joint | None:
+    """Read one joint; None where it is not a mapping.
+
+    ``complete`` is cleared where its links cannot be read.
+    """
+    link_names = list(raw_links)
+    path = ("joints", name)
+    if not isinstance(fields, dict):
+        return None
+    members_raw = fields.get("links")
+    members: list[str] = []
+    if isinstance(members_raw, list):
+        members = [_name(document, (*path, "links", str(i)), v)
+                   for i, v in enumerate(members_raw)]
+    else:
+        complete[0] = False
+    for i, member in enumerate(members):
+        if member not in raw_links:
+            close = difflib.get_close_matches(member, link_names, n=1)
+            add(document.problem(
+                f"joint {name!r} names the unknown link {member!r}",
+                (*path, "links", str(i)),
+                (f"did you mean {close[0]!r}? " if close else "")
+                + f"links are: {', '.join(link_names)}"))
+        elif members.index(member) != i:
+            add(document.problem(
+                f"joint {name!r} names link {member!r} twice", (*path, "links", str(i)),
+                "list each link once"))
+    kind = fields.get("type")
+    joint_kind = KINDS.get(kind) if isinstance(kind, str) else None
+    if joint_kind is not None and joint_kind.max_links is not None and (
+            len(members) > joint_kind.max_links):
+        add(document.problem(
+            f"{kind} joint {name!r} connects {len(members)} links; a "
+            f"{joint_kind.title} joint joins exactly "
+            f"{'two' if joint_kind.max_links == 2 else joint_kind.max_links}", (*path, "links"),
+            f"split it into one {kind} joint per pair of links"))
+    if fields.get("actuated") and joint_kind is not None and joint_kind.variable is None:
+        add(document.problem(
+            f"{kind} joint {name!r} is actuated, but a {joint_kind.title} has no single "
+            f"joint variable to drive ({joint_kind.freedoms} freedoms)", (*path, "actuated"),
+            "drive a revolute or prismatic joint of the mechanism instead"))
+    if fields.get("actuated") and len(members) > 2:
+        add(document.problem(
+            f"actuated joint {name!r} connects {len(members)} links: which pair is driven "
+            "is ambiguous", (*path, "actuated"),
+            "split the multiple joint so that the driven pair has a joint of its own"))
+    at = fields.get("at")
+    point = (0.0, 0.0)
+    if joint_kind is None or not _finite_pair(at) or not all(map(math.isfinite, at)):
+        unplaced.add(name)  # its position means nothing: keep it out of geometric checks
+    if _finite_pair(at):
+        if not all(math.isfinite(v) for v in at):
+            add(document.problem(f"joint {name!r} has a non-finite position {at!r}",
+                                 (*path, "at"), "give finite numbers: at: [x, y]"))
+        elif max(abs(float(v)) for v in at) > MAX_COORDINATE:
+            unplaced.add(name)
+            add(document.problem(
+                f"joint {name!r} is at {at!r}, beyond ±{MAX_COORDINATE:g}: icrgraph's "
+                "arithmetic squares lengths, which would overflow", (*path, "at"),
+                "give the coordinates in a larger unit (metres instead of micrometres)"))
         else:
-            incomplete = True
-        for i, member in enumerate(members):
-            if member not in raw_links:
-                close = difflib.get_close_matches(member, link_names, n=1)
-                add(document.problem(
-                    f"joint {name!r} names the unknown link {member!r}",
-                    (*path, "links", str(i)),
-                    (f"did you mean {close[0]!r}? " if close else "")
-                    + f"links are: {', '.join(link_names)}"))
-            elif members.index(member) != i:
-                add(document.problem(
-                    f"joint {name!r} names link {member!r} twice", (*path, "links", str(i)),
-                    "list each link once"))
-        kind = fields.get("type")
-        joint_kind = KINDS.get(kind) if isinstance(kind, str) else None
-        if joint_kind is not None and joint_kind.max_links is not None and (
-                len(members) > joint_kind.max_links):
+            point = (float(at[0]), float(at[1]))
+    own = joint_kind.fields if joint_kind is not None else ()
+    axis = None
+    cam: tuple[float | None, str | None, float | None] = (None, None, None)
+    if "profile" in own:   # a cam: its axis is its face's, in its profile
+        cam, axis = _cam(document, path, fields, add)
+    elif "axis" in own:
+        axis = _axis(document, path, fields, add, schema_checked)
+    for key in KIND_FIELDS:   # a field of other kinds
+        if key in fields and joint_kind is not None and key not in own:
+            having = [k.code for k in KINDS.values() if key in k.fields]
             add(document.problem(
-                f"{kind} joint {name!r} connects {len(members)} links; a "
-                f"{joint_kind.title} joint joins exactly "
-                f"{'two' if joint_kind.max_links == 2 else joint_kind.max_links}", (*path, "links"),
-                f"split it into one {kind} joint per pair of links"))
-        if fields.get("actuated") and joint_kind is not None and joint_kind.variable is None:
-            add(document.problem(
-                f"{kind} joint {name!r} is actuated, but a {joint_kind.title} has no single "
-                f"joint variable to drive ({joint_kind.freedoms} freedoms)", (*path, "actuated"),
-                "drive a revolute or prismatic joint of the mechanism instead"))
-        if fields.get("actuated") and len(members) > 2:
-            add(document.problem(
-                f"actuated joint {name!r} connects {len(members)} links: which pair is driven "
-                "is ambiguous", (*path, "actuated"),
-                "split the multiple joint so that the driven pair has a joint of its own"))
-        at = fields.get("at")
-        point = (0.0, 0.0)
-        if joint_kind is None or not _finite_pair(at) or not all(map(math.isfinite, at)):
-            unplaced.add(name)  # its position means nothing: keep it out of geometric checks
-        if _finite_pair(at):
-            if not all(math.isfinite(v) for v in at):
-                add(document.problem(f"joint {name!r} has a non-finite position {at!r}",
-                                     (*path, "at"), "give finite numbers: at: [x, y]"))
-            elif max(abs(float(v)) for v in at) > MAX_COORDINATE:
-                unplaced.add(name)
-                add(document.problem(
-                    f"joint {name!r} is at {at!r}, beyond ±{MAX_COORDINATE:g}: icrgraph's "
-                    "arithmetic squares lengths, which would overflow", (*path, "at"),
-                    "give the coordinates in a larger unit (metres instead of micrometres)"))
-            else:
-                point = (float(at[0]), float(at[1]))
-        own = joint_kind.fields if joint_kind is not None else ()
-        axis = None
-        cam: tuple[float | None, str | None, float | None] = (None, None, None)
-        if "profile" in own:   # a cam: its axis is its face's, in its profile
-            cam, axis = _cam(document, path, fields, add)
-        elif "axis" in own:
-            axis = _axis(document, path, fields, add, schema_checked)
-        for key in KIND_FIELDS:   # a field of other kinds
-            if key in fields and joint_kind is not None and key not in own:
-                having = [k.code for k in KINDS.values() if key in k.fields]
-                add(document.problem(
-                    f"{kind} joint {name!r} has the field {key!r}; only {' and '.join(having)} "
-                    "joints have it" + (" (a cam's flat face gives its axis in its profile)"
-                            if key == "axis" else ""), (*path, key),
-                    f"remove it, or make it type: {' or type: '.join(having)}"
-                    + (", or write profile: {point: POINT, axis: [ux, uy]} for a cam's face"
-                       if key == "axis" else "")))
-        actuated = fields.get("actuated") is True
-        bounds = _range(document, path, fields, add,
-                        angle=joint_kind is not None and joint_kind.variable == "angle")
-        if bounds is not None and not actuated:
-            add(document.problem(f"joint {name!r} has a range but is not actuated",
-                                 (*path, "range"), "add actuated: true, or remove the range"))
-        centres, radii = None, None
-        if "centres" in own:
-            centres, radii = _profiles(document, path, fields, add)
-        joints.append(Joint(name=name, type=kind if joint_kind is not None else "R",
-                            links=tuple(members), at=point, axis=axis, actuated=actuated,
-                            range=bounds, label=str(fields.get("label", "")),
-                            description=str(fields.get("description", "")),
-                            centres=centres, radii=radii, radius=cam[0], profile=cam[1],
-                            profile_radius=cam[2]))
-    _check_contacts(document, joints, add)
-    _check_cams(document, joints, links, add)
+                f"{kind} joint {name!r} has the field {key!r}; only {' and '.join(having)} "
+                "joints have it" + (" (a cam's flat face gives its axis in its profile)"
+                        if key == "axis" else ""), (*path, key),
+                f"remove it, or make it type: {' or type: '.join(having)}"
+                + (", or write profile: {point: POINT, axis: [ux, uy]} for a cam's face"
+                   if key == "axis" else "")))
+    actuated = fields.get("actuated") is True
+    bounds = _range(document, path, fields, add,
+                    angle=joint_kind is not None and joint_kind.variable == "angle")
+    if bounds is not None and not actuated:
+        add(document.problem(f"joint {name!r} has a range but is not actuated",
+                             (*path, "range"), "add actuated: true, or remove the range"))
+    centres, radii = None, None
+    if "centres" in own:
+        centres, radii = _profiles(document, path, fields, add)
+    return Joint(name=name, type=kind if joint_kind is not None else "R",
+                        links=tuple(members), at=point, axis=axis, actuated=actuated,
+                        range=bounds, label=str(fields.get("label", "")),
+                        description=str(fields.get("description", "")),
+                        centres=centres, radii=radii, radius=cam[0], profile=cam[1],
+                        profile_radius=cam[2])
 
+
+def _read_roles(document: Document, data: dict[str, Any], raw_links: dict[str, Any],
+                raw_joints: dict[str, Any], add: Any) -> tuple[Any, Any, list[str]]:
+    """Read the ground, the platform and the redundant parameters."""
+    link_names = list(raw_links)
     ground = _name(document, ("ground",), data.get("ground")) if "ground" in data else None
     platform = _name(document, ("platform",), data["platform"]) if "platform" in data else None
     for role, value in (("ground", ground), ("platform", platform)):
@@ -414,19 +463,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
     if ground is not None and ground == platform:
         add(document.problem("the ground and the platform are the same link", ("platform",),
                              "the platform is the moving end-effector link"))
-
-    if not incomplete and raw_links and raw_joints:
-        _check_graph(document, links, joints, ground, platform, add, unplaced)
-
-    document.problems.extend(problems)
-    if document.problems or ground is None:
-        return None
-    return dict(
-        name=str(data.get("name")), links=tuple(links), joints=tuple(joints), ground=ground,
-        platform=platform, title=str(data.get("title", "")),
-        description=str(data.get("description", "")), source=str(data.get("source", "")),
-        units=str(data.get("units", "")), redundant=tuple(redundant), origin=origin,
-    )
+    return ground, platform, redundant
 
 
 def _profiles(document: Document, path: tuple[str, ...], fields: dict[str, Any], add: Any
