@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-from icrgraph.analysis._grids import redundancy_grid, solve_grid
+from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import Progress, check_inverse, place_start
 from icrgraph.analysis._plans import (
@@ -21,6 +24,8 @@ from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
+
+Array = npt.NDArray[np.float64]
 
 __all__ = ["plan_between"]
 
@@ -105,24 +110,10 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     if not (np.isfinite(pa).all() and np.isfinite(pb).all()):
         raise IcrGraphError("the poses must be finite numbers x,y,phi")
     size = robot.mechanism.size
-    along = pb - pa
-    length = float(np.hypot(along[0], along[1]))
-    if length < 1e-9 * size and abs(along[2]) < 1e-12:
-        raise IcrGraphError("A and B are the same pose: there is nothing to plan")
-    across = (np.array([-along[1], along[0], 0.0]) / length if length > 1e-9 * size
-              else np.array([0.0, 1.0, 0.0]))
-    step = 1.0 / steps
-    extra = max(0, round(margin * steps))
-    s_values = np.arange(-extra, steps + extra + 1) * step
-    spacing = max(length, 0.1 * size) * step
-    t_values = np.arange(-width, width + 1) * spacing
-    turn = max(abs(float(along[2])) * step, math.radians(2))
-    w_values = np.arange(-turns, turns + 1) * turn
-    lattice = np.array([(s, t, w) for s in s_values for t in t_values for w in w_values])
-    poses = pa[None] + lattice[:, :1] * along[None] + lattice[:, 1:2] * across[None]
-    poses[:, 2] += lattice[:, 2]
-    shape = (len(s_values), len(t_values), len(w_values))
-    P = len(poses)
+    lattice = _Lattice.between(pa, pb, size, steps, margin, width, turns)
+    poses, shape, P = lattice.poses, lattice.shape, len(lattice.poses)
+    extra, length, step, spacing, turn = (lattice.extra, lattice.length, lattice.step,
+                                          lattice.spacing, lattice.turn)
     first = place_start(robot, PlatformPath(pa[None].repeat(2, 0)), None)
     rate = np.array([math.pi if p.angular else size for p in robot.redundant])
     if redundancy is None:
@@ -140,61 +131,12 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     home = int(np.ravel_multi_index((extra, width, turns), shape))
     states = solve_grid(robot, grid, first, None, None)
     z[home], platform[home] = states.z, states.platform
-    # Continuation over the lattice, breadth first from A.
-    index = np.arange(P).reshape(shape)
-    done = np.zeros(P, dtype=bool)
-    done[home] = True
-    frontier = [home]
-    solved = 1
-    while frontier:
-        nxt: list[int] = []
-        for node in frontier:
-            i = np.unravel_index(node, shape)
-            for axis in range(3):
-                for d in (-1, 1):
-                    j = list(i)
-                    j[axis] += d
-                    if not 0 <= j[axis] < shape[axis]:
-                        continue
-                    other = int(index[tuple(j)])
-                    if done[other]:
-                        continue
-                    done[other] = True
-                    base = State(z[node], platform[node])
-                    found = solve_grid(robot, grid, first, poses[other], base)
-                    z[other], platform[other] = found.z, found.platform
-                    nxt.append(other)
-                    solved += 1
-        frontier = nxt
-        if progress is not None:
-            progress(solved, P, "between: configurations")
+    _continue_over(robot, grid, first, poses, shape, home, z, platform, progress)
     flat = State(z.reshape(P * n, unknowns), platform.reshape(P * n, 3))
     values, signs = (a.reshape(P, n) for a in scores_of(robot, flat, measure,
                                                       inverse_clearance))
     keep = (values >= clearance) & (signs != 0)
-    graph = nx.Graph()
-    nb = grid.neighbours()
-    weight_r = 1e-3 * size
-    for p in range(P):
-        good = np.flatnonzero(keep[p])
-        graph.add_nodes_from((p, int(g)) for g in good)
-        for m in nb:   # redundancy moves at one pose
-            other = m[good]
-            ok = (other >= 0)
-            ok[ok] &= keep[p, other[ok]] & (signs[p, other[ok]] == signs[p, good[ok]])
-            graph.add_edges_from(((p, int(g)), (p, int(o)), {"weight": weight_r})
-                                 for g, o in zip(good[ok], other[ok], strict=True))
-        i = np.unravel_index(p, shape)
-        for axis in range(3):   # pose moves, the redundancy held
-            j = list(i)
-            j[axis] += 1
-            if j[axis] >= shape[axis]:
-                continue
-            q = int(index[tuple(j)])
-            both = np.flatnonzero(keep[p] & keep[q] & (signs[p] == signs[q]))
-            travel = float(np.hypot(*(poses[q, :2] - poses[p, :2])) + size * abs(
-                poses[q, 2] - poses[p, 2]))
-            graph.add_edges_from(((p, int(g)), (q, int(g)), {"weight": travel}) for g in both)
+    graph = _clear_graph(grid, poses, shape, keep, signs, size)
     goal = int(np.ravel_multi_index((extra + steps, width, turns), shape))
     sources = [(home, int(g)) for g in np.flatnonzero(keep[home])]
     targets = {(goal, int(g)) for g in np.flatnonzero(keep[goal])}
@@ -232,3 +174,105 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
                 clearance=float(clearance), states=chosen, rate=np.array(limit),
                 notes=(resolution, f"{len(route)} nodes on the path found"),
                 inverse_clearance=inverse_clearance)
+
+
+@dataclass(frozen=True)
+class _Lattice:
+    """Poses around the segment from A to B: along it, across it and turned."""
+
+    poses: Array
+    shape: tuple[int, int, int]
+    extra: int
+    length: float
+    step: float
+    spacing: float
+    turn: float
+
+    @classmethod
+    def between(cls, pa: Array, pb: Array, size: float, steps: int, margin: float,
+                width: int, turns: int) -> _Lattice:
+        along = pb - pa
+        length = float(np.hypot(along[0], along[1]))
+        if length < 1e-9 * size and abs(along[2]) < 1e-12:
+            raise IcrGraphError("A and B are the same pose: there is nothing to plan")
+        across = (np.array([-along[1], along[0], 0.0]) / length if length > 1e-9 * size
+                  else np.array([0.0, 1.0, 0.0]))
+        step = 1.0 / steps
+        extra = max(0, round(margin * steps))
+        s_values = np.arange(-extra, steps + extra + 1) * step
+        spacing = max(length, 0.1 * size) * step
+        t_values = np.arange(-width, width + 1) * spacing
+        turn = max(abs(float(along[2])) * step, math.radians(2))
+        w_values = np.arange(-turns, turns + 1) * turn
+        lattice = np.array([(s, t, w) for s in s_values for t in t_values for w in w_values])
+        poses = pa[None] + lattice[:, :1] * along[None] + lattice[:, 1:2] * across[None]
+        poses[:, 2] += lattice[:, 2]
+        shape = (len(s_values), len(t_values), len(w_values))
+        return cls(poses, shape, extra, length, step, spacing, turn)
+
+
+def _continue_over(robot: Robot, grid: Grid, first: State, poses: Array,
+                   shape: tuple[int, int, int], home: int, z: Array, platform: Array,
+                   progress: Progress | None) -> None:
+    """Solve every node of the lattice by continuation, breadth first from A (in place)."""
+    P = len(poses)
+    index = np.arange(P).reshape(shape)
+    done = np.zeros(P, dtype=bool)
+    done[home] = True
+    frontier = [home]
+    solved = 1
+    while frontier:
+        nxt: list[int] = []
+        for node in frontier:
+            i = np.unravel_index(node, shape)
+            for axis in range(3):
+                for d in (-1, 1):
+                    j = list(i)
+                    j[axis] += d
+                    if not 0 <= j[axis] < shape[axis]:
+                        continue
+                    other = int(index[tuple(j)])
+                    if done[other]:
+                        continue
+                    done[other] = True
+                    base = State(z[node], platform[node])
+                    found = solve_grid(robot, grid, first, poses[other], base)
+                    z[other], platform[other] = found.z, found.platform
+                    nxt.append(other)
+                    solved += 1
+        frontier = nxt
+        if progress is not None:
+            progress(solved, P, "between: configurations")
+
+
+def _clear_graph(grid: Grid, poses: Array, shape: tuple[int, int, int], keep: Array,
+                 signs: Array, size: float) -> Any:
+    """Build the graph of the clear nodes: redundancy moves at a pose, pose moves with it held."""
+    import networkx as nx
+
+    P = len(poses)
+    index = np.arange(P).reshape(shape)
+    graph = nx.Graph()
+    nb = grid.neighbours()
+    weight_r = 1e-3 * size
+    for p in range(P):
+        good = np.flatnonzero(keep[p])
+        graph.add_nodes_from((p, int(g)) for g in good)
+        for m in nb:   # redundancy moves at one pose
+            other = m[good]
+            ok = (other >= 0)
+            ok[ok] &= keep[p, other[ok]] & (signs[p, other[ok]] == signs[p, good[ok]])
+            graph.add_edges_from(((p, int(g)), (p, int(o)), {"weight": weight_r})
+                                 for g, o in zip(good[ok], other[ok], strict=True))
+        i = np.unravel_index(p, shape)
+        for axis in range(3):   # pose moves, the redundancy held
+            j = list(i)
+            j[axis] += 1
+            if j[axis] >= shape[axis]:
+                continue
+            q = int(index[tuple(j)])
+            both = np.flatnonzero(keep[p] & keep[q] & (signs[p] == signs[q]))
+            travel = float(np.hypot(*(poses[q, :2] - poses[p, :2])) + size * abs(
+                poses[q, 2] - poses[p, 2]))
+            graph.add_edges_from(((p, int(g)), (q, int(g)), {"weight": travel}) for g in both)
+    return graph
