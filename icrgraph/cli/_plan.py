@@ -29,10 +29,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """``icrgraph plan``: plan the redundancy along a platform path."""
     from icrgraph._files import check_outputs
     from icrgraph._report import progress
-    from icrgraph.analysis._between import plan_between
-    from icrgraph.analysis._paths import PlatformPath
-    from icrgraph.analysis._planning import compare
-    from icrgraph.analysis._plans import METHODS, csv_beside, plans_to_dict, write_plans
+    from icrgraph.analysis._plans import csv_beside, plans_to_dict, write_plans
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
@@ -55,55 +52,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     import functools
 
     show = functools.partial(progress, always=args.progress)
-    if between:
-        plans = [plan_between(robot, pose(args.start_pose, "--from"),
-                              pose(args.end_pose, "--to"), clearance=args.clearance,
-                              measure=args.measure, redundancy=args.grid, degrees=True,
-                              inverse_clearance=args.inverse_clearance, progress=show)]
-    else:
-        path = PlatformPath.read(args.path)
-        methods = list(METHODS) if args.method == "all" else [args.method]
-        if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
-            raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
-                                "(degrees for angles, the file's length unit for lengths)")
-        rate = None if args.rate is None else [
-            math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
-        plans = list(compare(robot, path, methods=methods, clearance=args.clearance,
-                             measure=args.measure, rate=rate, per_second=args.per_second,
-                             grid=args.grid, lam=args.lam, begin=args.begin,
-                             inverse_clearance=args.inverse_clearance,
-                             progress=show).values())
+    plans = _plans_asked(args, robot, between, show)
     chosen = plans[-1] if between else next(
         (p for p in plans if p.method == ("dp" if args.method == "all" else args.method)),
         plans[-1])
-    if not chosen.meets:
-        value, where = chosen.smallest
-        raise IcrGraphError(
-            f"the {chosen.method} plan does not meet the clearance of {args.clearance:g}: "
-            f"smallest {value:.6g} at sample {where}"
-            + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
-            + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
-               else "")
-            + ("" if chosen.inverse_ok else
-               f", a leg nearer than {args.inverse_clearance:g} to its inverse-kinematic "
-               "singularity")
-            + "; nothing written. Try --method dp (the global planner), a smaller "
-            "--clearance or a larger --rate")
-    figure = None
-    if args.plot:   # drawn before anything is written
-        import numpy as np
-
-        from icrgraph import plots as plotting
-        from icrgraph.analysis._maps import singularity_map
-
-        poses = plans[0].path.poses
-        low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
-        pad = 0.3 * float(max(high - low)) + 0.05 * m.size
-        background = singularity_map(
-            robot, grid=60, mode="maximize", measure=plans[0].measure,
-            orientation=float(np.mean(poses[:, 2])),
-            bounds=(low[0] - pad, high[0] + pad, low[1] - pad, high[1] + pad))
-        figure = plotting.plot_plans(plans, background)[0].figure
+    _refuse_unmet(chosen, args)
+    figure = _plan_figure(plans, robot) if args.plot else None
     written = []
     if args.output:
         written += write_plans(plans, args.output, overwrite=args.overwrite)
@@ -124,6 +78,74 @@ def cmd_plan(args: argparse.Namespace) -> int:
         data["written"] = written
         print_json(data)
         return 0
+    _print_plans(m, plans, chosen, args, written)
+    return 0
+
+
+def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any) -> list[Any]:
+    """Plan point to point, or along the path by each method asked for."""
+    from icrgraph.analysis._between import plan_between
+    from icrgraph.analysis._paths import PlatformPath
+    from icrgraph.analysis._planning import compare
+    from icrgraph.analysis._plans import METHODS
+
+    if between:
+        return [plan_between(robot, pose(args.start_pose, "--from"),
+                              pose(args.end_pose, "--to"), clearance=args.clearance,
+                              measure=args.measure, redundancy=args.grid, degrees=True,
+                              inverse_clearance=args.inverse_clearance, progress=show)]
+    else:
+        path = PlatformPath.read(args.path)
+        methods = list(METHODS) if args.method == "all" else [args.method]
+        if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+            raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
+                                "(degrees for angles, the file's length unit for lengths)")
+        rate = None if args.rate is None else [
+            math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
+        return list(compare(robot, path, methods=methods, clearance=args.clearance,
+                             measure=args.measure, rate=rate, per_second=args.per_second,
+                             grid=args.grid, lam=args.lam, begin=args.begin,
+                             inverse_clearance=args.inverse_clearance,
+                             progress=show).values())
+
+
+def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
+    """Refuse a plan that does not meet what was asked, saying where and why."""
+    if not chosen.meets:
+        value, where = chosen.smallest
+        raise IcrGraphError(
+            f"the {chosen.method} plan does not meet the clearance of {args.clearance:g}: "
+            f"smallest {value:.6g} at sample {where}"
+            + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
+            + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
+               else "")
+            + ("" if chosen.inverse_ok else
+               f", a leg nearer than {args.inverse_clearance:g} to its inverse-kinematic "
+               "singularity")
+            + "; nothing written. Try --method dp (the global planner), a smaller "
+            "--clearance or a larger --rate")
+
+
+def _plan_figure(plans: list[Any], robot: Any) -> Any:
+    """Draw the plans over a map of the measure, before anything is written."""
+    import numpy as np
+
+    from icrgraph import plots as plotting
+    from icrgraph.analysis._maps import singularity_map
+
+    poses = plans[0].path.poses
+    low, high = poses[:, :2].min(axis=0), poses[:, :2].max(axis=0)
+    pad = 0.3 * float(max(high - low)) + 0.05 * robot.mechanism.size
+    background = singularity_map(
+        robot, grid=60, mode="maximize", measure=plans[0].measure,
+        orientation=float(np.mean(poses[:, 2])),
+        bounds=(low[0] - pad, high[0] + pad, low[1] - pad, high[1] + pad))
+    return plotting.plot_plans(plans, background)[0].figure
+
+
+def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace,
+                 written: list[str]) -> None:
+    """Print each plan's clearances, the chosen plan's notes and what was written."""
     first = plans[0]
     print(f"{m.name}: {len(first)} samples, clearance {first.measure} >= "
           f"{args.clearance:g}" + ("" if args.inverse_clearance is None else
@@ -144,7 +166,6 @@ def cmd_plan(args: argparse.Namespace) -> int:
         print(f"  {chosen.method}: {note}")
     for name in written:
         print(f"written: {name}")
-    return 0
 
 
 def add_plan(commands: Any, want: Callable[[str], bool]) -> None:
