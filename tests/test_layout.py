@@ -152,3 +152,22 @@ def test_the_renamed_public_names_still_work_with_a_warning():
         assert measures.DEFAULT_MAXIMISE == measures.DEFAULT_MEASURE == icrgraph.DEFAULT_MEASURE
     with pytest.warns(DeprecationWarning, match="fit_for_maximizing"):
         assert measures.fit_for_maximising is measures.fit_for_maximizing
+
+
+MAX_FUNCTION_LINES = 100
+
+
+def test_no_function_is_over_a_hundred_lines():
+    long = []
+    for name, path in MODULES.items():
+        if name == "icrgraph.backend._kernels":   # numba's flat loops: see pyproject's C901
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                first = node.body[0]
+                documented = (isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant)
+                              and isinstance(first.value.value, str))
+                start = first.end_lineno + 1 if documented else first.lineno
+                if node.end_lineno - start + 1 > MAX_FUNCTION_LINES:
+                    long.append(f"{name}.{node.name}")
+    assert not long

@@ -223,139 +223,12 @@ def submechanisms(
     >>> [s.removed for s in submechanisms(icrgraph.load("baron2018-rpr"))]
     [('3',), ('4',), ('5',), ('6',), ('2', '5', '6')]
     """
-    names = mechanism.link_names
-    fixed = {mechanism.ground, mechanism.platform}
-    members = [sorted({mechanism.link_index(m) for m in joint.links})
-               for joint in mechanism.joints]
-    welded = [bool(joint.actuated) for joint in mechanism.joints]
-    # the freedoms a pair of each joint takes away: 3 - f (2 for R and P, 1 for a slot)
-    takes = [KINDS[joint.type].constraints for joint in mechanism.joints]
-    joints_of: list[list[int]] = [[] for _ in names]
-    for j, m in enumerate(members):
-        for link in m:
-            joints_of[link].append(j)
-    held = {mechanism.link_index(n) for n in fixed}
-    # Links in breadth-first order from the platform, not passing through the ground (which
-    # touches everything): a link's neighbours are decided soon after it, so a link left
-    # dangling is seen a few levels down the search, not at its leaves.
-    order: list[int] = []
-    seen = set(held)
-    frontier = [mechanism.link_index(mechanism.platform)]
-    while frontier:
-        nxt = []
-        for link in frontier:
-            for j in joints_of[link]:
-                for other in members[j]:
-                    if other not in seen:
-                        seen.add(other)
-                        order.append(other)
-                        nxt.append(other)
-        frontier = nxt
-    removable = order + [i for i in range(len(names)) if i not in seen]
-    r = len(removable)
-    k = r if max_removed is None else max(0, min(max_removed, r))
-
-    def refuse() -> TooLargeError:
-        affordable = 0
-        while affordable < k and sum(comb(r, s) for s in range(1, affordable + 2)) <= limit:
-            affordable += 1
-        return TooLargeError(
-            f"{mechanism.name} has {r} removable links, and the search for removals that leave "
-            f"mobility 1 passed its bound of {limit:,} partial removals. Bound the size of a "
-            f"removal: max_removed={affordable} (`--max-removed {affordable}`) tries at most "
-            f"{sum(comb(r, s) for s in range(1, affordable + 1)):,} removals.")
-
-    present = [len(m) for m in members]        # links of each joint still in
-    # joints of each link that still join it to another link: a kept link needs two
-    # (one for the ground and the platform), and removals only lower the count
-    joined = [sum(1 for j in joints_of[link] if present[j] >= 2) for link in range(len(names))]
-    gone = [False] * len(names)
-    decided = [link in held for link in range(len(names))]
-    left = len(names)
-
-    def mobility() -> int:   # locked: a weld takes 3 freedoms, every other pair 3 - f
-        taken = sum((p - 1) * c for p, w, c in zip(present, welded, takes, strict=True)
-                    if p >= 2 and not w)
-        welds = sum(1 for p, w in zip(present, welded, strict=True) if p >= 2 and w)
-        return 3 * (left - 1) - taken - 3 * welds
-
-    # Removing a link changes M by -3 and, at each of its joints, by 0 or by what the joint
-    # took (3 - f, or 3 for a weld): the bounds that prune the search.
-    most = [-3 + sum(3 if welded[j] else takes[j] for j in joints_of[link])
-            for link in removable]
-    rising = np.concatenate([np.cumsum(np.maximum(most, 0)[::-1])[::-1], [0]])
-    found_sets: list[tuple[int, ...]] = []
-    removed: list[int] = []
-    visited = 0
-    # What the search below position i depends on: M, how many more links it may remove,
-    # and the state of the decided links still joined to an undecided one (the frontier:
-    # removed or not, and how many joints hold them). Frontiers that led nowhere are
-    # remembered, so that a chain of dyads (a narrow frontier) is searched in time
-    # polynomial in its length, not in the 2**r subsets.
-    position = {link: p for p, link in enumerate(removable)}
-    frontier = [[link for link in removable[:i]
-                 if any(position.get(o, -1) >= i for j in joints_of[link] for o in members[j])]
-                for i in range(r + 1)]
-    dead: set[tuple[object, ...]] = set()
-
-    def search(i: int, m: int) -> None:
-        nonlocal left, visited
-        visited += 1
-        if visited > limit:
-            raise refuse()
-        room = min(r - i, k - len(removed))
-        if m + rising[i] < 1 or m - 3 * room > 1:
-            return   # no removal of the links still undecided reaches M = 1
-        if i == r:
-            if m == 1 and removed:
-                found_sets.append(tuple(removed))
-            return
-        key = (i, m, room, bool(removed), *(-1 if gone[x] else joined[x] for x in frontier[i]))
-        if key in dead:
-            return
-        before = len(found_sets)
-        step(i, m)
-        if len(found_sets) == before:
-            dead.add(key)
-
-    def step(i: int, m: int) -> None:
-        nonlocal left
-        link = removable[i]
-        decided[link] = True
-        if joined[link] >= 2:
-            search(i + 1, m)                    # keep link i
-        decided[link] = False
-        if len(removed) < k:                    # remove it
-            change = -3
-            dangling = False
-            loosened = []
-            for j in joints_of[link]:
-                if welded[j]:
-                    change += 3 if present[j] == 2 else 0
-                else:
-                    change += takes[j] if present[j] >= 2 else 0
-                present[j] -= 1
-                if present[j] == 1:             # the joint now holds one link only
-                    other = next(x for x in members[j] if x != link and not gone[x])
-                    joined[other] -= 1
-                    loosened.append(other)
-                    dangling |= decided[other] and other not in held and joined[other] < 2
-            gone[link] = True
-            left -= 1
-            removed.append(i)
-            if not dangling:
-                search(i + 1, m + change)
-            removed.pop()
-            left += 1
-            gone[link] = False
-            for other in loosened:
-                joined[other] += 1
-            for j in joints_of[link]:
-                present[j] += 1
-
-    search(0, mobility())
+    run = _RemovalSearch(mechanism, max_removed, limit)
+    run.search(0, run.mobility())
+    names, removable, held = run.names, run.removable, run.held
+    joints_of, members = run.joints_of, run.members
     found: list[SubMechanism] = []
-    for subset in sorted((tuple(sorted(removable[i] for i in t)) for t in found_sets),
+    for subset in sorted((tuple(sorted(removable[i] for i in t)) for t in run.found_sets),
                          key=lambda t: (len(t), t)):
         out = set(subset)
         degree = {link: sum(1 for j in joints_of[link]
@@ -368,6 +241,163 @@ def submechanisms(
             kept = tuple(n for n in names if n not in removed_names)
             found.append(SubMechanism(removed=removed_names, links=kept))
     return tuple(found)
+
+
+class _RemovalSearch:
+    """The branch-and-bound search of :func:`submechanisms`, its state held here."""
+
+    def __init__(self, mechanism: Mechanism, max_removed: int | None, limit: int) -> None:
+        names = mechanism.link_names
+        fixed = {mechanism.ground, mechanism.platform}
+        members = [sorted({mechanism.link_index(m) for m in joint.links})
+                   for joint in mechanism.joints]
+        welded = [bool(joint.actuated) for joint in mechanism.joints]
+        # the freedoms a pair of each joint takes away: 3 - f (2 for R and P, 1 for a slot)
+        takes = [KINDS[joint.type].constraints for joint in mechanism.joints]
+        joints_of: list[list[int]] = [[] for _ in names]
+        for j, m in enumerate(members):
+            for link in m:
+                joints_of[link].append(j)
+        held = {mechanism.link_index(n) for n in fixed}
+        # Links in breadth-first order from the platform, not passing through the ground (which
+        # touches everything): a link's neighbours are decided soon after it, so a link left
+        # dangling is seen a few levels down the search, not at its leaves.
+        order: list[int] = []
+        seen = set(held)
+        frontier = [mechanism.link_index(mechanism.platform)]
+        while frontier:
+            nxt = []
+            for link in frontier:
+                for j in joints_of[link]:
+                    for other in members[j]:
+                        if other not in seen:
+                            seen.add(other)
+                            order.append(other)
+                            nxt.append(other)
+            frontier = nxt
+        removable = order + [i for i in range(len(names)) if i not in seen]
+        r = len(removable)
+        k = r if max_removed is None else max(0, min(max_removed, r))
+
+        present = [len(m) for m in members]        # links of each joint still in
+        # joints of each link that still join it to another link: a kept link needs two
+        # (one for the ground and the platform), and removals only lower the count
+        joined = [sum(1 for j in joints_of[link] if present[j] >= 2)
+                  for link in range(len(names))]
+        gone = [False] * len(names)
+        decided = [link in held for link in range(len(names))]
+        left = len(names)
+
+        # Removing a link changes M by -3 and, at each of its joints, by 0 or by what the joint
+        # took (3 - f, or 3 for a weld): the bounds that prune the search.
+        most = [-3 + sum(3 if welded[j] else takes[j] for j in joints_of[link])
+                for link in removable]
+        rising = np.concatenate([np.cumsum(np.maximum(most, 0)[::-1])[::-1], [0]])
+        # What the search below position i depends on: M, how many more links it may remove,
+        # and the state of the decided links still joined to an undecided one (the frontier:
+        # removed or not, and how many joints hold them). Frontiers that led nowhere are
+        # remembered, so that a chain of dyads (a narrow frontier) is searched in time
+        # polynomial in its length, not in the 2**r subsets.
+        position = {link: p for p, link in enumerate(removable)}
+        frontier = [[link for link in removable[:i]
+                     if any(position.get(o, -1) >= i for j in joints_of[link] for o in members[j])]
+                    for i in range(r + 1)]
+        dead: set[tuple[object, ...]] = set()
+        self.mechanism, self.limit = mechanism, limit
+        self.names = names
+        self.held = held
+        self.members = members
+        self.welded = welded
+        self.takes = takes
+        self.joints_of = joints_of
+        self.removable = removable
+        self.r = r
+        self.k = k
+        self.present = present
+        self.joined = joined
+        self.gone = gone
+        self.decided = decided
+        self.rising = rising
+        self.frontier = frontier
+        self.dead = dead
+        self.left = left
+        self.visited = 0
+        self.found_sets: list[tuple[int, ...]] = []
+        self.removed: list[int] = []
+
+    def refuse(self) -> TooLargeError:
+        affordable = 0
+        while affordable < self.k and sum(
+                comb(self.r, s) for s in range(1, affordable + 2)) <= self.limit:
+            affordable += 1
+        return TooLargeError(
+            f"{self.mechanism.name} has {self.r} removable links, and the search for removals "
+            f"that leave mobility 1 passed its bound of {self.limit:,} partial removals. Bound "
+            f"the size of a removal: max_removed={affordable} (`--max-removed {affordable}`) "
+            "tries at most "
+            f"{sum(comb(self.r, s) for s in range(1, affordable + 1)):,} removals.")
+
+    def mobility(self) -> int:   # locked: a weld takes 3 freedoms, every other pair 3 - f
+        taken = sum((p - 1) * c
+                    for p, w, c in zip(self.present, self.welded, self.takes, strict=True)
+                    if p >= 2 and not w)
+        welds = sum(1 for p, w in zip(self.present, self.welded, strict=True) if p >= 2 and w)
+        return 3 * (self.left - 1) - taken - 3 * welds
+
+    def search(self, i: int, m: int) -> None:
+        self.visited += 1
+        if self.visited > self.limit:
+            raise self.refuse()
+        room = min(self.r - i, self.k - len(self.removed))
+        if m + self.rising[i] < 1 or m - 3 * room > 1:
+            return   # no removal of the links still undecided reaches M = 1
+        if i == self.r:
+            if m == 1 and self.removed:
+                self.found_sets.append(tuple(self.removed))
+            return
+        key = (i, m, room, bool(self.removed),
+               *(-1 if self.gone[x] else self.joined[x] for x in self.frontier[i]))
+        if key in self.dead:
+            return
+        before = len(self.found_sets)
+        self.step(i, m)
+        if len(self.found_sets) == before:
+            self.dead.add(key)
+
+    def step(self, i: int, m: int) -> None:
+        link = self.removable[i]
+        self.decided[link] = True
+        if self.joined[link] >= 2:
+            self.search(i + 1, m)                    # keep link i
+        self.decided[link] = False
+        if len(self.removed) < self.k:                    # remove it
+            change = -3
+            dangling = False
+            loosened = []
+            for j in self.joints_of[link]:
+                if self.welded[j]:
+                    change += 3 if self.present[j] == 2 else 0
+                else:
+                    change += self.takes[j] if self.present[j] >= 2 else 0
+                self.present[j] -= 1
+                if self.present[j] == 1:             # the joint now holds one link only
+                    other = next(x for x in self.members[j] if x != link and not self.gone[x])
+                    self.joined[other] -= 1
+                    loosened.append(other)
+                    dangling |= (self.decided[other] and other not in self.held
+                                 and self.joined[other] < 2)
+            self.gone[link] = True
+            self.left -= 1
+            self.removed.append(i)
+            if not dangling:
+                self.search(i + 1, m + change)
+            self.removed.pop()
+            self.left += 1
+            self.gone[link] = False
+            for other in loosened:
+                self.joined[other] += 1
+            for j in self.joints_of[link]:
+                self.present[j] += 1
 
 
 def _connected(mechanism: Mechanism, removed: tuple[str, ...]) -> bool:
