@@ -171,3 +171,12 @@ def test_no_function_is_over_a_hundred_lines():
                 if node.end_lineno - start + 1 > MAX_FUNCTION_LINES:
                     long.append(f"{name}.{node.name}")
     assert not long
+
+
+def test_the_planners_have_their_own_name():
+    import icrgraph.analysis as analysis
+
+    assert analysis.PLANNERS[-2:] == ("dp", "jacobian")
+    assert icrgraph.METHODS != analysis.PLANNERS   # how a centre is found: another vocabulary
+    with pytest.warns(DeprecationWarning, match="PLANNERS"):
+        assert analysis.METHODS == analysis.PLANNERS

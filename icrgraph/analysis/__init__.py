@@ -9,4 +9,12 @@ which is also what a type checker reads).
 
 import lazy_loader as _lazy
 
-__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
+_getattr, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
+
+
+def __getattr__(name: str) -> object:
+    if name == "METHODS":   # icrgraph 0.2's name for PLANNERS, kept with a warning
+        from icrgraph.analysis import _plans
+
+        return _plans.__getattr__(name)
+    return _getattr(name)

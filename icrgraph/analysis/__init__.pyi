@@ -25,7 +25,7 @@ from ._planning import compare as compare
 from ._planning import plan_path as plan_path
 from ._plans import JACOBIAN as JACOBIAN
 from ._plans import MAX_GRID_NODES as MAX_GRID_NODES
-from ._plans import METHODS as METHODS
+from ._plans import PLANNERS as PLANNERS
 from ._plans import Plan as Plan
 from ._plans import csv_beside as csv_beside
 from ._plans import plans_to_dict as plans_to_dict
@@ -40,7 +40,7 @@ __all__ = [
     "MAX_GRID_NODES",
     "MAX_GRID_POINTS",
     "MAX_SAMPLES",
-    "METHODS",
+    "PLANNERS",
     "Analysis",
     "Centrode",
     "IOSingularity",

@@ -64,7 +64,7 @@ from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import (
     JACOBIAN,
     MAX_CONFIGURATIONS,
-    METHODS,
+    PLANNERS,
     Plan,
     Request,
     scores_of,
@@ -133,7 +133,7 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     path : PlatformPath
         The platform poses.
     method : str
-        One of :data:`METHODS` (see the module's description).
+        One of :data:`PLANNERS` (see the module's description).
     clearance : float
         The smallest clearance asked for, in the measure's unit.
     measure : str
@@ -195,8 +195,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     >>> plan.meets, plan.crossed
     (True, 0)
     """
-    if method not in METHODS:
-        raise IcrGraphError(f"unknown method {method!r}; the methods are {', '.join(METHODS)}")
+    if method not in PLANNERS:
+        raise IcrGraphError(f"unknown method {method!r}; the methods are {', '.join(PLANNERS)}")
     if begin not in ("arc", "current", "free"):
         raise IcrGraphError(f"begin is 'arc', 'current' or 'free', not {begin!r}")
     lookup(measure)
@@ -551,7 +551,7 @@ def _refine_tube(robot: Robot, chosen: State, grid: Grid, rates: Array, criterio
     return State(moved.z[rows], moved.platform[rows]), True
 
 
-def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHODS,
+def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = PLANNERS,
             progress: Progress | None = None, **options: Any) -> dict[str, Plan]:
     """Plan with several methods on the same path and limits (see :func:`plan_path`).
 
@@ -564,7 +564,7 @@ def compare(robot: Robot, path: PlatformPath, *, methods: Sequence[str] = METHOD
     path : PlatformPath
         The platform poses.
     methods : sequence of str
-        Methods of :data:`METHODS`, in the order wanted.
+        Methods of :data:`PLANNERS`, in the order wanted.
     progress : callable, optional
         Called as ``progress(done, total, label)``.
     **options

@@ -22,7 +22,7 @@ from icrgraph.robot._robot import Robot
 __all__ = [
     "JACOBIAN",
     "MAX_GRID_NODES",
-    "METHODS",
+    "PLANNERS",
     "Plan",
     "csv_beside",
     "plans_to_dict",
@@ -32,7 +32,19 @@ __all__ = [
 Array = npt.NDArray[np.float64]
 
 
-METHODS = ("fixed", "lambda", "gradient", "dp", "jacobian")
+#: The planners :func:`~icrgraph.analysis.plan_path` offers, by name.
+PLANNERS = ("fixed", "lambda", "gradient", "dp", "jacobian")
+
+
+def __getattr__(name: str) -> Any:
+    # icrgraph 0.2 called the planners METHODS, like the ways a centre is found (icr.METHODS)
+    if name == "METHODS":
+        import warnings
+
+        warnings.warn("icrgraph.analysis.METHODS is now PLANNERS", DeprecationWarning,
+                      stacklevel=2)
+        return PLANNERS
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 #: The clearance name of the jacobian method.
 JACOBIAN = "reciprocal_condition"
 #: The most redundancy grid nodes per sample (several redundant parameters).
@@ -125,7 +137,7 @@ class Plan:
     path : PlatformPath
         The platform poses planned for (for :func:`plan_between`, the path found).
     method : str
-        One of :data:`METHODS`, or ``"between"``.
+        One of :data:`PLANNERS`, or ``"between"``.
     measure : str
         The clearance's measure (a name in the registry).
     clearance : float

@@ -87,7 +87,7 @@ def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any)
     from icrgraph.analysis._between import plan_between
     from icrgraph.analysis._paths import PlatformPath
     from icrgraph.analysis._planning import compare
-    from icrgraph.analysis._plans import METHODS
+    from icrgraph.analysis._plans import PLANNERS
 
     if between:
         return [plan_between(robot, pose(args.start_pose, "--from"),
@@ -96,7 +96,7 @@ def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any)
                               inverse_clearance=args.inverse_clearance, progress=show)]
     else:
         path = PlatformPath.read(args.path)
-        methods = list(METHODS) if args.method == "all" else [args.method]
+        methods = list(PLANNERS) if args.method == "all" else [args.method]
         if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
             raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
                                 "(degrees for angles, the file's length unit for lengths)")
