@@ -62,7 +62,7 @@ def test_numba_equals_numpy_equals_scalar_on_every_bundled_robot(name):
         assert np.array_equal(fast.values[measure], slow.values[measure], equal_nan=True), measure
     # the kernel's own output, before the general path: the same mask and the same bits
     found, _, redo = robot.compiled(points, axes)
-    reference, reference_redo = robot.kernel(points, axes)
+    reference, reference_redo = robot.trace(points, axes)
     assert np.array_equal(redo, reference_redo)
     assert np.array_equal(found[~redo], reference[~redo])
     # one configuration at a time, in plain Python
@@ -99,7 +99,7 @@ def test_degenerate_configurations_go_to_the_general_path():
     base[2, :, 1] = base[2, :, 1] * 0   # every joint on one line
     base[3, 0, 0] = np.nan
     _, _, redo = robot.compiled(base, None)
-    assert np.array_equal(redo, robot.kernel(base, None)[1])
+    assert np.array_equal(redo, robot.trace(base, None)[1])
     assert redo[2:].all() and not redo[0]
     fast = robot.measure(base, backend="numba")
     slow = robot.measure(base, backend="numpy")

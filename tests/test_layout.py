@@ -180,3 +180,12 @@ def test_the_planners_have_their_own_name():
     assert icrgraph.METHODS != analysis.PLANNERS   # how a centre is found: another vocabulary
     with pytest.warns(DeprecationWarning, match="PLANNERS"):
         assert analysis.METHODS == analysis.PLANNERS
+
+
+def test_a_kernel_is_the_backends_compiled_function_only():
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    assert type(robot.trace).__name__ == "CentreTrace"
+    with pytest.warns(DeprecationWarning, match="Robot.trace"):
+        assert robot.kernel is robot.trace
+    with pytest.warns(DeprecationWarning, match="CentreTrace"):
+        assert icrgraph.icr.CentreKernel is icrgraph.icr.CentreTrace

@@ -197,7 +197,7 @@ def test_every_path_equals_the_oracle(name):
     axes.flags.writeable = False
     kept = points.copy(), axes.copy()
     batch = robot.measure(points, axes)
-    kernel = robot.kernel(points, axes)[0] if robot.kernel is not None else None
+    kernel = robot.trace(points, axes)[0] if robot.trace is not None else None
     general = robot.singularity.distinct(points, axes)
     for k, row in enumerate(rows):
         expected = oracle(m, points[k], axes[k])

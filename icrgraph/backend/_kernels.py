@@ -1,7 +1,7 @@
 """The compiled kernels, one module for every robot: programs and tables come in as data.
 
 Nothing here is generated per mechanism. A robot's centres are a straight-line program (op
-codes over registers, traced once from its plans by :class:`~icrgraph.icr.CentreKernel`),
+codes over registers, traced once from its plans by :class:`~icrgraph.icr.CentreTrace`),
 run by :func:`centres` one op at a time over a block of configurations held in a register
 file ``(registers, block)``; its measures are computed in the same pass, lane by lane. The
 determinant, the velocity check and the direct Jacobian read a chain's pairs from tables

@@ -229,7 +229,7 @@ CHECK = Kernel("check")
 DIRECT = Kernel("direct")
 #: The determinant of a chain's square velocity-constraint matrices.
 DETERMINANT = Kernel("determinant")
-#: A traced program's centres, error estimates and measures (see :class:`MeasureKernel`).
+#: A traced program's centres, error estimates and measures (see :class:`CompiledMeasures`).
 CENTRES = Kernel("centres")
 #: The λ step of one configuration, whole: Newton's method on the position model, the joints
 #: placed and the centres' program (:func:`program_arguments`) run on each iterate of a secant
@@ -242,7 +242,7 @@ ALL = (CENTRES, NEWTON, POINTS, CHECK, DIRECT, DETERMINANT, LAMBDA)
 def prepare(kernels: Sequence[Any], work: int) -> None:
     """Load the kernels a long computation of about ``work`` configurations will use.
 
-    The ``kernels`` (:class:`Kernel` or :class:`MeasureKernel`), where the work is at least
+    The ``kernels`` (:class:`Kernel` or :class:`CompiledMeasures`), where the work is at least
     :data:`LOAD_AT` configurations or they are cached, so that its small batches (one sample of a
     plan, one row of a map) take the compiled path too. Nothing where numba is absent or
     ``ICRGRAPH_BACKEND=numpy``.

@@ -47,7 +47,7 @@ from icrgraph.backend._launch import (
 from icrgraph.errors import ArgumentError
 
 __all__ = [
-    "MeasureKernel",
+    "CompiledMeasures",
     "batch_axes",
     "determinant_kernel",
     "locked_determinant",
@@ -95,11 +95,11 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
 
 def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bool = False,
                 measures: bool = False) -> tuple[Array, ...]:
-    """Run the traced program of ``kernel`` (a CentreKernel) on ``points``, compiled.
+    """Run the traced program of ``kernel`` (a CentreTrace) on ``points``, compiled.
 
     Parameters
     ----------
-    kernel : CentreKernel
+    kernel : CentreTrace
         The traced program, with its frame.
     points : ndarray, shape (N, joints, 2)
         Joint positions.
@@ -120,7 +120,7 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     --------
     >>> import icrgraph
     >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
-    >>> found, redo = run_program(robot.kernel, robot.mechanism.points[None], None)
+    >>> found, redo = run_program(robot.trace, robot.mechanism.points[None], None)
     >>> found.shape, redo.tolist()
     ((1, 3, 3), [False])
     """
@@ -150,7 +150,7 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     return found
 
 
-class MeasureKernel:
+class CompiledMeasures:
     """A robot's centres and measures, compiled in one pass.
 
     The robot's traced program runs as data in :data:`CENTRES`, shared by every robot and
@@ -158,14 +158,14 @@ class MeasureKernel:
 
     Parameters
     ----------
-    kernel : CentreKernel
+    kernel : CentreTrace
         The traced program of the centres.
     measures : sequence of Measure
         The registry entries computed with them (the whole registry, in its order).
 
     Attributes
     ----------
-    kernel : CentreKernel
+    kernel : CentreTrace
         The traced program.
     measures : tuple of Measure
         The measures, in the order of the rows of the values.
@@ -174,14 +174,14 @@ class MeasureKernel:
     -----
     ``kernel(points, axes)`` returns the centres ``(N, G, 3)`` (unit homogeneous, in the
     robot's frame), the measures ``(M, N)`` (NaN where redone) and the redo mask ``(N,)``,
-    exactly as the numpy path of :class:`~icrgraph.icr.CentreKernel` followed by the
+    exactly as the numpy path of :class:`~icrgraph.icr.CentreTrace` followed by the
     registry's vectorised functions on the rows it keeps.
 
     Examples
     --------
     >>> import icrgraph
     >>> type(icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).compiled).__name__
-    'MeasureKernel'
+    'CompiledMeasures'
     """
 
     def __init__(self, kernel: Any, measures: Sequence[Any]) -> None:
@@ -403,7 +403,7 @@ def program_arguments(kernel: Any) -> tuple[Any, ...]:
 
     Parameters
     ----------
-    kernel : CentreKernel
+    kernel : CentreTrace
         The traced program.
 
     Returns
@@ -415,7 +415,7 @@ def program_arguments(kernel: Any) -> tuple[Any, ...]:
     Examples
     --------
     >>> import icrgraph
-    >>> len(program_arguments(icrgraph.Robot.of(icrgraph.load("3rpr")).kernel))
+    >>> len(program_arguments(icrgraph.Robot.of(icrgraph.load("3rpr")).trace))
     11
     """
     p = kernel.program

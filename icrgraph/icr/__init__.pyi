@@ -15,7 +15,7 @@ from ._steps import How as How
 from ._steps import Step as Step
 from ._steps import Steps as Steps
 from ._trace import OPCODES as OPCODES
-from ._trace import CentreKernel as CentreKernel
+from ._trace import CentreTrace as CentreTrace
 from ._trace import Program as Program
 
 __all__ = [
@@ -24,7 +24,7 @@ __all__ = [
     "MAX_CANCEL",
     "METHODS",
     "OPCODES",
-    "CentreKernel",
+    "CentreTrace",
     "Centres",
     "How",
     "ICRPlan",

@@ -196,17 +196,17 @@ class ICRPlan(Steps):
     def program(self) -> Any:
         """Every centre's traced program and the kernel that runs it, or None.
 
-        The program (:class:`~icrgraph.icr.CentreKernel` with ``every=True``, in the frame of
+        The program (:class:`~icrgraph.icr.CentreTrace` with ``every=True``, in the frame of
         the mechanism's own joints) runs in :data:`~icrgraph.backend._launch.CENTRES` with each
         centre's error estimate; None where the plan has no compiled form (a step by velocity
         analysis).
         """
         from icrgraph.backend._launch import CENTRES
-        from icrgraph.icr._trace import CentreKernel
+        from icrgraph.icr._trace import CentreTrace
 
         m = self.chain.mechanism
         try:
-            traced = CentreKernel([self], m.ground, m.ground, Frame.of(m.points), every=True)
+            traced = CentreTrace([self], m.ground, m.ground, Frame.of(m.points), every=True)
         except ValueError:
             return None
         return traced, CENTRES

@@ -25,7 +25,7 @@ from icrgraph.geometry import Frame
 from icrgraph.icr._steps import BOUND, EPS, SAFETY, How, Steps, ordered_pair
 from icrgraph.model._kinds import KINDS
 
-__all__ = ["OPCODES", "CentreKernel", "Program"]
+__all__ = ["OPCODES", "CentreTrace", "Program"]
 
 Array = npt.NDArray[np.float64]
 
@@ -153,7 +153,7 @@ class Program:
     Examples
     --------
     >>> import icrgraph
-    >>> program = icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).kernel.program
+    >>> program = icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).trace.program
     >>> program.results.shape, bool(program.registers < 4 * 15 + len(program.code))
     ((3, 3), True)
     """
@@ -271,7 +271,7 @@ class Program:
         return int(min(1024, max(16, 1 << max(fit.bit_length() - 1, 0))))
 
 
-class CentreKernel:
+class CentreTrace:
     """The platform centres of a robot's distinct sub-mechanism groups, compiled.
 
     Parameters
@@ -301,7 +301,7 @@ class CentreKernel:
     Examples
     --------
     >>> import icrgraph
-    >>> icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).kernel.groups
+    >>> icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).trace.groups
     3
     """
 

@@ -51,18 +51,18 @@ class Evaluator:
         self.robot = robot
 
     @cached_property
-    def kernel(self) -> Any:
-        """The compiled centres (:class:`~icrgraph.icr.CentreKernel`).
+    def trace(self) -> Any:
+        """The compiled centres (:class:`~icrgraph.icr.CentreTrace`).
 
         None where a plan cannot compile.
         """
         robot = self.robot
-        from icrgraph.icr._trace import CentreKernel
+        from icrgraph.icr._trace import CentreTrace
 
         m = robot.mechanism
         plans = [robot.singularity.plans[g[0]] for g in robot.singularity.groups]
         try:
-            return CentreKernel(plans, m.ground, m.platform, robot.frame)
+            return CentreTrace(plans, m.ground, m.platform, robot.frame)
         except ValueError:
             return None
 
@@ -366,14 +366,14 @@ class Evaluator:
 
     @cached_property
     def compiled(self) -> Any:
-        """The compiled centres and measures (:class:`~icrgraph.backend._programs.MeasureKernel`).
+        """The compiled centres and measures (``CompiledMeasures``, of the backend).
 
         None where the plans have no compiled form; built on first use, compiled (or loaded from the
         cache) on its first call.
         """
-        from icrgraph.backend._programs import MeasureKernel
+        from icrgraph.backend._programs import CompiledMeasures
 
-        return None if self.kernel is None else MeasureKernel(self.kernel, REGISTRY.values())
+        return None if self.trace is None else CompiledMeasures(self.trace, REGISTRY.values())
 
     @cached_property
     def _check_tables(self) -> tuple[Array, ...] | None:
@@ -483,7 +483,7 @@ class Evaluator:
         >>> robot.centres_local(m.points[None], m.axes[None]).shape
         (1, 3, 3)
         """
-        kernel = self.kernel
+        kernel = self.trace
         compiled = None if check else self._compiled(backend, len(points))
         if compiled is not None:
             local, redo = compiled.centres(points, axes)

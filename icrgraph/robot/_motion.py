@@ -55,7 +55,7 @@ class Motion:
         """
         from icrgraph.backend._launch import LAMBDA
 
-        return None if self.evaluator.kernel is None else LAMBDA
+        return None if self.evaluator.trace is None else LAMBDA
 
     def self_motion(self, state: State | None = None, *, which: int = 0,
                     step: float | None = None, span: float | None = None) -> SelfMotion:
@@ -444,11 +444,11 @@ class Motion:
         delta = 1e-6 if parameter.angular else 1e-6 * positions.size
         largest = math.radians(5) if parameter.angular else 0.05 * positions.size
         out = np.zeros(3)
-        cx, cy = (float(c) for c in robot.kernel.centre)
+        cx, cy = (float(c) for c in robot.trace.centre)
         kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
                     1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
-                    positions.scale, turned, guides, u0, cx, cy, robot.kernel.scale,
-                    *program_arguments(robot.kernel), bool(robot.kernel.slides), moving_group,
+                    positions.scale, turned, guides, u0, cx, cy, robot.trace.scale,
+                    *program_arguments(robot.trace), bool(robot.trace.slides), moving_group,
                     fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
                     1e-9 * (1 + abs(lam)), largest, 20, out)
         return State(z, state.platform) if out[2] == 1.0 else None

@@ -207,7 +207,17 @@ class Robot(RobotCore):
     free_chain = shared[Any]("jacobians")
     legs = shared[Any]("jacobians")
     leg_distances = delegate("jacobians", Jacobians.leg_distances)
-    kernel = shared[Any]("evaluator")
+    trace = shared[Any]("evaluator")
+
+    @property
+    def kernel(self) -> Any:
+        """The robot's traced centre program, :attr:`trace` (icrgraph 0.2's name; deprecated)."""
+        import warnings
+
+        warnings.warn("Robot.kernel is now Robot.trace (a kernel is the backend's compiled "
+                      "function)", DeprecationWarning, stacklevel=2)
+        return self.trace
+
     place = delegate("evaluator", Evaluator.place)
     evaluate = delegate("evaluator", Evaluator.evaluate)
     evaluate_states = delegate("evaluator", Evaluator.evaluate_states)
