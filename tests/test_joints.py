@@ -242,7 +242,7 @@ def test_the_traced_centre_program_takes_the_slot_normal(m):
     # The straight-line program the compiled backend is generated from, for ICR(ground, L)
     # of every link L, against the oracle.
     from icrgraph.geometry import Frame
-    from icrgraph.icr._trace import CentreKernel
+    from icrgraph.icr._trace import CentreTrace
 
     plan = icr_plan(m, actuators="free")
     rng = np.random.default_rng(7)
@@ -254,7 +254,7 @@ def test_the_traced_centre_program_takes_the_slot_normal(m):
     for link in names:
         if link == m.ground:
             continue
-        kernel = CentreKernel([plan], m.ground, link, frame)
+        kernel = CentreTrace([plan], m.ground, link, frame)
         local, redo = kernel(points, axes)
         world = frame.canonical_world(local)[:, 0]
         a, b = sorted((names.index(m.ground), names.index(link)))
