@@ -7,7 +7,6 @@ module at its new home, the same object, with a :class:`DeprecationWarning` that
 from __future__ import annotations
 
 import importlib
-import importlib.abc
 import importlib.machinery
 import sys
 import warnings
@@ -48,8 +47,13 @@ MOVED = {
 _HOMES_SPEC: dict[str, importlib.machinery.ModuleSpec | None] = {}
 
 
-class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
-    """Find ``icrgraph.<old>`` and load it as the module at its new home."""
+class _Alias:
+    """Find ``icrgraph.<old>`` and load it as the module at its new home.
+
+    A meta path finder and loader by their protocols (``find_spec``, ``create_module``,
+    ``exec_module``): ``importlib.abc`` would import ``importlib.resources`` into every
+    ``import icrgraph``, a third of the command line's start-up.
+    """
 
     def find_spec(self, fullname: str, path: object = None,
                   target: object = None) -> importlib.machinery.ModuleSpec | None:
