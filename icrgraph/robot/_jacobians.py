@@ -13,7 +13,7 @@ from icrgraph.kinematics._jacobian import direct_tables
 from icrgraph.kinematics._legs import Leg, leg_distances, legs
 from icrgraph.kinematics._state import State
 from icrgraph.robot._core import RobotCore
-from icrgraph.structure._chain import Chain, kinematic_chain
+from icrgraph.structure._chain import Chain
 
 __all__ = ["Jacobians"]
 
@@ -40,10 +40,10 @@ class Jacobians:
         self.robot = robot
         self._tables: dict[float, Any] = {}
 
-    @cached_property
+    @property
     def free_chain(self) -> Chain:
-        """The robot's kinematic chain with its actuators free (built once, held here)."""
-        return kinematic_chain(self.robot.mechanism, actuators="free")
+        """The robot's kinematic chain with its actuators free (its topology's)."""
+        return self.robot.structure.free
 
     @cached_property
     def legs(self) -> tuple[Leg, ...]:
@@ -164,15 +164,13 @@ class Jacobians:
         self.__dict__["_last_direct"] = (key, found)
         return found
 
-    @cached_property
+    @property
     def locked_chain(self) -> Any:
         """The kinematic chain of the robot with its actuators locked.
 
         Rigid when it is not at a singularity: the chain of :meth:`singularity_function`.
         """
-        from icrgraph.structure._chain import kinematic_chain
-
-        return kinematic_chain(self.robot.mechanism, actuators="locked")
+        return self.robot.structure.locked
 
     def locked_matrix(self, points: Array, axes: Array) -> Array:
         """Return the constraint matrix of the locked chain, in the robot's frame.
