@@ -42,6 +42,8 @@ class NewtonTables:
     def __init__(self, placement: Placement, variables: Variables) -> None:
         self.placement = placement
         self.variables = variables
+        # the tables of each tuple of driven parameters, written once
+        self._written: dict[tuple[Parameter, ...], tuple[Array, ...] | None] = {}
 
     @cached_property
     def axis_tables(self) -> tuple[Array, Array, Array]:
@@ -85,7 +87,7 @@ class NewtonTables:
         """
         placement = self.placement
         key = tuple(parameters)
-        cache = self.__dict__.setdefault("_tables", {})
+        cache = self._written
         if key in cache:
             return cache[key]
         m = placement.mechanism

@@ -41,6 +41,8 @@ class Variables:
 
     def __init__(self, placement: Placement) -> None:
         self.placement = placement
+        # the direction each joint angle is measured from, by link and joint, found once
+        self._directions: dict[tuple[str, str], float] = {}
 
     @cached_property
     def parameters(self) -> tuple[Parameter, ...]:
@@ -119,7 +121,7 @@ class Variables:
         True
         """
         key = (link, joint.name)
-        cache = self.__dict__.setdefault("_directions", {})
+        cache = self._directions
         if key not in cache:
             cache[key] = self._find_reference_direction(link, joint)
         return cache[key]

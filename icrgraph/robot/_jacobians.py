@@ -39,6 +39,8 @@ class Jacobians:
     def __init__(self, robot: RobotCore) -> None:
         self.robot = robot
         self._tables: dict[float, Any] = {}
+        # the last configuration's direct Jacobian: an analysis asks twice, for J and the motion
+        self._last_direct: tuple[tuple[bytes, bytes], Any] | None = None
 
     @property
     def free_chain(self) -> Chain:
@@ -155,13 +157,13 @@ class Jacobians:
         if choose("auto", 1, DIRECT) != "numba":
             return None
         key = (points.tobytes(), axes.tobytes())
-        last = self.__dict__.get("_last_direct")
+        last = self._last_direct
         if last is not None and last[0] == key:
             return last[1]
         robot = self.robot
         found = direct_twists(robot.mechanism, points[None], axes[None], tuple(robot.redundant),
                               chain=self.free_chain, tables=self.direct_tables())
-        self.__dict__["_last_direct"] = (key, found)
+        self._last_direct = (key, found)
         return found
 
     @property
