@@ -267,22 +267,18 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
         return None
     _check_names(document, raw_links, raw_joints, add)
     links = _read_links(document, raw_links, broken, add)
-    joints: list[Joint] = []
-    # some joint's links could not be read: skip the graph-wide checks
-    complete = [True]
     unplaced: set[str] = set()   # joints whose position means nothing
-    for name, fields in raw_joints.items():
-        joint = _read_joint(document, name, fields, raw_links, schema_checked, add, unplaced,
-                            complete)
-        if joint is None:
-            complete[0] = False
-        else:
-            joints.append(joint)
+    read = [_read_joint(document, name, fields, raw_links, schema_checked, add, unplaced)
+            for name, fields in raw_joints.items()]
+    joints = [joint for joint in read if joint is not None]
+    # where some joint's links could not be read, the graph-wide checks are left out
+    complete = all(isinstance(fields, dict) and isinstance(fields.get("links"), list)
+                   for fields in raw_joints.values())
     _check_contacts(document, joints, add)
     _check_cams(document, joints, links, add)
     ground, platform, redundant = _read_roles(document, data, raw_links, raw_joints, add)
 
-    if complete[0] and raw_links and raw_joints:
+    if complete and raw_links and raw_joints:
         _check_graph(document, links, joints, ground, platform, add, unplaced)
 
     document.problems.extend(problems)
@@ -340,12 +336,8 @@ def _read_links(document: Document, raw_links: dict[str, Any], broken: set[tuple
 
 
 def _read_joint(document: Document, name: str, fields: Any, raw_links: dict[str, Any],
-                schema_checked: bool, add: Any, unplaced: set[str],
-                complete: list[bool]) -> Joint | None:
-    """Read one joint; None where it is not a mapping.
-
-    ``complete`` is cleared where its links cannot be read.
-    """
+                schema_checked: bool, add: Any, unplaced: set[str]) -> Joint | None:
+    """Read one joint; None where it is not a mapping."""
     link_names = list(raw_links)
     path = ("joints", name)
     if not isinstance(fields, dict):
@@ -355,8 +347,6 @@ def _read_joint(document: Document, name: str, fields: Any, raw_links: dict[str,
     if isinstance(members_raw, list):
         members = [_name(document, (*path, "links", str(i)), v)
                    for i, v in enumerate(members_raw)]
-    else:
-        complete[0] = False
     for i, member in enumerate(members):
         if member not in raw_links:
             close = difflib.get_close_matches(member, link_names, n=1)
