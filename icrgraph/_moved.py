@@ -10,9 +10,10 @@ import importlib
 import importlib.machinery
 import sys
 import warnings
+from collections.abc import Callable, Mapping
 from types import ModuleType
 
-__all__ = ["MOVED", "install"]
+__all__ = ["MOVED", "install", "renamed"]
 
 #: Old module name (under ``icrgraph.``) -> the module that holds its code now.
 MOVED = {
@@ -84,3 +85,49 @@ def install() -> None:
     """Put the finder of the old module names on :data:`sys.meta_path`, once."""
     if not any(isinstance(finder, _Alias) for finder in sys.meta_path):
         sys.meta_path.append(_Alias())
+
+
+def renamed(module: str, names: Mapping[str, str],
+            lookup: Callable[[str], object] | None = None,
+            why: str = "") -> Callable[[str], object]:
+    """Return a module ``__getattr__`` that keeps the renamed public names of icrgraph 0.2.
+
+    Each old name of ``names`` gives the value of its new name, with a DeprecationWarning
+    saying which; every other name goes to ``lookup`` (a lazy face's own ``__getattr__``), or
+    is refused as Python refuses a missing attribute.
+
+    Parameters
+    ----------
+    module : str
+        The module's name (``__name__``).
+    names : mapping of str to str
+        Old name to new name.
+    lookup : callable, optional
+        Where a name that was not renamed is looked up (default: none, refused).
+    why : str
+        Added to the warning.
+
+    Returns
+    -------
+    callable
+        The module's ``__getattr__``.
+
+    Examples
+    --------
+    >>> import icrgraph.measures as measures, warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     value = measures.DEFAULT_MAXIMISE
+    >>> value, str(caught[0].message)
+    ('projective', 'icrgraph.measures.DEFAULT_MAXIMISE is now DEFAULT_MEASURE')
+    """
+    def __getattr__(name: str) -> object:
+        new = names.get(name)
+        if new is not None:
+            warnings.warn(f"{module}.{name} is now {new}{why}", DeprecationWarning, stacklevel=2)
+            return lookup(new) if lookup is not None else getattr(sys.modules[module], new)
+        if lookup is not None:
+            return lookup(name)
+        raise AttributeError(f"module {module!r} has no attribute {name!r}")
+
+    return __getattr__

@@ -26,11 +26,11 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._moved import renamed
 from icrgraph.errors import UnknownNameError
 from icrgraph.geometry import AT_INFINITY
 
@@ -552,18 +552,9 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
 #: none is named: it vanishes at every singularity, centres at infinity included.
 DEFAULT_MEASURE = "projective"
 
-# Names of icrgraph 0.2, kept importable with a DeprecationWarning (one spelling: maximize).
-_RENAMED = {"DEFAULT_MAXIMISE": "DEFAULT_MEASURE", "fit_for_maximising": "fit_for_maximizing"}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _RENAMED:
-        import warnings
-
-        warnings.warn(f"icrgraph.measures.{name} is now {_RENAMED[name]}", DeprecationWarning,
-                      stacklevel=2)
-        return globals()[_RENAMED[name]]
-    raise AttributeError(f"module 'icrgraph.measures' has no attribute {name!r}")
+# names of icrgraph 0.2, kept with a warning (one spelling: maximize)
+__getattr__ = renamed(__name__, {"DEFAULT_MAXIMISE": "DEFAULT_MEASURE",
+                                 "fit_for_maximising": "fit_for_maximizing"})
 
 
 def measure(name: str) -> Measure:

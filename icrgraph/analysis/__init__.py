@@ -9,12 +9,9 @@ which is also what a type checker reads).
 
 import lazy_loader as _lazy
 
+from icrgraph._moved import renamed as _renamed
+
 _getattr, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
 
-
-def __getattr__(name: str) -> object:
-    if name == "METHODS":   # icrgraph 0.2's name for PLANNERS, kept with a warning
-        from icrgraph.analysis import _plans
-
-        return _plans.__getattr__(name)
-    return _getattr(name)
+# icrgraph 0.2's name for the planners, kept with a warning
+__getattr__ = _renamed(__name__, {"METHODS": "PLANNERS"}, _getattr)

@@ -36,15 +36,7 @@ Array = npt.NDArray[np.float64]
 PLANNERS = ("fixed", "lambda", "gradient", "dp", "jacobian")
 
 
-def __getattr__(name: str) -> Any:
-    # icrgraph 0.2 called the planners METHODS, like the ways a centre is found (icr.METHODS)
-    if name == "METHODS":
-        import warnings
 
-        warnings.warn("icrgraph.analysis.METHODS is now PLANNERS", DeprecationWarning,
-                      stacklevel=2)
-        return PLANNERS
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 #: The clearance name of the jacobian method.
 JACOBIAN = "reciprocal_condition"
 #: The most redundancy grid nodes per sample (several redundant parameters).

@@ -9,14 +9,10 @@ which is also what a type checker reads).
 
 import lazy_loader as _lazy
 
+from icrgraph._moved import renamed as _renamed
+
 _getattr, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
 
-
-def __getattr__(name: str) -> object:
-    if name == "CentreKernel":   # icrgraph 0.2's name for CentreTrace, kept with a warning
-        import warnings
-
-        warnings.warn("icrgraph.icr.CentreKernel is now CentreTrace (a kernel is the "
-                      "backend's compiled function)", DeprecationWarning, stacklevel=2)
-        return _getattr("CentreTrace")
-    return _getattr(name)
+# icrgraph 0.2's name for CentreTrace, kept with a warning
+__getattr__ = _renamed(__name__, {"CentreKernel": "CentreTrace"}, _getattr,
+                       " (a kernel is the backend's compiled function)")
