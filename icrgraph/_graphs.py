@@ -7,12 +7,15 @@ the circle diagram, planning); a connectivity test on a file being read needs on
 from __future__ import annotations
 
 from collections.abc import Hashable, Iterable
+from typing import TypeVar
 
 __all__ = ["connected_parts"]
 
 
-def connected_parts(nodes: Iterable[Hashable],
-                    edges: Iterable[tuple[Hashable, Hashable]]) -> list[set[Hashable]]:
+Node = TypeVar("Node", bound=Hashable)
+
+
+def connected_parts(nodes: Iterable[Node], edges: Iterable[tuple[Node, Node]]) -> list[set[Node]]:
     """Return the connected components of the graph of ``nodes`` and ``edges``.
 
     In the order their first nodes come (as ``networkx.connected_components``, by union-find).
@@ -34,9 +37,9 @@ def connected_parts(nodes: Iterable[Hashable],
     >>> [sorted(part) for part in connected_parts("abcd", [("a", "b"), ("c", "c")])]
     [['a', 'b'], ['c'], ['d']]
     """
-    parent: dict[Hashable, Hashable] = {n: n for n in nodes}
+    parent: dict[Node, Node] = {n: n for n in nodes}
 
-    def root(n: Hashable) -> Hashable:
+    def root(n: Node) -> Node:
         while parent[n] != n:
             parent[n] = parent[parent[n]]
             n = parent[n]
@@ -48,7 +51,7 @@ def connected_parts(nodes: Iterable[Hashable],
         ra, rb = root(a), root(b)
         if ra != rb:
             parent[rb] = ra
-    parts: dict[Hashable, set[Hashable]] = {}
+    parts: dict[Node, set[Node]] = {}
     for n in parent:
         parts.setdefault(root(n), set()).add(n)
     return list(parts.values())

@@ -12,6 +12,10 @@ import sys
 import warnings
 from collections.abc import Callable, Mapping
 from types import ModuleType
+from typing import TYPE_CHECKING, cast
+
+if TYPE_CHECKING:
+    from importlib.abc import Loader
 
 __all__ = ["MOVED", "install", "renamed"]
 
@@ -61,7 +65,7 @@ class _Alias:
         prefix, _, old = fullname.partition(".")
         if prefix != "icrgraph" or old not in MOVED:
             return None
-        return importlib.machinery.ModuleSpec(fullname, self)
+        return importlib.machinery.ModuleSpec(fullname, cast("Loader", self))
 
     def create_module(self, spec: importlib.machinery.ModuleSpec) -> ModuleType:
         home = MOVED[spec.name.partition(".")[2]]

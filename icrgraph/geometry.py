@@ -11,7 +11,8 @@ import math
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
+
+from icrgraph._types import Array
 
 __all__ = [
     "AT_INFINITY",
@@ -26,7 +27,6 @@ __all__ = [
     "wrap",
 ]
 
-Array = npt.NDArray[np.float64]
 
 # A point whose w is below this fraction of its (x, y), in a frame where the mechanism has
 # size about 1, is farther than 1e12 mechanism sizes: it is reported at infinity.

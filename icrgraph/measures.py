@@ -31,13 +31,13 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._moved import renamed
+from icrgraph._types import Array, Bools
 from icrgraph.errors import UnknownNameError
 from icrgraph.geometry import AT_INFINITY
 
 __all__ = ["DEFAULT_MEASURE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximizing",
            "hull_area", "markdown_table", "measure"]
 
-Array = npt.NDArray[np.float64]
 
 # Two directions closer than this (sine of their angle) are the same point at infinity.
 SAME_DIRECTION = 1e-9
@@ -48,7 +48,7 @@ def _pairs(groups: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
     return np.triu_indices(groups, 1)
 
 
-def _split(local: Array) -> tuple[Array, Array, Array]:
+def _split(local: Array) -> tuple[Bools, Array, Array]:
     """Split homogeneous points into a finite mask, Cartesian points and directions.
 
     Finite mask ``(N, G)``, Cartesian ``(N, G, 2)`` (NaN at infinity) and unit directions
@@ -81,7 +81,7 @@ def _euclidean_gaps(local: Array) -> Array:
                       - direction[:, i, 1] * direction[:, j, 0])
     out = np.where(fi & fj, euclid, np.inf)
     out = np.where(~fi & ~fj & (sine <= SAME_DIRECTION), 0.0, out)
-    undefined = np.isnan(local).any(-1)
+    undefined: Bools = np.asarray(np.isnan(local).any(-1))
     return np.where(undefined[:, i] | undefined[:, j], np.nan, out)
 
 

@@ -22,7 +22,7 @@ PACKAGE = Path(icrgraph.__file__).resolve().parent
 LAYERS = ["root", "backend", "model", "structure", "icr", "kinematics", "robot", "analysis",
           "plots", "top"]
 ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved",
-                "_delegation"}
+                "_types", "_delegation"}
 TOP = {"cli", "bench", "_warm", "__main__", "__init__"}
 MAX_LINES = 800
 

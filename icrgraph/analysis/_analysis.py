@@ -19,6 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._report import number, point_text, text
+from icrgraph._types import Array
 from icrgraph.kinematics._jacobian import JacobianIndices
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY
@@ -29,7 +30,6 @@ from icrgraph.robot._robot import Robot
 __all__ = ["Analysis", "analyze", "as_robot", "degrees"]
 
 
-Array = npt.NDArray[np.float64]
 
 
 def as_robot(robot: Robot | Mechanism) -> Robot:

@@ -18,7 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from icrgraph.analysis._analysis import Analysis, Array, analyze, as_robot, edge_value
+from icrgraph._types import Array
+from icrgraph.analysis._analysis import Analysis, analyze, as_robot, edge_value
 from icrgraph.errors import IcrGraphError, NoRedundancyError, UnreachableError
 from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE, REGISTRY, measure

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import Progress, check_inverse, place_start
@@ -24,8 +24,6 @@ from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
-
-Array = npt.NDArray[np.float64]
 
 __all__ = ["plan_between"]
 

@@ -9,11 +9,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import InternalError
 
 __all__ = ["bottleneck_path"]
 
-Array = npt.NDArray[np.float64]
 
 
 # -- the bottleneck dynamic programme ------------------------------------------------------

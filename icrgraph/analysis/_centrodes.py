@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
 from icrgraph.kinematics._positions import PositionModel
@@ -22,7 +23,6 @@ from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["Centrode", "centrode", "drive_linkage"]
 
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.analysis._plans import (
     MAX_GRID_NODES,
 )
@@ -19,7 +19,6 @@ from icrgraph.robot._robot import Robot
 
 __all__: list[str] = []   # the planners' own: nothing here is public
 
-Array = npt.NDArray[np.float64]
 
 
 # -- grids of the redundancy ---------------------------------------------------------------

@@ -21,6 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._report import progress
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, TooLargeError
 from icrgraph.kinematics._state import Parameter
 from icrgraph.measures import measure as lookup
@@ -30,7 +31,6 @@ from icrgraph.robot._robot import Robot
 __all__ = ["MAX_GRID_POINTS", "SelfMotionCurve", "SingularityMap", "self_motion_curve",
            "singularity_map"]
 
-Array = npt.NDArray[np.float64]
 
 # Grid points times orientations times samples of the redundancy: past this, refuse.
 MAX_GRID_POINTS = 50_000_000

@@ -46,11 +46,11 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, PathFileError, Problem
 
 __all__ = ["MAX_SAMPLES", "PlatformPath"]
 
-Array = npt.NDArray[np.float64]
 
 #: The most poses a path may have (read or interpolated).
 MAX_SAMPLES = 200_000

@@ -58,6 +58,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.analysis._bottleneck import bottleneck_path
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
@@ -78,7 +79,6 @@ from icrgraph.robot._robot import Robot
 
 __all__ = ["compare", "plan_path"]
 
-Array = npt.NDArray[np.float64]
 Progress = Callable[[int, int, str], None]
 
 

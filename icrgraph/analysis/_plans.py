@@ -11,8 +11,8 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
@@ -29,7 +29,6 @@ __all__ = [
     "write_plans",
 ]
 
-Array = npt.NDArray[np.float64]
 
 
 #: The planners :func:`~icrgraph.analysis.plan_path` offers, by name.

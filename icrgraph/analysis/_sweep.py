@@ -23,14 +23,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, Problem, SweepSpecError
 from icrgraph.measures import REGISTRY
 
 __all__ = ["SweepSpec", "run_sweep"]
 
-Array = npt.NDArray[np.float64]
 
 
 # What a spec may ask for: past these it is refused before anything runs.

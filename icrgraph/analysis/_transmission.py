@@ -23,8 +23,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
 from icrgraph.kinematics._positions import PositionModel
@@ -33,7 +33,6 @@ from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["IOSingularity", "io_singularities"]
 
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)

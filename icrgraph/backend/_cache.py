@@ -8,6 +8,7 @@ import inspect
 import os
 import sys
 import tempfile
+from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -142,7 +143,8 @@ def _kernels_text() -> str:
     from icrgraph.measures import REGISTRY, SAME_DIRECTION, SCALAR_HELPERS
 
     measures = list(REGISTRY.values())
-    helpers = list(dict.fromkeys([*SCALAR_HELPERS, *(m.scalar for m in measures)]))
+    helpers: list[Callable[..., Any]] = list(
+        dict.fromkeys([*SCALAR_HELPERS, *(m.scalar for m in measures)]))
     # read, not imported: importing it would import numba, which a small batch never does
     source = files("icrgraph.backend").joinpath("_kernels.py").read_text(encoding="utf-8")
     parts = [source.rstrip(), "",

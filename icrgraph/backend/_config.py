@@ -9,15 +9,11 @@ from contextlib import contextmanager
 from functools import cache
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
 from icrgraph.errors import BackendError
 
 __all__ = ["BACKENDS", "LOAD_AT", "Config", "available", "config", "one_blas_thread"]
 
 
-Array = npt.NDArray[np.float64]
 
 #: The backends a caller may ask for.
 BACKENDS = ("auto", "numba", "numpy")

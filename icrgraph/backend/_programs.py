@@ -35,16 +35,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.backend._config import (
-    Array,
-)
+from icrgraph._types import Array
 from icrgraph.backend._launch import (
     _POOLS,
     CENTRES,
     DETERMINANT,
     Kernel,
 )
-from icrgraph.errors import ArgumentError
+from icrgraph.errors import ArgumentError, InternalError
 
 __all__ = [
     "CompiledMeasures",
@@ -94,7 +92,7 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
 
 
 def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bool = False,
-                measures: bool = False) -> tuple[Array, ...]:
+                measures: bool = False) -> tuple[npt.NDArray[Any], ...]:
     """Run the traced program of ``kernel`` (a CentreTrace) on ``points``, compiled.
 
     Parameters
@@ -129,7 +127,7 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     points = np.ascontiguousarray(points, dtype=np.float64)
     n, p = len(points), kernel.program
     slides = bool(kernel.slides and axes is not None)
-    if slides:
+    if slides and axes is not None:
         turned, step = batch_axes(axes)
     else:
         turned, step = np.zeros((1, kernel.joints, 2)), 0
@@ -142,7 +140,7 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     head = (step, slides, cx, cy, kernel.scale, *program_arguments(kernel), p.block)
     tail = (estimates, values, measures, kernel.scale)
     CENTRES.launch(n, (points, turned, *head, out, redo, errors, *tail))
-    found: tuple[Array, ...] = (out, redo)
+    found: tuple[npt.NDArray[Any], ...] = (out, redo)
     if estimates:
         found += (errors,)
     if measures:
@@ -274,7 +272,7 @@ class CompiledMeasures:
         return centres, redo
 
 
-def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
+def pair_tables(chains: Sequence[Any]) -> tuple[npt.NDArray[np.int64], ...] | None:
     """Write the pairs of ``chains`` as the tables of :data:`CHECK` and :data:`DIRECT`.
 
     Kind (0 R, 1 P, 2 slot), bodies, pin, slide ends, axis joint, and each chain's first pair, its
@@ -302,7 +300,7 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
     for chain in chains:
         for p in chain.pairs:
             if p.joint_kind.compiled is None:
-                return None   # type: ignore[return-value]
+                return None
             kinds.append(p.joint_kind.compiled)
             bodies.append(p.bodies)
             point.append(-1 if p.point is None else p.point)
@@ -311,7 +309,9 @@ def pair_tables(chains: Sequence[Any]) -> tuple[Array, ...]:
         first.append(len(kinds))
         rows.append(chain.row_starts[-1])
         count.append(len(chain.bodies))
-    as_int = lambda values, shape=(-1,): np.array(values, dtype=np.int64).reshape(shape)  # noqa: E731
+    def as_int(values: Any, shape: tuple[int, ...] = (-1,)) -> npt.NDArray[np.int64]:
+        return np.array(values, dtype=np.int64).reshape(shape)
+
     return (as_int(kinds), as_int(bodies, (-1, 2)), as_int(point), as_int(ends, (-1, 2)),
             as_int(joint), as_int(first), as_int(rows), as_int(count))
 
@@ -391,8 +391,11 @@ def locked_determinant(chain: Any, points: Array, axes: Array, centre: Array,
     points = np.ascontiguousarray(points, dtype=np.float64)
     axes, step = batch_axes(axes)
     out = np.empty(len(points))
+    tables = pair_tables([chain])
+    if tables is None:   # determinant_kernel has checked the kinds
+        raise InternalError("a pair of the chain has no compiled form")
     if len(points):
-        rest = (*pair_tables([chain])[:5], 3 * (len(chain.bodies) - 1))
+        rest = (*tables[:5], 3 * (len(chain.bodies) - 1))
         cx, cy, scale = float(centre[0]), float(centre[1]), float(scale)
         kernel.launch(len(points), (points, axes, step, cx, cy, scale, *rest, out))
     return out

@@ -68,10 +68,10 @@ def cmd_icr(args: argparse.Namespace) -> int:
     lines = [("pair", "x", "y", "how")]
     for row, pair in zip(rows, plan.chain.body_pairs, strict=True):
         step = by_pair[pair]
-        step = by_pair[step.same] if step.method is How.SAME else step
+        step = by_pair[step.twin] if step.method is How.SAME else step
         how = row["method"] if step.method is not How.REST else "no relative motion"
         if how == "joint":
-            how += " " + plan.chain.pairs[step.source].source
+            how += " " + plan.chain.pairs[step.joint].source
         if row.get("at_infinity"):
             dx, dy = row["direction"]
             where = ("at infinity", f"direction ({num(dx)}, {num(dy)})")

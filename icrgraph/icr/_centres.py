@@ -8,15 +8,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import ArgumentError
 from icrgraph.geometry import cartesian
-from icrgraph.icr._steps import (
-    FLAGS,
-    INACCURATE,
-    METHODS,
-    Array,
-    ordered_pair,
-)
+from icrgraph.icr._steps import FLAGS, INACCURATE, METHODS, ordered_pair
 from icrgraph.structure._chain import Chain
 
 __all__ = ["Centres"]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.geometry import join, unit
 from icrgraph.icr._steps import (
     BOUND,
@@ -28,7 +29,7 @@ from icrgraph.icr._steps import (
     TRY,
     UNDEFINED,
     VELOCITY,
-    Array,
+    Evaluated,
     How,
     Step,
     Steps,
@@ -180,7 +181,7 @@ def velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
     return _Found(np.where(still[..., None], 0.0, unit_centres), error, still, singular)
 
 
-def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> tuple[Array, ...]:
+def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> Evaluated:
     """Evaluate a plan's steps on valid configurations in the mechanism's frame.
 
     Parameters
@@ -212,13 +213,13 @@ def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> tuple
     for step in plan.steps:
         at = chain.position(*step.pair)
         if step.method is How.JOINT:
-            h[:, at], _ = unit(_primary(chain, step.source, local, axes))
+            h[:, at], _ = unit(_primary(chain, step.joint, local, axes))
             error[:, at] = SAFETY * EPS
             if check:   # two bodies pinned together but at rest: every point is a centre
                 flags[velocity.all().still[:, at], at] = STILL
             continue
         if step.method is How.SAME:
-            other = chain.position(*step.same)
+            other = chain.position(*step.twin)
             h[:, at], methods[:, at] = h[:, other], methods[:, other]
             error[:, at], flags[:, at] = error[:, other], flags[:, other]
             continue

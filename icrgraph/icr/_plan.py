@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array, Bools
 from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import MobilityError, TooLargeError
 from icrgraph.geometry import Frame
@@ -34,7 +35,7 @@ from icrgraph.icr._steps import (
     REST,
     UNDEFINED,
     VELOCITY,
-    Array,
+    Evaluated,
     How,
     Step,
     Steps,
@@ -212,7 +213,7 @@ class ICRPlan(Steps):
         return traced, CENTRES
 
     def _compiled_evaluate(self, batch: Array, axes: Array, check: bool,
-                           backend: str) -> tuple[Array, ...] | None:
+                           backend: str) -> Evaluated | None:
         """Run :meth:`_evaluate` by the compiled program, or return None where it does not run.
 
         The configurations it cannot vouch for are redone by the general path.
@@ -228,8 +229,8 @@ class ICRPlan(Steps):
         found = self.program
         if found is None or choose(backend, n, found[1]) != "numba":
             return None
-        tables = pair_tables([self.chain]) if check else None
-        if check and (tables is None or choose(backend, n, CHECK) != "numba"):
+        tables = pair_tables([self.chain]) if check else ()
+        if tables is None or (check and choose(backend, n, CHECK) != "numba"):
             return None
         traced = found[0]
         pairs = len(self.chain.body_pairs)
@@ -270,7 +271,7 @@ class ICRPlan(Steps):
 
         def code(pair: tuple[int, int]) -> int:
             step = by_pair[pair]
-            return code(step.same) if step.method is How.SAME else codes[step.method]
+            return code(step.twin) if step.method is How.SAME else codes[step.method]
 
         return np.array([code(p) for p in self.chain.body_pairs], dtype=np.int8)
 
@@ -314,7 +315,7 @@ class ICRPlan(Steps):
             world, found = world[0], found[0]
         return (world, found) if flags else world
 
-    def _evaluate(self, batch: Array, axes: Array, check: bool) -> tuple[Array, ...]:
+    def _evaluate(self, batch: Array, axes: Array, check: bool) -> Evaluated:
         """World centres, methods, error estimates, flags and the singular mask."""
         pairs = len(self.chain.body_pairs)
         n = len(batch)
@@ -347,16 +348,16 @@ class ICRPlan(Steps):
         """
         chain = self.chain
         by_pair = {step.pair: step for step in self.steps}
-        out = []
+        out: list[tuple[int, int]] = []
         for step in self.steps:
             source = step
             while source.method is How.SAME and source.same in by_pair:
-                source = by_pair[source.same]
+                source = by_pair[source.twin]
             if source.method is not How.JOINT:
                 continue
-            pair = chain.pairs[source.source]
+            pair = chain.pairs[source.joint]
             if pair.joint_kind.centre == "point" and pair.ratio is None:
-                out.append((chain.position(*step.pair), pair.point))
+                out.append((chain.position(*step.pair), pair.pin))
         return tuple(out)
 
     def _valid_rows(self, batch: Array, axes: Array) -> npt.NDArray[np.bool_]:
@@ -364,7 +365,7 @@ class ICRPlan(Steps):
 
         Those that are finite, with every slide used a direction.
         """
-        ok = np.isfinite(batch).all(axis=(1, 2))
+        ok: Bools = np.asarray(np.isfinite(batch).all(axis=(1, 2)))
         slides = [p.axis_joint for p in self.chain.pairs if p.axis_joint is not None]
         if slides:
             turned = axes[:, slides]
@@ -376,7 +377,7 @@ class ICRPlan(Steps):
                 ok &= np.hypot(gap[:, 0], gap[:, 1]) > 0
         return ok
 
-    def _evaluate_local(self, local: Array, axes: Array, check: bool) -> tuple[Array, ...]:
+    def _evaluate_local(self, local: Array, axes: Array, check: bool) -> Evaluated:
         return evaluate_local(self, local, axes, check)
 
     # -- closed forms -----------------------------------------------------------------------
@@ -442,40 +443,40 @@ class ICRPlan(Steps):
         used: set[tuple[int, int]] = set()
         todo = [key]
         while todo:   # the centres the first two lines of each meet depend on
-            pair = todo.pop()
-            if pair in used:
+            at = todo.pop()
+            if at in used:
                 continue
-            used.add(pair)
-            step = by_pair[pair]
+            used.add(at)
+            step = by_pair[at]
             if step.method is How.KENNEDY:
-                i, j = pair
+                i, j = at
                 for k in step.via[:max(0, 2 - len(step.lines))]:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
             elif step.method is How.SAME:
-                todo.append(step.same)
+                todo.append(step.twin)
         out = []
         for step in self.steps:
             if step.pair not in used:
                 continue
             if step.method is How.JOINT:
-                pair = self.chain.pairs[step.source]
+                pair = self.chain.pairs[step.joint]
                 if pair.ratio is not None:
-                    c1, c2 = (joints[k].name for k in pair.axis_pins)
-                    r = f"{pair.ratio:.6g}"
+                    c1, c2 = (joints[k].name for k in pair.pins)
+                    r = f"{pair.fraction:.6g}"
                     text = (f"{c1} + {r} ({c2} - {c1}): the contact of {pair.source}, on the "
                             "line of its profiles' centres")
                 elif pair.joint_kind.centre == "point":
-                    j = joints[pair.point].name
-                    text = f"({symbol('x', j)}, {symbol('y', j)}, 1): the pin {j}"
+                    pin = joints[pair.pin].name
+                    text = f"({symbol('x', pin)}, {symbol('y', pin)}, 1): the pin {pin}"
                 elif pair.axis_pins is not None:
-                    s1, s2 = (joints[k].name for k in pair.axis_pins)
+                    s1, s2 = (joints[k].name for k in pair.pins)
                     text = (f"the direction normal to {s1}{s2} (at infinity): "
                             f"({symbol('y', s1)} - {symbol('y', s2)}, "
                             f"{symbol('x', s2)} - {symbol('x', s1)}, 0)")
                 else:
-                    j = joints[pair.axis_joint].name
-                    text = (f"(-{symbol('v', j)}, {symbol('u', j)}, 0): the direction normal "
-                            f"to the slide {j} (at infinity)")
+                    slide = joints[pair.slide_axis].name
+                    text = (f"(-{symbol('v', slide)}, {symbol('u', slide)}, 0): the direction "
+                            f"normal to the slide {slide} (at infinity)")
             elif step.method is How.KENNEDY:
                 i, j = step.pair
                 lines = [f"n_{self.chain.pairs[k].source}" for k in step.lines[:2]]
@@ -497,7 +498,7 @@ class ICRPlan(Steps):
                                 f"normal of {pair.source}, through {pin} and {other}")
                     out.append((f"n_{pair.source}", given))
             elif step.method is How.SAME:
-                text = f"{name(step.same)} (the two bodies at relative rest share it)"
+                text = f"{name(step.twin)} (the two bodies at relative rest share it)"
             else:
                 text = "from velocity analysis (closure stalls here)"
             out.append((name(step.pair), text))
@@ -527,23 +528,23 @@ class ICRPlan(Steps):
         h: dict[tuple[int, int], Any] = {}
         for step in self.steps:
             if step.method is How.JOINT:
-                pair = self.chain.pairs[step.source]
+                pair = self.chain.pairs[step.joint]
                 if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
-                    a, b = (joints[p].name for p in pair.axis_pins)
-                    r = sympy.nsimplify(pair.ratio)
+                    a, b = (joints[p].name for p in pair.pins)
+                    r = sympy.nsimplify(pair.fraction)
                     h[step.pair] = sympy.Matrix([
                         s[f"x_{a}"] + r * (s[f"x_{b}"] - s[f"x_{a}"]),
                         s[f"y_{a}"] + r * (s[f"y_{b}"] - s[f"y_{a}"]), 1])
                 elif pair.joint_kind.centre == "point":
-                    name = joints[pair.point].name
+                    name = joints[pair.pin].name
                     h[step.pair] = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
                 elif pair.axis_pins is not None:
-                    a, b = (joints[p].name for p in pair.axis_pins)
+                    a, b = (joints[p].name for p in pair.pins)
                     dx = s[f"x_{b}"] - s[f"x_{a}"]
                     dy = s[f"y_{b}"] - s[f"y_{a}"]
                     h[step.pair] = sympy.Matrix([-dy, dx, 0])
                 else:
-                    name = joints[pair.axis_joint].name
+                    name = joints[pair.slide_axis].name
                     h[step.pair] = sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
             elif step.method is How.KENNEDY:
                 i, j = step.pair
@@ -560,12 +561,12 @@ class ICRPlan(Steps):
                         lines.append(sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1]).cross(
                             sympy.Matrix([s[f"x_{other}"], s[f"y_{other}"], 1])))
                 for k in step.via[:max(0, 2 - len(lines))]:
-                    p, q = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
-                    lines.append(None if p is None or q is None else p.cross(q))
+                    hp, hq = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
+                    lines.append(None if hp is None or hq is None else hp.cross(hq))
                 if None not in lines:
                     h[step.pair] = lines[0].cross(lines[1])
             elif step.method is How.SAME and step.same in h:
-                h[step.pair] = h[step.same]
+                h[step.pair] = h[step.twin]
         return h
 
 
@@ -662,12 +663,12 @@ def icr_plan(
             normals.setdefault(keys[0], []).append(index)
             continue
         if centre == "point":
-            sharing = pinned.setdefault(pair.point, [a])
+            sharing = pinned.setdefault(pair.pin, [a])
             keys = [ordered_pair(other, b) for other in sharing if other != b]
             sharing.append(b)
         for key in keys:
             if centre == "point":
-                pin.setdefault(key, pair.point)
+                pin.setdefault(key, pair.pin)
             if key not in depth:
                 depth[key] = 0
                 steps.append(Step(key, How.JOINT, source=index))
@@ -712,10 +713,11 @@ def icr_plan(
     for index, step in enumerate(steps):
         if step.method is How.KENNEDY:
             i, j = step.pair
-            ks = np.flatnonzero((order[i] < index) & (order[j] < index))
-            ks = ks[(ks != i) & (ks != j)]
-            worst = np.maximum(deep[i, ks], deep[ks, j])
-            ks = [int(k) for k in ks[np.lexsort((ks, deep[i, ks] + deep[ks, j], worst))]]
+            found = np.flatnonzero((order[i] < index) & (order[j] < index))
+            found = found[(found != i) & (found != j)]
+            worst = np.maximum(deep[i, found], deep[found, j])
+            ks = [int(k) for k in
+                  found[np.lexsort((found, deep[i, found] + deep[found, j], worst))]]
             # Two third bodies that share one pin with i (or with j) give the same line
             # whatever the geometry (Kennedy on i, k, l): never pair them first.
             second = next((m for m in ks[1:] if not _same_line(pin, i, j, ks[0], m)), None)

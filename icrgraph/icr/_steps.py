@@ -14,18 +14,20 @@ from functools import cached_property
 from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
-import numpy.typing as npt
 
-from icrgraph.errors import UnknownNameError
+from icrgraph._types import Array, Bools, Codes
+from icrgraph.errors import InternalError, UnknownNameError
 from icrgraph.structure._chain import Chain
 
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["BOUND", "FLAGS", "METHODS", "How", "Step", "Steps"]
+__all__ = ["BOUND", "FLAGS", "METHODS", "Evaluated", "How", "Step", "Steps"]
 
 
-Array = npt.NDArray[np.float64]
+#: What an evaluation of a plan gives: centres (N, pairs, 3), method codes, error estimates,
+#: flags (N, pairs), and the singular mask (N,).
+Evaluated = tuple[Array, Codes, Array, Codes, Bools]
 METHODS = ("joint", "kennedy", "velocity", "undefined")
 JOINT, KENNEDY, VELOCITY, UNDEFINED = range(4)
 
@@ -111,6 +113,20 @@ class Step:
     #: chain pairs whose primary centre is a line holding this centre (the normal of a pin
     #: in a slot): lines of the Kennedy meet given by the joints, used before ``via``
     lines: tuple[int, ...] = ()
+
+    @property
+    def joint(self) -> int:
+        """The index of the chain pair whose joint gives the centre (a ``JOINT`` step)."""
+        if self.source is None:
+            raise InternalError(f"step {self.pair} ({self.method}) has no joint")
+        return self.source
+
+    @property
+    def twin(self) -> tuple[int, int]:
+        """The pair whose centre this one is (a ``SAME`` step)."""
+        if self.same is None:
+            raise InternalError(f"step {self.pair} ({self.method}) has no twin pair")
+        return self.same
 
 
 def ordered_pair(a: int, b: int) -> tuple[int, int]:
@@ -228,7 +244,7 @@ class Steps:
         step = self.step_for(a, b)
         i, j = step.pair
         if step.method is How.JOINT:
-            pair = self.chain.pairs[step.source]
+            pair = self.chain.pairs[step.joint]
             what = ("contact point, on the line of the profiles' centres" if pair.ratio
                     is not None else "pin" if pair.joint_kind.centre == "point"
                     else "slide (at infinity, normal to it)")
@@ -239,7 +255,7 @@ class Steps:
             return (f"{self.name(step.pair)}: none (the two bodies never move relative to each "
                     "other)")
         if step.method is How.SAME:
-            return (f"{self.name(step.pair)} = {self.name(step.same)} (bodies at relative rest "
+            return (f"{self.name(step.pair)} = {self.name(step.twin)} (bodies at relative rest "
                     "share their centres)")
         lines = [self.chain.pairs[k].joint_kind.line_words.format(self.chain.pairs[k].source)
                  for k in step.lines]
@@ -282,7 +298,7 @@ class Steps:
         """
         import networkx as nx
 
-        graph = nx.Graph(name=self.chain.describe())
+        graph: nx.Graph[int] = nx.Graph(name=self.chain.describe())
         graph.add_nodes_from(self.chain.bodies)
         names = self.chain.bodies
         for order, step in enumerate(self.steps):
@@ -295,7 +311,7 @@ class Steps:
                 if step.lines:
                     data["normals"] = tuple(self.chain.pairs[k].source for k in step.lines)
             if step.method is How.JOINT:
-                data["joint"] = self.chain.pairs[step.source].source
+                data["joint"] = self.chain.pairs[step.joint].source
             graph.add_edge(names[i], names[j], **data)
         return graph
 
@@ -338,7 +354,7 @@ class Steps:
                 for k in step.via:
                     todo += [ordered_pair(i, k), ordered_pair(k, j)]
             if step.method is How.SAME:
-                todo.append(step.same)
+                todo.append(step.twin)
         steps = []
         for step in self.steps:
             if step.pair not in keep:

@@ -16,10 +16,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array, Bools
 from icrgraph.errors import ArgumentError
 from icrgraph.geometry import Frame
 from icrgraph.icr._steps import BOUND, EPS, SAFETY, How, Steps, ordered_pair
@@ -27,7 +29,6 @@ from icrgraph.model._kinds import KINDS
 
 __all__ = ["OPCODES", "CentreTrace", "Program"]
 
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -37,20 +38,28 @@ class Const:
     value: float
 
 
+#: An operand of a traced op: a register, or a constant.
+Operand = int | Const
+#: A traced homogeneous 3-vector.
+Vector = tuple[Operand, Operand, Operand]
+#: A traced op: its name, its output register and its operands (``None`` for a one-operand op).
+Op = tuple[str, int, Operand, Operand | None]
+
+
 class _Tracer:
     """Records operations on registers, folding constants and sharing repeated work."""
 
     def __init__(self) -> None:
-        self.ops: list[tuple[str, int, object, object]] = []
+        self.ops: list[Op] = []
         self.count = 0
-        self.seen: dict[tuple[str, object, object], int] = {}
+        self.seen: dict[tuple[str, Operand, Operand | None], int] = {}
 
     def new(self) -> int:
         self.count += 1
         return self.count - 1
 
-    def _emit(self, op: str, a: object, b: object) -> int:
-        if op in ("mul", "add") and repr(a) > repr(b):
+    def _emit(self, op: str, a: Operand, b: Operand | None) -> int:
+        if op in ("mul", "add") and b is not None and repr(a) > repr(b):
             a, b = b, a   # commutative: one key for both orders
         key = (op, a, b)
         if key not in self.seen:
@@ -59,7 +68,7 @@ class _Tracer:
             self.seen[key] = out
         return self.seen[key]
 
-    def mul(self, a: object, b: object) -> object:
+    def mul(self, a: Operand, b: Operand) -> Operand:
         if isinstance(a, Const) and isinstance(b, Const):
             return Const(a.value * b.value)
         for x, y in ((a, b), (b, a)):
@@ -70,7 +79,7 @@ class _Tracer:
                     return y
         return self._emit("mul", a, b)
 
-    def sub(self, a: object, b: object) -> object:
+    def sub(self, a: Operand, b: Operand) -> Operand:
         if isinstance(a, Const) and isinstance(b, Const):
             return Const(a.value - b.value)
         if isinstance(b, Const) and b.value == 0.0:
@@ -79,7 +88,7 @@ class _Tracer:
             return self._emit("neg", b, None)
         return self._emit("sub", a, b)
 
-    def add(self, a: object, b: object) -> object:
+    def add(self, a: Operand, b: Operand) -> Operand:
         if isinstance(a, Const) and isinstance(b, Const):
             return Const(a.value + b.value)
         if isinstance(a, Const) and a.value == 0.0:
@@ -88,29 +97,29 @@ class _Tracer:
             return a
         return self._emit("add", a, b)
 
-    def div(self, a: object, b: object) -> object:
+    def div(self, a: Operand, b: Operand) -> Operand:
         if isinstance(a, Const) and isinstance(b, Const):
             return Const(a.value / b.value)
         if isinstance(b, Const) and b.value == 1.0:
             return a
         return self._emit("div", a, b)
 
-    def sqrt(self, a: object) -> object:
+    def sqrt(self, a: Operand) -> Operand:
         if isinstance(a, Const):
             return Const(float(np.sqrt(a.value)))
         return self._emit("sqrt", a, None)
 
-    def cross(self, p: tuple, q: tuple) -> tuple:
+    def cross(self, p: Vector, q: Vector) -> Vector:
         return (self.sub(self.mul(p[1], q[2]), self.mul(p[2], q[1])),
                 self.sub(self.mul(p[2], q[0]), self.mul(p[0], q[2])),
                 self.sub(self.mul(p[0], q[1]), self.mul(p[1], q[0])))
 
-    def norm2(self, p: tuple) -> object:
+    def norm2(self, p: Vector) -> Operand:
         return self.add(self.add(self.mul(p[0], p[0]), self.mul(p[1], p[1])),
                         self.mul(p[2], p[2]))
 
 
-def _primary(point: tuple) -> bool:
+def _primary(point: Vector) -> bool:
     """Return a pin of the input: ``(x, y, 1)`` with x and y input registers."""
     return isinstance(point[2], Const) and point[2].value == 1.0
 
@@ -170,8 +179,8 @@ class Program:
     errors: npt.NDArray[np.int64]
 
     @classmethod
-    def assemble(cls, ops: Sequence[tuple[str, int, object, object]], inputs: int,
-                 results: Sequence[tuple[object, ...]], errors: Sequence[object]) -> Program:
+    def assemble(cls, ops: Sequence[Op], inputs: int, results: Sequence[Vector],
+                 errors: Sequence[Operand]) -> Program:
         """Lay out traced ``ops`` over ``inputs`` input registers as a :class:`Program`.
 
         Parameters
@@ -318,7 +327,8 @@ class CentreTrace:
         ux, uy = inputs[2 * self.joints: 3 * self.joints], inputs[3 * self.joints:]
         one, zero = Const(1.0), Const(0.0)
         rounding = Const(SAFETY * EPS)
-        results, errors = [], []
+        results: list[Vector] = []
+        errors: list[Operand] = []
         nan = Const(math.nan)
         for plan in plans:
             chain = plan.chain
@@ -328,24 +338,24 @@ class CentreTrace:
             value: dict[tuple[int, int], tuple] = {}   # pair -> (vector, its norm, error)
             for step in (plan.needed_for(wanted).steps if wanted else ()):
                 if step.method is How.JOINT:
-                    pair = chain.pairs[step.source]
+                    pair = chain.pairs[step.joint]
                     if pair.ratio is not None:   # a contact, where its centres put it
-                        c1, c2 = pair.axis_pins
+                        c1, c2 = pair.pins
                         r = Const(pair.ratio)
                         vector = (t.add(x[c1], t.mul(r, t.sub(x[c2], x[c1]))),
                                   t.add(y[c1], t.mul(r, t.sub(y[c2], y[c1]))), one)
                     elif pair.joint_kind.centre == "point":
-                        vector = (x[pair.point], y[pair.point], one)
+                        vector = (x[pair.pin], y[pair.pin], one)
                     elif pair.axis_pins is not None:
                         s, e = pair.axis_pins
                         vector = (t.sub(y[s], y[e]), t.sub(x[e], x[s]), zero)
                     else:
-                        j = pair.axis_joint
+                        j = pair.slide_axis
                         vector = (t.sub(zero, uy[j]), ux[j], zero)
                     value[step.pair] = (vector, t.sqrt(t.norm2(vector)), rounding)
                     continue
                 if step.method is How.SAME:
-                    value[step.pair] = value[step.same]
+                    value[step.pair] = value[step.twin]
                     continue
                 if step.method is not How.KENNEDY:
                     raise ArgumentError(f"a plan with {step.method} steps has no compiled form")
@@ -390,7 +400,8 @@ class CentreTrace:
                     errors.append(Const(0.0))
                     continue
                 vector, norm, estimate = value[key]
-                results.append(tuple(t.div(c, norm) for c in vector))
+                results.append((t.div(vector[0], norm), t.div(vector[1], norm),
+                                t.div(vector[2], norm)))
                 errors.append(estimate)
         self.ops = tuple(t.ops)
         self.registers = t.count
@@ -405,7 +416,7 @@ class CentreTrace:
         """The number of centres computed."""
         return len(self.results)
 
-    def _run(self, registers: list[object], size: int) -> tuple[list[tuple[Array, ...]], Array]:
+    def _run(self, registers: list[Any], size: int) -> tuple[list[tuple[Array, ...]], Bools]:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             for op, dst, a, b in self.ops:
                 left = a.value if isinstance(a, Const) else registers[a]
@@ -415,7 +426,7 @@ class CentreTrace:
                 if op == "sqrt":
                     registers[dst] = np.sqrt(left)
                     continue
-                right = b.value if isinstance(b, Const) else registers[b]
+                right = b.value if isinstance(b, Const) else registers[b]  # type: ignore[index]  # b is set: neg, sqrt went above
                 if op == "mul":
                     registers[dst] = left * right
                 elif op == "sub":
@@ -425,11 +436,11 @@ class CentreTrace:
                 else:
                     registers[dst] = left + right
 
-        def get(c: object) -> Array:
+        def get(c: Operand) -> Array:
             value = c.value if isinstance(c, Const) else registers[c]
             return np.broadcast_to(value, (size,))
 
-        bad = np.zeros(size, dtype=bool)
+        bad: Bools = np.zeros(size, dtype=bool)
         for estimate in self.errors:   # above the bound, or not a number: the general path
             bad |= ~(get(estimate) <= BOUND)
         return [tuple(get(c) for c in r) for r in self.results], bad
@@ -452,7 +463,7 @@ class CentreTrace:
             # The chunk to coordinates-first layout (small enough to stay in cache), shifted
             # and scaled, in a new array: each coordinate is then one contiguous row.
             rows = (points[start:stop].reshape(size, 2 * self.joints).T - shift) / self.scale
-            registers: list[object] = [None] * self.registers
+            registers: list[Any] = [None] * self.registers   # arrays, once written
             registers[: self.joints] = rows[0::2]
             registers[self.joints: 2 * self.joints] = rows[1::2]
             if self.slides and axes is not None:

@@ -5,8 +5,8 @@ from __future__ import annotations
 from functools import cached_property
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.kinematics._placement import Placement
 from icrgraph.kinematics._state import Parameter, State
@@ -15,7 +15,6 @@ from icrgraph.model._kinds import KINDS
 
 __all__ = ["Equations"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Equations:

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._state import Parameter
@@ -34,7 +35,6 @@ from icrgraph.structure._velocity import body_twists, null_space
 
 __all__ = ["CHUNK", "JacobianIndices", "jacobian_indices", "velocity_jacobian"]
 
-Array = npt.NDArray[np.float64]
 
 #: Configurations a Jacobian batch takes at a time (its working memory is about 20 kB a
 #: configuration: the null space of the chain's constraints).

@@ -31,6 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._graphs import connected_parts
+from icrgraph._types import Array
 from icrgraph.geometry import join
 from icrgraph.kinematics._state import Parameter
 from icrgraph.model._mechanism import Mechanism
@@ -38,7 +39,6 @@ from icrgraph.structure._chain import Chain, free_chain
 
 __all__ = ["Leg", "leg_distances", "legs"]
 
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import NoPlatformError, UnsupportedJointError
 from icrgraph.geometry import Frame
@@ -18,7 +19,6 @@ from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["Placement"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Placement:

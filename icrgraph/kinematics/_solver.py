@@ -8,6 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._equations import Equations
@@ -18,7 +19,6 @@ from icrgraph.kinematics._variables import Variables
 
 __all__ = ["Solver"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Solver:

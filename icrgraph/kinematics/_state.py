@@ -15,12 +15,12 @@ from typing import Any, Literal
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import ArgumentTypeError
 
 __all__ = ["MAX_STEPS", "PLACE_COMPILED_AT", "Parameter", "State", "newton_step"]
 
 
-Array = npt.NDArray[np.float64]
 
 # The longest continuation followed (in steps of at most 5 degrees, or 5% of the size).
 MAX_STEPS = 2000

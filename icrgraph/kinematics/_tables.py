@@ -6,8 +6,8 @@ from collections.abc import Sequence
 from functools import cached_property
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.kinematics._placement import Placement
 from icrgraph.kinematics._state import Parameter
 from icrgraph.kinematics._variables import Variables
@@ -15,7 +15,6 @@ from icrgraph.model._kinds import KINDS
 
 __all__ = ["NewtonTables"]
 
-Array = npt.NDArray[np.float64]
 
 
 class NewtonTables:

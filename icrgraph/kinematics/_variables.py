@@ -8,8 +8,8 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.kinematics._placement import Placement
 from icrgraph.kinematics._state import Parameter, State
@@ -18,7 +18,6 @@ from icrgraph.model._parts import Joint
 
 __all__ = ["Variables"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Variables:

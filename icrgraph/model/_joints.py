@@ -18,15 +18,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from typing import Any, ClassVar, Protocol
 
-import numpy as np
-import numpy.typing as npt
-
+from icrgraph._types import Array
 from icrgraph.errors import UnsupportedJointError
 from icrgraph.model._parts import Joint
 
 __all__ = ["JointKind", "Profile"]
 
-Array = npt.NDArray[np.float64]
 
 
 # What a kind reads of the layers above it, as protocols: a kind is written once, here, and the
@@ -52,6 +49,12 @@ class Pair(Protocol):
     def axis_joint(self) -> int | None: ...
     @property
     def profile(self) -> Profile | None: ...
+    @property
+    def pin(self) -> int: ...
+    @property
+    def slide_axis(self) -> int: ...
+    @property
+    def cam(self) -> Profile: ...
 
     def contact(self, points: Array) -> Array: ...
 
@@ -62,7 +65,7 @@ class Chain(Protocol):
     @property
     def pairs(self) -> Sequence[Any]: ...
 
-    def slide(self, pair: Any, points: Array, axes: Array) -> Array: ...
+    def slide(self, pair: Any, points: Array, axes: Array) -> tuple[Array, Array]: ...
 
 
 class PositionModel(Protocol):

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import ClassVar
 
 import numpy as np
 
+from icrgraph._types import Array
 from icrgraph.geometry import wrap
-from icrgraph.model._joints import Array, Chain, JointKind, Mechanism, Pair, PositionModel, Profile
+from icrgraph.model._joints import Chain, JointKind, Mechanism, Pair, PositionModel, Profile
 from icrgraph.model._parts import Joint
 
 __all__ = ["KINDS", "Cam", "Gear", "PinInSlot", "Point", "Prismatic", "Revolute", "Rolling", "kind"]
@@ -61,10 +63,10 @@ class Revolute(JointKind):
     code = "R"
     title = "revolute"
     freedoms = 1
-    variable = "angle"
+    variable: ClassVar[str | None] = "angle"
     centre = "point"
-    max_links = None
-    compiled = 0
+    max_links: ClassVar[int | None] = None
+    compiled: ClassVar[int | None] = 0
     pin = True
 
     def newton_rows(self, model: PositionModel, j: int
@@ -78,10 +80,10 @@ class Revolute(JointKind):
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
-        _pin_rows(rows, start, pair, points[:, pair.point, 0], points[:, pair.point, 1])
+        _pin_rows(rows, start, pair, points[:, pair.pin, 0], points[:, pair.pin, 1])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
-        return _homogeneous(points[:, pair.point])
+        return _homogeneous(points[:, pair.pin])
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:
@@ -212,17 +214,17 @@ class PinInSlot(JointKind):
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         direction, _ = chain.slide(pair, points, axes)
-        pin = points[:, pair.point]
+        pin = points[:, pair.pin]
         _velocity_along(rows, start, pair, pin[:, 0], pin[:, 1], -direction[:, 1],
                         direction[:, 0])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         # the points x with d·x = d·p: the normal to the slot through the pin
         direction, _ = chain.slide(pair, points, axes)
-        return _normal_line(direction, points[:, pair.point])
+        return _normal_line(direction, points[:, pair.pin])
 
     def line(self, pair: Pair) -> tuple[str, int, int]:
-        return ("normal", pair.point, pair.axis_joint)
+        return ("normal", pair.pin, pair.slide_axis)
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:
@@ -255,9 +257,9 @@ class Rolling(Revolute):
 
     code = "rolling"
     title = "rolling contact"
-    variable = None
-    max_links = 2
-    compiled = None
+    variable: ClassVar[str | None] = None
+    max_links: ClassVar[int | None] = 2
+    compiled: ClassVar[int | None] = None
     pin = False
     contact = True
     profiled = True
@@ -457,27 +459,27 @@ class Cam(JointKind):
         >>> KINDS["cam"].normal(cam, chain, m.points[None], m.axes[None])
         array([[0., 1.]])
         """
-        if pair.profile.radius is None:
+        if pair.cam.radius is None:
             direction, _ = chain.slide(pair, points, axes)
             return np.stack([-direction[:, 1], direction[:, 0]], axis=-1)
-        w = points[:, pair.point] - points[:, pair.profile.at]
+        w = points[:, pair.pin] - points[:, pair.cam.at]
         norm = np.hypot(w[:, 0], w[:, 1])[:, None]
         return w / np.where(norm > 0, norm, 1.0)
 
     def write(self, rows: Array, start: int, pair: Pair, chain: Chain, points: Array,
               axes: Array) -> None:
         n = self.normal(pair, chain, points, axes)
-        at = points[:, pair.point]
+        at = points[:, pair.pin]
         _velocity_along(rows, start, pair, at[:, 0], at[:, 1], n[:, 0], n[:, 1])
 
     def primary(self, pair: Pair, chain: Chain, points: Array, axes: Array) -> Array:
         n = self.normal(pair, chain, points, axes)
-        return _normal_line(np.stack([n[:, 1], -n[:, 0]], axis=-1), points[:, pair.point])
+        return _normal_line(np.stack([n[:, 1], -n[:, 0]], axis=-1), points[:, pair.pin])
 
     def line(self, pair: Pair) -> tuple[str, int, int]:
-        if pair.profile.radius is None:
-            return ("normal", pair.point, pair.axis_joint)
-        return ("join", pair.point, pair.profile.at)
+        if pair.cam.radius is None:
+            return ("normal", pair.pin, pair.slide_axis)
+        return ("join", pair.pin, pair.cam.at)
 
     def equations(self, model: PositionModel, j: int, z: Array, platform: Array
                   ) -> tuple[Array, Array] | None:

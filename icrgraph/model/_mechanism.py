@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from icrgraph._files import check_outputs, write_atomic
 from icrgraph._report import drawing
-from icrgraph.errors import ArgumentError, UnknownNameError
+from icrgraph.errors import ArgumentError, NoPlatformError, UnknownNameError
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
 from icrgraph.model._reader import read_fields
@@ -171,6 +171,30 @@ class Mechanism:
         True
         """
         return self.joints[self.joint_index(name)]
+
+    def require_platform(self, why: str) -> str:
+        """Return the platform's name, or raise :class:`~icrgraph.errors.NoPlatformError`.
+
+        Parameters
+        ----------
+        why : str
+            What needs the platform, for the message ("a robot's analysis compares ...").
+
+        Returns
+        -------
+        str
+            The platform link's name.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.load("baron2018-rpr").require_platform("the example")
+        '7'
+        """
+        if self.platform is None:
+            raise NoPlatformError(f"{self.name} names no platform: {why} (add platform: LINK "
+                                  "to the file)")
+        return self.platform
 
     def link_index(self, name: str | int) -> int:
         """Position of link ``name`` in :attr:`links`.

@@ -15,7 +15,7 @@ import re
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 
@@ -104,8 +104,8 @@ def read_fields(source: str | Path, *, filename: str | None = None,
     if _looks_like_path(source):
         filename = filename or str(source)
         text, problem = read_text(source, "mechanism file")
-        if problem is not None:
-            raise MechanismFileError([problem], filename)
+        if problem is not None or text is None:
+            raise MechanismFileError([problem] if problem else [], filename)
     else:
         text = str(source)
     document = compose_document(text)
@@ -236,7 +236,12 @@ def _name(document: Document, path: tuple[str, ...], value: Any) -> str:
     return document.texts.get(path, str(value))
 
 
-def _finite_pair(value: Any) -> bool:
+def _mapping(value: Any) -> dict[str, Any]:
+    """Return the mapping a field holds, or an empty one (the schema reports what it is)."""
+    return value if isinstance(value, dict) else {}
+
+
+def _finite_pair(value: Any) -> TypeGuard[list[float]]:
     return (
         isinstance(value, list)
         and len(value) == 2
@@ -261,8 +266,8 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
     broken = {p.path[:2] for p in problems if len(p.path) >= 2}
     add = problems.append
 
-    raw_links = data.get("links") if isinstance(data.get("links"), dict) else {}
-    raw_joints = data.get("joints") if isinstance(data.get("joints"), dict) else {}
+    raw_links = _mapping(data.get("links"))
+    raw_joints = _mapping(data.get("joints"))
     if _too_large(document, raw_links, raw_joints):
         return None
     _check_names(document, raw_links, raw_joints, add)
@@ -380,7 +385,7 @@ def _read_joint(document: Document, name: str, fields: Any, raw_links: dict[str,
             "split the multiple joint so that the driven pair has a joint of its own"))
     at = fields.get("at")
     point = (0.0, 0.0)
-    if joint_kind is None or not _finite_pair(at) or not all(map(math.isfinite, at)):
+    if joint_kind is None or not (_finite_pair(at) and all(map(math.isfinite, at))):
         unplaced.add(name)  # its position means nothing: keep it out of geometric checks
     if _finite_pair(at):
         if not all(math.isfinite(v) for v in at):
@@ -420,7 +425,7 @@ def _read_joint(document: Document, name: str, fields: Any, raw_links: dict[str,
     centres, radii = None, None
     if "centres" in own:
         centres, radii = _profiles(document, path, fields, add)
-    return Joint(name=name, type=kind if joint_kind is not None else "R",
+    return Joint(name=name, type=joint_kind.code if joint_kind is not None else "R",
                         links=tuple(members), at=point, axis=axis, actuated=actuated,
                         range=bounds, label=str(fields.get("label", "")),
                         description=str(fields.get("description", "")),
@@ -485,7 +490,7 @@ def _axis(document: Document, path: tuple[str, ...], fields: dict[str, Any], add
     """Return a slide's or slot's axis, as written."""
     name, kind = path[-1], fields.get("type")
     raw_axis = fields.get("axis")
-    what = KINDS[kind].title
+    what = KINDS[str(kind)].title   # read for a slide or slot kind only
     if _finite_pair(raw_axis):
         if not all(math.isfinite(v) for v in raw_axis):
             add(document.problem(f"joint {name!r} has a non-finite axis {raw_axis!r}",
@@ -587,14 +592,15 @@ def _check_cams(document: Document, joints: list[Joint], links: list[Link], add:
             continue
         p = np.array(holder.at)
         if joint.profile_radius is None:
-            u = np.array(joint.axis) / math.hypot(*joint.axis)
-            gap = abs(float(-u[1] * (at - p)[0] + u[0] * (at - p)[1]))
-            if abs(gap - r) > 1e-6 * span:
-                add(document.problem(
-                    f"cam joint {joint.name!r} does not touch: the follower's circle (radius "
-                    f"{r:g} about at) is {gap:.6g} from the face, not {r:g}", (*path, "at"),
-                    "put the face's point where the roller touches it, or move at to the "
-                    "roller's radius from the face"))
+            if joint.axis is not None:   # (a face without an axis is reported already)
+                u = np.array(joint.axis) / math.hypot(*joint.axis)
+                gap = abs(float(-u[1] * (at - p)[0] + u[0] * (at - p)[1]))
+                if abs(gap - r) > 1e-6 * span:
+                    add(document.problem(
+                        f"cam joint {joint.name!r} does not touch: the follower's circle "
+                        f"(radius {r:g} about at) is {gap:.6g} from the face, not {r:g}",
+                        (*path, "at"), "put the face's point where the roller touches it, or "
+                        "move at to the roller's radius from the face"))
             continue
         size = joint.profile_radius
         gap = float(np.hypot(*(at - p)))

@@ -69,7 +69,8 @@ class _Constructor(yaml.constructor.SafeConstructor):
         return int(self.construct_scalar(node))
 
 
-_Constructor.add_constructor("tag:yaml.org,2002:int", _Constructor.construct_yaml_int)
+_Constructor.add_constructor(  # type: ignore[type-var]  # the stubs want a loader class
+    "tag:yaml.org,2002:int", _Constructor.construct_yaml_int)
 
 
 @dataclass

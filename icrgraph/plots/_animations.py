@@ -7,8 +7,8 @@ import os
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.analysis._plans import Plan
 from icrgraph.errors import ArgumentError
 from icrgraph.plots._base import (
@@ -21,7 +21,6 @@ from icrgraph.plots._mechanism import plot_mechanism
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-Array = npt.NDArray[np.float64]
 
 __all__ = ["animate_centrode", "animate_plan", "animate_self_motion", "animation_suffixes"]
 

@@ -12,12 +12,12 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
+
+from icrgraph._types import Array
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
-Array = npt.NDArray[np.float64]
 
 
 __all__ = ["FIGURE_SUFFIXES", "LINK_COLOURS", "save", "style"]

@@ -13,8 +13,8 @@ from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.geometry import convex_hull
 from icrgraph.icr._plan import ICRPlan, icr_plan
 from icrgraph.icr._steps import How
@@ -37,7 +37,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["plot_circle_diagram", "plot_mechanism", "svg"]
 
-Array = npt.NDArray[np.float64]
 
 
 def plot_mechanism(

@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import cartesian, convex_hull
 from icrgraph.model._kinds import KINDS
@@ -27,7 +27,6 @@ from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["View", "view", "view_data"]
 
-Array = npt.NDArray[np.float64]
 
 
 def _xy(h: Array) -> list[float] | None:

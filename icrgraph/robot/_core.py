@@ -4,9 +4,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
 from icrgraph.errors import ImmutableError, NoPlatformError
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._positions import PositionModel
@@ -17,7 +14,6 @@ from icrgraph.structure._topology import Topology, topology
 
 __all__ = ["RobotCore"]
 
-Array = npt.NDArray[np.float64]
 
 
 class RobotCore:
@@ -66,11 +62,8 @@ class RobotCore:
     def __init__(self, mechanism: Mechanism, *, frame: Frame | None = None,
                  max_removed: int | None = None) -> None:
         m = mechanism
-        if m.platform is None:
-            raise NoPlatformError(
-                f"{m.name} names no platform: a robot's analysis compares the centres of its "
-                "platform (add platform: LINK to the file)")
-        held = m.joints_of(m.platform)
+        platform = m.require_platform("a robot's analysis compares the centres of its platform")
+        held = m.joints_of(platform)
         if len(held) < 2:
             raise NoPlatformError(
                 f"{m.name}: the platform {m.platform!r} is held by "

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.kinematics._state import State
 from icrgraph.measures import REGISTRY, CentreSet, measure
 from icrgraph.robot._core import RobotCore
@@ -25,7 +26,6 @@ from icrgraph.robot._results import (
 
 __all__ = ["Evaluator"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Evaluator:

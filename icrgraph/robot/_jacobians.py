@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._jacobian import direct_tables
 from icrgraph.kinematics._legs import Leg, leg_distances, legs
@@ -17,7 +18,6 @@ from icrgraph.structure._chain import Chain
 
 __all__ = ["Jacobians"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Jacobians:

@@ -7,8 +7,8 @@ from functools import cached_property
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import NoRedundancyError, UnreachableError
 from icrgraph.geometry import canonical
 from icrgraph.kinematics._state import State
@@ -19,7 +19,6 @@ from icrgraph.robot._results import MAX_REFINED, SINGULAR_RCOND, Arc, SelfMotion
 
 __all__ = ["Motion"]
 
-Array = npt.NDArray[np.float64]
 
 
 class Motion:

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, UnknownNameError
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import measure
@@ -24,7 +25,6 @@ SINGULAR_RCOND = 1e-10
 #: Roots refined by Brent's method along one sweep beyond the arc's two ends.
 MAX_REFINED = 24
 
-Array = npt.NDArray[np.float64]
 
 # Reasons a configuration is invalid, by code (0: valid).
 VALID, NOT_FINITE, NOT_PLACED, NOT_RECONFIGURED, OUT_OF_RANGE, ILL_CONDITIONED = range(6)

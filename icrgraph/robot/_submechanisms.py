@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.errors import NoPlatformError, UnknownNameError
 from icrgraph.geometry import Frame
 from icrgraph.icr._plan import ICRPlan, icr_plan
@@ -26,7 +27,6 @@ from icrgraph.structure._topology import SubMechanism, submechanisms
 
 __all__ = ["SingularityModel"]
 
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -89,9 +89,7 @@ class SingularityModel:
         >>> len(model.submechanisms)
         5
         """
-        if mechanism.platform is None:
-            raise NoPlatformError(f"{mechanism.name} names no platform: singularity measures "
-                                  "compare the platform's centres (add platform: LINK)")
+        mechanism.require_platform("singularity measures compare the platform's centres")
         subs = tuple(found) if found is not None else submechanisms(
             mechanism, max_removed=max_removed)
         if not subs:

@@ -12,12 +12,12 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Literal
+from typing import Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import ArgumentError, IcrGraphError, UnknownNameError
+from icrgraph.errors import ArgumentError, IcrGraphError, InternalError, UnknownNameError
 from icrgraph.model._joints import JointKind, Profile
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
@@ -77,13 +77,49 @@ class Pair:
         >>> mesh.contact(m.points[None])
         array([[1.6, 0. ]])
         """
-        c1, c2 = self.axis_pins  # type: ignore[misc]
-        return points[:, c1] + self.ratio * (points[:, c2] - points[:, c1])
+        c1, c2 = self.pins
+        return points[:, c1] + self.fraction * (points[:, c2] - points[:, c1])
+
+    # The fields a kind leaves empty are None; these read one the kind must have, so that a
+    # pair built without it is caught where it is read, as icrgraph's own error.
+    @property
+    def pin(self) -> int:
+        """The index of the pair's pin (``point``) in the mechanism's joints."""
+        return _given(self.point, self, "point")
+
+    @property
+    def pins(self) -> tuple[int, int]:
+        """The two pins ``axis_pins`` whose line carries the pair's slide or contact."""
+        return _given(self.axis_pins, self, "axis_pins")
+
+    @property
+    def slide_axis(self) -> int:
+        """The index of the joint whose axis is the pair's slide (``axis_joint``)."""
+        return _given(self.axis_joint, self, "axis_joint")
+
+    @property
+    def cam(self) -> Profile:
+        """A cam's profile (``profile``)."""
+        return _given(self.profile, self, "profile")
+
+    @property
+    def fraction(self) -> float:
+        """A contact's place on the line of its profiles' centres (``ratio``)."""
+        return _given(self.ratio, self, "ratio")
 
     @property
     def joint_kind(self) -> JointKind:
         """The kind's class instance: its freedoms, constraints and primary centre."""
         return KINDS[self.kind]
+
+
+_T = TypeVar("_T")
+
+
+def _given(value: _T | None, pair: Pair, field: str) -> _T:
+    if value is None:
+        raise InternalError(f"the {pair.kind} pair of joint {pair.source} has no {field}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -511,23 +547,25 @@ def kinematic_chain(
     pairs: list[Pair] = []
     for index, joint in enumerate(mechanism.joints):
         touched = list(dict.fromkeys(body(m, joint.name) for m in joint.links if m in is_active))
-        for other in touched[1:]:
+        for peer in touched[1:]:
             joint_kind = KINDS[joint.type]
             # a contact follows its profiles' centres: on their line, at the radii's ratio
-            centres, ratio = None, None
+            centres: tuple[int, int] | None = None
+            ratio = None
             if joint.centres and joint.radii:
-                centres = tuple(mechanism.joint_index(c) for c in joint.centres)
+                centres = (mechanism.joint_index(joint.centres[0]),
+                           mechanism.joint_index(joint.centres[1]))
                 ratio = joint.radii[0] / (joint.radii[0] + joint.radii[1])
-            pairs.append(Pair(joint.type, (touched[0], other), joint.name,
+            pairs.append(Pair(joint.type, (touched[0], peer), joint.name,
                               point=None if joint_kind.centre == "direction" else index,
                               axis_joint=index if joint.axis is not None else None,
                               axis_pins=centres, ratio=ratio,
                               profile=joint_kind.profile(mechanism, index)))
     for name in sorted(split, key=active.index):
-        first, second = (mechanism.joint_index(pin) for pin in ends[name])
+        start, end = (mechanism.joint_index(pin) for pin in ends[name])
         slid = (body(name, ends[name][0]), body(name, ends[name][1]))
         if slid[0] != slid[1]:   # (both ends welded to one body: no slide left)
-            pairs.append(Pair("P", slid, name, axis_pins=(first, second)))
+            pairs.append(Pair("P", slid, name, axis_pins=(start, end)))
     return Chain(
         mechanism=mechanism,
         bodies=tuple(bodies),

@@ -69,7 +69,7 @@ def topology_graph(mechanism: Mechanism) -> nx.MultiGraph:
     """
     import networkx as nx
 
-    graph = nx.MultiGraph(name=mechanism.name)
+    graph: nx.MultiGraph[str] = nx.MultiGraph(name=mechanism.name)
     for link in mechanism.links:
         graph.add_node(
             link.name,
@@ -248,7 +248,9 @@ class _RemovalSearch:
 
     def __init__(self, mechanism: Mechanism, max_removed: int | None, limit: int) -> None:
         names = mechanism.link_names
-        fixed = {mechanism.ground, mechanism.platform}
+        platform = mechanism.require_platform("its sub-mechanisms keep the ground and the "
+                                              "platform")
+        fixed = {mechanism.ground, platform}
         members = [sorted({mechanism.link_index(m) for m in joint.links})
                    for joint in mechanism.joints]
         welded = [bool(joint.actuated) for joint in mechanism.joints]
@@ -264,7 +266,7 @@ class _RemovalSearch:
         # dangling is seen a few levels down the search, not at its leaves.
         order: list[int] = []
         seen = set(held)
-        frontier = [mechanism.link_index(mechanism.platform)]
+        frontier = [mechanism.link_index(platform)]
         while frontier:
             nxt = []
             for link in frontier:
@@ -299,9 +301,9 @@ class _RemovalSearch:
         # remembered, so that a chain of dyads (a narrow frontier) is searched in time
         # polynomial in its length, not in the 2**r subsets.
         position = {link: p for p, link in enumerate(removable)}
-        frontier = [[link for link in removable[:i]
-                     if any(position.get(o, -1) >= i for j in joints_of[link] for o in members[j])]
-                    for i in range(r + 1)]
+        edges = [[link for link in removable[:i]
+                  if any(position.get(o, -1) >= i for j in joints_of[link] for o in members[j])]
+                 for i in range(r + 1)]
         dead: set[tuple[object, ...]] = set()
         self.mechanism, self.limit = mechanism, limit
         self.names = names
@@ -318,7 +320,7 @@ class _RemovalSearch:
         self.gone = gone
         self.decided = decided
         self.rising = rising
-        self.frontier = frontier
+        self.frontier = edges
         self.dead = dead
         self.left = left
         self.visited = 0

@@ -9,13 +9,12 @@ check and as its fallback.
 from __future__ import annotations
 
 import numpy as np
-import numpy.typing as npt
 
+from icrgraph._types import Array
 from icrgraph.structure._chain import Chain
 
 __all__ = ["RANK_TOLERANCE", "centres_from_twists", "null_space", "twist_rank"]
 
-Array = npt.NDArray[np.float64]
 
 # Singular values below this fraction of the largest count as zero. Coordinates are in a
 # frame where the mechanism has size about 1, so this is relative to the mechanism's size.
