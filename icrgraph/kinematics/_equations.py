@@ -207,14 +207,14 @@ class Equations:
                     "joint(s) or actuated link(s) whose variables change independently")
             return tuple(named)
         chosen: list[Parameter] = []
-        rows: list[Array] = []
+        taken: list[Array] = []
         for parameter in variables.parameters:
             if len(chosen) == r:
                 break
             initial = placement.as_batch(placement.initial)
             row = variables.local_value(*initial, parameter)[1][0] @ basis
-            trial = np.array([*rows, row])
-            if np.linalg.matrix_rank(trial, tol=1e-7 * max(1.0, np.abs(trial).max())) > len(rows):
+            trial = np.array([*taken, row])
+            if np.linalg.matrix_rank(trial, tol=1e-7 * max(1.0, np.abs(trial).max())) > len(taken):
                 chosen.append(parameter)
-                rows.append(row)
+                taken.append(row)
         return tuple(chosen)

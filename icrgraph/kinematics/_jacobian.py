@@ -24,11 +24,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Values
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._state import Parameter
-from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import Chain, free_chain
 from icrgraph.structure._velocity import body_twists, null_space
@@ -210,14 +209,14 @@ def velocity_jacobian(
     largest = np.max(np.where(np.isfinite(rows), rows, 0.0), axis=1, keepdims=True)
     still = rows <= 1e-12 * largest
     x = np.where(still, 0.0, x)
-    rows = np.where((rows > 0) & np.isfinite(rows) & ~still, rows, 1.0)
-    finite = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(q).all(axis=(1, 2))
-    u, sigma, vt = _svd(np.where(finite[:, None, None], x / rows, 0.0))
+    scales = np.where((rows > 0) & np.isfinite(rows) & ~still, rows, 1.0)
+    finite = np.all(np.isfinite(x), axis=(1, 2)) & np.all(np.isfinite(q), axis=(1, 2))
+    u, sigma, vt = _svd(np.where(finite[:, None, None], x / scales, 0.0))
     lost = ~finite | ~np.isfinite(sigma).all(axis=1) | (
         sigma[:, -1] <= 1e-12 * np.maximum(sigma[:, 0], 1e-300))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         inverse = np.swapaxes(vt, -1, -2) @ (np.swapaxes(u, -1, -2) / sigma[:, :, None])
-        jac = q @ (inverse / np.swapaxes(rows, 1, 2))
+        jac = q @ (inverse / np.swapaxes(scales, 1, 2))
     jac[lost] = np.nan
     return jac[0] if single else jac
 
@@ -264,7 +263,8 @@ def direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...], length
     unknowns = 3 * (len(chain.bodies) - 1)
     if tables is None or chain.row_starts[-1] + outputs != unknowns or not m.actuators:
         return None
-    platform = chain.body_of(m.platform)
+    platform_name = m.require_platform("the Jacobian maps the platform's velocity")
+    platform = chain.body_of(platform_name)
     rows: list[tuple[int, int, int, int, int, float]] = [
         (3, 0, platform, -1, -1, 1.0), (4, 0, platform, -1, -1, 1.0),
         (5, 0, platform, -1, -1, length)]
@@ -283,10 +283,9 @@ def direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...], length
         return (1, a, b, m.joint_index(joint.name), -1, factor)
 
     rows += [rate(p) for p in redundant]
-    rows += [rate(Parameter(a.name, "length") if not hasattr(a, "type")
-                  else Parameter(a.name, KINDS[a.type].variable)) for a in m.actuators]
+    rows += [rate(Parameter.of(a)) for a in m.actuators]
     table = np.array([r[:5] for r in rows], dtype=np.int64)
-    pins = np.array([m.joint_index(p.name) for p in m.pins_of(m.platform)], dtype=np.int64)
+    pins = np.array([m.joint_index(p.name) for p in m.pins_of(platform_name)], dtype=np.int64)
     frame = Frame.of(m.points)
     head = (float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0]))
     return (*head, *tables[:5], np.int64(unknowns), np.ascontiguousarray(table[:, 0]),
@@ -331,7 +330,8 @@ def direct_twists(mechanism: Mechanism, points: Array, axes: Array,
 def _solve(matrices: Array, right: Array) -> Array:
     """Batched solve; a matrix that is exactly singular gives NaN, not a failed batch."""
     try:
-        return np.linalg.solve(matrices, right)
+        solved = np.asarray(np.linalg.solve(matrices, right), dtype=np.float64)
+        return solved
     except np.linalg.LinAlgError:
         out = np.full(right.shape, np.nan)
         for i in range(len(matrices)):
@@ -369,8 +369,9 @@ def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, ba
         dv = twists[:, :, b, 1:] - twists[:, :, a, 1:]
         return (dv * u[:, None, :]).sum(-1)
 
-    platform = chain.body_of(m.platform)
-    pins = [m.joint_index(p.name) for p in m.pins_of(m.platform)]
+    platform_name = m.require_platform("the Jacobian maps the platform's velocity")
+    platform = chain.body_of(platform_name)
+    pins = [m.joint_index(p.name) for p in m.pins_of(platform_name)]
     centre = (batch[:, pins].mean(axis=1) if reference is None
               else np.broadcast_to(np.asarray(reference, dtype=np.float64), (len(batch), 2)))
     omega = twists[:, :, platform, 0]
@@ -378,8 +379,7 @@ def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, ba
     vy = twists[:, :, platform, 2] + omega * centre[:, None, 0]
     outputs = [vx, vy, length * omega]
     outputs += [rate(p) * (length if p.angular else 1.0) for p in redundant]
-    actuators = [Parameter(a.name, "length") if not hasattr(a, "type") else
-                 Parameter(a.name, KINDS[a.type].variable) for a in m.actuators]
+    actuators = [Parameter.of(a) for a in m.actuators]
     q = np.stack([rate(p) * (length if p.angular else 1.0) for p in actuators], axis=1)
     return q, np.stack(outputs, axis=1)
 
@@ -420,9 +420,9 @@ class JacobianIndices:
     (1.8948, (3, 3))
     """
 
-    determinant: Array
-    reciprocal_condition: Array
-    volume: Array
+    determinant: Values
+    reciprocal_condition: Values
+    volume: Values
     shape: tuple[int, int]
     length: float
     reference: str
@@ -461,19 +461,21 @@ class JacobianIndices:
             if jac.ndim == 2:
                 none = none[0]
             return cls(none, none, none, (rows, cols), length, "centroid of the platform's pins")
-        finite = np.isfinite(batch).all(axis=(-2, -1))
+        finite = np.all(np.isfinite(batch), axis=(-2, -1))
         safe = np.where(finite[:, None, None], batch, 0.0)
         values = _svd(safe)[1]
         finite &= np.isfinite(values).all(axis=-1)
         values = np.nan_to_num(values)
         with np.errstate(invalid="ignore", divide="ignore"):
-            rcn = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
-            volume = np.where(finite, np.prod(values, axis=-1), np.nan)
-        det = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
-               else np.full(len(batch), np.nan))
+            ratio = np.where(finite, values[:, -1] / np.maximum(values[:, 0], 1e-300), np.nan)
+            product = np.where(finite, np.prod(values, axis=-1), np.nan)
+        determinant = (np.where(finite, np.linalg.det(safe), np.nan) if rows == cols
+                       else np.full(len(batch), np.nan))
         if jac.ndim == 2:
-            det, rcn, volume = det[0], rcn[0], volume[0]
-        return cls(det, rcn, volume, (rows, cols), length, "centroid of the platform's pins")
+            return cls(determinant[0], ratio[0], product[0], (rows, cols), length,
+                       "centroid of the platform's pins")
+        return cls(determinant, ratio, product, (rows, cols), length,
+                   "centroid of the platform's pins")
 
     @property
     def square(self) -> bool:

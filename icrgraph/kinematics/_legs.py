@@ -104,11 +104,12 @@ def legs(mechanism: Mechanism, redundant: tuple[Parameter, ...], *,
     chain = chain if chain is not None else free_chain(m)
     held_names = {p.name for p in redundant}
     # a held joint variable (or length) welds the two bodies of its pair
-    welds = [tuple(chain.bodies[b] for b in pair.bodies) for pair in chain.pairs
+    welds = [(chain.bodies[pair.bodies[0]], chain.bodies[pair.bodies[1]]) for pair in chain.pairs
              if pair.source in held_names]
     groups = connected_parts(list(chain.bodies), welds)
     group_of = {n: k for k, part in enumerate(groups) for n in part}
-    held = {group_of[chain.bodies[chain.body_of(f)]] for f in (m.ground, m.platform)}
+    platform = m.require_platform("a leg runs from the ground to the platform")
+    held = {group_of[chain.bodies[chain.body_of(f)]] for f in (m.ground, platform)}
     # primary pairs between groups: (group, group, pair), -1 the fixed body F
     pairs: list[tuple[int, int, int]] = []
     by_joint: dict[str, list[int]] = {}

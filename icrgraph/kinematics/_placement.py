@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Indices
 from icrgraph.backend._config import one_blas_thread
-from icrgraph.errors import NoPlatformError, UnsupportedJointError
+from icrgraph.errors import UnsupportedJointError
 from icrgraph.geometry import Frame
 from icrgraph.kinematics._state import PLACE_COMPILED_AT, State
 from icrgraph.model._kinds import KINDS
@@ -54,9 +54,8 @@ class Placement:
 
     @one_blas_thread()
     def __init__(self, mechanism: Mechanism, *, driven: bool = False) -> None:
-        if mechanism.platform is None and not driven:
-            raise NoPlatformError(f"{mechanism.name} names no platform: position kinematics "
-                                "with the platform pose given need one (add platform: LINK)")
+        platform = None if driven else mechanism.require_platform(
+            "position kinematics with the platform pose given need one")
         profiled = [j.name for j in mechanism.joints if KINDS[j.type].profiled
                     and any(link.actuated == "length" for link in mechanism.links
                             if link.name in j.links)]
@@ -69,7 +68,7 @@ class Placement:
         m = mechanism
         #: The body besides the ground whose pose a state gives: the platform, or with
         #: ``driven`` (a linkage moved by its joint variables) none, the ground standing in.
-        self.held = m.ground if driven else m.platform
+        self.held: str = m.ground if platform is None else platform
         self.rigid = [link.name for link in m.links if link.actuated != "length"]
         self.fixed = {m.ground, self.held}
         moving = [name for name in self.rigid if name not in self.fixed]
@@ -300,7 +299,7 @@ class Placement:
         return back * self.scale + self.centre
 
     @cached_property
-    def layout(self) -> tuple[Array, ...]:
+    def layout(self) -> tuple[Indices, ...]:
         """Where each joint's point and axis are held, for the batched placement.
 
         The index of its owner (and of its guide) in the table of poses (ground, held body, the
@@ -316,8 +315,9 @@ class Placement:
         m = self.mechanism
         order = {self.held: 1, m.ground: 0}   # the ground first, when it is the held body
         order.update({name: 2 + slot // 3 for name, slot in self.body_slot.items()})
-        owners = np.array([0 if self.owner[j] is None else order[self.owner[j]]
-                           for j in range(len(m.joints))], dtype=np.intp)
+        held_by = [self.owner[j] for j in range(len(m.joints))]
+        owners = np.array([0 if owner is None else order[owner] for owner in held_by],
+                          dtype=np.intp)
         free = np.array(sorted(self.free_slot), dtype=np.intp)
         slots = np.array([self.free_slot[j] for j in free], dtype=np.intp)
         turned = np.array([j for j, joint in enumerate(m.joints) if KINDS[joint.type].axis],
@@ -394,7 +394,7 @@ class Placement:
             from icrgraph.backend._launch import POINTS, choose
 
             if choose(self.backend, len(z), POINTS) == "numba":
-                kind, slot, ref = self._point_tables
+                kind, slot, ref = self.point_tables
                 out = np.empty((len(z), len(ref), 2))
                 z = np.ascontiguousarray(z, dtype=np.float64)
                 platform = np.ascontiguousarray(np.broadcast_to(platform, (len(z), 3)),
@@ -496,7 +496,7 @@ class Placement:
         return self.body_slot[body]
 
     @cached_property
-    def _point_tables(self) -> tuple[Array, Array, Array]:
+    def point_tables(self) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], Array]:
         """Where each joint's point is held, as the compiled kernels read it.
 
         Kind (0 a point of a body, 3 a free point), slot (the body's code, or the point's first
@@ -505,7 +505,7 @@ class Placement:
         m = self.mechanism
         kind = np.array([3 if self.owner[j] is None else 0 for j in range(len(m.joints))],
                         dtype=np.int64)
-        slot = np.array([self.free_slot[j] if self.owner[j] is None
-                         else self.body_code(self.owner[j]) for j in range(len(m.joints))],
-                        dtype=np.int64)
+        owners = [self.owner[j] for j in range(len(m.joints))]
+        slot = np.array([self.free_slot[j] if owner is None else self.body_code(owner)
+                         for j, owner in enumerate(owners)], dtype=np.int64)
         return kind, slot, np.ascontiguousarray(self.reference, dtype=np.float64)

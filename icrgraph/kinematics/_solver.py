@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Bools
 from icrgraph.errors import ArgumentError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._equations import Equations
@@ -53,7 +53,7 @@ class Solver:
         self.tables = tables
 
     def _newton_batch(self, z: Array, platform: Array, parameters: Sequence[Parameter],
-                      targets: Array, iterations: int = 15) -> tuple[Array, Array]:
+                      targets: Array, iterations: int = 15) -> tuple[Array, Bools]:
         """Run Newton's method on every element at once; return ``z`` and which converged.
 
         Compiled where :func:`~icrgraph.backend._launch.choose` says so, with the configurations
@@ -84,7 +84,7 @@ class Solver:
         return self._newton_numpy(z, platform, parameters, targets, iterations)
 
     def _newton_numpy(self, z: Array, platform: Array, parameters: Sequence[Parameter],
-                      targets: Array, iterations: int = 15) -> tuple[Array, Array]:
+                      targets: Array, iterations: int = 15) -> tuple[Array, Bools]:
         """Newton's method on every element at once, in numpy (the reference)."""
         z = z.copy()
         tolerance = 1e-11 * self.placement.size
@@ -182,7 +182,7 @@ class Solver:
     def solve_batch(self, targets: npt.ArrayLike, *, poses: npt.ArrayLike | None = None,
                     start: State | None = None, parameters: Sequence[Parameter] | None = None,
                     max_step: float = math.radians(5), previous: State | None = None
-                    ) -> tuple[State, Array]:
+                    ) -> tuple[State, Bools]:
         """Solve the inverse kinematics of a batch; return the states and which assembled.
 
         ``targets`` ``(N, r)`` and platform ``poses`` ``(N, 3)`` (default: where the platform is),
@@ -275,7 +275,8 @@ class Solver:
                                      axis=1), axis=1, initial=0.0)
         # A start that did not assemble (NaN) cannot go anywhere; a target farther than
         # MAX_STEPS steps of the continuation is not followed (it would never end).
-        z, ok = z0, np.isfinite(z0).all(axis=1) & np.isfinite(begin).all(axis=1)
+        z = z0
+        ok = np.all(np.isfinite(z0), axis=1) & np.all(np.isfinite(begin), axis=1)
         ok &= need <= MAX_STEPS
         steps = max(1, math.ceil(float(np.max(need[ok], initial=0.0))))
         before = None   # the step before: each step after the first starts from the line
@@ -287,12 +288,12 @@ class Solver:
             if rows.size == 0:
                 break
             poses_now, targets_now = p0[rows] + f * pose_gap[rows], begin[rows] + f * gaps[rows]
-            guess = z[rows] if before is None else 2 * z[rows] - before[rows]
-            zz, good = self._newton_batch(guess, poses_now, parameters, targets_now)
+            seed = z[rows] if before is None else 2 * z[rows] - before[rows]
+            zz, good = self._newton_batch(seed, poses_now, parameters, targets_now)
             if before is not None and not good.all():
-                again = np.flatnonzero(~good)
-                zz[again], good[again] = self._newton_batch(
-                    z[rows[again]], poses_now[again], parameters, targets_now[again])
+                retry = np.flatnonzero(~good)
+                zz[retry], good[retry] = self._newton_batch(
+                    z[rows[retry]], poses_now[retry], parameters, targets_now[retry])
             before = z.copy()
             z[rows] = zz
             ok[rows[~good]] = False
@@ -423,22 +424,22 @@ class Solver:
         variables = self.variables
         parameters = tuple(self.equations.redundant if parameters is None else parameters)
         start = placement.initial if start is None else start
-        targets = np.array(targets, dtype=np.float64)
+        wanted = np.array(targets, dtype=np.float64)
         if degrees:
             angular = np.array([p.angular for p in parameters], dtype=bool)
-            if targets.shape == angular.shape:
-                targets[angular] = np.radians(targets[angular])
+            if wanted.shape == angular.shape:
+                wanted[angular] = np.radians(wanted[angular])
             if pose is not None:
                 pose = (pose[0], pose[1], math.radians(pose[2]))
-        if targets.shape != (len(parameters),):
+        if wanted.shape != (len(parameters),):
             raise ArgumentError(f"expected {len(parameters)} target(s) for "
-                             f"{[p.name for p in parameters]}, got {targets.shape}")
-        targets = targets / variables.unit(parameters)
+                                f"{[p.name for p in parameters]}, got {wanted.shape}")
+        wanted = wanted / variables.unit(parameters)
         begin_values = variables.local_values(*placement.as_batch(start), parameters)[0]
         begin_pose = start.platform
         end_pose = begin_pose if pose is None else self.platform_state(pose)
         gaps = np.array([wrap(t - v) if p.angular else t - v
-                         for t, v, p in zip(targets, begin_values, parameters, strict=True)])
+                         for t, v, p in zip(wanted, begin_values, parameters, strict=True)])
         size = placement.size
         scales = np.array([max_step if p.angular else max_step * size for p in parameters])
         pose_gap = end_pose - begin_pose

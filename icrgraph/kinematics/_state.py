@@ -16,7 +16,9 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.errors import ArgumentTypeError
+from icrgraph.errors import ArgumentError, ArgumentTypeError
+from icrgraph.model._kinds import KINDS
+from icrgraph.model._parts import Joint, Link
 
 __all__ = ["MAX_STEPS", "PLACE_COMPILED_AT", "Parameter", "State", "newton_step"]
 
@@ -42,6 +44,36 @@ class Parameter:
 
     name: str
     kind: Literal["angle", "slide", "length"]
+
+    @classmethod
+    def of(cls, part: Joint | Link) -> Parameter:
+        """Return the variable of an actuated link (its length) or of a joint.
+
+        Parameters
+        ----------
+        part : Joint or Link
+            A joint with a variable (an R joint's angle, a P joint's slide), or a link (an
+            actuated length).
+
+        Returns
+        -------
+        Parameter
+            Its variable.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> m = icrgraph.load("baron2018-rpr")
+        >>> Parameter.of(m.joint("P3")), Parameter.of(m.link("5"))
+        (Parameter(name='P3', kind='angle'), Parameter(name='5', kind='length'))
+        """
+        if isinstance(part, Link):
+            return cls(part.name, "length")
+        variable = KINDS[part.type].variable
+        if variable is None:
+            raise ArgumentError(f"joint {part.name!r} is a {KINDS[part.type].title}, which has "
+                                "no single variable")
+        return cls(part.name, variable)
 
     @property
     def angular(self) -> bool:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import cached_property
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.kinematics._placement import Placement
@@ -42,7 +44,7 @@ class NewtonTables:
         self.placement = placement
         self.variables = variables
         # the tables of each tuple of driven parameters, written once
-        self._written: dict[tuple[Parameter, ...], tuple[Array, ...] | None] = {}
+        self._written: dict[tuple[Parameter, ...], tuple[npt.NDArray[Any], ...] | None] = {}
 
     @cached_property
     def axis_tables(self) -> tuple[Array, Array, Array]:
@@ -59,7 +61,7 @@ class NewtonTables:
                 np.ascontiguousarray(placement.reference_axes[turned], dtype=np.float64)
                 .reshape(-1, 2))
 
-    def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[Array, ...] | None:
+    def newton_tables(self, parameters: Sequence[Parameter]) -> tuple[npt.NDArray[Any], ...] | None:
         """Write the equations as the tables of the compiled Newton iteration.
 
         The joint equations and the equations of ``parameters``, as the tables of
@@ -91,12 +93,14 @@ class NewtonTables:
             return cache[key]
         m = placement.mechanism
         rigid = set(placement.rigid)
-        written = [KINDS[joint.type].newton_rows(placement, j)
-                   for j, joint in enumerate(m.joints)]
-        if any(w is None for w in written):
-            cache[key] = None   # a kind the compiled iteration does not write
-            return None
-        kind, slot, reference = placement._point_tables
+        written = []
+        for j, joint in enumerate(m.joints):
+            found = KINDS[joint.type].newton_rows(placement, j)
+            if found is None:
+                cache[key] = None   # a kind the compiled iteration does not write
+                return None
+            written.append(found)
+        kind, slot, reference = placement.point_tables
         rows: list[tuple[int, int, int, int]] = []
         data: list[list[float]] = []
         for found in written:

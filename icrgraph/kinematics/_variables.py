@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Bools
 from icrgraph.errors import IcrGraphError
 from icrgraph.kinematics._placement import Placement
 from icrgraph.kinematics._state import Parameter, State
@@ -52,18 +52,15 @@ class Variables:
         m = self.placement.mechanism
         at_ground = [j for j in m.joints if m.ground in j.links]
         others = [j for j in m.joints if m.ground not in j.links]
-        found = [Parameter(j.name, KINDS[j.type].variable) for j in (*at_ground, *others)
-                 if KINDS[j.type].variable]
-        found += [Parameter(link.name, "length") for link in m.links if link.actuated]
+        found = [Parameter.of(j) for j in (*at_ground, *others) if KINDS[j.type].variable]
+        found += [Parameter.of(link) for link in m.links if link.actuated]
         return tuple(found)
 
     @cached_property
     def actuators(self) -> tuple[Parameter, ...]:
         """The actuated joint variables (and actuated lengths)."""
         m = self.placement.mechanism
-        out = [Parameter(link.name, "length") for link in m.links if link.actuated]
-        out += [Parameter(j.name, KINDS[j.type].variable) for j in m.joints if j.actuated]
-        return tuple(out)
+        return tuple(Parameter.of(part) for part in m.actuators)
 
     def _direction(self, z: Array, platform: Array, link: str,
                    joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
@@ -328,8 +325,9 @@ class Variables:
     def _ends(self) -> dict[str, tuple[int, int]]:
         """The pins of each actuated length, as joint indices."""
         m = self.placement.mechanism
-        return {link.name: tuple(m.joint_index(p.name) for p in m.pins_of(link.name))
+        ends = {link.name: [m.joint_index(p.name) for p in m.pins_of(link.name)]
                 for link in m.links if link.actuated == "length"}
+        return {name: (a, b) for name, (a, b) in ends.items()}
 
     def actuator_values(self, state: State) -> Array:
         """Return the actuated joint variables, as :meth:`values`.
@@ -412,7 +410,7 @@ class Variables:
             m.joint(parameter.name))
         return holder.range
 
-    def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Array]]:
+    def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Bools]]:
         """For each ranged actuator: its range, its values and whether each is inside.
 
         The values ``(N,)`` have angles brought into the range's turn.
@@ -435,7 +433,7 @@ class Variables:
         found = [(k, p, self.range_of(p)) for k, p in enumerate(self.actuators)]
         return [(k, p, bounds) for k, p, bounds in found if bounds is not None]
 
-    def in_range(self, state: State) -> Array:
+    def in_range(self, state: State) -> Bools | bool:
         """Whether every actuator is inside its range, per element of a batch (or one).
 
         Parameters

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar, Protocol
+from typing import Any, ClassVar, Literal, Protocol
 
 from icrgraph._types import Array
 from icrgraph.errors import UnsupportedJointError
@@ -29,6 +29,10 @@ __all__ = ["JointKind", "Profile"]
 # What a kind reads of the layers above it, as protocols: a kind is written once, here, and the
 # chain (structure), the position model (kinematics) and the mechanism pass themselves in,
 # without this module importing any of them.
+#: The variable a joint kind has: an angle or a slide (a length is a link's).
+Variable = Literal["angle", "slide"]
+
+
 class Mechanism(Protocol):
     """What a kind reads of a mechanism (:class:`~icrgraph.model.Mechanism`)."""
 
@@ -126,7 +130,7 @@ class JointKind:
     code: ClassVar[str]
     title: ClassVar[str]
     freedoms: ClassVar[int]
-    variable: ClassVar[str | None]
+    variable: ClassVar[Variable | None]
     centre: ClassVar[str]
     axis: ClassVar[bool] = False
     max_links: ClassVar[int | None] = 2

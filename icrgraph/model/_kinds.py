@@ -15,7 +15,15 @@ import numpy as np
 
 from icrgraph._types import Array
 from icrgraph.geometry import wrap
-from icrgraph.model._joints import Chain, JointKind, Mechanism, Pair, PositionModel, Profile
+from icrgraph.model._joints import (
+    Chain,
+    JointKind,
+    Mechanism,
+    Pair,
+    PositionModel,
+    Profile,
+    Variable,
+)
 from icrgraph.model._parts import Joint
 
 __all__ = ["KINDS", "Cam", "Gear", "PinInSlot", "Point", "Prismatic", "Revolute", "Rolling", "kind"]
@@ -63,7 +71,7 @@ class Revolute(JointKind):
     code = "R"
     title = "revolute"
     freedoms = 1
-    variable: ClassVar[str | None] = "angle"
+    variable: ClassVar[Variable | None] = "angle"
     centre = "point"
     max_links: ClassVar[int | None] = None
     compiled: ClassVar[int | None] = 0
@@ -257,7 +265,7 @@ class Rolling(Revolute):
 
     code = "rolling"
     title = "rolling contact"
-    variable: ClassVar[str | None] = None
+    variable: ClassVar[Variable | None] = None
     max_links: ClassVar[int | None] = 2
     compiled: ClassVar[int | None] = None
     pin = False
