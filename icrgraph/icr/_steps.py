@@ -298,7 +298,7 @@ class Steps:
         """
         import networkx as nx
 
-        graph: nx.Graph[int] = nx.Graph(name=self.chain.describe())
+        graph: nx.Graph[str] = nx.Graph(name=self.chain.describe())
         graph.add_nodes_from(self.chain.bodies)
         names = self.chain.bodies
         for order, step in enumerate(self.steps):

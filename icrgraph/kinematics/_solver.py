@@ -372,7 +372,7 @@ class Solver:
             centre - placement.platform_reference), placement.platform_angle + theta])
         return out if state.z.ndim == 2 else out[0]
 
-    def solve(self, targets: Sequence[float], *, pose: Sequence[float] | None = None,
+    def solve(self, targets: npt.ArrayLike, *, pose: Sequence[float] | None = None,
               start: State | None = None, parameters: Sequence[Parameter] | None = None,
               max_step: float = math.radians(5), degrees: bool = False) -> State:
         """Solve the inverse kinematics, continuous with ``start``.

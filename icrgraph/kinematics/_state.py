@@ -60,6 +60,11 @@ class Parameter:
         Parameter
             Its variable.
 
+        Raises
+        ------
+        ArgumentError
+            If the joint is of a kind without a single variable (a slot, a cam, a gear).
+
         Examples
         --------
         >>> import icrgraph

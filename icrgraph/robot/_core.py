@@ -36,6 +36,8 @@ class RobotCore:
     ----------
     mechanism : Mechanism
         The robot at its reference configuration.
+    platform : str
+        The platform link's name.
     structure : Topology
         Its topology.
     positions : PositionModel
@@ -75,6 +77,7 @@ class RobotCore:
         structure = topology(m, max_removed=max_removed)
         values = {
             "mechanism": m,
+            "platform": platform,
             "structure": structure,
             "positions": PositionModel(m),
             "singularity": SingularityModel.build(m, found=structure.submechanisms),
@@ -84,6 +87,7 @@ class RobotCore:
             object.__setattr__(self, name, value)
 
     mechanism: Mechanism
+    platform: str
     structure: Topology
     positions: PositionModel
     singularity: SingularityModel

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Indices
 from icrgraph.kinematics._state import State
 from icrgraph.measures import REGISTRY, CentreSet, measure
 from icrgraph.robot._core import RobotCore
@@ -23,6 +23,9 @@ from icrgraph.robot._results import (
     Evaluation,
     unit_rows,
 )
+
+if TYPE_CHECKING:
+    from icrgraph.icr._trace import CentreTrace
 
 __all__ = ["Evaluator"]
 
@@ -51,7 +54,7 @@ class Evaluator:
         self.robot = robot
 
     @cached_property
-    def trace(self) -> Any:
+    def trace(self) -> CentreTrace | None:
         """The compiled centres (:class:`~icrgraph.icr.CentreTrace`).
 
         None where a plan cannot compile.
@@ -59,10 +62,9 @@ class Evaluator:
         robot = self.robot
         from icrgraph.icr._trace import CentreTrace
 
-        m = robot.mechanism
         plans = [robot.singularity.plans[g[0]] for g in robot.singularity.groups]
         try:
-            return CentreTrace(plans, m.ground, m.platform, robot.frame)
+            return CentreTrace(plans, robot.mechanism.ground, robot.platform, robot.frame)
         except ValueError:
             return None
 
@@ -373,10 +375,10 @@ class Evaluator:
         """
         from icrgraph.backend._programs import CompiledMeasures
 
-        return None if self.trace is None else CompiledMeasures(self.trace, REGISTRY.values())
+        return None if self.trace is None else CompiledMeasures(self.trace, list(REGISTRY.values()))
 
     @cached_property
-    def _check_tables(self) -> tuple[Array, ...] | None:
+    def _check_tables(self) -> tuple[npt.NDArray[np.int64], ...] | None:
         """The distinct centres' sub-mechanisms as the tables of the compiled velocity check.
 
         The tables of :data:`~icrgraph.backend._launch.CHECK`, or None where one has a pair it
@@ -389,7 +391,7 @@ class Evaluator:
         tables = pair_tables(chains)
         if tables is None:
             return None
-        platform = np.array([c.body_of(self.robot.mechanism.platform) for c in chains],
+        platform = np.array([c.body_of(self.robot.platform) for c in chains],
                             dtype=np.int64)
         return (*tables, platform)
 
@@ -399,7 +401,7 @@ class Evaluator:
         return (self._check_tables is not None and choose(backend, size, CHECK) == "numba"
                 and self._compiled(backend, size) is not None)
 
-    def _check(self, points: Array, axes: Array) -> npt.NDArray[np.bool_]:
+    def _check(self, points: Array, axes: Array) -> Indices:
         """Find where a sub-mechanism is not plainly regular, by the compiled check.
 
         It may be at a singular configuration of its own, or its platform at rest: the general
@@ -422,8 +424,9 @@ class Evaluator:
 
         frame = self.robot.frame
         # a thousand times wider than the general path's bounds on each side
+        tables = self._check_tables or ()   # (read where _checkable has found them)
         return (float(frame.centre[0, 0]), float(frame.centre[0, 1]), float(frame.scale[0]),
-                *self._check_tables, 1e3 * RANK_TOLERANCE, 1e6 * EPS)
+                *tables, 1e3 * RANK_TOLERANCE, 1e6 * EPS)
 
     def _compiled(self, backend: str, size: int) -> Any:
         """Return the compiled kernel if ``backend`` runs a batch of ``size`` there, else None.

@@ -134,7 +134,8 @@ class Motion:
         ordered = [*found[0][::-1], state, *found[1]]
         states = State(np.stack([s.z for s in ordered]), np.stack([s.platform for s in ordered]))
         values = start_value + step * np.arange(-reach[0], reach[1] + 1)
-        return SelfMotion(parameter, values, states, positions.in_range(states), reach[0])
+        inside = np.asarray(positions.in_range(states))
+        return SelfMotion(parameter, values, states, inside, reach[0])
 
     def centre_speeds(self, state: State | None = None) -> Array:
         """Measure how fast each distinct centre moves along the self-motion at ``state``.
@@ -355,13 +356,13 @@ class Motion:
                 continue
             roots.append(bracketed_root(lambda v, i=i: at(v, i), a, b, values[i],
                                         values[i + 1]))
-        below = [r for r in roots if r < here]
-        above = [r for r in roots if r > here]
+        lower = [r for r in roots if r < here]
+        upper = [r for r in roots if r > here]
         full = sweep.parameter.angular and len(sweep.values) > 2 * 179
-        low_end = "singularity" if below else ("turn" if full else "assembly")
-        high_end = "singularity" if above else ("turn" if full else "assembly")
-        low = max(below) if below else float(sweep.values[0])
-        high = min(above) if above else float(sweep.values[-1])
+        low_end = "singularity" if lower else ("turn" if full else "assembly")
+        high_end = "singularity" if upper else ("turn" if full else "assembly")
+        low = max(lower) if lower else float(sweep.values[0])
+        high = min(upper) if upper else float(sweep.values[-1])
         return Arc(sweep.parameter, here, low, high, low_end, high_end, tuple(sorted(roots)))
 
     def no_redundancy(self) -> str:
@@ -443,11 +444,14 @@ class Motion:
         delta = 1e-6 if parameter.angular else 1e-6 * positions.size
         largest = math.radians(5) if parameter.angular else 0.05 * positions.size
         out = np.zeros(3)
-        cx, cy = (float(c) for c in robot.trace.centre)
+        trace = self.evaluator.trace
+        if trace is None:
+            return None
+        cx, cy = (float(c) for c in trace.centre)
         kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
                     1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
-                    positions.scale, turned, guides, u0, cx, cy, robot.trace.scale,
-                    *program_arguments(robot.trace), bool(robot.trace.slides), moving_group,
+                    positions.scale, turned, guides, u0, cx, cy, trace.scale,
+                    *program_arguments(trace), bool(trace.slides), moving_group,
                     fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
                     1e-9 * (1 + abs(lam)), largest, 20, out)
         return State(z, state.platform) if out[2] == 1.0 else None

@@ -203,7 +203,8 @@ class SingularityModel:
         """
         single, batch, axes_batch = self.mechanism.batch(points, axes)
         m = self.mechanism
-        found = [self.plans[g[0]].centre(m.ground, m.platform, batch, axes_batch, flags=True,
+        platform = m.require_platform("the distinct centres are the platform's")
+        found = [self.plans[g[0]].centre(m.ground, platform, batch, axes_batch, flags=True,
                                          check=check) for g in self.groups]
         if found:
             out = np.stack([f[0] for f in found], axis=1)
@@ -251,4 +252,5 @@ class SingularityModel:
 
 def _platform_centre(plan: ICRPlan, points: Array, axes: npt.ArrayLike | None = None) -> Array:
     m = plan.chain.mechanism
-    return plan.centre(m.ground, m.platform, points, axes)
+    return plan.centre(m.ground, m.require_platform("the centre is the platform's"), points,
+                       axes)
