@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -100,8 +101,9 @@ def check_fast_paths(robot: Any, points: np.ndarray, axes: np.ndarray) -> str:
         if not np.allclose(fast[name], values, rtol=1e-9, atol=1e-9 * robot.mechanism.size):
             raise AssertionError(f"the compiled path differs from the general path on {name}")
         worst = max(worst, float(np.max(np.abs(fast[name] - values))))
-    batch = jacobian_indices(robot.mechanism, points[sample[:20]], axes[sample[:20]],
-                             redundant=robot.redundant).reciprocal_condition
+    batch = np.atleast_1d(jacobian_indices(robot.mechanism, points[sample[:20]],
+                                           axes[sample[:20]],
+                                           redundant=robot.redundant).reciprocal_condition)
     for k, i in enumerate(sample[:20]):
         one = float(jacobian_indices(robot.mechanism, points[i], axes[i],
                                      redundant=robot.redundant).reciprocal_condition)
@@ -360,7 +362,7 @@ def cold_start(quick: bool) -> list[Row]:
         with open(mechanism, "w", encoding="utf-8") as out:
             out.write(_moved_pivot(moved, paper.size))
         samples = 100 if quick else 1000
-        PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
+        PlatformPath.from_waypoints([[8.0, 6.0, 0.0], [4.6, 4.6, 0.0], [8.6, 8.6, 35.0]],
                                     samples=samples).to_yaml(f"{folder}/path.yaml")
         plan_cpu = statistics.median(_child_cpu(
             [*icrgraph, "plan", mechanism, f"{folder}/path.yaml", "--clearance", "0.1", "-o",
@@ -482,11 +484,11 @@ def _memory_and_growth(b: _Bench) -> list[Row]:
         batch = krpr.mechanism.points + rng.normal(scale=0.02 * krpr.mechanism.size,
                                                    size=(size, *krpr.mechanism.points.shape))
         krpr.measure(batch[:10], backend="numba")
-        per = [t / size for t in _timed(lambda r=krpr, b=batch: r.measure(b, backend="numba"),
-                                        repeats)]
-        costs[krpr.groups] = statistics.median(per)
+        each = [t / size for t in _timed(partial(krpr.measure, batch, backend="numba"),
+                                         repeats)]
+        costs[krpr.groups] = statistics.median(each)
         rows.append((f"measures of a {k}-RPR, G = {krpr.groups} centres, per configuration",
-                     _spread(per, 1e6, " µs"), "", ""))
+                     _spread(each, 1e6, " µs"), "", ""))
     cliff = costs[6] / costs[3]
     rows.append(("cost at G = 6 / cost at G = 3", f"{cliff:.2f}×",
                  "≤ 5× (15 pairs / 3: no cliff)", _met(cliff, 5, below=True)))
@@ -534,9 +536,8 @@ def _latencies(b: _Bench) -> list[Row]:
                             (["analyze"], 0.35)):
         subprocess.run([sys.executable, "-m", "icrgraph", *command], check=True,
                        capture_output=True, env=env)
-        started = _timed(lambda c=command: subprocess.run(
-            [sys.executable, "-m", "icrgraph", *c], check=True, capture_output=True, env=env),
-            3 if quick else 5)
+        started = _timed(partial(subprocess.run, [sys.executable, "-m", "icrgraph", *command],
+                                 check=True, capture_output=True, env=env), 3 if quick else 5)
         over = [t - base for t in started]
         rows.append((f"icrgraph {command[0]}, start-up over python -c pass",
                      _spread(over, 1e3, " ms"), f"≤ {target * 1e3:.0f} ms",
@@ -569,8 +570,8 @@ def _scaling(b: _Bench) -> tuple[list[Row], list[Any]]:
     growth = []
     for dyads in ((0, 2, 4, 6, 10) if quick else (0, 2, 4, 6, 10, 18, 28, 38)):
         chain = chain_of_dyads(dyads)
-        plan_time = statistics.median(_timed(lambda chain=chain: icr_plan(chain), 3))
-        sub_time = statistics.median(_timed(lambda chain=chain: submechanisms(chain), 3))
+        plan_time = statistics.median(_timed(partial(icr_plan, chain), 3))
+        sub_time = statistics.median(_timed(partial(submechanisms, chain), 3))
         growth.append((len(chain.links), plan_time, sub_time, len(submechanisms(chain))))
     links = np.array([g[0] for g in growth], dtype=float)
     plan_slope = float(np.polyfit(np.log(links), np.log([g[1] for g in growth]), 1)[0])
@@ -590,7 +591,7 @@ def _scaling(b: _Bench) -> tuple[list[Row], list[Any]]:
     legs, leg_times = [], []
     for k in (4, 8, 12, 16, 20, 30):
         m = k_rpr(k)
-        leg_times.append(statistics.median(_timed(lambda m=m: submechanisms(m), 3))
+        leg_times.append(statistics.median(_timed(partial(submechanisms, m), 3))
                          / len(submechanisms(m)))
         legs.append(len(m.links))
     leg_slope = float(np.polyfit(np.log(legs), np.log(leg_times), 1)[0])
@@ -610,7 +611,7 @@ def _planning(b: _Bench) -> list[Row]:
     from icrgraph.analysis._planning import plan_path
 
     samples, values = (100, 90) if quick else (1000, 360)
-    route = PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]],
+    route = PlatformPath.from_waypoints([[8.0, 6.0, 0.0], [4.6, 4.6, 0.0], [8.6, 8.6, 35.0]],
                                         samples=samples)
     dp = _timed(lambda: plan_path(robot, route, method="dp", grid=values), 1 if quick else 3)
     configurations = samples * values
@@ -623,7 +624,7 @@ def _planning(b: _Bench) -> list[Row]:
     rows.append(("gradient controller, per sample", _spread(per_sample, 1e3, " ms")
                  + f" ({3 / statistics.median(per_sample):.3g} configurations/s)", "≤ 1 ms",
                  "met" if statistics.median(per_sample) <= 1e-3 else "not met"))
-    lattice = dict(steps=6, width=2, turns=1, redundancy=24) if quick else dict(
+    lattice: dict[str, Any] = dict(steps=6, width=2, turns=1, redundancy=24) if quick else dict(
         steps=12, width=4, turns=2, redundancy=36)
     nodes = (lattice["steps"] * 3 // 2 + 1) * (2 * lattice["width"] + 1) * (
         2 * lattice["turns"] + 1) * lattice["redundancy"]
@@ -686,7 +687,8 @@ def _every_centre(b: _Bench) -> list[Row]:
     sample = slice(0, 2000)
     fast = plan.evaluate(points[sample], axes[sample], backend="numba")
     slow = plan.evaluate(points[sample], axes[sample], backend="numpy")
-    if not (np.array_equal(fast.flags, slow.flags) and np.allclose(
+    if fast.flags is None or slow.flags is None or not (np.array_equal(
+            fast.flags, slow.flags) and np.allclose(
             fast.homogeneous, slow.homogeneous, rtol=1e-8, atol=1e-8 * mechanism.size,
             equal_nan=True)):
         raise AssertionError("the compiled plan differs from the general path")

@@ -20,6 +20,7 @@ import numpy.typing as npt
 
 from icrgraph._report import number, point_text, text
 from icrgraph._types import Array
+from icrgraph.errors import NoRedundancyError
 from icrgraph.kinematics._jacobian import JacobianIndices
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY
@@ -268,6 +269,19 @@ class Analysis:
         return self.evaluation[name]
 
     @property
+    def d_groups(self) -> tuple[int, int]:
+        """The groups of the fixed and of the moving centre, between which d runs.
+
+        Raises
+        ------
+        NoRedundancyError
+            If no centre moves with the redundancy (or there are fewer than two).
+        """
+        if self.fixed_group is None or self.moving_group is None:
+            raise NoRedundancyError(f"no centre moves with the redundancy: {self.d_undefined}")
+        return self.fixed_group, self.moving_group
+
+    @property
     def d_undefined(self) -> str:
         """Why the paper's d does not exist here ('' if it does)."""
         if self.fixed_group is None or self.moving_group is None:
@@ -289,8 +303,8 @@ class Analysis:
         """
         if self.d_undefined:
             return None
-        a, b = self.centres[[self.fixed_group, self.moving_group]]
-        return b[:2] - a[:2]
+        fixed, moving = self.d_groups
+        return self.centres[moving, :2] - self.centres[fixed, :2]
 
     def role(self, group: int) -> str:
         """Return ``"fixed"``, ``"moving"`` or ``""``.

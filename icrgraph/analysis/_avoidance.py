@@ -216,22 +216,20 @@ def _avoid_lambda(before: Analysis, lam: float, jacobian_length: float,
                   cross: bool = False) -> Reconfiguration:
     if not lam > 1:
         raise IcrGraphError(f"λ must be greater than 1 to move the centres apart; got {lam}")
-    if before.moving_group is None or before.fixed_group is None:
-        raise NoRedundancyError(f"no centre moves with the redundancy: λ cannot move it "
-                                f"({before.d_undefined})")
+    fixed, moving = before.d_groups
     d0 = before.d
     if d0 is None or float(d0 @ d0) == 0:
         raise IcrGraphError(f"d cannot be scaled: {before.d_undefined or 'the centres coincide'}"
                             " (the robot is at a singularity, or a centre is at infinity)")
     robot = before.robot
     positions = robot.positions
-    fixed_centre = before.centres[before.fixed_group][:2]
+    fixed_centre = before.centres[fixed][:2]
     target = fixed_centre + lam * d0
     if len(robot.redundant) > 1:
         return _lambda_newton(before, lam, d0, target, jacobian_length, cross)
 
     def residual(states: State) -> Array | float:
-        gap = _gap(robot, before.fixed_group, before.moving_group, states)
+        gap = _gap(robot, fixed, moving, states)
         return gap @ d0 / (d0 @ d0) - lam
 
     sweep = robot.self_motion(before.state)
@@ -329,7 +327,7 @@ def _lambda_newton(before: Analysis, lam: float, d0: Array, target: Array,
     size = robot.mechanism.size
 
     def gap(s: State) -> Array:
-        return _gap(robot, before.fixed_group, before.moving_group, s)
+        return _gap(robot, *before.d_groups, s)
 
     for _ in range(60):
         here = gap(state)
@@ -398,14 +396,14 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
         base = sweep.states[best]
 
         def negative(value: float) -> float:
-            return -_score(robot, name, positions.solve([value], start=base,
-                                                        parameters=(parameter,)))
+            return -float(_score(robot, name, positions.solve([value], start=base,
+                                                              parameters=(parameter,))))
 
         value = float(sweep.values[best])
         if hi > lo:
             found = minimize_scalar(negative, bounds=(float(lo), float(hi)), method="bounded",
                                     options={"xatol": 1e-10})
-            if -found.fun >= scores.max():
+            if -found.fun >= np.max(scores):
                 value = float(found.x)
         state = positions.solve([value], start=base, parameters=(parameter,))
         return _finish(before, state, f"maximize={name}", jacobian_length,
@@ -426,7 +424,7 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
                     f"{p.name} is {p.format(start[k])}, and its range "
                     f"[{p.format(bounds[0])}, {p.format(bounds[1])}] lies beyond what the "
                     "robot can reach from here: nothing to maximise over")
-    # Samples over the box, then rounds of samples around the best in a shrinking box: every
+    # Samples over the box, then rounds of samples around the top in a shrinking box: every
     # round one batch of the pipeline (no sequential solves), so the work is bounded.
     rng = np.random.default_rng(0)
     best_value, best_state = start, before.state
@@ -435,18 +433,18 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
     radius = (highs - lows) / 4
     for _ in range(8):
         sampled = robot.evaluate(redundant=samples, start=best_state, measures=[name])
-        found = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
-        best = [int(k) for k in np.argsort(-found)[:8] if found[k] > best_score]
-        # reached without passing a singularity from the start: the best checked first,
+        scored = np.where(np.isfinite(sampled.values[name]), sampled.values[name], -np.inf)
+        top = [int(k) for k in np.argsort(-scored)[:8] if scored[k] > best_score]
+        # reached without passing a singularity from the start: the top checked first,
         # alone (it usually is), the others only if it is not
-        if best and not cross and not _free_of_singularities(robot, before.state,
-                                                             samples[best[:1]])[0]:
-            rest = best[1:]
-            free = _free_of_singularities(robot, before.state, samples[rest]) if rest else []
-            best = [k for k, ok in zip(rest, free, strict=True) if ok]
-        if best:
-            k = best[0]
-            best_value, best_state, best_score = samples[k], sampled.state(k), found[k]
+        if top and not cross and not _free_of_singularities(robot, before.state,
+                                                             samples[top[:1]])[0]:
+            rest = top[1:]
+            free = _free_of_singularities(robot, before.state, samples[rest]) if rest else ()
+            top = [k for k, ok in zip(rest, free, strict=True) if ok]
+        if top:
+            k = top[0]
+            best_value, best_state, best_score = samples[k], sampled.state(k), scored[k]
         samples = np.clip(best_value + rng.uniform(-1, 1, (64, len(start))) * radius,
                           lows, highs)
         radius = radius / 2

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Bools
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._planning import Progress, check_inverse, place_start
@@ -24,6 +24,9 @@ from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["plan_between"]
 
@@ -147,8 +150,9 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
         graph.add_node("B")
         graph.add_edges_from(("A", s, {"weight": 0.0}) for s in sources)
         graph.add_edges_from((t, "B", {"weight": 0.0}) for t in targets)
-        try:
-            route = nx.shortest_path(graph, "A", "B", weight="weight")[1:-1]
+        try:   # the nodes between A and B are (pose, grid node) pairs
+            route = cast("list[tuple[int, int]]",
+                         nx.shortest_path(graph, "A", "B", weight="weight")[1:-1])
         except nx.NetworkXNoPath:
             route = None
     if not route:
@@ -243,14 +247,14 @@ def _continue_over(robot: Robot, grid: Grid, first: State, poses: Array,
             progress(solved, P, "between: configurations")
 
 
-def _clear_graph(grid: Grid, poses: Array, shape: tuple[int, int, int], keep: Array,
-                 signs: Array, size: float) -> Any:
+def _clear_graph(grid: Grid, poses: Array, shape: tuple[int, int, int], keep: Bools,
+                 signs: Array, size: float) -> nx.Graph[Any]:
     """Build the graph of the clear nodes: redundancy moves at a pose, pose moves with it held."""
     import networkx as nx
 
     P = len(poses)
     index = np.arange(P).reshape(shape)
-    graph = nx.Graph()
+    graph: nx.Graph[Any] = nx.Graph()
     nb = grid.neighbours()
     weight_r = 1e-3 * size
     for p in range(P):

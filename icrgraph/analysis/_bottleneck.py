@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Sequence
+from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -25,7 +26,7 @@ def _window_max(values: Array, window: Sequence[int], wrap: Sequence[bool]) -> A
         if w == 0:
             return values.copy()
     size = [2 * int(w) + 1 for w in window]
-    modes = ["wrap" if c else "constant" for c in wrap]
+    modes: list[Literal["wrap", "constant"]] = ["wrap" if c else "constant" for c in wrap]
     return maximum_filter(values, size=size, mode=modes, cval=-np.inf)
 
 

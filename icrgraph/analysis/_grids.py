@@ -9,11 +9,11 @@ from functools import cached_property
 
 import numpy as np
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Indices
 from icrgraph.analysis._plans import (
     MAX_GRID_NODES,
 )
-from icrgraph.errors import IcrGraphError
+from icrgraph.errors import IcrGraphError, InternalError
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.robot._robot import Robot
 
@@ -49,7 +49,7 @@ class Grid:
                             f", from {f(a[0]):.4g} to {f(a[-1]):.4g}{unit}"))
         return "redundancy grid " + "; ".join(parts)
 
-    def neighbours(self) -> list[Array]:
+    def neighbours(self) -> list[Indices]:
         """For each axis and direction, the flat index of each node's neighbour (-1 none)."""
         shape = self.shape
         index = np.arange(int(np.prod(shape))).reshape(shape)
@@ -79,7 +79,8 @@ def grid_bounds(robot: Robot, state: State, k: int) -> tuple[float, float, bool]
     return float(sweep.values[0]), float(sweep.values[-1]), False
 
 
-def redundancy_grid(robot: Robot, state: State, rate: Array, counts: Sequence[int] | None) -> Grid:
+def redundancy_grid(robot: Robot, state: State, rate: Array,
+                    counts: Sequence[int] | Indices | None) -> Grid:
     r = len(robot.redundant)
     here = robot.positions.values(state, robot.redundant)
     if counts is None:
@@ -131,8 +132,10 @@ def solve_grid(robot: Robot, grid: Grid, start: State, pose: Array | None,
     if base is None:
         states, ok = positions.solve_batch(targets, start=start)
     else:
+        if pose is None:
+            raise InternalError("solve_grid: a base to move needs the pose to move it to")
         states = State(base.z.copy(), base.platform.copy())
-        ok = np.isfinite(base.z).all(axis=1)
+        ok = np.all(np.isfinite(base.z), axis=1)
         rows = np.flatnonzero(ok)
         if rows.size:
             moved, done = positions.solve_batch(targets[rows], poses=pose[None], start=base[rows])

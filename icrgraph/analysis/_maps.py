@@ -26,6 +26,7 @@ from icrgraph.errors import IcrGraphError, TooLargeError
 from icrgraph.kinematics._state import Parameter
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism
+from icrgraph.robot._results import Evaluation
 from icrgraph.robot._robot import Robot
 
 __all__ = ["MAX_GRID_POINTS", "SelfMotionCurve", "SingularityMap", "self_motion_curve",
@@ -235,7 +236,7 @@ def singularity_map(
             # The platform moves with the redundancy as in the file, then the redundancy
             # moves with the platform where it is: a path that keeps to the file's branch.
             placed = robot.evaluate(block, measures=[measure])
-            previous = {}
+            previous: dict[int | None, Evaluation] = {}
             for index, choice in enumerate(choices):
                 result = placed
                 if maximized:

@@ -280,7 +280,7 @@ class PlatformPath:
         header = [h.strip().lower() for h in rows[0]]
         angle = "phi" if "phi" in header else ("phi_rad" if "phi_rad" in header else None)
         missing = [c for c in ("x", "y") if c not in header] + ([] if angle else ["phi"])
-        if missing or len(set(header)) != len(header):
+        if missing or angle is None or len(set(header)) != len(header):
             raise PathFileError([Problem(
                 f"the header is {','.join(header)!r}: it lacks {', '.join(missing)}"
                 if missing else f"the header {','.join(header)!r} names a column twice",

@@ -84,7 +84,8 @@ class _Checker:
                          f"give at most {MAX_AXIS:,}")
                 return None
             numbers = [self.number(v, (*path, str(i))) for i, v in enumerate(values)]
-            return None if None in numbers else [float(v) for v in numbers]
+            kept = [v for v in numbers if v is not None]
+            return kept if len(kept) == len(numbers) else None
         self.add(f"{'.'.join(path)} is {values!r}", path,
                  "give a list of numbers, such as [1, 2, 3], or {from: a, to: b, count: n}")
         return None

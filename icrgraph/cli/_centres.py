@@ -125,10 +125,10 @@ def cmd_derive(args: argparse.Namespace) -> int:
     show = sympy.latex if args.latex else str
     at_infinity = isinstance(form, PointAtInfinity)
     if args.json:
+        where = ({"direction": [str(form.x), str(form.y)]} if isinstance(form, PointAtInfinity)
+                 else {"x": str(form[0]), "y": str(form[1])})
         print_json({"mechanism": m.name, "pair": list(pair), "without": list(without),
-                     "how": plan.explain(*pair), "at_infinity": at_infinity,
-                     **({"direction": [str(form.x), str(form.y)]} if at_infinity else
-                        {"x": str(form[0]), "y": str(form[1])})})
+                    "how": plan.explain(*pair), "at_infinity": at_infinity, **where})
         return 0
     print(f"# {plan.explain(*pair)}  ({plan.chain.describe()})")
     if at_infinity:

@@ -60,7 +60,7 @@ def num(value: Any, reason: str = "") -> str:
 
 def is_file(name: str | None) -> bool:
     try:
-        return bool(name) and Path(name).is_file()
+        return name is not None and bool(name) and Path(name).is_file()
     except OSError:
         return False
 
@@ -170,7 +170,7 @@ def pose(text: str, option: str) -> tuple[float, float, float]:
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise IcrGraphError(f"{option} {text!r}: write the pose as X,Y,PHI (PHI in degrees), "
                             "such as 8,6,0")
-    return values  # type: ignore[return-value]
+    return values[0], values[1], values[2]
 
 
 def figure_options(p: argparse.ArgumentParser) -> None:

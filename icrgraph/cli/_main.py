@@ -87,7 +87,7 @@ def _join_negative_values(parser: argparse.ArgumentParser, argv: list[str]) -> l
 
     Argparse would read the value, which starts with a minus, as an option.
     """
-    takes_value = set()
+    takes_value: set[str] = set()
     for action in parser._actions:   # argparse keeps its actions there
         if isinstance(action, argparse._SubParsersAction):
             for sub in action.choices.values():

@@ -185,6 +185,11 @@ class Mechanism:
         str
             The platform link's name.
 
+        Raises
+        ------
+        NoPlatformError
+            If the file names no platform.
+
         Examples
         --------
         >>> import icrgraph

@@ -104,8 +104,8 @@ def read_fields(source: str | Path, *, filename: str | None = None,
     if _looks_like_path(source):
         filename = filename or str(source)
         text, problem = read_text(source, "mechanism file")
-        if problem is not None or text is None:
-            raise MechanismFileError([problem] if problem else [], filename)
+        if problem is not None:
+            raise MechanismFileError([problem], filename)
     else:
         text = str(source)
     document = compose_document(text)

@@ -335,7 +335,7 @@ def compose_document(text: str) -> Document:
 
 
 def read_text(path: str | os.PathLike[str],
-              what: str = "file") -> tuple[str | None, Problem | None]:
+              what: str = "file") -> tuple[str, Problem | None]:
     """Read the text of ``path``, or return the problem that stops it being read.
 
     Only a regular file of at most :data:`MAX_BYTES` is read (a FIFO or a device would block
@@ -351,40 +351,40 @@ def read_text(path: str | os.PathLike[str],
     Returns
     -------
     tuple
-        The text (None if unreadable) and the problem (None if read).
+        The text (empty if unreadable) and the problem (None if read).
 
     Examples
     --------
     >>> text, problem = read_text("no-such-file.yaml", "mechanism file")
-    >>> text is None, problem.message
-    (True, 'no such mechanism file')
+    >>> text, problem.message
+    ('', 'no such mechanism file')
     """
     target = Path(path)
     try:
         info = os.stat(target)
     except FileNotFoundError:
-        return None, Problem(f"no such {what}", (), "check the path" + (
+        return "", Problem(f"no such {what}", (), "check the path" + (
             " (`icrgraph list` shows the bundled mechanisms)" if what == "file" else ""))
     except OSError as exc:
-        return None, Problem(f"cannot read the {what}: {exc.strerror}", (),
+        return "", Problem(f"cannot read the {what}: {exc.strerror}", (),
                              "check the path and its permissions")
     if stat.S_ISDIR(info.st_mode):
-        return None, Problem(f"is a folder, not a {what}", (), "name a YAML file inside it")
+        return "", Problem(f"is a folder, not a {what}", (), "name a YAML file inside it")
     if not stat.S_ISREG(info.st_mode):
-        return None, Problem("is not a regular file (a pipe, a device or a socket): it is not "
+        return "", Problem("is not a regular file (a pipe, a device or a socket): it is not "
                              "read", (), f"save the {what} as a file and give its path")
     if info.st_size > MAX_BYTES:
-        return None, Problem(f"is {info.st_size:,} bytes, more than the limit of "
+        return "", Problem(f"is {info.st_size:,} bytes, more than the limit of "
                              f"{MAX_BYTES:,}", (), "a mechanism of a thousand links takes "
                              "about 100 kB; check this is the right file")
     try:
         with open(target, "rb") as handle:
             data = handle.read(MAX_BYTES + 1)
     except OSError as exc:
-        return None, Problem(f"cannot read the {what}: {exc.strerror}", (),
+        return "", Problem(f"cannot read the {what}: {exc.strerror}", (),
                              "check the path and its permissions")
     if len(data) > MAX_BYTES:
-        return None, Problem(f"is more than {MAX_BYTES:,} bytes", (),
+        return "", Problem(f"is more than {MAX_BYTES:,} bytes", (),
                              "check this is the right file")
     try:
         return data.decode("utf-8"), None
@@ -392,5 +392,5 @@ def read_text(path: str | os.PathLike[str],
         before = data[: exc.start]
         line = before.count(b"\n") + 1
         column = exc.start - (before.rfind(b"\n") + 1) + 1
-        return None, Problem(f"byte {exc.start} (0x{data[exc.start]:02x}) is not UTF-8 text",
+        return "", Problem(f"byte {exc.start} (0x{data[exc.start]:02x}) is not UTF-8 text",
                              (), f"save the {what} as UTF-8", line, column)

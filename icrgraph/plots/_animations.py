@@ -208,7 +208,7 @@ def _write_frames(figure: Any, draw: Any, keys: list[int], path: str | os.PathLi
         from matplotlib.animation import FFMpegWriter
 
         def write(temporary: str) -> None:
-            writer = FFMpegWriter(fps=fps)
+            writer = FFMpegWriter(fps=round(fps))
             with writer.saving(figure, temporary, dpi=110):
                 for k in keys:
                     draw(k)

@@ -17,6 +17,7 @@ from icrgraph._types import Array
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 
@@ -67,6 +68,16 @@ def axes_or_new(ax: Axes | None) -> Axes:
     return ax
 
 
+def root_figure(ax: Axes) -> Figure:
+    """Return the figure an axes is drawn in (the top one, for an axes in a subfigure)."""
+    from matplotlib.figure import Figure
+
+    figure = ax.figure
+    while not isinstance(figure, Figure):
+        figure = figure.figure
+    return figure
+
+
 def place_label(ax: Axes, text: str, xy: Any, offset: tuple[float, float], **style: Any) -> Any:
     """Write ``text`` at ``offset`` points from ``xy``, with a leader line for when it is moved.
 
@@ -76,7 +87,8 @@ def place_label(ax: Axes, text: str, xy: Any, offset: tuple[float, float], **sty
     label = ax.annotate(text, xy, textcoords="offset points", xytext=offset,
                         arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.55",
                                     "shrinkA": 0, "shrinkB": 2}, **style)
-    label.arrow_patch.set_visible(False)
+    if label.arrow_patch is not None:
+        label.arrow_patch.set_visible(False)
     return label
 
 
@@ -118,14 +130,16 @@ def declutter(ax: Axes) -> None:
     summary box (a text of gid ``"info"``) then takes the corner of the axes where it covers
     least, or, where none is clear, a place below the drawing.
     """
-    figure = ax.figure
+    from matplotlib.text import Annotation
+
+    figure = root_figure(ax)
     infos = [t for t in ax.texts if t.get_gid() == "info"]
-    texts = [t for t in ax.texts if t.get_visible() and t.get_text() and t not in infos
-             and getattr(t, "anncoords", None) == "offset points"]
+    texts = [t for t in ax.texts if isinstance(t, Annotation) and t.get_visible()
+             and t.get_text() and t not in infos and t.anncoords == "offset points"]
     if len(texts) < 2 and not infos:
         return
     figure.draw_without_rendering()   # the layout as drawn: the equal aspect applied
-    renderer = figure.canvas.get_renderer()
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]  # (Agg's canvas)
     angles = np.radians(np.arange(0, 360, 45))
     obstacles = _obstacles(ax, renderer, skip=texts + infos)
 
@@ -142,11 +156,12 @@ def declutter(ax: Axes) -> None:
 
     for text in texts:
         # the offset it was drawn at, not where an earlier pass (before the layout) put it
-        base = _HOME.setdefault(text, tuple(float(v) for v in text.xyann))
+        x0, y0 = text.xyann
+        base = _HOME.setdefault(text, (float(x0), float(y0)))
         candidates = [(0, base)] + [
             (ring, (base[0] + r * math.cos(a), base[1] + r * math.sin(a)))
             for ring, r in enumerate(np.arange(9.0, 120.0, 9.0), start=1) for a in angles]
-        best = None
+        least, where, held, far = math.inf, base, None, 0
         for ring, offset in candidates:
             text.xyann = offset
             box = _text_box(text, renderer).expanded(1.06, 1.12)
@@ -154,31 +169,30 @@ def declutter(ax: Axes) -> None:
             # each ring out costs 1% of the label's area: a label crosses a little of a
             # marker rather than stray far from it
             cost = cover + 0.01 * ring * box.width * box.height
-            if best is None or cost < best[0]:
-                best = (cost, offset, box, ring)
+            if held is None or cost < least:
+                least, where, held, far = cost, offset, box, ring
             if cover == 0:   # the nearest clear place: any further out costs more
                 break
-        text.xyann = best[1]
-        place(best[2])
+        text.xyann = where
+        place(held)
         if text.arrow_patch is not None:   # far from its point: a line to it
-            text.arrow_patch.set_visible(best[3] >= 3)
+            text.arrow_patch.set_visible(far >= 3)
     corners = [(0.02, 0.02, "left", "bottom"), (0.98, 0.02, "right", "bottom"),
                (0.02, 0.98, "left", "top"), (0.98, 0.98, "right", "top")]
     for info in infos:
-        best = None
-        for x, y, ha, va in corners:
-            _anchor(info, "axes fraction", (x, y), ha, va)
+        scored = []
+        for corner in corners:
+            _anchor(info, "axes fraction", corner[:2], *corner[2:])
             box = _text_box(info, renderer).expanded(1.1, 1.25)
-            cost = covered(box)
-            if best is None or cost < best[0]:
-                best = (cost, (x, y, ha, va), box)
-        if best[0] > 0:   # no corner is clear: below the drawing, under its legend
+            scored.append((covered(box), corners.index(corner), box))
+        cost, k, box = min(scored, key=lambda s: s[:2])
+        if cost > 0:   # no corner is clear: below the drawing, under its legend
             below = ax.get_legend() or ax.xaxis.label
             _anchor(info, below, (0.5, 0.0), "center", "top", offset=(0, -4))
         else:
-            x, y, ha, va = best[1]
+            x, y, ha, va = corners[k]
             _anchor(info, "axes fraction", (x, y), ha, va)
-            place(best[2])
+            place(box)
 
 
 def _obstacles(ax: Axes, renderer: Any, skip: Sequence[Any]) -> Array:
@@ -205,10 +219,11 @@ def _obstacles(ax: Axes, renderer: Any, skip: Sequence[Any]) -> Array:
         if gid == "ground" or gid.split(":")[0] in ("slide", "slot", "profile", "roller"):
             path = patch.get_transform().transform_path(patch.get_path())
             for polygon in path.to_polygons(closed_only=False):
-                trace(polygon, 1.5 * per_point)
+                trace(np.asarray(polygon, dtype=np.float64), 1.5 * per_point)
     for text in ax.texts:
-        if text.get_gid() in ("vector-d", "infinite-centre") and text.arrow_patch is not None:
-            for polygon in text.arrow_patch.get_path().to_polygons(closed_only=False):
+        arrow = getattr(text, "arrow_patch", None)   # an annotation's
+        if text.get_gid() in ("vector-d", "infinite-centre") and arrow is not None:
+            for polygon in arrow.get_path().to_polygons(closed_only=False):
                 trace(polygon, 1.5 * per_point)
         elif text not in skip and text.get_visible() and text.get_text():
             box = _text_box(text, renderer)   # a text that stays put (a far centre's)
@@ -323,7 +338,7 @@ def style(name: str) -> Any:
         from icrgraph.errors import IcrGraphError
 
         raise IcrGraphError(f"unknown style {name!r}; the styles are: {', '.join(STYLES)}")
-    with matplotlib.rc_context(STYLES[name]):
+    with matplotlib.rc_context(STYLES[name]):  # type: ignore[arg-type]  # (keys checked by tests)
         yield
 
 

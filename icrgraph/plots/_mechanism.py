@@ -28,6 +28,7 @@ from icrgraph.plots._base import (
     font_size,
     load_pyplot,
     place_label,
+    root_figure,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -173,13 +174,18 @@ def plot_mechanism(
         m.name + (f" without {', '.join(sorted(removed))}" if removed else "")),
         fontsize=font_size(10))
     for p, q in lines:   # whole lines, clipped to the view (a centre at infinity too)
-        a = p[:2] / p[2] if p[2] != 0 else None
-        b = q[:2] / q[2] if q[2] != 0 else None
-        if a is None and b is None:
+        if p[2] == 0 and q[2] == 0:
             continue
-        start, end = (a, b) if a is not None and b is not None else (
-            (a, a + q[:2]) if a is not None else (b, b + p[:2]))
-        ax.axline(start, end, color="0.45", lw=0.8, ls=":", zorder=1, gid="kennedy-line")
+        if p[2] != 0 and q[2] != 0:
+            start, end = p[:2] / p[2], q[:2] / q[2]
+        elif p[2] != 0:   # through p, along the direction of q at infinity
+            start = p[:2] / p[2]
+            end = start + q[:2]
+        else:
+            start = q[:2] / q[2]
+            end = start + p[:2]
+        ax.axline((float(start[0]), float(start[1])), (float(end[0]), float(end[1])),
+                  color="0.45", lw=0.8, ls=":", zorder=1, gid="kennedy-line")
     draw_infinite(ax, infinite)
     if legend:
         add_legend(ax)
@@ -248,11 +254,11 @@ def _draw_cam(ax: Axes, m: Mechanism, joint: Any) -> None:
     """
     at, r = np.array(joint.at), joint.radius or 0.0
     p = np.array(m.joint(joint.profile).at)
-    style = {"color": "0.3", "lw": 1.4, "gid": f"profile:{joint.name}"}
+    style: dict[str, Any] = {"color": "0.3", "lw": 1.4, "gid": f"profile:{joint.name}"}
     if joint.profile_radius is not None:
         ax.add_patch(load_pyplot().Circle(p, joint.profile_radius, fill=False, **style))
     else:
-        u = np.array(joint.axis) / math.hypot(*joint.axis)
+        u = np.array(joint.axis) / np.hypot(*np.array(joint.axis))
         n = np.array([-u[1], u[0]])
         contact = at - float(n @ (at - p)) * n   # the foot of the roller's centre
         reach = 0.15 * m.size
@@ -309,7 +315,7 @@ def draw_centres(ax: Axes, plan: ICRPlan, kennedy_lines: bool
                 gid="centres", linestyle="none")
     lines: list[tuple[Array, Array]] = []
     if kennedy_lines and target is not None:
-        needed = plan.needed_for([tuple(sorted(target))])
+        needed = plan.needed_for([(min(target), max(target))])
         for step in needed.steps:
             if step.method is not How.KENNEDY:
                 continue
@@ -480,6 +486,7 @@ def svg(mechanism: Mechanism) -> str:
 
     ax = plot_mechanism(mechanism)
     buffer = io.StringIO()
-    ax.figure.savefig(buffer, format="svg")
-    load_pyplot().close(ax.figure)
+    figure = root_figure(ax)
+    figure.savefig(buffer, format="svg")
+    load_pyplot().close(figure)
     return buffer.getvalue()
