@@ -21,7 +21,7 @@ PACKAGE = Path(icrgraph.__file__).resolve().parent
 # Bottom to top: each layer imports only layers before it (the root helpers first).
 LAYERS = ["root", "backend", "model", "structure", "icr", "kinematics", "robot", "analysis",
           "plots", "top"]
-ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved",
+ROOT_HELPERS = {"errors", "geometry", "measures", "_report", "_files", "_graphs", "_moved", "_memo",
                 "_types", "_delegation"}
 TOP = {"cli", "bench", "_warm", "__main__", "__init__"}
 MAX_LINES = 800
@@ -189,3 +189,37 @@ def test_a_kernel_is_the_backends_compiled_function_only():
         assert robot.kernel is robot.trace
     with pytest.warns(DeprecationWarning, match="CentreTrace"):
         assert icrgraph.icr.CentreKernel is icrgraph.icr.CentreTrace
+
+
+def _frozen_classes():
+    for name, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ClassDef) and any(
+                    isinstance(d, ast.Call) and any(k.arg == "frozen" for k in d.keywords)
+                    for d in node.decorator_list):
+                yield name, node
+
+
+def test_an_immutable_class_keeps_its_memos_in_a_declared_field_not_its_dict():
+    cached = [f"{name}.{cls.name}.{f.name}" for name, cls in _frozen_classes()
+              for f in cls.body if isinstance(f, ast.FunctionDef)
+              and any(getattr(d, "id", None) == "cached_property" for d in f.decorator_list)]
+    assert not cached   # functools.cached_property writes into __dict__: icrgraph._memo.memo
+    peeks = [name for name, path in MODULES.items() if name != "icrgraph._memo"
+             and "__dict__" in path.read_text()]
+    assert not peeks
+
+
+def test_after_use_the_immutable_objects_hold_only_their_fields():
+    import dataclasses
+
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    found = icrgraph.analyze(robot)
+    _ = found.arcs, found.legs, found.inverse
+    plan = robot.singularity.plans[0]
+    plan.evaluate(robot.mechanism.points)
+    _ = plan.symbolic(), plan.needed_for([plan.chain.pair_of(1, 7)]), plan.chain.body_pairs
+    for obj in (robot.mechanism, plan, plan.chain, found):
+        fields = {f.name for f in dataclasses.fields(obj)}
+        assert set(vars(obj)) <= fields, type(obj).__name__
+        assert obj._memo   # the values were kept, where declared

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._memo import memo
 from icrgraph._report import number, point_text, text
 from icrgraph._types import Array
 from icrgraph.errors import NoRedundancyError
@@ -125,6 +125,8 @@ class Analysis:
     moving_group: int | None
     jacobian: JacobianIndices
     out_of_range: tuple[str, ...] = ()
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def mechanism(self) -> Mechanism:
@@ -200,7 +202,7 @@ class Analysis:
 
         return html_table(f"{self.robot.mechanism.name}: analysis", self.rows())
 
-    @cached_property
+    @memo
     def legs(self) -> tuple[tuple[str, ...], ...]:
         """The links of each leg, the platform and the redundancy held.
 
@@ -208,7 +210,7 @@ class Analysis:
         """
         return tuple(leg.links for leg in self.robot.legs)
 
-    @cached_property
+    @memo
     def inverse(self) -> Array:
         """Distance of each leg from its inverse-kinematic singularity ``(legs,)``.
 
@@ -220,7 +222,7 @@ class Analysis:
         return self.robot.leg_distances(positions.points(self.state),
                                         positions.axes(self.state))
 
-    @cached_property
+    @memo
     def arcs(self) -> tuple[Arc, ...]:
         """The singularity-free arcs of the self-motion holding this configuration.
 

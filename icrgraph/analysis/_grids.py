@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from icrgraph._memo import memo
 from icrgraph._types import Array, Indices
 from icrgraph.analysis._plans import (
     MAX_GRID_NODES,
@@ -28,12 +29,14 @@ class Grid:
     axes: tuple[Array, ...]
     wrap: tuple[bool, ...]
     steps: Array
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def shape(self) -> tuple[int, ...]:
         return tuple(len(a) for a in self.axes)
 
-    @cached_property
+    @memo
     def values(self) -> Array:
         mesh = np.meshgrid(*self.axes, indexing="ij")
         return np.stack([m.ravel() for m in mesh], axis=-1)

@@ -7,11 +7,11 @@ import io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any
 
 import numpy as np
 
+from icrgraph._memo import memo
 from icrgraph._types import Array
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
@@ -168,26 +168,28 @@ class Plan:
     criterion: str = ""
     meta: dict[str, Any] = field(default_factory=dict)
     inverse_clearance: float | None = None
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.path)
 
-    @cached_property
+    @memo
     def evaluation(self) -> Any:
         """Every measure of the registry at every sample (an :class:`Evaluation`)."""
         return self.robot.evaluate_states(self.states)
 
-    @cached_property
+    @memo
     def jacobian(self) -> Any:
         """Jacobian indices at every sample."""
         return plan_jacobian(self.robot, self.states)
 
-    @cached_property
+    @memo
     def signs(self) -> Array:
         """The sign of the singularity function at every sample (0 where not assembled)."""
         return scores_of(self.robot, self.states)[1]
 
-    @cached_property
+    @memo
     def redundant(self) -> Array:
         """The redundant parameters ``(N, r)``, radians or lengths, angles unwrapped."""
         values = self.robot.positions.values(self.states, self.robot.redundant)
@@ -198,7 +200,7 @@ class Plan:
         """The clearance at every sample (NaN where undefined or not assembled)."""
         return np.asarray(self.evaluation.values[self.measure], dtype=np.float64)
 
-    @cached_property
+    @memo
     def inverse(self) -> Array:
         """The nearest leg's distance to an inverse-kinematic singularity at every sample.
 

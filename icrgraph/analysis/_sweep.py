@@ -18,7 +18,7 @@ import math
 import sys
 from collections.abc import Mapping
 from concurrent.futures import Executor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -250,8 +250,7 @@ class SweepSpec:
         spec = cls._read(document, str(path))
         if not Path(spec.mechanism).is_absolute() and Path(spec.mechanism).suffix in (
                 ".yaml", ".yml"):
-            spec = cls(**{**spec.__dict__,
-                          "mechanism": str(Path(path).parent / spec.mechanism)})
+            spec = replace(spec, mechanism=str(Path(path).parent / spec.mechanism))
         return spec
 
     def to_dict(self) -> dict[str, Any]:

@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._memo import memo
 from icrgraph._types import Array, Bools
 from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import MobilityError, TooLargeError
@@ -193,7 +193,7 @@ class ICRPlan(Steps):
                            singular[0])
         return Centres(self.chain, world, methods, self.rest, error, flags, singular)
 
-    @cached_property
+    @memo
     def program(self) -> Any:
         """Every centre's traced program and the kernel that runs it, or None.
 
@@ -224,7 +224,7 @@ class ICRPlan(Steps):
 
         n = len(batch)
         if backend == "numpy" or not n or (backend == "auto" and n < LOAD_AT
-                                            and "program" not in self.__dict__):
+                                            and not ICRPlan.program.known(self)):
             return None   # a small batch: not worth tracing the program
         found = self.program
         if found is None or choose(backend, n, found[1]) != "numba":
@@ -259,7 +259,7 @@ class ICRPlan(Steps):
             world[rows], methods[rows], error[rows], flags[rows], singular[rows] = w, m, e, f, sg
         return world, methods, error, flags, singular
 
-    @cached_property
+    @memo
     def _methods(self) -> npt.NDArray[np.int8]:
         """How each centre is found by the plan's program (joint, Kennedy; undefined at rest).
 
@@ -339,7 +339,7 @@ class ICRPlan(Steps):
             singular[rows] = sing
         return world, methods, error, flags, singular
 
-    @cached_property
+    @memo
     def _pins(self) -> tuple[tuple[int, int], ...]:
         """The body pairs whose centre is a pin, as (pair index, joint index).
 
@@ -381,7 +381,7 @@ class ICRPlan(Steps):
         return evaluate_local(self, local, axes, check)
 
     # -- closed forms -----------------------------------------------------------------------
-    @cached_property
+    @memo
     def symbols(self) -> dict[str, Any]:
         """The sympy symbols of the joint coordinates.
 

@@ -8,13 +8,13 @@ compiled backend (``_trace``), read the steps and the constants here.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
-from functools import cached_property
 from typing import TYPE_CHECKING, Any, Self
 
 import numpy as np
 
+from icrgraph._memo import memo
 from icrgraph._types import Array, Bools, Codes
 from icrgraph.errors import InternalError, UnknownNameError
 from icrgraph.structure._chain import Chain
@@ -161,8 +161,10 @@ class Steps:
     chain: Chain
     steps: tuple[Step, ...]
     stalled: tuple[tuple[int, int], ...]
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
-    @cached_property
+    @memo
     def rest(self) -> frozenset[tuple[int, int]]:
         """The body pairs that never move relative to each other (no centre)."""
         return frozenset(step.pair for step in self.steps if step.method is How.REST)
@@ -337,7 +339,7 @@ class Steps:
         True
         """
         key = tuple(sorted(pairs))
-        cache = self.__dict__.setdefault("_needed", {})
+        cache = self._memo.setdefault("needed_for", {})   # by the pairs asked for
         if key in cache:
             return cache[key]
         by_pair = {step.pair: step for step in self.steps}

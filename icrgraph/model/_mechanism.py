@@ -9,13 +9,14 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
-from functools import cached_property
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from icrgraph._files import check_outputs, write_atomic
+from icrgraph._memo import memo
 from icrgraph._report import drawing
 from icrgraph.errors import ArgumentError, NoPlatformError, UnknownNameError
 from icrgraph.model._kinds import KINDS
@@ -55,6 +56,8 @@ class Mechanism:
     units: str = ""
     redundant: tuple[str, ...] = ()
     origin: str | None = field(default=None, compare=False)
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     # -- construction and export ------------------------------------------------------------
     @classmethod
@@ -112,11 +115,11 @@ class Mechanism:
         return write_mechanism(self, path, overwrite=overwrite)
 
     # -- lookups ----------------------------------------------------------------------------
-    @cached_property
+    @memo
     def _link_index(self) -> dict[str, int]:
         return {link.name: i for i, link in enumerate(self.links)}
 
-    @cached_property
+    @memo
     def _joint_index(self) -> dict[str, int]:
         return {joint.name: i for i, joint in enumerate(self.joints)}
 
@@ -309,14 +312,14 @@ class Mechanism:
                      if KINDS[joint.type].fixes_point(joint.links, name))
 
     # -- configuration ----------------------------------------------------------------------
-    @cached_property
+    @memo
     def points(self) -> npt.NDArray[np.float64]:
         """Joint positions, shape ``(joints, 2)``, in file order (read-only)."""
         array = np.array([joint.at for joint in self.joints], dtype=np.float64).reshape(-1, 2)
         array.flags.writeable = False
         return array
 
-    @cached_property
+    @memo
     def axes(self) -> npt.NDArray[np.float64]:
         """Unit slide directions, shape ``(joints, 2)``; rows of R joints are zero (read-only)."""
         array = np.array(
@@ -328,7 +331,7 @@ class Mechanism:
         array.flags.writeable = False
         return array
 
-    @cached_property
+    @memo
     def size(self) -> float:
         """A characteristic length: the diagonal of the bounding box of the joint positions."""
         span = np.ptp(self.points, axis=0) if len(self.points) else np.zeros(2)

@@ -10,13 +10,13 @@ at once or one by one (:func:`locked_actuators`).
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
-from functools import cached_property
-from typing import Literal, TypeVar
+from dataclasses import dataclass, field
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
+from icrgraph._memo import memo
 from icrgraph.errors import ArgumentError, IcrGraphError, InternalError, UnknownNameError
 from icrgraph.model._joints import JointKind, Profile
 from icrgraph.model._kinds import KINDS
@@ -144,6 +144,8 @@ class Chain:
     pairs: tuple[Pair, ...]
     locked: frozenset[str]
     removed: tuple[str, ...] = ()
+    #: the values of its memos (icrgraph._memo), outside equality, hashing and the repr
+    _memo: dict[str, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def actuators(self) -> str:
@@ -169,7 +171,7 @@ class Chain:
         joints, links = len(self.pairs), len(self.bodies)
         return self.freedoms - 3 * (joints - links + 1)
 
-    @cached_property
+    @memo
     def row_starts(self) -> tuple[int, ...]:
         """The first row of each pair in :meth:`constraint_matrix` (and the row count)."""
         starts = [0]
@@ -177,7 +179,7 @@ class Chain:
             starts.append(starts[-1] + pair.joint_kind.constraints)
         return tuple(starts)
 
-    @cached_property
+    @memo
     def body_index(self) -> dict[str, int]:
         """Each body's index, by its name."""
         return {name: i for i, name in enumerate(self.bodies)}
@@ -256,13 +258,13 @@ class Chain:
                 "free the actuator (actuators='free', or --free on the command line)")
         return (i, j) if i < j else (j, i)
 
-    @cached_property
+    @memo
     def body_pairs(self) -> tuple[tuple[int, int], ...]:
         """Every unordered pair of bodies, ``(i, j)`` with ``i < j``, in a fixed order."""
         n = len(self.bodies)
         return tuple((i, j) for i in range(n) for j in range(i + 1, n))
 
-    @cached_property
+    @memo
     def pair_position(self) -> dict[tuple[int, int], int]:
         """Each body pair's index in :attr:`body_pairs`."""
         return {pair: k for k, pair in enumerate(self.body_pairs)}
