@@ -21,11 +21,11 @@ from ._maps import self_motion_curve as self_motion_curve
 from ._maps import singularity_map as singularity_map
 from ._paths import MAX_SAMPLES as MAX_SAMPLES
 from ._paths import PlatformPath as PlatformPath
+from ._planning import PLANNERS as PLANNERS
 from ._planning import compare as compare
 from ._planning import plan_path as plan_path
 from ._plans import JACOBIAN as JACOBIAN
 from ._plans import MAX_GRID_NODES as MAX_GRID_NODES
-from ._plans import PLANNERS as PLANNERS
 from ._plans import Plan as Plan
 from ._plans import csv_beside as csv_beside
 from ._plans import plans_to_dict as plans_to_dict

@@ -60,26 +60,32 @@ import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.analysis._bottleneck import bottleneck_path
+from icrgraph.analysis._controllers import CONTROLLERS, describe_rate, plan_local, sign_at
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import (
     JACOBIAN,
     MAX_CONFIGURATIONS,
-    PLANNERS,
     Plan,
     Request,
     scores_of,
 )
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import wrap
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.robot._robot import Robot
 
-__all__ = ["compare", "plan_path"]
+__all__ = ["GLOBAL", "PLANNERS", "compare", "plan_path"]
 
 Progress = Callable[[int, int, str], None]
+
+#: The global planners (dynamic programming over a redundancy grid at every sample), by name,
+#: with the index each maximises (None: the request's clearance measure).
+GLOBAL: dict[str, str | None] = {"dp": None, "jacobian": JACOBIAN}
+#: The planners :func:`plan_path` offers, by name: the local step rules, then the global.
+PLANNERS = (*CONTROLLERS, *GLOBAL)
 
 
 # -- planning along a path -----------------------------------------------------------------
@@ -208,16 +214,14 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     rates = _rates(robot, path, rate, per_second)
     # A plan is a long computation of small batches: the compiled kernels, where they pay
     robot.prepare(len(path) * (360 if grid is None else int(np.prod(grid)))
-                  if method in ("dp", "jacobian") else len(path))
+                  if method in GLOBAL else len(path))
     first = place_start(robot, path, start)
     request = Request(robot=robot, path=path, measure=measure, clearance=float(clearance),
                       rate=rates, inverse_clearance=inverse_clearance)
-    if method in ("dp", "jacobian"):
+    if method in GLOBAL:
         return _plan_dp(first, rates, method, grid, refine, begin, progress, request)
-    if method == "lambda" and len(robot.redundant) != 1:
-        raise NoRedundancyError(f"the lambda method moves one redundant parameter; "
-                                f"{robot.mechanism.name} has {len(robot.redundant)}")
-    return _plan_local(first, rates, method, lam, progress, request)
+    rule = CONTROLLERS[method](first, rates, request, lam)
+    return plan_local(first, rates, rule, progress, request)
 
 
 def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
@@ -235,129 +239,22 @@ def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
             "cannot be kept: leave it out")
 
 
-def _local_step(robot: Robot, state: State, targets: Array, pose: Array) -> State | None:
-    moved, ok = robot.positions.solve_batch(targets[None], poses=pose[None], start=state)
-    return moved[0] if ok[0] else None
 
 
-def _plan_local(first: State, rates: Array, method: str, lam: float,
-                progress: Progress | None, request: Request) -> Plan:
-    robot, path = request.robot, request.path
-    name = request.measure
-    positions = robot.positions
-    params = robot.redundant
-    angular = np.array([p.angular for p in params])
-    K = len(path)
-    z = np.full((K, first.z.shape[0]), np.nan)
-    platform = np.full((K, 3), np.nan)
-    z[0], platform[0] = first.z, first.platform
-    state = first
-    held = positions.values(first, params)
-    failed = None
-    notes = [f"rate limit per step: {_describe_rate(params, rates)}"]
-    eta = rates[0] / 4                      # gradient: the adapted step per parameter
-    last_gradient = np.zeros(len(params))
-    h = np.array([1e-6 if p.angular else 1e-6 * robot.mechanism.size for p in params])
-    sign = _sign_at(robot, first)
-    for k in range(1, K):
-        pose = path.poses[k]
-        here = positions.values(state, params)
-        nxt = None
-        if method == "gradient":
-            # The controller's step is taken from the last configuration's gradient, with the
-            # pose move in the same solve: one position solve a sample.
-            g = _gradient(robot, state, name, h)
-            if np.isfinite(g).all() and np.any(g != 0):
-                flip = np.sign(g) * np.sign(last_gradient)
-                eta = np.where(flip > 0, eta * 1.2, np.where(flip < 0, eta * 0.5, eta))
-                eta = np.clip(eta, rates[k - 1] * 1e-4, rates[k - 1])
-                last_gradient = g
-                nxt = _local_step(robot, state, here + np.sign(g) * eta, pose)
-        if nxt is None:   # the pose move alone (fixed; or the step does not assemble)
-            nxt = _local_step(robot, state, here, pose)
-        if nxt is None:
-            failed = k
-            break
-        if method == "lambda":
-            target = _lambda_target(robot, nxt, held, pose, lam, here)
-            gap = target - here
-            gap = np.where(angular, wrap(gap), gap)
-            gap = np.clip(gap, -rates[k - 1], rates[k - 1])
-            moved = _local_step(robot, nxt, here + gap, pose) if np.any(gap != 0) else nxt
-            if moved is not None and sign != 0 and _sign_at(robot, moved) != sign:
-                moved = None            # the λ step would cross: hold instead
-            nxt = moved if moved is not None else nxt
-        state = nxt
-        z[k], platform[k] = state.z, state.platform
-        if progress is not None and (k % 50 == 0 or k == K - 1):
-            progress(k, K - 1, f"{method} plan")
-    if failed is not None:
-        pose = path.poses[failed]
-        notes.append(f"could not be assembled at sample {failed} (pose {pose[0]:.6g}, "
-                     f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): followed no further")
-    if method == "lambda":
-        notes.append(f"λ = {lam:g} at every sample, d from the fixed-redundancy configuration")
-    return Plan(states=State(z, platform), method=method, notes=tuple(notes), failed=failed,
-                **request.fields())
 
 
-def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: float,
-                   here: Array) -> Array:
-    """Return the redundant parameter that puts the moving centre at S + λ d.
-
-    d is the gap the robot has at this pose with the redundancy ``held``; ``here`` if there is none.
-    """
-    from icrgraph.analysis._analysis import analyze
-    from icrgraph.analysis._avoidance import lambda_step
-
-    fixed_state = _local_step(robot, state, held, pose)
-    if fixed_state is None:
-        return here
-    try:
-        reference = analyze(robot, state=fixed_state)
-        if reference.d is None:
-            return here
-        moved = lambda_step(robot, lam, state=state, d=np.asarray(reference.d))
-    except (IcrGraphError, np.linalg.LinAlgError):
-        return here
-    return robot.positions.values(moved, robot.redundant)
 
 
-def _gradient(robot: Robot, state: State, name: str, h: Array) -> Array:
-    """Differentiate the clearance by the redundant parameters at ``state``, the pose held.
-
-    Central differences along the analytic joint rates of the self-motion (no position solve).
-    """
-    positions = robot.positions
-    rates, axis_rates = positions.velocities(state)
-    points, axes = positions.points(state), positions.axes(state)
-    r = rates.shape[-1]
-    batch = np.concatenate([points + s * h[i] * rates[..., i][None]
-                            for i in range(r) for s in (1.0, -1.0)])
-    turned = np.concatenate([axes + s * h[i] * axis_rates[..., i][None]
-                             for i in range(r) for s in (1.0, -1.0)])
-    norm = np.linalg.norm(turned, axis=-1, keepdims=True)
-    turned = np.divide(turned, norm, out=turned.copy(), where=norm > 0)   # R joints: zero
-    values = robot.measure(batch, turned, measures=[name]).values[name].reshape(r, 2)
-    return (values[:, 0] - values[:, 1]) / (2 * h)
 
 
-def _describe_rate(params: Sequence[Parameter], rates: Array) -> str:
-    parts = []
-    for k, p in enumerate(params):
-        low, high = float(rates[:, k].min()), float(rates[:, k].max())
-        f = math.degrees if p.angular else float
-        unit = " deg" if p.angular else ""
-        parts.append(f"{p.name} {f(low):.4g}{unit}" if high - low <= 1e-12 * high else
-                     f"{p.name} {f(low):.4g} to {f(high):.4g}{unit}")
-    return ", ".join(parts)
 
 
 def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
              begin: str, progress: Progress | None, request: Request) -> Plan:
     robot, path = request.robot, request.path
-    criterion = JACOBIAN if method == "jacobian" else request.measure
-    required = request.clearance if method == "dp" else -math.inf
+    criterion = GLOBAL[method] or request.measure
+    # the planner on the clearance keeps it; the one on another index only ranks by it
+    required = request.clearance if GLOBAL[method] is None else -math.inf
     params = robot.redundant
     K = len(path)
     grid = redundancy_grid(robot, first, rates[0],
@@ -412,7 +309,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
         region = _region(grid, signs[0], values[0], int(np.ravel_multi_index(home, grid.shape)))
         values[0] = np.where(region.reshape(grid.shape), values[0], -np.inf)
     nodes, value = bottleneck_path(values, signs, windows, wrap=grid.wrap, start=start_node)
-    notes = [grid.describe(), f"rate limit per step: {_describe_rate(params, rates)} "
+    notes = [grid.describe(), f"rate limit per step: {describe_rate(params, rates)} "
              f"(up to {windows.min(axis=0).tolist()} grid step(s))",
              {"arc": "redundancy at the first sample: free within the singularity-free region "
                      "that holds the start configuration",
@@ -431,7 +328,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
     if refine > 0:
         chosen, better = _refine_tube(robot, chosen, grid, rates, criterion, refine,
                                       start_node is not None, begin == "arc" and
-                                      _sign_at(robot, first), inverse)
+                                      sign_at(robot, first), inverse)
         if better:
             notes.append(f"refined in a tube of ±1 grid step at "
                          f"{2 * _levels(refine, len(params)) + 1} values per parameter")
@@ -483,10 +380,6 @@ def _region(grid: Grid, sign: Array, value: Array, home: int) -> Array:
         reach = grown
 
 
-def _sign_at(robot: Robot, state: State) -> float:
-    positions = robot.positions
-    return float(np.sign(np.nan_to_num(robot.singularity_function(
-        positions.points(state)[None], positions.axes(state)[None])[0])))
 
 
 def _refine_tube(robot: Robot, chosen: State, grid: Grid, rates: Array, criterion: str,

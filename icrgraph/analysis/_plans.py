@@ -22,7 +22,6 @@ from icrgraph.robot._robot import Robot
 __all__ = [
     "JACOBIAN",
     "MAX_GRID_NODES",
-    "PLANNERS",
     "Plan",
     "csv_beside",
     "plans_to_dict",
@@ -31,8 +30,6 @@ __all__ = [
 
 
 
-#: The planners :func:`~icrgraph.analysis.plan_path` offers, by name.
-PLANNERS = ("fixed", "lambda", "gradient", "dp", "jacobian")
 
 
 
@@ -128,7 +125,7 @@ class Plan:
     path : PlatformPath
         The platform poses planned for (for :func:`plan_between`, the path found).
     method : str
-        One of :data:`PLANNERS`, or ``"between"``.
+        One of :data:`~icrgraph.analysis.PLANNERS`, or ``"between"``.
     measure : str
         The clearance's measure (a name in the registry).
     clearance : float

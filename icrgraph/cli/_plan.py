@@ -86,8 +86,7 @@ def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any)
     """Plan point to point, or along the path by each method asked for."""
     from icrgraph.analysis._between import plan_between
     from icrgraph.analysis._paths import PlatformPath
-    from icrgraph.analysis._planning import compare
-    from icrgraph.analysis._plans import PLANNERS
+    from icrgraph.analysis._planning import PLANNERS, compare
 
     if between:
         return [plan_between(robot, pose(args.start_pose, "--from"),
