@@ -25,7 +25,9 @@ from .analysis import plan_path as plan_path
 from .analysis import self_motion_curve as self_motion_curve
 from .analysis import singularity_map as singularity_map
 from .errors import BackendError as BackendError
+from .errors import CacheWarning as CacheWarning
 from .errors import IcrGraphError as IcrGraphError
+from .errors import IcrGraphWarning as IcrGraphWarning
 from .errors import IndeterminateCentreError as IndeterminateCentreError
 from .errors import MechanismFileError as MechanismFileError
 from .errors import MobilityError as MobilityError
@@ -86,11 +88,13 @@ __all__ = [
     "Analysis",
     "Arc",
     "BackendError",
+    "CacheWarning",
     "Centres",
     "Chain",
     "Evaluation",
     "ICRPlan",
     "IcrGraphError",
+    "IcrGraphWarning",
     "IndeterminateCentreError",
     "JacobianIndices",
     "Joint",

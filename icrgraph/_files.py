@@ -32,7 +32,7 @@ from pathlib import Path
 
 from icrgraph.errors import OutputPathError
 
-__all__ = ["check_outputs", "write_atomic", "write_with"]
+__all__ = ["check_outputs", "write_atomic", "write_together", "write_with"]
 
 
 def check_outputs(paths: Iterable[str | os.PathLike[str] | None], *, overwrite: bool = False,
@@ -200,3 +200,60 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
             handle.write(payload)
 
     write_with(path, write)
+
+
+def write_together(files: Sequence[tuple[str | os.PathLike[str], str | bytes]]) -> None:
+    r"""Write several files that belong together: all of them, or none.
+
+    Each is written in full to a temporary beside it first; only then are they renamed into
+    place, one after the other. Where a rename fails (or the process is interrupted between
+    them), those already renamed are put back as they were, so no file is left without the
+    others. (A crash of the machine in the microseconds between two renames is the one case
+    left.)
+
+    Parameters
+    ----------
+    files : sequence of (path, data)
+        The files and what to write (text as UTF-8).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> write_together([(folder / "a.yaml", "a: 1\n"), (folder / "a.csv", "a\n1\n")])
+    >>> sorted(p.name for p in folder.iterdir())
+    ['a.csv', 'a.yaml']
+    """
+    staged: list[tuple[Path, str]] = []
+    try:
+        for path, data in files:
+            target = Path(path)
+            folder = target.parent if str(target.parent) else Path(".")
+            descriptor, temporary = tempfile.mkstemp(prefix=f".{target.stem}.",
+                                                     suffix=target.suffix, dir=folder)
+            staged.append((target, temporary))
+            with os.fdopen(descriptor, "wb") as handle:
+                handle.write(data.encode("utf-8") if isinstance(data, str) else data)
+            os.chmod(temporary, 0o666 & ~_umask())
+        placed: list[tuple[Path, str | None]] = []
+        try:
+            for target, temporary in staged:
+                backup = None
+                if target.exists() and not target.is_symlink():
+                    backup = temporary + ".old"
+                    os.link(target, backup)   # the old file kept until all are in place
+                placed.append((target, backup))
+                os.replace(temporary, target)
+        except BaseException:
+            for target, backup in reversed(placed):
+                if backup is not None:
+                    os.replace(backup, target)
+                else:
+                    target.unlink(missing_ok=True)
+            raise
+        for _, backup in placed:
+            if backup is not None:
+                Path(backup).unlink(missing_ok=True)
+    finally:
+        for _, temporary in staged:
+            Path(temporary).unlink(missing_ok=True)

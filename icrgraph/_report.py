@@ -35,8 +35,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DRAWINGS", "clean", "drawing", "dumps", "html_table", "number", "point_text",
-           "progress", "text"]
+__all__ = ["DRAWINGS", "clean", "csv_text", "drawing", "dumps", "html_table", "latex_text",
+           "number",
+           "point_text", "progress", "text"]
 
 #: The function that draws each kind of object a notebook shows as a picture (``_repr_svg_``),
 #: as ``"module:function"``. Resolved when the picture is shown, so that the model, which sits
@@ -240,6 +241,58 @@ def point_text(h: Any) -> str:
     if h[2] == 0:
         return f"at infinity, direction ({text(h[0])}, {text(h[1])})"
     return f"({text(h[0])}, {text(h[1])})"
+
+
+_LATEX = {"\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&",
+          "#": r"\#", "^": r"\textasciicircum{}", "_": r"\_", "%": r"\%",
+          "~": r"\textasciitilde{}"}
+
+
+def latex_text(name: str) -> str:
+    r"""Return ``name`` as LaTeX text: its special characters written as themselves.
+
+    A joint named ``\input{x}`` then prints, and runs nothing.
+
+    Parameters
+    ----------
+    name : str
+        A name from a file.
+
+    Returns
+    -------
+    str
+        The name, escaped for LaTeX's text mode.
+
+    Examples
+    --------
+    >>> print(latex_text(r"P_1 \input{x}"))
+    P\_1 \textbackslash{}input\{x\}
+    """
+    return "".join(_LATEX.get(c, c) for c in name)
+
+
+def csv_text(value: str) -> str:
+    """Return a text cell for a CSV file that a spreadsheet reads as text, never as a formula.
+
+    A cell that begins with ``=``, ``+``, ``-``, ``@``, a tab or a carriage return (a joint
+    named ``=HYPERLINK(...)``) gets a leading apostrophe.
+
+    Parameters
+    ----------
+    value : str
+        The text (a name from a file).
+
+    Returns
+    -------
+    str
+        The cell.
+
+    Examples
+    --------
+    >>> csv_text("=HYPERLINK(1)"), csv_text("P1.x")
+    ("'=HYPERLINK(1)", 'P1.x')
+    """
+    return "'" + value if value[:1] in ("=", "+", "-", "@", "\t", "\r") else value
 
 
 def html_table(title: str, rows: Sequence[Sequence[str]],

@@ -24,8 +24,10 @@ __all__ = [
     "ArgumentError",
     "ArgumentTypeError",
     "BackendError",
+    "CacheWarning",
     "FileProblemsError",
     "IcrGraphError",
+    "IcrGraphWarning",
     "ImmutableError",
     "IndeterminateCentreError",
     "InternalError",
@@ -397,4 +399,30 @@ class InternalError(IcrGraphError, RuntimeError):
     --------
     >>> issubclass(InternalError, IcrGraphError)
     True
+    """
+
+
+class IcrGraphWarning(UserWarning):
+    """Base class of icrgraph's warnings: a result holds, but something should be known.
+
+    The command line prints them as notes (``icrgraph CMD: note: ...``).
+
+    Examples
+    --------
+    >>> issubclass(CacheWarning, IcrGraphWarning)
+    True
+    """
+
+
+class CacheWarning(IcrGraphWarning):
+    """The kernel cache was repaired, or could not be used (the numpy path ran instead).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     warnings.warn("a damaged file was rebuilt", CacheWarning)
+    >>> caught[0].category.__name__
+    'CacheWarning'
     """

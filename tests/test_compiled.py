@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import icrgraph
-from icrgraph.backend._cache import Module, cache_files
+from icrgraph.backend._cache import MANIFEST, Module, cache_files
 from icrgraph.backend._config import LOAD_AT, available, config
 from icrgraph.backend._launch import CENTRES, CHECK, DIRECT, NEWTON, POINTS, Kernel, choose, prepare
 from icrgraph.backend._programs import locked_determinant
@@ -230,7 +230,8 @@ def test_a_cache_folder_that_cannot_be_written(tmp_path, monkeypatch):
     kernel = Kernel("run", Module("def run():\n    return 1\n",
                                                     "icrgraph_unwritable"))
     assert choose("auto", 10**7, kernel) == "numpy"
-    with pytest.raises(BackendError, match=r"cannot write compiled kernels to .*ICRGRAPH_CACHE"):
+    with pytest.raises(BackendError,
+                       match=r"cannot make the kernel cache .*kernels.*ICRGRAPH_CACHE"):
         kernel.load()
     assert blocked.read_text() == "not a folder\n"
 
@@ -413,44 +414,55 @@ def test_every_centre_of_a_plan_compiled_equals_the_general_path(plan):
 
 
 def test_the_cache_command_counts_and_clears_only_icrgraphs_files(tmp_path, monkeypatch):
-    """A real kernel compiled into an empty cache, beside a file of the user's and a symbolic
-    link to another: `icrgraph cache` counts the kernel's files, `--clear` removes those and
-    nothing else, and the kernel is no longer cached."""
+    """A real kernel compiled into an empty cache, beside files of the user's (one named like
+    a kernel) and a symbolic link to another: `icrgraph cache` counts the kernel's files (those
+    its record names), `--clear` removes those and nothing else, and the kernel is no longer
+    cached."""
     from icrgraph.cli import main
 
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
     text = "import numba\n\n@numba.njit(cache=True)\ndef run(x):\n    return x + 1\n"
     kernel = Kernel("run", Module(text, "icrgraph_cachetest"))
-    assert not kernel.cached() and kernel.load()(1) == 2
+    assert not kernel.cached() and kernel.call(1) == 2
     assert kernel.cached()
-    ours = {p.relative_to(tmp_path) for p in tmp_path.rglob("*") if p.is_file()}
+    ours = {p.relative_to(tmp_path) for p in tmp_path.rglob("*")
+            if p.is_file() and p.name != MANIFEST}
     mine = tmp_path / "notes.txt"
     mine.write_text("the user's")
+    named_like = tmp_path / "icrgraph_my_analysis.py"   # the user's, with a kernel's prefix
+    named_like.write_text("print('mine')\n")
     outside = tmp_path.parent / f"{tmp_path.name}-outside.py"
     outside.write_text("x = 1\n")
     (tmp_path / "icrgraph_link.py").symlink_to(outside)
 
     listed = {p.relative_to(tmp_path) for p in cache_files()}
-    assert listed == ours and len(ours) >= 3     # the module, its bytecode, numba's index
+    assert listed == ours and len(ours) >= 3     # the module, numba's index and machine code
     out = _cli(main, ["cache", "--json"])
     assert out["kernels"] == 1 and out["files"] == len(ours)
     assert out["bytes"] == sum((tmp_path / p).stat().st_size for p in ours)
     cleared = _cli(main, ["cache", "--clear", "--json"])
     assert cleared["removed"] == len(ours) and cleared["freed"] == out["bytes"]
     left = {p.name for p in tmp_path.rglob("*") if p.is_file() or p.is_symlink()}
-    assert left == {"notes.txt", "icrgraph_link.py"}
-    assert mine.read_text() == "the user's" and outside.read_text() == "x = 1\n"
+    assert left == {"notes.txt", "icrgraph_my_analysis.py", "icrgraph_link.py", MANIFEST}
+    assert mine.read_text() == "the user's" and named_like.read_text() == "print('mine')\n"
+    assert outside.read_text() == "x = 1\n"
     assert not kernel.cached() and cache_files() == []
     assert _cli(main, ["cache", "--json"])["files"] == 0
-    # the folder itself a link (the cache on another disk): what is in it is counted, as the
-    # kernels are written through it; a __pycache__ that is a link is not followed
+    # the folder itself a link (the cache on another disk): what icrgraph wrote through it
+    # is counted; a __pycache__ that is a link is refused, not followed
     real = tmp_path.parent / f"{tmp_path.name}-real"
-    real.mkdir()
-    (real / "icrgraph_moved_0.py").write_text("x = 1\n")
+    real.mkdir(mode=0o700)
+    link = tmp_path.parent / f"{tmp_path.name}-link"
+    link.symlink_to(real)
+    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(link))
+    moved = Module("x = 1\n", "icrgraph_moved")
+    moved.load()
+    assert [p.name for p in cache_files()] == [f"{moved.name}.py"]
+    (real / "__pycache__").rmdir()
     (real / "__pycache__").symlink_to(tmp_path)
-    monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path.parent / f"{tmp_path.name}-link"))
-    (tmp_path.parent / f"{tmp_path.name}-link").symlink_to(real)
-    assert [p.name for p in cache_files()] == ["icrgraph_moved_0.py"]
+    sys.modules.pop(moved.name)
+    with pytest.raises(BackendError, match="symbolic link"):
+        Module("x = 1\n", "icrgraph_moved").load()
 
 
 def _cli(main, argv):
@@ -471,26 +483,31 @@ def test_a_cache_that_cannot_be_read_or_cleared_is_said_not_a_traceback(tmp_path
     from icrgraph.cli import main
 
     monkeypatch.setenv("ICRGRAPH_CACHE_DIR", str(tmp_path))
-    (tmp_path / "icrgraph_a_0.py").write_text("x = 1\n")
-    (tmp_path / "icrgraph_b_0.py").write_text("x = 2\n")
+    Module("x = 1\n", "icrgraph_a").load()
+    Module("x = 2\n", "icrgraph_b").load()
+    (tmp_path / "__pycache__").rmdir()
+    b_name = Module("x = 2\n", "icrgraph_b").name + ".py"
     real_unlink = Path.unlink
 
     def refuse(self, *args, **kwargs):
-        if self.name == "icrgraph_b_0.py":
+        if self.name == b_name:
             raise PermissionError(13, "Permission denied")
         return real_unlink(self, *args, **kwargs)
 
     monkeypatch.setattr(Path, "unlink", refuse)
     assert main(["cache", "--clear"]) == 2
     err = capsys.readouterr().err
-    assert "cannot remove" in err and "icrgraph_b_0.py" in err and "removed 1 files" in err
+    assert "cannot remove" in err and b_name in err and "removed 1 files" in err
     assert "Traceback" not in err
-    assert [p.name for p in tmp_path.iterdir()] == ["icrgraph_b_0.py"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [MANIFEST, b_name]
+    real_read = Path.read_text
 
-    def unreadable(self, pattern):
-        raise PermissionError(13, "Permission denied")
+    def unreadable(self, *args, **kwargs):
+        if self.name == MANIFEST:
+            raise PermissionError(13, "Permission denied")
+        return real_read(self, *args, **kwargs)
 
-    monkeypatch.setattr(Path, "glob", unreadable)
+    monkeypatch.setattr(Path, "read_text", unreadable)
     assert main(["cache"]) == 2
     err = capsys.readouterr().err
     assert "cannot read the kernel cache" in err and "ICRGRAPH_CACHE_DIR" in err

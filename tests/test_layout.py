@@ -223,3 +223,13 @@ def test_after_use_the_immutable_objects_hold_only_their_fields():
         fields = {f.name for f in dataclasses.fields(obj)}
         assert set(vars(obj)) <= fields, type(obj).__name__
         assert obj._memo   # the values were kept, where declared
+
+
+def test_no_module_imports_a_private_name_of_another():
+    private = []
+    for name, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("icrgraph"):
+                private += [f"{name}: {node.module}.{a.name}" for a in node.names
+                            if a.name.startswith("_") and not a.name.startswith("__")]
+    assert not private

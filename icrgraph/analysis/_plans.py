@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from icrgraph._memo import memo
+from icrgraph._report import csv_text
 from icrgraph._types import Array
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
@@ -591,7 +592,7 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     """
     import yaml
 
-    from icrgraph._files import check_outputs, write_atomic
+    from icrgraph._files import check_outputs, write_together
 
     target = str(path)
     csv_path = csv_beside(target)
@@ -607,12 +608,18 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
                 if key not in columns:
                     columns.append(key)
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
-    writer.writeheader()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow([csv_text(c) for c in columns])   # names from the file: never formulas
     for row in rows:
-        writer.writerow({k: ("" if isinstance(v, float) and not math.isfinite(v) else
-                             (repr(v) if isinstance(v, float) else v))
-                         for k, v in row.items()})
-    write_atomic(target, yaml.safe_dump(data, sort_keys=False, allow_unicode=True))
-    write_atomic(csv_path, buffer.getvalue())
+        writer.writerow([_cell(row.get(c, "")) for c in columns])
+    write_together([(target, yaml.safe_dump(data, sort_keys=False, allow_unicode=True)),
+                    (csv_path, buffer.getvalue())])
     return [target, csv_path]
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    return csv_text(value) if isinstance(value, str) else str(value)

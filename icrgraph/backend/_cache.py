@@ -1,34 +1,151 @@
-"""The kernel cache: the module of kernels, written to a folder of this machine, compiled there."""
+"""The kernel cache: the module of kernels, written to a folder of this machine, compiled there.
+
+What is loaded from the cache runs as the user, so the cache is trusted only as far as it is
+the user's own: the folder (and its ``__pycache__``) must belong to the user and be writable by
+no one else (:func:`folder_problem`), the module is run from the text icrgraph holds, not
+from the file or its bytecode, and numba's files (index and machine code, which numba
+unpickles) are loaded only where their content hash is the one recorded when they were
+written (:data:`MANIFEST`). A file that is damaged, or that icrgraph did not write, is removed
+and rebuilt, with a :class:`~icrgraph.errors.CacheWarning`.
+"""
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import hashlib
 import importlib.util
 import inspect
+import json
 import os
+import stat
 import sys
 import tempfile
+import warnings
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 from typing import Any
 
-from icrgraph.errors import BackendError
+from icrgraph.errors import BackendError, CacheWarning
 
-__all__ = ["KERNELS", "Module", "cache_files", "cache_folder", "clear_cache"]
+__all__ = ["KERNELS", "MANIFEST", "Module", "cache_files", "cache_folder", "cache_problem",
+           "clear_cache", "folder_problem", "recorded", "writable"]
+
+#: The file in the cache folder that records, for each file icrgraph (or numba for it) wrote
+#: there, its content hash: only files that match are loaded.
+MANIFEST = "icrgraph-manifest.json"
 
 
-def _writable() -> bool:
-    """Whether the cache folder exists or can be made, and can be written.
+def folder_problem(folder: Path) -> str:
+    """Say why ``folder`` cannot hold kernels safely ('' if it can).
 
-    Auto falls back to numpy where it cannot.
+    It must be a folder of the user's (the owner of this process), writable by no one else:
+    whoever can write it can plant code that icrgraph would run.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder, existing.
+
+    Returns
+    -------
+    str
+        The problem, in words, or ''.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder_problem(pathlib.Path(tempfile.mkdtemp()))
+    ''
     """
-    folder = cache_folder()
     try:
-        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
-    except OSError:
-        return False
-    return os.access(folder, os.W_OK | os.X_OK)
+        info = folder.stat()
+    except OSError as error:
+        return f"cannot be read ({error.strerror or error})"
+    if not stat.S_ISDIR(info.st_mode):
+        return "is not a folder"
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        return f"belongs to another user (uid {info.st_uid})"
+    loose = info.st_mode & 0o022
+    if os.name == "posix" and loose:
+        who = "group and others" if loose == 0o022 else "its group" if loose & 0o020 else "others"
+        return f"can be written by {who} (mode {stat.S_IMODE(info.st_mode):o})"
+    return ""
+
+
+def _folder_ready() -> str:
+    """Make the cache folder if need be and check it is the user's own; say why not ('')."""
+    folder = cache_folder()
+    for place in (folder, folder / "__pycache__"):
+        try:
+            place.mkdir(parents=True, exist_ok=True, mode=0o700)
+        except OSError as error:
+            return (f"cannot make the kernel cache {place} ({error.strerror or error}): set "
+                    "ICRGRAPH_CACHE_DIR to a folder you can write, or ICRGRAPH_BACKEND=numpy "
+                    "to use the numpy path")
+        if place != folder and place.is_symlink():
+            return (f"{place} is a symbolic link: refusing to load kernels through it (remove "
+                    "it, or set ICRGRAPH_CACHE_DIR to another folder)")
+        why = folder_problem(place)
+        if why:
+            return (f"refusing the kernel cache {place}: it {why}, so someone else could plant "
+                    f"code there that icrgraph would run. Make it yours (chmod 700 {place}), or "
+                    "set ICRGRAPH_CACHE_DIR to a folder of your own")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return (f"cannot write the kernel cache {folder}: set ICRGRAPH_CACHE_DIR to a folder "
+                "you can write, or ICRGRAPH_BACKEND=numpy")
+    return ""
+
+
+def _safe_folder() -> Path:
+    """Return the cache folder, made if need be, once it is checked to be the user's own.
+
+    Raises
+    ------
+    BackendError
+        If it cannot be made, or is not safe to load code from (:func:`folder_problem`).
+    """
+    why = _folder_ready()
+    if why:
+        raise BackendError(why)
+    return cache_folder()
+
+
+def cache_problem() -> str:
+    """Say why the compiled backend cannot use the kernel cache ('' if it can).
+
+    Where ``auto`` falls back to the numpy path for it, a
+    :class:`~icrgraph.errors.CacheWarning` says so, once.
+
+    Returns
+    -------
+    str
+        The problem, or ''.
+
+    Examples
+    --------
+    >>> cache_problem()
+    ''
+    """
+    return _folder_ready()
+
+
+def writable() -> bool:
+    """Whether the cache folder exists or can be made, is the user's own and can be written.
+
+    Auto falls back to numpy where it cannot (and says so with a
+    :class:`~icrgraph.errors.CacheWarning`).
+    """
+    why = cache_problem()
+    if why and why not in _WARNED:
+        _WARNED.add(why)
+        warnings.warn(f"the compiled backend is off: {why}; the numpy path runs instead",
+                      CacheWarning, stacklevel=3)
+    return not why
+
+
+_WARNED: set[str] = set()
 
 
 def cache_folder() -> Path:
@@ -52,12 +169,12 @@ def cache_folder() -> Path:
 
 
 def cache_files() -> list[Path]:
-    """Return icrgraph's files in :func:`cache_folder`, in name order.
+    """Return the files icrgraph wrote in :func:`cache_folder` that are there, in name order.
 
-    Its generated modules (``icrgraph_*.py``), their bytecode and numba's machine code for them
-    (``__pycache__/icrgraph_*``); nothing else in the folder, and no symbolic link in it, is
-    counted. The folder itself may be a link (a cache moved to another disk): the kernels are
-    written through it.
+    Those its record (:data:`MANIFEST`) names: the generated modules (``icrgraph_*.py``) and
+    numba's index and machine code for them (in ``__pycache__``). A file of the folder that
+    icrgraph did not write is never counted, whatever its name, nor a symbolic link. The folder
+    itself may be a link (a cache moved to another disk): the kernels are written through it.
 
     Returns
     -------
@@ -67,7 +184,7 @@ def cache_files() -> list[Path]:
     Raises
     ------
     BackendError
-        If the folder cannot be read.
+        If the folder's record cannot be read.
 
     Examples
     --------
@@ -76,14 +193,12 @@ def cache_files() -> list[Path]:
     """
     folder = cache_folder()
     found = []
-    try:
-        for place in (folder, folder / "__pycache__"):
-            if (place != folder and place.is_symlink()) or not place.is_dir():
-                continue
-            found += [f for f in place.glob("icrgraph_*") if f.is_file() and not f.is_symlink()]
-    except OSError as error:
-        raise BackendError(f"cannot read the kernel cache {folder} ({error.strerror or error}): "
-                           "set ICRGRAPH_CACHE_DIR to a folder you can read") from None
+    for name in sorted(_manifest(folder, strict=True)):
+        path = folder / name
+        if path.parent != folder and path.parent.is_symlink():
+            continue
+        if path.is_file() and not path.is_symlink():
+            found.append(path)
     return sorted(found)
 
 
@@ -91,8 +206,8 @@ def clear_cache() -> tuple[int, int]:
     """Remove icrgraph's files from the kernel cache; return how many and their bytes.
 
     Only :func:`cache_files` are removed (never a symbolic link, nor another file of the
-    folder). A process that has a kernel loaded keeps it; the next one to need it compiles it
-    again (seconds), or takes the numpy path for a small batch.
+    folder), then the record of them. A process that has a kernel loaded keeps it; the next one
+    to need it compiles it again (seconds), or takes the numpy path for a small batch.
 
     Returns
     -------
@@ -114,6 +229,7 @@ def clear_cache() -> tuple[int, int]:
     (0, 0)
     >>> del os.environ["ICRGRAPH_CACHE_DIR"]
     """
+    folder = cache_folder()
     removed = freed = 0
     for path in cache_files():
         try:
@@ -122,11 +238,127 @@ def clear_cache() -> tuple[int, int]:
         except FileNotFoundError:   # another process removed it first
             continue
         except OSError as error:
+            _forget(folder, [path])
             raise BackendError(f"cannot remove {path} ({error.strerror or error}); removed "
                                f"{removed} files before it") from None
+        _forget(folder, [path])
         removed += 1
         freed += size
     return removed, freed
+
+
+# -- the record of what icrgraph wrote ------------------------------------------------------------
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _manifest(folder: Path, strict: bool = False) -> dict[str, str]:
+    """Read the record of the folder: file (relative to it) to content hash.
+
+    A missing record is empty; a damaged one too (every file is then rebuilt), unless
+    ``strict``, where a record that cannot be read is an error.
+    """
+    path = folder / MANIFEST
+    try:
+        if path.is_symlink():   # not icrgraph's: nothing recorded (so nothing is loaded)
+            return {}
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        return {}
+    except OSError as error:
+        if strict:
+            raise BackendError(f"cannot read the kernel cache {folder} ({error.strerror or error})"
+                               ": set ICRGRAPH_CACHE_DIR to a folder you can read") from None
+        return {}
+    except ValueError:
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {str(k): str(v) for k, v in data.items()
+            if isinstance(v, str) and ".." not in Path(str(k)).parts
+            and not Path(str(k)).is_absolute()}
+
+
+def _save_manifest(folder: Path, entries: dict[str, str]) -> None:
+    fd, temporary = tempfile.mkstemp(dir=folder, prefix=".manifest-", suffix=".json")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as out:
+            json.dump(dict(sorted(entries.items())), out, indent=0)
+        os.replace(temporary, folder / MANIFEST)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def _remember(folder: Path, paths: list[Path]) -> None:
+    """Record the content hashes of ``paths`` (files of the user's that icrgraph wrote)."""
+    entries = _manifest(folder)
+    for path in paths:
+        try:
+            info = path.lstat()
+            if stat.S_ISREG(info.st_mode) and (not hasattr(os, "getuid")
+                                               or info.st_uid == os.getuid()):
+                entries[str(path.relative_to(folder))] = _digest(path)
+        except OSError:
+            continue
+    _save_manifest(folder, entries)
+
+
+def _forget(folder: Path, paths: list[Path]) -> None:
+    entries = _manifest(folder)
+    for path in paths:
+        entries.pop(str(path.relative_to(folder)), None)
+    with contextlib.suppress(OSError):   # (a folder that cannot be written: nothing went)
+        _save_manifest(folder, entries)
+
+
+def recorded(folder: Path) -> list[str]:
+    """Return the files (relative to ``folder``) its record names, whether or not they are there.
+
+    Parameters
+    ----------
+    folder : Path
+        A kernel cache folder.
+
+    Returns
+    -------
+    list of str
+        The recorded files.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> recorded(pathlib.Path(tempfile.mkdtemp()))
+    []
+    """
+    return sorted(_manifest(folder))
+
+
+def _compiled_files(folder: Path, name: str) -> list[Path]:
+    """Numba's files for module ``name``: its index (``.nbi``) and machine code (``.nbc``)."""
+    return sorted((folder / "__pycache__").glob(f"{name}.*"))
+
+
+def _check_compiled(folder: Path, name: str) -> None:
+    """Remove numba's files for ``name`` that were not recorded or are damaged; say so."""
+    recorded = _manifest(folder)
+    dropped = []
+    for path in _compiled_files(folder, name):
+        key = str(path.relative_to(folder))
+        try:
+            good = (not path.is_symlink() and path.is_file()
+                    and recorded.get(key) == _digest(path))
+        except OSError:
+            good = False
+        if not good:
+            path.unlink(missing_ok=True)
+            dropped.append(path.name)
+    if dropped:
+        _forget(folder, [folder / "__pycache__" / n for n in dropped])
+        warnings.warn(f"kernel cache: removed {len(dropped)} file(s) that were damaged or that "
+                      f"icrgraph did not write ({', '.join(dropped[:3])}"
+                      f"{', ...' if len(dropped) > 3 else ''}); they are compiled again",
+                      CacheWarning, stacklevel=4)
 
 
 @cache
@@ -162,27 +394,54 @@ def _kernels_text() -> str:
 
 
 def _write(folder: Path, name: str, text: str) -> Path:
-    """Write ``text`` to ``folder/name``, atomically.
+    """Write ``text`` to ``folder/name``, atomically, and record it.
 
-    An existing file of that name (the same hash, so the same text) is kept. A symlink in its place
-    is refused.
+    An existing file of that name holding that text is kept; one holding anything else (damaged,
+    or not icrgraph's) is replaced, with a :class:`~icrgraph.errors.CacheWarning`. A symlink in
+    its place is refused.
     """
-    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
     path = folder / name
     if path.is_symlink():
         raise BackendError(f"{path} is a symbolic link: refusing to use it as a kernel "
                            "(remove it, or set ICRGRAPH_CACHE_DIR to another folder)")
+    data = text.encode("utf-8")
     if path.exists():
-        return path
+        if path.read_bytes() == data:
+            if str(path.relative_to(folder)) not in _manifest(folder):
+                _remember(folder, [path])
+            return path
+        warnings.warn(f"kernel cache: {path.name} did not hold icrgraph's kernels (damaged, or "
+                      "written by something else): written again", CacheWarning, stacklevel=4)
     fd, temporary = tempfile.mkstemp(dir=folder, prefix=".", suffix=".py")
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
+        with os.fdopen(fd, "wb") as out:
+            out.write(data)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
+    _remember(folder, [path])
     return path
+
+
+def _run(name: str, path: Path, text: str) -> Any:
+    """Import module ``name`` from ``text``, as the file ``path`` (where numba keeps its code).
+
+    The text icrgraph holds is compiled, not the file's bytes or a bytecode file beside it: a
+    ``.pyc`` planted in ``__pycache__`` is never run.
+    """
+    spec = importlib.util.spec_from_loader(name, loader=None, origin=str(path))
+    if spec is None:   # (spec_from_loader always gives one here)
+        raise BackendError(f"cannot import the kernels {name}")
+    module = importlib.util.module_from_spec(spec)
+    module.__file__ = str(path)
+    sys.modules[name] = module
+    try:
+        exec(compile(text, str(path), "exec"), vars(module))
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return module
 
 
 class Module:
@@ -246,19 +505,32 @@ class Module:
             module = sys.modules.get(self.name)
             if module is None:
                 try:
-                    path = _write(cache_folder(), f"{self.name}.py", self.text)
+                    folder = _safe_folder()
+                    path = _write(folder, f"{self.name}.py", self.text)
+                    _check_compiled(folder, self.name)
                 except OSError as error:
                     raise BackendError(
                         f"cannot write compiled kernels to {cache_folder()} "
                         f"({error.strerror or error}): set ICRGRAPH_CACHE_DIR to a folder you "
                         "can write, or ICRGRAPH_BACKEND=numpy to use the numpy path") from None
-                spec = importlib.util.spec_from_file_location(self.name, path)
-                assert spec is not None and spec.loader is not None
-                module = importlib.util.module_from_spec(spec)
-                sys.modules[self.name] = module
-                spec.loader.exec_module(module)
+                module = _run(self.name, path, self.text)
+                atexit.register(self.record)   # what compiles later in this process too
             self._module = module
         return self._module
+
+    def record(self) -> None:
+        """Record the content of numba's files for this module, as they are now.
+
+        Called once a kernel has run (compiled, or loaded): a later process loads exactly these
+        files, and rebuilds any other.
+
+        Examples
+        --------
+        >>> KERNELS.record() if KERNELS.imported else None
+        """
+        folder = cache_folder()
+        with contextlib.suppress(OSError):   # unwritable: nothing of it is loaded next time
+            _remember(folder, _compiled_files(folder, self.name))
 
 
 class _Shared(Module):

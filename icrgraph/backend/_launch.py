@@ -11,8 +11,9 @@ import numpy as np
 from icrgraph.backend._cache import (
     KERNELS,
     Module,
-    _writable,
     cache_folder,
+    recorded,
+    writable,
 )
 from icrgraph.backend._config import (
     BACKENDS,
@@ -64,6 +65,8 @@ def threads() -> int:
 
 
 _POOLS: dict[int, Any] = {}   # thread pools by size, made on first use
+if hasattr(os, "register_at_fork"):   # a forked child (a sweep's worker) has none of the threads
+    os.register_at_fork(after_in_child=_POOLS.clear)
 
 
 def _pool(size: int) -> Any:
@@ -115,6 +118,7 @@ class Kernel:
         #: How many times it has run in this process (so a check can tell which path ran).
         self.calls = 0
         self._function: Any = None   # the dispatcher, once its machine code is here
+        self._recorded = False   # whether its files on disk are recorded as this process has them
 
     @property
     def loaded(self) -> bool:
@@ -138,8 +142,10 @@ class Kernel:
         >>> isinstance(NEWTON.cached(), bool)
         True
         """
-        folder = cache_folder() / "__pycache__"
-        return any(folder.glob(f"{self.module.name}.{self.function}-*.nbi"))
+        prefix = f"__pycache__/{self.module.name}.{self.function}-"
+        folder = cache_folder()
+        return any(name.startswith(prefix) and name.endswith(".nbi") and (folder / name).is_file()
+                   for name in recorded(folder))
 
     def launch(self, size: int, args: tuple) -> None:
         """Run the compiled function on configurations ``0 .. size - 1`` with ``args``.
@@ -169,9 +175,11 @@ class Kernel:
         count = 1 if size < SERIAL_BELOW else threads()
         if count == 1:
             function(*args, 0, size)
+            self._record()
             return
         if not self.loaded:   # compiled once, in this thread, before the threads start
             function(*args, 0, 0)
+        self._record()
         step = -(-size // count)
         step = -(-step // 1024) * 1024
         ranges = [(start, min(size, start + step)) for start in range(0, size, step)]
@@ -197,7 +205,16 @@ class Kernel:
         True
         """
         self.calls += 1
-        return self.load()(*args)
+        out = self.load()(*args)
+        self._record()
+        return out
+
+    def _record(self) -> None:
+        # its machine code is on disk now (numba saves it as it compiles): recorded, so that
+        # the next process loads it
+        if not self._recorded:
+            self._recorded = True
+            self.module.record()
 
     def load(self) -> Any:
         """Return the compiled function (it compiles on its first call).
@@ -258,7 +275,7 @@ def prepare(kernels: Sequence[Any], work: int) -> None:
     --------
     >>> prepare([], 10)                    # nothing to load
     """
-    if not available() or not _writable():
+    if not available() or not writable():
         return
     for kernel in kernels:
         if kernel is not None and (work >= LOAD_AT or kernel.loaded or kernel.cached()):
@@ -314,6 +331,6 @@ def choose(backend: str, size: int, kernel: Kernel | None = None) -> str:
     if kernel.loaded or kernel.prepared:
         return "numba"
     # (in this order: a small batch of a kernel not loaded touches no file)
-    if size < LOAD_AT or not _writable():
+    if size < LOAD_AT or not writable():
         return "numpy"
     return "numba"

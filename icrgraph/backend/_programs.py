@@ -28,7 +28,6 @@ waits for a compiler.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -37,7 +36,6 @@ import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.backend._launch import (
-    _POOLS,
     CENTRES,
     DETERMINANT,
     Kernel,
@@ -58,8 +56,6 @@ __all__ = [
 # -- the one module of kernels --------------------------------------------------------------------
 
 
-if hasattr(os, "register_at_fork"):   # a forked child (a sweep's worker) has none of the threads
-    os.register_at_fork(after_in_child=_POOLS.clear)
 
 
 def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:

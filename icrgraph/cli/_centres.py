@@ -122,7 +122,15 @@ def cmd_derive(args: argparse.Namespace) -> int:
             print(f"{centre} = {expression}")
         return 0
     form = closed_form(m, *pair, without=without, actuators=actuators)
-    show = sympy.latex if args.latex else str
+    show: Any = str
+    if args.latex:   # each symbol's name from the file, as LaTeX text
+        from icrgraph._report import latex_text
+
+        names = {symbol: rf"{key[0]}_{{\text{{{latex_text(key[2:])}}}}}"
+                 for key, symbol in plan.symbols.items()}
+
+        def show(expression: Any) -> str:
+            return str(sympy.latex(expression, symbol_names=names))
     at_infinity = isinstance(form, PointAtInfinity)
     if args.json:
         where = ({"direction": [str(form.x), str(form.y)]} if isinstance(form, PointAtInfinity)

@@ -31,7 +31,7 @@ from icrgraph.cli._robots import (
     add_sweep,
     add_view,
 )
-from icrgraph.errors import FileProblemsError, IcrGraphError
+from icrgraph.errors import FileProblemsError, IcrGraphError, IcrGraphWarning
 from icrgraph.model._library import DEFAULT_MECHANISM
 
 # -- commands ---------------------------------------------------------------------------------
@@ -129,6 +129,15 @@ class _Printable:
         return bool(getattr(self.stream, "isatty", lambda: False)())
 
 
+def _note(command: str) -> Any:
+    """Print a warning of icrgraph's as a one-line note of ``command`` on stderr."""
+
+    def show(message: Warning | str, category: type[Warning], *_: Any, **__: Any) -> None:
+        print(f"icrgraph {command}: note: {message}", file=sys.stderr)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``); return the exit status."""
     import warnings
@@ -143,6 +152,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # library warnings are noise, never output
+            # icrgraph's own are notes the user should see (a cache rebuilt, the numpy path)
+            warnings.simplefilter("default", IcrGraphWarning)
+            warnings.showwarning = _note(args.command)
             if getattr(args, "style", None) is None:
                 return int(args.run(args) or 0)
             from icrgraph.plots import style

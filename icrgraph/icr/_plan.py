@@ -428,16 +428,21 @@ class ICRPlan(Steps):
         >>> plan.derivation("1", "7")[-1]
         ('ICR(1,7)', '(ICR(1,3) × ICR(3,7)) × (ICR(1,2) × ICR(2,7))')
         """
+        from icrgraph._report import latex_text
+
         key = self.chain.pair_of(a, b)
-        joints = self.chain.mechanism.joints
         times = r" \times " if latex else " × "
+        # every name from the file, in LaTeX, as text (a name may hold any character)
+        label = latex_text if latex else str
+        joints = [label(joint.name) for joint in self.chain.mechanism.joints]
+        sources = [label(pair.source) for pair in self.chain.pairs]
 
         def name(pair: tuple[int, int]) -> str:
-            i, j = (self.chain.bodies[k] for k in pair)
-            return rf"\mathrm{{ICR}}({i},{j})" if latex else f"ICR({i},{j})"
+            i, j = (label(self.chain.bodies[k]) for k in pair)
+            return rf"\mathrm{{ICR}}(\text{{{i}}},\text{{{j}}})" if latex else f"ICR({i},{j})"
 
         def symbol(letter: str, joint: str) -> str:
-            return f"{letter}_{{{joint}}}" if latex else f"{letter}_{joint}"
+            return rf"{letter}_{{\text{{{joint}}}}}" if latex else f"{letter}_{joint}"
 
         by_pair = {step.pair: step for step in self.steps}
         used: set[tuple[int, int]] = set()
@@ -460,43 +465,44 @@ class ICRPlan(Steps):
                 continue
             if step.method is How.JOINT:
                 pair = self.chain.pairs[step.joint]
+                source = sources[step.joint]
                 if pair.ratio is not None:
-                    c1, c2 = (joints[k].name for k in pair.pins)
+                    c1, c2 = (joints[k] for k in pair.pins)
                     r = f"{pair.fraction:.6g}"
-                    text = (f"{c1} + {r} ({c2} - {c1}): the contact of {pair.source}, on the "
+                    text = (f"{c1} + {r} ({c2} - {c1}): the contact of {source}, on the "
                             "line of its profiles' centres")
                 elif pair.joint_kind.centre == "point":
-                    pin = joints[pair.pin].name
+                    pin = joints[pair.pin]
                     text = f"({symbol('x', pin)}, {symbol('y', pin)}, 1): the pin {pin}"
                 elif pair.axis_pins is not None:
-                    s1, s2 = (joints[k].name for k in pair.pins)
+                    s1, s2 = (joints[k] for k in pair.pins)
                     text = (f"the direction normal to {s1}{s2} (at infinity): "
                             f"({symbol('y', s1)} - {symbol('y', s2)}, "
                             f"{symbol('x', s2)} - {symbol('x', s1)}, 0)")
                 else:
-                    slide = joints[pair.slide_axis].name
+                    slide = joints[pair.slide_axis]
                     text = (f"(-{symbol('v', slide)}, {symbol('u', slide)}, 0): the direction "
                             f"normal to the slide {slide} (at infinity)")
             elif step.method is How.KENNEDY:
                 i, j = step.pair
-                lines = [f"n_{self.chain.pairs[k].source}" for k in step.lines[:2]]
+                lines = [f"n_{sources[k]}" for k in step.lines[:2]]
                 lines += [f"({name(ordered_pair(i, k))}{times}{name(ordered_pair(k, j))})"
                           for k in step.via[:max(0, 2 - len(lines))]]
                 text = times.join(lines)
                 for k in step.lines[:2]:   # the given line, named first
                     pair = self.chain.pairs[k]
                     how, p, q = pair.joint_kind.line(pair)
-                    pin, other = joints[p].name, joints[q].name
+                    pin, other = joints[p], joints[q]
                     if how == "normal":
                         given = (f"({symbol('u', other)}, {symbol('v', other)}, "
                                 f"-{symbol('u', other)} {symbol('x', pin)} - "
                                 f"{symbol('v', other)} {symbol('y', pin)}): the normal to "
-                                f"{pair.source}'s slot or face through {pin}")
+                                f"{sources[k]}'s slot or face through {pin}")
                     else:
                         given = (f"({symbol('x', pin)}, {symbol('y', pin)}, 1){times}"
                                 f"({symbol('x', other)}, {symbol('y', other)}, 1): the common "
-                                f"normal of {pair.source}, through {pin} and {other}")
-                    out.append((f"n_{pair.source}", given))
+                                f"normal of {sources[k]}, through {pin} and {other}")
+                    out.append((f"n_{sources[k]}", given))
             elif step.method is How.SAME:
                 text = f"{name(step.twin)} (the two bodies at relative rest share it)"
             else:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import html
 import json
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -189,10 +190,14 @@ class View:
     def html(self) -> str:
         """The page: the data, a stylesheet and a small script, nothing fetched."""
         payload = json.dumps(self.data, allow_nan=False, separators=(",", ":"))
-        # inside a <script> element, "</" would end it
-        payload = payload.replace("</", "<\\/")
+        # inside a <script> element, "</" would end it and "<!--" change how it ends: no "<",
+        # ">" or "&" is left in the text (JSON reads \u003c as "<")
+        payload = (payload.replace("<", "\\u003c").replace(">", "\\u003e")
+                   .replace("&", "\\u0026"))
         title = html.escape(f"icrgraph view: {self.data['mechanism']}")
-        return (_PAGE.replace("@TITLE@", title).replace("@DATA@", payload))
+        # one pass: a name that holds a placeholder is not filled in again
+        fill = {"@TITLE@": title, "@DATA@": payload}
+        return re.sub("@TITLE@|@DATA@", lambda m: fill[m.group(0)], _PAGE)
 
     def write(self, path: str | Path, *, overwrite: bool = False) -> Path:
         """Write the page to ``path``, atomically.
