@@ -24,11 +24,13 @@ array([9.33, 8.22])
 
 import lazy_loader as _lazy
 
+from ._moved import as_attributes as _as_attributes
 from ._moved import install as _install_moved
 
 __version__ = "0.2.0"
 
-__getattr__, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
+_lookup, __dir__, __all__ = _lazy.attach_stub(__name__, __file__)
+__getattr__ = _as_attributes(__name__, _lookup)
 
 # the flat modules of 0.2 (icrgraph.avoidance, icrgraph.plotting, ...) still import, with a
 # DeprecationWarning naming their new home

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, cast
 if TYPE_CHECKING:
     from importlib.abc import Loader
 
-__all__ = ["MOVED", "install", "renamed"]
+__all__ = ["MOVED", "as_attributes", "install", "renamed"]
 
 #: Old module name (under ``icrgraph.``) -> the module that holds its code now.
 MOVED = {
@@ -89,6 +89,42 @@ def install() -> None:
     """Put the finder of the old module names on :data:`sys.meta_path`, once."""
     if not any(isinstance(finder, _Alias) for finder in sys.meta_path):
         sys.meta_path.append(_Alias())
+
+
+def as_attributes(package: str, lookup: Callable[[str], object]) -> Callable[[str], object]:
+    """Return the package's ``__getattr__``: the old module names as attributes too.
+
+    ``icrgraph.viewer.view(m)`` after ``import icrgraph``, as 0.2 allowed, gives the module at
+    its new home (with the DeprecationWarning of the import); every other name goes to
+    ``lookup`` (the lazy face's).
+
+    Parameters
+    ----------
+    package : str
+        The package (``"icrgraph"``).
+    lookup : callable
+        Its lazy ``__getattr__``.
+
+    Returns
+    -------
+    callable
+        The ``__getattr__``.
+
+    Examples
+    --------
+    >>> import warnings, icrgraph
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     icrgraph.viewer.__name__
+    'icrgraph.plots._viewer'
+    """
+
+    def attribute(name: str) -> object:
+        if name in MOVED:
+            return importlib.import_module(f"{package}.{name}")
+        return lookup(name)
+
+    return attribute
 
 
 def renamed(module: str, names: Mapping[str, str],

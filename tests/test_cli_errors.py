@@ -51,6 +51,17 @@ joints:
     (["avoid", "4rpr", "--lambda", "2"], "actuation-redundant instead"),
     (["analyze", "NOPLATFORM"], "names no platform"),
     (["analyze", "POINT"], "point end-effector"),
+    (["analyse"], "unknown command 'analyse'; did you mean 'analyze'?"),
+    (["avoid", "--maximise", "distance"], "unknown option '--maximise'; did you mean "
+                                          "'--maximize'?"),
+    (["avoid", "--fixed", "3", "--move", "3", "--lambda", "2"], "are the same centre"),
+    (["plan", "baron2018-rpr", "PATH", "--lambda", "nan"], "a finite number greater than 1"),
+    (["plan", "baron2018-rpr", "PATH", "--method", "lambda", "--lambda", "-1"],
+     "a finite number greater than 1"),
+    (["view", "fourbar", "--frames", "100000", "-o", "VIEW"], "from 2 to 5,000 frames"),
+    (["sweep", "SPEC", "--workers", "-3"], "give 1 or more worker processes"),
+    (["sweep", "SPEC", "--dask", "localhost"], "give the scheduler's address with its port"),
+    (["sweep", "SPEC", "--dask", "tcp://127.0.0.1:9"], "no Dask scheduler answers there"),
 ])
 def test_mistakes_get_a_message_and_status_2(args, message, tmp_path, capsys):
     (tmp_path / "folder").mkdir()
@@ -60,6 +71,10 @@ def test_mistakes_get_a_message_and_status_2(args, message, tmp_path, capsys):
     (tmp_path / "point.yaml").write_text(FIVEBAR_POINT)
     args = [str(tmp_path / "noplatform.yaml") if a == "NOPLATFORM" else
             str(tmp_path / "point.yaml") if a == "POINT" else a for a in args]
+    (tmp_path / "path.yaml").write_text("poses: [[8, 6, 0], [8.1, 6, 0]]\n")
+    (tmp_path / "spec.yaml").write_text("mechanism: 3rpr\nposes: {x: [4, 5]}\n")
+    places = {"PATH": "path.yaml", "SPEC": "spec.yaml", "VIEW": "view.html"}
+    args = [str(tmp_path / places[a]) if a in places else a for a in args]
     args = [str(tmp_path / "folder") if a == "FOLDER" else
             str(tmp_path / "nofolder" / "x.png") if a == "NOFOLDER/x.png" else
             str(tmp_path / "missing.yaml") if a == "MISSING.yaml" else a for a in args]
@@ -222,3 +237,18 @@ def test_a_non_utf8_file_is_located_to_its_byte(tmp_path, capsys):
 def test_a_date_like_name_stays_a_name():
     text = icrgraph.load("fourbar").to_yaml().replace("name: fourbar", "name: 2001-12-14")
     assert icrgraph.Mechanism.from_yaml(text).name == "2001-12-14"
+
+
+def test_a_chunk_name_taken_by_a_fifo_or_a_folder_is_said_not_waited_on(tmp_path, capsys):
+    import os
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("mechanism: 3rpr\nposes: {x: [4, 5, 6]}\nchunk: 1\n")
+    for make in (lambda p: os.mkfifo(p), lambda p: p.mkdir()):
+        out = tmp_path / f"run-{len(list(tmp_path.iterdir()))}"
+        out.mkdir()
+        make(out / "chunk-000001.npz")
+        assert main(["sweep", str(spec), "-o", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert "chunk-000001.npz is not a chunk file" in err and "Traceback" not in err
+        assert not (out / "chunk-000000.npz").exists()   # refused before any work

@@ -20,7 +20,7 @@ import numpy.typing as npt
 from icrgraph._memo import memo
 from icrgraph._report import number, point_text, text
 from icrgraph._types import Array
-from icrgraph.errors import NoRedundancyError
+from icrgraph.errors import ArgumentError, NoRedundancyError
 from icrgraph.kinematics._jacobian import JacobianIndices
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.measures import REGISTRY
@@ -460,6 +460,8 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     ------
     UnknownNameError
         If ``fixed`` or ``move`` names no sub-mechanism.
+    ArgumentError
+        If ``fixed`` and ``move`` name the same centre.
 
     Examples
     --------
@@ -476,6 +478,12 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
     speeds = robot.speeds_at(state, points, axes)
     fixed_group = None if fixed is None else robot.singularity.group_of(fixed)
     moving_group = None if move is None else robot.singularity.group_of(move)
+    if fixed_group is not None and fixed_group == moving_group:
+        named = [", ".join(map(str, links or ())) for links in (fixed, move)]
+        raise ArgumentError(
+            f"the fixed and the moving centre are the same centre (the sub-mechanisms without "
+            f"{named[0]} and without {named[1]} share it): name two different centres, or "
+            "leave one out")
     fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
     others = [g for g in range(robot.groups) if g != moving_group]
     if fixed_group is None and moving_group is not None and others:

@@ -210,6 +210,9 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         raise NoRedundancyError(robot.no_redundancy())
     if not math.isfinite(clearance):
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
+    if not (math.isfinite(lam) and lam > 1):
+        raise IcrGraphError(f"λ must be a finite number greater than 1 (the moving centre goes "
+                            f"to S + λ d, away from the fixed one); got {lam}")
     check_inverse(robot, inverse_clearance)
     rates = _rates(robot, path, rate, per_second)
     # A plan is a long computation of small batches: the compiled kernels, where they pay

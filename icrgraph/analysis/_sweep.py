@@ -15,6 +15,7 @@ import hashlib
 import itertools
 import json
 import math
+import stat
 import sys
 from collections.abc import Mapping
 from concurrent.futures import Executor
@@ -522,6 +523,13 @@ def run_sweep(spec: SweepSpec, output: str | Path, *, executor: Executor | Any =
     chunks = spec.chunks()
     files = [folder / f"chunk-{i:06d}.npz" for i in range(len(chunks))]
     values: dict[int, Array] = {}
+    # Before any work: a chunk's name taken by something that is not a file (a FIFO would
+    # block the read, a folder the write) is the user's, and stays.
+    taken = [path for path in files if (path.exists() or path.is_symlink())
+             and (path.is_symlink() or not stat.S_ISREG(path.lstat().st_mode))]
+    if taken:
+        raise IcrGraphError(f"{taken[0]} is not a chunk file (a folder, link, FIFO or device): "
+                            "remove it, or run the sweep into another output folder")
     for i, path in enumerate(files):
         if path.exists():
             found_values, why = _verified(path, *chunks[i], spec_hash, mechanism_hash)
@@ -579,24 +587,41 @@ def executor_for(workers: int | None = None, dask: str | None = None) -> tuple[A
     A process pool of ``workers``, or a Dask client (``dask="local"`` starts a local cluster of
     ``workers`` processes).
     """
+    if workers is not None and workers < 1:
+        raise IcrGraphError(f"--workers {workers}: give 1 or more worker processes")
     if dask:
         try:
             from distributed import Client, LocalCluster
         except ImportError:
             raise IcrGraphError("Dask is not installed: pip install 'icrgraph[dask]'") from None
-        if dask == "local":
-            cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
-            client = Client(cluster)
-            return client.get_executor(), _Closer(client, cluster)
-        client = Client(dask)
-        return client.get_executor(), _Closer(client)
+        if dask != "local":
+            return _remote(Client, dask)
+        cluster = LocalCluster(n_workers=workers or 2, threads_per_worker=1,
+                               processes=True, dashboard_address=None)
+        client = Client(cluster)
+        return client.get_executor(), _Closer(client, cluster)
     if workers and workers > 1:
         from concurrent.futures import ProcessPoolExecutor
 
         pool = ProcessPoolExecutor(workers)
         return pool, _Closer(pool)
     return None, _Closer()
+
+
+def _remote(client_class: Any, address: str) -> tuple[Any, Any]:
+    """Connect to the Dask scheduler at ``address``, or say why not and what to do."""
+    scheme, _, rest = address.rpartition("://")
+    host, _, port = rest.rpartition(":")
+    if scheme not in ("", "tcp", "tls", "inproc", "ucx") or not host or not port.isdigit():
+        raise IcrGraphError(f"--dask {address!r}: give the scheduler's address with its port, "
+                            "such as tcp://10.0.0.5:8786 (or --dask local)")
+    try:
+        client = client_class(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as error:
+        raise IcrGraphError(f"--dask {address}: no Dask scheduler answers there ({error}); start "
+                            "one (dask scheduler), check the address and port, or use --dask "
+                            "local") from None
+    return client.get_executor(), _Closer(client)
 
 
 class _Closer:

@@ -79,6 +79,45 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    for action in parser._actions:   # argparse keeps its actions there
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
+
+
+def _misspelt(parser: argparse.ArgumentParser, argv: list[str]) -> str:
+    """Say which command or option of ``argv`` does not exist, and the one meant ('' if none).
+
+    Argparse on Python 3.11 suggests nothing, and a misspelt option after a command with a
+    required choice is reported as that choice missing.
+    """
+    import difflib
+
+    commands = _subparsers(parser)
+    first = next((a for a in argv if not a.startswith("-")), None)
+    if first is None:
+        return ""
+    if first not in commands:
+        close = difflib.get_close_matches(first, list(commands), n=1)
+        return (f"unknown command {first!r}"
+                + (f"; did you mean {close[0]!r}?" if close else "; `icrgraph --help` lists them"))
+    known = {o for a in commands[first]._actions for o in a.option_strings}
+    for token in argv[argv.index(first) + 1:]:
+        if token == "--":
+            break
+        option = token.split("=", 1)[0]
+        if not option.startswith("--") or option in known:
+            continue
+        if any(k.startswith(option) for k in known):   # an abbreviation argparse takes
+            continue
+        close = difflib.get_close_matches(option, sorted(known), n=1)
+        return (f"{first}: unknown option {option!r}"
+                + (f"; did you mean {close[0]!r}?" if close else
+                   f"; `icrgraph {first} --help` lists them"))
+    return ""
+
+
 _NEGATIVE = re.compile(r"^-\.?\d")
 
 
@@ -88,11 +127,8 @@ def _join_negative_values(parser: argparse.ArgumentParser, argv: list[str]) -> l
     Argparse would read the value, which starts with a minus, as an option.
     """
     takes_value: set[str] = set()
-    for action in parser._actions:   # argparse keeps its actions there
-        if isinstance(action, argparse._SubParsersAction):
-            for sub in action.choices.values():
-                takes_value.update(opt for a in sub._actions if a.nargs != 0
-                                   for opt in a.option_strings)
+    for sub in _subparsers(parser).values():
+        takes_value.update(opt for a in sub._actions if a.nargs != 0 for opt in a.option_strings)
     out: list[str] = []
     i = 0
     while i < len(argv):
@@ -146,6 +182,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the parser of the command asked for: the first word that is not an option
     first = next((a for a in given if not a.startswith("-")), "")
     parser = build_parser(first)
+    wrong = _misspelt(parser, given)
+    if wrong:
+        print(f"icrgraph: {wrong}", file=sys.stderr)
+        return USAGE_ERROR
     args = parser.parse_args(_join_negative_values(parser, given))
     streams = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = _Printable(sys.stdout), _Printable(sys.stderr)

@@ -56,6 +56,10 @@ def _shapes(m: Mechanism) -> list[dict[str, Any]]:
     return shapes
 
 
+#: The most frames a view holds (each is a solve, and the page carries them all).
+MAX_FRAMES = 5000
+
+
 def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance"
               ) -> dict[str, Any]:
     """Compute the viewer's frames and what it draws, as plain data.
@@ -93,8 +97,8 @@ def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = "distan
     """
     from icrgraph.structure._topology import topology
 
-    if frames < 2:
-        raise IcrGraphError(f"a view needs at least 2 frames; got {frames}")
+    if not 2 <= frames <= MAX_FRAMES:
+        raise IcrGraphError(f"a view has from 2 to {MAX_FRAMES:,} frames; got {frames}")
     m = mechanism
     info = topology(m)
     if m.platform is not None and info.kinematic_redundancy >= 1:
