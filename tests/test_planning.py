@@ -263,6 +263,21 @@ def test_path_files_are_validated_with_every_problem_located(tmp_path):
     assert np.allclose(again.poses, path.poses) and np.allclose(again.times, path.times)
 
 
+def test_a_path_csv_reads_a_bom_and_locates_each_bad_cell_to_its_line_and_column(tmp_path):
+    csvfile = tmp_path / "path.csv"
+    # a spreadsheet's byte-order mark; a quoted cell over two lines moves the rows after it
+    csvfile.write_bytes('\ufeffx,y,phi\n8,6,0\n"8.1",6,abc\n"8,\n2",6,0\n8.3,6,q\n'
+                        .encode("utf-8"))
+    with pytest.raises(PathFileError) as error:
+        PlatformPath.read(csvfile)
+    text = str(error.value)
+    assert "bad.csv" not in text and ":3:9: phi is 'abc'" in text
+    assert ":4:1: x is '8,\\n2'" in text and ":6:7: phi is 'q'" in text
+    csvfile.write_bytes("\ufeffx,y,phi\n8,6,0\n8.1,6,5\n".encode("utf-8"))
+    assert PlatformPath.read(csvfile).poses[1].tolist() == pytest.approx(
+        [8.1, 6, math.radians(5)])
+
+
 def test_cubic_waypoints_pass_through_every_waypoint():
     points = [[0, 0, 0], [1, 1, 10], [2, 0, 20], [3, 1, 0]]
     path = PlatformPath.from_waypoints(points, interpolation="cubic", samples=301,

@@ -272,7 +272,15 @@ class PlatformPath:
         text, problem = read_text(path, "path file")
         if problem is not None:
             raise PathFileError([problem], name)
-        rows = list(csv.reader(io.StringIO(text)))
+        text = text.removeprefix("\ufeff")   # a byte-order mark, as spreadsheets save
+        lines = text.splitlines(keepends=True)
+        reader = csv.reader(io.StringIO(text))
+        rows, places = [], []   # each row, and where each of its cells starts (line, column)
+        begin = 1
+        for row in reader:
+            rows.append(row)
+            places.append(_cell_places("".join(lines[begin - 1: reader.line_num]), begin))
+            begin = reader.line_num + 1
         problems: list[Problem] = []
         if not rows:
             raise PathFileError([Problem("the file is empty", (), "write a header x,y,phi "
@@ -289,7 +297,8 @@ class PlatformPath:
         columns = [header.index(c) for c in ("x", "y", angle)]
         timed = "t" in header
         poses, times = [], []
-        for line, row in enumerate(rows[1:], start=2):
+        for row, place in zip(rows[1:], places[1:], strict=True):
+            line = place[0][0]
             if not any(cell.strip() for cell in row):
                 continue
             if len(row) != len(header):
@@ -304,9 +313,10 @@ class PlatformPath:
                 except ValueError:
                     value = math.nan
                 if not math.isfinite(value) or abs(value) > _MAX_VALUE:
+                    at = place[k] if k < len(place) else (line, 1)
                     problems.append(Problem(f"{header[k]} is {cell.strip()!r}, not a finite "
                                             "number", (), "write a plain number, such as "
-                                            "1.5", line, 1))
+                                            "1.5", *at))
                 values.append(value)
             poses.append([values[c] for c in columns])
             if timed:
@@ -317,11 +327,14 @@ class PlatformPath:
                 break
         if len(poses) < 2 and not problems:
             problems.append(Problem(f"the path has {len(poses)} pose(s)", (),
-                                    "give at least two rows", len(rows), 1))
+                                    "give at least two rows", places[-1][0][0], 1))
         if timed and not problems and (np.diff(times) <= 0).any():
-            bad = int(np.flatnonzero(np.diff(times) <= 0)[0]) + 3
+            filled = [p for r, p in zip(rows[1:], places[1:], strict=True)
+                      if any(c.strip() for c in r)]
+            bad = int(np.flatnonzero(np.diff(times) <= 0)[0]) + 1
+            t = header.index("t")
             problems.append(Problem("times must increase strictly from row to row", (),
-                                    "check the t column", bad, 1))
+                                    "check the t column", *filled[bad][t]))
         if problems:
             raise PathFileError(problems, name)
         out = np.array(poses, dtype=np.float64)
@@ -490,3 +503,22 @@ class _Reader:
             raise PathFileError([self.document.problem(str(error), ("waypoints",),
                                                        "fix the waypoints")], self.name
                                 ) from None
+
+
+def _cell_places(raw: str, line: int) -> list[tuple[int, int]]:
+    """Where each cell of one CSV row starts, as (line, column), the row's text ``raw``.
+
+    ``raw`` starts at line ``line``; a quoted cell may hold commas and newlines.
+    """
+    starts = [0]
+    quoted = False
+    for i, c in enumerate(raw):
+        if c == '"':
+            quoted = not quoted
+        elif c == "," and not quoted:
+            starts.append(i + 1)
+    out = []
+    for start in starts:
+        before = raw[:start]
+        out.append((line + before.count("\n"), start - (before.rfind("\n") + 1) + 1))
+    return out
