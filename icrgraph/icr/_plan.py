@@ -513,7 +513,12 @@ class ICRPlan(Steps):
     def symbolic(self) -> dict[tuple[int, int], Any]:
         """Return sympy 3-vectors of every centre closure reaches, keyed by body pair.
 
-        The same steps as :meth:`evaluate`, with the first two alternatives of each.
+        The same steps as :meth:`evaluate`. Of the lines each Kennedy step may meet (the
+        joints' given lines, then those through the third bodies, best first), the first two
+        that are not the same line whatever the coordinates are taken: each line and meet is
+        also evaluated at a generic point of the coordinates (random values of every symbol),
+        where two lines that always coincide meet in the zero vector. A centre no such pair
+        reaches is left out (closure does not give it).
 
         Returns
         -------
@@ -531,49 +536,85 @@ class ICRPlan(Steps):
 
         s = self.symbols
         joints = self.chain.mechanism.joints
+        # a generic point: each symbol an independent random value (no coincidence of it is
+        # a property of the geometry)
+        rng = np.random.default_rng(20180627)
+        point = {symbol: float(v) for symbol, v in zip(
+            s.values(), rng.uniform(-1.0, 1.0, len(s)), strict=True)}
+
+        def numeric(vector: Any) -> Array:
+            found = np.array([float(c.xreplace(point)) for c in vector], dtype=np.float64)
+            return found / max(float(np.linalg.norm(found)), 1e-300)
+
         h: dict[tuple[int, int], Any] = {}
+        at: dict[tuple[int, int], Array] = {}   # each centre at the generic point, unit
         for step in self.steps:
             if step.method is How.JOINT:
-                pair = self.chain.pairs[step.joint]
-                if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
-                    a, b = (joints[p].name for p in pair.pins)
-                    r = sympy.nsimplify(pair.fraction)
-                    h[step.pair] = sympy.Matrix([
-                        s[f"x_{a}"] + r * (s[f"x_{b}"] - s[f"x_{a}"]),
-                        s[f"y_{a}"] + r * (s[f"y_{b}"] - s[f"y_{a}"]), 1])
-                elif pair.joint_kind.centre == "point":
-                    name = joints[pair.pin].name
-                    h[step.pair] = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
-                elif pair.axis_pins is not None:
-                    a, b = (joints[p].name for p in pair.pins)
-                    dx = s[f"x_{b}"] - s[f"x_{a}"]
-                    dy = s[f"y_{b}"] - s[f"y_{a}"]
-                    h[step.pair] = sympy.Matrix([-dy, dx, 0])
-                else:
-                    name = joints[pair.slide_axis].name
-                    h[step.pair] = sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
+                h[step.pair] = self._joint_form(step, s)
+                at[step.pair] = numeric(h[step.pair])
             elif step.method is How.KENNEDY:
                 i, j = step.pair
-                lines = []
-                for k in step.lines[:2]:
+                lines: list[tuple[Any, Array]] = []
+                for k in step.lines:
                     pair = self.chain.pairs[k]
                     how, p, q = pair.joint_kind.line(pair)
                     name, other = joints[p].name, joints[q].name
                     if how == "normal":   # u (x - x_pin) + v (y - y_pin) = 0
                         u, v = s[f"u_{other}"], s[f"v_{other}"]
-                        lines.append(sympy.Matrix([u, v, -u * s[f"x_{name}"]
-                                                   - v * s[f"y_{name}"]]))
+                        line = sympy.Matrix([u, v, -u * s[f"x_{name}"] - v * s[f"y_{name}"]])
                     else:
-                        lines.append(sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1]).cross(
-                            sympy.Matrix([s[f"x_{other}"], s[f"y_{other}"], 1])))
-                for k in step.via[:max(0, 2 - len(lines))]:
-                    hp, hq = h.get(ordered_pair(i, k)), h.get(ordered_pair(k, j))
-                    lines.append(None if hp is None or hq is None else hp.cross(hq))
-                if None not in lines:
-                    h[step.pair] = lines[0].cross(lines[1])
+                        line = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1]).cross(
+                            sympy.Matrix([s[f"x_{other}"], s[f"y_{other}"], 1]))
+                    lines.append((line, numeric(line)))
+                for k in step.via:
+                    a_, b_ = ordered_pair(i, k), ordered_pair(k, j)
+                    if a_ in h and b_ in h:
+                        joined = np.cross(at[a_], at[b_])
+                        if np.linalg.norm(joined) > _GENERIC:   # two centres apart: a line
+                            lines.append((h[a_].cross(h[b_]), joined / np.linalg.norm(joined)))
+                meet = _first_meet(lines)
+                if meet is not None:
+                    (l1, _), (l2, _), where = meet
+                    h[step.pair], at[step.pair] = l1.cross(l2), where
             elif step.method is How.SAME and step.same in h:
-                h[step.pair] = h[step.twin]
+                h[step.pair], at[step.pair] = h[step.twin], at[step.twin]
         return h
+
+    def _joint_form(self, step: Step, s: dict[str, Any]) -> Any:
+        """Return the sympy 3-vector of the centre a joint gives (a pin, a contact, a slide)."""
+        import sympy
+
+        joints = self.chain.mechanism.joints
+        pair = self.chain.pairs[step.joint]
+        if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
+            a, b = (joints[p].name for p in pair.pins)
+            r = sympy.nsimplify(pair.fraction)
+            return sympy.Matrix([s[f"x_{a}"] + r * (s[f"x_{b}"] - s[f"x_{a}"]),
+                                 s[f"y_{a}"] + r * (s[f"y_{b}"] - s[f"y_{a}"]), 1])
+        if pair.joint_kind.centre == "point":
+            name = joints[pair.pin].name
+            return sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
+        if pair.axis_pins is not None:
+            a, b = (joints[p].name for p in pair.pins)
+            return sympy.Matrix([-(s[f"y_{b}"] - s[f"y_{a}"]), s[f"x_{b}"] - s[f"x_{a}"], 0])
+        name = joints[pair.slide_axis].name
+        return sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
+
+
+#: Below this, two unit vectors at the generic point are the same (their cross product's norm):
+#: an identity of the construction, not of a configuration.
+_GENERIC = 1e-8
+
+
+def _first_meet(lines: list[tuple[Any, Array]]) -> tuple[Any, Any, Array] | None:
+    """Return the first two of ``lines`` (best first) not one line at the generic point."""
+    for first in range(len(lines)):
+        for second in range(first + 1, len(lines)):
+            where = np.cross(lines[first][1], lines[second][1])
+            norm = float(np.linalg.norm(where))
+            if norm > _GENERIC:
+                return lines[first], lines[second], where / norm
+    return None
 
 
 # -- public functions -----------------------------------------------------------------------

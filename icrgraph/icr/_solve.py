@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph.errors import IndeterminateCentreError
+from icrgraph.errors import IndeterminateCentreError, InternalError
 from icrgraph.geometry import Frame
 from icrgraph.icr._centres import Centres
 from icrgraph.icr._numeric import velocity_local
@@ -26,6 +26,7 @@ from icrgraph.icr._steps import (
     STILL,
     UNDEFINED,
     VELOCITY,
+    How,
 )
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain
@@ -220,8 +221,13 @@ def closed_form(
     h = plan.symbolic().get(step.pair)
     if h is None:
         raise IndeterminateCentreError(
-            f"{plan.name(step.pair)} of {plan.chain.describe()} is found by velocity analysis "
-            "(closure stalls): it has no closed form by Kennedy closure")
+            f"{plan.name(step.pair)} of {plan.chain.describe()} has no closed form by Kennedy "
+            "closure: " + ("it is found by velocity analysis (closure stalls)"
+                           if step.method is How.VELOCITY else
+                           "every construction of it passes through a centre closure does not "
+                           "reach (found by velocity analysis), or meets two lines that are one "
+                           "line whatever the configuration") + "; its numeric value is still found "
+            "(icrgraph icr)")
     # Whether w vanishes identically, by exact evaluation at random rational points
     # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
     rng = np.random.default_rng(0)
@@ -229,8 +235,59 @@ def closed_form(
     at_infinity = all(
         h[2].subs({v: sympy.Rational(int(rng.integers(-10**6, 10**6)), 997)
                    for v in symbols}) == 0 for _ in range(3))
+    _check_against_numbers(plan, step, h)
     small = sympy.count_ops(h) <= MAX_CANCEL
     tidy = sympy.cancel if small else (lambda e: e)
     if at_infinity:
         return PointAtInfinity(tidy(h[0]), tidy(h[1]), sympy.Integer(0))
     return tidy(h[0] / h[2]), tidy(h[1] / h[2])
+
+
+#: How far the closed form may differ from the numeric centre (sine of the angle between the
+#: two as unit homogeneous vectors in the mechanism's frame, as the centres' BOUND).
+CLOSED_FORM_AGREES = 1e-6
+
+
+def _check_against_numbers(plan: Any, step: Any, h: Any) -> None:
+    """Evaluate the closed form ``h`` where the numeric centre is known; refuse a mismatch.
+
+    At the file's configuration and at random displacements of it (the constructions are
+    functions of the coordinates), in the mechanism's frame: where the numeric centre is
+    unflagged, the two must be the same point.
+    """
+    import sympy
+
+    m = plan.chain.mechanism
+    symbols = plan.symbols
+    frame = Frame.of(m.points)
+    rng = np.random.default_rng(7)
+    points = np.concatenate([m.points[None], m.points + rng.uniform(
+        -0.05, 0.05, (4, *m.points.shape)) * m.size])
+    turn = rng.uniform(-0.2, 0.2, (4, len(m.joints)))
+    axes = np.concatenate([m.axes[None], np.stack([
+        np.cos(turn) * m.axes[:, 0] - np.sin(turn) * m.axes[:, 1],
+        np.sin(turn) * m.axes[:, 0] + np.cos(turn) * m.axes[:, 1]], axis=-1)])
+    found = plan.evaluate(points, axes)
+    flags = found.flags if found.flags is not None else np.zeros(found.homogeneous.shape[:2])
+    position = plan.chain.position(*step.pair)
+    local = frame.to_local(points)
+    names = list(symbols)
+    values = []
+    for name in names:   # each symbol's values in the frame (directions as they are)
+        kind, joint = name[0], m.joint_index(name[2:])
+        values.append(local[:, joint, "xy".index(kind)] if kind in "xy"
+                      else axes[:, joint, "uv".index(kind)])
+    form = sympy.lambdify([symbols[n] for n in names], list(h), modules="numpy")
+    vectors = np.array([np.broadcast_to(np.asarray(c, dtype=np.float64), len(points))
+                        for c in form(*values)]).T
+    numeric = frame.to_local_homogeneous(found.homogeneous[:, position])
+    for k in range(len(points)):
+        if flags[k, position] != 0 or not np.all(np.isfinite(numeric[k])):
+            continue
+        u, v = vectors[k], numeric[k]
+        norms = np.linalg.norm(u) * np.linalg.norm(v)
+        if not norms > 0 or np.linalg.norm(np.cross(u, v)) > CLOSED_FORM_AGREES * norms:
+            raise InternalError(
+                f"the closed form of {plan.name(step.pair)} of {plan.chain.describe()} does not "
+                f"agree with its numeric value at {'the file' if k == 0 else 'a displaced'} "
+                "configuration: it is not given (please report this with the file)")

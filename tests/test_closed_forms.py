@@ -1,0 +1,160 @@
+"""A closed form from ``derive`` is the centre, or it is refused: never a wrong formula.
+
+The oracle is velocity analysis (the null space of the constraint Jacobian, not Kennedy's
+construction) at assembled configurations: the robots' placed by their position model at
+random poses and redundancy, the linkages' driven through their input, and a Jansen leg written
+for the test from its published lengths, whose ICR(1,8) every construction reaches only through
+lines that are one line whatever the configuration, or through ICR(1,7), which closure does not
+reach: a formula there was once printed as "x = 0, y = 0".
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy
+
+import icrgraph
+from icrgraph.errors import IcrGraphError, IndeterminateCentreError
+from icrgraph.geometry import Frame
+from icrgraph.icr._plan import icr_plan
+from icrgraph.icr._solve import PointAtInfinity, closed_form, velocity_centres
+from icrgraph.structure._topology import submechanisms
+
+
+def _circles(p, r1, q, r2, pick):
+    p, q = np.asarray(p, float), np.asarray(q, float)
+    d = math.dist(p, q)
+    a = (r1 * r1 - r2 * r2 + d * d) / (2 * d)
+    h = math.sqrt(r1 * r1 - a * a)
+    m = p + a * (q - p) / d
+    n = np.array([-(q - p)[1], (q - p)[0]]) / d
+    return pick(m + h * n, m - h * n)
+
+
+def jansen(crank: float = 0.7) -> str:
+    """A Jansen leg at crank angle ``crank``, assembled from the holy numbers."""
+    up = lambda a, b: a if a[1] > b[1] else b          # noqa: E731
+    down = lambda a, b: a if a[1] < b[1] else b        # noqa: E731
+    left = lambda a, b: a if a[0] < b[0] else b        # noqa: E731
+    O, B = np.zeros(2), np.array([-38.0, -7.8])
+    A = 15 * np.array([math.cos(crank), math.sin(crank)])
+    C = _circles(A, 50, B, 41.5, up)
+    D = _circles(A, 61.9, B, 39.3, down)
+    E = _circles(B, 40.1, C, 55.8, left)
+    F = _circles(E, 39.4, D, 36.7, left)
+    G = _circles(F, 65.7, D, 49.0, down)
+    at = lambda p: f"[{float(p[0])!r}, {float(p[1])!r}]"   # noqa: E731
+    return f"""name: jansen
+ground: 1
+platform: 8
+links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}, 5: {{}}, 6: {{}}, 7: {{}}, 8: {{}}}}
+joints:
+  O: {{type: R, links: [1, 2], at: {at(O)}, actuated: true}}
+  A: {{type: R, links: [2, 3, 4], at: {at(A)}}}
+  B: {{type: R, links: [1, 5, 6], at: {at(B)}}}
+  C: {{type: R, links: [3, 5], at: {at(C)}}}
+  D: {{type: R, links: [4, 6, 8], at: {at(D)}}}
+  E: {{type: R, links: [5, 7], at: {at(E)}}}
+  F: {{type: R, links: [7, 8], at: {at(F)}}}
+  G: {{type: point, links: [8], at: {at(G)}}}
+"""
+
+
+def _assembled(m, count=6):
+    """Assembled configurations of ``m`` (points, axes) and whether it is a robot."""
+    if m.platform is not None and icrgraph.topology(m).kinematic_redundancy:
+        robot = icrgraph.Robot.of(m)
+        rng = np.random.default_rng(3)
+        pose = robot.positions.platform_pose(robot.initial)
+        poses = pose + rng.uniform(-1, 1, (count, 3)) * [0.03 * m.size, 0.03 * m.size, 0.05]
+        redundant = robot.positions.values(robot.initial, robot.redundant) + rng.uniform(
+            -0.1, 0.1, (count, len(robot.redundant)))
+        states, ok = robot.positions.solve_batch(redundant, poses=poses)
+        states = states[np.flatnonzero(ok)]
+        return robot.positions.points(states), robot.positions.axes(states)
+    from icrgraph.analysis._centrodes import drive_linkage
+
+    model, _, _, states = drive_linkage(m, count=count)
+    return model.points(states), model.axes(states)
+
+
+def _evaluate(plan, form, points, axes):
+    """The closed form at each configuration, as unit homogeneous vectors in the frame."""
+    m = plan.chain.mechanism
+    frame = Frame.of(m.points)
+    local = frame.to_local(points)
+    values = {}
+    for name, symbol in plan.symbols.items():
+        joint = m.joint_index(name[2:])
+        values[symbol] = (local[:, joint, "xy".index(name[0])] if name[0] in "xy"
+                          else axes[:, joint, "uv".index(name[0])])
+    exprs = ([form.x, form.y, 0] if isinstance(form, PointAtInfinity)
+             else [form[0], form[1], 1])
+    symbols = list(values)
+    f = sympy.lambdify(symbols, exprs, modules="numpy")
+    out = np.array([np.broadcast_to(np.asarray(c, float), len(points))
+                    for c in f(*[values[s] for s in symbols])]).T
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+def _cases():
+    out = []
+    for name in ("fourbar", "slider-crank", "inverted-slider-crank", "offset-slider-crank",
+                 "quick-return", "stephenson-sixbar", "watt-sixbar", "baron2018-rpr",
+                 "3rrr-redundant", "slotted-3rpr"):
+        m = icrgraph.load(name)
+        if m.platform is not None and icrgraph.topology(m).kinematic_redundancy:
+            out += [pytest.param(name, s.removed, id=f"{name}-without-{'-'.join(s.removed)}")
+                    for s in submechanisms(m)]
+        else:
+            out.append(pytest.param(name, (), id=name))
+    return out
+
+
+def _check(m, without):
+    plan = icr_plan(m, without=without)
+    points, axes = _assembled(m)
+    assert len(points) >= 2
+    frame = Frame.of(m.points)
+    exact = velocity_centres(m, points, axes, without=without)
+    given = refused = 0
+    for i, j in plan.chain.body_pairs:
+        a, b = plan.chain.bodies[i], plan.chain.bodies[j]
+        if (i, j) in plan.rest:
+            continue
+        try:
+            form = closed_form(m, a.split("+")[0].split("@")[0], b.split("+")[0].split("@")[0],
+                               without=without)
+        except IndeterminateCentreError:
+            refused += 1
+            continue
+        except IcrGraphError:
+            continue   # bodies that are parts of one link
+        given += 1
+        found = _evaluate(plan, form, points, axes)
+        truth = frame.to_local_homogeneous(exact.homogeneous[:, plan.chain.position(i, j)])
+        truth = truth / np.linalg.norm(truth, axis=1, keepdims=True)
+        ok = (exact.flags[:, plan.chain.position(i, j)] == 0) & np.isfinite(truth).all(axis=1)
+        sine = np.linalg.norm(np.cross(found[ok], truth[ok]), axis=1)
+        assert ok.any() and sine.max() < 1e-7, (m.name, without, a, b, sine.max())
+    return given, refused
+
+
+@pytest.mark.parametrize(("name", "without"), _cases())
+def test_every_closed_form_is_the_centre_by_velocity_analysis(name, without):
+    given, _ = _check(icrgraph.load(name), without)
+    assert given > 0
+
+
+def test_a_jansen_leg_gets_closed_forms_that_hold_and_refusals_where_closure_cannot(tmp_path):
+    path = tmp_path / "jansen.yaml"
+    path.write_text(jansen())
+    m = icrgraph.load(str(path))
+    given, refused = _check(m, ())
+    assert given >= 15 and refused >= 2
+    for pair in ((1, 8), (1, 7)):   # the two that once printed "x = 0, y = 0"
+        with pytest.raises(IndeterminateCentreError, match="no closed form by Kennedy"):
+            closed_form(m, *pair)
