@@ -39,7 +39,7 @@ def jansen(crank: float = 0.7) -> str:
     up = lambda a, b: a if a[1] > b[1] else b          # noqa: E731
     down = lambda a, b: a if a[1] < b[1] else b        # noqa: E731
     left = lambda a, b: a if a[0] < b[0] else b        # noqa: E731
-    O, B = np.zeros(2), np.array([-38.0, -7.8])
+    origin, B = np.zeros(2), np.array([-38.0, -7.8])
     A = 15 * np.array([math.cos(crank), math.sin(crank)])
     C = _circles(A, 50, B, 41.5, up)
     D = _circles(A, 61.9, B, 39.3, down)
@@ -52,7 +52,7 @@ ground: 1
 platform: 8
 links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}, 5: {{}}, 6: {{}}, 7: {{}}, 8: {{}}}}
 joints:
-  O: {{type: R, links: [1, 2], at: {at(O)}, actuated: true}}
+  O: {{type: R, links: [1, 2], at: {at(origin)}, actuated: true}}
   A: {{type: R, links: [2, 3, 4], at: {at(A)}}}
   B: {{type: R, links: [1, 5, 6], at: {at(B)}}}
   C: {{type: R, links: [3, 5], at: {at(C)}}}

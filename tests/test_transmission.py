@@ -6,6 +6,7 @@ import json
 import math
 
 import numpy as np
+import pytest
 
 import icrgraph
 from icrgraph.analysis._transmission import io_singularities
@@ -83,3 +84,71 @@ def test_toggles_are_drawn(tmp_path, capsys):
     assert path.stat().st_size > 1000
     assert main(["toggles", "fourbar", "--plot", str(path)]) == 2   # exists: kept
     assert "exists" in capsys.readouterr().err
+
+
+def _four_bar(a, b, c, d, crank_deg, up=True):
+    """A four-bar O2-A-B-O4 (crank a, coupler b, rocker c, ground d) at a crank angle."""
+    th = math.radians(crank_deg)
+    A = np.array([a * math.cos(th), a * math.sin(th)])
+    O4 = np.array([d, 0.0])
+    gap = float(np.linalg.norm(O4 - A))
+    along = (b * b - c * c + gap * gap) / (2 * gap)
+    h = math.sqrt(b * b - along * along)
+    foot = A + along * (O4 - A) / gap
+    normal = np.array([-(O4 - A)[1], (O4 - A)[0]]) / gap
+    B = foot + (h if up else -h) * normal
+    return icrgraph.Mechanism.from_yaml(f"""name: four-bar
+ground: 1
+links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}}}
+joints:
+  O2: {{type: R, links: [1, 2], at: [0, 0], actuated: true}}
+  A: {{type: R, links: [2, 3], at: [{float(A[0])!r}, {float(A[1])!r}]}}
+  B: {{type: R, links: [3, 4], at: [{float(B[0])!r}, {float(B[1])!r}]}}
+  O4: {{type: R, links: [1, 4], at: [{float(d)!r}, 0]}}
+""")
+
+
+def _law_of_cosines(a, b, c, d):
+    """Every crank angle (deg, in [0, 360)) where the crank stalls or the rocker locks."""
+    stalls, locks = [], []
+    for reach in (b + c, abs(b - c)):   # A at this distance from O4: coupler and rocker in line
+        cos = (a * a + d * d - reach * reach) / (2 * a * d)
+        if -1 < cos < 1:
+            stalls += [math.degrees(math.acos(cos)), 360 - math.degrees(math.acos(cos))]
+    for reach in (a + b, abs(a - b)):   # B at this distance from O2: crank and coupler in line
+        if reach == 0:
+            continue
+        cos = (reach * reach + d * d - c * c) / (2 * reach * d)
+        if -1 < cos < 1:
+            beta = math.degrees(math.acos(cos))   # the angle of B from O2
+            for side in (beta, -beta):
+                locks.append((side if reach == a + b else side + 180) % 360)
+    return sorted(stalls), sorted(locks)
+
+
+@pytest.mark.parametrize("dims", [(3, 3, 3, 4), (2, 4, 3.5, 3), (1, 3, 2.5, 3),
+                                  (2.5, 2, 3, 4), (1.5, 4.5, 3, 4), (2, 2, 2, 2.5)])
+def test_every_toggle_the_law_of_cosines_gives_is_reported(dims):
+    """Double rockers, cranks and rockers: the toggles on the branch of the file's
+    configuration, mirror images included (a drive by one variable stops at its fold and
+    missed the roots beyond)."""
+    a, b, c, d = dims
+    for start in (60.0, 300.0):
+        try:
+            m = _four_bar(a, b, c, d, start)
+        except (ValueError, icrgraph.IcrGraphError):
+            continue
+        stalls, locks = _law_of_cosines(a, b, c, d)
+        found = io_singularities(m)
+        got_stalls = sorted(math.degrees(s.input_value) % 360 for s in found
+                            if s.kind == "input stalls")
+        got_locks = sorted(math.degrees(s.input_value) % 360 for s in found
+                           if s.kind == "output locked")
+        # on one assembly branch: every stall of the law (both mirror images), and the
+        # locks the branch passes
+        np.testing.assert_allclose(got_stalls, stalls, atol=1e-6)
+        assert all(min(abs(g - e) for e in locks) < 1e-6 for g in got_locks), (dims, got_locks)
+        if not stalls:   # a crank turns round: both locks of its branch
+            assert len(got_locks) == 2
+        return
+    pytest.fail(f"{dims} does not assemble")

@@ -12,9 +12,11 @@ its velocity ω_x (ICR(x, y) − ICR(g, x))^⊥ = ω_y (ICR(x, y) − ICR(g, y))
 angular-velocity-ratio theorem): ω_y = 0 where ICR(x, y) reaches the input's ICR(g, x), and
 ω_x = 0 where it reaches the output's ICR(g, y).
 
-Each kind is found as roots: the linkage is driven by the other variable (the input for
-output locks, the output for input stalls) over its range, the sign changes of the rate
-bracketed and refined by bisection.
+Each kind is found as roots along the linkage's whole configuration curve, traced by its arc
+length (:func:`~icrgraph.kinematics.trace_curve`: through the folds where a joint variable
+turns back, round a closed assembly branch): every step is a bracket of each rate, and a sign
+change is refined by bisection along the arc. A drive by one variable would stop where that
+variable turns back and miss the roots beyond.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
+from icrgraph.kinematics._curve import Curve, refine_on_curve, trace_curve
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.model._mechanism import Mechanism
@@ -75,17 +78,10 @@ def _rate(model: PositionModel, state: State, parameter: Parameter, tangent: Arr
     return float(model.value(state, parameter)[1] @ tangent)
 
 
-def _ratio(model: PositionModel, state: State, driver: Parameter, other: Parameter) -> float:
-    """q̇_other / q̇_driver along the linkage's motion at ``state``."""
-    tangent = model.tangent(state)
-    if tangent.shape[1] != 1:
-        return math.nan
-    rate = _rate(model, state, driver, tangent[:, 0])
-    return _rate(model, state, other, tangent[:, 0]) / rate if rate else math.nan
 
 
 def io_singularities(mechanism: Mechanism, *, input: str | None = None,
-                     output: str | None = None, samples: int = 721) -> tuple[IOSingularity, ...]:
+                     output: str | None = None) -> tuple[IOSingularity, ...]:
     """Find where the output of a mobility-1 linkage locks or its input stalls.
 
     Parameters
@@ -96,8 +92,6 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
         The input joint (default: the actuated one).
     output : str, optional
         The output joint (default: the last joint at the ground other than the input).
-    samples : int
-        Samples of each drive over a turn (an angle) or over ± the size (a length or slide).
 
     Returns
     -------
@@ -136,14 +130,11 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
     if p_out.name == p_in.name:
         raise IcrGraphError(f"the input and the output are both {p_in.name}: name two joints")
     plan = icr_plan(m, actuators="free")
+    curve = trace_curve(model)
     found: list[IOSingularity] = []
-    for driver, other, kind in ((p_in, p_out, "output locked"), (p_out, p_in, "input stalls")):
-        here = float(model.values(model.initial, [driver])[0])
-        reach = 2 * math.pi if driver.angular else 2 * m.size
-        for side in (1.0, -1.0):   # both ways: a driver that cannot turn stops at its ends
-            values, states = model.drive(driver, here + side * np.linspace(0, reach, samples))
-            _roots(m, model, plan, driver, other, kind, p_in, p_out, values, states, found)
-    # one configuration found twice (both ways, or a turn apart) is one singularity
+    for zero, other, kind in ((p_out, p_in, "output locked"), (p_in, p_out, "input stalls")):
+        _roots(m, model, plan, curve, zero, other, kind, (p_in, p_out), found)
+    # one configuration found twice (both sides of a bracket) is one singularity
     unique: list[IOSingularity] = []
     for s in found:
         if not any(t.kind == s.kind and np.abs(t.points - s.points).max() <= 1e-7 * m.size
@@ -152,27 +143,36 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
     return tuple(sorted(unique, key=lambda s: s.kind != "output locked"))
 
 
-def _roots(m: Mechanism, model: PositionModel, plan: object, driver: Parameter,
-           other: Parameter, kind: str, p_in: Parameter, p_out: Parameter,
-           values: Array, states: list[State], found: list[IOSingularity]) -> None:
-    """Find the sign changes of q̇_other along a drive, refined by bisection, into ``found``."""
-    ratios = [_ratio(model, s, driver, other) for s in states]
-    for k in range(len(states) - 1):
-        a, b = ratios[k], ratios[k + 1]
-        if not (math.isfinite(a) and math.isfinite(b)) or a * b > 0 or a == b:
+def _roots(m: Mechanism, model: PositionModel, plan: object, curve: Curve, zero: Parameter,
+           other: Parameter, kind: str, ends: tuple[Parameter, Parameter],
+           found: list[IOSingularity]) -> None:
+    """Find where the rate of ``zero`` along the curve changes sign, refined, into ``found``.
+
+    Every step of the traced curve is a bracket; a closed curve's last step joins its first
+    state. A root where ``other``'s rate vanishes too is no input–output singularity (the
+    ratio of the two stays finite: two geared joints at a limit of the motion), and is left.
+    """
+
+    def rate(state: State, tangent: Array) -> float:
+        return _rate(model, state, zero, tangent)
+
+    states, tangents = curve.states, curve.tangents
+    rates = [rate(s, t) for s, t in zip(states, tangents, strict=True)]
+    others = [_rate(model, s, other, t) for s, t in zip(states, tangents, strict=True)]
+    typical = max((abs(r) for r in others if math.isfinite(r)), default=0.0)
+    steps = list(range(len(states) - 1)) + ([len(states) - 1] if curve.closed else [])
+    for k in steps:
+        nxt = (k + 1) % len(states)
+        a, b = rates[k], rates[nxt]
+        if not (math.isfinite(a) and math.isfinite(b)) or a * b > 0 or a == 0:
             continue
-        low, high, state = values[k], values[k + 1], states[k]
-        for _ in range(60):   # bisection on the driver: the rate's sign at each midpoint
-            middle = 0.5 * (low + high)
-            trial = model.solve([middle], start=state, parameters=[driver])
-            if _ratio(model, trial, driver, other) * a > 0:
-                low, state = middle, trial
-            else:
-                high = middle
-            if abs(high - low) <= 1e-13 * max(1.0, abs(middle)):
-                break
-        root = model.solve([0.5 * (low + high)], start=state, parameters=[driver])
-        found.append(_describe(m, model, plan, root, kind, p_in, p_out))
+        length = float(np.linalg.norm(np.asarray(states[nxt].z) - np.asarray(states[k].z)))
+        root = refine_on_curve(model, states[k], tangents[k], length, math.copysign(1.0, a),
+                               rate)
+        tangent = model.tangent(root)[:, 0]
+        if abs(_rate(model, root, other, tangent / np.linalg.norm(tangent))) <= 1e-6 * typical:
+            continue
+        found.append(_describe(m, model, plan, root, kind, *ends))
 
 
 def _describe(m: Mechanism, model: PositionModel, plan: object, state: State, kind: str,

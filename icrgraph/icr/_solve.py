@@ -226,8 +226,8 @@ def closed_form(
                            if step.method is How.VELOCITY else
                            "every construction of it passes through a centre closure does not "
                            "reach (found by velocity analysis), or meets two lines that are one "
-                           "line whatever the configuration") + "; its numeric value is still found "
-            "(icrgraph icr)")
+                           "line whatever the configuration")
+            + "; its numeric value is still found (icrgraph icr)")
     # Whether w vanishes identically, by exact evaluation at random rational points
     # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
     rng = np.random.default_rng(0)

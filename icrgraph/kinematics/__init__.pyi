@@ -1,3 +1,5 @@
+from ._curve import Curve as Curve
+from ._curve import trace_curve as trace_curve
 from ._equations import (
     Equations as Equations,
 )
@@ -33,6 +35,7 @@ __all__ = [
     "CHUNK",
     "MAX_STEPS",
     "PLACE_COMPILED_AT",
+    "Curve",
     "Equations",
     "JacobianIndices",
     "Leg",
@@ -47,5 +50,6 @@ __all__ = [
     "leg_distances",
     "legs",
     "newton_step",
+    "trace_curve",
     "velocity_jacobian",
 ]
