@@ -153,3 +153,77 @@ def test_the_default_measure_falls_to_zero_as_the_legs_turn_parallel():
     assert all(a > b for a, b in itertools.pairwise(dets))
     assert defaults[-1] < 1e-2 and dets[-1] < 1e-2 * dets[0]
     assert distances[-1] > distances[0]           # the Euclidean measure is blind to it
+
+
+RAIL = """name: rail-robot
+ground: 1
+platform: 6
+links:
+  1: {label: base}
+  2: {label: carriage}
+  3: {label: leg, actuated: length}
+  4: {label: leg, actuated: length}
+  5: {label: leg, actuated: length}
+  6: {label: platform}
+joints:
+  S1: {type: P, links: [1, 2], at: [0, 0], axis: [1, 0], actuated: true, range: [-2, 5]}
+  A1: {type: R, links: [2, 3], at: [0, 0]}
+  A2: {type: R, links: [1, 4], at: [10, 0]}
+  A3: {type: R, links: [1, 5], at: [5, 9]}
+  B1: {type: R, links: [3, 6], at: [4, 4]}
+  B2: {type: R, links: [4, 6], at: [6, 4]}
+  B3: {type: R, links: [5, 6], at: [5.6, 5.5]}
+"""
+
+
+def _rail(tmp_path):
+    path = tmp_path / "rail.yaml"
+    path.write_text(RAIL)
+    return icrgraph.Robot.of(icrgraph.load(str(path)))
+
+
+def _scan(robot, low, high, count=701):
+    """The clearance along the redundant slide, by continuation from the file's value (the
+    same branch), written here from the position model's solve alone."""
+    positions = robot.positions
+    values = np.linspace(low, high, count)
+    start = int(np.argmin(np.abs(values)))
+    scores = np.full(count, np.nan)
+    for order in (range(start, count), range(start, -1, -1)):
+        state = robot.initial
+        for k in order:
+            state = positions.solve([values[k]], start=state)
+            scores[k] = np.ravel(robot.evaluate_states(state, measures=[DEFAULT_MEASURE])
+                                 .values[DEFAULT_MEASURE])[0]
+    return values, scores
+
+
+def test_a_declared_range_ends_the_arc_there_and_says_so(tmp_path):
+    robot = _rail(tmp_path)
+    arc = robot.arc()
+    # the robot would slide on without a singularity: the range [-2, 5] ends it
+    assert (arc.low_end, arc.high_end) == ("range", "range")
+    assert arc.low == pytest.approx(-2, abs=1e-9) and arc.high == pytest.approx(5, abs=1e-9)
+
+
+def test_maximizing_reaches_the_end_of_the_range_where_the_clearance_is_largest(tmp_path):
+    robot = _rail(tmp_path)
+    values, scores = _scan(robot, -2, 5)
+    best = int(np.nanargmax(scores))
+    assert values[best] == pytest.approx(5)   # the clearance grows to the end of the range
+    result = avoid(robot, maximize=DEFAULT_MEASURE)
+    reached = float(robot.positions.values(result.after.state, robot.redundant)[0])
+    assert reached == pytest.approx(5, abs=1e-9)
+    assert result.after.value(DEFAULT_MEASURE) >= np.nanmax(scores) - 1e-12
+
+
+def test_the_planner_takes_the_range_end_as_a_node(tmp_path):
+    from icrgraph.analysis import PlatformPath, plan_path
+
+    robot = _rail(tmp_path)
+    pose = robot.positions.platform_pose(robot.initial)
+    path = PlatformPath(pose + np.zeros((4, 3)))   # the pose held: the redundancy is free
+    plan = plan_path(robot, path, method="dp", grid=50)
+    slides = robot.positions.values(plan.states, robot.redundant)[:, 0]
+    assert np.all(slides >= -2 - 1e-9) and np.all(slides <= 5 + 1e-9)
+    assert slides[-1] == pytest.approx(5, abs=1e-9)

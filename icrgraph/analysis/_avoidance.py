@@ -399,12 +399,26 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
             return -float(_score(robot, name, positions.solve([value], start=base,
                                                               parameters=(parameter,))))
 
-        value = float(sweep.values[best])
+        value, highest = float(sweep.values[best]), float(np.max(scores))
         if hi > lo:
             found = minimize_scalar(negative, bounds=(float(lo), float(hi)), method="bounded",
                                     options={"xatol": 1e-10})
-            if -found.fun >= np.max(scores):
-                value = float(found.x)
+            if -found.fun >= highest:
+                value, highest = float(found.x), float(-found.fun)
+        # The ends of the declared ranges are candidates too: a measure that grows towards
+        # one is largest there, between the last sample in range and the first out.
+        others = positions.values(before.state, robot.redundant)
+        for end in robot.motion.range_ends(sweep, others):
+            if end is None or not (arc.low <= end <= arc.high or cross):
+                continue
+            nearest = int(np.argmin(np.abs(sweep.values - end)))
+            try:
+                there = positions.solve([end], start=sweep.states[nearest],
+                                        parameters=(parameter,))
+            except UnreachableError:
+                continue
+            if positions.in_range(there) and float(_score(robot, name, there)) > highest:
+                value, highest, base = end, float(_score(robot, name, there)), sweep.states[nearest]
         state = positions.solve([value], start=base, parameters=(parameter,))
         return _finish(before, state, f"maximize={name}", jacobian_length,
                        crossed=arc.crossed(value), arc=arc, warnings=warnings)

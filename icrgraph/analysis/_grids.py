@@ -116,6 +116,14 @@ def redundancy_grid(robot: Robot, state: State, rate: Array,
             if len(values) < 2:
                 values = np.array([low, high])
                 step = high - low
+            elif robot.positions.range_of(robot.redundant[k]) is not None:
+                # the ends of the declared range are nodes: a clearance largest at an end is
+                # found there, not a fraction of a step short of it
+                tiny = 1e-9 * step
+                ends = [low] if values[0] - low > tiny and values[0] - step < low + tiny else []
+                tail = [high] if high - values[-1] > tiny and values[-1] + step > high - tiny \
+                    else []
+                values = np.concatenate([ends, values, tail])
         axes.append(values)
         wraps.append(bool(wrap))
         steps.append(step)

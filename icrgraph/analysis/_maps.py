@@ -24,6 +24,7 @@ from icrgraph._report import progress
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, TooLargeError
 from icrgraph.kinematics._state import Parameter
+from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._results import Evaluation
@@ -119,7 +120,7 @@ def singularity_map(
     orientation: float | Sequence[float] | None = None,
     bounds: tuple[float, float, float, float] | None = None,
     mode: Literal["fixed", "maximize"] = "fixed",
-    measure: str = "distance",
+    measure: str = DEFAULT_MEASURE,
     samples: int = 24,
     chunk: int = 20000,
     degrees: bool = False,
@@ -310,7 +311,7 @@ class SelfMotionCurve:
     robot: Robot
 
 
-def self_motion_curve(robot: Robot | Mechanism, *, measure: str = "distance",
+def self_motion_curve(robot: Robot | Mechanism, *, measure: str = DEFAULT_MEASURE,
                       jacobian_length: float = 1.0) -> SelfMotionCurve:
     """Trace a measure and 1/cond(J) along the self-motion (the first redundant parameter).
 

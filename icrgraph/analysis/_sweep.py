@@ -27,7 +27,7 @@ import numpy as np
 
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, Problem, SweepSpecError
-from icrgraph.measures import REGISTRY
+from icrgraph.measures import DEFAULT_MEASURE, REGISTRY
 
 __all__ = ["SweepSpec", "run_sweep"]
 
@@ -149,7 +149,7 @@ class SweepSpec:
     poses: dict[str, list[float]] = field(default_factory=dict)
     redundant: dict[str, list[float]] = field(default_factory=dict)
     design: dict[str, list[float]] = field(default_factory=dict)
-    measure: str = "distance"
+    measure: str = DEFAULT_MEASURE
     chunk: int = 20000
 
     @classmethod
@@ -200,7 +200,7 @@ class SweepSpec:
             check.add("the spec names no mechanism" if mechanism is None else
                       f"mechanism is {mechanism!r}, not a name", ("mechanism",),
                       "name a bundled mechanism or a YAML file: mechanism: baron2018-rpr")
-        measure = data.get("measure", "distance")
+        measure = data.get("measure", DEFAULT_MEASURE)
         if not isinstance(measure, str) or measure not in REGISTRY:
             check.add(f"measure is {measure!r}", ("measure",),
                       f"choose one of {', '.join(REGISTRY)}")

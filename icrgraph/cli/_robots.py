@@ -311,8 +311,9 @@ def add_view(commands: Any, want: Callable[[str], bool]) -> None:
                    help="the page to write")
     p.add_argument("--frames", type=int, default=121, metavar="N",
                    help="at most N frames (default 121)")
-    p.add_argument("--measure", default="distance", metavar="M",
-                   help="a robot's measure on the curve (default distance, in length units)")
+    chosen = registry()[2] if want("view") else None   # (a help of every command: no import)
+    p.add_argument("--measure", default=chosen, metavar="M",
+                   help=f"a robot's measure on the curve (default {chosen or 'the recommended'})")
     p.add_argument("--overwrite", action="store_true", help="replace FILE if it exists")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=cmd_view)
@@ -385,8 +386,8 @@ def add_map(commands: Any, want: Callable[[str], bool]) -> None:
                        "FROM:TO:COUNT for the worst over a range of orientations")
         p.add_argument("--maximize", action="store_true",
                        help="choose the redundant parameters for the largest value at each point")
-        p.add_argument("--measure", default="distance", choices=measures,
-                       help="the measure mapped (default distance)")
+        p.add_argument("--measure", default=registry()[2], choices=measures,
+                       help=f"the measure mapped (default {registry()[2]})")
         p.add_argument("--type", default="direct", choices=("direct", "inverse", "both"),
                        help="singularities of the direct kind (the measure, default), the "
                        "inverse kind (the legs' distance), or the smaller of the two")
@@ -404,8 +405,8 @@ def add_self_motion(commands: Any, want: Callable[[str], bool]) -> None:
     if want("self-motion"):
         measures, _, _ = registry()
         mechanism_argument(p)
-        p.add_argument("--measure", default="distance", choices=measures,
-                       help="the measure drawn (default distance)")
+        p.add_argument("--measure", default=registry()[2], choices=measures,
+                       help=f"the measure drawn (default {registry()[2]})")
         p.add_argument("--length", type=float, default=1.0, metavar="L",
                        help="characteristic length for the Jacobian's angular entries (default 1)")
         p.add_argument("-o", "--output", metavar="FILE", help="PNG, SVG or PDF")

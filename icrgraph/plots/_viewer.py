@@ -23,6 +23,7 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import cartesian, convex_hull
+from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 
@@ -60,7 +61,7 @@ def _shapes(m: Mechanism) -> list[dict[str, Any]]:
 MAX_FRAMES = 5000
 
 
-def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance"
+def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = DEFAULT_MEASURE
               ) -> dict[str, Any]:
     """Compute the viewer's frames and what it draws, as plain data.
 
@@ -244,7 +245,7 @@ class View:
                 'height="620" style="border:none"></iframe>')
 
 
-def view(mechanism: Mechanism, *, frames: int = 121, measure: str = "distance") -> View:
+def view(mechanism: Mechanism, *, frames: int = 121, measure: str = DEFAULT_MEASURE) -> View:
     """Build the interactive view of ``mechanism`` (see :func:`view_data`).
 
     Parameters

@@ -363,7 +363,83 @@ class Motion:
         high_end = "singularity" if upper else ("turn" if full else "assembly")
         low = max(lower) if lower else float(sweep.values[0])
         high = min(upper) if upper else float(sweep.values[-1])
+        # an actuator's declared range may end the arc first: there, exactly
+        cut_low, cut_high = self.range_ends(sweep, others, which)
+        if cut_low is not None and cut_low > low:
+            low, low_end = cut_low, "range"
+        if cut_high is not None and cut_high < high:
+            high, high_end = cut_high, "range"
         return Arc(sweep.parameter, here, low, high, low_end, high_end, tuple(sorted(roots)))
+
+    def range_ends(self, sweep: SelfMotion, others: Array, which: int = 0
+                   ) -> tuple[float | None, float | None]:
+        """Find where the actuators' declared ranges end the self-motion around its start.
+
+        The first value below and above the start where an actuator leaves its range,
+        bisected between the samples of ``sweep`` that bracket it (to 1e-12 of the parameter's
+        unit); None on a side that stays in range.
+
+        Parameters
+        ----------
+        sweep : SelfMotion
+            The sampled self-motion.
+        others : ndarray
+            The values of every redundant parameter at the start (the others held).
+        which : int
+            The parameter swept.
+
+        Returns
+        -------
+        tuple of float or None
+            The lower and the upper end.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> sweep = robot.self_motion()
+        >>> robot.motion.range_ends(sweep, robot.positions.values(robot.initial, robot.redundant))
+        (None, None)
+        """
+        positions = self.robot.positions
+        inside = sweep.in_range
+        start = sweep.start
+        if not inside[start]:
+            return None, None
+
+        def within(value: float, base: int) -> bool:
+            targets = np.array(others, dtype=np.float64)
+            targets[which] = value
+            try:
+                found = positions.solve(targets, start=sweep.states[base])
+            except UnreachableError:
+                return False
+            return bool(positions.in_range(found))
+
+        def edge(good: int, bad: int) -> float:
+            a, b = float(sweep.values[good]), float(sweep.values[bad])
+            for _ in range(80):   # bisection: in range at a, out at b
+                middle = 0.5 * (a + b)
+                if within(middle, good):
+                    a = middle
+                else:
+                    b = middle
+                if abs(b - a) <= 1e-12 * max(1.0, abs(a)):
+                    break
+            return a
+
+        low = high = None
+        k = start
+        while k > 0 and inside[k - 1]:
+            k -= 1
+        if k > 0:
+            low = edge(k, k - 1)
+        k = start
+        while k < len(inside) - 1 and inside[k + 1]:
+            k += 1
+        if k < len(inside) - 1:
+            high = edge(k, k + 1)
+        return low, high
 
     def no_redundancy(self) -> str:
         """Why the robot has no self-motion, in words (for messages).

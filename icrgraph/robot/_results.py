@@ -325,7 +325,8 @@ class Arc:
     low, high : float
         The arc's ends (radians, or file units).
     low_end, high_end : str
-        What ends it on each side: ``"singularity"``, ``"assembly"`` (the self-motion
+        What ends it on each side: ``"singularity"``, ``"range"`` (an actuator reaches the
+        end of its declared range first, there exactly), ``"assembly"`` (the self-motion
         cannot be assembled further), ``"turn"`` (a full turn without one) or ``"singular"``
         (the configuration itself is singular: the arc is empty).
     singularities : tuple of float
