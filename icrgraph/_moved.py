@@ -115,8 +115,8 @@ def as_attributes(package: str, lookup: Callable[[str], object]) -> Callable[[st
     >>> import warnings, icrgraph
     >>> with warnings.catch_warnings():
     ...     warnings.simplefilter("ignore")
-    ...     icrgraph.viewer.__name__
-    'icrgraph.plots._viewer'
+    ...     icrgraph.viewer.view is icrgraph.plots.view
+    True
     """
 
     def attribute(name: str) -> object:

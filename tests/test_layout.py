@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import sys
 import warnings
 from pathlib import Path
 
@@ -100,6 +101,7 @@ def test_no_module_is_over_the_limit():
 
 @pytest.mark.parametrize("old", sorted(MOVED))
 def test_a_moved_module_still_imports_with_a_warning_naming_its_home(old):
+    sys.modules.pop(f"icrgraph.{old}", None)   # (as a fresh process: an earlier use warned)
     with pytest.warns(DeprecationWarning, match=MOVED[old].replace(".", r"\.")):
         module = importlib.import_module(f"icrgraph.{old}")
     assert module is importlib.import_module(MOVED[old])

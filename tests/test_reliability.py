@@ -26,10 +26,17 @@ from icrgraph.icr._steps import BOUND, INVALID, OK, REST
 mpmath.mp.dps = 60
 
 
-def exact_centres(chain, points, axes):
+def exact_centres(chain, points, axes, digits=False):
     """Homogeneous centres ``(pairs, 3)`` of every body pair, by a null vector of the
-    velocity constraints computed in 60 digits; None where the chain is singular."""
+    velocity constraints computed in 60 digits (as mpmath numbers with ``digits``); None where
+    the chain is singular."""
     n = 3 * (len(chain.bodies) - 1)
+    # singular or not, by the floats of the same chain moved to the origin (a translation
+    # changes no motion; rows of x ~ 1e11 would read as a loss of rank)
+    moved = np.asarray(points, dtype=np.float64) - np.mean(points, axis=0)
+    values = np.linalg.svd(_float_rows(chain, moved, axes), compute_uv=False)
+    if len(values) >= n - 1 and values[n - 2] < 1e-6 * values[0]:
+        return None   # singular, or nearly: icrgraph must flag it
     rows = []
     for pair in chain.pairs:
         a, b = pair.bodies
@@ -54,11 +61,7 @@ def exact_centres(chain, points, axes):
                 for k in range(3):
                     row[3 * body + k] += sign * coefficients[k]
             rows.append(row[3:])
-    matrix = np.array([[float(v) for v in row] for row in rows])
-    values, vh = np.linalg.svd(matrix)[1:]
-    if len(values) >= n - 1 and values[n - 2] < 1e-6 * values[0]:
-        return None   # singular, or nearly: icrgraph must flag it
-    pivot = int(np.argmax(np.abs(vh[-1])))
+    pivot = int(np.argmax(np.abs(np.linalg.svd(_float_rows(chain, moved, axes))[2][-1])))
     others = [k for k in range(n) if k != pivot]
     a = mpmath.matrix([[rows[r][k] for k in others] for r in range(len(rows))])
     rhs = mpmath.matrix([-rows[r][pivot] for r in range(len(rows))])
@@ -74,8 +77,32 @@ def exact_centres(chain, points, axes):
         w = twist[3 * j] - twist[3 * i]
         vx = twist[3 * j + 1] - twist[3 * i + 1]
         vy = twist[3 * j + 2] - twist[3 * i + 2]
-        out.append([float(-vy), float(vx), float(w)])
-    return np.array(out)
+        out.append([-vy, vx, w] if digits else [float(-vy), float(vx), float(w)])
+    return out if digits else np.array(out)
+
+
+def _float_rows(chain, points, axes):
+    """The velocity constraints of the chain in floats (for its rank only)."""
+    rows = []
+    for pair in chain.pairs:
+        a, b = pair.bodies
+        if pair.kind == "R":
+            x, y = points[pair.point]
+            equations = [(-y, 1, 0), (x, 0, 1)]
+        else:
+            if pair.axis_pins is not None:
+                s, e = pair.axis_pins
+                d, (x, y) = points[e] - points[s], points[s]
+            else:
+                d, (x, y) = axes[pair.axis_joint], points[pair.axis_joint]
+            nx, ny = -d[1], d[0]
+            equations = [(1, 0, 0), (nx * -y + ny * x, nx, ny)]
+        for coefficients in equations:
+            row = np.zeros(3 * len(chain.bodies))
+            for body, sign in ((b, 1), (a, -1)):
+                row[3 * body: 3 * body + 3] += sign * np.asarray(coefficients, dtype=float)
+            rows.append(row[3:])
+    return np.array(rows)
 
 
 CASES = [("fourbar", ()), ("slider-crank", ()), ("offset-slider-crank", ()),
@@ -328,3 +355,58 @@ def test_files_written_get_the_permissions_of_a_new_file(tmp_path):
     finally:
         os.umask(umask)
     assert stat.S_IMODE((tmp_path / "out.txt").stat().st_mode) == 0o644
+
+
+def _exact_sines(got, want, points):
+    """The sine of the angle between each computed and exact centre, as unit homogeneous
+    vectors in the mechanism's frame, all in 60 digits (the floats given are exact numbers)."""
+    mp = mpmath.mpf
+    centre = [sum(mp(float(p[k])) for p in points) / len(points) for k in range(2)]
+    spread = mpmath.sqrt(sum((mp(float(p[0])) - centre[0]) ** 2 + (mp(float(p[1])) - centre[1])
+                             ** 2 for p in points) / len(points))
+
+    def local(h):
+        x, y, w = (mp(v) if not isinstance(v, mpmath.mpf) else v for v in h)
+        v = [(x - centre[0] * w) / spread, (y - centre[1] * w) / spread, w]
+        norm = mpmath.sqrt(sum(c * c for c in v))
+        return [c / norm for c in v]
+
+    out = []
+    for g, e in zip(got, want, strict=True):
+        if not np.all(np.isfinite(g)):
+            out.append(math.nan)
+            continue
+        a, b = local([float(v) for v in g]), local(e)
+        cross = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        out.append(float(mpmath.sqrt(sum(c * c for c in cross))))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("offset", [1e6, 1e9, 1e11])
+@pytest.mark.parametrize(("name", "without"), [("fourbar", ()), ("slider-crank", ()),
+                                               ("watt-sixbar", ()), ("baron2018-rpr", ("4",))])
+def test_far_from_the_origin_a_centre_is_within_the_bound_or_flagged_with_a_true_estimate(
+        name, without, offset):
+    """The coordinates as given carry a rounding of EPS |x|: far from the origin that is
+    larger than the bound, and the estimates must say so (a four-bar at 1e11 was said to be
+    within 1e-8 while its ICR(2,4) was 3.4e-6 of its size off)."""
+    m = icrgraph.load(name)
+    plan = icr_plan(m, without=without)
+    rng = np.random.default_rng(int(offset) % 997)
+    checked = 0
+    for _ in range(6):
+        points = (m.points + rng.uniform(-1, 1, m.points.shape) * m.size / 8
+                  + offset * rng.uniform(-1, 1, 2))
+        centres = plan.evaluate(points, m.axes)
+        exact = exact_centres(plan.chain, points, m.axes, digits=True)
+        if exact is None:
+            continue
+        error = _exact_sines(centres.homogeneous, exact, points)
+        plain = centres.flags == OK
+        defined = np.isfinite(error) & (centres.flags != REST)
+        assert (error[plain] <= BOUND).all(), (offset, error[plain].max())
+        # every estimate, flagged or not, is at least the error it estimates
+        assert (error[defined] <= centres.error[defined] + 1e-15).all(), (
+            offset, (error - centres.error)[defined].max())
+        checked += 1
+    assert checked >= 3

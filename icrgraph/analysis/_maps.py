@@ -70,7 +70,7 @@ class SingularityMap:
     >>> import icrgraph
     >>> found = singularity_map(icrgraph.load("3rpr"), grid=6)
     >>> found.values.shape, found.measure, found.kind
-    ((6, 6), 'distance', 'direct')
+    ((6, 6), 'projective', 'direct')
     """
 
     xs: Array

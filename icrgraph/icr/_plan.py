@@ -18,14 +18,16 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._memo import memo
-from icrgraph._types import Array, Bools
+from icrgraph._types import Array, Bools, Codes
 from icrgraph.backend._config import one_blas_thread
 from icrgraph.errors import MobilityError, TooLargeError
 from icrgraph.geometry import Frame
 from icrgraph.icr._centres import Centres
 from icrgraph.icr._numeric import evaluate_local
 from icrgraph.icr._steps import (
+    BOUND,
     EPS,
+    INACCURATE,
     INVALID,
     JOINT,
     KENNEDY,
@@ -188,6 +190,7 @@ class ICRPlan(Steps):
         fast = self._compiled_evaluate(batch, axes_batch, check, backend)
         world, methods, error, flags, singular = (
             self._evaluate(batch, axes_batch, check) if fast is None else fast)
+        self._add_input_rounding(batch, error, flags)
         if single:
             return Centres(self.chain, world[0], methods[0], self.rest, error[0], flags[0],
                            singular[0])
@@ -339,6 +342,29 @@ class ICRPlan(Steps):
             singular[rows] = sing
         return world, methods, error, flags, singular
 
+    def _add_input_rounding(self, batch: Array, error: Array, flags: Codes) -> None:
+        """Add to each estimate the rounding the coordinates carry as given, in place.
+
+        A coordinate ``x`` of the world is known to ``EPS |x|``; in the mechanism's frame
+        (its joints' centre, its size as the unit) that is ``EPS |x| / size``, which a
+        mechanism far from the origin (a four-bar at 1e11) makes larger than every rounding
+        of the arithmetic after it. The estimates of the steps, propagated from a rounding of
+        their inputs of ``SAFETY EPS``, scale with it (they are linear in it: scaling every
+        seed by ``1 + |x| / size`` is an upper bound); a centre it takes past the bound is
+        flagged. A pin's centre is the pin as given: exact.
+        """
+        with np.errstate(invalid="ignore", over="ignore"):
+            frame = Frame(np.where(np.isfinite(batch), batch, 0.0))
+            reach = np.max(np.abs(batch), axis=(1, 2), initial=0.0)
+            inflation = 1.0 + np.nan_to_num(reach / frame.scale, nan=0.0, posinf=0.0)
+        if not np.any(inflation > 2.0):   # near the origin: the estimates hold as they are
+            return
+        pinned = np.zeros(error.shape[1], dtype=bool)
+        pinned[[at for at, _ in self._pins]] = True
+        grown = np.where(pinned, error, error * inflation[:, None])
+        error[:] = grown
+        flags[(flags == OK) & ~(error <= BOUND)] = INACCURATE
+
     @memo
     def _pins(self) -> tuple[tuple[int, int], ...]:
         """The body pairs whose centre is a pin, as (pair index, joint index).
@@ -428,87 +454,9 @@ class ICRPlan(Steps):
         >>> plan.derivation("1", "7")[-1]
         ('ICR(1,7)', '(ICR(1,3) × ICR(3,7)) × (ICR(1,2) × ICR(2,7))')
         """
-        from icrgraph._report import latex_text
+        from icrgraph.icr._symbolic import derivation
 
-        key = self.chain.pair_of(a, b)
-        times = r" \times " if latex else " × "
-        # every name from the file, in LaTeX, as text (a name may hold any character)
-        label = latex_text if latex else str
-        joints = [label(joint.name) for joint in self.chain.mechanism.joints]
-        sources = [label(pair.source) for pair in self.chain.pairs]
-
-        def name(pair: tuple[int, int]) -> str:
-            i, j = (label(self.chain.bodies[k]) for k in pair)
-            return rf"\mathrm{{ICR}}(\text{{{i}}},\text{{{j}}})" if latex else f"ICR({i},{j})"
-
-        def symbol(letter: str, joint: str) -> str:
-            return rf"{letter}_{{\text{{{joint}}}}}" if latex else f"{letter}_{joint}"
-
-        by_pair = {step.pair: step for step in self.steps}
-        used: set[tuple[int, int]] = set()
-        todo = [key]
-        while todo:   # the centres the first two lines of each meet depend on
-            at = todo.pop()
-            if at in used:
-                continue
-            used.add(at)
-            step = by_pair[at]
-            if step.method is How.KENNEDY:
-                i, j = at
-                for k in step.via[:max(0, 2 - len(step.lines))]:
-                    todo += [ordered_pair(i, k), ordered_pair(k, j)]
-            elif step.method is How.SAME:
-                todo.append(step.twin)
-        out = []
-        for step in self.steps:
-            if step.pair not in used:
-                continue
-            if step.method is How.JOINT:
-                pair = self.chain.pairs[step.joint]
-                source = sources[step.joint]
-                if pair.ratio is not None:
-                    c1, c2 = (joints[k] for k in pair.pins)
-                    r = f"{pair.fraction:.6g}"
-                    text = (f"{c1} + {r} ({c2} - {c1}): the contact of {source}, on the "
-                            "line of its profiles' centres")
-                elif pair.joint_kind.centre == "point":
-                    pin = joints[pair.pin]
-                    text = f"({symbol('x', pin)}, {symbol('y', pin)}, 1): the pin {pin}"
-                elif pair.axis_pins is not None:
-                    s1, s2 = (joints[k] for k in pair.pins)
-                    text = (f"the direction normal to {s1}{s2} (at infinity): "
-                            f"({symbol('y', s1)} - {symbol('y', s2)}, "
-                            f"{symbol('x', s2)} - {symbol('x', s1)}, 0)")
-                else:
-                    slide = joints[pair.slide_axis]
-                    text = (f"(-{symbol('v', slide)}, {symbol('u', slide)}, 0): the direction "
-                            f"normal to the slide {slide} (at infinity)")
-            elif step.method is How.KENNEDY:
-                i, j = step.pair
-                lines = [f"n_{sources[k]}" for k in step.lines[:2]]
-                lines += [f"({name(ordered_pair(i, k))}{times}{name(ordered_pair(k, j))})"
-                          for k in step.via[:max(0, 2 - len(lines))]]
-                text = times.join(lines)
-                for k in step.lines[:2]:   # the given line, named first
-                    pair = self.chain.pairs[k]
-                    how, p, q = pair.joint_kind.line(pair)
-                    pin, other = joints[p], joints[q]
-                    if how == "normal":
-                        given = (f"({symbol('u', other)}, {symbol('v', other)}, "
-                                f"-{symbol('u', other)} {symbol('x', pin)} - "
-                                f"{symbol('v', other)} {symbol('y', pin)}): the normal to "
-                                f"{sources[k]}'s slot or face through {pin}")
-                    else:
-                        given = (f"({symbol('x', pin)}, {symbol('y', pin)}, 1){times}"
-                                f"({symbol('x', other)}, {symbol('y', other)}, 1): the common "
-                                f"normal of {sources[k]}, through {pin} and {other}")
-                    out.append((f"n_{sources[k]}", given))
-            elif step.method is How.SAME:
-                text = f"{name(step.twin)} (the two bodies at relative rest share it)"
-            else:
-                text = "from velocity analysis (closure stalls here)"
-            out.append((name(step.pair), text))
-        return out
+        return derivation(self, a, b, latex)
 
     def symbolic(self) -> dict[tuple[int, int], Any]:
         """Return sympy 3-vectors of every centre closure reaches, keyed by body pair.
@@ -532,89 +480,9 @@ class ICRPlan(Steps):
         >>> forms[(0, 1)].T
         Matrix([[x_O2, y_O2, 1]])
         """
-        import sympy
+        from icrgraph.icr._symbolic import symbolic
 
-        s = self.symbols
-        joints = self.chain.mechanism.joints
-        # a generic point: each symbol an independent random value (no coincidence of it is
-        # a property of the geometry)
-        rng = np.random.default_rng(20180627)
-        point = {symbol: float(v) for symbol, v in zip(
-            s.values(), rng.uniform(-1.0, 1.0, len(s)), strict=True)}
-
-        def numeric(vector: Any) -> Array:
-            found = np.array([float(c.xreplace(point)) for c in vector], dtype=np.float64)
-            return found / max(float(np.linalg.norm(found)), 1e-300)
-
-        h: dict[tuple[int, int], Any] = {}
-        at: dict[tuple[int, int], Array] = {}   # each centre at the generic point, unit
-        for step in self.steps:
-            if step.method is How.JOINT:
-                h[step.pair] = self._joint_form(step, s)
-                at[step.pair] = numeric(h[step.pair])
-            elif step.method is How.KENNEDY:
-                i, j = step.pair
-                lines: list[tuple[Any, Array]] = []
-                for k in step.lines:
-                    pair = self.chain.pairs[k]
-                    how, p, q = pair.joint_kind.line(pair)
-                    name, other = joints[p].name, joints[q].name
-                    if how == "normal":   # u (x - x_pin) + v (y - y_pin) = 0
-                        u, v = s[f"u_{other}"], s[f"v_{other}"]
-                        line = sympy.Matrix([u, v, -u * s[f"x_{name}"] - v * s[f"y_{name}"]])
-                    else:
-                        line = sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1]).cross(
-                            sympy.Matrix([s[f"x_{other}"], s[f"y_{other}"], 1]))
-                    lines.append((line, numeric(line)))
-                for k in step.via:
-                    a_, b_ = ordered_pair(i, k), ordered_pair(k, j)
-                    if a_ in h and b_ in h:
-                        joined = np.cross(at[a_], at[b_])
-                        if np.linalg.norm(joined) > _GENERIC:   # two centres apart: a line
-                            lines.append((h[a_].cross(h[b_]), joined / np.linalg.norm(joined)))
-                meet = _first_meet(lines)
-                if meet is not None:
-                    (l1, _), (l2, _), where = meet
-                    h[step.pair], at[step.pair] = l1.cross(l2), where
-            elif step.method is How.SAME and step.same in h:
-                h[step.pair], at[step.pair] = h[step.twin], at[step.twin]
-        return h
-
-    def _joint_form(self, step: Step, s: dict[str, Any]) -> Any:
-        """Return the sympy 3-vector of the centre a joint gives (a pin, a contact, a slide)."""
-        import sympy
-
-        joints = self.chain.mechanism.joints
-        pair = self.chain.pairs[step.joint]
-        if pair.ratio is not None:   # a contact: on its centres' line, at the ratio
-            a, b = (joints[p].name for p in pair.pins)
-            r = sympy.nsimplify(pair.fraction)
-            return sympy.Matrix([s[f"x_{a}"] + r * (s[f"x_{b}"] - s[f"x_{a}"]),
-                                 s[f"y_{a}"] + r * (s[f"y_{b}"] - s[f"y_{a}"]), 1])
-        if pair.joint_kind.centre == "point":
-            name = joints[pair.pin].name
-            return sympy.Matrix([s[f"x_{name}"], s[f"y_{name}"], 1])
-        if pair.axis_pins is not None:
-            a, b = (joints[p].name for p in pair.pins)
-            return sympy.Matrix([-(s[f"y_{b}"] - s[f"y_{a}"]), s[f"x_{b}"] - s[f"x_{a}"], 0])
-        name = joints[pair.slide_axis].name
-        return sympy.Matrix([-s[f"v_{name}"], s[f"u_{name}"], 0])
-
-
-#: Below this, two unit vectors at the generic point are the same (their cross product's norm):
-#: an identity of the construction, not of a configuration.
-_GENERIC = 1e-8
-
-
-def _first_meet(lines: list[tuple[Any, Array]]) -> tuple[Any, Any, Array] | None:
-    """Return the first two of ``lines`` (best first) not one line at the generic point."""
-    for first in range(len(lines)):
-        for second in range(first + 1, len(lines)):
-            where = np.cross(lines[first][1], lines[second][1])
-            norm = float(np.linalg.norm(where))
-            if norm > _GENERIC:
-                return lines[first], lines[second], where / norm
-    return None
+        return symbolic(self)
 
 
 # -- public functions -----------------------------------------------------------------------

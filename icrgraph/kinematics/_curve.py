@@ -42,6 +42,14 @@ class Curve:
     ends : tuple of str
         Why each end stopped, where it is not closed ("singular configuration", "no
         assembly", "the most points").
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.kinematics import PositionModel
+    >>> curve = trace_curve(PositionModel(icrgraph.load("fourbar"), driven=True))
+    >>> curve.closed, curve.ends, curve.tangents.shape[0] == len(curve.states)
+    (True, (), True)
     """
 
     states: list[State]
