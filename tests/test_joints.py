@@ -573,3 +573,34 @@ def test_a_cam_is_written_back_as_it_was_read(tmp_path):
     for m in (icrgraph.load("cam-follower"), *CAMS[:8]):
         again = Mechanism.from_yaml(m.to_yaml())
         assert again.joints == m.joints
+
+
+PLANETARY = """name: planetary
+ground: 1
+links: {1: {label: ring}, 2: {label: arm}, 3: {label: planet}}
+joints:
+  O: {type: R, links: [1, 2], at: [0, 0], actuated: true}
+  P: {type: R, links: [2, 3], at: [1.75, 0]}
+  G: {type: KIND, links: [3, 1], at: [3, 0], centres: [P, O], radii: [1.25, -3]}
+  Q: {type: point, links: [3], at: [1.75, 0.5]}
+"""
+
+
+@pytest.mark.parametrize("kind", ["gear", "rolling"])
+def test_a_planet_turns_continuously_over_two_turns_of_its_arm(kind):
+    """Ring fixed: no slip at the contact gives the planet's absolute turn
+    θ_planet = θ_arm (1 - r_ring / r_planet), whatever the arm has turned (the angle of the
+    line of centres, wrapped, once made the planet jump by a fraction of a turn each time the
+    arm passed half a turn)."""
+    from icrgraph.analysis._centrodes import drive_linkage
+
+    m = icrgraph.Mechanism.from_yaml(PLANETARY.replace("KIND", kind))
+    _, _, reached, states = drive_linkage(m, values=np.radians(np.linspace(0, 720, 241)))
+    assert len(reached) == 241
+    model = icrgraph.kinematics.PositionModel(m, driven=True)
+    points = model.points(states)
+    p, q = points[:, m.joint_index("P")], points[:, m.joint_index("Q")]
+    planet = np.unwrap(np.arctan2(q[:, 1] - p[:, 1], q[:, 0] - p[:, 0])) - np.pi / 2
+    arm = np.unwrap(np.arctan2(p[:, 1], p[:, 0]))
+    assert arm[-1] == pytest.approx(4 * np.pi)
+    np.testing.assert_allclose(planet, arm * (1 - 3 / 1.25), atol=1e-9)

@@ -293,6 +293,17 @@ class Rolling(Revolute):
         return _contact_equations(model, j, z, platform, touching=True)
 
 
+def _carrier(m: Mechanism, joint: Joint) -> str | None:
+    """Return the link (not a profile's own) holding both profiles' centres, ground first."""
+    if not joint.centres:
+        return None
+    first, second = (set(m.joints[m.joint_index(c)].links) for c in joint.centres)
+    common = (first & second) - set(joint.links)
+    if m.ground in common:
+        return m.ground
+    return min(common) if common else None
+
+
 def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
                        touching: bool) -> tuple[Array, Array]:
     """Write a gear mesh's equation and, with ``touching``, its profiles held together.
@@ -310,10 +321,20 @@ def _contact_equations(model: PositionModel, j: int, z: Array, platform: Array,
     pb, dpb = model.joint_point(z, platform, jb)
     d, dd = pb - pa, dpb - dpa                                   # (N, 2), (N, 2, n)
     norm2 = (d * d).sum(-1)
-    phi = np.arctan2(d[:, 1], d[:, 0])
-    dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
-    ref = model.reference[jb] - model.reference[ja]
-    turn = wrap(phi - math.atan2(ref[1], ref[0]))
+    carrier = _carrier(m, joint)
+    if carrier is not None:
+        # The line of the centres is fixed in the link that holds both (the ground, or a
+        # planet's arm): its turn is that link's, continuous however far it goes round (the
+        # angle of the line itself, wrapped, jumped by 2π r_a / r_b past half a turn).
+        _, turn, kc = model.pose(z, platform, carrier)
+        dphi = np.zeros_like(dd[:, 0])
+        if kc is not None:
+            dphi[:, kc + 2] = 1.0
+    else:
+        phi = np.arctan2(d[:, 1], d[:, 0])
+        dphi = (d[:, 0, None] * dd[:, 1] - d[:, 1, None] * dd[:, 0]) / norm2[:, None]
+        ref = model.reference[jb] - model.reference[ja]
+        turn = wrap(phi - math.atan2(ref[1], ref[0]))
     _, tha, ka = model.pose(z, platform, a)
     _, thb, kb = model.pose(z, platform, b)
     residual = [ra * (tha - turn) + rb * (thb - turn)]
