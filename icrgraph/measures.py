@@ -35,8 +35,8 @@ from icrgraph._types import Array, Bools
 from icrgraph.errors import UnknownNameError
 from icrgraph.geometry import AT_INFINITY
 
-__all__ = ["DEFAULT_MEASURE", "REGISTRY", "CentreSet", "Measure", "fit_for_maximizing",
-           "hull_area", "markdown_table", "measure"]
+__all__ = ["DEFAULT_MEASURE", "LENGTH_MEASURE", "REGISTRY", "CentreSet", "Measure",
+           "fit_for_maximizing", "hull_area", "markdown_table", "measure"]
 
 
 # Two directions closer than this (sine of their angle) are the same point at infinity.
@@ -551,6 +551,9 @@ REGISTRY: dict[str, Measure] = {m.name: m for m in (
 #: The measure of a robot's distance to singularity that icrgraph maximizes and plans by when
 #: none is named: it vanishes at every singularity, centres at infinity included.
 DEFAULT_MEASURE = "projective"
+#: The measure where a length is needed (compared with the legs' distances): the smallest
+#: distance between the platform's centres, in the file's unit.
+LENGTH_MEASURE = "distance"
 
 # names of icrgraph 0.2, kept with a warning (one spelling: maximize)
 __getattr__ = renamed(__name__, {"DEFAULT_MAXIMISE": "DEFAULT_MEASURE",

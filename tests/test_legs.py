@@ -103,8 +103,8 @@ def test_maps_of_the_inverse_kind_and_of_both():
 
     robot = Robot(icrgraph.load("3rrr"))
     inverse = singularity_map(robot, grid=12, kind="inverse")
-    direct = singularity_map(robot, grid=12)
-    both = singularity_map(robot, grid=12, kind="both")
+    direct = singularity_map(robot, grid=12, measure="distance")
+    both = singularity_map(robot, grid=12, kind="both")   # (a length: distance, by default)
     reachable = np.isfinite(inverse.values)
     assert reachable.sum() > 5
     # each grid point placed again here, its legs measured from its joints

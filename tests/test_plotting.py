@@ -176,7 +176,7 @@ def test_before_and_after(robot, tmp_path):
 
 
 def test_map_values_and_colour_bar(robot, tmp_path):
-    result = maps.singularity_map(robot, grid=15)
+    result = maps.singularity_map(robot, grid=15, measure="distance")
     assert result.values.shape == (15, 15)
     # One grid point against the paper's construction: the platform moved to (x, y), the
     # moving base as in the file; S, R and T from line intersections.

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 import icrgraph
 from icrgraph.icr._plan import icr_plan
-from icrgraph.icr._steps import BOUND, INVALID, OK, REST
+from icrgraph.icr._steps import BOUND, INVALID, OK, REST, SINGULAR, STILL
 
 mpmath.mp.dps = 60
 
@@ -410,3 +410,71 @@ def test_far_from_the_origin_a_centre_is_within_the_bound_or_flagged_with_a_true
             offset, (error - centres.error)[defined].max())
         checked += 1
     assert checked >= 3
+
+
+def _exact_motion_ranks(chain, points):
+    """Each pair's centre over every motion, in exact rational arithmetic: the dimension of
+    the span of its homogeneous centres over a basis of the motions, and the centre where
+    that is 1 (R pairs only, as the configurations here have)."""
+    from fractions import Fraction
+
+    import sympy
+
+    rows = []
+    for pair in chain.pairs:
+        a, b = pair.bodies
+        x, y = (Fraction(float(v)) for v in points[pair.point])
+        for coefficients in ((-y, 1, 0), (x, 0, 1)):
+            row = [Fraction(0)] * (3 * len(chain.bodies))
+            for body, sign in ((b, 1), (a, -1)):
+                for k in range(3):
+                    row[3 * body + k] += sign * coefficients[k]
+            rows.append(row[3:])
+    basis = sympy.Matrix(rows).nullspace()
+    out = []
+    for i, j in chain.body_pairs:
+        centres = []
+        for v in basis:
+            twist = [0, 0, 0, *list(v)]
+            w = twist[3 * j] - twist[3 * i]
+            vx = twist[3 * j + 1] - twist[3 * i + 1]
+            vy = twist[3 * j + 2] - twist[3 * i + 2]
+            centres.append([-vy, vx, w])
+        span = sympy.Matrix(centres)
+        rank = span.rank()
+        unique = None
+        if rank == 1:
+            row = next(r for r in span.tolist() if any(r))
+            unique = np.array([float(c) for c in row])
+        out.append((rank, unique))
+    return len(basis), out
+
+
+def test_at_a_singular_configuration_each_centre_is_what_every_motion_makes_it():
+    """The Stephenson six-bar without link 5, its crank locked: the frame, rocker 3 and
+    coupler 4 form a triangle of pins A, B0, B, rigid but where the three are in line, where it
+    flexes. There ICR(1,3), ICR(1,4) and ICR(3,4) are defined (they were said never to move
+    relative), ICR(1,6) and ICR(3,6) depend on the motion (they were given as joint C), and
+    ICR(4,6) is C whatever the motion."""
+    m = icrgraph.load("stephenson-sixbar")
+    plan = icr_plan(m, without=["5"])
+    points = m.points.copy()
+    points[m.joint_index("A")] = [1.0, 2.0]
+    points[m.joint_index("B0")] = [5.0, 0.0]
+    points[m.joint_index("B")] = [7.0, -1.0]     # exactly on the line A-B0
+    motions, exact = _exact_motion_ranks(plan.chain, points)
+    assert motions == 2
+    centres = plan.evaluate(points)
+    assert centres.singular
+    for k, (rank, unique) in enumerate(exact):
+        flag = int(centres.flags[k])
+        if rank == 0:
+            assert flag in (REST, STILL), (centres.pairs[k], flag)
+        elif rank == 1:
+            assert flag == OK, (centres.pairs[k], flag)
+            got = centres.homogeneous[k]
+            assert np.linalg.norm(np.cross(got / np.linalg.norm(got),
+                                           unique / np.linalg.norm(unique))) < 1e-9
+        else:
+            assert flag == SINGULAR, (centres.pairs[k], flag)
+    assert sorted(rank for rank, _ in exact) == [1, 1, 1, 1, 2, 2]

@@ -24,7 +24,7 @@ from icrgraph._report import progress
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, TooLargeError
 from icrgraph.kinematics._state import Parameter
-from icrgraph.measures import DEFAULT_MEASURE
+from icrgraph.measures import DEFAULT_MEASURE, LENGTH_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._results import Evaluation
@@ -120,7 +120,7 @@ def singularity_map(
     orientation: float | Sequence[float] | None = None,
     bounds: tuple[float, float, float, float] | None = None,
     mode: Literal["fixed", "maximize"] = "fixed",
-    measure: str = DEFAULT_MEASURE,
+    measure: str | None = None,
     samples: int = 24,
     chunk: int = 20000,
     degrees: bool = False,
@@ -147,8 +147,10 @@ def singularity_map(
     mode : {"fixed", "maximize"}
         Redundant parameters as in the file, or the best of ``samples`` values of them at
         each point (evenly over a turn for one angle, at random over their box otherwise).
-    measure : str
-        A measure of :data:`~icrgraph.measures.REGISTRY`.
+    measure : str, optional
+        A measure of :data:`~icrgraph.measures.REGISTRY` (default
+        :data:`~icrgraph.measures.DEFAULT_MEASURE`; with ``kind="both"``, ``"distance"``, as
+        the legs' distances it is compared with are lengths).
     samples : int
         Values of the redundancy tried per point with ``mode="maximize"``.
     chunk : int
@@ -182,6 +184,8 @@ def singularity_map(
     ((12, 12), True)
     """
     robot = _robot(robot)
+    if measure is None:   # the recommended one; "both" compares lengths: the distance
+        measure = LENGTH_MEASURE if kind == "both" else DEFAULT_MEASURE
     lookup(measure)
     if not isinstance(grid, int | np.integer) or grid < 2:
         raise IcrGraphError(f"the grid needs at least 2 points a side; got {grid}")
@@ -319,8 +323,10 @@ def self_motion_curve(robot: Robot | Mechanism, *, measure: str = DEFAULT_MEASUR
     ----------
     robot : Robot or Mechanism
         A kinematically redundant robot.
-    measure : str
-        A measure of :data:`~icrgraph.measures.REGISTRY`.
+    measure : str, optional
+        A measure of :data:`~icrgraph.measures.REGISTRY` (default
+        :data:`~icrgraph.measures.DEFAULT_MEASURE`; with ``kind="both"``, ``"distance"``, as
+        the legs' distances it is compared with are lengths).
     jacobian_length : float
         The characteristic length of the Jacobian's angular entries.
 

@@ -215,7 +215,7 @@ def cmd_map(args: argparse.Namespace) -> int:
     ax = plotting.plot_singularity_map(result)
     plotting.save(ax, path, overwrite=args.overwrite, dpi=args.dpi)
     reachable = np.isfinite(result.values)
-    summary = {"mechanism": m.name, "measure": args.measure, "type": args.type,
+    summary = {"mechanism": m.name, "measure": result.measure, "type": args.type,
                "grid": args.grid,
                "reachable": float(reachable.mean()),
                "smallest": float(np.min(result.values[reachable])) if reachable.any() else None,
@@ -228,8 +228,8 @@ def cmd_map(args: argparse.Namespace) -> int:
         print_json(summary)
         return 0
     if reachable.any():
-        what = {"direct": args.measure, "inverse": "inverse (leg) distance",
-                "both": f"the smaller of {args.measure} and the inverse distance"}[args.type]
+        what = {"direct": result.measure, "inverse": "inverse (leg) distance",
+                "both": f"the smaller of {result.measure} and the inverse distance"}[args.type]
         print(f"{m.name}: {what} over a {args.grid} x {args.grid} grid, "
               f"{reachable.mean():.0%} reachable, from {summary['smallest']:.4g} to "
               f"{summary['largest']:.4g}")
@@ -386,8 +386,9 @@ def add_map(commands: Any, want: Callable[[str], bool]) -> None:
                        "FROM:TO:COUNT for the worst over a range of orientations")
         p.add_argument("--maximize", action="store_true",
                        help="choose the redundant parameters for the largest value at each point")
-        p.add_argument("--measure", default=registry()[2], choices=measures,
-                       help=f"the measure mapped (default {registry()[2]})")
+        p.add_argument("--measure", default=None, choices=measures,
+                       help=f"the measure mapped (default {registry()[2]}; distance with "
+                       "--type both, which compares lengths)")
         p.add_argument("--type", default="direct", choices=("direct", "inverse", "both"),
                        help="singularities of the direct kind (the measure, default), the "
                        "inverse kind (the legs' distance), or the smaller of the two")

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from icrgraph._types import Array
+from icrgraph._types import Array, Bools, Codes
 from icrgraph.geometry import join, unit
 from icrgraph.icr._steps import (
     BOUND,
@@ -120,13 +120,18 @@ class _Found:
     """Velocity analysis of a batch.
 
     Unit centres, their error estimates, which pairs are at rest at that instant, and which
-    configurations are singular.
+    configurations are singular. At a singular configuration (more than one instantaneous
+    motion) a pair's centre is the same for every motion where the pair's relative twists
+    over the motions are parallel (``dependent`` False: the centre given, by velocity
+    analysis), depends on the motion where they are not (``dependent`` True), and the pair is
+    at rest where they all vanish (``still``).
     """
 
     centres: Array
     error: Array
     still: npt.NDArray[np.bool_]
     singular: npt.NDArray[np.bool_]
+    dependent: npt.NDArray[np.bool_] | None = None
 
 
 class _Velocity:
@@ -144,7 +149,8 @@ class _Velocity:
     def rows(self, rows: npt.NDArray[np.intp]) -> _Found:
         if self._all is not None:
             a = self._all
-            return _Found(a.centres[rows], a.error[rows], a.still[rows], a.singular[rows])
+            return _Found(a.centres[rows], a.error[rows], a.still[rows], a.singular[rows],
+                          None if a.dependent is None else a.dependent[rows])
         return velocity_local(self.chain, self.local[rows], self.axes[rows])
 
 
@@ -178,7 +184,41 @@ def velocity_local(chain: Chain, local: Array, axes: Array) -> _Found:
         error = SAFETY * EPS / (gap[:, None] * size)
         unit_centres = centres / size[..., None]
     error = np.where(still | singular[:, None], np.inf, error)
-    return _Found(np.where(still[..., None], 0.0, unit_centres), error, still, singular)
+    unit_centres = np.where(still[..., None], 0.0, unit_centres)
+    dependent = np.zeros(still.shape, dtype=bool)
+    for row in np.flatnonzero(singular):
+        k = int(rank[row])
+        gap = float(values[row, k - 1] / largest[row, 0]) if k > 0 else 1.0
+        _motions(chain, vh[row, k:], gap, int(row), unit_centres, error, still, dependent)
+    return _Found(unit_centres, error, still, singular, dependent)
+
+
+def _motions(chain: Chain, basis: Array, gap: float, row: int, centres: Array, error: Array,
+             still: Bools, dependent: Bools) -> None:
+    """Each pair's centre over every motion of a singular configuration, in place.
+
+    The pair's homogeneous centre is linear in the motion: over a basis of the motions it
+    spans a space of dimension 0 (at rest at this instant), 1 (one centre for every motion:
+    given, with the error of the null space's own gap, relative to the constraints'
+    largest singular value) or more (it depends on the motion).
+    """
+    per_motion = centres_from_twists(chain, body_twists(chain, basis))   # (k, pairs, 3)
+    stacked = np.transpose(per_motion, (1, 0, 2))                       # (pairs, k, 3)
+    sigma = np.linalg.svd(stacked, compute_uv=False)                   # (pairs, min(k, 3))
+    scale = max(float(sigma[:, 0].max(initial=0.0)), 1e-300)
+    nonzero = sigma[:, 0] > 1e3 * EPS * scale
+    spread = np.where(nonzero, sigma[:, 1] / np.maximum(sigma[:, 0], 1e-300), 0.0) \
+        if sigma.shape[1] > 1 else np.zeros(len(sigma))
+    several = nonzero & (spread > 1e3 * RANK_TOLERANCE)
+    one = nonzero & ~several
+    for at in np.flatnonzero(one):
+        _, _, right = np.linalg.svd(stacked[at])
+        direction = right[0] / np.linalg.norm(right[0])
+        centres[row, at] = direction * (1.0 if direction[2] >= 0 else -1.0)
+        error[row, at] = SAFETY * EPS / max(gap * float(sigma[at, 0]) / scale, 1e-300) + \
+            float(spread[at])
+    still[row] = ~nonzero
+    dependent[row] = several
 
 
 def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> Evaluated:
@@ -244,8 +284,31 @@ def evaluate_local(plan: Steps, local: Array, axes: Array, check: bool) -> Evalu
                 methods[chosen, at] = VELOCITY
         flags[:, at] = np.where(error[:, at] <= BOUND, OK, INACCURATE)
         if check:
-            found = velocity.all()
-            flags[found.still[:, at], at] = STILL
-            flags[singular, at] = SINGULAR
+            flags[velocity.all().still[:, at], at] = STILL
+    if check and singular.any():
+        _at_singular(velocity.all(), singular, h, methods, error, flags)
     methods[(flags == STILL) | (flags == SINGULAR)] = UNDEFINED
     return h, methods, error, flags, singular
+
+
+def _at_singular(found: _Found, singular: Bools, h: Array, methods: Codes, error: Array,
+                 flags: Codes) -> None:
+    """At a singular configuration, each centre as the motions have it, whatever step found it.
+
+    One centre for every motion: velocity analysis gives it (a rigid cluster that flexes at
+    this instant moves, so its pairs are not at rest); several: flagged singular; none (at rest
+    at this instant): still, or at rest for good where the topology says so.
+    """
+    if found.dependent is None:
+        return
+    rows = np.flatnonzero(singular)
+    still, dependent = found.still[rows], found.dependent[rows]
+    r, c = np.nonzero(~still & ~dependent)
+    r = rows[r]
+    h[r, c], error[r, c], methods[r, c] = found.centres[r, c], found.error[r, c], VELOCITY
+    flags[r, c] = np.where(error[r, c] <= BOUND, OK, INACCURATE)
+    r, c = np.nonzero(dependent)
+    flags[rows[r], c] = SINGULAR
+    r, c = np.nonzero(still)
+    r = rows[r]
+    flags[r, c] = np.where(flags[r, c] == REST, REST, STILL)
