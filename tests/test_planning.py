@@ -462,3 +462,47 @@ def test_point_to_point_keeps_an_inverse_clearance():
         nearest = np.minimum(nearest, gap)
     assert nearest.min() >= wanted - 1e-9
     np.testing.assert_allclose(nearest, kept.inverse, rtol=1e-9)
+
+
+def test_a_plan_that_crosses_twice_between_two_samples_is_said_to_cross():
+    """Two samples on one side of the paper robot's singularities at P3 = 161.5 and 218.6 deg,
+    the redundancy moving from 150 to 230 deg between them: both samples have the same sign
+    of the singularity function and a clearance of 0.03 or more, but the straight move between
+    them crosses two singularities. The plan crosses twice and its clearance is 0."""
+    from icrgraph.analysis._plans import Plan
+
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    sweep = robot.self_motion()
+    values = np.degrees(sweep.values) % 360
+    picks = [int(np.argmin(np.abs(values - target))) for target in (150.0, 230.0)]
+    states = sweep.states[np.array(picks)]
+    pose = robot.positions.platform_pose(robot.initial)
+    plan = Plan(robot=robot, path=PlatformPath(np.stack([pose, pose])), method="fixed",
+                measure="projective", clearance=0.0, states=states,
+                rate=np.array([[math.pi]]))
+    assert plan.signs[0] == plan.signs[1] != 0          # the samples alone see no crossing
+    assert np.all(plan.values > 0.03)
+    assert plan.crossed == 2
+    assert plan.smallest == (0.0, 0)
+    assert not plan.meets
+
+
+def test_a_plan_that_stops_short_says_failed_not_clearance_zero(tmp_path, capsys):
+    from icrgraph.analysis._plans import Plan
+
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    pose = robot.positions.platform_pose(robot.initial)
+    z = np.stack([robot.initial.z] * 3)
+    z[2] = np.nan
+    states = icrgraph.kinematics.State(z, np.stack([robot.initial.platform] * 3))
+    plan = Plan(robot=robot, path=PlatformPath(np.stack([pose] * 3)), method="gradient",
+                measure="projective", clearance=0.0, states=states,
+                rate=np.full((2, 1), 0.1), failed=2)
+    assert plan.failure == "failed: not assembled at sample 2, and followed no further"
+    assert plan.summary()["failure"] == plan.failure and not plan.meets
+    from icrgraph.plots import plot_plans
+
+    axes = plot_plans([plan])
+    label = next(line.get_label() for ax in np.ravel(axes) for line in ax.get_lines()
+                 if line.get_gid() == "clearance-gradient")
+    assert "failed: not assembled at sample 2" in label and "min 0" not in label

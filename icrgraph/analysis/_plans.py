@@ -211,22 +211,94 @@ class Plan:
 
     @property
     def smallest(self) -> tuple[float, int]:
-        """The smallest clearance and the sample where it occurs.
+        """The smallest clearance along the plan, and the sample where it occurs.
 
-        0 for an undefined one, which is a singular or unassembled configuration.
+        At the samples and between them (:attr:`between`: where the clearance dips between two
+        samples, the first of the two); 0 for an undefined one (a singular or unassembled
+        configuration), and 0 at the first crossing for a plan that crosses a singularity.
         """
         values = np.where(np.isfinite(self.values), self.values, 0.0)
+        dips, signs = self.between
+        if len(values) > 1 and dips.size:
+            inside = np.nanmin(np.where(np.isfinite(dips), dips, np.inf), axis=1)
+            values = np.minimum(values, np.concatenate([inside, [np.inf]]))
+        fine = self._fine_signs(signs)
+        changes = np.flatnonzero((fine[1:] != fine[:-1]) & (fine[1:] != 0) & (fine[:-1] != 0))
+        if changes.size:
+            return 0.0, int(changes[0]) // (signs.shape[1] + 1 if signs.ndim == 2 else 1)
         k = int(np.argmin(values))
         return float(values[k]), k
+
+    @property
+    def failure(self) -> str:
+        """Why the plan stops short, in words ('' for a whole plan)."""
+        if self.failed is None:
+            return ""
+        return f"failed: not assembled at sample {self.failed}, and followed no further"
+
+    #: The configurations checked between two samples, evenly along the straight move of the
+    #: pose and the redundancy from one to the next.
+    BETWEEN = 4
+
+    @memo
+    def between(self) -> tuple[Array, Array]:
+        """The clearance and the singularity function's sign between each two samples.
+
+        Each interval at :data:`BETWEEN` - 1 configurations, solved by continuation from its
+        first sample (NaN and 0 where one does not assemble, or a sample is not assembled);
+        shapes ``(samples - 1, BETWEEN - 1)``. A singularity crossed and crossed back between
+        two samples shows here, not at them.
+        """
+        robot, positions = self.robot, self.robot.positions
+        count = len(self) - 1
+        inner = self.BETWEEN - 1
+        values = np.full((max(count, 0), inner), np.nan)
+        signs = np.zeros((max(count, 0), inner))
+        if count < 1 or inner < 1:
+            return values, signs
+        ok = np.all(np.isfinite(self.states.z), axis=1)
+        intervals = np.flatnonzero(ok[:-1] & ok[1:])
+        if not intervals.size:
+            return values, signs
+        f = np.arange(1, self.BETWEEN) / self.BETWEEN
+        redundant = self.redundant
+        poses = self.path.poses
+        turn = wrap(poses[intervals + 1, 2] - poses[intervals, 2])
+        k, t = np.repeat(intervals, inner), np.tile(f, intervals.size)
+        targets = redundant[k] + t[:, None] * (redundant[k + 1] - redundant[k])
+        moved = poses[k].copy()
+        moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
+        moved[:, 2] += t * np.repeat(turn, inner)
+        found, good = positions.solve_batch(targets, poses=moved, start=self.states[k])
+        rows = np.flatnonzero(good)
+        if rows.size:
+            sub = found[rows]
+            measured = np.full(len(k), np.nan)
+            measured[rows] = np.asarray(robot.evaluate_states(sub, measures=[self.measure])
+                                        .values[self.measure], dtype=np.float64)
+            sign = np.zeros(len(k))
+            sign[rows] = scores_of(robot, sub)[1]
+            values[intervals] = measured.reshape(intervals.size, inner)
+            signs[intervals] = sign.reshape(intervals.size, inner)
+        return values, signs
+
+    def _fine_signs(self, between: Array) -> Array:
+        """Return the signs at the samples and between them, in order along the plan."""
+        signs = np.asarray(self.signs, dtype=np.float64)
+        if between.ndim != 2 or not between.size:
+            return signs
+        out = np.concatenate([signs[:-1, None], between], axis=1).ravel()
+        return np.concatenate([out, signs[-1:]])
 
     @property
     def crossed(self) -> int:
         """How many times the plan crosses a singularity.
 
-        The sign changes of the singularity function along it, or of det J where the singularity
-        function is undefined.
+        The sign changes of the singularity function along it, at the samples and between
+        them (:attr:`between`), or of det J where the singularity function is undefined.
         """
-        signs = self.signs[self.signs != 0]
+        fine = self._fine_signs(self.between[1])
+        signs = fine[fine != 0]
         return int(np.count_nonzero(signs[1:] != signs[:-1]))
 
     @property
@@ -349,6 +421,7 @@ class Plan:
             "within_rate": self.rate_ok,
             "meets": self.meets,
             "failed_at_sample": self.failed,
+            "failure": self.failure or None,
             "samples": len(self),
             "notes": list(self.notes),
         }

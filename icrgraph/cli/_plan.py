@@ -156,7 +156,8 @@ def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace
     for plan in plans:
         summary = plan.summary()
         rcond = summary["smallest_reciprocal_condition"]
-        rows.append((plan.method, num(summary["smallest_clearance"]), str(summary["at_sample"]),
+        smallest = plan.failure or num(summary["smallest_clearance"])   # never "0" for a stop
+        rows.append((plan.method, smallest, "" if plan.failure else str(summary["at_sample"]),
                      num(rcond, "undefined"),
                      num(summary["smallest_inverse_distance"], "undefined"),
                      str(plan.crossed), "yes" if plan.meets else "no"))

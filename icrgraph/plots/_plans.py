@@ -64,11 +64,16 @@ def plot_plan_clearance(plans: Iterable[Plan], ax: Axes | None = None) -> Axes:
     times = first.path.times
     xs = times if times is not None else np.arange(len(first))
     for plan in plans:
+        # undefined where singular (0), but a stretch never assembled is left out, not drawn
+        # as a clearance of 0
         values = np.where(np.isfinite(plan.values), plan.values, 0.0)
+        if plan.failed is not None:
+            values[plan.failed:] = np.nan
         colour = METHOD_COLOURS.get(plan.method)
         ax.plot(xs, values, lw=1.5, color=colour, gid=f"clearance-{plan.method}",
-                label=f"{plan.method} (min {plan.smallest[0]:.3g}"
-                      + (f", crosses {plan.crossed}" if plan.crossed else "") + ")")
+                label=f"{plan.method} ({plan.failure})" if plan.failure else
+                f"{plan.method} (min {plan.smallest[0]:.3g}"
+                + (f", crosses {plan.crossed}" if plan.crossed else "") + ")")
         signs = plan.signs
         flips = np.flatnonzero((signs[1:] != signs[:-1]) & (signs[1:] != 0) & (signs[:-1] != 0))
         if flips.size:
