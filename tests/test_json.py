@@ -4,6 +4,7 @@ NaN, no Infinity; an undefined value is null with its reason beside it."""
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -91,3 +92,23 @@ def test_undefined_values_are_null_with_a_reason(capsys):
     assert data["jacobian"]["determinant"] is None
     assert "not square" in data["undefined"]["jacobian.determinant"]
     assert data["jacobian"]["volume"] > 0
+
+
+def test_a_linkage_gets_no_jacobian_and_no_legs(capsys):
+    """A four-bar with its coupler named the platform is a linkage of mobility 1: its platform
+    moves as its crank drives it, so robot outputs (J, legs) do not apply."""
+    data = run(capsys, ["analyze", "fourbar", "--json"])
+    assert data["jacobian"] is None and "linkage" in data["undefined"]["jacobian"]
+    assert data["inverse"]["legs"] == [] and data["inverse"]["nearest"] is None
+    assert main(["analyze", "fourbar"]) == 0
+    out = capsys.readouterr().out
+    assert "1/cond(J)" not in out and "Jacobian:" not in out and "leg " not in out
+    assert "a linkage" in out
+
+
+def test_one_length_per_output_each_named(capsys):
+    assert main(["analyze"]) == 0
+    out = capsys.readouterr().out
+    sizes = set(re.findall(r"size s = ([0-9.]+)", out))
+    assert len(sizes) == 1 and "of L," not in out   # the measures' unit: the size s
+    assert out.count("L = 1 (docs/singularity.md)") == 1   # the Jacobian's own L

@@ -179,10 +179,15 @@ class Analysis:
             shown = entry.unit(robot.groups, unit or "length")
             line = text(value, why) + ("" if shown == "1" or why else f" {shown}")
             power = entry.power(robot.groups)
-            if power and not why:
+            if power and not why:   # relative to the size s (the Jacobian has its own L)
                 line += (f" ({text(value / length ** power)} of "
-                         f"{'L' if power == 1 else 'L²'}, L = {text(length)})")
+                         f"{'s' if power == 1 else 's²'}, size s = {text(length)})")
             rows.append((name, line))
+        if self.linkage:
+            rows.append(("a linkage", "mobility 1, no redundancy: its platform moves as its "
+                         "input drives it, so there is no J and no legs (icrgraph toggles: "
+                         "where its input stalls or its output locks)"))
+            return rows
         jac = self.jacobian
         if jac.square:
             rows.append(("det J", text(float(jac.determinant), jac.undefined("determinant"))))
@@ -269,6 +274,12 @@ class Analysis:
         1.5073
         """
         return self.evaluation[name]
+
+    @property
+    def linkage(self) -> bool:
+        """Whether the mechanism is a linkage of mobility 1, not a robot (no J, no legs)."""
+        structure = self.robot.structure
+        return structure.kinematic_redundancy == 0 and structure.instantaneous_free <= 1
 
     @property
     def d_groups(self) -> tuple[int, int]:
@@ -399,15 +410,18 @@ class Analysis:
                       for name, m in REGISTRY.items()},
             "characteristic_length": length,
             "relative": relative,
-            "jacobian": jac.to_dict(undefined),
-            "inverse": {"legs": [
+            "jacobian": (number(math.nan, "jacobian", "a linkage of mobility 1: its platform "
+                                "moves as its input drives it, so there is no J", undefined)
+                         if self.linkage else jac.to_dict(undefined)),
+            "inverse": {"legs": [] if self.linkage else [
                 {"links": list(links),
                  "distance": number(v, f"inverse.legs[{k}].distance",
                                     "the leg has no geometric distance (not two bodies joined "
                                     "by R and P joints): J's existence decides", undefined)}
                 for k, (links, v) in enumerate(zip(self.legs, self.inverse, strict=True))],
                 "nearest": number(float(np.nanmin(self.inverse)) if np.isfinite(
-                    self.inverse).any() else math.nan, "inverse.nearest",
+                    self.inverse).any() and not self.linkage else math.nan, "inverse.nearest",
+                    "a linkage has no legs" if self.linkage else
                     "no leg has a geometric distance", undefined)},
             "undefined": undefined,
         }

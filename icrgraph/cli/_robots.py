@@ -89,8 +89,9 @@ def cmd_analyze(args: argparse.Namespace) -> int:
                      f"{value_text(arc.parameter, high)} above (ends: {arc.low_end}, "
                      f"{arc.high_end})"))
     print("\n".join(table(rows)))
-    print(f"Jacobian: q' = J [v, L w, redundant rates], v at the centroid of the platform's "
-          f"pins, L = {num(args.length)} (docs/singularity.md)")
+    if not a.linkage:
+        print(f"Jacobian: q' = J [v, L w, redundant rates], v at the centroid of the "
+              f"platform's pins, L = {num(args.length)} (docs/singularity.md)")
     return 0
 
 
