@@ -18,6 +18,7 @@ fourbar has no link '9'; links: 1, 2, 3, 4
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 __all__ = [
@@ -207,6 +208,16 @@ class UnknownNameError(IcrGraphError, KeyError):
 class MobilityError(IcrGraphError, ValueError):
     """An operation needs a mobility-1 mechanism and was given another.
 
+    ``fixes`` are the ways out, each the option that takes it and what it does (the command
+    line says only those its command has).
+
+    Parameters
+    ----------
+    what : str
+        What is wrong.
+    fixes : sequence of (str, str), optional
+        Each fix: the command-line option that makes it (``""``: none), and the advice.
+
     Examples
     --------
     >>> import icrgraph
@@ -216,6 +227,29 @@ class MobilityError(IcrGraphError, ValueError):
     ...     print(str(error)[:37])
     3rpr (actuators free) has mobility 3;
     """
+
+    def __init__(self, what: str, fixes: Sequence[tuple[str, str]] = ()) -> None:
+        self.what = what
+        self.fixes = tuple(fixes)
+        super().__init__(self.said())
+
+    def said(self, options: Iterable[str] | None = None) -> str:
+        """Return the message with the fixes whose option is in ``options`` (all if None).
+
+        Parameters
+        ----------
+        options : collection of str, optional
+            The options a command has.
+
+        Returns
+        -------
+        str
+            The message.
+        """
+        known = None if options is None else set(options)
+        shown = [text for option, text in self.fixes
+                 if known is None or not option or option in known]
+        return self.what + (": " + "; ".join(shown) if shown else "")
 
 
 class IndeterminateCentreError(IcrGraphError, ValueError):

@@ -100,3 +100,26 @@ def test_centrode_animation(tmp_path, capsys):
     assert main(["centrode", "fourbar", "1,3", "--animate", str(tmp_path / "x.txt")]) == 2
     assert main(["centrode", "fourbar", "1,3", "--animate", str(out)]) == 2   # exists
     capsys.readouterr()
+
+
+def test_the_centrode_speed_is_the_poles_speed_per_radian_of_the_input():
+    """The pole's speed along the fixed centrode against the meet of O2-A and O4-B written
+    here, differentiated by the crank angle: one configuration has one speed, at 60 deg and a
+    turn later (a difference over the samples gave 40.4 and 32.0)."""
+    m = icrgraph.load("fourbar")
+    c = centrode(m, "1", "3")                       # a turn from the file's crank angle
+    assert math.degrees(c.values[0]) == pytest.approx(60) and len(c.values) == 73
+    assert math.degrees(c.values[-1] - c.values[0]) == pytest.approx(360)
+    h = 1e-5
+    for k in (0, 10, 40, 72):
+        ahead = _fourbar_coupler_centre(m, c.values[k] + h)
+        behind = _fourbar_coupler_centre(m, c.values[k] - h)
+        expected = np.linalg.norm(ahead - behind) / (2 * h)
+        assert c.speed_fixed[k] == pytest.approx(expected, rel=1e-6)
+    assert c.speed_fixed[0] == pytest.approx(c.speed_fixed[-1], rel=1e-9)
+
+
+def test_the_centrode_command_names_the_speeds_unit(capsys):
+    assert main(["centrode", "fourbar", "1,3"]) == 0
+    out = capsys.readouterr().out
+    assert "speed (length/rad)" in out and "\n 60 " in out and "\n420 " in out

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -252,3 +253,40 @@ def test_a_chunk_name_taken_by_a_fifo_or_a_folder_is_said_not_waited_on(tmp_path
         err = capsys.readouterr().err
         assert "chunk-000001.npz is not a chunk file" in err and "Traceback" not in err
         assert not (out / "chunk-000000.npz").exists()   # refused before any work
+
+
+FIVEBAR = """name: fivebar
+ground: 1
+links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}}
+joints:
+  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
+  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
+  B1: {type: R, links: [2, 4], at: [0.5, 2]}
+  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
+  C: {type: R, links: [4, 5], at: [2.1, 3.9]}
+"""
+
+
+def test_the_advice_of_a_wrong_mobility_names_options_its_command_has(tmp_path, capsys):
+    path = tmp_path / "fivebar.yaml"
+    path.write_text(FIVEBAR)
+    for argv in (["centrode", str(path), "1,4"], ["toggles", str(path)], ["icr", str(path)],
+                 ["view", str(path), "-o", str(tmp_path / "v.html")]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert "mobility 2" in err and "--lock NAMES: of A1, A2" in err, argv
+        options = {o for a in __import__("icrgraph.cli._main", fromlist=["x"])._subparsers(
+            __import__("icrgraph.cli._main", fromlist=["x"]).build_parser(argv[0]))[argv[0]]
+            ._actions for o in a.option_strings}
+        for named in re.findall(r"(--[a-z]+)", err):
+            assert named in options, (argv, named)   # every option advised exists there
+    # and the advice works: one input held, the linkage has mobility 1
+    assert main(["centrode", str(path), "1,4", "--lock", "A2"]) == 0
+    assert main(["toggles", str(path), "--free", "A1"]) == 0
+    assert main(["view", str(path), "--lock", "A2", "-o", str(tmp_path / "v.html")]) == 0
+    capsys.readouterr()
+    # a structure (mobility 0) is told to free or remove, never to lock more
+    assert main(["icr", "fourbar", "--lock", "O2"]) == 2
+    err = capsys.readouterr().err
+    assert "mobility 0" in err and "--free NAMES: of O2" in err and "--without" in err
+    assert "--lock" not in err

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.errors import IcrGraphError
+from icrgraph.errors import IcrGraphError, UnreachableError
 from icrgraph.icr._plan import icr_plan
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
@@ -43,8 +43,10 @@ class Centrode:
     world : ndarray, shape (K, 2)
         The centre where it is.
     speed_fixed, speed_moving : ndarray, shape (K,)
-        How fast the centre runs along each centrode, per unit of the input (per radian for
-        an angle), by central differences (one-sided at the ends).
+        How fast the centre runs along each centrode, in lengths per unit of the input (per
+        radian for an angle): the configuration solved a millionth either way of each sample
+        (a central difference of the motion, so one configuration has one speed, however it
+        was reached; one-sided where the drive's reach ends).
     mechanism : Mechanism
         The linkage, in the file's configuration.
     points, axes : ndarray, shape (K, joints, 2)
@@ -144,13 +146,15 @@ def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
     else:
         parameter = model.parameter(input)
     here = float(model.values(model.initial, [parameter])[0])
-    if values is None:
+    if values is None:   # (in radians already: ``degrees`` speaks of values given)
         span = (np.linspace(0, 2 * math.pi, count) if parameter.angular
                 else np.linspace(-m.size, m.size, count))
         values = here + span
+    else:
+        values = np.asarray(values, dtype=np.float64).reshape(-1)
+        if degrees and parameter.angular:
+            values = np.radians(values)
     values = np.asarray(values, dtype=np.float64).reshape(-1)
-    if degrees and parameter.angular:
-        values = np.radians(values)
     reached, states = model.drive(parameter, values)
     return model, parameter, reached, State.stack(states)
 
@@ -208,11 +212,31 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
     fixed = model.in_body_frame(batch, plan.chain.bodies[plan.chain.body_of(i)], world)
     moving = model.in_body_frame(batch, plan.chain.bodies[plan.chain.body_of(j)], world)
 
-    def speed(curve: Array) -> Array:
-        if len(curve) < 2:
-            return np.full(len(curve), np.nan)
-        slope = np.gradient(curve, reached, axis=0)
-        return np.hypot(slope[:, 0], slope[:, 1])
-
-    return Centrode((i, j), parameter, reached, fixed, moving, world, speed(fixed),
-                    speed(moving), m, points, axes)
+    # The speed along each centrode per unit of the input, at each sample: the configuration
+    # solved a small step either way of it (a central difference of the motion itself, not of
+    # the samples, so the same configuration has the same speed however it was reached).
+    h = 1e-6 if parameter.angular else 1e-6 * m.size
+    ahead: list[State] = []
+    behind: list[State] = []
+    spans = np.zeros(len(reached))   # the step each sample's difference spans
+    for k, value in enumerate(reached):
+        state = batch[k]
+        for step, out in ((h, ahead), (-h, behind)):
+            try:
+                out.append(model.solve([value + step], start=state, parameters=[parameter]))
+                spans[k] += h
+            except UnreachableError:   # at the end of a drive's reach: that side is the sample
+                out.append(state)
+    speeds = []
+    for body in (i, j):
+        name = plan.chain.bodies[plan.chain.body_of(body)]
+        ends = []
+        for states in (ahead, behind):
+            moved = State.stack(states)
+            centre = plan.evaluate(model.points(moved), model.axes(moved)).xy(a, b)
+            ends.append(model.in_body_frame(moved, name, centre))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            gap = ends[0] - ends[1]
+            speeds.append(np.where(spans > 0, np.hypot(gap[:, 0], gap[:, 1]) / spans, np.nan))
+    return Centrode((i, j), parameter, reached, fixed, moving, world, speeds[0], speeds[1], m,
+                    points, axes)

@@ -14,6 +14,7 @@ from icrgraph.cli._common import (
     check_written,
     figure_options,
     from_to_count,
+    held,
     link_names,
     load_mechanism,
     mechanism_argument,
@@ -153,7 +154,7 @@ def cmd_centrode(args: argparse.Namespace) -> int:
 
     from icrgraph.analysis._centrodes import centrode
 
-    m = load_mechanism(args.mechanism)
+    m = held(args, load_mechanism(args.mechanism))
     pair = link_names(args.pair)
     if len(pair) != 2:
         raise IcrGraphError(f"PAIR must name two links, such as 1,3; got {args.pair!r}")
@@ -194,7 +195,9 @@ def cmd_centrode(args: argparse.Namespace) -> int:
         rows = [(num(v), num(f[0]), num(f[1]), num(g[0]), num(g[1]), num(sf))
                 for v, f, g, sf in zip(shown, curve.fixed, curve.moving, curve.speed_fixed,
                                        strict=True)]
-        head = (curve.input.name, "fixed x", "fixed y", "moving x", "moving y", "speed")
+        rate = f"{m.units or 'length'}/{'rad' if angular else (m.units or 'length')}"
+        head = (curve.input.name, "fixed x", "fixed y", "moving x", "moving y",
+                f"speed ({rate})")
         widths = [max(len(r[k]) for r in [head, *rows]) for k in range(len(head))]
         for r in [head, *rows]:
             print("  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)))
@@ -226,7 +229,7 @@ def cmd_toggles(args: argparse.Namespace) -> int:
     from icrgraph.analysis._analysis import value_text
     from icrgraph.analysis._transmission import io_singularities
 
-    m = load_mechanism(args.mechanism)
+    m = held(args, load_mechanism(args.mechanism))
     if args.plot:
         check_written(args, [args.plot], [FIGURES])
     found = io_singularities(m, input=args.input, output=args.output)
@@ -301,6 +304,7 @@ def add_centrode(commands: Any, want: Callable[[str], bool]) -> None:
     p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
     p.add_argument("pair", metavar="PAIR",
                    help="two links, e.g. 1,3: the fixed centrode in the frame of the first")
+    actuator_options(p)
     p.add_argument("--input", metavar="JOINT", default=None,
                    help="the joint (or actuated link) driven (default: the actuator)")
     p.add_argument("--range", metavar="FROM:TO:COUNT", default=None,
@@ -319,6 +323,7 @@ def add_toggles(commands: Any, want: Callable[[str], bool]) -> None:
     p = commands.add_parser(
         "toggles", help="input-output singularities of a linkage: output locked, input stalls")
     p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
+    actuator_options(p)
     p.add_argument("--input", metavar="JOINT", default=None,
                    help="the input joint (default: the actuated one)")
     p.add_argument("--output", metavar="JOINT", default=None,

@@ -161,6 +161,18 @@ def actuator_options(p: argparse.ArgumentParser) -> None:
                    help="free these actuators and lock the others, e.g. 5")
 
 
+def held(args: argparse.Namespace, mechanism: Any) -> Any:
+    """Return ``mechanism`` with the actuators ``--lock`` holds (or all but ``--free``'s) held.
+
+    For the commands that drive a linkage (centrode, toggles, view): a linkage of mobility 2
+    with one input held is one of mobility 1.
+    """
+    choice = actuator_choice(args, mechanism)
+    if isinstance(choice, str):
+        return mechanism
+    return mechanism.locked(choice)
+
+
 def pose(text: str, option: str) -> tuple[float, float, float]:
     parts = text.split(",")
     try:

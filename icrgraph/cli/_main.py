@@ -31,7 +31,7 @@ from icrgraph.cli._robots import (
     add_sweep,
     add_view,
 )
-from icrgraph.errors import FileProblemsError, IcrGraphError, IcrGraphWarning
+from icrgraph.errors import FileProblemsError, IcrGraphError, IcrGraphWarning, MobilityError
 from icrgraph.model._library import DEFAULT_MECHANISM
 
 # -- commands ---------------------------------------------------------------------------------
@@ -205,6 +205,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return int(args.run(args) or 0)
     except FileProblemsError as exc:
         print(exc, file=sys.stderr)
+        return USAGE_ERROR
+    except MobilityError as exc:   # its fixes, as far as this command has their options
+        where = f"{args.mechanism}: " if is_file(getattr(args, "mechanism", None)) else ""
+        options = {o for a in _subparsers(parser)[args.command]._actions
+                   for o in a.option_strings}
+        print(f"icrgraph {args.command}: {where}{exc.said(options)}", file=sys.stderr)
         return USAGE_ERROR
     except IcrGraphError as exc:
         where = f"{args.mechanism}: " if is_file(getattr(args, "mechanism", None)) else ""

@@ -16,6 +16,7 @@ from icrgraph.cli._common import (
     check_written,
     figure_options,
     figure_path,
+    held,
     link_names,
     load_mechanism,
     mechanism_argument,
@@ -159,7 +160,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     from icrgraph.measures import measure as lookup
     from icrgraph.plots._viewer import view
 
-    m = load_mechanism(args.mechanism)
+    m = held(args, load_mechanism(args.mechanism))
     lookup(args.measure)
     check_written(args, [args.output], [(".html", ".htm")])
     page = view(m, frames=args.frames, measure=args.measure)
@@ -310,6 +311,7 @@ def add_view(commands: Any, want: Callable[[str], bool]) -> None:
     p.add_argument("mechanism", metavar="MECH", help="a YAML file or a bundled name")
     p.add_argument("-o", "--output", metavar="FILE.html", required=True,
                    help="the page to write")
+    actuator_options(p)
     p.add_argument("--frames", type=int, default=121, metavar="N",
                    help="at most N frames (default 121)")
     chosen = registry()[2] if want("view") else None   # (a help of every command: no import)

@@ -493,15 +493,24 @@ def mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int] | None
     if chain.grubler == 1:
         return chain
     what = chain.describe()
-    fixes = ["remove links (--without)"]
-    if mechanism.actuators:
-        fixes.append("lock some actuators (--lock NAMES) or free them (--free NAMES)")
-    if mechanism.platform is not None:
-        fixes.append(f"pick one of its mobility-1 sub-mechanisms (`icrgraph info "
-                     f"{mechanism.name}` lists them)")
+    fixes: list[tuple[str, str]] = []
+    free = [a.name for a in mechanism.actuators if a.name not in chain.locked]
+    if chain.grubler > 1:   # fewer freedoms: hold inputs, or take a sub-mechanism
+        if free:
+            fixes.append(("--lock", f"hold some of its actuators (--lock NAMES: of "
+                                    f"{', '.join(free)})"))
+        if mechanism.platform is not None:
+            fixes.append(("--without", "take one of its mobility-1 sub-mechanisms (--without "
+                                       "LINKS; `icrgraph info` of this mechanism lists them)"))
+    else:   # more freedoms: free held inputs, or remove links
+        if chain.locked:
+            fixes.append(("--free", f"free some of its held actuators (--free NAMES: of "
+                                    f"{', '.join(chain.locked)})"))
+        fixes.append(("--without", "remove links (--without LINKS): a structure moves once a "
+                                   "link is taken out"))
     raise MobilityError(
         f"{what} has mobility {chain.grubler}; instantaneous centres need a mobility-1 "
-        f"mechanism: {'; '.join(fixes)}")
+        "mechanism", fixes)
 
 
 @one_blas_thread()

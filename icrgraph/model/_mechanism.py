@@ -7,7 +7,7 @@ mobility, measures) lives in separate result objects.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -174,6 +174,81 @@ class Mechanism:
         True
         """
         return self.joints[self.joint_index(name)]
+
+    def locked(self, names: Iterable[str]) -> Mechanism:
+        """Return the mechanism with the actuators ``names`` held where they are.
+
+        A held joint makes its links one (named after the ground, or the first), a held length
+        makes its link rigid: a linkage of mobility 2 with one of its two inputs held is one
+        of mobility 1, which a drive, its centrodes and its toggles can follow. The held
+        joint stays as a point of the merged link.
+
+        Parameters
+        ----------
+        names : collection of str
+            Actuated joints or actuated links.
+
+        Returns
+        -------
+        Mechanism
+            The mechanism with those actuators held (its name says which).
+
+        Raises
+        ------
+        UnknownNameError
+            If a name is not an actuator.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> m = icrgraph.load("3rrr").locked(["A1"])
+        >>> m.name, len(m.links), [a.name for a in m.actuators]
+        ('3rrr (A1 held)', 7, ['A2', 'A3'])
+        """
+        import yaml
+
+        names = list(dict.fromkeys(str(n) for n in names))
+        actuators = [a.name for a in self.actuators]
+        unknown = [n for n in names if n not in actuators]
+        if unknown:
+            raise UnknownNameError(f"{', '.join(unknown)}: not an actuator of {self.name}; its "
+                                   f"actuators: {', '.join(actuators) or 'none'}")
+        if not names:
+            return self
+        data = yaml.safe_load(self.to_yaml())
+        data["links"] = {str(name): fields for name, fields in data["links"].items()}
+        parent = {name: name for name in data["links"]}
+
+        def root(link: str) -> str:
+            while parent[link] != link:
+                link = parent[link]
+            return link
+
+        for name in names:
+            if name in data["joints"]:
+                first, *rest = (root(str(link)) for link in data["joints"][name]["links"])
+                for other in rest:
+                    keep, gone = (other, first) if other == self.ground else (first, other)
+                    parent[gone] = keep
+                    first = keep
+            else:
+                data["links"][name].pop("actuated", None)
+        merged = {str(link): root(str(link)) for link in data["links"]}
+        data["links"] = {link: fields for link, fields in data["links"].items()
+                         if merged[str(link)] == str(link)}
+        for name, fields in data["joints"].items():
+            links = list(dict.fromkeys(merged[str(link)] for link in fields["links"]))
+            if name in names or (len(links) == 1 and fields["type"] in ("R", "P")):
+                data["joints"][name] = {"type": "point", "links": links[:1], "at": fields["at"]}
+            else:
+                fields["links"] = links
+        for role in ("ground", "platform"):
+            if data.get(role) is not None:
+                data[role] = merged[str(data[role])]
+        if data.get("redundant"):
+            data["redundant"] = [r for r in data["redundant"] if r not in names]
+        data["name"] = f"{self.name} ({', '.join(names)} held)"
+        return Mechanism.from_yaml(yaml.safe_dump(data, sort_keys=False))
 
     def require_platform(self, why: str) -> str:
         """Return the platform's name, or raise :class:`~icrgraph.errors.NoPlatformError`.

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from icrgraph._types import Array
-from icrgraph.errors import IcrGraphError
+from icrgraph.errors import IcrGraphError, MobilityError
 from icrgraph.geometry import cartesian, convex_hull
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.model._kinds import KINDS
@@ -106,10 +106,13 @@ def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = DEFAULT
         return _robot_frames(m, frames, measure)
     if info.mobility_free == 1:
         return _linkage_frames(m, frames)
-    raise IcrGraphError(
+    free = [a.name for a in m.actuators]
+    raise MobilityError(
         f"{m.name} has mobility {info.mobility_free} and kinematic redundancy "
         f"{info.kinematic_redundancy}: the viewer moves a robot's self-motion or drives a "
-        "linkage of mobility 1")
+        "linkage of mobility 1",
+        [("--lock", f"hold some of its actuators (--lock NAMES: of {', '.join(free)})")]
+        if info.mobility_free > 1 and free else [])
 
 
 def _robot_frames(m: Mechanism, frames: int, measure: str) -> dict[str, Any]:
