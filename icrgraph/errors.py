@@ -42,6 +42,7 @@ __all__ = [
     "Problem",
     "SweepSpecError",
     "TooLargeError",
+    "UnitsWarning",
     "UnknownMechanismError",
     "UnknownNameError",
     "UnreachableError",
@@ -459,4 +460,14 @@ class CacheWarning(IcrGraphWarning):
     ...     warnings.warn("a damaged file was rebuilt", CacheWarning)
     >>> caught[0].category.__name__
     'CacheWarning'
+    """
+
+
+class UnitsWarning(IcrGraphWarning):
+    """A value reads in degrees but looks like radians (a range of [0, 3.14]).
+
+    Examples
+    --------
+    >>> issubclass(UnitsWarning, IcrGraphWarning)
+    True
     """

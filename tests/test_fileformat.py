@@ -271,3 +271,53 @@ def test_random_broken_graphs_are_located(case, corruption):
 
 def test_redundant_parameter_must_name_a_joint_or_actuated_link():
     only(FOURBAR + "redundant: [Q9]\n", ["redundant parameter 'Q9'"], 13, 13)
+
+
+def test_an_angle_that_looks_like_radians_is_noted_and_radians_can_be_declared(tmp_path):
+    import math
+    import warnings
+
+    from icrgraph.errors import UnitsWarning
+
+    text = """name: rad
+ground: 1
+links: {1: {}, 2: {}, 3: {}, 4: {}}
+joints:
+  O2: {type: R, links: [1, 2], at: [0, 0], actuated: true, range: [0, 3.14]}
+  A: {type: R, links: [2, 3], at: [0, 2]}
+  B: {type: R, links: [3, 4], at: [4, 3]}
+  O4: {type: R, links: [1, 4], at: [5, 0]}
+"""
+    path = tmp_path / "rad.yaml"
+    path.write_text(text)
+    with pytest.warns(UnitsWarning, match=r"rad.yaml:5:\d+: the range \[0, 3.14\] is read in "
+                      "degrees.*looks like radians.*angles: radians"):
+        m = icrgraph.load(str(path))
+    assert m.joint("O2").range == pytest.approx((0, math.radians(3.14)))
+    path.write_text(text.replace("ground: 1\n", "ground: 1\nangles: radians\n"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnitsWarning)
+        m = icrgraph.load(str(path))
+    assert m.joint("O2").range == pytest.approx((0, 3.14))
+    # whole degrees, or a range beyond a turn in radians, read as they are, with no note
+    for written in ("[0, 3]", "[-10, 170]", "[0, 90.5]"):
+        path.write_text(text.replace("[0, 3.14]", written))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", UnitsWarning)
+            icrgraph.load(str(path))
+
+
+def test_a_path_whose_turn_stays_under_a_fifth_of_a_degree_is_noted(tmp_path):
+    from icrgraph.analysis import PlatformPath
+    from icrgraph.errors import UnitsWarning
+
+    path = tmp_path / "p.csv"
+    path.write_text("x,y,phi\n8,6,0\n8.2,6.1,0.0873\n")
+    with pytest.warns(UnitsWarning, match="looks like radians; .*phi_rad"):
+        PlatformPath.read(path)
+    path.write_text("x,y,phi_rad\n8,6,0\n8.2,6.1,0.0873\n")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnitsWarning)
+        assert PlatformPath.read(path).poses[1, 2] == pytest.approx(0.0873)

@@ -38,6 +38,7 @@ import csv
 import io
 import math
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,7 +48,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.errors import ArgumentError, PathFileError, Problem
+from icrgraph.errors import ArgumentError, PathFileError, Problem, UnitsWarning
 
 __all__ = ["MAX_SAMPLES", "PlatformPath"]
 
@@ -339,6 +340,7 @@ class PlatformPath:
             raise PathFileError(problems, name)
         out = np.array(poses, dtype=np.float64)
         if angle == "phi":
+            _radians_note(out[:, 2], name, "write phi in degrees, or name the column phi_rad")
             out[:, 2] = np.radians(out[:, 2])
         return cls(out, np.array(times) if timed else None, name)
 
@@ -492,6 +494,8 @@ class _Reader:
         if self.problems:
             raise PathFileError(self.problems, self.name)
         if angles == "deg":
+            _radians_note(poses[:, 2], self.name, "write the angles in degrees, or write "
+                          "angles: rad")
             poses[:, 2] = np.radians(poses[:, 2])
         if key == "poses":
             return PlatformPath(poses, times, self.name)
@@ -522,3 +526,12 @@ def _cell_places(raw: str, line: int) -> list[tuple[int, int]]:
         before = raw[:start]
         out.append((line + before.count("\n"), start - (before.rfind("\n") + 1) + 1))
     return out
+
+
+def _radians_note(phi: Array, name: str, fix: str) -> None:
+    """Warn where a path's φ, read in degrees, stays so small that it looks like radians."""
+    finite = phi[np.isfinite(phi)]
+    if finite.size and np.any(finite != 0) and float(np.max(np.abs(finite))) < 0.2:
+        warnings.warn(f"{name}: every φ of the path is under 0.2 deg (read in degrees, the "
+                      f"platform hardly turns): it looks like radians; {fix}", UnitsWarning,
+                      stacklevel=3)

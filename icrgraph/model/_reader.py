@@ -12,6 +12,7 @@ import difflib
 import json
 import math
 import re
+import warnings
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -19,7 +20,7 @@ from typing import Any, TypeGuard
 
 import numpy as np
 
-from icrgraph.errors import MechanismFileError, Problem
+from icrgraph.errors import MechanismFileError, Problem, UnitsWarning
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
 from icrgraph.model._yaml import Document, compose_document, read_text
@@ -118,6 +119,9 @@ def read_fields(source: str | Path, *, filename: str | None = None,
         raise MechanismFileError(document.problems or [Problem(
             "the document holds no mechanism", (), "start from a bundled file: icrgraph "
             "show fourbar", 1, 1)], filename)
+    for note in document.notes:
+        warnings.warn(note.format(filename).replace("\n    fix:", ";"), UnitsWarning,
+                      stacklevel=3)
     return fields
 
 
@@ -266,6 +270,7 @@ def _build(document: Document, origin: str | None, schema: bool = True) -> dict[
     broken = {p.path[:2] for p in problems if len(p.path) >= 2}
     add = problems.append
 
+    document.radians = data.get("angles") == "radians"
     raw_links = _mapping(data.get("links"))
     raw_joints = _mapping(data.get("joints"))
     if _too_large(document, raw_links, raw_joints):
@@ -659,6 +664,11 @@ def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], ad
     if not _finite_pair(value):
         return None
     low, high = float(value[0]), float(value[1])
+    if angle and not document.radians and _radian_like(low, high):
+        document.notes.append(document.problem(
+            f"the range [{value[0]}, {value[1]}] is read in degrees ({low:g} deg to "
+            f"{high:g} deg), a span of {high - low:g} deg: it looks like radians",
+            (*path, "range"), "write the range in degrees, or add angles: radians to the file"))
     if not (math.isfinite(low) and math.isfinite(high)):
         add(document.problem(f"the range {value!r} is not finite", (*path, "range"),
                              "give finite bounds [min, max]"))
@@ -667,7 +677,8 @@ def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], ad
         add(document.problem(f"the range {value!r} is empty: min must be below max",
                              (*path, "range"), "write it as [min, max]"))
         return None
-    return (math.radians(low), math.radians(high)) if angle else (low, high)
+    return (math.radians(low), math.radians(high)) if angle and not document.radians else (
+        low, high)
 
 
 def _check_graph(document: Document, links: list[Link], joints: list[Joint],
@@ -745,3 +756,14 @@ def _span(joints: list[Joint]) -> float:
     xs = [j.at[0] for j in joints]
     ys = [j.at[1] for j in joints]
     return math.hypot(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+
+
+def _radian_like(*values: float) -> bool:
+    """Whether angles in degrees look like radians (0 and 3.14, not 0 and 3).
+
+    None is beyond a turn in radians, and one is no whole degree.
+    """
+    finite = [v for v in values if math.isfinite(v)]
+    return (bool(finite) and max(abs(v) for v in finite) <= 2 * math.pi + 1e-9
+            and max(finite) - min(finite) > 0
+            and any(abs(v - round(v)) > 1e-9 for v in finite))

@@ -89,6 +89,10 @@ class Document:
         Each scalar as written.
     problems : list of Problem
         Every problem found reading it.
+    notes : list of Problem
+        What is noted but not refused.
+    radians : bool
+        Whether the file's angles are in radians.
     exploded : bool
         Whether an alias explosion was refused (nothing sound to check).
 
@@ -100,6 +104,10 @@ class Document:
 
     data: Any
     marks: dict[tuple[str, ...], tuple[int, int]] = field(default_factory=dict)
+    #: what the reader notes but does not refuse (an angle that looks like radians)
+    notes: list[Problem] = field(default_factory=list)
+    #: whether the document's angles are in radians (``angles: radians``)
+    radians: bool = False
     texts: dict[tuple[str, ...], str] = field(default_factory=dict)
     problems: list[Problem] = field(default_factory=list)
     exploded: bool = False
