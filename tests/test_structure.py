@@ -375,3 +375,15 @@ def test_a_link_held_by_one_joint_only_is_warned_of():
     assert t.kinematic_redundancy == 4      # the spin among them: 3 sliders + link 5
     for name in icrgraph.bundled_names():   # none of the bundled files has such a link
         assert not any("one joint only" in w for w in topology(icrgraph.load(name)).warnings)
+
+
+@pytest.mark.slow
+def test_the_sub_mechanisms_of_a_500_link_ladder_are_found_not_a_recursion_error():
+    """The search recurses once per removable link; 500 links went past Python's default
+    limit (a RecursionError from info and analyze)."""
+    from icrgraph.bench import chain_of_dyads
+
+    m = chain_of_dyads(250)
+    assert len(m.links) == 504
+    found = icrgraph.submechanisms(m)
+    assert found and all(len(s.links) < len(m.links) for s in found)

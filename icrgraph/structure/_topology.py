@@ -9,6 +9,7 @@ the locked robot is over-constrained (a 4-RPR has one).
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from math import comb
@@ -224,7 +225,15 @@ def submechanisms(
     [('3',), ('4',), ('5',), ('6',), ('2', '5', '6')]
     """
     run = _RemovalSearch(mechanism, max_removed, limit)
-    run.search(0, run.mobility())
+    # The search recurses once per removable link (two frames a level): a ladder of 500 links
+    # goes deeper than Python's default limit. Python's own calls do not use the C stack
+    # (3.11), so the limit is raised for the search alone.
+    depth = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(depth, 4 * len(run.removable) + 200))
+    try:
+        run.search(0, run.mobility())
+    finally:
+        sys.setrecursionlimit(depth)
     names, removable, held = run.names, run.removable, run.held
     joints_of, members = run.joints_of, run.members
     found: list[SubMechanism] = []
