@@ -246,6 +246,12 @@ class MobilityError(IcrGraphError, ValueError):
         -------
         str
             The message.
+
+        Examples
+        --------
+        >>> error = MobilityError("it has mobility 2", [("--lock", "hold an input (--lock)")])
+        >>> error.said(["--lock"]), error.said([])
+        ('it has mobility 2: hold an input (--lock)', 'it has mobility 2')
         """
         known = None if options is None else set(options)
         shown = [text for option, text in self.fixes
