@@ -63,3 +63,16 @@ def six(value):
 @pytest.fixture(scope="session")
 def robot():
     return icrgraph.load("baron2018-rpr")
+
+
+#: A five-bar of mobility 2 (two actuated cranks), for the tests of linkages and robots.
+FIVEBAR = """name: fivebar
+ground: 1
+links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}}
+joints:
+  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
+  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
+  B1: {type: R, links: [2, 4], at: [0.5, 2]}
+  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
+  C: {type: R, links: [4, 5], at: [2.1, 3.9]}
+"""

@@ -9,6 +9,7 @@ import re
 
 import numpy as np
 import pytest
+from conftest import FIVEBAR as CONFTEST_FIVEBAR
 
 import icrgraph
 from icrgraph.cli import main
@@ -255,16 +256,7 @@ def test_a_chunk_name_taken_by_a_fifo_or_a_folder_is_said_not_waited_on(tmp_path
         assert not (out / "chunk-000000.npz").exists()   # refused before any work
 
 
-FIVEBAR = """name: fivebar
-ground: 1
-links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}}
-joints:
-  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
-  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
-  B1: {type: R, links: [2, 4], at: [0.5, 2]}
-  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
-  C: {type: R, links: [4, 5], at: [2.1, 3.9]}
-"""
+FIVEBAR = CONFTEST_FIVEBAR
 
 
 def test_the_advice_of_a_wrong_mobility_names_options_its_command_has(tmp_path, capsys):

@@ -16,6 +16,7 @@ from math import comb
 
 import numpy as np
 import pytest
+from conftest import FIVEBAR as CONFTEST_FIVEBAR
 from scipy.spatial import ConvexHull
 
 import icrgraph
@@ -397,17 +398,7 @@ def test_a_map_of_the_4rpr_against_the_oracle():
                                                     rel=1e-8)
 
 
-FIVEBAR = """name: fivebar
-ground: 1
-platform: 4
-links: {1: {}, 2: {}, 3: {}, 4: {}, 5: {}}
-joints:
-  A1: {type: R, links: [1, 2], at: [0, 0], actuated: true}
-  A2: {type: R, links: [1, 3], at: [4, 0], actuated: true}
-  B1: {type: R, links: [2, 4], at: [0.5, 2]}
-  B2: {type: R, links: [3, 5], at: [3.6, 2.1]}
-  C: {type: R, links: [4, 5], at: [2.1, 3.9]}
-"""
+FIVEBAR = CONFTEST_FIVEBAR.replace("ground: 1\n", "ground: 1\nplatform: 4\n")
 
 
 def test_a_fivebar_with_one_crank_locked_needs_no_edited_file(capsys):
