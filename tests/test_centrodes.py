@@ -123,3 +123,38 @@ def test_the_centrode_command_names_the_speeds_unit(capsys):
     assert main(["centrode", "fourbar", "1,3"]) == 0
     out = capsys.readouterr().out
     assert "speed (length/rad)" in out and "\n 60 " in out and "\n420 " in out
+
+
+def test_a_drive_goes_both_ways_and_says_where_it_stops():
+    """A double rocker (crank 3, coupler 3, rocker 3, ground 4) cannot turn its input round:
+    the law of cosines puts its limits at ±117.28 deg. The drive goes up from the file's 60
+    deg and, for the rest of the turn, down; each stop is said, within one step of a limit."""
+    import warnings
+
+    from icrgraph.errors import IcrGraphWarning
+
+    a, b, c, d = 3.0, 3.0, 3.0, 4.0
+    A = np.array([a * math.cos(math.radians(60)), a * math.sin(math.radians(60))])
+    gap = np.linalg.norm(np.array([d, 0]) - A)
+    along = (b * b - c * c + gap * gap) / (2 * gap)
+    e = (np.array([d, 0]) - A) / gap
+    B = A + along * e + math.sqrt(b * b - along * along) * np.array([-e[1], e[0]])
+    m = icrgraph.Mechanism.from_yaml(f"""name: rocker
+ground: 1
+links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}}}
+joints:
+  O2: {{type: R, links: [1, 2], at: [0, 0], actuated: true}}
+  A: {{type: R, links: [2, 3], at: [{float(A[0])!r}, {float(A[1])!r}]}}
+  B: {{type: R, links: [3, 4], at: [{float(B[0])!r}, {float(B[1])!r}]}}
+  O4: {{type: R, links: [1, 4], at: [{d!r}, 0]}}
+""")
+    limit = math.degrees(math.acos((a * a + d * d - (b + c) ** 2) / (2 * a * d)))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IcrGraphWarning)
+        curve = centrode(m, "1", "3")
+    said = [str(w.message) for w in caught if issubclass(w.category, IcrGraphWarning)]
+    assert len(said) == 2 and "above" in said[0] and "below" in said[1]
+    reached = np.degrees(curve.values)
+    assert reached.min() < 0 < 60 < reached.max()          # both ways from the file's 60
+    assert limit - 5 <= reached.max() <= limit and -limit <= reached.min() <= -limit + 5
+    assert np.all(np.diff(reached) > 0)                     # in order, one branch

@@ -9,13 +9,14 @@ they touch at the centre, and the centre runs along both at the same speed.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.errors import IcrGraphError, UnreachableError
+from icrgraph.errors import IcrGraphError, IcrGraphWarning, UnreachableError
 from icrgraph.icr._plan import icr_plan
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
@@ -146,6 +147,7 @@ def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
     else:
         parameter = model.parameter(input)
     here = float(model.values(model.initial, [parameter])[0])
+    given = values is not None
     if values is None:   # (in radians already: ``degrees`` speaks of values given)
         span = (np.linspace(0, 2 * math.pi, count) if parameter.angular
                 else np.linspace(-m.size, m.size, count))
@@ -155,8 +157,40 @@ def drive_linkage(mechanism: Mechanism, *, input: str | None = None,
         if degrees and parameter.angular:
             values = np.radians(values)
     values = np.asarray(values, dtype=np.float64).reshape(-1)
-    reached, states = model.drive(parameter, values)
+    # Each way from the file's configuration, by continuation: a value past a limit of the
+    # motion ends that side only, and says so.
+    ahead = values[values >= here]
+    behind = values[values < here][::-1]
+    up, up_states = _drive(model, parameter, ahead)
+    if not given and parameter.angular and len(up) < len(ahead):
+        # a rocker does not turn round: the rest of the turn's samples, the other way
+        step = float(values[1] - values[0]) if len(values) > 1 else 0.0
+        behind = here - step * np.arange(1, len(ahead) - len(up) + 1)
+    down, down_states = _drive(model, parameter, behind)
+    for side, wanted, got in (("above", ahead, up), ("below", behind, down)):
+        if len(got) < len(wanted):
+            last = got[-1] if len(got) else here
+            warnings.warn(f"{m.name}: the drive of {parameter.name} stops at "
+                          f"{parameter.format(float(last))}: the linkage does not assemble "
+                          f"{side} it, on this branch ({len(wanted) - len(got)} value(s) "
+                          "left out)", IcrGraphWarning, stacklevel=2)
+    reached = np.concatenate([down[::-1], up])
+    states = [*down_states[::-1], *up_states]
+    if not states:
+        raise UnreachableError(f"{m.name}: {parameter.name} cannot be driven to any of the "
+                               "values asked from the file's configuration")
     return model, parameter, reached, State.stack(states)
+
+
+def _drive(model: PositionModel, parameter: Parameter, values: Array
+           ) -> tuple[Array, list[State]]:
+    """Drive along ``values`` from the file's configuration; nothing where the first fails."""
+    if not len(values):
+        return values, []
+    try:
+        return model.drive(parameter, values)
+    except UnreachableError:
+        return values[:0], []
 
 
 def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
