@@ -150,8 +150,10 @@ def test_every_centre_is_within_the_bound_or_flagged(name, without, seed, expone
     plain = centres.flags == OK
     assert not np.isnan(got[plain]).any()
     assert (error[plain] <= BOUND).all(), (error[plain].max(), np.argmax(error * plain))
-    # and the error estimate is honest: never far below the true error
-    assert (error[plain] <= 10 * centres.error[plain] + 1e-14).all()
+    # and the error estimate is honest: never below the true error (in 1,300 cases of this
+    # set, of gaps 1e-3 to 1e-15, the largest error was 1/70 of its estimate)
+    assert (error[plain] <= centres.error[plain] + 1e-15).all(), (
+        (error - centres.error)[plain].max())
 
 
 def test_singular_and_resting_configurations_are_flagged():
