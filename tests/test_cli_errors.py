@@ -282,3 +282,26 @@ def test_the_advice_of_a_wrong_mobility_names_options_its_command_has(tmp_path, 
     err = capsys.readouterr().err
     assert "mobility 0" in err and "--free NAMES: of O2" in err and "--without" in err
     assert "--lock" not in err
+
+
+def test_the_limit_of_icr_is_said_by_every_robot_command_before_any_search(tmp_path, capsys,
+                                                                          monkeypatch):
+    """A 500-link ladder: icr refuses it by its bodies; analyze, map, plan and view say the
+    same, before the sub-mechanisms are searched (which once ran 52 s into a RecursionError)."""
+    import icrgraph.structure._topology as topology_module
+    from icrgraph.bench import chain_of_dyads
+
+    path = tmp_path / "ladder.yaml"
+    chain_of_dyads(250).to_yaml(path)
+    (tmp_path / "p.yaml").write_text("poses: [[0, 0, 0], [0.1, 0, 0]]\n")
+
+    def searched(*args, **kwargs):
+        raise AssertionError("the sub-mechanisms were searched before the limit was said")
+
+    monkeypatch.setattr(topology_module, "submechanisms", searched)
+    for argv in (["icr", str(path)], ["analyze", str(path)], ["map", str(path), "--grid", "3"],
+                 ["plan", str(path), str(tmp_path / "p.yaml")],
+                 ["view", str(path), "-o", str(tmp_path / "v.html")]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert "bodies" in err and "150" in err and "Traceback" not in err, (argv, err)

@@ -487,6 +487,32 @@ class ICRPlan(Steps):
 
 # -- public functions -----------------------------------------------------------------------
 
+def check_bodies(n: int, what: str) -> None:
+    """Refuse a chain of ``n`` bodies beyond :data:`MAX_BODIES`, before any work on it.
+
+    Parameters
+    ----------
+    n : int
+        Its bodies.
+    what : str
+        What it is, for the message.
+
+    Raises
+    ------
+    TooLargeError
+        If ``n`` is more than :data:`MAX_BODIES`.
+
+    Examples
+    --------
+    >>> check_bodies(10, "a four-bar")
+    """
+    if n > MAX_BODIES:
+        raise TooLargeError(
+            f"{what} has {n} bodies, so {n * (n - 1) // 2:,} centres: more than the "
+            f"{MAX_BODIES * (MAX_BODIES - 1) // 2:,} of {MAX_BODIES} bodies that an ICR plan is "
+            "built for in bounded time. Analyse a sub-mechanism (--without) instead")
+
+
 def mobility_one_chain(mechanism: Mechanism, without: Iterable[str | int] | None,
                         actuators: ActuatorChoice) -> Chain:
     chain = kinematic_chain(mechanism, actuators=actuators, without=without)
@@ -559,11 +585,7 @@ def icr_plan(
     if chain.grubler != 1:
         raise MobilityError(f"{chain.describe()} has mobility {chain.grubler}, not 1")
     n = len(chain.bodies)
-    if n > MAX_BODIES:
-        raise TooLargeError(
-            f"{chain.describe()} has {n} bodies, so {n * (n - 1) // 2:,} centres: more than "
-            f"the {MAX_BODIES * (MAX_BODIES - 1) // 2:,} of {MAX_BODIES} bodies that the plan "
-            "is built for in bounded time. Analyse a sub-mechanism (--without) instead")
+    check_bodies(n, chain.describe())
     # Bodies that never move relative to each other (a rigid sub-structure, such as a
     # triangle of links) form one cluster, and share every centre: closure works on one
     # representative body of each cluster.

@@ -23,9 +23,11 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, MobilityError
 from icrgraph.geometry import cartesian, convex_hull
+from icrgraph.icr._plan import check_bodies
 from icrgraph.measures import DEFAULT_MEASURE
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
+from icrgraph.structure._chain import free_chain
 
 __all__ = ["View", "view", "view_data"]
 
@@ -101,6 +103,7 @@ def view_data(mechanism: Mechanism, *, frames: int = 121, measure: str = DEFAULT
     if not 2 <= frames <= MAX_FRAMES:
         raise IcrGraphError(f"a view has from 2 to {MAX_FRAMES:,} frames; got {frames}")
     m = mechanism
+    check_bodies(len(free_chain(m).bodies) - (1 if m.platform is not None else 0), m.name)
     info = topology(m)
     if m.platform is not None and info.kinematic_redundancy >= 1:
         return _robot_frames(m, frames, measure)

@@ -6,10 +6,12 @@ from typing import Any
 
 from icrgraph.errors import ImmutableError, NoPlatformError
 from icrgraph.geometry import Frame
+from icrgraph.icr._plan import check_bodies
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._submechanisms import SingularityModel
+from icrgraph.structure._chain import free_chain
 from icrgraph.structure._topology import Topology, topology
 
 __all__ = ["RobotCore"]
@@ -52,6 +54,8 @@ class RobotCore:
     NoPlatformError
         If the mechanism has no platform, a platform held by a single joint, or no
         mobility-1 sub-mechanism.
+    TooLargeError
+        If its sub-mechanisms have more bodies than an ICR plan is built for.
 
     Examples
     --------
@@ -74,6 +78,10 @@ class RobotCore:
                 "and no sub-mechanism moves it. icrgraph analyses a platform link held by two "
                 "or more joints: make the platform a link that carries the end-effector's "
                 "joints (for a five-bar, one of the two distal links)")
+        # the limit icr_plan has, said before the sub-mechanisms are searched (which takes
+        # minutes at that size), not after
+        # (a sub-mechanism removes a link at least)
+        check_bodies(len(free_chain(m).bodies) - 1, f"each sub-mechanism of {m.name}")
         structure = topology(m, max_removed=max_removed)
         values = {
             "mechanism": m,
