@@ -202,7 +202,8 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     write_with(path, write)
 
 
-def write_together(files: Sequence[tuple[str | os.PathLike[str], str | bytes]]) -> None:
+def write_together(files: Sequence[tuple[str | os.PathLike[str],
+                                         str | bytes | Iterable[str]]]) -> None:
     r"""Write several files that belong together: all of them, or none.
 
     Each is written in full to a temporary beside it first; only then are they renamed into
@@ -214,7 +215,8 @@ def write_together(files: Sequence[tuple[str | os.PathLike[str], str | bytes]]) 
     Parameters
     ----------
     files : sequence of (path, data)
-        The files and what to write (text as UTF-8).
+        The files and what to write: text or bytes, or an iterable of text pieces (written as
+        they come, in constant memory; text as UTF-8).
 
     Examples
     --------
@@ -233,7 +235,11 @@ def write_together(files: Sequence[tuple[str | os.PathLike[str], str | bytes]]) 
                                                      suffix=target.suffix, dir=folder)
             staged.append((target, temporary))
             with os.fdopen(descriptor, "wb") as handle:
-                handle.write(data.encode("utf-8") if isinstance(data, str) else data)
+                if isinstance(data, str | bytes):
+                    handle.write(data.encode("utf-8") if isinstance(data, str) else data)
+                else:
+                    for piece in data:
+                        handle.write(piece.encode("utf-8"))
             os.chmod(temporary, 0o666 & ~_umask())
         placed: list[tuple[Path, str | None]] = []
         try:

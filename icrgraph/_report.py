@@ -30,14 +30,27 @@ import html
 import importlib
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-__all__ = ["DRAWINGS", "clean", "csv_text", "drawing", "dumps", "html_table", "latex_text",
-           "number",
-           "point_text", "progress", "text"]
+from icrgraph.errors import InternalError
+
+__all__ = [
+    "DRAWINGS",
+    "clean",
+    "csv_text",
+    "drawing",
+    "dumps",
+    "html_table",
+    "latex_text",
+    "number",
+    "point_text",
+    "progress",
+    "text",
+    "yaml_lines",
+]
 
 #: The function that draws each kind of object a notebook shows as a picture (``_repr_svg_``),
 #: as ``"module:function"``. Resolved when the picture is shown, so that the model, which sits
@@ -269,6 +282,100 @@ def latex_text(name: str) -> str:
     P\_1 \textbackslash{}input\{x\}
     """
     return "".join(_LATEX.get(c, c) for c in name)
+
+
+def yaml_lines(data: Any, indent: int = 0) -> Iterator[str]:
+    r"""Write plain data as YAML, line by line, in constant memory.
+
+    For the large files icrgraph writes (a plan of 200,000 samples): mappings and lists in
+    block style, a mapping of scalars (a sample's row) or a list of scalars on one line in
+    flow style. Strings and keys are double-quoted (JSON's escapes are YAML's), floats keep a
+    dot or an exponent so that YAML 1.1 reads them back as floats, and NaN or infinities are
+    refused (clean the data first: they are null with a reason).
+
+    Parameters
+    ----------
+    data : object
+        Plain data: dicts, lists, strings, numbers, booleans, None.
+    indent : int
+        The indentation of the top level.
+
+    Yields
+    ------
+    str
+        Each line, without its newline.
+
+    Examples
+    --------
+    >>> import yaml
+    >>> data = {"a": 1, "rows": [{"x": 1e-05, "y": None}], "name": "P1: 'x'"}
+    >>> print("\n".join(yaml_lines(data)))
+    "a": 1
+    "rows":
+    - {"x": 1.0e-05, "y": null}
+    "name": "P1: 'x'"
+    >>> yaml.safe_load("\n".join(yaml_lines(data))) == data
+    True
+    """
+    pad = " " * indent
+    if isinstance(data, Mapping):
+        for key, value in data.items():
+            name = json.dumps(str(key), ensure_ascii=False)
+            if _flat(value):
+                yield f"{pad}{name}: {_flow(value)}"
+            else:
+                yield f"{pad}{name}:"
+                yield from yaml_lines(value, indent + (0 if isinstance(value, list) else 2))
+    elif isinstance(data, list):
+        for value in data:
+            if _flat(value):
+                yield f"{pad}- {_flow(value)}"
+            else:
+                lines = iter(yaml_lines(value, indent + 2))
+                first = next(lines, None)
+                if first is None:
+                    yield f"{pad}- {{}}" if isinstance(value, Mapping) else f"{pad}- []"
+                    continue
+                yield f"{pad}- {first[indent + 2:]}"
+                yield from lines
+    else:
+        yield pad + _scalar(data)
+
+
+def _flat(value: Any) -> bool:
+    if isinstance(value, Mapping):
+        return not value or all(not isinstance(v, Mapping | list) for v in value.values())
+    if isinstance(value, list):
+        return not value or all(not isinstance(v, Mapping | list) for v in value)
+    return True
+
+
+def _flow(value: Any) -> str:
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{json.dumps(str(k), ensure_ascii=False)}: {_scalar(v)}"
+                               for k, v in value.items()) + "}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_scalar(v) for v in value) + "]"
+    return _scalar(value)
+
+
+def _scalar(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool | np.bool_):
+        return "true" if value else "false"
+    if isinstance(value, int | np.integer):
+        return str(int(value))
+    if isinstance(value, float | np.floating):
+        number = float(value)
+        if not math.isfinite(number):
+            raise InternalError("a non-finite number reached a YAML writer: clean it first")
+        text = repr(number)
+        if "e" in text and "." not in text.split("e")[0]:   # 1e-05: YAML 1.1 wants 1.0e-05
+            mantissa, exponent = text.split("e")
+            text = f"{mantissa}.0e{exponent}"
+        return text
+    return json.dumps(str(value), ensure_ascii=False)
 
 
 def csv_text(value: str) -> str:

@@ -100,3 +100,19 @@ def test_files_written_together_are_both_or_neither(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.yaml"]   # no temporaries left
     write_together([(first, "new yaml\n"), (second, "new csv\n")])
     assert first.read_text() == "new yaml\n" and second.read_text() == "new csv\n"
+
+
+def test_a_plans_yaml_written_line_by_line_reads_back_as_its_data(tmp_path):
+    """The plan's YAML is streamed (a plan of 200,000 samples was gigabytes as PyYAML's
+    nodes); read back by PyYAML it is the data, every float exact, names with any character."""
+    from icrgraph.analysis import PlatformPath, plan_path, plans_to_dict, write_plans
+
+    path = tmp_path / "robot.yaml"
+    path.write_text(_renamed("baron2018-rpr", "P1", "P1:'odd'\"name\"#1\\"))
+    robot = icrgraph.Robot.of(icrgraph.load(str(path)))
+    poses = PlatformPath(robot.positions.platform_pose(robot.initial)
+                         + np.linspace(0, 0.05, 4)[:, None] * [1, 1, 0])
+    plans = [plan_path(robot, poses, method=m, grid=36) for m in ("fixed", "dp")]
+    written = write_plans(plans, tmp_path / "plan.yaml")
+    with open(written[0], encoding="utf-8") as handle:
+        assert yaml.safe_load(handle) == plans_to_dict(plans)

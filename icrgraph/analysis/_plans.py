@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from icrgraph._memo import memo
-from icrgraph._report import csv_text
+from icrgraph._report import csv_text, yaml_lines
 from icrgraph._types import Array
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
@@ -663,8 +663,6 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     >>> [pathlib.Path(f).name for f in write_plans([plan], folder / "p.yaml")]
     ['p.yaml', 'p.csv']
     """
-    import yaml
-
     from icrgraph._files import check_outputs, write_together
 
     target = str(path)
@@ -685,7 +683,8 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     writer.writerow([csv_text(c) for c in columns])   # names from the file: never formulas
     for row in rows:
         writer.writerow([_cell(row.get(c, "")) for c in columns])
-    write_together([(target, yaml.safe_dump(data, sort_keys=False, allow_unicode=True)),
+    # the YAML line by line (a plan of 200,000 samples is gigabytes as PyYAML's nodes)
+    write_together([(target, (line + "\n" for line in yaml_lines(data))),
                     (csv_path, buffer.getvalue())])
     return [target, csv_path]
 
