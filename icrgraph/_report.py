@@ -378,6 +378,32 @@ def _scalar(value: Any) -> str:
     return json.dumps(str(value), ensure_ascii=False)
 
 
+def radian_like(*values: float) -> bool:
+    """Whether angles read in degrees look like radians (0 and 3.14, not 0 and 3).
+
+    None is beyond a turn in radians, they differ, and one is no whole degree.
+
+    Parameters
+    ----------
+    *values : float
+        The angles, as read (degrees).
+
+    Returns
+    -------
+    bool
+        Whether they look like radians.
+
+    Examples
+    --------
+    >>> radian_like(0, 3.14), radian_like(0, 3), radian_like(-10, 170)
+    (True, False, False)
+    """
+    finite = [v for v in values if math.isfinite(v)]
+    return (bool(finite) and max(abs(v) for v in finite) <= 2 * math.pi + 1e-9
+            and max(finite) - min(finite) > 0
+            and any(abs(v - round(v)) > 1e-9 for v in finite))
+
+
 def csv_text(value: str) -> str:
     """Return a text cell for a CSV file that a spreadsheet reads as text, never as a formula.
 

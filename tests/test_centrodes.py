@@ -158,3 +158,11 @@ joints:
     assert reached.min() < 0 < 60 < reached.max()          # both ways from the file's 60
     assert limit - 5 <= reached.max() <= limit and -limit <= reached.min() <= -limit + 5
     assert np.all(np.diff(reached) > 0)                     # in order, one branch
+
+
+def test_a_range_that_looks_like_radians_is_noted(capsys):
+    assert main(["centrode", "fourbar", "1,3", "--range", "0:6.283:5"]) == 0
+    assert "note: --range 0:6.283:5: read in degrees, it looks like radians" in (
+        capsys.readouterr().err)
+    assert main(["centrode", "fourbar", "1,3", "--range", "0:90:5"]) == 0
+    assert "looks like radians" not in capsys.readouterr().err

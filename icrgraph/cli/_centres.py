@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import warnings
 from collections.abc import Callable
 from typing import Any
 
+from icrgraph._report import radian_like
 from icrgraph.cli._common import (
     FIGURES,
     actuator_choice,
@@ -23,7 +25,7 @@ from icrgraph.cli._common import (
     print_json,
     table,
 )
-from icrgraph.errors import IcrGraphError
+from icrgraph.errors import IcrGraphError, UnitsWarning
 from icrgraph.model._library import DEFAULT_MECHANISM
 
 __all__ = [
@@ -171,6 +173,10 @@ def cmd_centrode(args: argparse.Namespace) -> int:
             raise IcrGraphError(f"--range {args.range!r}: give FROM:TO:COUNT, COUNT a whole "
                                 "number from 2 to 100000 (degrees for an angle)")
     curve = centrode(m, *pair, input=args.input, values=values, degrees=True)
+    if (values is not None and len(values) and curve.input.angular
+            and radian_like(float(values[0]), float(values[-1]))):
+        warnings.warn(f"--range {args.range}: read in degrees, it looks like radians; give "
+                      "degrees (0:360:73 for a turn)", UnitsWarning, stacklevel=1)
     angular = curve.input.angular
     shown = np.degrees(curve.values) if angular else curve.values
     unit = "deg" if angular else "length"

@@ -20,6 +20,7 @@ from typing import Any, TypeGuard
 
 import numpy as np
 
+from icrgraph._report import radian_like
 from icrgraph.errors import MechanismFileError, Problem, UnitsWarning
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint, Link
@@ -664,7 +665,7 @@ def _range(document: Document, path: tuple[str, ...], fields: dict[str, Any], ad
     if not _finite_pair(value):
         return None
     low, high = float(value[0]), float(value[1])
-    if angle and not document.radians and _radian_like(low, high):
+    if angle and not document.radians and radian_like(low, high):
         document.notes.append(document.problem(
             f"the range [{value[0]}, {value[1]}] is read in degrees ({low:g} deg to "
             f"{high:g} deg), a span of {high - low:g} deg: it looks like radians",
@@ -756,14 +757,3 @@ def _span(joints: list[Joint]) -> float:
     xs = [j.at[0] for j in joints]
     ys = [j.at[1] for j in joints]
     return math.hypot(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
-
-
-def _radian_like(*values: float) -> bool:
-    """Whether angles in degrees look like radians (0 and 3.14, not 0 and 3).
-
-    None is beyond a turn in radians, and one is no whole degree.
-    """
-    finite = [v for v in values if math.isfinite(v)]
-    return (bool(finite) and max(abs(v) for v in finite) <= 2 * math.pi + 1e-9
-            and max(finite) - min(finite) > 0
-            and any(abs(v - round(v)) > 1e-9 for v in finite))
