@@ -100,17 +100,22 @@ def _evaluate(plan, form, points, axes):
     return out / np.linalg.norm(out, axis=1, keepdims=True)
 
 
+#: the cases of seconds each (their formulas are long): run with the slow checks
+_LONG = {"stephenson-sixbar", "watt-sixbar", "baron2018-rpr"}
+
+
 def _cases():
     out = []
     for name in ("fourbar", "slider-crank", "inverted-slider-crank", "offset-slider-crank",
                  "quick-return", "stephenson-sixbar", "watt-sixbar", "baron2018-rpr",
                  "3rrr-redundant", "slotted-3rpr"):
         m = icrgraph.load(name)
+        marks = [pytest.mark.slow] if name in _LONG else []
         if m.platform is not None and icrgraph.topology(m).kinematic_redundancy:
-            out += [pytest.param(name, s.removed, id=f"{name}-without-{'-'.join(s.removed)}")
-                    for s in submechanisms(m)]
+            out += [pytest.param(name, s.removed, id=f"{name}-without-{'-'.join(s.removed)}",
+                                 marks=marks) for s in submechanisms(m)]
         else:
-            out.append(pytest.param(name, (), id=name))
+            out.append(pytest.param(name, (), id=name, marks=marks))
     return out
 
 

@@ -651,6 +651,9 @@ def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = Fal
     ------
     OutputPathError
         If either file cannot be written (nothing is written then).
+    InternalError
+        If a number that is not finite reaches the YAML writer (the data is cleaned first:
+        this is a bug to report).
 
     Examples
     --------
