@@ -154,12 +154,27 @@ def test_every_closed_form_is_the_centre_by_velocity_analysis(name, without):
     assert given > 0
 
 
-def test_a_jansen_leg_gets_closed_forms_that_hold_and_refusals_where_closure_cannot(tmp_path):
+def test_a_jansen_leg_refuses_the_closed_forms_closure_cannot_give(tmp_path):
     path = tmp_path / "jansen.yaml"
     path.write_text(jansen())
     m = icrgraph.load(str(path))
-    given, refused = _check(m, ())
-    assert given >= 15 and refused >= 2
     for pair in ((1, 8), (1, 7)):   # the two that once printed "x = 0, y = 0"
         with pytest.raises(IndeterminateCentreError, match="no closed form by Kennedy"):
             closed_form(m, *pair)
+    # and one it gives is the centre: ICR(1,3), two Kennedy steps deep
+    plan = icr_plan(m)
+    points, axes = _assembled(m)
+    exact = velocity_centres(m, points, axes)
+    k = plan.chain.position(*plan.chain.pair_of(1, 3))
+    truth = Frame.of(m.points).to_local_homogeneous(exact.homogeneous[:, k])
+    found = _evaluate(plan, closed_form(m, 1, 3), points, axes)
+    truth = truth / np.linalg.norm(truth, axis=1, keepdims=True)
+    assert np.linalg.norm(np.cross(found, truth), axis=1).max() < 1e-7
+
+
+@pytest.mark.slow
+def test_a_jansen_leg_gets_closed_forms_that_hold_and_refusals_where_closure_cannot(tmp_path):
+    path = tmp_path / "jansen.yaml"
+    path.write_text(jansen())
+    given, refused = _check(icrgraph.load(str(path)), ())
+    assert given >= 15 and refused >= 2
