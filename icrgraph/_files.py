@@ -162,10 +162,7 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
     'ok'
     """
     target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix,
-                                             dir=folder)
-    os.close(descriptor)
+    temporary = _beside(target)
     try:
         writer(temporary)
         os.chmod(temporary, 0o666 & ~_umask())
@@ -193,13 +190,7 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     >>> target.read_text()
     'ok'
     """
-    payload = data.encode("utf-8") if isinstance(data, str) else data
-
-    def write(temporary: str) -> None:
-        with open(temporary, "wb") as handle:
-            handle.write(payload)
-
-    write_with(path, write)
+    write_with(path, lambda temporary: _fill(temporary, data))
 
 
 def write_together(files: Sequence[tuple[str | os.PathLike[str],
@@ -230,17 +221,9 @@ def write_together(files: Sequence[tuple[str | os.PathLike[str],
     try:
         for path, data in files:
             target = Path(path)
-            folder = target.parent if str(target.parent) else Path(".")
-            descriptor, temporary = tempfile.mkstemp(prefix=f".{target.stem}.",
-                                                     suffix=target.suffix, dir=folder)
-            staged.append((target, temporary))
-            with os.fdopen(descriptor, "wb") as handle:
-                if isinstance(data, str | bytes):
-                    handle.write(data.encode("utf-8") if isinstance(data, str) else data)
-                else:
-                    for piece in data:
-                        handle.write(piece.encode("utf-8"))
-            os.chmod(temporary, 0o666 & ~_umask())
+            staged.append((target, _beside(target)))
+            _fill(staged[-1][1], data)
+            os.chmod(staged[-1][1], 0o666 & ~_umask())
         placed: list[tuple[Path, str | None]] = []
         try:
             for target, temporary in staged:
@@ -263,3 +246,22 @@ def write_together(files: Sequence[tuple[str | os.PathLike[str],
     finally:
         for _, temporary in staged:
             Path(temporary).unlink(missing_ok=True)
+
+
+def _beside(target: Path) -> str:
+    """Create a new, empty temporary file beside ``target`` (exclusively), to rename onto it."""
+    folder = target.parent if str(target.parent) else Path(".")
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix,
+                                             dir=folder)
+    os.close(descriptor)
+    return temporary
+
+
+def _fill(temporary: str, data: str | bytes | Iterable[str]) -> None:
+    """Write ``data`` (text as UTF-8, or text pieces as they come) to the file ``temporary``."""
+    with open(temporary, "wb") as handle:
+        if isinstance(data, str | bytes):
+            handle.write(data.encode("utf-8") if isinstance(data, str) else data)
+        else:
+            for piece in data:
+                handle.write(piece.encode("utf-8"))
