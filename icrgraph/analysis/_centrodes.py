@@ -261,14 +261,14 @@ def centrode(mechanism: Mechanism, a: str | int, b: str | int, *,
                 spans[k] += h
             except UnreachableError:   # at the end of a drive's reach: that side is the sample
                 out.append(state)
+    sides = []   # each side's states and the centre there, found once for both centrodes
+    for states in (ahead, behind):
+        moved = State.stack(states)
+        sides.append((moved, plan.evaluate(model.points(moved), model.axes(moved)).xy(a, b)))
     speeds = []
     for body in (i, j):
         name = plan.chain.bodies[plan.chain.body_of(body)]
-        ends = []
-        for states in (ahead, behind):
-            moved = State.stack(states)
-            centre = plan.evaluate(model.points(moved), model.axes(moved)).xy(a, b)
-            ends.append(model.in_body_frame(moved, name, centre))
+        ends = [model.in_body_frame(moved, name, centre) for moved, centre in sides]
         with np.errstate(invalid="ignore", divide="ignore"):
             gap = ends[0] - ends[1]
             speeds.append(np.where(spans > 0, np.hypot(gap[:, 0], gap[:, 1]) / spans, np.nan))

@@ -204,7 +204,7 @@ def _motions(chain: Chain, basis: Array, gap: float, row: int, centres: Array, e
     """
     per_motion = centres_from_twists(chain, body_twists(chain, basis))   # (k, pairs, 3)
     stacked = np.transpose(per_motion, (1, 0, 2))                       # (pairs, k, 3)
-    sigma = np.linalg.svd(stacked, compute_uv=False)                   # (pairs, min(k, 3))
+    _, sigma, right = np.linalg.svd(stacked)                # (pairs, min(k, 3)), (pairs, 3, 3)
     scale = max(float(sigma[:, 0].max(initial=0.0)), 1e-300)
     nonzero = sigma[:, 0] > 1e3 * EPS * scale
     spread = np.where(nonzero, sigma[:, 1] / np.maximum(sigma[:, 0], 1e-300), 0.0) \
@@ -212,8 +212,7 @@ def _motions(chain: Chain, basis: Array, gap: float, row: int, centres: Array, e
     several = nonzero & (spread > 1e3 * RANK_TOLERANCE)
     one = nonzero & ~several
     for at in np.flatnonzero(one):
-        _, _, right = np.linalg.svd(stacked[at])
-        direction = right[0] / np.linalg.norm(right[0])
+        direction = right[at, 0] / np.linalg.norm(right[at, 0])
         centres[row, at] = direction * (1.0 if direction[2] >= 0 else -1.0)
         error[row, at] = SAFETY * EPS / max(gap * float(sigma[at, 0]) / scale, 1e-300) + \
             float(spread[at])
