@@ -29,7 +29,7 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
-from icrgraph.kinematics._curve import Curve, refine_on_curve, trace_curve
+from icrgraph.kinematics._curve import Curve, refine_on_curve, step_length, trace_curve
 from icrgraph.kinematics._positions import PositionModel
 from icrgraph.kinematics._state import Parameter, State
 from icrgraph.model._mechanism import Mechanism
@@ -132,8 +132,12 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
     plan = icr_plan(m, actuators="free")
     curve = trace_curve(model)
     found: list[IOSingularity] = []
+    # each rate along the curve, once: a root of one is checked against the other
+    rates = {p.name: [_rate(model, s, p, t) for s, t in zip(curve.states, curve.tangents,
+                                                           strict=True)] for p in (p_in, p_out)}
     for zero, other, kind in ((p_out, p_in, "output locked"), (p_in, p_out, "input stalls")):
-        _roots(m, model, plan, curve, zero, other, kind, (p_in, p_out), found)
+        _roots(m, model, plan, curve, (zero, rates[zero.name]), (other, rates[other.name]),
+               kind, (p_in, p_out), found)
     # one configuration found twice (both sides of a bracket) is one singularity
     unique: list[IOSingularity] = []
     for s in found:
@@ -143,22 +147,21 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
     return tuple(sorted(unique, key=lambda s: s.kind != "output locked"))
 
 
-def _roots(m: Mechanism, model: PositionModel, plan: object, curve: Curve, zero: Parameter,
-           other: Parameter, kind: str, ends: tuple[Parameter, Parameter],
-           found: list[IOSingularity]) -> None:
+def _roots(m: Mechanism, model: PositionModel, plan: object, curve: Curve,
+           zero: tuple[Parameter, list[float]], other: tuple[Parameter, list[float]],
+           kind: str, ends: tuple[Parameter, Parameter], found: list[IOSingularity]) -> None:
     """Find where the rate of ``zero`` along the curve changes sign, refined, into ``found``.
 
     Every step of the traced curve is a bracket; a closed curve's last step joins its first
     state. A root where ``other``'s rate vanishes too is no input–output singularity (the
     ratio of the two stays finite: two geared joints at a limit of the motion), and is left.
     """
+    (variable, rates), (partner, others) = zero, other
 
     def rate(state: State, tangent: Array) -> float:
-        return _rate(model, state, zero, tangent)
+        return _rate(model, state, variable, tangent)
 
     states, tangents = curve.states, curve.tangents
-    rates = [rate(s, t) for s, t in zip(states, tangents, strict=True)]
-    others = [_rate(model, s, other, t) for s, t in zip(states, tangents, strict=True)]
     typical = max((abs(r) for r in others if math.isfinite(r)), default=0.0)
     steps = list(range(len(states) - 1)) + ([len(states) - 1] if curve.closed else [])
     for k in steps:
@@ -166,11 +169,11 @@ def _roots(m: Mechanism, model: PositionModel, plan: object, curve: Curve, zero:
         a, b = rates[k], rates[nxt]
         if not (math.isfinite(a) and math.isfinite(b)) or a * b > 0 or a == 0:
             continue
-        length = float(np.linalg.norm(np.asarray(states[nxt].z) - np.asarray(states[k].z)))
+        length = step_length(model, states[k], states[nxt])
         root = refine_on_curve(model, states[k], tangents[k], length, math.copysign(1.0, a),
                                rate)
         tangent = model.tangent(root)[:, 0]
-        if abs(_rate(model, root, other, tangent / np.linalg.norm(tangent))) <= 1e-6 * typical:
+        if abs(_rate(model, root, partner, tangent / np.linalg.norm(tangent))) <= 1e-6 * typical:
             continue
         found.append(_describe(m, model, plan, root, kind, *ends))
 

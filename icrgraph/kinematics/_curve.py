@@ -19,7 +19,7 @@ from icrgraph._types import Array, Bools
 from icrgraph.errors import UnreachableError
 from icrgraph.kinematics._state import State
 
-__all__ = ["Curve", "trace_curve"]
+__all__ = ["Curve", "refine_on_curve", "step_length", "trace_curve"]
 
 #: The largest step along the curve, in the model's frame (a fraction of the size, or radians).
 STEP = 0.05
@@ -157,7 +157,6 @@ def _walk(model: object, start: State, tangent: Array, step: float,
     """Step along the curve from ``start`` in the direction ``tangent``."""
     platform = np.asarray(start.platform, dtype=np.float64)
     z0 = np.asarray(start.z, dtype=np.float64)
-    angular = _angular(model, len(z0))
     z, t, h = z0, tangent, step
     out: list[tuple[State, Array]] = []
     travelled = 0.0
@@ -176,14 +175,26 @@ def _walk(model: object, start: State, tangent: Array, step: float,
         travelled += float(np.linalg.norm(found - z))
         # back at the start (a body a whole turn on is where it was), from the side it left:
         # the whole closed branch
-        gap = found - z0
-        gap[angular] = (gap[angular] + math.pi) % (2 * math.pi) - math.pi
-        if travelled > 4 * step and np.linalg.norm(gap) < 0.75 * h and turned @ tangent > 0:
+        back = step_length(model, start, State(found, platform))
+        if travelled > 4 * step and back < 0.75 * h and turned @ tangent > 0:
             return out, "", True
         z, t = found, turned
         out.append((State(z, platform), t))
         h = min(step, 1.5 * h)
     return out, "the most points", False
+
+
+def step_length(model: object, first: State, second: State) -> float:
+    """Return the distance between two states of a curve, a body a whole turn on unmoved.
+
+    The step a closed curve's last state takes back to its first (whose bodies' angles differ
+    by whole turns) is a step like the others.
+    """
+    z0, z1 = np.asarray(first.z, dtype=np.float64), np.asarray(second.z, dtype=np.float64)
+    gap = z1 - z0
+    angular = _angular(model, len(z0))
+    gap[angular] = (gap[angular] + math.pi) % (2 * math.pi) - math.pi
+    return float(np.linalg.norm(gap))
 
 
 def _angular(model: object, unknowns: int) -> Bools:
