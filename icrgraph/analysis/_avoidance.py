@@ -407,9 +407,13 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
                 value, highest = float(found.x), float(-found.fun)
         # The ends of the declared ranges are candidates too: a measure that grows towards
         # one is largest there, between the last sample in range and the first out.
-        others = positions.values(before.state, robot.redundant)
-        for end in robot.motion.range_ends(sweep, others):
-            if end is None or not (arc.low <= end <= arc.high or cross):
+        # Inside the arc they are its ends marked "range" (the arc has found them); past
+        # singularities (cross) the first each way of the sweep.
+        ends = (robot.motion.range_ends(sweep, positions.values(before.state, robot.redundant))
+                if cross else [end for end, why in ((arc.low, arc.low_end),
+                                                    (arc.high, arc.high_end)) if why == "range"])
+        for end in ends:
+            if end is None:
                 continue
             nearest = int(np.argmin(np.abs(sweep.values - end)))
             try:
@@ -417,8 +421,9 @@ def _maximize(before: Analysis, name: str, jacobian_length: float,
                                         parameters=(parameter,))
             except UnreachableError:
                 continue
-            if positions.in_range(there) and float(_score(robot, name, there)) > highest:
-                value, highest, base = end, float(_score(robot, name, there)), sweep.states[nearest]
+            score = float(_score(robot, name, there))
+            if positions.in_range(there) and score > highest:
+                value, highest, base = end, score, sweep.states[nearest]
         state = positions.solve([value], start=base, parameters=(parameter,))
         return _finish(before, state, f"maximize={name}", jacobian_length,
                        crossed=arc.crossed(value), arc=arc, warnings=warnings)

@@ -13,7 +13,7 @@ import numpy as np
 
 from icrgraph._memo import memo
 from icrgraph._report import csv_text, yaml_lines
-from icrgraph._types import Array
+from icrgraph._types import Array, Indices
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
@@ -222,10 +222,9 @@ class Plan:
         if len(values) > 1 and dips.size:
             inside = np.nanmin(np.where(np.isfinite(dips), dips, np.inf), axis=1)
             values = np.minimum(values, np.concatenate([inside, [np.inf]]))
-        fine = self._fine_signs(signs)
-        changes = np.flatnonzero((fine[1:] != fine[:-1]) & (fine[1:] != 0) & (fine[:-1] != 0))
-        if changes.size:
-            return 0.0, int(changes[0]) // (signs.shape[1] + 1 if signs.ndim == 2 else 1)
+        changes = self._crossings()
+        if changes.size:   # the interval of the first (each a sample, then those between)
+            return 0.0, int(changes[0]) // (signs.shape[1] + 1)
         k = int(np.argmin(values))
         return float(values[k]), k
 
@@ -282,6 +281,17 @@ class Plan:
             signs[intervals] = sign.reshape(intervals.size, inner)
         return values, signs
 
+    def _crossings(self) -> Indices:
+        """Where along the fine signs (:meth:`_fine_signs`) the sign changes, past zeros.
+
+        Each index is the last nonzero sign before a change: a zero (undefined) between two
+        opposite signs does not hide the crossing.
+        """
+        fine = self._fine_signs(self.between[1])
+        nonzero = np.flatnonzero(fine != 0)
+        changed: Indices = nonzero[:-1][fine[nonzero[1:]] != fine[nonzero[:-1]]]
+        return changed
+
     def _fine_signs(self, between: Array) -> Array:
         """Return the signs at the samples and between them, in order along the plan."""
         signs = np.asarray(self.signs, dtype=np.float64)
@@ -297,9 +307,7 @@ class Plan:
         The sign changes of the singularity function along it, at the samples and between
         them (:attr:`between`), or of det J where the singularity function is undefined.
         """
-        fine = self._fine_signs(self.between[1])
-        signs = fine[fine != 0]
-        return int(np.count_nonzero(signs[1:] != signs[:-1]))
+        return int(self._crossings().size)
 
     @property
     def rate_ok(self) -> bool:

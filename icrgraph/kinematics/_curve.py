@@ -84,7 +84,6 @@ def _correct(model: object, z: Array, platform: Array, tangent: Array, anchor: A
     Newton's method on the joint equations and the plane; None where it does not converge.
     """
     equations = model.equations  # type: ignore[attr-defined]
-    size = 1.0
     for _ in range(iterations):
         residual, jac = equations.local_constraints(z[None], platform[None])
         residual, jac = residual[0], jac[0]
@@ -97,7 +96,7 @@ def _correct(model: object, z: Array, platform: Array, tangent: Array, anchor: A
         except np.linalg.LinAlgError:
             return None
         z = z - delta
-        if np.linalg.norm(delta) <= 1e-10 * size and np.abs(residual).max() <= 1e-10:
+        if np.linalg.norm(delta) <= 1e-10 and np.abs(residual).max() <= 1e-10:   # (unit frame)
             return z, jac   # (Newton's step this small: z is right to rounding)
     residual, jac = equations.local_constraints(z[None], platform[None])
     return (z, jac[0]) if np.abs(residual).max() <= 1e-10 else None
