@@ -70,21 +70,14 @@ def test_a_planted_module_of_the_kernels_name_is_not_run(cache, tmp_path):
     assert (cache / f"{module.name}.py").read_text() == TEXT
 
 
-def test_a_planted_numba_index_is_not_unpickled(cache, tmp_path):
+@pytest.mark.parametrize("suffix", [".nbi", ".nbc"])   # numba's index, its machine code
+def test_a_planted_numba_file_is_not_unpickled(cache, tmp_path, suffix):
     marker = tmp_path / "ran"
-    files = _compiled(cache, "icrgraph_plant_nbi")
-    files[".nbi"].write_bytes(pickle.dumps(_Payload(marker)))
+    stem = f"icrgraph_plant_{suffix[1:]}"
+    files = _compiled(cache, stem)
+    files[suffix].write_bytes(pickle.dumps(_Payload(marker)))
     with pytest.warns(CacheWarning, match="did not write"):
-        assert _fresh("icrgraph_plant_nbi").call(1) == 2
-    assert not marker.exists()
-
-
-def test_a_planted_numba_machine_code_file_is_not_unpickled(cache, tmp_path):
-    marker = tmp_path / "ran"
-    files = _compiled(cache, "icrgraph_plant_nbc")
-    files[".nbc"].write_bytes(pickle.dumps(_Payload(marker)))
-    with pytest.warns(CacheWarning, match="did not write"):
-        assert _fresh("icrgraph_plant_nbc").call(1) == 2
+        assert _fresh(stem).call(1) == 2
     assert not marker.exists()
 
 
