@@ -206,15 +206,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except FileProblemsError as exc:
         print(exc, file=sys.stderr)
         return USAGE_ERROR
-    except MobilityError as exc:   # its fixes, as far as this command has their options
-        where = f"{args.mechanism}: " if is_file(getattr(args, "mechanism", None)) else ""
-        options = {o for a in _subparsers(parser)[args.command]._actions
-                   for o in a.option_strings}
-        print(f"icrgraph {args.command}: {where}{exc.said(options)}", file=sys.stderr)
-        return USAGE_ERROR
     except IcrGraphError as exc:
         where = f"{args.mechanism}: " if is_file(getattr(args, "mechanism", None)) else ""
-        print(f"icrgraph {args.command}: {where}{exc}", file=sys.stderr)
+        said = str(exc)
+        if isinstance(exc, MobilityError):   # its fixes, as far as this command has them
+            said = exc.said({o for a in _subparsers(parser)[args.command]._actions
+                             for o in a.option_strings})
+        print(f"icrgraph {args.command}: {where}{said}", file=sys.stderr)
         return USAGE_ERROR
     except BrokenPipeError:
         return 0

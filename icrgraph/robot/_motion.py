@@ -327,11 +327,8 @@ class Motion:
         others = positions.values(state, robot.redundant)
 
         def at(value: float, base: int) -> float:
-            targets = others.copy()
-            targets[which] = value
-            try:
-                found = positions.solve(targets, start=sweep.states[base])
-            except UnreachableError:
+            found = self._along(sweep, others, which, value, base)
+            if found is None:
                 return math.nan
             return float(jacobians.singularity_function(positions.points(found)[None],
                                                    positions.axes(found)[None])[0])
@@ -371,6 +368,19 @@ class Motion:
             high, high_end = cut_high, "range"
         return Arc(sweep.parameter, here, low, high, low_end, high_end, tuple(sorted(roots)))
 
+    def _along(self, sweep: SelfMotion, others: Array, which: int, value: float,
+               base: int) -> State | None:
+        """Solve the self-motion at ``value`` of parameter ``which`` from sample ``base``.
+
+        The other redundant parameters held at ``others``; None where it does not assemble.
+        """
+        targets = np.array(others, dtype=np.float64)
+        targets[which] = value
+        try:
+            return self.robot.positions.solve(targets, start=sweep.states[base])
+        except UnreachableError:
+            return None
+
     def range_ends(self, sweep: SelfMotion, others: Array, which: int = 0
                    ) -> tuple[float | None, float | None]:
         """Find where the actuators' declared ranges end the self-motion around its start.
@@ -408,13 +418,8 @@ class Motion:
             return None, None
 
         def within(value: float, base: int) -> bool:
-            targets = np.array(others, dtype=np.float64)
-            targets[which] = value
-            try:
-                found = positions.solve(targets, start=sweep.states[base])
-            except UnreachableError:
-                return False
-            return bool(positions.in_range(found))
+            found = self._along(sweep, others, which, value, base)
+            return found is not None and bool(positions.in_range(found))
 
         def edge(good: int, bad: int) -> float:
             a, b = float(sweep.values[good]), float(sweep.values[bad])
