@@ -272,11 +272,12 @@ class Plan:
         rows = np.flatnonzero(good)
         if rows.size:
             sub = found[rows]
+            evaluated = robot.evaluate_states(sub, measures=[self.measure])
             measured = np.full(len(k), np.nan)
-            measured[rows] = np.asarray(robot.evaluate_states(sub, measures=[self.measure])
-                                        .values[self.measure], dtype=np.float64)
-            sign = np.zeros(len(k))
-            sign[rows] = scores_of(robot, sub)[1]
+            measured[rows] = np.asarray(evaluated.values[self.measure], dtype=np.float64)
+            sign = np.zeros(len(k))   # (from the joints placed once, as scores_of signs them)
+            sign[rows] = np.sign(np.nan_to_num(robot.singularity_function(evaluated.points,
+                                                                          evaluated.axes)))
             values[intervals] = measured.reshape(intervals.size, inner)
             signs[intervals] = sign.reshape(intervals.size, inner)
         return values, signs
