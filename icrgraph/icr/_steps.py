@@ -7,7 +7,7 @@ compiled backend (``_trace``), read the steps and the constants here.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any, Self
@@ -132,6 +132,31 @@ class Step:
 def ordered_pair(a: int, b: int) -> tuple[int, int]:
     """Return the body pair ``{a, b}`` as its key ``(i, j)``, ``i < j``."""
     return (a, b) if a < b else (b, a)
+
+
+def depended_on(steps: Iterable[Step], pairs: Iterable[tuple[int, int]],
+                via: Callable[[Step], Iterable[int]] | None = None) -> set[tuple[int, int]]:
+    """Return the pairs whose centres those of ``pairs`` are built from, ``pairs`` included.
+
+    A Kennedy step needs the two centres through each third body of ``via(step)`` (all of
+    ``step.via`` unless told), a same-centre step its twin.
+    """
+    by_pair = {step.pair: step for step in steps}
+    keep: set[tuple[int, int]] = set()
+    todo = list(pairs)
+    while todo:
+        pair = todo.pop()
+        if pair in keep:
+            continue
+        keep.add(pair)
+        step = by_pair[pair]
+        if step.method is How.KENNEDY:
+            i, j = step.pair
+            for k in (step.via if via is None else via(step)):
+                todo += [ordered_pair(i, k), ordered_pair(k, j)]
+        elif step.method is How.SAME:
+            todo.append(step.twin)
+    return keep
 
 
 @dataclass(frozen=True)
@@ -342,21 +367,7 @@ class Steps:
         cache = self._memo.setdefault("needed_for", {})   # by the pairs asked for
         if key in cache:
             return cache[key]
-        by_pair = {step.pair: step for step in self.steps}
-        keep: set[tuple[int, int]] = set()
-        todo = list(key)
-        while todo:
-            pair = todo.pop()
-            if pair in keep:
-                continue
-            keep.add(pair)
-            step = by_pair[pair]
-            if step.method is How.KENNEDY:   # every alternative: it may be the better one
-                i, j = step.pair
-                for k in step.via:
-                    todo += [ordered_pair(i, k), ordered_pair(k, j)]
-            if step.method is How.SAME:
-                todo.append(step.twin)
+        keep = depended_on(self.steps, key)   # every alternative: it may be the better one
         steps = []
         for step in self.steps:
             if step.pair not in keep:

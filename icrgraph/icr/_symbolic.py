@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from icrgraph._types import Array
-from icrgraph.icr._steps import How, Step, Steps, ordered_pair
+from icrgraph.icr._steps import How, Step, Steps, depended_on, ordered_pair
 
 __all__ = ["Line", "choices", "derivation", "given_line", "joint_form", "symbolic"]
 
@@ -37,23 +37,10 @@ def derivation(plan: Any, a: str | int, b: str | int, latex: bool = False
     def symbol(letter: str, joint: str) -> str:
         return rf"{letter}_{{\text{{{joint}}}}}" if latex else f"{letter}_{joint}"
 
-    by_pair = {step.pair: step for step in plan.steps}
     chosen = choices(plan)
-    used: set[tuple[int, int]] = set()
-    todo = [key]
-    while todo:   # the centres the two lines of each meet depend on
-        at = todo.pop()
-        if at in used:
-            continue
-        used.add(at)
-        step = by_pair[at]
-        if step.method is How.KENNEDY and at in chosen:
-            i, j = at
-            for kind, k in chosen[at]:
-                if kind == "via":
-                    todo += [ordered_pair(i, k), ordered_pair(k, j)]
-        elif step.method is How.SAME:
-            todo.append(step.twin)
+    # the centres the two lines chosen for each meet depend on
+    used = depended_on(plan.steps, [key], lambda step: [
+        k for kind, k in chosen.get(step.pair, ()) if kind == "via"])
     out = []
     for step in plan.steps:
         if step.pair not in used:
