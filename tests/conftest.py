@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")   # figures render without a display
@@ -53,6 +54,28 @@ def paper_s_q_r(joints=None):
     q = meet_of_lines(p["P4"], p["P6"], p["P5"], p["P7"])
     r = meet_of_lines(p["P3"], q, p["P1"], p["P6"])
     return s, q, r
+
+
+def four_bar(a, b, c, d, crank_deg, up=True):
+    """A four-bar O2-A-B-O4 (crank a, coupler b, rocker c, ground d) at a crank angle."""
+    th = math.radians(crank_deg)
+    A = np.array([a * math.cos(th), a * math.sin(th)])
+    O4 = np.array([d, 0.0])
+    gap = float(np.linalg.norm(O4 - A))
+    along = (b * b - c * c + gap * gap) / (2 * gap)
+    h = math.sqrt(b * b - along * along)
+    foot = A + along * (O4 - A) / gap
+    normal = np.array([-(O4 - A)[1], (O4 - A)[0]]) / gap
+    B = foot + (h if up else -h) * normal
+    return icrgraph.Mechanism.from_yaml(f"""name: four-bar
+ground: 1
+links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}}}
+joints:
+  O2: {{type: R, links: [1, 2], at: [0, 0], actuated: true}}
+  A: {{type: R, links: [2, 3], at: [{float(A[0])!r}, {float(A[1])!r}]}}
+  B: {{type: R, links: [3, 4], at: [{float(B[0])!r}, {float(B[1])!r}]}}
+  O4: {{type: R, links: [1, 4], at: [{float(d)!r}, 0]}}
+""")
 
 
 def six(value):

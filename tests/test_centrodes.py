@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import four_bar
 
 import icrgraph
 from icrgraph.analysis._centrodes import centrode
@@ -134,20 +135,8 @@ def test_a_drive_goes_both_ways_and_says_where_it_stops():
     from icrgraph.errors import IcrGraphWarning
 
     a, b, c, d = 3.0, 3.0, 3.0, 4.0
-    A = np.array([a * math.cos(math.radians(60)), a * math.sin(math.radians(60))])
-    gap = np.linalg.norm(np.array([d, 0]) - A)
-    along = (b * b - c * c + gap * gap) / (2 * gap)
-    e = (np.array([d, 0]) - A) / gap
-    B = A + along * e + math.sqrt(b * b - along * along) * np.array([-e[1], e[0]])
-    m = icrgraph.Mechanism.from_yaml(f"""name: rocker
-ground: 1
-links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}}}
-joints:
-  O2: {{type: R, links: [1, 2], at: [0, 0], actuated: true}}
-  A: {{type: R, links: [2, 3], at: [{float(A[0])!r}, {float(A[1])!r}]}}
-  B: {{type: R, links: [3, 4], at: [{float(B[0])!r}, {float(B[1])!r}]}}
-  O4: {{type: R, links: [1, 4], at: [{d!r}, 0]}}
-""")
+    m = four_bar(a, b, c, d, 60)
+
     limit = math.degrees(math.acos((a * a + d * d - (b + c) ** 2) / (2 * a * d)))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", IcrGraphWarning)

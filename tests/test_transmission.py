@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import four_bar
 
 import icrgraph
 from icrgraph.analysis._transmission import io_singularities
@@ -86,28 +87,6 @@ def test_toggles_are_drawn(tmp_path, capsys):
     assert "exists" in capsys.readouterr().err
 
 
-def _four_bar(a, b, c, d, crank_deg, up=True):
-    """A four-bar O2-A-B-O4 (crank a, coupler b, rocker c, ground d) at a crank angle."""
-    th = math.radians(crank_deg)
-    A = np.array([a * math.cos(th), a * math.sin(th)])
-    O4 = np.array([d, 0.0])
-    gap = float(np.linalg.norm(O4 - A))
-    along = (b * b - c * c + gap * gap) / (2 * gap)
-    h = math.sqrt(b * b - along * along)
-    foot = A + along * (O4 - A) / gap
-    normal = np.array([-(O4 - A)[1], (O4 - A)[0]]) / gap
-    B = foot + (h if up else -h) * normal
-    return icrgraph.Mechanism.from_yaml(f"""name: four-bar
-ground: 1
-links: {{1: {{}}, 2: {{}}, 3: {{}}, 4: {{}}}}
-joints:
-  O2: {{type: R, links: [1, 2], at: [0, 0], actuated: true}}
-  A: {{type: R, links: [2, 3], at: [{float(A[0])!r}, {float(A[1])!r}]}}
-  B: {{type: R, links: [3, 4], at: [{float(B[0])!r}, {float(B[1])!r}]}}
-  O4: {{type: R, links: [1, 4], at: [{float(d)!r}, 0]}}
-""")
-
-
 def _law_of_cosines(a, b, c, d):
     """Every crank angle (deg, in [0, 360)) where the crank stalls or the rocker locks."""
     stalls, locks = [], []
@@ -135,7 +114,7 @@ def test_every_toggle_the_law_of_cosines_gives_is_reported(dims):
     a, b, c, d = dims
     for start in (60.0, 300.0):
         try:
-            m = _four_bar(a, b, c, d, start)
+            m = four_bar(a, b, c, d, start)
         except (ValueError, icrgraph.IcrGraphError):
             continue
         stalls, locks = _law_of_cosines(a, b, c, d)
