@@ -7,6 +7,7 @@ import io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from dataclasses import fields as dataclass_fields
 from typing import Any
 
 import numpy as np
@@ -111,9 +112,8 @@ class Request:
         >>> Request(robot, path, "projective", 0.1, np.array([0.5]), None).fields()["measure"]
         'projective'
         """
-        return {"robot": self.robot, "path": self.path, "measure": self.measure,
-                "clearance": self.clearance, "rate": self.rate,
-                "inverse_clearance": self.inverse_clearance}
+        # not dataclasses.asdict: that deep-copies the robot
+        return {f.name: getattr(self, f.name) for f in dataclass_fields(self)}
 
 
 @dataclass(frozen=True)
