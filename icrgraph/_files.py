@@ -138,13 +138,14 @@ def _umask() -> int:
 _UMASK_LOCK = threading.Lock()
 
 
-def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> None:
+def write_with(path: str | os.PathLike[str], writer: Callable[[str], None], *,
+               mode: int | None = None) -> None:
     """Call ``writer(temporary)`` to write a file beside ``path``, then rename it into place.
 
     The temporary is created exclusively (``O_EXCL``, by :func:`tempfile.mkstemp`) in the
     target's folder; on any failure it is removed and the target is left as it was. The file
     gets the permissions a new file would (``0666`` less the umask), not the temporary's
-    ``0600``.
+    ``0600``, unless ``mode`` says otherwise.
 
     Parameters
     ----------
@@ -152,6 +153,8 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
         The file.
     writer : callable
         Writes the content to the temporary path it is given.
+    mode : int, optional
+        The file's permissions (default: those of a new file).
 
     Examples
     --------
@@ -165,14 +168,15 @@ def write_with(path: str | os.PathLike[str], writer: Callable[[str], None]) -> N
     temporary = _beside(target)
     try:
         writer(temporary)
-        os.chmod(temporary, 0o666 & ~_umask())
+        os.chmod(temporary, 0o666 & ~_umask() if mode is None else mode)
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
 
 
-def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
+def write_atomic(path: str | os.PathLike[str], data: str | bytes, *,
+                 mode: int | None = None) -> None:
     """Write ``data`` (text as UTF-8) to ``path`` atomically (see :func:`write_with`).
 
     Parameters
@@ -181,6 +185,8 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
         The file.
     data : str or bytes
         What to write (text as UTF-8).
+    mode : int, optional
+        The file's permissions (default: those of a new file).
 
     Examples
     --------
@@ -190,7 +196,7 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     >>> target.read_text()
     'ok'
     """
-    write_with(path, lambda temporary: _fill(temporary, data))
+    write_with(path, lambda temporary: _fill(temporary, data), mode=mode)
 
 
 def write_together(files: Sequence[tuple[str | os.PathLike[str],

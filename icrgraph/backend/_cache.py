@@ -20,13 +20,13 @@ import json
 import os
 import stat
 import sys
-import tempfile
 import warnings
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 from typing import Any
 
+from icrgraph._files import write_atomic
 from icrgraph.errors import BackendError, CacheWarning
 
 __all__ = ["KERNELS", "MANIFEST", "Module", "cache_files", "cache_folder", "cache_problem",
@@ -35,6 +35,8 @@ __all__ = ["KERNELS", "MANIFEST", "Module", "cache_files", "cache_folder", "cach
 #: The file in the cache folder that records, for each file icrgraph (or numba for it) wrote
 #: there, its content hash: only files that match are loaded.
 MANIFEST = "icrgraph-manifest.json"
+#: The permissions of the files icrgraph writes there: the user's alone.
+_PRIVATE = 0o600
 
 
 def folder_problem(folder: Path) -> str:
@@ -280,14 +282,8 @@ def _manifest(folder: Path, strict: bool = False) -> dict[str, str]:
 
 
 def _save_manifest(folder: Path, entries: dict[str, str]) -> None:
-    fd, temporary = tempfile.mkstemp(dir=folder, prefix=".manifest-", suffix=".json")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            json.dump(dict(sorted(entries.items())), out, indent=0)
-        os.replace(temporary, folder / MANIFEST)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_atomic(folder / MANIFEST, json.dumps(dict(sorted(entries.items())), indent=0),
+                 mode=_PRIVATE)
 
 
 def _remember(folder: Path, paths: list[Path]) -> None:
@@ -412,14 +408,7 @@ def _write(folder: Path, name: str, text: str) -> Path:
             return path
         warnings.warn(f"kernel cache: {path.name} did not hold icrgraph's kernels (damaged, or "
                       "written by something else): written again", CacheWarning, stacklevel=4)
-    fd, temporary = tempfile.mkstemp(dir=folder, prefix=".", suffix=".py")
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_atomic(path, data, mode=_PRIVATE)
     _remember(folder, [path])
     return path
 
