@@ -17,6 +17,7 @@ import numpy as np
 
 from icrgraph._types import Array, Bools
 from icrgraph.errors import UnreachableError
+from icrgraph.kinematics._equations import null_basis
 from icrgraph.kinematics._state import State
 
 __all__ = ["Curve", "refine_on_curve", "step_length", "trace_curve"]
@@ -67,14 +68,8 @@ def _tangent(model: object, state: State) -> Array | None:
 
 def _null_direction(jac: Array, unknowns: int) -> Array | None:
     """Return the unit direction the joint equations leave free (None: not one direction)."""
-    if jac.shape[0] == 0:
-        return np.eye(unknowns)[0] if unknowns == 1 else None
-    _, sigma, vh = np.linalg.svd(jac)
-    rank = int((sigma > 1e-9 * max(float(sigma[0]), 1e-300)).sum())
-    if unknowns - rank != 1:
-        return None
-    found: Array = vh[-1]
-    return found
+    basis = null_basis(jac, unknowns)
+    return basis[:, 0] if basis.shape[1] == 1 else None
 
 
 def _correct(model: object, z: Array, platform: Array, tangent: Array, anchor: Array,

@@ -13,8 +13,40 @@ from icrgraph.kinematics._state import Parameter, State
 from icrgraph.kinematics._variables import Variables
 from icrgraph.model._kinds import KINDS
 
-__all__ = ["Equations"]
+__all__ = ["Equations", "null_basis"]
 
+
+
+def null_basis(jac: Array, unknowns: int) -> Array:
+    """Return an orthonormal basis of the motions the joint equations ``jac`` leave free.
+
+    Its rank is relative to the largest singular value (``1e-9`` of it): the frame is the
+    model's unit frame.
+
+    Parameters
+    ----------
+    jac : ndarray, shape (m, unknowns)
+        The equations' Jacobian at one configuration.
+    unknowns : int
+        The number of unknowns (the columns, also where there are no equations).
+
+    Returns
+    -------
+    ndarray, shape (unknowns, r)
+        The free directions, one a column.
+
+    Examples
+    --------
+    >>> null_basis(np.array([[1.0, 0.0]]), 2).ravel().tolist()
+    [0.0, 1.0]
+    """
+    if jac.shape[0] == 0:
+        return np.eye(unknowns)
+    _, s, vh = np.linalg.svd(jac)
+    scale = s[0] if len(s) else 1.0
+    rank = int((s > 1e-9 * max(scale, 1e-300)).sum())
+    found: Array = vh[rank:].T
+    return found
 
 
 class Equations:
@@ -126,12 +158,7 @@ class Equations:
         (3, 1)
         """
         _, jac = self.constraints(state)
-        if jac.shape[0] == 0:
-            return np.eye(self.placement.unknowns)
-        _, s, vh = np.linalg.svd(jac)
-        scale = s[0] if len(s) else 1.0
-        rank = int((s > 1e-9 * max(scale, 1e-300)).sum())
-        return vh[rank:].T
+        return null_basis(jac, self.placement.unknowns)
 
     def velocities(self, state: State) -> tuple[Array, Array]:
         """How the joints and slide directions move along the self-motion at ``state``.
