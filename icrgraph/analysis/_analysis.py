@@ -22,7 +22,8 @@ from icrgraph._report import number, point_text, text
 from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, NoRedundancyError
 from icrgraph.kinematics._jacobian import JacobianIndices
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._parameters import Parameter
+from icrgraph.kinematics._state import State
 from icrgraph.measures import REGISTRY
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._results import Arc, Evaluation

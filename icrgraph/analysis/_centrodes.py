@@ -18,8 +18,9 @@ import numpy.typing as npt
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, IcrGraphWarning, UnreachableError
 from icrgraph.icr._plan import icr_plan
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._positions import PositionModel
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["Centrode", "centrode", "drive_linkage"]

@@ -18,7 +18,8 @@ from icrgraph._types import Array
 from icrgraph.analysis._plans import Plan, Request
 from icrgraph.errors import IcrGraphError, NoRedundancyError
 from icrgraph.geometry import wrap
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._parameters import Parameter
+from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
 __all__ = ["CONTROLLERS", "Controller", "plan_local"]

@@ -15,7 +15,8 @@ from icrgraph.analysis._plans import (
     MAX_GRID_NODES,
 )
 from icrgraph.errors import IcrGraphError, InternalError
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._parameters import Parameter
+from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
 __all__: list[str] = []   # the planners' own: nothing here is public

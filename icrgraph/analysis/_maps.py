@@ -23,7 +23,7 @@ import numpy.typing as npt
 from icrgraph._report import progress
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError, TooLargeError
-from icrgraph.kinematics._state import Parameter
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.measures import DEFAULT_MEASURE, LENGTH_MEASURE
 from icrgraph.measures import measure as lookup
 from icrgraph.model._mechanism import Mechanism

@@ -18,7 +18,8 @@ from icrgraph._types import Array, Indices
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._parameters import Parameter
+from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
 __all__ = [

@@ -30,8 +30,9 @@ from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
 from icrgraph.icr._plan import icr_plan
 from icrgraph.kinematics._curve import Curve, refine_on_curve, step_length, trace_curve
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._positions import PositionModel
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.model._mechanism import Mechanism
 
 __all__ = ["IOSingularity", "io_singularities"]
@@ -124,7 +125,7 @@ def io_singularities(mechanism: Mechanism, *, input: str | None = None,
         return model.parameter(name)
 
     p_in = pick(input, list(model.actuators) or list(model.parameters), "input")
-    at_ground = [p for p in model.parameters if p.kind != "length"
+    at_ground = [p for p in model.parameters if p.at_joint
                  and m.ground in m.joint(p.name).links and p.name != p_in.name]
     p_out = pick(output, at_ground[::-1], "output")
     if p_out.name == p_in.name:
@@ -183,7 +184,7 @@ def _describe(m: Mechanism, model: PositionModel, plan: object, state: State, ki
     points, axes = model.points(state), model.axes(state)
     value_in, value_out = (float(model.values(state, [p])[0]) for p in (p_in, p_out))
     words, gap = "", math.nan
-    ends = [m.joint(p.name).links if p.kind != "length" else () for p in (p_in, p_out)]
+    ends = [m.joint(p.name).links if p.at_joint else () for p in (p_in, p_out)]
     if all(len(e) == 2 and m.ground in e for e in ends):
         x, y = (next(link for link in e if link != m.ground) for e in ends)
         pivot = x if kind == "output locked" else y

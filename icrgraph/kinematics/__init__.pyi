@@ -10,6 +10,10 @@ from ._jacobian import velocity_jacobian as velocity_jacobian
 from ._legs import Leg as Leg
 from ._legs import leg_distances as leg_distances
 from ._legs import legs as legs
+from ._parameters import Angle as Angle
+from ._parameters import Length as Length
+from ._parameters import Parameter as Parameter
+from ._parameters import Slide as Slide
 from ._placement import (
     Placement as Placement,
 )
@@ -21,7 +25,6 @@ from ._solver import (
 )
 from ._state import MAX_STEPS as MAX_STEPS
 from ._state import PLACE_COMPILED_AT as PLACE_COMPILED_AT
-from ._state import Parameter as Parameter
 from ._state import State as State
 from ._state import newton_step as newton_step
 from ._tables import (
@@ -35,14 +38,17 @@ __all__ = [
     "CHUNK",
     "MAX_STEPS",
     "PLACE_COMPILED_AT",
+    "Angle",
     "Curve",
     "Equations",
     "JacobianIndices",
     "Leg",
+    "Length",
     "NewtonTables",
     "Parameter",
     "Placement",
     "PositionModel",
+    "Slide",
     "Solver",
     "State",
     "Variables",

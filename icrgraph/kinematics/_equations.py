@@ -8,8 +8,9 @@ import numpy as np
 
 from icrgraph._types import Array
 from icrgraph.errors import IcrGraphError
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._placement import Placement
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.kinematics._variables import Variables
 from icrgraph.model._kinds import KINDS
 

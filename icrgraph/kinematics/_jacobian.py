@@ -27,7 +27,7 @@ import numpy.typing as npt
 from icrgraph._types import Array, Values
 from icrgraph.errors import IcrGraphError
 from icrgraph.geometry import Frame
-from icrgraph.kinematics._state import Parameter
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import Chain, free_chain
 from icrgraph.structure._velocity import body_twists, null_space
@@ -271,16 +271,7 @@ def direct_tables(mechanism: Mechanism, redundant: tuple[Parameter, ...], length
 
     def rate(parameter: Parameter) -> tuple[int, int, int, int, int, float]:
         factor = length if parameter.angular else 1.0
-        if parameter.kind == "length":
-            ends = [p.name for p in m.pins_of(parameter.name)]
-            a = chain.body_index[f"{parameter.name}@{ends[0]}"]
-            b = chain.body_index[f"{parameter.name}@{ends[1]}"]
-            return (2, a, b, m.joint_index(ends[0]), m.joint_index(ends[1]), factor)
-        joint = m.joint(parameter.name)
-        a, b = (chain.body_of(link) for link in joint.links[:2])
-        if parameter.kind == "angle":
-            return (0, a, b, -1, -1, factor)
-        return (1, a, b, m.joint_index(joint.name), -1, factor)
+        return (parameter.rate_code, *parameter.bodies(m, chain), *parameter.rate_pins(m), factor)
 
     rows += [rate(p) for p in redundant]
     rows += [rate(Parameter.of(a)) for a in m.actuators]
@@ -352,22 +343,9 @@ def _rates(m: Mechanism, chain: Any, batch: Array, axes: Array, frame: Frame, ba
 
     def rate(parameter: Parameter) -> Array:
         """Return the parameter's rate along each basis motion, ``(N, k)``."""
-        if parameter.kind == "length":
-            ends = [p.name for p in m.pins_of(parameter.name)]
-            a = chain.body_index[f"{parameter.name}@{ends[0]}"]
-            b = chain.body_index[f"{parameter.name}@{ends[1]}"]
-            pa, pb = (m.joint_index(e) for e in ends)
-            u = batch[:, pb] - batch[:, pa]
-            u = u / np.linalg.norm(u, axis=-1, keepdims=True)
-            dv = twists[:, :, b, 1:] - twists[:, :, a, 1:]
-            return (dv * u[:, None, :]).sum(-1)
-        joint = m.joint(parameter.name)
-        a, b = (chain.body_of(link) for link in joint.links[:2])
-        if parameter.kind == "angle":
-            return twists[:, :, b, 0] - twists[:, :, a, 0]
-        u = unit_axes[:, m.joint_index(joint.name)]
-        dv = twists[:, :, b, 1:] - twists[:, :, a, 1:]
-        return (dv * u[:, None, :]).sum(-1)
+        a, b = parameter.bodies(m, chain)
+        weights = parameter.twist_weights(m, batch, unit_axes)
+        return ((twists[:, :, b] - twists[:, :, a]) * weights[:, None, :]).sum(-1)
 
     platform_name = m.require_platform("the Jacobian maps the platform's velocity")
     platform = chain.body_of(platform_name)

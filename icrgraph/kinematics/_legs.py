@@ -33,7 +33,7 @@ import numpy.typing as npt
 from icrgraph._graphs import connected_parts
 from icrgraph._types import Array
 from icrgraph.geometry import join
-from icrgraph.kinematics._state import Parameter
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import Chain, free_chain
 

@@ -12,8 +12,9 @@ from icrgraph._types import Array, Bools
 from icrgraph.errors import ArgumentError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._equations import Equations
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._placement import Placement
-from icrgraph.kinematics._state import MAX_STEPS, Parameter, State, newton_step
+from icrgraph.kinematics._state import MAX_STEPS, State, newton_step
 from icrgraph.kinematics._tables import NewtonTables
 from icrgraph.kinematics._variables import Variables
 

@@ -1,8 +1,8 @@
 """The state of a position model and the joint variables it is read in.
 
 A :class:`State` holds the unknowns (every moving body's pose, in the mechanism's frame) and the
-held body's pose, for one configuration or a batch; a :class:`Parameter` is a joint variable (an
-angle, a slide, an actuated length) that a state is read in or driven by.
+held body's pose, for one configuration or a batch (the joint variables it is read in or driven by
+are in :mod:`icrgraph.kinematics._parameters`).
 """
 
 from __future__ import annotations
@@ -10,105 +10,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.errors import ArgumentError, ArgumentTypeError
-from icrgraph.model._kinds import KINDS
-from icrgraph.model._parts import Joint, Link
+from icrgraph.errors import ArgumentTypeError
 
-__all__ = ["MAX_STEPS", "PLACE_COMPILED_AT", "Parameter", "State", "newton_step"]
+__all__ = ["MAX_STEPS", "PLACE_COMPILED_AT", "State", "newton_step"]
 
 
 
 # The longest continuation followed (in steps of at most 5 degrees, or 5% of the size).
 MAX_STEPS = 2000
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """A joint variable: an R joint's angle, a P joint's slide, or an actuated link's length.
-
-    ``kind`` is ``"angle"`` (radians), ``"slide"`` or ``"length"``; ``name`` is the joint's
-    (or the link's) name.
-
-    Examples
-    --------
-    >>> import icrgraph
-    >>> icrgraph.kinematics.PositionModel(icrgraph.load("baron2018-rpr")).parameter("P3").angular
-    True
-    """
-
-    name: str
-    kind: Literal["angle", "slide", "length"]
-
-    @classmethod
-    def of(cls, part: Joint | Link) -> Parameter:
-        """Return the variable of an actuated link (its length) or of a joint.
-
-        Parameters
-        ----------
-        part : Joint or Link
-            A joint with a variable (an R joint's angle, a P joint's slide), or a link (an
-            actuated length).
-
-        Returns
-        -------
-        Parameter
-            Its variable.
-
-        Raises
-        ------
-        ArgumentError
-            If the joint is of a kind without a single variable (a slot, a cam, a gear).
-
-        Examples
-        --------
-        >>> import icrgraph
-        >>> m = icrgraph.load("baron2018-rpr")
-        >>> Parameter.of(m.joint("P3")), Parameter.of(m.link("5"))
-        (Parameter(name='P3', kind='angle'), Parameter(name='5', kind='length'))
-        """
-        if isinstance(part, Link):
-            return cls(part.name, "length")
-        variable = KINDS[part.type].variable
-        if variable is None:
-            raise ArgumentError(f"joint {part.name!r} is a {KINDS[part.type].title}, which has "
-                                "no single variable")
-        return cls(part.name, variable)
-
-    @property
-    def angular(self) -> bool:
-        """Whether the parameter is an angle (radians inside, degrees at the edges)."""
-        return self.kind == "angle"
-
-    def format(self, value: float) -> str:
-        """Return the value as the command line prints it (degrees for an angle).
-
-        Parameters
-        ----------
-        value : float
-            Its value (radians for an angle).
-
-        Returns
-        -------
-        str
-            As the command line prints it.
-
-        Examples
-        --------
-        >>> import icrgraph
-        >>> import math
-        >>> model = icrgraph.kinematics.PositionModel(icrgraph.load("baron2018-rpr"))
-        >>> model.parameter("P3").format(math.radians(140))
-        '140 deg'
-        """
-        if self.angular:
-            return f"{math.degrees(value):.6g} deg"
-        return f"{value:.6g}"
 
 
 @dataclass(frozen=True)

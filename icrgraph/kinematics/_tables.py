@@ -10,8 +10,8 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._placement import Placement
-from icrgraph.kinematics._state import Parameter
 from icrgraph.kinematics._variables import Variables
 from icrgraph.model._kinds import KINDS
 
@@ -92,7 +92,6 @@ class NewtonTables:
         if key in cache:
             return cache[key]
         m = placement.mechanism
-        rigid = set(placement.rigid)
         written = []
         for j, joint in enumerate(m.joints):
             found = KINDS[joint.type].newton_rows(placement, j)
@@ -110,32 +109,9 @@ class NewtonTables:
         count = 2 * len(rows)
         wraps = [False] * count
         for c, parameter in enumerate(parameters):
-            if parameter.kind == "length":
-                a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
-                rows.append((2, a, b, c))
-                data.append([0.0] * 6)
-            elif parameter.kind == "angle":
-                joint = m.joint(parameter.name)
-                here = m.joint_index(joint.name)
-                codes, numbers = [], [0.0] * 6
-                for side, link in enumerate(joint.links[:2]):
-                    if link in rigid:
-                        codes.append(placement.body_code(link))
-                        numbers[4 + side] = self.variables.reference_direction(link, joint)
-                    else:
-                        a, b = (m.joint_index(p.name) for p in m.pins_of(link))
-                        codes.append(-3)
-                        numbers[2 * side: 2 * side + 2] = [here, b if here == a else a]
-                rows.append((3, codes[0], codes[1], c))
-                data.append([float(v) for v in numbers])
-            else:
-                joint = m.joint(parameter.name)
-                guide, slider = joint.links
-                j = m.joint_index(joint.name)
-                u = placement.reference_axes[j]
-                rows.append((4, placement.body_code(guide), placement.body_code(slider), c))
-                data.append([float(u[0]), float(u[1]), float(j), float(placement.origin[0]),
-                             float(placement.origin[1]), 0.0])
+            row, numbers = parameter.newton_row(self.variables, c)
+            rows.append(row)
+            data.append(numbers)
             wraps.append(parameter.angular)
             count += 1
         tables = None

@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from functools import cached_property
+from functools import cache, cached_property
 from typing import Any
 
 import numpy as np
 
 from icrgraph._types import Array, Bools
 from icrgraph.errors import IcrGraphError
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._placement import Placement
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._parts import Joint
 
@@ -62,11 +63,37 @@ class Variables:
         m = self.placement.mechanism
         return tuple(Parameter.of(part) for part in m.actuators)
 
-    def _direction(self, z: Array, platform: Array, link: str,
-                   joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
-        """Angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian ``(N, n)``.
+    def direction(self, z: Array, platform: Array, link: str,
+                  joint: Joint, jacobian: bool = True) -> tuple[Array, Any]:
+        """Return the angle ``(N,)`` of ``link`` seen from ``joint``, and its Jacobian.
 
-        The Jacobian is None without ``jacobian``.
+        Parameters
+        ----------
+        z : ndarray, shape (N, n)
+            The unknowns.
+        platform : ndarray, shape (N, 3)
+            The held body's poses.
+        link : str
+            A link of the joint.
+        joint : Joint
+            The joint.
+        jacobian : bool
+            Whether to return the Jacobian ``(N, n)`` (else None).
+
+        Returns
+        -------
+        tuple
+            The direction (radians, counter-clockwise from the x axis) and its Jacobian.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> model = icrgraph.kinematics.PositionModel(icrgraph.load("fourbar"), driven=True)
+        >>> z, platform = model.as_batch(model.initial)
+        >>> m = model.mechanism
+        >>> angle, jac = model.variables.direction(z, platform, "2", m.joint("O2"))
+        >>> angle.shape, jac.shape == (1, model.unknowns)
+        ((1,), True)
         """
         placement = self.placement
         m = placement.mechanism
@@ -166,38 +193,7 @@ class Variables:
         >>> value.shape, jac.shape == (1, model.unknowns)
         ((1,), True)
         """
-        placement = self.placement
-        m = placement.mechanism
-        if parameter.kind == "length":
-            a, b = (m.joint_index(p.name) for p in m.pins_of(parameter.name))
-            p, jp = placement.joint_point(z, platform, a, jacobian)
-            q, jq = placement.joint_point(z, platform, b, jacobian)
-            d = q - p
-            length = np.hypot(d[:, 0], d[:, 1])
-            if not jacobian:
-                return length, None
-            unit = d / length[:, None]
-            return length, np.einsum("nk,nkj->nj", unit, jq - jp)
-        joint = m.joint(parameter.name)
-        if KINDS[joint.type].variable == "angle":
-            first, jf = self._direction(z, platform, joint.links[0], joint, jacobian)
-            second, js = self._direction(z, platform, joint.links[1], joint, jacobian)
-            return second - first, (js - jf if jacobian else None)
-        guide, slider = joint.links
-        j = m.joint_index(joint.name)
-        ps, jps = placement.body_point(z, platform, slider, placement.reference[j], jacobian)
-        origin, jo = placement.body_point(z, platform, guide, placement.origin, jacobian)
-        _, theta, k = placement.pose(z, platform, guide)
-        u0 = placement.reference_axes[j]
-        u = np.stack([np.cos(theta) * u0[0] - np.sin(theta) * u0[1],
-                      np.sin(theta) * u0[0] + np.cos(theta) * u0[1]], axis=-1)
-        w = ps - origin
-        if not jacobian:
-            return (w * u).sum(-1), None
-        jac = np.einsum("nk,nkj->nj", u, jps - jo)
-        if k is not None:
-            jac[:, k + 2] += w[:, 0] * -u[:, 1] + w[:, 1] * u[:, 0]
-        return (w * u).sum(-1), jac
+        return parameter.local_value(self, z, platform, jacobian)
 
     def unit(self, parameters: Sequence[Parameter]) -> Array:
         """Return the world value of one model unit of each parameter.
@@ -308,26 +304,9 @@ class Variables:
         """
         if not parameters:
             return np.zeros((len(z), 0))
-        points = None
-        out = []
-        for p in parameters:
-            if p.kind == "length":   # from the joints placed once: the same products
-                if points is None:
-                    points = self.placement.local_points(z, platform)
-                a, b = self._ends[p.name]
-                d = points[:, b] - points[:, a]
-                out.append(np.hypot(d[:, 0], d[:, 1]))
-            else:
-                out.append(self.local_value(z, platform, p, False)[0])
-        return np.stack(out, axis=-1)
-
-    @cached_property
-    def _ends(self) -> dict[str, tuple[int, int]]:
-        """The pins of each actuated length, as joint indices."""
-        m = self.placement.mechanism
-        ends = {link.name: [m.joint_index(p.name) for p in m.pins_of(link.name)]
-                for link in m.links if link.actuated == "length"}
-        return {name: (a, b) for name, (a, b) in ends.items()}
+        # the joints placed once for every length read from them: the same products
+        placed = cache(lambda: self.placement.local_points(z, platform))
+        return np.stack([p.placed_value(self, z, platform, placed) for p in parameters], axis=-1)
 
     def actuator_values(self, state: State) -> Array:
         """Return the actuated joint variables, as :meth:`values`.
@@ -376,7 +355,7 @@ class Variables:
         >>> model = icrgraph.kinematics.PositionModel(icrgraph.load("baron2018-rpr"))
         >>> state = model.initial
         >>> model.parameter("P3")
-        Parameter(name='P3', kind='angle')
+        Angle(name='P3')
         """
         for p in self.parameters:
             if p.name == name:
@@ -405,10 +384,7 @@ class Variables:
         >>> model.range_of(model.actuators[0])
         (1.0, 12.0)
         """
-        m = self.placement.mechanism
-        holder = m.link(parameter.name) if parameter.kind == "length" else (
-            m.joint(parameter.name))
-        return holder.range
+        return parameter.holder(self.placement.mechanism).range
 
     def _checked(self, state: State) -> list[tuple[Parameter, tuple[float, float], Array, Bools]]:
         """For each ranged actuator: its range, its values and whether each is inside.
@@ -483,8 +459,8 @@ class Variables:
         reasons = []
         for parameter, (low, high), value, inside in self._checked(state):
             if not inside[0]:
-                what = "length" if parameter.kind == "length" else parameter.kind
+                shown = parameter.format(float(value[0]))
                 reasons.append(
-                    f"{parameter.name} {what} {parameter.format(float(value[0]))} is outside "
+                    f"{parameter.name} {parameter.kind} {shown} is outside "
                     f"its range [{parameter.format(low)}, {parameter.format(high)}]")
         return reasons

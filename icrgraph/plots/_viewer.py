@@ -160,7 +160,7 @@ def _linkage_frames(m: Mechanism, frames: int) -> dict[str, Any]:
     model, parameter, reached, states = drive_linkage(m, count=frames)
     points, axes = model.points(states), model.axes(states)
     found = plan.evaluate(points, axes).homogeneous
-    others = [p for p in model.parameters if p.name != parameter.name and p.kind != "length"
+    others = [p for p in model.parameters if p.name != parameter.name and p.at_joint
               and m.ground in m.joint(p.name).links]
     output = others[-1] if others else None
     outputs = model.values(states, [output]) if output is not None else None

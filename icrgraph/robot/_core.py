@@ -7,8 +7,9 @@ from typing import Any
 from icrgraph.errors import ImmutableError, NoPlatformError
 from icrgraph.geometry import Frame
 from icrgraph.icr._plan import check_bodies
+from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._positions import PositionModel
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._state import State
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.robot._submechanisms import SingularityModel
 from icrgraph.structure._chain import free_chain

@@ -12,7 +12,8 @@ import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, UnknownNameError
-from icrgraph.kinematics._state import Parameter, State
+from icrgraph.kinematics._parameters import Parameter
+from icrgraph.kinematics._state import State
 from icrgraph.measures import measure
 from icrgraph.robot._core import RobotCore
 
