@@ -334,6 +334,77 @@ def relative_twist(null, a, b):
     return np.sqrt(size)
 
 
+@njit(cache=True, error_model='numpy')
+def plain_null_vector(m, r, cols, order, x, null, margin):
+    # Gaussian elimination of the r x cols matrix m with complete pivoting: whether its rank is
+    # cols - 1 with every pivot above ``margin`` of the first and nothing left below them; if
+    # so, its null vector (the last free unknown set to 1) is written into ``null``.
+    for c in range(cols):
+        order[c] = c
+    rank = 0
+    first_pivot = 0.0
+    for c in range(min(r, cols - 1)):
+        best, pr, pc = 0.0, c, c
+        for a in range(c, r):
+            for b in range(c, cols):
+                if abs(m[a, b]) > best:
+                    best, pr, pc = abs(m[a, b]), a, b
+        if c == 0:
+            first_pivot = best
+        if not best > margin * first_pivot or best != best:
+            return False
+        for b in range(cols):
+            m[c, b], m[pr, b] = m[pr, b], m[c, b]
+        for a in range(r):
+            m[a, c], m[a, pc] = m[a, pc], m[a, c]
+        order[c], order[pc] = order[pc], order[c]
+        for a in range(c + 1, r):
+            f = m[a, c] / m[c, c]
+            if f != 0.0:
+                for b in range(c, cols):
+                    m[a, b] -= f * m[c, b]
+        rank += 1
+    if rank != cols - 1:
+        return False
+    rest = 0.0   # rows past the rank must have been eliminated to nothing
+    for a in range(rank, r):
+        for b in range(rank, cols):
+            rest = max(rest, abs(m[a, b]))
+    if not rest <= margin * first_pivot:
+        return False
+    x[:cols] = 0.0
+    x[cols - 1] = 1.0
+    for c in range(cols - 2, -1, -1):
+        total = 0.0
+        for b in range(c + 1, cols):
+            total -= m[c, b] * x[b]
+        x[c] = total / m[c, c]
+    for c in range(cols):
+        null[order[c]] = x[c]
+    return True
+
+
+@njit(cache=True, error_model='numpy')
+def moves(null, count, platform, still_below):
+    # Whether the motion ``null`` of ``count`` bodies moves the platform (body ``platform``)
+    # relative to the ground by more than ``still_below`` of the largest relative twist, or,
+    # with no platform (-1), every pair of bodies relative to each other.
+    most = 0.0
+    for a in range(count):
+        for b in range(a + 1, count):
+            most = max(most, relative_twist(null, a, b))
+    if platform >= 0:
+        own = 0.0
+        for q in range(3):
+            own += null[3 * (platform - 1) + q] * null[3 * (platform - 1) + q]
+        return np.sqrt(own) > still_below * most
+    for a in range(count):
+        for b in range(a + 1, count):
+            if not relative_twist(null, a, b) > still_below * most:
+                return False
+    return True
+
+
 @njit(cache=True, error_model='numpy', nogil=True)
 def check(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, first, rows,
           count, platform, margin, still_below, doubtful, start, stop):
@@ -362,74 +433,75 @@ def check(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, 
             m = np.zeros((max(r, 1), cols))
             fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
                  joint, first[g], first[g + 1])
-            for c in range(cols):
-                order[c] = c
-            rank = 0
-            first_pivot = 0.0
-            bad = False
-            for c in range(min(r, cols - 1)):
-                best, pr, pc = 0.0, c, c
-                for a in range(c, r):
-                    for b in range(c, cols):
-                        if abs(m[a, b]) > best:
-                            best, pr, pc = abs(m[a, b]), a, b
-                if c == 0:
-                    first_pivot = best
-                if not best > margin * first_pivot or best != best:
-                    bad = True
-                    break
-                for b in range(cols):
-                    m[c, b], m[pr, b] = m[pr, b], m[c, b]
-                for a in range(r):
-                    m[a, c], m[a, pc] = m[a, pc], m[a, c]
-                order[c], order[pc] = order[pc], order[c]
-                for a in range(c + 1, r):
-                    f = m[a, c] / m[c, c]
-                    if f != 0.0:
-                        for b in range(c, cols):
-                            m[a, b] -= f * m[c, b]
-                rank += 1
-            if bad or rank != cols - 1:
+            if not plain_null_vector(m, r, cols, order, x, null, margin) or not moves(
+                    null, count[g], platform[g], still_below):
                 doubtful[i] = True
-                break
-            rest = 0.0   # rows past the rank must have been eliminated to nothing
-            for a in range(rank, r):
-                for b in range(rank, cols):
-                    rest = max(rest, abs(m[a, b]))
-            if not rest <= margin * first_pivot:
-                doubtful[i] = True
-                break
-            x[:cols] = 0.0   # the null vector: the last (free) unknown set to 1
-            x[cols - 1] = 1.0
-            for c in range(cols - 2, -1, -1):
-                total = 0.0
-                for b in range(c + 1, cols):
-                    total -= m[c, b] * x[b]
-                x[c] = total / m[c, c]
-            for c in range(cols):
-                null[order[c]] = x[c]
-            most = 0.0
-            for a in range(count[g]):
-                for b in range(a + 1, count[g]):
-                    most = max(most, relative_twist(null, a, b))
-            p = platform[g]
-            if p >= 0:
-                own = 0.0
-                for q in range(3):
-                    own += null[3 * (p - 1) + q] * null[3 * (p - 1) + q]
-                if not np.sqrt(own) > still_below * most:
-                    doubtful[i] = True
-                    break
-                continue
-            for a in range(count[g]):   # platform -1: no pair of bodies may be at rest
-                for b in range(a + 1, count[g]):
-                    if not relative_twist(null, a, b) > still_below * most:
-                        doubtful[i] = True
-            if doubtful[i]:
                 break
 
 
 # -- the direct Jacobian -----------------------------------------------------------------------
+@njit(cache=True, error_model='numpy')
+def rate_rows(coefficients, i, points, axes, step, cx, cy, scale, rate_type, rate_bodies,
+              rate_joints, rate_factor, pins):
+    # Each rate's row over the body twists (the frame's): an angle (type 0), a slide (1) or a
+    # length (2) between its two bodies, the platform point's vx (3) and vy (4), its turn (5).
+    rx = 0.0
+    ry = 0.0
+    for k in range(pins.shape[0]):
+        rx += points[i, pins[k], 0] / pins.shape[0]
+        ry += points[i, pins[k], 1] / pins.shape[0]
+    for r in range(rate_type.shape[0]):
+        kind = rate_type[r]
+        f = rate_factor[r]
+        ux = 0.0
+        uy = 0.0
+        if kind == 1:
+            ux, uy = axes[i * step, rate_joints[r, 0], 0], axes[i * step, rate_joints[r, 0], 1]
+        elif kind == 2:
+            ux = points[i, rate_joints[r, 1], 0] - points[i, rate_joints[r, 0], 0]
+            uy = points[i, rate_joints[r, 1], 1] - points[i, rate_joints[r, 0], 1]
+        norm = np.sqrt(ux * ux + uy * uy)
+        if norm > 0:
+            ux, uy = ux / norm, uy / norm
+        for side in range(2):
+            body = rate_bodies[r, side]
+            sign = 1.0 if side == 1 else -1.0
+            if body <= 0:
+                continue
+            c = 3 * (body - 1)
+            if kind == 0 or kind == 5:   # an angle, or the platform's turn: the relative turn
+                coefficients[r, c] += sign * f
+            elif kind <= 2:   # a slide or a length: the velocity along u
+                coefficients[r, c] += sign * f * (ux * cy - uy * cx)
+                coefficients[r, c + 1] += sign * f * scale * ux
+                coefficients[r, c + 2] += sign * f * scale * uy
+            elif kind == 3:   # the platform point's vx
+                coefficients[r, c] += sign * f * (cy - ry)
+                coefficients[r, c + 1] += sign * f * scale
+            else:             # and its vy
+                coefficients[r, c] += sign * f * (rx - cx)
+                coefficients[r, c + 2] += sign * f * scale
+
+
+@njit(cache=True, error_model='numpy')
+def equilibrate(m, norms):
+    # Each row of m scaled to unit length (its norm kept in ``norms``); whether all are finite.
+    n = m.shape[0]
+    finite = True
+    for r in range(n):
+        total = 0.0
+        for q in range(m.shape[1]):
+            total += m[r, q] * m[r, q]
+        total = np.sqrt(total)
+        if total != total or total == np.inf:
+            finite = False
+        if total > 0 and total == total and total != np.inf:
+            norms[r] = total
+            for q in range(m.shape[1]):
+                m[r, q] /= total
+    return finite
+
+
 @njit(cache=True, error_model='numpy', nogil=True)
 def direct(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint, unknowns,
            rate_type, rate_bodies, rate_joints, rate_factor, outputs, pins, jac, twists, ok,
@@ -444,61 +516,14 @@ def direct(points, axes, step, cx, cy, scale, kinds, bodies, point, ends, joint,
         coefficients = np.zeros((rates, unknowns))
         row = fill(m, 0, i, points, axes, step, cx, cy, scale, kinds, bodies, point, ends,
                    joint, 0, pairs)
-        rx = 0.0
-        ry = 0.0
-        for k in range(pins.shape[0]):
-            rx += points[i, pins[k], 0] / pins.shape[0]
-            ry += points[i, pins[k], 1] / pins.shape[0]
-        for r in range(rates):
-            kind = rate_type[r]
-            f = rate_factor[r]
-            ux = 0.0
-            uy = 0.0
-            if kind == 1:
-                ux, uy = axes[i * step, rate_joints[r, 0], 0], axes[i * step, rate_joints[r, 0], 1]
-            elif kind == 2:
-                ux = points[i, rate_joints[r, 1], 0] - points[i, rate_joints[r, 0], 0]
-                uy = points[i, rate_joints[r, 1], 1] - points[i, rate_joints[r, 0], 1]
-            norm = np.sqrt(ux * ux + uy * uy)
-            if norm > 0:
-                ux, uy = ux / norm, uy / norm
-            for side in range(2):
-                body = rate_bodies[r, side]
-                sign = 1.0 if side == 1 else -1.0
-                if body <= 0:
-                    continue
-                c = 3 * (body - 1)
-                if kind == 0:     # an angle: the relative turn
-                    coefficients[r, c] += sign * f
-                elif kind <= 2:   # a slide or a length: the velocity along u
-                    coefficients[r, c] += sign * f * (ux * cy - uy * cx)
-                    coefficients[r, c + 1] += sign * f * scale * ux
-                    coefficients[r, c + 2] += sign * f * scale * uy
-                elif kind == 3:   # the platform point's vx
-                    coefficients[r, c] += sign * f * (cy - ry)
-                    coefficients[r, c + 1] += sign * f * scale
-                elif kind == 4:   # and its vy
-                    coefficients[r, c] += sign * f * (rx - cx)
-                    coefficients[r, c + 2] += sign * f * scale
-                else:             # the platform's turn
-                    coefficients[r, c] += sign * f
+        rate_rows(coefficients, i, points, axes, step, cx, cy, scale, rate_type, rate_bodies,
+                  rate_joints, rate_factor, pins)
         for r in range(outputs):
             for q in range(unknowns):
                 m[row + r, q] = coefficients[r, q]
         right = np.zeros((unknowns, outputs))
         norms = np.ones(unknowns)
-        finite = True
-        for r in range(unknowns):
-            total = 0.0
-            for q in range(unknowns):
-                total += m[r, q] * m[r, q]
-            total = np.sqrt(total)
-            if total != total or total == np.inf:
-                finite = False
-            if total > 0 and total == total and total != np.inf:
-                norms[r] = total
-                for q in range(unknowns):
-                    m[r, q] /= total
+        finite = equilibrate(m, norms)
         for k in range(outputs):
             right[row + k, k] = 1.0 / norms[row + k]
         good = finite and lu_solve(m, right)
