@@ -148,17 +148,19 @@ def test_each_kinds_rate_in_the_velocity_jacobian_is_the_motions_difference(name
 
     def moved(sign: float) -> State:
         d = sign * h * direction
-        return model.solve(redundant + d[3:] * m.size, pose=list(pose + np.r_[d[:2] * m.size, d[2]]))
+        moved = pose + np.r_[d[:2] * m.size, d[2]]
+        return model.solve(redundant + d[3:] * m.size, pose=list(moved))
 
     up, down = moved(1.0), moved(-1.0)
     dq = model.actuator_values(up) - model.actuator_values(down)
-    dq = np.array([_turn(0.0, v) if p.angular else v for p, v in zip(model.actuators, dq)])
+    dq = np.array([_turn(0.0, v) if p.angular else v
+                   for p, v in zip(model.actuators, dq, strict=True)])
     scale = np.array([length if p.angular else 1.0 for p in model.actuators])
     centre = [model.points(s)[pins].mean(axis=0) for s in (up, down)]
     turn = model.platform_pose(up)[2] - model.platform_pose(down)[2]
     dr = model.values(up, model.redundant) - model.values(down, model.redundant)
     dx = np.r_[centre[0] - centre[1], length * turn,
-               [length * v if p.angular else v for p, v in zip(model.redundant, dr)]]
+               [length * v if p.angular else v for p, v in zip(model.redundant, dr, strict=True)]]
     jac = velocity_jacobian(m, model.points(state), model.axes(state),
                             redundant=model.redundant, length=length, method=method,
                             backend="numpy")

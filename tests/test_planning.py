@@ -506,3 +506,63 @@ def test_a_plan_that_stops_short_says_failed_not_clearance_zero(tmp_path, capsys
     label = next(line.get_label() for ax in np.ravel(axes) for line in ax.get_lines()
                  if line.get_gid() == "clearance-gradient")
     assert "failed: not assembled at sample 2" in label and "min 0" not in label
+
+
+def _two_sample_plan(robot, states, poses, cls=None):
+    from icrgraph.analysis._plans import Plan
+
+    return (cls or Plan)(robot=robot, path=PlatformPath(np.stack(poses)), method="fixed",
+                         measure="projective", clearance=0.0, states=states,
+                         rate=np.array([[math.pi]]))
+
+
+def test_the_smallest_clearance_between_samples_is_the_dips_minimum():
+    """The paper robot with P3 held at 200 deg and its platform turned from +0.05 to +0.65 rad:
+    the clearance dips to 0.24100 about 0.47 of the way, between the configurations checked
+    between the samples. The plan's smallest clearance is that minimum, against a dense scan of
+    the same move (2001 configurations, each solved by continuation)."""
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    pose = robot.positions.platform_pose(robot.initial)
+    p3 = math.radians(200)
+    a, b = pose + np.array([0, 0, 0.05]), pose + np.array([0, 0, 0.65])
+    sa = robot.positions.solve([p3], pose=list(a),
+                               start=robot.positions.solve([p3], pose=list(pose)))
+    sb = robot.positions.solve([p3], pose=list(b), start=sa)
+    states = icrgraph.kinematics.State(np.stack([sa.z, sb.z]), np.stack([sa.platform,
+                                                                        sb.platform]))
+    plan = _two_sample_plan(robot, states, [a, b])
+    dense, state = [], sa
+    for t in np.linspace(0, 1, 2001):
+        state = robot.positions.solve([p3], pose=list(a + t * (b - a)), start=state)
+        dense.append(state)
+    scanned = robot.evaluate_states(icrgraph.kinematics.State(
+        np.stack([s.z for s in dense]), np.stack([s.platform for s in dense])),
+        measures=["projective"])
+    values = np.asarray(scanned.values["projective"])
+    assert 0.2 < values.min() < values[[0, -1]].min() - 0.02   # a dip inside, not at a sample
+    assert plan.crossed == 0
+    assert plan.smallest[0] == pytest.approx(values.min(), rel=1e-7)
+    assert plan.smallest[0] < np.nanmin(plan.between[0]) - 1e-5   # below the three checked
+
+
+def test_a_crossing_and_its_return_between_checked_configurations_is_found_by_the_search():
+    """With one configuration checked between two samples (at P3 = 225 deg, past the paper
+    robot's singularities at 161.5 and 218.6 deg), the samples at 150 and 300 deg and it have one
+    sign; the search for the clearance's minimum meets the other sign between them: the plan
+    crosses twice and its clearance is 0."""
+    from dataclasses import dataclass
+
+    from icrgraph.analysis._plans import Plan
+
+    @dataclass(frozen=True)
+    class Sparse(Plan):
+        BETWEEN = 2
+
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    sweep = robot.self_motion()
+    values = np.degrees(sweep.values) % 360
+    picks = [int(np.argmin(np.abs(values - target))) for target in (150.0, 300.0)]
+    pose = robot.positions.platform_pose(robot.initial)
+    plan = _two_sample_plan(robot, sweep.states[np.array(picks)], [pose, pose], Sparse)
+    assert plan.signs[0] == plan.signs[1] == plan.between[1][0, 0] != 0
+    assert plan.dips[1][0] and plan.crossed == 2 and plan.smallest == (0.0, 0)

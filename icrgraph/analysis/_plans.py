@@ -214,18 +214,22 @@ class Plan:
     def smallest(self) -> tuple[float, int]:
         """The smallest clearance along the plan, and the sample where it occurs.
 
-        At the samples and between them (:attr:`between`: where the clearance dips between two
-        samples, the first of the two); 0 for an undefined one (a singular or unassembled
+        At the samples and between them (:attr:`between`, each dip's minimum refined by
+        :attr:`dips`; where it dips between two samples, the first of the two); 0 for an
+        undefined one (a singular or unassembled
         configuration), and 0 at the first crossing for a plan that crosses a singularity.
         """
         values = np.where(np.isfinite(self.values), self.values, 0.0)
-        dips, signs = self.between
+        dips, hidden = self.dips
         if len(values) > 1 and dips.size:
-            inside = np.nanmin(np.where(np.isfinite(dips), dips, np.inf), axis=1)
-            values = np.minimum(values, np.concatenate([inside, [np.inf]]))
+            values = np.minimum(values, np.concatenate([np.nan_to_num(dips, nan=np.inf),
+                                                        [np.inf]]))
         changes = self._crossings()
         if changes.size:   # the interval of the first (each a sample, then those between)
-            return 0.0, int(changes[0]) // (signs.shape[1] + 1)
+            first = int(changes[0]) // self.BETWEEN
+            return 0.0, min([first, *np.flatnonzero(hidden).tolist()])
+        if hidden.any():
+            return 0.0, int(np.flatnonzero(hidden)[0])
         k = int(np.argmin(values))
         return float(values[k]), k
 
@@ -249,39 +253,133 @@ class Plan:
         shapes ``(samples - 1, BETWEEN - 1)``. A singularity crossed and crossed back between
         two samples shows here, not at them.
         """
-        robot, positions = self.robot, self.robot.positions
+        values, signs, _ = self._between_states
+        return values, signs
+
+    @memo
+    def _between_states(self) -> tuple[Array, Array, Array]:
+        """:attr:`between`, with the unknowns ``(samples - 1, BETWEEN - 1, n)`` it solved."""
         count = len(self) - 1
         inner = self.BETWEEN - 1
         values = np.full((max(count, 0), inner), np.nan)
         signs = np.zeros((max(count, 0), inner))
+        z = np.full((max(count, 0), inner, self.states.z.shape[1]), np.nan)
         if count < 1 or inner < 1:
-            return values, signs
+            return values, signs, z
         ok = np.all(np.isfinite(self.states.z), axis=1)
         intervals = np.flatnonzero(ok[:-1] & ok[1:])
         if not intervals.size:
-            return values, signs
-        f = np.arange(1, self.BETWEEN) / self.BETWEEN
-        redundant = self.redundant
-        poses = self.path.poses
-        turn = wrap(poses[intervals + 1, 2] - poses[intervals, 2])
-        k, t = np.repeat(intervals, inner), np.tile(f, intervals.size)
+            return values, signs, z
+        k = np.repeat(intervals, inner)
+        t = np.tile(np.arange(1, self.BETWEEN) / self.BETWEEN, intervals.size)
+        measured, sign, found = self._along(k, t, self.states[k])
+        values[intervals] = measured.reshape(intervals.size, inner)
+        signs[intervals] = sign.reshape(intervals.size, inner)
+        z[intervals] = found.z.reshape(intervals.size, inner, -1)
+        return values, signs, z
+
+    def _along(self, k: Indices, t: Array, start: State) -> tuple[Array, Array, State]:
+        """Return the clearance, the singularity function's sign and the state at fraction ``t``.
+
+        Of the straight move of the pose and the redundancy from sample ``k`` to ``k + 1``,
+        solved by continuation from ``start``; NaN, 0 and NaN unknowns where it does not
+        assemble.
+        """
+        robot, positions = self.robot, self.robot.positions
+        redundant, poses = self.redundant, self.path.poses
         targets = redundant[k] + t[:, None] * (redundant[k + 1] - redundant[k])
         moved = poses[k].copy()
         moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
-        moved[:, 2] += t * np.repeat(turn, inner)
-        found, good = positions.solve_batch(targets, poses=moved, start=self.states[k])
+        moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
+        found, good = positions.solve_batch(targets, poses=moved, start=start)
+        measured = np.full(len(k), np.nan)
+        sign = np.zeros(len(k))
         rows = np.flatnonzero(good)
         if rows.size:
-            sub = found[rows]
-            evaluated = robot.evaluate_states(sub, measures=[self.measure])
-            measured = np.full(len(k), np.nan)
+            evaluated = robot.evaluate_states(found[rows], measures=[self.measure])
             measured[rows] = np.asarray(evaluated.values[self.measure], dtype=np.float64)
-            sign = np.zeros(len(k))   # (from the joints placed once, as scores_of signs them)
+            # (from the joints placed once, as scores_of signs them)
             sign[rows] = np.sign(np.nan_to_num(robot.singularity_function(evaluated.points,
                                                                           evaluated.axes)))
-            values[intervals] = measured.reshape(intervals.size, inner)
-            signs[intervals] = sign.reshape(intervals.size, inner)
-        return values, signs
+        z = np.where(good[:, None], found.z, np.nan)
+        return measured, sign, State(z, found.platform)
+
+    #: The bracket's width, as a fraction of the interval, at which a dip's search stops.
+    DIP_TOLERANCE = 1e-3
+
+    @memo
+    def dips(self) -> tuple[Array, Array]:
+        """The smallest clearance inside each interval between two samples, and hidden crossings.
+
+        Where the clearance at the samples and the :attr:`between` configurations is lowest in an
+        interval, the stretch from the configuration before it to the one after it (or to the
+        next one, at a sample) is searched by golden section along the move, down to
+        :data:`DIP_TOLERANCE` of the interval. Returns the minimum found in each interval
+        ``(samples - 1,)`` (NaN where none is defined), and whether the search met the
+        singularity function's opposite sign where the samples and the configurations between
+        them had one sign (a crossing and its return, hidden between two of them).
+        """
+        values, signs, z = self._between_states
+        count = len(values)
+        hidden = np.zeros(count, dtype=bool)
+        if count < 1 or not values.size:
+            return np.full(count, np.nan), hidden
+        samples = np.asarray(self.values, dtype=np.float64)
+        fine = np.concatenate([samples[:-1, None], values, samples[1:, None]], axis=1)
+        safe = np.where(np.isfinite(fine), fine, np.inf)
+        dips = safe[:, 1:-1].min(axis=1)
+        j = np.argmin(safe, axis=1)
+        lo, hi = np.maximum(j - 1, 0), np.minimum(j + 1, self.BETWEEN)
+        every = np.arange(count)
+        rows = np.flatnonzero(np.isfinite(safe[every, lo]) & np.isfinite(safe[every, hi]))
+        if rows.size:
+            grid = np.arange(self.BETWEEN + 1) / self.BETWEEN
+            ends = np.asarray(self.signs, dtype=np.float64)
+            # continuation from the configuration at the stretch's start (a sample, or between)
+            start = np.where((lo[rows] == 0)[:, None], self.states.z[rows],
+                             z[rows, np.maximum(lo[rows] - 1, 0)])
+            found, met = self._search(rows, grid[lo[rows]], grid[hi[rows]],
+                                      State(start, self.states.platform[rows]))
+            dips[rows] = np.minimum(dips[rows], found)
+            one = (ends[rows] == ends[rows + 1]) & (ends[rows] != 0) & np.all(
+                (signs[rows] == ends[rows, None]) | (signs[rows] == 0), axis=1)
+            hidden[rows] = one & (met == -ends[rows])
+        return np.where(np.isfinite(dips), dips, np.nan), hidden
+
+    def _search(self, rows: Indices, a: Array, c: Array, start: State) -> tuple[Array, Array]:
+        """Search the clearance by golden section over the stretches ``[a, c]`` of ``rows``.
+
+        Returns the smallest clearance met inside each, and the singularity function's sign
+        opposite to the interval's first sample where the search met one (else 0).
+        """
+        ends = np.asarray(self.signs, dtype=np.float64)[rows]
+        met = np.zeros(len(rows))
+        ratio = (math.sqrt(5) - 1) / 2
+
+        def at(t: Array, begin: State) -> tuple[Array, State]:
+            value, sign, state = self._along(rows, t, begin)
+            met[:] = np.where((sign != 0) & (sign == -ends), sign, met)
+            return np.where(np.isfinite(value), value, np.inf), state
+
+        def kept(state: State) -> Array:   # a point that did not assemble starts from start
+            return np.where(np.isfinite(state.z), state.z, start.z)
+
+        x1, x2 = c - ratio * (c - a), a + ratio * (c - a)
+        f1, s1 = at(x1, start)
+        f2, s2 = at(x2, State(kept(s1), start.platform))
+        z1, z2 = kept(s1), kept(s2)
+        best = np.minimum(f1, f2)
+        while (c - a).max() > self.DIP_TOLERANCE:
+            left = f1 <= f2   # the minimum is in [a, x2]: x1 becomes the new x2
+            a, c = np.where(left, a, x1), np.where(left, x2, c)
+            fresh_t = np.where(left, c - ratio * (c - a), a + ratio * (c - a))
+            fresh, state = at(fresh_t, State(np.where(left[:, None], z1, z2), start.platform))
+            zf = kept(state)
+            x1, x2 = np.where(left, fresh_t, x2), np.where(left, x1, fresh_t)
+            f1, f2 = np.where(left, fresh, f2), np.where(left, f1, fresh)
+            z1, z2 = (np.where(left[:, None], zf, z2), np.where(left[:, None], z1, zf))
+            best = np.minimum(best, fresh)
+        return best, met
 
     def _crossings(self) -> Indices:
         """Where along the fine signs (:meth:`_fine_signs`) the sign changes, past zeros.
@@ -309,7 +407,7 @@ class Plan:
         The sign changes of the singularity function along it, at the samples and between
         them (:attr:`between`), or of det J where the singularity function is undefined.
         """
-        return int(self._crossings().size)
+        return int(self._crossings().size) + 2 * int(self.dips[1].sum())
 
     @property
     def rate_ok(self) -> bool:
