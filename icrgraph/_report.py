@@ -45,6 +45,7 @@ __all__ = [
     "dumps",
     "html_table",
     "latex_text",
+    "names_text",
     "number",
     "point_text",
     "progress",
@@ -227,6 +228,35 @@ def progress(done: int, total: int, label: str, *, always: bool = False) -> None
         if done >= total:
             sys.stderr.write("\n")
         sys.stderr.flush()
+
+
+def names_text(names: Sequence[str], most: int = 12) -> str:
+    """Return names joined by commas, the middle of a long list left out and counted.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The names.
+    most : int
+        The most names written in full; a longer list keeps its first ``most - 1`` and its
+        last.
+
+    Returns
+    -------
+    str
+        The list as a reader scans it.
+
+    Examples
+    --------
+    >>> names_text(["a", "b", "c"])
+    'a, b, c'
+    >>> names_text([f"d{i}" for i in range(500)], most=4)
+    'd0, d1, d2, … (496 more) …, d499'
+    """
+    if len(names) <= most:
+        return ", ".join(names)
+    head = ", ".join(names[: most - 1])
+    return f"{head}, … ({len(names) - most} more) …, {names[-1]}"
 
 
 def point_text(h: Any) -> str:

@@ -222,9 +222,17 @@ def test_scale_and_translation_give_the_same_results(scale, shift, robot):
     a = icrgraph.analyze(moved)
     assert [p.name for p in a.redundant] == [p.name for p in base.redundant] == ["P3"]
     np.testing.assert_allclose(a.d / scale, base.d, rtol=tolerance)
-    for name in ("projective", "projective_spread"):
-        assert a.value(name) == pytest.approx(base.value(name), rel=tolerance)
-    assert a.value("distance") / scale == pytest.approx(base.value("distance"), rel=tolerance)
+    if abs(shift) / moved.size > 1e7:
+        # 6e7 sizes away the coordinates as given are known to 1.3e-8 of the size: the
+        # measures cannot be vouched for within the bound, and the reason says why
+        for name in ("projective", "projective_spread", "distance"):
+            assert math.isnan(a.value(name))
+            assert "from a nearby origin" in a.evaluation.undefined(name)
+    else:
+        for name in ("projective", "projective_spread"):
+            assert a.value(name) == pytest.approx(base.value(name), rel=tolerance)
+        assert a.value("distance") / scale == pytest.approx(base.value("distance"),
+                                                            rel=tolerance)
     indices = icrgraph.jacobian_indices(moved, length=moved.size)
     reference = icrgraph.jacobian_indices(robot, length=robot.size)
     assert float(indices.reciprocal_condition) == pytest.approx(
@@ -480,3 +488,38 @@ def test_at_a_singular_configuration_each_centre_is_what_every_motion_makes_it()
         else:
             assert flag == SINGULAR, (centres.pairs[k], flag)
     assert sorted(rank for rank, _ in exact) == [1, 1, 1, 1, 2, 2]
+
+
+@pytest.mark.parametrize("offset", [1e6, 1e9, 1e11])
+def test_far_from_the_origin_a_robots_centres_are_within_the_bound_or_flagged_on_every_path(
+        offset):
+    """A robot whose file is far from the origin: its measures come from its traced program
+    (compiled, or numpy) in its own frame, where the coordinates are small, but they carry the
+    rounding of the world's (EPS |x|). Each path must count it: what the compiled and the numpy
+    paths give as plain is within the bound of the exact centre (60-digit velocity analysis),
+    and the general path flags a centre as its full evaluation does."""
+    base = icrgraph.load("baron2018-rpr")
+    m = base.with_configuration(base.points + offset * np.array([0.6, -0.8]))
+    robot = icrgraph.Robot.of(m)
+    rng = np.random.default_rng(int(offset) % 991)
+    points = m.points + rng.uniform(-1, 1, (300, *m.points.shape)) * m.size / 20
+    compiled = robot.measure(points, backend="numba", measures=["projective"])
+    traced = robot.measure(points, backend="numpy", measures=["projective"])
+    _, marks = robot.singularity.distinct(points, m.axes, flags=True)
+    if offset > 1e10:   # 7e-7 of the size is lost in the coordinates as given: nothing is plain
+        assert not compiled.valid.any() and not traced.valid.any() and (marks != OK).all()
+    checked = 0
+    for g, group in enumerate(robot.singularity.groups):
+        plan = robot.singularity.plans[group[0]]
+        at = plan.chain.position(*plan.chain.pair_of(m.ground, m.platform))
+        whole = plan.evaluate(points, m.axes)
+        np.testing.assert_array_equal(marks[:, g], whole.flags[:, at])   # centre() = evaluate()
+        for evaluation in (compiled, traced):
+            for i in np.flatnonzero(evaluation.valid)[:4]:
+                exact = exact_centres(plan.chain, points[i], m.axes, digits=True)
+                if exact is None:
+                    continue
+                error = _exact_sines(evaluation.centres[i, g][None], [exact[at]], points[i])
+                assert error[0] <= BOUND, (offset, g, error[0])
+                checked += 1
+    assert checked or offset >= 1e9   # 1e9 away the estimates pass the bound: none plain

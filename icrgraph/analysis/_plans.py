@@ -15,6 +15,7 @@ import numpy as np
 from icrgraph._memo import memo
 from icrgraph._report import csv_text, yaml_lines
 from icrgraph._types import Array, Indices
+from icrgraph.analysis._golden import golden_minima
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
@@ -354,31 +355,15 @@ class Plan:
         """
         ends = np.asarray(self.signs, dtype=np.float64)[rows]
         met = np.zeros(len(rows))
-        ratio = (math.sqrt(5) - 1) / 2
 
-        def at(t: Array, begin: State) -> tuple[Array, State]:
-            value, sign, state = self._along(rows, t, begin)
+        def at(t: Array, z: Array) -> tuple[Array, Array]:
+            value, sign, state = self._along(rows, t, State(z, start.platform))
             met[:] = np.where((sign != 0) & (sign == -ends), sign, met)
-            return np.where(np.isfinite(value), value, np.inf), state
+            # a point that did not assemble: the next starts from where this one started
+            return (np.where(np.isfinite(value), value, np.inf),
+                    np.where(np.isfinite(state.z), state.z, z))
 
-        def kept(state: State) -> Array:   # a point that did not assemble starts from start
-            return np.where(np.isfinite(state.z), state.z, start.z)
-
-        x1, x2 = c - ratio * (c - a), a + ratio * (c - a)
-        f1, s1 = at(x1, start)
-        f2, s2 = at(x2, State(kept(s1), start.platform))
-        z1, z2 = kept(s1), kept(s2)
-        best = np.minimum(f1, f2)
-        while (c - a).max() > self.DIP_TOLERANCE:
-            left = f1 <= f2   # the minimum is in [a, x2]: x1 becomes the new x2
-            a, c = np.where(left, a, x1), np.where(left, x2, c)
-            fresh_t = np.where(left, c - ratio * (c - a), a + ratio * (c - a))
-            fresh, state = at(fresh_t, State(np.where(left[:, None], z1, z2), start.platform))
-            zf = kept(state)
-            x1, x2 = np.where(left, fresh_t, x2), np.where(left, x1, fresh_t)
-            f1, f2 = np.where(left, fresh, f2), np.where(left, f1, fresh)
-            z1, z2 = (np.where(left[:, None], zf, z2), np.where(left[:, None], z1, zf))
-            best = np.minimum(best, fresh)
+        best = golden_minima(at, a, c, start.z, self.DIP_TOLERANCE)
         return best, met
 
     def _crossings(self) -> Indices:

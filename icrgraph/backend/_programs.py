@@ -88,7 +88,8 @@ def batch_axes(axes: npt.ArrayLike) -> tuple[Array, int]:
 
 
 def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bool = False,
-                measures: bool = False) -> tuple[npt.NDArray[Any], ...]:
+                measures: bool = False, bound: float | None = None
+                ) -> tuple[npt.NDArray[Any], ...]:
     """Run the traced program of ``kernel`` (a CentreTrace) on ``points``, compiled.
 
     Parameters
@@ -103,6 +104,10 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
         Whether to return each centre's error estimate ``(N, G)`` too.
     measures : bool
         Whether to return the registry's measures ``(M, N)`` too (NaN where redone).
+    bound : float, optional
+        The error estimate above which a configuration is redone (default: the trace's,
+        :data:`~icrgraph.icr.BOUND`); a smaller one where the inputs' rounding is larger than
+        the trace's estimates count (far from the frame's origin).
 
     Returns
     -------
@@ -133,7 +138,10 @@ def run_program(kernel: Any, points: Array, axes: Array | None, *, estimates: bo
     errors = np.empty((n, groups) if estimates else (0, groups))
     values = np.empty((n, len(REGISTRY)) if measures else (0, len(REGISTRY)))
     cx, cy = (float(c) for c in kernel.centre)
-    head = (step, slides, cx, cy, kernel.scale, *program_arguments(kernel), p.block)
+    arguments = program_arguments(kernel)
+    if bound is not None:
+        arguments = (*arguments[:-1], float(bound))
+    head = (step, slides, cx, cy, kernel.scale, *arguments, p.block)
     tail = (estimates, values, measures, kernel.scale)
     CENTRES.launch(n, (points, turned, *head, out, redo, errors, *tail))
     found: tuple[npt.NDArray[Any], ...] = (out, redo)
@@ -229,19 +237,20 @@ class CompiledMeasures:
         """
         run_program(self.kernel, np.zeros((0, self.kernel.joints, 2)), None, measures=True)
 
-    def __call__(self, points: Array, axes: Array | None = None
+    def __call__(self, points: Array, axes: Array | None = None, *, bound: float | None = None
                  ) -> tuple[Array, Array, npt.NDArray[np.bool_]]:
         """Compute centres, measures and the redo mask of joint positions ``(N, joints, 2)``.
 
         Centres ``(N, G, 3)``, measures ``(M, N)`` (one row per measure, in the order of
         :attr:`measures`; NaN where redone) and the redo mask ``(N,)``, with slide directions
-        ``axes`` (one set for all, broadcast, or one per configuration). The inputs are never
-        written.
+        ``axes`` (one set for all, broadcast, or one per configuration), redone above ``bound``
+        (see :func:`run_program`). The inputs are never written.
         """
-        centres, redo, values = run_program(self.kernel, points, axes, measures=True)
+        centres, redo, values = run_program(self.kernel, points, axes, measures=True,
+                                            bound=bound)
         return centres, values, redo
 
-    def centres(self, points: Array, axes: Array | None = None
+    def centres(self, points: Array, axes: Array | None = None, *, bound: float | None = None
                 ) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Compute the centres and the redo mask alone (see :meth:`__call__`).
 
@@ -251,6 +260,8 @@ class CompiledMeasures:
             Joint positions.
         axes : ndarray, optional
             Slide directions.
+        bound : float, optional
+            The error estimate above which a row is redone (see :func:`run_program`).
 
         Returns
         -------
@@ -264,7 +275,7 @@ class CompiledMeasures:
         >>> robot.compiled.centres(robot.mechanism.points[None])[0].shape
         (1, 3, 3)
         """
-        centres, redo = run_program(self.kernel, points, axes)
+        centres, redo = run_program(self.kernel, points, axes, bound=bound)
         return centres, redo
 
 

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from icrgraph._report import names_text
 from icrgraph.cli._common import (
     USAGE_ERROR,
     is_file,
@@ -173,7 +174,7 @@ def cmd_info(args: argparse.Namespace) -> int:
         print(f"degree of actuation redundancy: {t.actuation_redundancy}"
               "  (actuators - mobility with actuators free)")
         print(f"\nmobility-1 sub-mechanisms ({len(t.submechanisms)}):")
-        print("\n".join(table([("without " + ", ".join(s.removed), "links " + ", ".join(s.links))
+        print("\n".join(table([("without " + names_text(s.removed), "links " + names_text(s.links))
                                 for s in t.submechanisms])))
     return 0
 

@@ -41,6 +41,7 @@ from icrgraph.icr._steps import (
     How,
     Step,
     Steps,
+    input_inflation,
     ordered_pair,
 )
 from icrgraph.model._kinds import KINDS
@@ -311,7 +312,8 @@ class ICRPlan(Steps):
         key = self.chain.pair_of(a, b)
         plan = self.needed_for([key])
         single, batch, axes_batch = plan.chain.mechanism.batch(points, axes)
-        world, _, _, found, _ = plan._evaluate(batch, axes_batch, check)
+        world, _, error, found, _ = plan._evaluate(batch, axes_batch, check)
+        plan._add_input_rounding(batch, error, found)
         at = self.chain.position(*key)
         world, found = world[:, at], found[:, at]
         if single:
@@ -355,8 +357,7 @@ class ICRPlan(Steps):
         """
         with np.errstate(invalid="ignore", over="ignore"):
             frame = Frame(np.where(np.isfinite(batch), batch, 0.0))
-            reach = np.max(np.abs(batch), axis=(1, 2), initial=0.0)
-            inflation = 1.0 + np.nan_to_num(reach / frame.scale, nan=0.0, posinf=0.0)
+        inflation = input_inflation(batch, frame.scale)
         if not np.any(inflation > 2.0):   # near the origin: the estimates hold as they are
             return
         pinned = np.zeros(error.shape[1], dtype=bool)

@@ -22,7 +22,7 @@ from icrgraph.structure._chain import Chain
 if TYPE_CHECKING:
     import networkx as nx
 
-__all__ = ["BOUND", "FLAGS", "METHODS", "Evaluated", "How", "Step", "Steps"]
+__all__ = ["BOUND", "FLAGS", "METHODS", "Evaluated", "How", "Step", "Steps", "input_inflation"]
 
 
 #: What an evaluation of a plan gives: centres (N, pairs, 3), method codes, error estimates,
@@ -46,6 +46,41 @@ BOUND = 1e-8
 TRY = 1e-11
 SAFETY = 10.0
 EPS = float(np.finfo(np.float64).eps)
+
+
+
+def input_inflation(points: Array, scale: Array | float) -> Array:
+    """Return how much the rounding of the coordinates as given grows each error estimate.
+
+    A coordinate ``x`` of the world is known to ``EPS |x|``; in a frame of unit ``scale`` that
+    is ``EPS |x| / scale``, which far from the origin (a four-bar at 1e11) is larger than every
+    rounding of the arithmetic after it. The estimates, propagated from a rounding of their
+    inputs of ``SAFETY EPS``, are linear in it: scaled by ``1 + max |x| / scale`` they bound it.
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, joints, 2)
+        The joints' world coordinates (a non-finite one counts as 0).
+    scale : float or ndarray, shape (N,)
+        The unit of the frame the centres are computed in.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The factor, at least 1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> input_inflation(np.array([[[1e9, 0.0], [1e9 + 2, 0.0]]]), 2.0).tolist()
+    [500000002.0]
+    """
+    with np.errstate(invalid="ignore", over="ignore"):
+        finite = np.where(np.isfinite(points), points, 0.0)
+        reach = np.max(np.abs(finite), axis=(1, 2), initial=0.0)
+        out = 1.0 + np.nan_to_num(reach / scale, nan=0.0, posinf=0.0)
+    return np.asarray(out, dtype=np.float64)
+
 
 # Why a centre is not a plain result (Centres.flags).
 OK, INACCURATE, SINGULAR, REST, STILL, INVALID = range(6)

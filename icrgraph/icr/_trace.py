@@ -416,7 +416,8 @@ class CentreTrace:
         """The number of centres computed."""
         return len(self.results)
 
-    def _run(self, registers: list[Any], size: int) -> tuple[list[tuple[Array, ...]], Bools]:
+    def _run(self, registers: list[Any], size: int, bound: float
+             ) -> tuple[list[tuple[Array, ...]], Bools]:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             for op, dst, a, b in self.ops:
                 left = a.value if isinstance(a, Const) else registers[a]
@@ -442,15 +443,17 @@ class CentreTrace:
 
         bad: Bools = np.zeros(size, dtype=bool)
         for estimate in self.errors:   # above the bound, or not a number: the general path
-            bad |= ~(get(estimate) <= BOUND)
+            bad |= ~(get(estimate) <= bound)
         return [tuple(get(c) for c in r) for r in self.results], bad
 
     def __call__(self, points: Array, axes: Array | None = None,
-                 chunk: int = 4096) -> tuple[Array, npt.NDArray[np.bool_]]:
+                 chunk: int = 4096, *, bound: float | None = None
+                 ) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Compute centres and the redo mask of configurations ``points`` ``(N, joints, 2)``.
 
         Centres ``(N, G, 3)`` (unit homogeneous, in the frame) and the redo mask ``(N,)``, with
-        slide directions ``axes``.
+        slide directions ``axes``; a row is redone where an estimate passes ``bound`` (default
+        :attr:`bound`).
         """
         points = np.asarray(points, dtype=np.float64)
         n, groups = len(points), len(self.results)
@@ -471,7 +474,7 @@ class CentreTrace:
                     size, 2 * self.joints).T
                 registers[2 * self.joints: 3 * self.joints] = turned[0::2]
                 registers[3 * self.joints: 4 * self.joints] = turned[1::2]
-            outputs, bad = self._run(registers, size)
+            outputs, bad = self._run(registers, size, self.bound if bound is None else bound)
             block = centres[start:stop]
             for g, output in enumerate(outputs):
                 block[:, g] = np.stack(output, axis=-1)

@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array, Indices
+from icrgraph.icr._steps import input_inflation
 from icrgraph.kinematics._state import State
 from icrgraph.measures import REGISTRY, CentreSet, measure
 from icrgraph.robot._core import RobotCore
@@ -325,7 +326,8 @@ class Evaluator:
 
         flagged = np.zeros(n, dtype=bool)
         if compiled is not None:
-            found, measured, redo = compiled(take(points, rows), take(axes, rows))
+            found, measured, redo = compiled(take(points, rows), take(axes, rows),
+                                             bound=self.bound_for(take(points, rows)))
             at = {m.name: k for k, m in enumerate(compiled.measures)}
             if everything:   # the common case: the kernel's arrays are the results
                 local, values = found, {m.name: measured[at[m.name]] for m in chosen}
@@ -444,6 +446,38 @@ class Evaluator:
             return self.compiled
         return None
 
+    def bound_for(self, points: Array) -> float | None:
+        """Return the traced program's bound, smaller where the inputs' rounding grows estimates.
+
+        Parameters
+        ----------
+        points : ndarray, shape (N, joints, 2)
+            The configurations the program is to run on.
+
+        Returns
+        -------
+        float or None
+            The error estimate above which a configuration is redone: the bound over the
+            factor by which the coordinates' rounding grows the estimates; None near the
+            origin, where the program's estimates hold as they are (as the general path's,
+            :func:`~icrgraph.icr._steps.input_inflation`).
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> m = robot.mechanism
+        >>> f"{robot.evaluator.bound_for(m.points[None]):.2g}"         # its joints up to 16 away
+        '2.6e-09'
+        >>> f"{robot.evaluator.bound_for(m.points[None] + 1e6):.2g}"   # a million away
+        '5.8e-14'
+        """
+        trace = self.trace
+        if trace is None or not len(points):
+            return None
+        inflation = float(input_inflation(points, trace.scale).max())
+        return None if inflation <= 2.0 else trace.bound / inflation
+
     def _general_local(self, points: Array, axes: Array, check: bool
                        ) -> tuple[Array, npt.NDArray[np.bool_]]:
         """Centres in the frame by the general path, and which are flagged."""
@@ -489,9 +523,9 @@ class Evaluator:
         kernel = self.trace
         compiled = None if check else self._compiled(backend, len(points))
         if compiled is not None:
-            local, redo = compiled.centres(points, axes)
+            local, redo = compiled.centres(points, axes, bound=self.bound_for(points))
         elif kernel is not None and not check:
-            local, redo = kernel(points, axes)
+            local, redo = kernel(points, axes, bound=self.bound_for(points))
         else:
             local, redo = np.empty((len(points), self.robot.groups, 3)), np.ones(len(points), bool)
         flagged = np.zeros(len(points), dtype=bool)

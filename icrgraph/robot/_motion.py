@@ -529,10 +529,14 @@ class Motion:
         if trace is None:
             return None
         cx, cy = (float(c) for c in trace.centre)
+        arguments = program_arguments(trace)
+        bound = self.evaluator.bound_for(robot.mechanism.points[None])
+        if bound is not None:   # far from the origin: the coordinates' rounding counts
+            arguments = (*arguments[:-1], bound)
         kernel.call(z, platform, kind, slot, reference, rows, data, wraps,
                     1e-11 * positions.size, 15, np.ascontiguousarray(robot.mechanism.points),
                     positions.scale, turned, guides, u0, cx, cy, trace.scale,
-                    *program_arguments(trace), bool(trace.slides), moving_group,
+                    *arguments, bool(trace.slides), moving_group,
                     fixed_group, float(d[0]), float(d[1]), float(lam), value, delta,
                     1e-9 * (1 + abs(lam)), largest, 20, out)
         return State(z, state.platform) if out[2] == 1.0 else None

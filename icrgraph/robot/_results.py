@@ -12,6 +12,7 @@ import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, UnknownNameError
+from icrgraph.icr._steps import EPS, input_inflation
 from icrgraph.kinematics._parameters import Parameter
 from icrgraph.kinematics._state import State
 from icrgraph.measures import measure
@@ -23,6 +24,9 @@ __all__ = ["Arc", "Evaluation", "SelfMotion"]
 #: A configuration whose locked constraint matrix (unit frame) has 1/cond below this is
 #: singular: its arc is empty.
 SINGULAR_RCOND = 1e-10
+#: Joints farther than this many sizes from the origin get it said when their centres are
+#: flagged: their coordinates' rounding, not the geometry, is the likely cause.
+FAR = 1e4
 #: Roots refined by Brent's method along one sweep beyond the arc's two ends.
 MAX_REFINED = 24
 
@@ -179,7 +183,18 @@ class Evaluation:
         >>> robot.evaluate([[8.0, 6.0, 0.0]]).reason(0)
         ''
         """
-        return REASONS[int(self.codes[index])]
+        code = int(self.codes[index])
+        text = REASONS[code]
+        if code == ILL_CONDITIONED:
+            # far from the origin the coordinates as given lose the digits the bound needs
+            size = self.robot.mechanism.size
+            away = float(input_inflation(self.points[index][None], size)[0]) - 1
+            if away > FAR:
+                text += (f"; its joints are {away:.3g} times its size from the origin, where "
+                         f"the coordinates as given are known to {EPS * away:.2g} of the "
+                         "size: give them from a nearby origin (every result but the "
+                         "coordinates stays the same)")
+        return text
 
     def undefined(self, name: str, index: int = 0) -> str:
         """Say why measure ``name`` has no finite value at configuration ``index``.

@@ -594,7 +594,8 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
     points = mechanism.points[None]
     local = Frame(points).to_local(points)
     axes = mechanism.axes[None]
-    inst_free = int(null_space(free, local, axes)[1][0])
+    free_space = null_space(free, local, axes)
+    inst_free = int(free_space[1][0])
     inst_locked = int(null_space(locked, local, axes)[1][0])
     warnings = []
     for label, formula, rank in (("free", free.grubler, inst_free),
@@ -614,7 +615,8 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
                 "mobility and the redundancy); join it to another link, or remove it")
     task = 0
     if mechanism.platform is not None:
-        task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform))[0])
+        task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform),
+                              space=free_space)[0])
     subs: tuple[SubMechanism, ...] = ()
     if mechanism.platform is not None:
         subs = submechanisms(mechanism, max_removed=max_removed)

@@ -102,7 +102,8 @@ def centres_from_twists(chain: Chain, twists: Array) -> Array:
     return np.stack([-vy, vx, omega], axis=-1)
 
 
-def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
+def twist_rank(chain: Chain, points: Array, axes: Array, body: int, *,
+               space: tuple[Array, Array] | None = None) -> Array:
     """Rank ``(N,)`` of the twists that ``body`` can have over all motions of the chain.
 
     Parameters
@@ -113,6 +114,9 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
         Configurations in a unit frame.
     body : int
         The body.
+    space : tuple of ndarray, optional
+        The chain's :func:`null_space` at these configurations, where the caller has it (one
+        SVD of the constraints, the whole cost for a large chain, not two).
 
     Returns
     -------
@@ -128,7 +132,7 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
     >>> twist_rank(chain, m.points[None], m.axes[None], 1).tolist()   # the crank moves
     [1]
     """
-    vh, dimension = null_space(chain, points, axes)
+    vh, dimension = null_space(chain, points, axes) if space is None else space
     ranks = np.zeros(points.shape[0], dtype=int)
     if body == 0 or vh.shape[-1] == 0:
         return ranks
