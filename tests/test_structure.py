@@ -387,3 +387,27 @@ def test_the_sub_mechanisms_of_a_500_link_ladder_are_found_not_a_recursion_error
     assert len(m.links) == 504
     found = icrgraph.submechanisms(m)
     assert found and all(len(s.links) < len(m.links) for s in found)
+
+
+@pytest.mark.slow
+def test_info_on_a_file_at_the_link_limit_answers_in_short_lines(tmp_path, capsys):
+    """A valid file of 1,000 links (the documented limit, a chain of 498 dyads): info ran
+    83 s into a 645 MB failure, then printed 500 lines of a thousand names each. It answers,
+    the mobility by its own count (the velocity constraints' rank, independently of the
+    formula: each dyad's two links and three joints add no freedom), each sub-mechanism on a
+    line a reader can scan."""
+    from icrgraph.bench import chain_of_dyads
+    from icrgraph.cli import main
+
+    m = chain_of_dyads(498)
+    assert len(m.links) == 1000
+    path = tmp_path / "limit.yaml"
+    m.to_yaml(path)
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    t = icrgraph.topology(m)
+    assert t.instantaneous_free == t.free.grubler   # a generic configuration: no special case
+    listed = out.split("mobility-1 sub-mechanisms")[1].splitlines()[1:]
+    assert len(listed) == len(t.submechanisms) > 0
+    assert max(len(line) for line in out.splitlines()) < 400
+    assert "more) …" in listed[-1]

@@ -14,6 +14,7 @@ from ._topology import topology as topology
 from ._topology import topology_graph as topology_graph
 from ._velocity import RANK_TOLERANCE as RANK_TOLERANCE
 from ._velocity import centres_from_twists as centres_from_twists
+from ._velocity import null_dimension as null_dimension
 from ._velocity import null_space as null_space
 from ._velocity import twist_rank as twist_rank
 
@@ -31,6 +32,7 @@ __all__ = [
     "kinematic_chain",
     "locked_actuators",
     "mobility",
+    "null_dimension",
     "null_space",
     "submechanisms",
     "topology",

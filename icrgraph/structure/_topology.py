@@ -22,7 +22,7 @@ from icrgraph.geometry import Frame
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain, kinematic_chain
-from icrgraph.structure._velocity import null_space, twist_rank
+from icrgraph.structure._velocity import null_dimension
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -152,7 +152,7 @@ def instantaneous_mobility(
     chain = kinematic_chain(mechanism, actuators=actuators, without=without)
     points = mechanism.points[None]
     frame = Frame(points)
-    _, dimension = null_space(chain, frame.to_local(points), mechanism.axes[None])
+    dimension = null_dimension(chain, frame.to_local(points), mechanism.axes[None])
     return int(dimension[0])
 
 
@@ -594,9 +594,8 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
     points = mechanism.points[None]
     local = Frame(points).to_local(points)
     axes = mechanism.axes[None]
-    free_space = null_space(free, local, axes)
-    inst_free = int(free_space[1][0])
-    inst_locked = int(null_space(locked, local, axes)[1][0])
+    inst_free = int(null_dimension(free, local, axes)[0])
+    inst_locked = int(null_dimension(locked, local, axes)[0])
     warnings = []
     for label, formula, rank in (("free", free.grubler, inst_free),
                                  ("locked", locked.grubler, inst_locked)):
@@ -615,8 +614,8 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
                 "mobility and the redundancy); join it to another link, or remove it")
     task = 0
     if mechanism.platform is not None:
-        task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform),
-                              space=free_space)[0])
+        task = int(inst_free - null_dimension(free, local, axes,
+                                              held=free.body_of(mechanism.platform))[0])
     subs: tuple[SubMechanism, ...] = ()
     if mechanism.platform is not None:
         subs = submechanisms(mechanism, max_removed=max_removed)

@@ -13,7 +13,7 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.structure._chain import Chain
 
-__all__ = ["RANK_TOLERANCE", "centres_from_twists", "null_space", "twist_rank"]
+__all__ = ["RANK_TOLERANCE", "centres_from_twists", "null_dimension", "null_space", "twist_rank"]
 
 
 # Singular values below this fraction of the largest count as zero. Coordinates are in a
@@ -58,9 +58,58 @@ def null_space(chain: Chain, points: Array, axes: Array) -> tuple[Array, Array]:
         basis = np.broadcast_to(np.eye(unknowns), (points.shape[0], unknowns, unknowns))
         return basis, np.full(points.shape[0], unknowns)
     _, values, vh = np.linalg.svd(matrix, full_matrices=True)
-    largest = values[..., :1] if values.shape[-1] else np.ones((points.shape[0], 1))
-    rank = (values > RANK_TOLERANCE * np.maximum(largest, 1e-300)).sum(axis=-1)
-    return vh, unknowns - rank
+    return vh, unknowns - _rank(values, points.shape[0])
+
+
+def null_dimension(chain: Chain, points: Array, axes: Array, *,
+                   held: int | None = None) -> Array:
+    """Return the dimension ``(N,)`` of the chain's instantaneous motions, without a basis.
+
+    The same rank as :func:`null_space` (singular values alone: for a chain of a thousand links
+    a fraction of the cost). With ``held``, the motions that leave that body at rest.
+
+    Parameters
+    ----------
+    chain : Chain
+        The chain.
+    points, axes : ndarray, shape (N, joints, 2)
+        Configurations in a unit frame.
+    held : int, optional
+        A body whose twist the motions counted must keep zero.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The dimension of the null space of the constraints (with ``held``'s twist).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> from icrgraph.structure import kinematic_chain
+    >>> m = icrgraph.load("fourbar")
+    >>> chain = kinematic_chain(m, actuators="free")
+    >>> null_dimension(chain, m.points[None], m.axes[None]).tolist()
+    [1]
+    >>> null_dimension(chain, m.points[None], m.axes[None], held=1).tolist()   # crank held
+    [0]
+    """
+    matrix = chain.constraint_matrix(points, axes)
+    n, unknowns = points.shape[0], matrix.shape[-1]
+    if held is not None and held > 0 and unknowns:
+        rows = np.zeros((n, 3, unknowns))
+        rows[:, [0, 1, 2], [3 * (held - 1), 3 * (held - 1) + 1, 3 * (held - 1) + 2]] = 1.0
+        matrix = np.concatenate([matrix, rows], axis=1)
+    if unknowns == 0 or matrix.shape[-2] == 0:
+        return np.full(n, unknowns)
+    values = np.asarray(np.linalg.svd(matrix, compute_uv=False), dtype=np.float64)
+    return np.asarray(unknowns - _rank(values, n))
+
+
+def _rank(values: Array, n: int) -> Array:
+    """Return the numerical rank of each row of singular values, relative to the largest."""
+    largest = values[..., :1] if values.shape[-1] else np.ones((n, 1))
+    rank: Array = (values > RANK_TOLERANCE * np.maximum(largest, 1e-300)).sum(axis=-1)
+    return rank
 
 
 def body_twists(chain: Chain, flat: Array) -> Array:
@@ -102,9 +151,11 @@ def centres_from_twists(chain: Chain, twists: Array) -> Array:
     return np.stack([-vy, vx, omega], axis=-1)
 
 
-def twist_rank(chain: Chain, points: Array, axes: Array, body: int, *,
-               space: tuple[Array, Array] | None = None) -> Array:
+def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
     """Rank ``(N,)`` of the twists that ``body`` can have over all motions of the chain.
+
+    The motions' dimension less that of those which hold the body at rest (the image of the
+    null space under the body's twist, by rank–nullity): singular values alone.
 
     Parameters
     ----------
@@ -114,9 +165,6 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int, *,
         Configurations in a unit frame.
     body : int
         The body.
-    space : tuple of ndarray, optional
-        The chain's :func:`null_space` at these configurations, where the caller has it (one
-        SVD of the constraints, the whole cost for a large chain, not two).
 
     Returns
     -------
@@ -132,16 +180,7 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int, *,
     >>> twist_rank(chain, m.points[None], m.axes[None], 1).tolist()   # the crank moves
     [1]
     """
-    vh, dimension = null_space(chain, points, axes) if space is None else space
-    ranks = np.zeros(points.shape[0], dtype=int)
-    if body == 0 or vh.shape[-1] == 0:
-        return ranks
-    for n in range(points.shape[0]):
-        if dimension[n] == 0:   # a structure: no motion at all
-            continue
-        basis = vh[n, vh.shape[-1] - dimension[n] :, :]
-        twists = body_twists(chain, basis)[:, body, :]
-        if twists.size:
-            values = np.linalg.svd(twists, compute_uv=False)
-            ranks[n] = int((values > RANK_TOLERANCE * max(values[0], 1e-300)).sum())
-    return ranks
+    if body == 0:
+        return np.zeros(points.shape[0], dtype=int)
+    return np.asarray(null_dimension(chain, points, axes)
+                      - null_dimension(chain, points, axes, held=body))
