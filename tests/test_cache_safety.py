@@ -181,3 +181,27 @@ def test_a_long_plan_with_an_unwritable_cache_runs_on_numpy_with_a_note(tmp_path
     assert out.returncode == 0, out.stderr
     assert "note: the compiled backend is off: cannot make the kernel cache" in out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_a_folder_that_cannot_be_listed_still_lists_and_clears_what_was_recorded(
+        cache, monkeypatch):
+    """A folder of mode 0311 (entered, not read) was reported empty. As root the mode is not
+    enforced, so the listing is refused here by hand: the record names the files, which are
+    reached by name, counted and removed."""
+    from pathlib import Path
+
+    from icrgraph.backend._cache import clear_cache
+
+    files = _compiled(cache, "icrgraph_unlisted")
+    recorded = cache_files()
+    assert len(recorded) >= 3   # the module, its index and its machine code
+
+    def refused(*args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(cache))
+
+    for owner, name in ((os, "scandir"), (os, "listdir"), (Path, "iterdir"), (Path, "glob")):
+        monkeypatch.setattr(owner, name, refused)
+    assert cache_files() == recorded
+    removed, freed = clear_cache()
+    assert removed == len(recorded) and freed > 0
+    assert not any(f.exists() for f in (*recorded, *files.values()))
