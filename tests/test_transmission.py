@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 import numpy as np
 import pytest
 from conftest import four_bar
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import icrgraph
 from icrgraph.analysis._transmission import io_singularities
@@ -131,3 +134,43 @@ def test_every_toggle_the_law_of_cosines_gives_is_reported(dims):
             assert len(got_locks) == 2
         return
     pytest.fail(f"{dims} does not assemble")
+
+
+# Random four-bars for the property below: ICRGRAPH_FUZZ_EXAMPLES (see .ci/run) / 10 of them
+# (about a second each: with the slow checks; the six above run by default).
+PROPERTY_EXAMPLES = max(int(os.environ.get("ICRGRAPH_FUZZ_EXAMPLES", "150")) // 10, 10)
+
+
+@pytest.mark.slow
+@settings(max_examples=PROPERTY_EXAMPLES, deadline=None, derandomize=True, database=None)
+@given(st.tuples(*[st.floats(0.5, 5.0) for _ in range(4)]), st.floats(5.0, 355.0),
+       st.booleans())
+def test_every_toggle_the_root_scan_finds_is_reported_on_random_four_bars(dims, crank, up):
+    """The independent scan is the law of cosines: the input stalls where the coupler and the
+    rocker are in line, at the ends of the crank's range. The file's configuration lies on one
+    circuit, the crank's interval between two stalls (its two mirror images, unless the range is
+    cut in two); toggles must report both ends of it, on any four-bar that assembles at the
+    crank angle drawn, away from the degenerate (folding) proportions."""
+    a, b, c, d = dims
+    lengths = sorted(dims)
+    assume(lengths[3] < lengths[0] + lengths[1] + lengths[2] - 0.05)   # a quadrilateral
+    assume(min(abs(a + b - c - d), abs(a + c - b - d), abs(a + d - b - c)) > 0.05)  # no fold
+
+    def assembles(angle):
+        th = math.radians(angle)
+        gap = math.hypot(d - a * math.cos(th), a * math.sin(th))
+        return abs(b - c) + 1e-3 < gap < b + c - 1e-3
+
+    assume(assembles(crank))
+    m = four_bar(a, b, c, d, crank, up)
+    stalls, _ = _law_of_cosines(a, b, c, d)
+    expected = []
+    if stalls:   # the two stalls about the crank, along which the linkage assembles
+        after = [s for s in stalls if s > crank]
+        before = [s for s in stalls if s < crank]
+        expected = [before[-1] if before else stalls[-1], after[0] if after else stalls[0]]
+    found = sorted(math.degrees(s.input_value) % 360 for s in io_singularities(m)
+                   if s.kind == "input stalls")
+    for value in expected:
+        assert min(abs((g - value + 180) % 360 - 180) for g in found) < 1e-6, (
+            dims, crank, found, stalls)

@@ -141,7 +141,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     for link in m.links:
         role = "ground" if link.name == m.ground else "platform" if link.name == m.platform else ""
         rows.append((link.name, link.label, role, "actuated length" if link.actuated else "",
-                     "joints " + ", ".join(j.name for j in m.joints_of(link.name))))
+                     "joints " + names_text([j.name for j in m.joints_of(link.name)])))
     print("\n".join(table(rows)))
     print(f"\njoints ({len(m.joints)}):")
     rows = []
