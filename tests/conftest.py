@@ -78,6 +78,39 @@ joints:
 """)
 
 
+#: Random cases of the slow tier's property tests: ICRGRAPH_FUZZ_EXAMPLES (see .ci/run) / 10.
+PROPERTY_EXAMPLES = max(int(os.environ.get("ICRGRAPH_FUZZ_EXAMPLES", "150")) // 10, 10)
+
+
+def random_four_bars(test):
+    """Run ``test(dims, crank, up)`` on random four-bars (lengths 0.5 to 5, a crank angle in
+    degrees, a branch), away from folding proportions and assembled at that angle."""
+    from hypothesis import assume, given, settings
+    from hypothesis import strategies as st
+
+    @settings(max_examples=PROPERTY_EXAMPLES, deadline=None, derandomize=True, database=None)
+    @given(st.tuples(*[st.floats(0.5, 5.0) for _ in range(4)]), st.floats(5.0, 355.0),
+           st.booleans())
+    def run(dims, crank, up):
+        a, b, c, d = dims
+        lengths = sorted(dims)
+        assume(lengths[3] < lengths[0] + lengths[1] + lengths[2] - 0.05)   # a quadrilateral
+        assume(min(abs(a + b - c - d), abs(a + c - b - d), abs(a + d - b - c)) > 0.05)
+        assume(four_bar_assembles(dims, crank))
+        test(dims, crank, up)
+
+    run.__name__, run.__doc__ = test.__name__, test.__doc__
+    return run
+
+
+def four_bar_assembles(dims, crank_deg, margin=1e-2):
+    """Whether the coupler and rocker reach from the crank's pin to the rocker's pivot."""
+    a, b, c, d = dims
+    th = math.radians(crank_deg)
+    gap = math.hypot(d - a * math.cos(th), a * math.sin(th))
+    return abs(b - c) + margin < gap < b + c - margin
+
+
 def six(value):
     """A number as the command line prints it: six decimals, trailing zeros dropped."""
     return f"{value:.6f}".rstrip("0").rstrip(".")

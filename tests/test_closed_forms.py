@@ -11,13 +11,12 @@ reach: a formula there was once printed as "x = 0, y = 0".
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
 import sympy
-from hypothesis import assume, given, settings
-from hypothesis import strategies as st
+from conftest import four_bar, four_bar_assembles, random_four_bars
+from hypothesis import assume
 
 import icrgraph
 from icrgraph.errors import IcrGraphError, IndeterminateCentreError
@@ -183,31 +182,16 @@ def test_a_jansen_leg_gets_closed_forms_that_hold_and_refusals_where_closure_can
     assert given >= 15 and refused >= 2
 
 
-# Random four-bars and slider-cranks for the property below: ICRGRAPH_FUZZ_EXAMPLES / 10.
-PROPERTY_EXAMPLES = max(int(os.environ.get("ICRGRAPH_FUZZ_EXAMPLES", "150")) // 10, 10)
-
-
 @pytest.mark.slow
-@settings(max_examples=PROPERTY_EXAMPLES, deadline=None, derandomize=True, database=None)
-@given(st.tuples(*[st.floats(0.5, 5.0) for _ in range(4)]), st.floats(5.0, 355.0),
-       st.booleans())
+@random_four_bars
 def test_on_random_four_bars_each_closed_form_is_the_unflagged_numeric_centre(dims, crank, up):
     """For a four-bar of random proportions assembled at a random crank angle (and at two angles
     beside it, each assembled by construction on the same branch), every closed form derive
     gives equals the centre by velocity analysis wherever that is unflagged (a four-bar's six
     centres all have one)."""
-    from conftest import four_bar
-
     a, b, c, d = dims
-    assume(min(abs(a + b - c - d), abs(a + c - b - d), abs(a + d - b - c)) > 0.05)  # no fold
-
-    def assembles(angle):
-        th = math.radians(angle)
-        gap = math.hypot(d - a * math.cos(th), a * math.sin(th))
-        return abs(b - c) + 1e-2 < gap < b + c - 1e-2
-
     angles = [crank, crank + 0.7, crank - 0.9]
-    assume(all(assembles(angle) for angle in angles))
+    assume(all(four_bar_assembles(dims, angle) for angle in angles))
     mechanisms = [four_bar(a, b, c, d, angle, up) for angle in angles]
     m = mechanisms[0]
     plan = icr_plan(m)

@@ -4,13 +4,10 @@ from __future__ import annotations
 
 import json
 import math
-import os
 
 import numpy as np
 import pytest
-from conftest import four_bar
-from hypothesis import assume, given, settings
-from hypothesis import strategies as st
+from conftest import four_bar, random_four_bars
 
 import icrgraph
 from icrgraph.analysis._transmission import io_singularities
@@ -136,32 +133,15 @@ def test_every_toggle_the_law_of_cosines_gives_is_reported(dims):
     pytest.fail(f"{dims} does not assemble")
 
 
-# Random four-bars for the property below: ICRGRAPH_FUZZ_EXAMPLES (see .ci/run) / 10 of them
-# (about a second each: with the slow checks; the six above run by default).
-PROPERTY_EXAMPLES = max(int(os.environ.get("ICRGRAPH_FUZZ_EXAMPLES", "150")) // 10, 10)
-
-
 @pytest.mark.slow
-@settings(max_examples=PROPERTY_EXAMPLES, deadline=None, derandomize=True, database=None)
-@given(st.tuples(*[st.floats(0.5, 5.0) for _ in range(4)]), st.floats(5.0, 355.0),
-       st.booleans())
+@random_four_bars
 def test_every_toggle_the_root_scan_finds_is_reported_on_random_four_bars(dims, crank, up):
     """The independent scan is the law of cosines: the input stalls where the coupler and the
     rocker are in line, at the ends of the crank's range. The file's configuration lies on one
     circuit, the crank's interval between two stalls (its two mirror images, unless the range is
-    cut in two); toggles must report both ends of it, on any four-bar that assembles at the
-    crank angle drawn, away from the degenerate (folding) proportions."""
+    cut in two); toggles must report both ends of it (about a second a case: with the slow
+    checks; the six above run by default)."""
     a, b, c, d = dims
-    lengths = sorted(dims)
-    assume(lengths[3] < lengths[0] + lengths[1] + lengths[2] - 0.05)   # a quadrilateral
-    assume(min(abs(a + b - c - d), abs(a + c - b - d), abs(a + d - b - c)) > 0.05)  # no fold
-
-    def assembles(angle):
-        th = math.radians(angle)
-        gap = math.hypot(d - a * math.cos(th), a * math.sin(th))
-        return abs(b - c) + 1e-3 < gap < b + c - 1e-3
-
-    assume(assembles(crank))
     m = four_bar(a, b, c, d, crank, up)
     stalls, _ = _law_of_cosines(a, b, c, d)
     expected = []
