@@ -475,7 +475,12 @@ class Evaluator:
         trace = self.trace
         if trace is None or not len(points):
             return None
-        inflation = float(input_inflation(points, trace.scale).max())
+        # two reductions over the batch, no copy of it (a million configurations: 112 MB each)
+        with np.errstate(invalid="ignore"):
+            reach = max(float(np.nanmax(points)), -float(np.nanmin(points)))
+        if not np.isfinite(reach):   # an infinite coordinate: its row is invalid, not far
+            reach = float(input_inflation(points, 1.0).max()) - 1.0
+        inflation = 1.0 + reach / trace.scale
         return None if inflation <= 2.0 else trace.bound / inflation
 
     def _general_local(self, points: Array, axes: Array, check: bool
