@@ -29,6 +29,7 @@ def test_the_planning_table_is_what_a_rerun_gives():
         plan = plan_path(robot, path, method=method, clearance=0.1)
         value, where = plan.smallest
         rcond = float(min(plan.jacobian.reciprocal_condition))
+        certified = "yes" if plan.certificate.certified else "no"
         row = (f"| {method} | {value:.6f} | {where} | {rcond:.6f} | {plan.crossed} | "
-               f"{'yes' if plan.meets else 'no'} |")
+               f"{certified} | {'yes' if plan.meets else 'no'} |")
         assert row in text, row

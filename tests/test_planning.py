@@ -24,8 +24,8 @@ import icrgraph
 from icrgraph.analysis._between import plan_between
 from icrgraph.analysis._bottleneck import bottleneck_path
 from icrgraph.analysis._paths import PlatformPath
+from icrgraph.analysis._plan_files import write_plans
 from icrgraph.analysis._planning import plan_path
-from icrgraph.analysis._plans import write_plans
 from icrgraph.cli import main
 from icrgraph.errors import NoPlanError, PathFileError
 from icrgraph.robot._robot import Robot
@@ -485,6 +485,7 @@ def test_a_plan_that_crosses_twice_between_two_samples_is_said_to_cross():
     assert plan.crossed == 2
     assert plan.smallest == (0.0, 0)
     assert not plan.meets
+    assert "det J changes sign" in plan.certificate.reason   # the check of det J sees it too
 
 
 def test_a_plan_that_stops_short_says_failed_not_clearance_zero(tmp_path, capsys):
@@ -566,3 +567,92 @@ def test_a_crossing_and_its_return_between_checked_configurations_is_found_by_th
     plan = _two_sample_plan(robot, sweep.states[np.array(picks)], [pose, pose], Sparse)
     assert plan.signs[0] == plan.signs[1] == plan.between[1][0, 0] != 0
     assert plan.dips[1][0] and plan.crossed == 2 and plan.smallest == (0.0, 0)
+    assert not plan.certificate.certified   # halving finds the sign change between them too
+
+
+def _paper_joints_by_hand(x, y, phi, p3_deg, reference):
+    """The paper robot's joints ``(N, name) -> (N, 2)`` from its pose and P3, written out: the
+    moving base turns P4 and P5 about P3 (from where they are at the angle ``reference[0]``,
+    ``reference[1]`` and ``reference[2]``), the platform's pins are 2 either side of its
+    centroid along its direction."""
+    base = np.array(PAPER_JOINTS["P3"], dtype=float)
+    turn = np.radians(p3_deg - reference[0])
+    c, s = np.cos(turn), np.sin(turn)
+    joints = {"P1": np.broadcast_to(PAPER_JOINTS["P1"], (len(x), 2)),
+              "P2": np.broadcast_to(PAPER_JOINTS["P2"], (len(x), 2))}
+    for name, at in (("P4", reference[1]), ("P5", reference[2])):
+        r = np.asarray(at, dtype=float) - base
+        joints[name] = base + np.stack([c * r[0] - s * r[1], s * r[0] + c * r[1]], axis=-1)
+    along = 2 * np.stack([np.cos(phi), np.sin(phi)], axis=-1)
+    centre = np.stack([x, y], axis=-1)
+    joints["P6"], joints["P7"] = centre - along, centre + along
+    return joints
+
+
+def _det_by_hand(p):
+    """det J of the paper robot from its joints: each leg's unit direction against the
+    platform's twist at its centroid and the moving base's turn about P3."""
+    centre = (p["P6"] + p["P7"]) / 2
+    rows = []
+    for a, b, base in (("P1", "P6", False), ("P2", "P7", False), ("P4", "P6", True),
+                       ("P5", "P7", True)):
+        u = p[b] - p[a]
+        u = u / np.linalg.norm(u, axis=-1, keepdims=True)
+        r = p[b] - centre
+        s = p[a] - np.array(PAPER_JOINTS["P3"], dtype=float)
+        turn = u[:, 0] * -r[:, 1] + u[:, 1] * r[:, 0]
+        moving = -(u[:, 0] * -s[:, 1] + u[:, 1] * s[:, 0]) if base else np.zeros(len(u))
+        rows.append(np.stack([u[:, 0], u[:, 1], turn, moving], axis=-1))
+    return np.linalg.det(np.stack(rows, axis=1))
+
+
+def test_a_certified_plan_keeps_det_j_and_its_legs_at_1000_sub_steps_of_every_interval(
+        plans, tmp_path):
+    """The dp plan on the docs path is certified between its samples; re-checked from the CSV
+    it writes, by the robot's geometry written out here (the straight move of pose and P3
+    between samples, 1000 sub-steps each, joints and det J by hand): det J never changes sign
+    and no leg's length comes near zero. The fixed plan, which crosses, is not certified."""
+    dp = plans["dp"]
+    assert dp.certificate.certified and dp.summary()["certified"] is True
+    assert not plans["fixed"].certificate.certified
+    assert "det J changes sign" in plans["fixed"].certificate.reason
+    rows = read_csv(write_plans([dp], tmp_path / "plan.yaml")[1])
+    x, y, phi, p3 = (np.array([float(r[c]) for r in rows])
+                     for c in ("x", "y", "phi_deg", "redundant.P3"))
+    phi = np.radians(phi)
+    reference = (p3[0], *([float(rows[0][f"{n}.x"]), float(rows[0][f"{n}.y"])]
+                          for n in ("P4", "P5")))
+    here = _paper_joints_by_hand(x, y, phi, p3, reference)
+    for name in ("P4", "P5", "P6", "P7"):   # the construction is the robot's, at the samples
+        written = np.array([[float(r[f"{name}.x"]), float(r[f"{name}.y"])] for r in rows])
+        np.testing.assert_allclose(here[name], written, atol=1e-9 * 16)
+    t = np.linspace(0, 1, 1001)[:-1]
+    k = np.repeat(np.arange(len(rows) - 1), len(t))
+    f = np.tile(t, len(rows) - 1)
+    turn = np.remainder(phi[k + 1] - phi[k] + math.pi, 2 * math.pi) - math.pi
+    joints = _paper_joints_by_hand(x[k] + f * (x[k + 1] - x[k]), y[k] + f * (y[k + 1] - y[k]),
+                                   phi[k] + f * turn, p3[k] + f * (p3[k + 1] - p3[k]),
+                                   reference)
+    det = _det_by_hand(joints)
+    assert np.all(np.sign(det) == np.sign(det[0])) and np.abs(det).min() > 0
+    legs = [("P1", "P6"), ("P2", "P7"), ("P4", "P6"), ("P5", "P7")]
+    shortest = min(np.hypot(*(joints[b] - joints[a]).T).min() for a, b in legs)
+    assert shortest > 0.01   # the dp plan keeps its legs at least 0.044 long (docs)
+
+
+def test_a_leg_through_zero_between_two_clean_samples_is_not_certified():
+    """The paper robot with P3 held, its platform moved so that P6 passes over P4 halfway
+    between two samples (each about 0.6 from it: leg 5's length is |0.8 + 0.4 t - 1| times
+    the move, zero at t = 1/2, by the arithmetic of the move alone). Neither sample is near a
+    singularity; the check between them says it is not clear."""
+    robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    pose = robot.positions.platform_pose(robot.initial)
+    p3 = robot.positions.values(robot.initial, robot.redundant)
+    move = np.array([3.05 - 6.0, 5.36 - 6.0, 0.0])   # P6 onto P4, the platform turned not
+    a = robot.positions.solve(p3, pose=list(pose + 0.8 * move))
+    b = robot.positions.solve(p3, pose=list(pose + 1.2 * move), start=a)
+    states = icrgraph.kinematics.State(np.stack([a.z, b.z]), np.stack([a.platform, b.platform]))
+    plan = _two_sample_plan(robot, states, [pose + 0.8 * move, pose + 1.2 * move])
+    assert np.all(plan.values > 0.1) and np.all(plan.inverse > 0.5)   # clean samples
+    assert not plan.certificate.certified and not plan.summary()["certified"]
+    assert plan.summary()["certificate"].startswith("between samples 0 and 1")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -13,8 +11,8 @@ from typing import Any
 import numpy as np
 
 from icrgraph._memo import memo
-from icrgraph._report import csv_text, yaml_lines
 from icrgraph._types import Array, Indices
+from icrgraph.analysis._certify import Certificate, certify, nearest_leg
 from icrgraph.analysis._golden import golden_minima
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
@@ -27,9 +25,6 @@ __all__ = [
     "JACOBIAN",
     "MAX_GRID_NODES",
     "Plan",
-    "csv_beside",
-    "plans_to_dict",
-    "write_plans",
 ]
 
 
@@ -279,31 +274,71 @@ class Plan:
         z[intervals] = found.z.reshape(intervals.size, inner, -1)
         return values, signs, z
 
-    def _along(self, k: Indices, t: Array, start: State) -> tuple[Array, Array, State]:
-        """Return the clearance, the singularity function's sign and the state at fraction ``t``.
+    def along_states(self, k: Indices, t: Array, start: State) -> State:
+        """Return the states at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
 
-        Of the straight move of the pose and the redundancy from sample ``k`` to ``k + 1``,
-        solved by continuation from ``start``; NaN, 0 and NaN unknowns where it does not
-        assemble.
+        The straight move of the pose and the redundancy, solved by continuation from
+        ``start``; NaN unknowns where it does not assemble.
+
+        Parameters
+        ----------
+        k : ndarray of int, shape (K,)
+            The samples the moves start from.
+        t : ndarray, shape (K,)
+            How far along each, from 0 to 1.
+        start : State
+            Where each solve starts (``K`` configurations).
+
+        Returns
+        -------
+        State
+            The ``K`` configurations reached.
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> from icrgraph.analysis import PlatformPath, plan_path
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> pose = robot.positions.platform_pose(robot.initial)
+        >>> plan = plan_path(robot, PlatformPath(pose + [[0, 0, 0], [0.1, 0, 0]]), method="fixed")
+        >>> half = plan.along_states(np.array([0]), np.array([0.5]), plan.states[[0]])
+        >>> robot.positions.platform_pose(half[0]).round(3).tolist()
+        [8.05, 6.0, 0.0]
         """
-        robot, positions = self.robot, self.robot.positions
         redundant, poses = self.redundant, self.path.poses
         targets = redundant[k] + t[:, None] * (redundant[k + 1] - redundant[k])
         moved = poses[k].copy()
         moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
         moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
-        found, good = positions.solve_batch(targets, poses=moved, start=start)
+        found, good = self.robot.positions.solve_batch(targets, poses=moved, start=start)
+        return State(np.where(good[:, None], found.z, np.nan), found.platform)
+
+    def _along(self, k: Indices, t: Array, start: State) -> tuple[Array, Array, State]:
+        """Return the clearance, the singularity function's sign and the state at fraction ``t``.
+
+        Of :meth:`along_states`; NaN, 0 and NaN unknowns where it does not assemble.
+        """
+        robot = self.robot
+        found = self.along_states(k, t, start)
         measured = np.full(len(k), np.nan)
         sign = np.zeros(len(k))
-        rows = np.flatnonzero(good)
+        rows = np.flatnonzero(np.isfinite(found.z).all(axis=1))
         if rows.size:
             evaluated = robot.evaluate_states(found[rows], measures=[self.measure])
             measured[rows] = np.asarray(evaluated.values[self.measure], dtype=np.float64)
             # (from the joints placed once, as scores_of signs them)
             sign[rows] = np.sign(np.nan_to_num(robot.singularity_function(evaluated.points,
                                                                           evaluated.axes)))
-        z = np.where(good[:, None], found.z, np.nan)
-        return measured, sign, State(z, found.platform)
+        return measured, sign, found
+
+    @memo
+    def certificate(self) -> Certificate:
+        """Between each two samples, whether det J keeps its sign and no leg is met.
+
+        A :class:`~icrgraph.analysis._certify.Certificate`, by adaptive bisection of each
+        interval (see :func:`~icrgraph.analysis._certify.certify`).
+        """
+        return certify(self)
 
     #: The bracket's width, as a fraction of the interval, at which a dip's search stops.
     DIP_TOLERANCE = 1e-3
@@ -511,6 +546,8 @@ class Plan:
             "inverse_clearance_required": self.inverse_clearance,
             "inverse_ok": self.inverse_ok,
             "singularities_crossed": self.crossed,
+            "certified": self.certificate.certified,
+            "certificate": self.certificate.reason or None,
             "within_rate": self.rate_ok,
             "meets": self.meets,
             "failed_at_sample": self.failed,
@@ -638,156 +675,3 @@ def scores_of(robot: Robot, states: State, name: str | None = None,
             found = np.where(near & np.isfinite(found), np.nan, found)
         values[block] = found
     return values, signs
-
-
-def nearest_leg(robot: Robot, points: Array, axes: Array) -> Array:
-    """Return the nearest leg's distance to an inverse-kinematic singularity ``(N,)``.
-
-    NaN where no leg has a geometric distance or the configuration is undefined.
-    """
-    import warnings
-
-
-    with warnings.catch_warnings():   # a row of NaN stays NaN
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.nanmin(robot.leg_distances(points, axes), axis=-1)
-
-
-# -- writing -------------------------------------------------------------------------------
-def plans_to_dict(plans: Sequence[Plan]) -> dict[str, Any]:
-    """Return plain data of one or more plans on one path: summaries and every sample.
-
-    Angles in degrees; undefined numbers as null with a reason.
-
-    Parameters
-    ----------
-    plans : sequence of Plan
-        Plans on one path.
-
-    Returns
-    -------
-    dict
-        Plain data, undefined numbers null with their reason.
-
-    Examples
-    --------
-    >>> import icrgraph, numpy as np
-    >>> from icrgraph.analysis import PlatformPath
-    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
-    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
-    >>> data = plans_to_dict([icrgraph.analysis.plan_path(robot, path, method="fixed")])
-    >>> data["samples"], list(data["methods"])
-    (3, ['fixed'])
-    """
-    from icrgraph._report import clean
-
-    first = plans[0]
-    undefined: dict[str, str] = {}
-    data = {"mechanism": first.robot.mechanism.name, "path": first.path.source,
-            "samples": len(first), "measure": first.measure,
-            "clearance_required": first.clearance,
-            "methods": {plan.method: {"summary": plan.summary(), "samples": plan.rows()}
-                        for plan in plans}}
-    out = clean(data, undefined)
-    if undefined:   # one note for all: a sample's value is null where it is not defined
-        out["undefined"] = {"values": len(undefined), "meaning": (
-            "null where not defined at that sample: not assembled (a local method that could "
-            "not go on), a centre at a singular configuration of its own, or det J of a "
-            "non-square J")}
-    return out
-
-
-def csv_beside(path: str | Any) -> str:
-    """Return the CSV that :func:`write_plans` writes beside the YAML ``path``.
-
-    Parameters
-    ----------
-    path : str or path-like
-        The plans' YAML file.
-
-    Returns
-    -------
-    str
-        The CSV file beside it, the same stem.
-
-    Examples
-    --------
-    >>> csv_beside("out/plan.yaml")
-    'out/plan.csv'
-    """
-    from pathlib import Path
-
-    return str(Path(path).with_suffix(".csv"))
-
-
-def write_plans(plans: Sequence[Plan], path: str | Any, *, overwrite: bool = False) -> list[str]:
-    """Write plans as YAML and CSV, each atomically; both paths are checked first.
-
-    The YAML at ``path`` holds summaries and samples; the CSV beside it, of the same stem, one row
-    per method and sample.
-
-    Parameters
-    ----------
-    plans : sequence of Plan
-        Plans on one path.
-    path : str or path-like
-        The YAML file.
-    overwrite : bool
-        Whether to replace existing files.
-
-    Returns
-    -------
-    list of str
-        The files written.
-
-    Raises
-    ------
-    OutputPathError
-        If either file cannot be written (nothing is written then).
-    InternalError
-        If a number that is not finite reaches the YAML writer (the data is cleaned first:
-        this is a bug to report).
-
-    Examples
-    --------
-    >>> import icrgraph, numpy as np, pathlib, tempfile
-    >>> from icrgraph.analysis import PlatformPath
-    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
-    >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((3, 3)))
-    >>> folder = pathlib.Path(tempfile.mkdtemp())
-    >>> plan = icrgraph.analysis.plan_path(robot, path, method="fixed")
-    >>> [pathlib.Path(f).name for f in write_plans([plan], folder / "p.yaml")]
-    ['p.yaml', 'p.csv']
-    """
-    from icrgraph._files import check_outputs, write_together
-
-    target = str(path)
-    csv_path = csv_beside(target)
-    check_outputs([target, csv_path], overwrite=overwrite, suffixes=[(".yaml", ".yml"),
-                                                                      (".csv",)])
-    data = plans_to_dict(plans)
-    columns: list[str] = ["method"]
-    rows = []
-    for plan in plans:
-        for row in plan.rows():
-            rows.append({"method": plan.method, **row})
-            for key in row:
-                if key not in columns:
-                    columns.append(key)
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow([csv_text(c) for c in columns])   # names from the file: never formulas
-    for row in rows:
-        writer.writerow([_cell(row.get(c, "")) for c in columns])
-    # the YAML line by line (a plan of 200,000 samples is gigabytes as PyYAML's nodes)
-    write_together([(target, (line + "\n" for line in yaml_lines(data))),
-                    (csv_path, buffer.getvalue())])
-    return [target, csv_path]
-
-
-def _cell(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else ""
-    return csv_text(value) if isinstance(value, str) else str(value)

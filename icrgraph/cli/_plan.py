@@ -29,7 +29,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """``icrgraph plan``: plan the redundancy along a platform path."""
     from icrgraph._files import check_outputs
     from icrgraph._report import progress
-    from icrgraph.analysis._plans import csv_beside, plans_to_dict, write_plans
+    from icrgraph.analysis._plan_files import csv_beside, plans_to_dict, write_plans
     from icrgraph.robot._robot import Robot
 
     m = load_mechanism(args.mechanism)
@@ -152,7 +152,7 @@ def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace
                                    f"{f' {m.units}' if m.units else ''} from their "
                                    "inverse-kinematic singularities"))
     rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)",
-             "nearest inverse singularity", "crossed", "meets")]
+             "nearest inverse singularity", "crossed", "certified between samples", "meets")]
     for plan in plans:
         summary = plan.summary()
         rcond = summary["smallest_reciprocal_condition"]
@@ -160,8 +160,12 @@ def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace
         rows.append((plan.method, smallest, "" if plan.failure else str(summary["at_sample"]),
                      num(rcond, "undefined"),
                      num(summary["smallest_inverse_distance"], "undefined"),
-                     str(plan.crossed), "yes" if plan.meets else "no"))
+                     str(plan.crossed), "yes" if plan.certificate.certified else "no",
+                     "yes" if plan.meets else "no"))
     print("\n".join(table(rows)))
+    for plan in plans:
+        if plan.certificate.reason and not plan.crossed and plan.failed is None:
+            print(f"  {plan.method}: not certified {plan.certificate.reason}")
     for note in chosen.notes:
         print(f"  {chosen.method}: {note}")
     for name in written:
