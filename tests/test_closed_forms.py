@@ -156,13 +156,20 @@ def test_every_closed_form_is_the_centre_by_velocity_analysis(name, without):
     assert given > 0
 
 
-def test_a_jansen_leg_refuses_the_closed_forms_closure_cannot_give(tmp_path):
+def test_a_jansen_leg_refuses_the_closed_forms_closure_cannot_give(tmp_path, capsys):
     path = tmp_path / "jansen.yaml"
     path.write_text(jansen())
     m = icrgraph.load(str(path))
     for pair in ((1, 8), (1, 7)):   # the two that once printed "x = 0, y = 0"
         with pytest.raises(IndeterminateCentreError, match="no closed form by Kennedy"):
             closed_form(m, *pair)
+    # derive refuses them, with --steps too (which printed its steps and exited 0)
+    from icrgraph.cli import main
+
+    for extra in ([], ["--steps"]):
+        assert main(["derive", str(path), "1,8", *extra]) == 2
+        out, err = capsys.readouterr()
+        assert not out and "no closed form by Kennedy closure" in err
     # and one it gives is the centre: ICR(1,3), two Kennedy steps deep
     plan = icr_plan(m)
     points, axes = _assembled(m)

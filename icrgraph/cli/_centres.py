@@ -100,7 +100,7 @@ def cmd_derive(args: argparse.Namespace) -> int:
     import sympy
 
     from icrgraph.icr._plan import icr_plan
-    from icrgraph.icr._solve import PointAtInfinity, closed_form
+    from icrgraph.icr._solve import PointAtInfinity, closed_form, symbolic_centre
 
     m = load_mechanism(args.mechanism)
     pair = link_names(args.pair)
@@ -110,6 +110,7 @@ def cmd_derive(args: argparse.Namespace) -> int:
     actuators = actuator_choice(args, m)
     plan = icr_plan(m, without=without, actuators=actuators)
     if args.steps:
+        symbolic_centre(plan, *pair)   # refused as derive refuses it, before any step is printed
         steps = plan.derivation(*pair, latex=args.latex)
         if args.json:
             print_json({"mechanism": m.name, "pair": list(pair), "without": list(without),

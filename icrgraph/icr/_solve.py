@@ -31,7 +31,8 @@ from icrgraph.icr._steps import (
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain
 
-__all__ = ["MAX_CANCEL", "PointAtInfinity", "closed_form", "instant_centres", "velocity_centres"]
+__all__ = ["MAX_CANCEL", "PointAtInfinity", "closed_form", "instant_centres", "symbolic_centre",
+           "velocity_centres"]
 
 
 def instant_centres(
@@ -217,6 +218,49 @@ def closed_form(
     import sympy
 
     plan = icr_plan(mechanism, without=without, actuators=actuators)
+    _, h = symbolic_centre(plan, a, b)
+    # Whether w vanishes identically, by exact evaluation at random rational points
+    # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
+    rng = np.random.default_rng(0)
+    symbols = sorted(h[2].free_symbols, key=str)
+    at_infinity = all(
+        h[2].subs({v: sympy.Rational(int(rng.integers(-10**6, 10**6)), 997)
+                   for v in symbols}) == 0 for _ in range(3))
+    small = sympy.count_ops(h) <= MAX_CANCEL
+    tidy = sympy.cancel if small else (lambda e: e)
+    if at_infinity:
+        return PointAtInfinity(tidy(h[0]), tidy(h[1]), sympy.Integer(0))
+    return tidy(h[0] / h[2]), tidy(h[1] / h[2])
+
+
+def symbolic_centre(plan: Any, a: str | int, b: str | int) -> tuple[Any, Any]:
+    """Return the step that finds ICR(a, b) and its homogeneous closed form, checked.
+
+    Parameters
+    ----------
+    plan : ICRPlan
+        The plan.
+    a, b : str or int
+        The two links.
+
+    Returns
+    -------
+    tuple
+        The plan's step for the pair and the closed form ``(x, y, w)`` (sympy), which agrees
+        with the numeric centre where that is unflagged.
+
+    Raises
+    ------
+    IndeterminateCentreError
+        If closure gives the centre no closed form (or one that disagrees with the numbers).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> step, h = symbolic_centre(icrgraph.icr_plan(icrgraph.load("fourbar")), 1, 3)
+    >>> len(h)
+    3
+    """
     step = plan.step_for(a, b)
     h = plan.symbolic().get(step.pair)
     if h is None:
@@ -228,19 +272,8 @@ def closed_form(
                            "reach (found by velocity analysis), or meets two lines that are one "
                            "line whatever the configuration")
             + "; its numeric value is still found (icrgraph icr)")
-    # Whether w vanishes identically, by exact evaluation at random rational points
-    # (Schwartz-Zippel): expanding a deep chain of cross products can take minutes.
-    rng = np.random.default_rng(0)
-    symbols = sorted(h[2].free_symbols, key=str)
-    at_infinity = all(
-        h[2].subs({v: sympy.Rational(int(rng.integers(-10**6, 10**6)), 997)
-                   for v in symbols}) == 0 for _ in range(3))
     _check_against_numbers(plan, step, h)
-    small = sympy.count_ops(h) <= MAX_CANCEL
-    tidy = sympy.cancel if small else (lambda e: e)
-    if at_infinity:
-        return PointAtInfinity(tidy(h[0]), tidy(h[1]), sympy.Integer(0))
-    return tidy(h[0] / h[2]), tidy(h[1] / h[2])
+    return step, h
 
 
 #: How far the closed form may differ from the numeric centre (sine of the angle between the
