@@ -638,6 +638,10 @@ def test_a_certified_plan_keeps_det_j_and_its_legs_at_1000_sub_steps_of_every_in
     legs = [("P1", "P6"), ("P2", "P7"), ("P4", "P6"), ("P5", "P7")]
     shortest = min(np.hypot(*(joints[b] - joints[a]).T).min() for a, b in legs)
     assert shortest > 0.01   # the dp plan keeps its legs at least 0.044 long (docs)
+    # the legs' distance reported between samples: what the checks met, the samples included
+    between = dp.summary()["smallest_inverse_distance_between"]
+    assert shortest <= between + 1e-9 and between <= dp.summary()["smallest_inverse_distance"]
+    assert between == pytest.approx(shortest, rel=0.05)
 
 
 def test_a_leg_through_zero_between_two_clean_samples_is_not_certified():

@@ -65,6 +65,9 @@ class Certificate:
         Whether each interval was shown clear.
     reasons : tuple of str
         Why each interval is not ('' where it is).
+    nearest_leg : ndarray, shape (samples - 1,)
+        The smallest distance of a leg from its inverse singularity over the configurations
+        checked in each interval, its samples included (NaN where none has one).
     evaluations : int
         The configurations solved and evaluated for the check.
     finest : float
@@ -73,6 +76,7 @@ class Certificate:
 
     clear: Bools
     reasons: tuple[str, ...]
+    nearest_leg: Array
     evaluations: int
     finest: float
 
@@ -116,7 +120,7 @@ def certify(plan: Interpolated) -> Certificate:
     count = len(plan) - 1
     reasons = [""] * max(count, 0)
     if count < 1:
-        return Certificate(np.ones(0, dtype=bool), (), 0, 1.0)
+        return Certificate(np.ones(0, dtype=bool), (), np.zeros(0), 0, 1.0)
     ok = np.all(np.isfinite(plan.states.z), axis=1)
     for gap in np.flatnonzero(~(ok[:-1] & ok[1:])):
         reasons[gap] = "a sample is not assembled"
@@ -128,6 +132,8 @@ def certify(plan: Interpolated) -> Certificate:
     start = plan.states[np.repeat(intervals, START + 1)]
     values, good, z = _values(plan, k, t, start)
     evaluations = len(k)
+    legs = np.full(count, np.inf)
+    np.fmin.at(legs, k, np.where(good, values[:, 1], np.nan))
     # stretches: (interval, t0, t1, f at t0 and t1 (2 functions), z at t0), level by level
     a = (np.arange(len(k)) % (START + 1)) < START
     stretch_k, t0, t1 = k[a], t[a], t[a] + 1.0 / START
@@ -163,6 +169,7 @@ def certify(plan: Interpolated) -> Certificate:
         mid = (t0[rows] + t1[rows]) / 2
         fm, gm, zm = _values(plan, stretch_k[rows], mid, State(z0[rows], _platform(plan, rows)))
         evaluations += len(rows)
+        np.fmin.at(legs, stretch_k[rows], np.where(gm, fm[:, 1], np.nan))
         finest = float((t1[rows] - t0[rows]).min()) / 2
         stretch_k = np.concatenate([stretch_k[rows], stretch_k[rows]])
         t0, t1 = np.concatenate([t0[rows], mid]), np.concatenate([mid, t1[rows]])
@@ -172,7 +179,8 @@ def certify(plan: Interpolated) -> Certificate:
         slope = np.maximum(_slopes(stretch_k, f0, f1, t1 - t0),
                            np.concatenate([slope[rows], slope[rows]]))
     clear = np.array([not why for why in reasons], dtype=bool)
-    return Certificate(clear, tuple(reasons), evaluations, finest)
+    return Certificate(clear, tuple(reasons), np.where(np.isfinite(legs), legs, np.nan),
+                       evaluations, finest)
 
 
 def _platform(plan: Interpolated, rows: Indices) -> Array:

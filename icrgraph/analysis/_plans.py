@@ -547,6 +547,9 @@ class Plan:
             "inverse_ok": self.inverse_ok,
             "singularities_crossed": self.crossed,
             "certified": self.certificate.certified,
+            "smallest_inverse_distance_between": (
+                float(np.nanmin(self.certificate.nearest_leg))
+                if np.isfinite(self.certificate.nearest_leg).any() else None),
             "certificate": self.certificate.reason or None,
             "within_rate": self.rate_ok,
             "meets": self.meets,
