@@ -619,6 +619,20 @@ def _planning(b: _Bench) -> list[Row]:
                  _spread(dp, 1, " s") + f" ({configurations / statistics.median(dp):.3g} "
                  "configurations/s)", "≤ 2 s (1000 × 360)",
                  _met(statistics.median(dp), 2, True, not quick)))
+    # the scale of published planners for redundant parallel robots (Schappler et al. plan a
+    # 31,647-sample trajectory): a pick-and-place loop with a 35-degree turn, 100 times round,
+    # dp at 5-degree redundancy steps with its refinement, in CPU seconds (one run)
+    long_samples = 1000 if quick else 31647
+    loop = [[8.0, 6.0, 0.0], [4.6, 4.6, 0.0], [8.6, 8.6, 35.0]]
+    loops = max(1, round(long_samples / 316.47))
+    long_route = PlatformPath.from_waypoints(loop * loops + [loop[0]], samples=long_samples)
+    cpu = time.process_time()
+    long_plan = plan_path(robot, long_route, method="dp", grid=72)
+    cpu = time.process_time() - cpu
+    rows.append((f"DP plan, a {loops}-loop pick and place of {long_samples} samples × 72 "
+                 f"redundancy values, refined, CPU ({'meets' if long_plan.meets else 'fails'}"
+                 f", {'certified' if long_plan.certificate.certified else 'not certified'})",
+                 f"{cpu:.3g} s", "≤ 30 s (31,647 samples)", _met(cpu, 30, True, not quick)))
     gradient = _timed(lambda: plan_path(robot, route, method="gradient"), repeats)
     per_sample = [t / (samples - 1) for t in gradient]
     rows.append(("gradient controller, per sample", _spread(per_sample, 1e3, " ms")
