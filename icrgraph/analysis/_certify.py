@@ -2,8 +2,9 @@
 
 Along each interval (the straight move of pose and redundancy from one sample to the next),
 the singularity function (det J up to a positive factor) and the nearest leg's distance to
-its inverse singularity are evaluated at the interval's ends and at :data:`START` points
-between, and each stretch between two of them is *clear* when both values at its ends are
+its inverse singularity are evaluated at the interval's samples and at the configurations the
+plan checks between them (:meth:`Plan.fine_states`: solved once, for the clearance too), and
+each stretch between two of them is *clear* when both values at its ends are
 farther from zero than the function can move across it: ``min |f(a)|, |f(b)| > SAFETY × L ×
 (b - a) / 2``, ``L`` the largest slope of ``f`` measured over the stretch and its two
 neighbours. A stretch that is not clear is halved (every unclear stretch of the plan in one
@@ -27,11 +28,10 @@ from icrgraph._types import Array, Bools, Indices
 from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
-__all__ = ["DEPTH", "SAFETY", "START", "Certificate", "Interpolated", "certify", "nearest_leg"]
+__all__ = ["DEPTH", "SAFETY", "Certificate", "Interpolated", "certify", "nearest_leg"]
 
-#: Points checked inside each interval before any halving.
-START = 4
-#: The most halvings of a stretch: the finest stretch is 1 / (START × 2 ** DEPTH).
+#: The most halvings of a stretch: the finest stretch is 1 / (BETWEEN × 2 ** DEPTH) of an
+#: interval (:data:`Plan.BETWEEN` stretches to start with).
 DEPTH = 7
 #: How much farther from zero than the measured slope allows a stretch's ends must be.
 SAFETY = 2.0
@@ -51,8 +51,14 @@ class Interpolated(Protocol):
     def __len__(self) -> int:
         """Return how many samples there are."""
 
+    #: The stretches each interval is checked in before any halving.
+    BETWEEN: int
+
     def along_states(self, k: Indices, t: Array, start: State) -> State:
         """Return the states at fraction ``t`` of the moves from samples ``k``."""
+
+    def fine_states(self, intervals: Indices) -> State:
+        """Return the samples and the configurations between them of ``intervals``."""
 
 
 @dataclass(frozen=True)
@@ -125,23 +131,25 @@ def certify(plan: Interpolated) -> Certificate:
     for gap in np.flatnonzero(~(ok[:-1] & ok[1:])):
         reasons[gap] = "a sample is not assembled"
     intervals = np.flatnonzero(ok[:-1] & ok[1:])
-    grid = np.arange(START + 1) / START
-    # every interval's points, the samples' own included (solved again: their values here)
-    k = np.repeat(intervals, START + 1)
-    t = np.tile(grid, intervals.size)
-    start = plan.states[np.repeat(intervals, START + 1)]
-    values, good, z = _values(plan, k, t, start)
+    first = plan.BETWEEN
+    # every interval's samples and the configurations between them, as the plan solved them
+    k = np.repeat(intervals, first + 1)
+    t = np.tile(np.arange(first + 1) / first, intervals.size)
+    fine = plan.fine_states(intervals)
+    values, good = _measured(plan, fine)
+    z, platform = fine.z, fine.platform
     evaluations = len(k)
     legs = np.full(count, np.inf)
     np.fmin.at(legs, k, np.where(good, values[:, 1], np.nan))
-    # stretches: (interval, t0, t1, f at t0 and t1 (2 functions), z at t0), level by level
-    a = (np.arange(len(k)) % (START + 1)) < START
-    stretch_k, t0, t1 = k[a], t[a], t[a] + 1.0 / START
+    # stretches: (interval, t0, t1, f at t0 and t1 (2 functions), the state at t0), level by
+    # level
+    a = (np.arange(len(k)) % (first + 1)) < first
+    stretch_k, t0, t1 = k[a], t[a], t[a] + 1.0 / first
     f0, f1 = values[a], values[np.flatnonzero(a) + 1]
     g0, g1 = good[a], good[np.flatnonzero(a) + 1]
-    z0 = z[a]
+    z0, p0 = z[a], platform[a]
     slope = _slopes(stretch_k, f0, f1, t1 - t0)
-    finest = 1.0 / START
+    finest = 1.0 / first
     for depth in range(DEPTH + 1):
         bad = ~(g0 & g1)
         for i in np.unique(stretch_k[bad]):
@@ -167,7 +175,9 @@ def certify(plan: Interpolated) -> Certificate:
             break
         rows = np.flatnonzero(unclear)
         mid = (t0[rows] + t1[rows]) / 2
-        fm, gm, zm = _values(plan, stretch_k[rows], mid, State(z0[rows], _platform(plan, rows)))
+        moved = plan.along_states(stretch_k[rows], mid, State(np.ascontiguousarray(z0[rows]),
+                                                              np.ascontiguousarray(p0[rows])))
+        fm, gm = _measured(plan, moved)
         evaluations += len(rows)
         np.fmin.at(legs, stretch_k[rows], np.where(gm, fm[:, 1], np.nan))
         finest = float((t1[rows] - t0[rows]).min()) / 2
@@ -175,7 +185,9 @@ def certify(plan: Interpolated) -> Certificate:
         t0, t1 = np.concatenate([t0[rows], mid]), np.concatenate([mid, t1[rows]])
         f0, f1 = np.concatenate([f0[rows], fm]), np.concatenate([fm, f1[rows]])
         g0, g1 = np.concatenate([g0[rows], gm]), np.concatenate([gm, g1[rows]])
-        z0 = np.concatenate([z0[rows], np.where(np.isfinite(zm), zm, z0[rows])])
+        kept = np.all(np.isfinite(moved.z), axis=1, keepdims=True)   # else as this one started
+        z0 = np.concatenate([z0[rows], np.where(kept, moved.z, z0[rows])])
+        p0 = np.concatenate([p0[rows], np.where(kept, moved.platform, p0[rows])])
         slope = np.maximum(_slopes(stretch_k, f0, f1, t1 - t0),
                            np.concatenate([slope[rows], slope[rows]]))
     clear = np.array([not why for why in reasons], dtype=bool)
@@ -183,21 +195,14 @@ def certify(plan: Interpolated) -> Certificate:
                        evaluations, finest)
 
 
-def _platform(plan: Interpolated, rows: Indices) -> Array:
-    # the held body's pose is set by the solve; any will do to start it
-    return np.broadcast_to(plan.states.platform[0], (len(rows), plan.states.platform.shape[1]))
+def _measured(plan: Interpolated, state: State) -> tuple[Array, Bools]:
+    """Return the singularity function and the nearest leg's distance ``(K, 2)`` of ``state``.
 
-
-def _values(plan: Interpolated, k: Indices, t: Array, start: State) -> tuple[Array, Bools, Array]:
-    """Return the singularity function and the nearest leg's distance ``(K, 2)`` at ``t``.
-
-    With whether each configuration assembles within the ranges, and its unknowns.
+    With whether each configuration assembles within the ranges.
     """
     robot = plan.robot
-    state = plan.along_states(k, t, State(np.ascontiguousarray(start.z),
-                                          np.ascontiguousarray(start.platform)))
-    good = np.all(np.isfinite(state.z), axis=1)
-    values = np.full((len(k), 2), np.nan)
+    good: Bools = np.all(np.isfinite(state.z), axis=1)
+    values = np.full((len(state), 2), np.nan)
     rows = np.flatnonzero(good)
     if rows.size:
         part = state[rows]
@@ -206,7 +211,7 @@ def _values(plan: Interpolated, k: Indices, t: Array, start: State) -> tuple[Arr
         values[rows, 1] = nearest_leg(robot, points, axes)
         inside = np.asarray(robot.positions.in_range(part), dtype=bool)
         good[rows] = inside & np.isfinite(values[rows, 0])
-    return values, good, state.z
+    return values, good
 
 
 def _slopes(k: Indices, f0: Array, f1: Array, width: Array) -> Array:

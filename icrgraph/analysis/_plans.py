@@ -249,30 +249,74 @@ class Plan:
         shapes ``(samples - 1, BETWEEN - 1)``. A singularity crossed and crossed back between
         two samples shows here, not at them.
         """
-        values, signs, _ = self._between_states
+        values, signs, _, _ = self._between_states
         return values, signs
 
     @memo
-    def _between_states(self) -> tuple[Array, Array, Array]:
-        """:attr:`between`, with the unknowns ``(samples - 1, BETWEEN - 1, n)`` it solved."""
-        count = len(self) - 1
+    def _between_states(self) -> tuple[Array, Array, Array, Array]:
+        """Return :attr:`between`, with the states it solved.
+
+        The unknowns ``(samples - 1, BETWEEN - 1, n)`` and the held body's poses
+        ``(samples - 1, BETWEEN - 1, 3)``.
+        """
+        count = max(len(self) - 1, 0)
         inner = self.BETWEEN - 1
-        values = np.full((max(count, 0), inner), np.nan)
-        signs = np.zeros((max(count, 0), inner))
-        z = np.full((max(count, 0), inner, self.states.z.shape[1]), np.nan)
+        values = np.full((count, inner), np.nan)
+        signs = np.zeros((count, inner))
+        z = np.full((count, inner, self.states.z.shape[1]), np.nan)
+        platform = np.zeros((count, inner, self.states.platform.shape[1]))
         if count < 1 or inner < 1:
-            return values, signs, z
+            return values, signs, z, platform
         ok = np.all(np.isfinite(self.states.z), axis=1)
         intervals = np.flatnonzero(ok[:-1] & ok[1:])
         if not intervals.size:
-            return values, signs, z
+            return values, signs, z, platform
         k = np.repeat(intervals, inner)
         t = np.tile(np.arange(1, self.BETWEEN) / self.BETWEEN, intervals.size)
         measured, sign, found = self._along(k, t, self.states[k])
         values[intervals] = measured.reshape(intervals.size, inner)
         signs[intervals] = sign.reshape(intervals.size, inner)
         z[intervals] = found.z.reshape(intervals.size, inner, -1)
-        return values, signs, z
+        platform[intervals] = found.platform.reshape(intervals.size, inner, -1)
+        return values, signs, z, platform
+
+    def fine_states(self, intervals: Indices) -> State:
+        """Return the states checked along each of ``intervals``, in order along it.
+
+        Its first sample, the :data:`BETWEEN` - 1 configurations of :attr:`between`, its last
+        sample: ``len(intervals) * (BETWEEN + 1)`` configurations (NaN unknowns where one does
+        not assemble).
+
+        Parameters
+        ----------
+        intervals : ndarray of int
+            The intervals, each by its first sample.
+
+        Returns
+        -------
+        State
+            Their configurations, interval by interval.
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> from icrgraph.analysis import PlatformPath, plan_path
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> pose = robot.positions.platform_pose(robot.initial)
+        >>> plan = plan_path(robot, PlatformPath(pose + [[0, 0, 0], [0.1, 0, 0]]), method="fixed")
+        >>> fine = plan.fine_states(np.array([0]))
+        >>> len(fine), robot.positions.platform_pose(fine[2]).round(3).tolist()
+        (5, [8.05, 6.0, 0.0])
+        """
+        _, _, z, platform = self._between_states
+        ends = self.states
+
+        def along(first: Array, inside: Array, last: Array) -> Array:
+            out = np.concatenate([first[intervals, None], inside[intervals],
+                                  last[intervals + 1, None]], axis=1)
+            return out.reshape(-1, out.shape[-1])
+
+        return State(along(ends.z, z, ends.z), along(ends.platform, platform, ends.platform))
 
     def along_states(self, k: Indices, t: Array, start: State) -> State:
         """Return the states at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
@@ -355,7 +399,7 @@ class Plan:
         singularity function's opposite sign where the samples and the configurations between
         them had one sign (a crossing and its return, hidden between two of them).
         """
-        values, signs, z = self._between_states
+        values, signs, _, _ = self._between_states
         count = len(values)
         hidden = np.zeros(count, dtype=bool)
         if count < 1 or not values.size:
@@ -372,10 +416,8 @@ class Plan:
             grid = np.arange(self.BETWEEN + 1) / self.BETWEEN
             ends = np.asarray(self.signs, dtype=np.float64)
             # continuation from the configuration at the stretch's start (a sample, or between)
-            start = np.where((lo[rows] == 0)[:, None], self.states.z[rows],
-                             z[rows, np.maximum(lo[rows] - 1, 0)])
-            found, met = self._search(rows, grid[lo[rows]], grid[hi[rows]],
-                                      State(start, self.states.platform[rows]))
+            start = self.fine_states(rows)[np.arange(rows.size) * (self.BETWEEN + 1) + lo[rows]]
+            found, met = self._search(rows, grid[lo[rows]], grid[hi[rows]], start)
             dips[rows] = np.minimum(dips[rows], found)
             one = (ends[rows] == ends[rows + 1]) & (ends[rows] != 0) & np.all(
                 (signs[rows] == ends[rows, None]) | (signs[rows] == 0), axis=1)
