@@ -22,7 +22,7 @@ from icrgraph.geometry import Frame
 from icrgraph.model._kinds import KINDS
 from icrgraph.model._mechanism import Mechanism
 from icrgraph.structure._chain import ActuatorChoice, Chain, kinematic_chain
-from icrgraph.structure._velocity import null_dimension
+from icrgraph.structure._velocity import null_dimension, twist_rank
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -614,8 +614,8 @@ def topology(mechanism: Mechanism, *, max_removed: int | None = None) -> Topolog
                 "mobility and the redundancy); join it to another link, or remove it")
     task = 0
     if mechanism.platform is not None:
-        task = int(inst_free - null_dimension(free, local, axes,
-                                              held=free.body_of(mechanism.platform))[0])
+        task = int(twist_rank(free, local, axes, free.body_of(mechanism.platform),
+                              dimension=np.array([inst_free]))[0])
     subs: tuple[SubMechanism, ...] = ()
     if mechanism.platform is not None:
         subs = submechanisms(mechanism, max_removed=max_removed)

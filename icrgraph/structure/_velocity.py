@@ -151,7 +151,8 @@ def centres_from_twists(chain: Chain, twists: Array) -> Array:
     return np.stack([-vy, vx, omega], axis=-1)
 
 
-def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
+def twist_rank(chain: Chain, points: Array, axes: Array, body: int, *,
+               dimension: Array | None = None) -> Array:
     """Rank ``(N,)`` of the twists that ``body`` can have over all motions of the chain.
 
     The motions' dimension less that of those which hold the body at rest (the image of the
@@ -165,6 +166,9 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
         Configurations in a unit frame.
     body : int
         The body.
+    dimension : ndarray, shape (N,), optional
+        The chain's :func:`null_dimension` at these configurations, where the caller has it
+        (for a chain of a thousand links, one singular value decomposition fewer).
 
     Returns
     -------
@@ -182,5 +186,5 @@ def twist_rank(chain: Chain, points: Array, axes: Array, body: int) -> Array:
     """
     if body == 0:
         return np.zeros(points.shape[0], dtype=int)
-    return np.asarray(null_dimension(chain, points, axes)
-                      - null_dimension(chain, points, axes, held=body))
+    free = null_dimension(chain, points, axes) if dimension is None else dimension
+    return np.asarray(free - null_dimension(chain, points, axes, held=body))
