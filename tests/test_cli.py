@@ -108,3 +108,26 @@ def test_installed_command_outside_the_source_tree(tmp_path):
     result = subprocess.run([sys.executable, "-m", "icrgraph", "info"], cwd=tmp_path, env=env,
                             capture_output=True, text=True)
     assert result.returncode == 0 and "redundancy: 1" in result.stdout
+
+
+def test_an_arc_is_printed_from_its_value_not_as_its_ends_wrapped():
+    """A whole turn printed as [-26.57 deg, -26.57 deg] (its ends wrapped into one); an arc
+    through 180 deg printed its ends on either side of the wrap. The ends are the value shown
+    (in (-180, 180]) less and plus the margins."""
+    import math
+
+    from icrgraph.cli._robots import arc_text
+    from icrgraph.kinematics import Angle, Length
+    from icrgraph.robot._results import Arc
+
+    turn = Arc(Angle("Q"), math.radians(153.4), math.radians(-26.6), math.radians(333.4),
+               "turn", "turn", ())
+    assert arc_text(turn) == "a full turn: no singularity on it"
+    across = Arc(Angle("Q"), math.radians(170.0), math.radians(150.0), math.radians(200.0),
+                 "singularity", "singularity", ())
+    assert arc_text(across) == "[150 deg, 200 deg]"
+    wrapped = Arc(Angle("Q"), math.radians(-170.0), math.radians(-200.0), math.radians(-150.0),
+                  "singularity", "range", ())
+    assert arc_text(wrapped) == "[-200 deg, -150 deg]"
+    slide = Arc(Length("S"), 5.0, -8.0, 19.0, "range", "range", ())
+    assert arc_text(slide) == "[-8, 19]"

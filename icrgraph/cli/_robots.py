@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -46,6 +47,25 @@ __all__ = [
 ]
 
 
+def arc_text(arc: Any) -> str:
+    """Return a singularity-free arc's ends as users read them.
+
+    An angle's ends from the value as it is shown (degrees in (-180, 180]) by the margins, so that
+    an arc through ±180 degrees, or longer than half a turn, does not print as its ends wrapped
+    (a whole turn once printed as ``[-26.57 deg, -26.57 deg]``).
+    """
+    from icrgraph._report import text
+    from icrgraph.analysis._analysis import degrees, value_text
+
+    if arc.low_end == arc.high_end == "turn":
+        return "a full turn: no singularity on it"
+    if not arc.parameter.angular:
+        return f"[{value_text(arc.parameter, arc.low)}, {value_text(arc.parameter, arc.high)}]"
+    below, above = (math.degrees(m) for m in arc.margins)
+    shown = degrees(arc.value)
+    return f"[{text(shown - below)} deg, {text(shown + above)} deg]"
+
+
 def robot_header(robot: Any) -> list[str]:
     t = robot.structure
     m = robot.mechanism
@@ -84,8 +104,7 @@ def cmd_analyze(args: argparse.Namespace) -> int:
                          "none: the configuration is singular"))
             continue
         rows.append((f"singularity-free arc of {arc.parameter.name}",
-                     f"[{value_text(arc.parameter, arc.low)}, "
-                     f"{value_text(arc.parameter, arc.high)}], "
+                     f"{arc_text(arc)}, "
                      f"margins {value_text(arc.parameter, low)} below, "
                      f"{value_text(arc.parameter, high)} above (ends: {arc.low_end}, "
                      f"{arc.high_end})"))
@@ -138,8 +157,7 @@ def cmd_avoid(args: argparse.Namespace) -> int:
               + ", ".join(value_text(parameter, v) for v in result.alternatives))
     if result.arc is not None:
         arc = result.arc
-        print(f"  singularity-free arc of {arc.parameter.name}: "
-              f"[{value_text(arc.parameter, arc.low)}, {value_text(arc.parameter, arc.high)}]"
+        print(f"  singularity-free arc of {arc.parameter.name}: {arc_text(arc)}"
               f" (ends: {arc.low_end}, {arc.high_end})")
     print(f"  singularities crossed: {result.crossed}"
           + ("" if not result.crossed else " (asked for with --cross-singularities: the real "
