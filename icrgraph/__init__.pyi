@@ -38,6 +38,7 @@ from .errors import OutputPathError as OutputPathError
 from .errors import PathFileError as PathFileError
 from .errors import Problem as Problem
 from .errors import TooLargeError as TooLargeError
+from .errors import UndefinedMeasureError as UndefinedMeasureError
 from .errors import UnknownMechanismError as UnknownMechanismError
 from .errors import UnknownNameError as UnknownNameError
 from .errors import UnreachableError as UnreachableError
@@ -126,6 +127,7 @@ __all__ = [
     "SubMechanism",
     "TooLargeError",
     "Topology",
+    "UndefinedMeasureError",
     "UnknownMechanismError",
     "UnknownNameError",
     "UnreachableError",

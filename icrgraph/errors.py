@@ -42,6 +42,7 @@ __all__ = [
     "Problem",
     "SweepSpecError",
     "TooLargeError",
+    "UndefinedMeasureError",
     "UnitsWarning",
     "UnknownMechanismError",
     "UnknownNameError",
@@ -384,6 +385,16 @@ class NoPlanError(IcrGraphError, ValueError):
     Examples
     --------
     >>> issubclass(NoPlanError, IcrGraphError)
+    True
+    """
+
+
+class UndefinedMeasureError(IcrGraphError, ValueError):
+    """The ICR measures are undefined for this robot: it has fewer than two distinct centres.
+
+    Examples
+    --------
+    >>> issubclass(UndefinedMeasureError, IcrGraphError)
     True
     """
 

@@ -305,3 +305,58 @@ def test_the_limit_of_icr_is_said_by_every_robot_command_before_any_search(tmp_p
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert "bodies" in err and "150" in err and "Traceback" not in err, (argv, err)
+
+
+ONE_CENTRE = """name: arm-rail-4rpr
+ground: 1
+platform: 5
+links:
+  1: {}
+  2: {actuated: length, range: [0.5, 14]}
+  3: {actuated: length, range: [0.5, 14]}
+  4: {actuated: length, range: [0.5, 14]}
+  5: {}
+  6: {label: arm}
+  7: {label: carriage}
+  8: {actuated: length, range: [0.5, 14]}
+joints:
+  A1: {type: R, links: [1, 2], at: [0, 0]}
+  Q: {type: R, links: [1, 6], at: [12, 0]}
+  A2: {type: R, links: [6, 3], at: [10, 1]}
+  S: {type: P, links: [1, 7], at: [5, 10], axis: [1, 0]}
+  A3: {type: R, links: [7, 4], at: [5, 10]}
+  B1: {type: R, links: [2, 5], at: [4, 4]}
+  B2: {type: R, links: [3, 5], at: [7, 4]}
+  B3: {type: R, links: [4, 5], at: [5.5, 6.5]}
+  A4: {type: R, links: [1, 8], at: [14, 9]}
+  B4: {type: R, links: [8, 5], at: [7, 6]}
+"""
+
+
+def test_a_robot_with_one_distinct_centre_is_refused_by_what_needs_two(tmp_path, capsys):
+    """Legs 3 and 4 ride a turning arm and a rail (kinematic redundancy 2); every mobility-1
+    sub-mechanism keeps legs 2 and 8, so all share one platform centre: the meet of those two
+    leg lines, y = x and the line through (14, 9) and (7, 6), at (5.25, 5.25). The ICR measures
+    are undefined: plan (but by the Jacobian), map (but of the legs), avoid --maximize and
+    point to point say so and exit 2, where they said the path left the workspace, mapped
+    nothing with exit 0, or returned the configuration unchanged; view wrote a traceback."""
+    path = tmp_path / "one.yaml"
+    path.write_text(ONE_CENTRE)
+    robot = icrgraph.Robot.of(icrgraph.load(str(path)))
+    assert robot.groups == 1 and len(robot.redundant) == 2
+    np.testing.assert_allclose(robot.singularity.distinct()[0], [5.25, 5.25, 1.0], atol=1e-12)
+    poses = tmp_path / "p.yaml"
+    poses.write_text("poses: [[5.5, 5.0, 0], [5.8, 5.2, 5], [6.0, 5.5, 10]]\n")
+    for argv in (["plan", str(path), str(poses)], ["map", str(path), "--grid", "5"],
+                 ["avoid", str(path), "--maximize"],
+                 ["plan", str(path), "--from", "5.8,5.1,0", "--to", "6,5.3,0"]):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err
+        assert "one distinct platform centre" in err and "Traceback" not in err, (argv, err)
+    assert main(["plan", str(path), str(poses), "--method", "jacobian", "-o",
+                 str(tmp_path / "j.yaml")]) == 0
+    assert main(["map", str(path), "--grid", "5", "--type", "inverse", "-o",
+                 str(tmp_path / "m.png")]) == 0
+    assert main(["view", str(path), "--frames", "5", "-o", str(tmp_path / "v.html")]) == 0
+    page = (tmp_path / "v.html").read_text()
+    assert "NaN" not in page and "Infinity" not in page

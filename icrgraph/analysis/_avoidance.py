@@ -162,6 +162,8 @@ def avoid(robot: Robot | Mechanism, *, lam: float | None = None, maximize: str |
         measure(maximize)   # an unknown name raises, listing the measures
     if not robot.redundant:
         raise NoRedundancyError(robot.no_redundancy())
+    if maximize is not None:
+        robot.require_centres(f"there is no {maximize} to maximise")
     before = analyze(robot, fixed=fixed, move=move, jacobian_length=jacobian_length)
     if lam is not None:
         return _avoid_lambda(before, float(lam), jacobian_length, cross_singularities)

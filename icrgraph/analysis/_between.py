@@ -104,6 +104,7 @@ def plan_between(robot: Robot, a: Sequence[float], b: Sequence[float], *, cleara
     lookup(measure)
     if not robot.redundant:
         raise NoRedundancyError(robot.no_redundancy())
+    robot.require_centres(f"a path between two poses is planned on its {measure} clearance")
     check_inverse(robot, inverse_clearance)
     pa, pb = (np.array(p, dtype=np.float64) for p in (a, b))
     if degrees:

@@ -193,6 +193,8 @@ def singularity_map(
         raise IcrGraphError(f"mode must be 'fixed' or 'maximize', not {mode!r}")
     if kind not in ("direct", "inverse", "both"):
         raise IcrGraphError(f"the kind must be 'direct', 'inverse' or 'both', not {kind!r}")
+    if kind != "inverse":   # the inverse kind is the legs' distances: no centre needed
+        robot.require_centres(f"there is no {measure} to map (--type inverse maps the legs)")
     if kind == "both" and lookup(measure).power(robot.groups) != 1:
         raise IcrGraphError(f"--type both compares the measure with the legs' distances, "
                             f"in lengths: {measure!r} is not a length; use --measure distance "

@@ -208,6 +208,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     lookup(measure)
     if not robot.redundant:
         raise NoRedundancyError(robot.no_redundancy())
+    if method != "jacobian":   # the others plan on (fixed: report) the ICR clearance
+        robot.require_centres(f"the {method} method plans on its {measure} clearance")
     if not math.isfinite(clearance):
         raise IcrGraphError(f"the clearance must be a finite number; got {clearance}")
     if not (math.isfinite(lam) and lam > 1):

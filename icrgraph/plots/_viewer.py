@@ -138,7 +138,9 @@ def _robot_frames(m: Mechanism, frames: int, measure: str) -> dict[str, Any]:
     scale = math.degrees(1.0) if parameter.angular else 1.0
     out = []
     for k in range(len(keep)):
-        a, b = _xy(centres[k, fixed]), _xy(centres[k, moving])
+        # (no d where no centre moves with the redundancy, or there is one centre)
+        a, b = ((None, None) if fixed is None or moving is None else
+                (_xy(centres[k, fixed]), _xy(centres[k, moving])))
         out.append({"value": float(sweep.values[keep[k]] * scale),
                     "joints": found.points[k].tolist(),
                     "centres": [_xy(h) for h in centres[k]],

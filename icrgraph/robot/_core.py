@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from icrgraph.errors import ImmutableError, NoPlatformError
+from icrgraph.errors import ImmutableError, NoPlatformError, UndefinedMeasureError
 from icrgraph.geometry import Frame
 from icrgraph.icr._plan import check_bodies
 from icrgraph.kinematics._parameters import Parameter
@@ -115,6 +115,34 @@ class RobotCore:
     def groups(self) -> int:
         """The number of distinct platform centres."""
         return len(self.singularity.groups)
+
+    def require_centres(self, why: str) -> None:
+        """Refuse a robot with fewer than two distinct platform centres, saying what needs them.
+
+        Parameters
+        ----------
+        why : str
+            What the ICR measures are needed for ("the dp method plans on one").
+
+        Raises
+        ------
+        UndefinedMeasureError
+            If every mobility-1 sub-mechanism gives the same ICR(ground, platform) (or there
+            is none): the measures compare two or more.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> icrgraph.Robot.of(icrgraph.load("baron2018-rpr")).require_centres("the example")
+        """
+        if self.groups >= 2:
+            return
+        raise UndefinedMeasureError(
+            f"{self.mechanism.name} has {'one' if self.groups else 'no'} distinct platform "
+            "centre: its mobility-1 sub-mechanisms give the same ICR(ground, platform) "
+            f"(icrgraph info lists them), so the ICR measures, which compare two or more, are "
+            f"undefined, and {why}. Its Jacobian indices still apply (icrgraph analyze shows "
+            "them; icrgraph plan --method jacobian plans on 1/cond(J))")
 
     @property
     def redundant(self) -> tuple[Parameter, ...]:
