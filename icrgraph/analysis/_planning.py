@@ -20,9 +20,12 @@ parameters along a given path of platform poses:
     parameter (grown while the gradient keeps its sign, halved when it flips).
 ``dp``
     The global planner: dynamic programming over a grid of the redundancy at every
-    sample, maximising the smallest clearance along the whole path (a bottleneck path;
-    among those, the largest total clearance), then refined on a finer grid in a tube
-    around the result.
+    sample, ranking plans one criterion after another: the smallest clearance along the
+    whole path (a bottleneck path; by default of both kinds, the ICR measure and the legs'
+    distance to their inverse singularities), then the smallest distance along the
+    self-motion to a singularity, then the total of each sample's worst clearance within
+    a margin of its redundancy, then the shorter travel; then refined on a finer grid in a
+    tube around the result, ranked the same way.
 ``jacobian``
     The same planner on 1/cond(J), the index planners use today.
 
@@ -59,7 +62,13 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
-from icrgraph.analysis._bottleneck import bottleneck_path
+from icrgraph.analysis._bottleneck import (
+    GridMoves,
+    Programme,
+    TableMoves,
+    robust_clearance,
+    sign_distance,
+)
 from icrgraph.analysis._controllers import CONTROLLERS, describe_rate, plan_local, sign_at
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._paths import PlatformPath
@@ -68,6 +77,7 @@ from icrgraph.analysis._plans import (
     MAX_CONFIGURATIONS,
     Plan,
     Request,
+    scores_and_legs,
     scores_of,
 )
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
@@ -129,6 +139,7 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
               per_second: bool = False, grid: int | Sequence[int] | None = None,
               refine: int = 8, lam: float = 2.0, start: State | None = None,
               begin: str = "arc", inverse_clearance: float | None = None,
+              margin: npt.ArrayLike | None = None, kinds: str = "both",
               progress: Progress | None = None) -> Plan:
     """Plan the redundant parameters along a platform path.
 
@@ -170,6 +181,22 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         file's units (:mod:`icrgraph.kinematics`): dp, jacobian and :func:`plan_between` drop the
         configurations nearer than that; the local methods (fixed, lambda, gradient) report
         where they come nearer (:attr:`Plan.inverse_ok`).
+    margin : float or array_like, optional
+        For dp and jacobian, the error of each redundant parameter the plan should stand
+        (radians or lengths; default a quarter of the rate limit). Among the plans of the
+        largest smallest clearance and, then, the largest distance along the self-motion to
+        the nearest singularity, the plan is the one with the largest total of each sample's
+        worst clearance within that error of its redundancy (0 where a singularity, or the
+        end of an actuator's range, lies within it), so that it keeps to broad clear regions
+        rather than narrow peaks beside a singularity; among equals, the shorter redundancy
+        travel. 0: each sample's own clearance.
+    kinds : {"both", "forward"}
+        What the clearance dp maximises sees. ``"both"`` (the default): the smaller of the
+        forward kind (the measure) and the inverse kind (the nearest leg's distance to its
+        inverse singularity, over the scale of the robot's unit frame, the length the measure
+        is scaled by), so that the plan keeps its legs long as well as its centres apart;
+        ``"forward"``: the measure alone. The clearance asked (``clearance``) is the measure's
+        either way, and both kinds are reported per sample.
     progress : callable, optional
         Called as ``progress(done, total, label)``.
 
@@ -203,6 +230,8 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     """
     if method not in PLANNERS:
         raise IcrGraphError(f"unknown method {method!r}; the methods are {', '.join(PLANNERS)}")
+    if kinds not in ("both", "forward"):
+        raise IcrGraphError(f"kinds is 'both' or 'forward', not {kinds!r}")
     if begin not in ("arc", "current", "free"):
         raise IcrGraphError(f"begin is 'arc', 'current' or 'free', not {begin!r}")
     lookup(measure)
@@ -224,9 +253,28 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     request = Request(robot=robot, path=path, measure=measure, clearance=float(clearance),
                       rate=rates, inverse_clearance=inverse_clearance)
     if method in GLOBAL:
-        return _plan_dp(first, rates, method, grid, refine, begin, progress, request)
+        margins = _margins(robot, rates, margin)
+        legs = kinds == "both" and GLOBAL[method] is None and any(
+            leg.geometric for leg in robot.legs)
+        return _plan_dp(first, rates, method, grid, refine, begin, progress, request, margins,
+                        legs)
     rule = CONTROLLERS[method](first, rates, request, lam)
     return plan_local(first, rates, rule, progress, request)
+
+
+def _margins(robot: Robot, rates: Array, margin: npt.ArrayLike | None) -> Array:
+    """Return the error of each redundant parameter a global plan stands (default rate / 4)."""
+    if margin is None:
+        return np.asarray(rates.min(axis=0) / 4, dtype=np.float64)
+    try:
+        out = np.broadcast_to(np.asarray(margin, dtype=np.float64),
+                              (len(robot.redundant),)).copy()
+    except (TypeError, ValueError):
+        out = np.array([np.nan])
+    if out.shape != (len(robot.redundant),) or not np.isfinite(out).all() or (out < 0).any():
+        raise IcrGraphError(f"the margin must be one finite value of 0 or more, or one per "
+                            f"redundant parameter ({len(robot.redundant)}); got {margin}")
+    return out
 
 
 def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
@@ -255,7 +303,8 @@ def check_inverse(robot: Robot, inverse_clearance: float | None) -> None:
 
 
 def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
-             begin: str, progress: Progress | None, request: Request) -> Plan:
+             begin: str, progress: Progress | None, request: Request, margins: Array,
+             legs: bool = False) -> Plan:
     robot, path = request.robot, request.path
     criterion = GLOBAL[method] or request.measure
     # the planner on the clearance keeps it; the one on another index only ranks by it
@@ -288,7 +337,8 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
     flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
     shape = (K, *grid.shape)
     inverse = request.inverse_clearance
-    values, signs = (a.reshape(shape) for a in scores_of(robot, flat, criterion, inverse))
+    values, signs, forward = (a.reshape(shape) for a in scores_and_legs(
+        robot, flat, criterion, inverse, legs=legs))
     empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
     if empty.size:
         k = int(empty[0])
@@ -313,14 +363,26 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
     if begin == "arc":   # only the singularity-free region of the first grid that holds it
         region = _region(grid, signs[0], values[0], int(np.ravel_multi_index(home, grid.shape)))
         values[0] = np.where(region.reshape(grid.shape), values[0], -np.inf)
-    nodes, value = bottleneck_path(values, signs, windows, wrap=grid.wrap, start=start_node)
+    usable = np.isfinite(values) & (signs != 0)
+    if start_node is not None:
+        only = np.zeros(grid.shape, dtype=bool)
+        only[start_node] = True
+        usable[0] &= only
+    kinds = np.where(usable, signs, 0.0)
+    moves = GridMoves(kinds, windows, wrap=grid.wrap, cost=grid.steps / rates.max(axis=0))
+    asked = np.floor(margins / grid.steps + 0.5).astype(int)
+    distance = sign_distance(kinds, usable, wrap=grid.wrap)
+    picks, ranked = _rank(Programme(moves, usable), values, forward, distance, required, asked,
+                          lambda m: robust_clearance(values, kinds, m.tolist(), wrap=grid.wrap),
+                          legs)
+    value = ranked["value"]
     notes = [grid.describe(), f"rate limit per step: {describe_rate(params, rates)} "
              f"(up to {windows.min(axis=0).tolist()} grid step(s))",
              {"arc": "redundancy at the first sample: free within the singularity-free region "
                      "that holds the start configuration",
               "current": "redundancy at the first sample as in the start configuration",
               "free": "redundancy free at the first sample (any working mode)"}[begin]]
-    if not nodes:
+    if not picks:
         raise NoPlanError(
             f"no singularity-free plan of {robot.mechanism.name} along the path at this "
             f"resolution ({grid.describe()}; {K} samples): every redundancy trajectory "
@@ -328,32 +390,102 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             + ("" if inverse is None else
                f" or comes nearer than {inverse:g} to a leg's inverse-kinematic singularity")
             + "; relax the rate limit, refine the grid, or change the path")
-    index = [int(np.ravel_multi_index(node, grid.shape)) for node in nodes]
+    scale = robot.jacobians.mechanism_frame[2]
+    ranked_by = f"min({criterion}, nearest leg / {scale:.6g})" if legs else criterion
+    notes.append(_ranking_note(params, ranked_by, criterion if legs else None,
+                               asked * grid.steps, ranked["distance"] * grid.steps))
+    index = np.array(picks)
     chosen = State(z[np.arange(K), index], platform[np.arange(K), index])
     if refine > 0:
         chosen, better = _refine_tube(robot, chosen, grid, rates, criterion, refine,
                                       start_node is not None, begin == "arc" and
-                                      sign_at(robot, first), inverse)
+                                      sign_at(robot, first), inverse, required, legs,
+                                      margins, distance[np.arange(K), ...].reshape(K, -1)[
+                                          np.arange(K), index])
         if better:
             notes.append(f"refined in a tube of ±1 grid step at "
-                         f"{2 * _levels(refine, len(params)) + 1} values per parameter")
+                         f"{2 * _levels(refine, len(params)) + 1} values per parameter, "
+                         "ranked the same way")
     final, final_signs = scores_of(robot, chosen, criterion, inverse)
     final = np.where((final_signs != 0) & ~np.isnan(final), final, -np.inf)
     if float(final.min()) < required:
-        worst = int(np.argmin(final))
-        pose = path.poses[worst]
-        raise NoPlanError(
-            f"no plan of {robot.mechanism.name} keeps the clearance ({criterion}) at or above "
-            f"{required:g} along the path"
-            + ("" if inverse is None else
-               f" with its legs {inverse:g} from their inverse-kinematic singularities")
-            + f": the best reaches {float(final.min()):.6g} "
-            f"(the grid's {value:.6g}), lowest at sample {worst} (pose {pose[0]:.6g}, "
-            f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg), at this resolution "
-            f"({grid.describe()}; {K} samples); ask for less clearance, relax the rate "
-            "limit, refine the grid, or change the path")
-    return Plan(states=chosen, method=method, notes=tuple(notes), criterion=criterion,
-                meta={"grid_value": value, "grid": grid.describe()}, **request.fields())
+        _too_little(robot, criterion, required, inverse, float(final.min()),
+                    (int(np.argmin(final)), value), f"({grid.describe()}; {K} samples)", path)
+    return Plan(states=chosen, method=method, notes=tuple(notes), criterion=ranked_by,
+                meta={"grid_value": value, "grid": grid.describe(),
+                      "kinds": "both" if legs else "forward"}, **request.fields())
+
+
+def _too_little(robot: Robot, criterion: str, required: float, inverse: float | None,
+                best: float, worst: tuple[int, float] | None, resolution: str,
+                path: PlatformPath) -> None:
+    """Raise the error of a plan whose clearance stays below the one asked."""
+    where = ""
+    if worst is not None:
+        pose = path.poses[worst[0]]
+        where = (f" (the grid's {worst[1]:.6g}), lowest at sample {worst[0]} (pose "
+                 f"{pose[0]:.6g}, {pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg)")
+    raise NoPlanError(
+        f"no plan of {robot.mechanism.name} keeps the clearance ({criterion}) at or above "
+        f"{required:g} along the path"
+        + ("" if inverse is None else
+           f" with its legs {inverse:g} from their inverse-kinematic singularities")
+        + f": the best reaches {best:.6g}{where}, at this resolution {resolution}; ask for "
+        "less clearance, relax the rate limit, refine the grid, or change the path")
+
+
+def _rank(programme: Programme, values: Array, forward: Array, distance: Array,
+          required: float, asked: Array, robust_of: Callable[[Array], Array],
+          both: bool = False) -> tuple[list[int], dict[str, Any]]:
+    """Rank the plans of a programme one criterion after another; return the best and its values.
+
+    0. The clearance asked, of the forward kind (``forward``): kept at every sample (where
+       no plan keeps it, the best there is, for a finer search to reach it or the error to
+       say so).
+    1. The clearance ranked by (``values``): its smallest value along the plan, the largest
+       there is; where it is of both kinds, then the forward kind's, which the inverse kind
+       may have decided at another sample.
+    2. The distance along the self-motion to the nearest singularity (``distance``): its
+       smallest value along the plan.
+    3. Among what is left, the largest total of each candidate's worst clearance within an
+       error of ``asked`` steps of its redundancy (``robust_of(asked)``; 0 where a singularity
+       lies within it): the plan keeps to broad clear regions at every sample, not to
+       narrow peaks beside a singularity; among equals, the shorter redundancy travel.
+    """
+    if math.isfinite(required):
+        best = programme.bottleneck(forward)
+        if not math.isfinite(best):
+            return [], {"value": best}
+        # on a coarse grid the clearance asked may lie between its nodes: the best there is
+        programme.keep(forward >= min(best, required))
+    value = programme.bottleneck(values)
+    if not math.isfinite(value):
+        return [], {"value": value}
+    programme.keep(values >= value)
+    if both:   # then the forward kind's own smallest value
+        programme.keep(forward >= programme.bottleneck(forward))
+    far = programme.bottleneck(distance)
+    programme.keep(distance >= far)
+    gain = np.maximum(robust_of(asked), 0.0)
+    top = float(np.max(gain, initial=0.0))
+    # the travel's weight: a tie-break, too small to outweigh any difference of the total
+    picks = programme.best(gain, 1e-9 * top / max(1, programme.moves.samples))
+    return picks, {"value": value, "distance": far}
+
+
+def _ranking_note(params: Sequence[Any], ranked_by: str, forward: str | None, asked: Array,
+                  distance: Array) -> str:
+    """Say how the candidates were ranked, in the order :func:`_rank` ranks them."""
+    far = float(np.min(distance))
+    near = ("none on the grid" if not math.isfinite(far) else
+            f"at least {describe_rate(list(params), np.full((1, len(params)), far))} on the grid")
+    own = "" if forward is None else f", then {forward}'s own"
+    window = (f"the total of each candidate's worst value within "
+              f"{describe_rate(list(params), asked[None])} of its redundancy (0 where a "
+              "singularity or a range's end lies within it), " if (asked > 0).any() else "")
+    return (f"ranked by {ranked_by}: its smallest value along the path{own}, then the distance "
+            f"along the self-motion to the nearest singularity ({near}), then {window}"
+            "then the shorter redundancy travel")
 
 
 def _levels(refine: int, r: int) -> int:
@@ -389,63 +521,83 @@ def _region(grid: Grid, sign: Array, value: Array, home: int) -> Array:
 
 def _refine_tube(robot: Robot, chosen: State, grid: Grid, rates: Array, criterion: str,
                  refine: int, fixed_start: bool, start_sign: float = 0.0,
-                 inverse: float | None = None) -> tuple[State, bool]:
-    """Run a second programme on a finer grid within one grid step of the plan.
+                 inverse: float | None = None, required: float = -math.inf,
+                 legs: bool = False, margins: Array | None = None,
+                 coarse: Array | None = None
+                 ) -> tuple[State, bool]:
+    """Run the programme again on a finer lattice within one grid step of the plan.
 
-    The same bottleneck with the same rate limits, so it is never worse than the plan.
+    The same ranking (:func:`_rank`) with the same rate limits, among candidates that hold
+    the plan, so it is never worse by the first criterion. The lattice reaches one grid step
+    beyond the candidates, so that a singularity within it is placed to the finer step;
+    beyond it, the distance is bounded by the grid's (``coarse``, per sample, in grid steps).
     """
     positions = robot.positions
     params = robot.redundant
-    K = len(chosen)
+    K, r = len(chosen), len(params)
     base = positions.values(chosen, params)
-    fine = np.linspace(-1.0, 1.0, 2 * _levels(refine, len(params)) + 1)
-    offsets = np.array(list(itertools.product(*[fine] * len(params)))) * grid.steps[None]
-    M = len(offsets)
-    targets = (base[:, None, :] + offsets[None]).reshape(K * M, len(params))
-    starts = State(np.repeat(chosen.z, M, axis=0), np.repeat(chosen.platform, M, axis=0))
+    levels = _levels(refine, r)
+    ticks = np.arange(-2 * levels, 2 * levels + 1)
+    lattice = np.array(list(itertools.product(*[ticks] * r)), dtype=float).reshape(-1, r)
+    inner = np.flatnonzero((np.abs(lattice) <= levels).all(axis=1))
+    offsets = lattice * (grid.steps / levels)[None]
+    L = len(offsets)
+    targets = (base[:, None, :] + offsets[None]).reshape(K * L, r)
+    starts = State(np.repeat(chosen.z, L, axis=0), np.repeat(chosen.platform, L, axis=0))
     moved, ok = positions.solve_batch(targets, start=starts, max_step=math.radians(1))
     moved.z[~ok] = np.nan
-    values, signs = (a.reshape(K, M) for a in scores_of(robot, moved, criterion, inverse))
-    # Explicit transitions: the rate limit between candidate values of consecutive samples.
-    cand = targets.reshape(K, M, len(params))
+    values, signs, forward = (a.reshape(K, L) for a in scores_and_legs(
+        robot, moved, criterion, inverse, legs=legs))
+    usable = np.isfinite(values) & (signs != 0)
+    kinds = np.where(usable, signs, 0.0)
+    shape = (K, *([len(ticks)] * r))
+    found = sign_distance(kinds.reshape(shape), usable.reshape(shape)).reshape(K, L)
+    if coarse is None:
+        coarse = np.full(K, np.inf)
+    # beyond the lattice: at least its edge, and at least the grid's distance less the move
+    edge = (2 * levels - np.abs(lattice)).min(axis=1) + 0.5
+    bound = np.maximum(edge[None], (np.asarray(coarse)[:, None] - 0.5) * levels
+                       - np.abs(lattice).max(axis=1)[None])
+    distance = np.where(np.isinf(found), bound, found)
+    margins = np.zeros(r) if margins is None else margins
+    asked = np.floor(margins / (grid.steps / levels) + 0.5).astype(int)
+
+    whole_values, whole_kinds = values.reshape(shape), kinds.reshape(shape)
+
+    def robust_of(steps: Array) -> Array:
+        out = robust_clearance(whole_values, whole_kinds, steps.tolist())
+        return out.reshape(K, L)[:, inner]
+
+    # the candidates: within one grid step of the plan
+    values, signs, usable, distance, forward = (
+        a[:, inner] for a in (values, signs, usable, distance, forward))
+    cand = targets.reshape(K, L, r)[:, inner]
+    M = len(inner)
     angular = np.array([p.angular for p in params])
-    score = np.where(np.isfinite(values) & (signs != 0), values, -np.inf)
-    centre = int(np.argmin(np.abs(offsets).sum(axis=1)))
+    centre = int(np.argmin(np.abs(lattice[inner]).sum(axis=1)))
     if fixed_start:
-        keep = np.full(M, -np.inf)
-        keep[centre] = score[0, centre]
-        score[0] = keep
+        usable[0] = False
+        usable[0, centre] = True
     elif start_sign:   # the first sample stays in the start's region (within a grid step)
-        score[0] = np.where(signs[0] == start_sign, score[0], -np.inf)
+        usable[0] &= signs[0] == start_sign
+    scale = rates.max(axis=0)
+
+    def gaps(k: int) -> Array:
+        gap = cand[k + 1][:, None, :] - cand[k][None, :, :]
+        return np.where(angular, wrap(gap), gap)
 
     def allowed(k: int) -> Array:
-        gap = cand[k + 1][:, None, :] - cand[k][None, :, :]
-        gap = np.where(angular, wrap(gap), gap)
-        inside = (np.abs(gap) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
+        inside = (np.abs(gaps(k)) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
         return inside & (signs[k + 1][:, None] == signs[k][None, :])
 
-    def forward(first: Array, combine: Callable[[Array, Array], Array],
-                c: Array) -> tuple[list[Array], list[Array]]:
-        scores, back = [first], []
-        for k in range(K - 1):
-            table = np.where(allowed(k), scores[-1][None, :], -np.inf)
-            best = table.max(axis=1)
-            back.append(table.argmax(axis=1))
-            scores.append(np.where(np.isfinite(best), combine(c[k + 1], best), -np.inf))
-        return scores, back
+    def travel(k: int) -> Array:
+        return np.asarray((np.abs(gaps(k)) / scale).sum(axis=-1), dtype=np.float64)
 
-    bottleneck, _ = forward(score[0], np.minimum, score)
-    value = float(bottleneck[-1].max())
-    old = float(np.min(score[np.arange(K), centre]))
-    if not np.isfinite(value) or value <= old:
+    programme = Programme(TableMoves(allowed, travel, K, M), usable)
+    picks, _ = _rank(programme, values, forward, distance, required, asked, robust_of, legs)
+    if not picks or all(p == centre for p in picks):
         return chosen, False
-    usable = np.where(score >= value, score, -np.inf)
-    totals, back = forward(usable[0], np.add, usable)
-    picks = [int(np.argmax(totals[-1]))]
-    for k in range(K - 2, -1, -1):
-        picks.append(int(back[k][picks[-1]]))
-    picks.reverse()
-    rows = np.arange(K) * M + np.array(picks)
+    rows = (np.arange(K) * L + inner[np.array(picks)])
     return State(moved.z[rows], moved.platform[rows]), True
 
 

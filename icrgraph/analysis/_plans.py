@@ -14,6 +14,7 @@ from icrgraph._memo import memo
 from icrgraph._types import Array, Indices
 from icrgraph.analysis._certify import Certificate, certify, nearest_leg
 from icrgraph.analysis._golden import golden_minima
+from icrgraph.analysis._margins import Margins, self_motion_margins
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
@@ -205,6 +206,67 @@ class Plan:
         evaluation = self.evaluation
         nearest = nearest_leg(self.robot, evaluation.points, evaluation.axes)
         return np.where(np.isfinite(self.states.z).all(axis=1), nearest, np.nan)
+
+    @property
+    def combined(self) -> Array:
+        """The smaller of the two kinds at every sample (what dp ranks by with ``kinds="both"``).
+
+        The clearance (:attr:`values`, the forward kind) and the nearest leg's distance to its
+        inverse singularity (:attr:`inverse`) over the scale of the robot's unit frame; the
+        clearance alone where no leg has a geometric distance.
+        """
+        scale = self.robot.jacobians.mechanism_frame[2]
+        legs = self.inverse / scale
+        return np.asarray(np.where(np.isfinite(legs), np.fmin(self.values, legs), self.values),
+                          dtype=np.float64)
+
+    @memo
+    def margins(self) -> Margins:
+        """How far each sample is from a singularity along its self-motion (a :class:`Margins`).
+
+        Each redundant parameter moved alone, the pose and the others held, followed both ways
+        up to :func:`~icrgraph.analysis._margins.margin_reach` (10°, or 10% of the robot's
+        size): the error of the redundancy each sample stands before the robot meets a
+        singularity, whatever index the plan maximised.
+        """
+        return self_motion_margins(self.robot, self.states)
+
+    def smallest_margin(self) -> tuple[float | None, int, str]:
+        """Return the plan's smallest margin, the sample where it occurs, and its unit.
+
+        Degrees or lengths where every redundant parameter is of one kind, else the fraction
+        of each parameter's reach (:attr:`Margins.smallest`); None for a plan without states.
+
+        Returns
+        -------
+        tuple of (float or None, int, str)
+            The margin, its sample, and ``"deg"``, ``"length"`` or ``"fraction of reach"``.
+
+        Examples
+        --------
+        >>> import icrgraph
+        >>> import numpy as np
+        >>> from icrgraph.analysis import PlatformPath
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> path = PlatformPath(robot.positions.platform_pose(robot.initial) + np.zeros((2, 3)))
+        >>> value, sample, unit = icrgraph.analysis.plan_path(robot, path, method="fixed"
+        ...                                                   ).smallest_margin()
+        >>> round(value, 3), sample, unit
+        (10.0, 0, 'deg')
+        """
+        margins = self.margins
+        params = self.robot.redundant
+        kinds = {p.angular for p in params}
+        if len(kinds) == 1:
+            per = margins.distance()
+            unit = "deg" if params[0].angular else "length"
+        else:
+            per, unit = margins.smallest, "fraction of reach"
+        if not per.size:
+            return None, 0, unit
+        k = int(np.argmin(per))
+        value = float(per[k])
+        return (math.degrees(value) if unit == "deg" else value), k, unit
 
     @property
     def smallest(self) -> tuple[float, int]:
@@ -572,6 +634,7 @@ class Plan:
         value, where = self.smallest
         rcond = np.asarray(self.jacobian.reciprocal_condition, dtype=np.float64)
         finite = rcond[np.isfinite(rcond)]
+        margin, margin_at, margin_unit = self.smallest_margin()
         return {
             "method": self.method,
             "criterion": self.criterion or self.measure,
@@ -585,9 +648,17 @@ class Plan:
             "smallest_reciprocal_condition": float(finite.min()) if finite.size else None,
             "smallest_inverse_distance": (float(np.nanmin(self.inverse))
                                           if np.isfinite(self.inverse).any() else None),
+            "smallest_combined_clearance": (float(np.nanmin(self.combined))
+                                            if np.isfinite(self.combined).any() else None),
             "inverse_clearance_required": self.inverse_clearance,
             "inverse_ok": self.inverse_ok,
             "singularities_crossed": self.crossed,
+            "smallest_margin": margin,
+            "margin_at_sample": margin_at,
+            "margin_unit": margin_unit,
+            "margin_reach": [math.degrees(float(v)) if p.angular else float(v)
+                             for v, p in zip(self.margins.reach, self.robot.redundant,
+                                             strict=True)],
             "certified": self.certificate.certified,
             "smallest_inverse_distance_between": (
                 float(np.nanmin(self.certificate.nearest_leg))
@@ -643,6 +714,8 @@ class Plan:
         measures = self.evaluation.values
         jac = self.jacobian
         redundant = self.redundant
+        margins = self.margins
+        combined = self.combined
         out = []
         for k in range(len(self)):
             row: dict[str, Any] = {"sample": k}
@@ -653,6 +726,9 @@ class Plan:
             for j, p in enumerate(robot.redundant):
                 v = float(redundant[k, j])
                 row[f"redundant.{p.name}"] = math.degrees(v) if p.angular else v
+            for j, p in enumerate(robot.redundant):
+                v = float(min(margins.below[k, j], margins.above[k, j]))
+                row[f"margin.{p.name}"] = math.degrees(v) if p.angular else v
             for j, p in enumerate(actuators):
                 v = float(values[k, j])
                 row[f"actuator.{p.name}"] = math.degrees(v) if p.angular else v
@@ -662,6 +738,7 @@ class Plan:
             for name, array in measures.items():
                 row[name] = float(array[k])
             row["inverse_distance"] = float(self.inverse[k])
+            row["combined_clearance"] = float(combined[k])
             row["det_J"] = float(np.atleast_1d(jac.determinant)[k])
             row["reciprocal_condition"] = float(np.atleast_1d(jac.reciprocal_condition)[k])
             row["singularity_sign"] = int(self.signs[k])
@@ -689,16 +766,33 @@ def plan_jacobian(robot: Robot, states: State) -> Any:
 
 
 def scores_of(robot: Robot, states: State, name: str | None = None,
-            inverse: float | None = None) -> tuple[Array, Array]:
+              inverse: float | None = None, *, legs: bool = False) -> tuple[Array, Array]:
     """Score every state by clearance ``name`` and sign its singularity function.
 
     The clearance is ``-inf`` where undefined, unassembled or out of range, and NaN with ``inverse``
     where nearer than that to a leg's singularity (none asked: all ``-inf``); the sign is 0 where
     not assembled. The joint positions are computed once per block.
+
+    With ``legs``, the clearance is the smaller of the two kinds: the measure (the forward kind)
+    and the nearest leg's distance to its inverse singularity in the robot's unit frame (the
+    file's length over the frame's scale, the length the ICR measures are scaled by).
+    """
+    values, signs, _ = scores_and_legs(robot, states, name, inverse, legs=legs)
+    return values, signs
+
+
+def scores_and_legs(robot: Robot, states: State, name: str | None = None,
+                    inverse: float | None = None, *, legs: bool = False
+                    ) -> tuple[Array, Array, Array]:
+    """Return :func:`scores_of`, with the measure alone (the forward kind) as a third array.
+
+    Without ``legs``, the first and the third are the same.
     """
     positions = robot.positions
     values = np.full(len(states), -np.inf)
+    forward = np.full(len(states), -np.inf)
     signs = np.zeros(len(states))
+    scale = robot.jacobians.mechanism_frame[2]
     ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
     # small blocks: the constraint matrices of one block stay in cache
     for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
@@ -715,8 +809,15 @@ def scores_of(robot: Robot, states: State, name: str | None = None,
             found = robot.measure(points, axes, measures=[name]).values[name]
         found = np.where(positions.in_range(part), found, np.nan)
         found = np.where(np.isfinite(found), found, -np.inf)
-        if inverse is not None:   # too near a leg's singularity: not a node to use (NaN)
-            near = ~(nearest_leg(robot, points, axes) >= inverse)
+        nearest = (nearest_leg(robot, points, axes)
+                   if inverse is not None or legs else None)
+        if inverse is not None and nearest is not None:
+            # too near a leg's singularity: not a node to use (NaN)
+            near = ~(nearest >= inverse)
             found = np.where(near & np.isfinite(found), np.nan, found)
+        forward[block] = found
+        if legs and nearest is not None:
+            both = np.minimum(found, nearest / scale)
+            found = np.where(np.isfinite(found) & np.isfinite(nearest), both, found)
         values[block] = found
-    return values, signs
+    return values, signs, forward

@@ -101,11 +101,16 @@ def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any)
                                 "(degrees for angles, the file's length unit for lengths)")
         rate = None if args.rate is None else [
             math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
+        if args.margin is not None and not (math.isfinite(args.margin) and args.margin >= 0):
+            raise IcrGraphError(f"--margin {args.margin:g}: the margin is a number of 0 or more "
+                                "(degrees for angles, the file's length unit for lengths)")
+        margin = None if args.margin is None else [
+            math.radians(args.margin) if p.angular else args.margin for p in robot.redundant]
         return list(compare(robot, path, methods=methods, clearance=args.clearance,
                              measure=args.measure, rate=rate, per_second=args.per_second,
                              grid=args.grid, lam=args.lam, begin=args.begin,
-                             inverse_clearance=args.inverse_clearance,
-                             progress=show).values())
+                             inverse_clearance=args.inverse_clearance, margin=margin,
+                             kinds=args.kinds, progress=show).values())
 
 
 def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
@@ -123,6 +128,15 @@ def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
                "singularity")
             + "; nothing written. Try --method dp (the global planner), a smaller "
             "--clearance or a larger --rate")
+
+
+def _margin_text(summary: dict[str, Any], unit: str) -> str:
+    """Return the plan's smallest margin as shown: at least the reach where none lies in it."""
+    value = summary["smallest_margin"]
+    if summary["failed_at_sample"] is not None or value is None:
+        return ""
+    reach = 1.0 if summary["margin_unit"] == "fraction of reach" else min(summary["margin_reach"])
+    return (">= " if value >= reach * (1 - 1e-12) else "") + num(value) + unit
 
 
 def _plan_figure(plans: list[Any], robot: Any) -> Any:
@@ -152,14 +166,18 @@ def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace
                                    f"{f' {m.units}' if m.units else ''} from their "
                                    "inverse-kinematic singularities"))
     rows = [("method", "smallest clearance", "at sample", "smallest 1/cond(J)",
-             "nearest inverse singularity", "crossed", "certified between samples", "meets")]
+             "nearest inverse singularity", "smallest margin", "crossed",
+             "certified between samples", "meets")]
     for plan in plans:
         summary = plan.summary()
         rcond = summary["smallest_reciprocal_condition"]
         smallest = plan.failure or num(summary["smallest_clearance"])   # never "0" for a stop
+        unit = {"deg": " deg", "length": "", "fraction of reach": " of reach"}[
+            summary["margin_unit"]]
         rows.append((plan.method, smallest, "" if plan.failure else str(summary["at_sample"]),
                      num(rcond, "undefined"),
                      num(summary["smallest_inverse_distance"], "undefined"),
+                     _margin_text(summary, unit),
                      str(plan.crossed), "yes" if plan.certificate.certified else "no",
                      "yes" if plan.meets else "no"))
     print("\n".join(table(rows)))
@@ -206,6 +224,13 @@ def add_plan(commands: Any, want: Callable[[str], bool]) -> None:
                        help="--rate is per second (the path must have times)")
         p.add_argument("--grid", type=int, default=None, metavar="N",
                        help="redundancy grid values per parameter (default 360 for one)")
+        p.add_argument("--margin", type=float, default=None, metavar="M",
+                       help="dp, jacobian: the error of each redundant parameter the plan "
+                       "stands (degrees or length; default a quarter of the rate limit)")
+        p.add_argument("--kinds", default="both", choices=["both", "forward"],
+                       help="dp: rank by the smaller of the clearance and the legs' distance "
+                       "to their inverse singularities in the unit frame (both, default), or "
+                       "by the clearance alone (forward)")
         p.add_argument("--lambda", dest="lam", type=float, default=2.0, metavar="L",
                        help="lambda of the lambda method (default 2)")
         p.add_argument("--begin", default="arc", choices=["arc", "current", "free"],
