@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import ClassVar
 
 import numpy as np
@@ -159,6 +160,7 @@ def plan_local(first: State, rates: Array, rule: Controller, progress: Progress 
     z[0], platform[0] = first.z, first.platform
     state = first
     failed = None
+    kept = 0
     notes = [f"rate limit per step: {describe_rate(params, rates)}"]
     for k in range(1, K):
         pose = path.poses[k]
@@ -170,7 +172,16 @@ def plan_local(first: State, rates: Array, rule: Controller, progress: Progress 
         if nxt is None:
             failed = k
             break
-        state = rule.adjust(nxt, here, pose, k)
+        moved = rule.adjust(nxt, here, pose, k)
+        if not positions.in_range(moved):
+            # the rule's step leaves an actuator's range: hold the redundancy instead, where
+            # that stays inside (else the plan goes on out of range, and says so)
+            held = nxt if targets is None else local_step(robot, state, here, pose)
+            if held is not None and positions.in_range(held) and (
+                    sign_at(robot, held) == sign_at(robot, state)):
+                moved = held
+                kept += 1
+        state = moved
         z[k], platform[k] = state.z, state.platform
         if progress is not None and (k % 50 == 0 or k == K - 1):
             progress(k, K - 1, f"{rule.name} plan")
@@ -179,8 +190,15 @@ def plan_local(first: State, rates: Array, rule: Controller, progress: Progress 
         notes.append(f"could not be assembled at sample {failed} (pose {pose[0]:.6g}, "
                      f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): followed no further")
     notes += rule.notes()
-    return Plan(states=State(z, platform), method=rule.name, notes=tuple(notes), failed=failed,
+    if kept:
+        notes.append(f"the redundancy held at {kept} sample(s) where the {rule.name} step would "
+                     "leave an actuator's range")
+    plan = Plan(states=State(z, platform), method=rule.name, notes=tuple(notes), failed=failed,
                 **request.fields())
+    if plan.out_of_range.size:
+        plan = replace(plan, notes=(*plan.notes, f"outside an actuator's range from sample "
+                                                 f"{int(plan.out_of_range[0])}"))
+    return plan
 
 
 def describe_rate(params: tuple[Parameter, ...] | list[Parameter], rates: Array) -> str:

@@ -71,6 +71,7 @@ from icrgraph.analysis._bottleneck import (
 )
 from icrgraph.analysis._controllers import CONTROLLERS, describe_rate, plan_local, sign_at
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
+from icrgraph.analysis._insert import insert_samples
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import (
     JACOBIAN,
@@ -406,14 +407,18 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             notes.append(f"refined in a tube of ±1 grid step at "
                          f"{2 * _levels(refine, len(params)) + 1} values per parameter, "
                          "ranked the same way")
-    final, final_signs = scores_of(robot, chosen, criterion, inverse)
+    plan = Plan(states=chosen, method=method, notes=tuple(notes), criterion=ranked_by,
+                meta={"grid_value": value, "grid": grid.describe(),
+                      "kinds": "both" if legs else "forward"}, **request.fields())
+    plan = insert_samples(plan, lambda states: scores_of(robot, states, criterion, inverse,
+                                                         legs=legs))
+    final, final_signs = scores_of(robot, plan.states, criterion, inverse)
     final = np.where((final_signs != 0) & ~np.isnan(final), final, -np.inf)
     if float(final.min()) < required:
         _too_little(robot, criterion, required, inverse, float(final.min()),
-                    (int(np.argmin(final)), value), f"({grid.describe()}; {K} samples)", path)
-    return Plan(states=chosen, method=method, notes=tuple(notes), criterion=ranked_by,
-                meta={"grid_value": value, "grid": grid.describe(),
-                      "kinds": "both" if legs else "forward"}, **request.fields())
+                    (int(np.argmin(final)), value), f"({grid.describe()}; {K} samples)",
+                    plan.path)
+    return plan
 
 
 def _too_little(robot: Robot, criterion: str, required: float, inverse: float | None,

@@ -540,6 +540,21 @@ class Plan:
         steps = steps[np.isfinite(steps).all(axis=1)]
         return bool((steps <= self.rate[: len(steps)] * (1 + 1e-9) + 1e-12).all())
 
+    @memo
+    def out_of_range(self) -> Indices:
+        """The samples where an actuator is outside its declared range (assembled ones only)."""
+        ok = np.isfinite(self.states.z).all(axis=1)
+        inside = np.ones(len(self), dtype=bool)
+        if ok.any():
+            live = np.flatnonzero(ok)
+            inside[live] = np.asarray(self.robot.positions.in_range(self.states[live]))
+        return np.flatnonzero(~inside)
+
+    @property
+    def range_ok(self) -> bool:
+        """Whether every actuator stays inside its declared range at every sample."""
+        return not self.out_of_range.size
+
     @property
     def inverse_ok(self) -> bool:
         """Whether every sample keeps :attr:`inverse_clearance` from the legs' singularities.
@@ -554,12 +569,15 @@ class Plan:
     def meets(self) -> bool:
         """Whether the plan meets everything asked of it.
 
-        It is whole, never crosses a singularity, keeps to the rate limit, has clearance at least
-        :attr:`clearance` at every sample and, if asked for, keeps :attr:`inverse_clearance` from
-        the legs' singularities.
+        It is whole, never crosses a singularity, keeps to the rate limit and the actuators'
+        ranges, has clearance at least :attr:`clearance` at every sample and, if asked for,
+        keeps :attr:`inverse_clearance` from the legs' singularities, and it is certified
+        between its samples (:attr:`certificate`: det J keeps its sign and every actuator
+        its range along every move from one sample to the next).
         """
-        return (self.failed is None and self.crossed == 0 and self.rate_ok
-                and self.smallest[0] >= self.clearance and self.inverse_ok)
+        return (self.failed is None and self.crossed == 0 and self.rate_ok and self.range_ok
+                and self.smallest[0] >= self.clearance and self.inverse_ok
+                and self.certificate.certified)
 
     @property
     def pose_error(self) -> float:
@@ -665,6 +683,9 @@ class Plan:
                 if np.isfinite(self.certificate.nearest_leg).any() else None),
             "certificate": self.certificate.reason or None,
             "within_rate": self.rate_ok,
+            "within_ranges": self.range_ok,
+            "out_of_range_at_sample": (int(self.out_of_range[0]) if self.out_of_range.size
+                                       else None),
             "meets": self.meets,
             "failed_at_sample": self.failed,
             "failure": self.failure or None,
@@ -716,6 +737,7 @@ class Plan:
         redundant = self.redundant
         margins = self.margins
         combined = self.combined
+        inserted = set(self.meta.get("inserted", ()))
         out = []
         for k in range(len(self)):
             row: dict[str, Any] = {"sample": k}
@@ -739,6 +761,7 @@ class Plan:
                 row[name] = float(array[k])
             row["inverse_distance"] = float(self.inverse[k])
             row["combined_clearance"] = float(combined[k])
+            row["inserted"] = int(k in inserted)
             row["det_J"] = float(np.atleast_1d(jac.determinant)[k])
             row["reciprocal_condition"] = float(np.atleast_1d(jac.reciprocal_condition)[k])
             row["singularity_sign"] = int(self.signs[k])

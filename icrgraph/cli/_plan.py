@@ -118,14 +118,20 @@ def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
     if not chosen.meets:
         value, where = chosen.smallest
         raise IcrGraphError(
-            f"the {chosen.method} plan does not meet the clearance of {args.clearance:g}: "
-            f"smallest {value:.6g} at sample {where}"
+            f"the {chosen.method} plan does not meet what was asked: "
+            + (f"its smallest clearance is {value:.6g} at sample {where}, below the "
+               f"{args.clearance:g} asked" if value < args.clearance else
+               f"its smallest clearance is {value:.6g}")
             + (f", {chosen.crossed} singularity(ies) crossed" if chosen.crossed else "")
             + (f", not assembled from sample {chosen.failed}" if chosen.failed is not None
                else "")
             + ("" if chosen.inverse_ok else
                f", a leg nearer than {args.inverse_clearance:g} to its inverse-kinematic "
                "singularity")
+            + ("" if chosen.range_ok else
+               f", an actuator outside its range at sample {int(chosen.out_of_range[0])}")
+            + ("" if chosen.certificate.certified or chosen.crossed else
+               f", not certified {chosen.certificate.reason}")
             + "; nothing written. Try --method dp (the global planner), a smaller "
             "--clearance or a larger --rate")
 
