@@ -72,6 +72,7 @@ from icrgraph.analysis._bottleneck import (
 from icrgraph.analysis._controllers import CONTROLLERS, describe_rate, plan_local, sign_at
 from icrgraph.analysis._grids import Grid, redundancy_grid, solve_grid
 from icrgraph.analysis._insert import insert_samples
+from icrgraph.analysis._margins import margin_reach
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import (
     JACOBIAN,
@@ -372,7 +373,10 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
     kinds = np.where(usable, signs, 0.0)
     moves = GridMoves(kinds, windows, wrap=grid.wrap, cost=grid.steps / rates.max(axis=0))
     asked = np.floor(margins / grid.steps + 0.5).astype(int)
-    distance = sign_distance(kinds, usable, wrap=grid.wrap)
+    # the distance is ranked up to the reach a plan's margins are measured to: beyond it,
+    # being farther from a singularity does not outrank the clearance
+    reach = float(np.min(margin_reach(robot) / grid.steps))
+    distance = np.minimum(sign_distance(kinds, usable, wrap=grid.wrap), reach)
     picks, ranked = _rank(Programme(moves, usable), values, forward, distance, required, asked,
                           lambda m: robust_clearance(values, kinds, m.tolist(), wrap=grid.wrap),
                           legs)
@@ -393,8 +397,9 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
             + "; relax the rate limit, refine the grid, or change the path")
     scale = robot.jacobians.mechanism_frame[2]
     ranked_by = f"min({criterion}, nearest leg / {scale:.6g})" if legs else criterion
-    notes.append(_ranking_note(params, ranked_by, criterion if legs else None,
-                               asked * grid.steps, ranked["distance"] * grid.steps))
+    notes.append(_ranking_note(params, ranked_by, criterion if legs else None, margins,
+                               asked * grid.steps, ranked["distance"] * grid.steps,
+                               reach * grid.steps))
     index = np.array(picks)
     chosen = State(z[np.arange(K), index], platform[np.arange(K), index])
     if refine > 0:
@@ -478,18 +483,22 @@ def _rank(programme: Programme, values: Array, forward: Array, distance: Array,
     return picks, {"value": value, "distance": far}
 
 
-def _ranking_note(params: Sequence[Any], ranked_by: str, forward: str | None, asked: Array,
-                  distance: Array) -> str:
+def _ranking_note(params: Sequence[Any], ranked_by: str, forward: str | None, margins: Array,
+                  window: Array, distance: Array, reach: Array) -> str:
     """Say how the candidates were ranked, in the order :func:`_rank` ranks them."""
+    def said(values: Array) -> str:
+        return describe_rate(list(params), np.broadcast_to(values, (1, len(params))))
+
     far = float(np.min(distance))
-    near = ("none on the grid" if not math.isfinite(far) else
-            f"at least {describe_rate(list(params), np.full((1, len(params)), far))} on the grid")
+    near = (f"up to {said(reach)}" if far >= float(np.min(reach)) - 1e-12 else
+            f"at least {said(np.full(len(params), far))} on the grid")
     own = "" if forward is None else f", then {forward}'s own"
-    window = (f"the total of each candidate's worst value within "
-              f"{describe_rate(list(params), asked[None])} of its redundancy (0 where a "
-              "singularity or a range's end lies within it), " if (asked > 0).any() else "")
+    rounded = "" if np.allclose(window, margins) else f", to the grid's step: {said(window)}"
+    margin = (f"the total of each candidate's worst value within the margin {said(margins)} "
+              f"of its redundancy{rounded} (0 where a singularity or a range's end lies "
+              "within it), " if (window > 0).any() else "")
     return (f"ranked by {ranked_by}: its smallest value along the path{own}, then the distance "
-            f"along the self-motion to the nearest singularity ({near}), then {window}"
+            f"along the self-motion to the nearest singularity ({near}), then {margin}"
             "then the shorter redundancy travel")
 
 
@@ -563,7 +572,8 @@ def _refine_tube(robot: Robot, chosen: State, grid: Grid, rates: Array, criterio
     edge = (2 * levels - np.abs(lattice)).min(axis=1) + 0.5
     bound = np.maximum(edge[None], (np.asarray(coarse)[:, None] - 0.5) * levels
                        - np.abs(lattice).max(axis=1)[None])
-    distance = np.where(np.isinf(found), bound, found)
+    distance = np.minimum(np.where(np.isinf(found), bound, found),
+                          float(np.min(margin_reach(robot) / (grid.steps / levels))))
     margins = np.zeros(r) if margins is None else margins
     asked = np.floor(margins / (grid.steps / levels) + 0.5).astype(int)
 
