@@ -86,10 +86,12 @@ def test_a_narrow_peak_beside_a_singularity_loses_to_a_broad_region():
     def robust(steps):
         return robust_clearance(clearance, sign, steps.tolist())
 
-    moves = GridMoves(sign, window)
+    moves = GridMoves(sign, window, cost=[1 / 30])   # travel per rate limit, as planned
     distance = np.minimum(sign_distance(sign, usable), 10.0)   # up to a reach, as planned
     picks, _ = _rank(Programme(moves, usable), clearance, clearance, distance, -math.inf,
                      np.array([3]), robust)
+    # the broad clear region: at least the reach (10 steps) from the singularity, and where
+    # the clearance is largest
     assert all(35 <= p <= 55 for p in picks[1:])
     # the old tie-break, the largest total of the clearance, rides the peak: the test can fail
     old = Programme(moves, usable)
@@ -105,13 +107,14 @@ def test_the_margin_is_ranked_even_where_the_bottleneck_does_not_decide():
     clearance[0, 21] = 0.3
     usable = np.isfinite(clearance)
     sign = np.where(usable, sign, 0.0)
-    moves = GridMoves(sign, [30])
+    moves = GridMoves(sign, [30], cost=[1 / 30])
     picks, ranked = _rank(Programme(moves, usable), clearance, clearance,
                           np.minimum(sign_distance(sign, usable), 10.0), -math.inf,
                           np.array([3]),
                           lambda steps: robust_clearance(clearance, sign, steps.tolist()))
     # (its neighbours unusable: half a step from a state of another kind)
     assert picks[0] == 21 and ranked["distance"] == pytest.approx(0.5)
+    # the others in the broad region, though the bottleneck is decided at sample 0
     assert all(35 <= p <= 55 for p in picks[1:])
 
 
@@ -120,7 +123,7 @@ def test_the_ranking_keeps_the_clearance_asked_first():
     usable = np.ones(clearance.shape, dtype=bool)
     forward = clearance.copy()
     forward[1:, 35:56] = 0.1          # the broad region misses the forward clearance asked
-    picks, _ = _rank(Programme(GridMoves(sign, [30]), usable), clearance, forward,
+    picks, _ = _rank(Programme(GridMoves(sign, [30], cost=[1 / 30]), usable), clearance, forward,
                      sign_distance(sign, usable), 0.2, np.array([3]),
                      lambda steps: robust_clearance(clearance, sign, steps.tolist()))
     assert all(forward[k, p] >= 0.2 for k, p in enumerate(picks))

@@ -23,8 +23,8 @@ parameters along a given path of platform poses:
     sample, ranking plans one criterion after another: the smallest clearance along the
     whole path (a bottleneck path; by default of both kinds, the ICR measure and the legs'
     distance to their inverse singularities), then the smallest distance along the
-    self-motion to a singularity, then the total of each sample's worst clearance within
-    a margin of its redundancy, then the shorter travel; then refined on a finer grid in a
+    self-motion to a singularity, then each sample's worst clearance within a margin of
+    its redundancy, then its total less a price of the travel; then refined on a finer grid in a
     tube around the result, ranked the same way.
 ``jacobian``
     The same planner on 1/cond(J), the index planners use today.
@@ -96,6 +96,9 @@ Progress = Callable[[int, int, str], None]
 #: The global planners (dynamic programming over a redundancy grid at every sample), by name,
 #: with the index each maximises (None: the request's clearance measure).
 GLOBAL: dict[str, str | None] = {"dp": None, "jacobian": JACOBIAN}
+#: The price of moving the redundancy by the whole rate limit, in the global planners' last
+#: criterion, as a fraction of the largest clearance value there is.
+TRAVEL_PRICE = 0.5
 #: The planners :func:`plan_path` offers, by name: the local step rules, then the global.
 PLANNERS = (*CONTROLLERS, *GLOBAL)
 
@@ -187,11 +190,12 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
         For dp and jacobian, the error of each redundant parameter the plan should stand
         (radians or lengths; default a quarter of the rate limit). Among the plans of the
         largest smallest clearance and, then, the largest distance along the self-motion to
-        the nearest singularity, the plan is the one with the largest total of each sample's
-        worst clearance within that error of its redundancy (0 where a singularity, or the
-        end of an actuator's range, lies within it), so that it keeps to broad clear regions
-        rather than narrow peaks beside a singularity; among equals, the shorter redundancy
-        travel. 0: each sample's own clearance.
+        the nearest singularity (ranked up to 10°, or 10% of the size), the plan keeps the
+        largest smallest value of each sample's worst clearance within that error of its
+        redundancy (0 where a singularity, or the end of an actuator's range, lies within
+        it), so that it keeps to broad clear regions rather than narrow peaks beside a
+        singularity; among those, the largest total of it less a price of the redundancy
+        travel (:data:`TRAVEL_PRICE`). 0: each sample's own clearance.
     kinds : {"both", "forward"}
         What the clearance dp maximises sees. ``"both"`` (the default): the smaller of the
         forward kind (the measure) and the inverse kind (the nearest leg's distance to its
@@ -457,10 +461,13 @@ def _rank(programme: Programme, values: Array, forward: Array, distance: Array,
        may have decided at another sample.
     2. The distance along the self-motion to the nearest singularity (``distance``): its
        smallest value along the plan.
-    3. Among what is left, the largest total of each candidate's worst clearance within an
-       error of ``asked`` steps of its redundancy (``robust_of(asked)``; 0 where a singularity
-       lies within it): the plan keeps to broad clear regions at every sample, not to
-       narrow peaks beside a singularity; among equals, the shorter redundancy travel.
+    3. Each candidate's worst clearance within an error of ``asked`` steps of its redundancy
+       (``robust_of(asked)``; 0 where a singularity or a range's end lies within it): its
+       smallest value along the plan.
+    4. Among what is left, the largest total of that worst clearance less a price of the
+       redundancy travel (:data:`TRAVEL_PRICE` of its largest value per rate limit moved):
+       the bottleneck is decided at one sample, and the total keeps the others in broad
+       clear regions too, where that is worth the move.
     """
     if math.isfinite(required):
         best = programme.bottleneck(forward)
@@ -476,10 +483,13 @@ def _rank(programme: Programme, values: Array, forward: Array, distance: Array,
         programme.keep(forward >= programme.bottleneck(forward))
     far = programme.bottleneck(distance)
     programme.keep(distance >= far)
-    gain = np.maximum(robust_of(asked), 0.0)
+    robust = robust_of(asked)
+    programme.keep(robust >= programme.bottleneck(robust))
+    # the bottleneck is decided at one sample: at the others, the total, less a price of
+    # travel (a move by the whole rate limit is worth TRAVEL_PRICE of the best value)
+    gain = np.maximum(robust, 0.0)
     top = float(np.max(gain, initial=0.0))
-    # the travel's weight: a tie-break, too small to outweigh any difference of the total
-    picks = programme.best(gain, 1e-9 * top / max(1, programme.moves.samples))
+    picks = programme.best(gain, TRAVEL_PRICE * top)
     return picks, {"value": value, "distance": far}
 
 
@@ -494,12 +504,13 @@ def _ranking_note(params: Sequence[Any], ranked_by: str, forward: str | None, ma
             f"at least {said(np.full(len(params), far))} on the grid")
     own = "" if forward is None else f", then {forward}'s own"
     rounded = "" if np.allclose(window, margins) else f", to the grid's step: {said(window)}"
-    margin = (f"the total of each candidate's worst value within the margin {said(margins)} "
-              f"of its redundancy{rounded} (0 where a singularity or a range's end lies "
-              "within it), " if (window > 0).any() else "")
+    worst = (f"its worst value within the margin {said(margins)} of the redundancy"
+             f"{rounded} (0 where a singularity or a range's end lies within it)"
+             if (window > 0).any() else "its value")
     return (f"ranked by {ranked_by}: its smallest value along the path{own}, then the distance "
-            f"along the self-motion to the nearest singularity ({near}), then {margin}"
-            "then the shorter redundancy travel")
+            f"along the self-motion to the nearest singularity ({near}), then {worst}, its "
+            f"smallest along the path, then its total less {TRAVEL_PRICE:g} of its largest "
+            "value per rate limit of redundancy travel")
 
 
 def _levels(refine: int, r: int) -> int:

@@ -534,6 +534,23 @@ class Plan:
         return int(self._crossings().size) + 2 * int(self.dips[1].sum())
 
     @property
+    def travel(self) -> Array:
+        """The total change of each redundant parameter along the plan ``(r,)``.
+
+        Radians or lengths; NaN steps (a sample not assembled) left out.
+        """
+        steps = np.abs(np.diff(self.redundant, axis=0))
+        return np.asarray(np.nansum(steps, axis=0), dtype=np.float64)
+
+    @property
+    def largest_step(self) -> Array:
+        """The largest change of each redundant parameter between two samples ``(r,)``."""
+        steps = np.abs(np.diff(self.redundant, axis=0))
+        if not np.isfinite(steps).any():
+            return np.zeros(steps.shape[1])
+        return np.asarray(np.nanmax(steps, axis=0), dtype=np.float64)
+
+    @property
     def rate_ok(self) -> bool:
         """Whether every change of a redundant parameter is within the rate limit."""
         steps = np.abs(np.diff(self.redundant, axis=0))
@@ -682,6 +699,12 @@ class Plan:
                 float(np.nanmin(self.certificate.nearest_leg))
                 if np.isfinite(self.certificate.nearest_leg).any() else None),
             "certificate": self.certificate.reason or None,
+            "redundancy_travel": {p.name: (math.degrees(float(v)) if p.angular else float(v))
+                                  for p, v in zip(self.robot.redundant, self.travel,
+                                                  strict=True)},
+            "largest_step": {p.name: (math.degrees(float(v)) if p.angular else float(v))
+                             for p, v in zip(self.robot.redundant, self.largest_step,
+                                             strict=True)},
             "within_rate": self.rate_ok,
             "within_ranges": self.range_ok,
             "out_of_range_at_sample": (int(self.out_of_range[0]) if self.out_of_range.size
