@@ -686,6 +686,7 @@ def planner_comparison(quick: bool) -> tuple[list[Row], str]:
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     rows: list[Row] = []
     margins: dict[tuple[str, str], dict[str, float]] = {}
+    times: dict[tuple[str, str], dict[str, float]] = {}
     robots: dict[str, Any] = {}
     for name, label, offsets, clearance, scaled in COMPARISON:
         robot = robots.setdefault(name, icrgraph.Robot.of(icrgraph.load(name)))
@@ -703,6 +704,7 @@ def planner_comparison(quick: bool) -> tuple[list[Row], str]:
                              f"no plan: {str(error)[:60]}... | | | | | | | |")
                 continue
             cpu = time.process_time() - cpu
+            times.setdefault((name, label), {})[method] = cpu
             summary = plan.summary()
             values = plan.evaluation.values
             margin = summary["smallest_margin"]
@@ -720,13 +722,21 @@ def planner_comparison(quick: bool) -> tuple[list[Row], str]:
                 f"{figure(summary['smallest_inverse_distance'])} | "
                 f"{'≥ ' if margin >= 10 - 1e-9 else ''}{figure(margin)}° | "
                 f"{'yes' if plan.certificate.certified else 'no'}"
-                f"{f' ({plan.crossed} crossed)' if plan.crossed else ''} | "
+                f"{f' ({plan.crossed} crossed)' if plan.crossed else ''}"
+                f"{f' (stops at sample {plan.failed})' if plan.failed is not None else ''} | "
                 f"{travel:.0f}° | {cpu:.2g} s |")
     for (name, label), by in margins.items():
         if "dp" in by and "jacobian" in by:
             rows.append((f"margin of dp against jacobian, {name} {label}",
                          f"{by['dp']:.3g}° / {by['jacobian']:.3g}°", "dp ≥ jacobian",
                          "met" if by["dp"] >= by["jacobian"] - 1e-9 else "not met"))
+    for method in ("jacobian", "lambda"):
+        ratios = [by[method] / by["dp"] for by in times.values() if method in by and "dp" in by]
+        if ratios:
+            median = statistics.median(ratios)
+            rows.append((f"{method} planning time / dp's, median of {len(ratios)} paths",
+                         f"{median:.2f} ({min(ratios):.2f}–{max(ratios):.2f})", "≤ 2",
+                         "met" if median <= 2 else "not met"))
     return rows, "\n".join(lines)
 
 

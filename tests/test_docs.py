@@ -30,6 +30,7 @@ def test_the_planning_table_is_what_a_rerun_gives():
         value, where = plan.smallest
         rcond = float(min(plan.jacobian.reciprocal_condition))
         certified = "yes" if plan.certificate.certified else "no"
-        row = (f"| {method} | {value:.6f} | {where} | {rcond:.6f} | {plan.crossed} | "
-               f"{certified} | {'yes' if plan.meets else 'no'} |")
+        margin = plan.smallest_margin()[0]
+        row = (f"| {method} | {value:.6f} | {where} | {rcond:.6f} | {margin:.2f}° | "
+               f"{plan.crossed} | {certified} | {'yes' if plan.meets else 'no'} |")
         assert row in text, row

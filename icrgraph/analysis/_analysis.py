@@ -428,12 +428,37 @@ class Analysis:
         }
 
 
-def _default_groups(robot: Robot, speeds: Array, fixed: int | None,
-                    moving: int | None) -> tuple[int | None, int | None]:
-    """Choose the fixed centre and the moving one, unless given.
+def centre_roles(robot: Robot, speeds: Array, centres: Array, fixed: int | None = None,
+                 moving: int | None = None) -> tuple[int | None, int | None]:
+    """Choose the fixed centre S and the moving one R, unless given.
 
-    The fixed one is the first that does not move and the moving one the one the redundancy moves
-    fastest; where nothing stays put, the fixed one is the centre nearest the moving one.
+    The fixed one is the first that does not move and the moving one the one the redundancy
+    moves fastest; where nothing stays put, the fixed one is the centre nearest the moving one.
+
+    Parameters
+    ----------
+    robot : Robot
+        The robot.
+    speeds : ndarray, shape (groups,)
+        How fast each distinct centre moves per unit of the redundancy
+        (:meth:`Robot.speeds_at <icrgraph.robot.Robot.speeds_at>`).
+    centres : ndarray, shape (groups, 3)
+        The distinct centres (homogeneous, world frame).
+    fixed, moving : int, optional
+        A role already given.
+
+    Returns
+    -------
+    tuple of (int or None, int or None)
+        The fixed and the moving group (None where there is none).
+
+    Examples
+    --------
+    >>> import icrgraph
+    >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+    >>> a = analyze(robot)
+    >>> centre_roles(robot, a.speeds, a.centres) == (a.fixed_group, a.moving_group)
+    True
     """
     groups = range(robot.groups)
     still = speeds <= 1e-6 * robot.mechanism.size
@@ -445,6 +470,11 @@ def _default_groups(robot: Robot, speeds: Array, fixed: int | None,
         moving = max(candidates, key=lambda g: speeds[g]) if candidates else None
     if moving is None and not given:
         fixed = None   # no d without a moving centre: no roles either
+    others = [g for g in groups if g != moving]
+    if fixed is None and moving is not None and others:
+        # Nothing stays put: measure from the nearest other centre.
+        fixed = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
+            *(centres[g, :2] - centres[moving, :2])), nan=np.inf)))
     return fixed, moving
 
 
@@ -499,13 +529,8 @@ def analyze(robot: Robot | Mechanism, *, state: State | None = None,
             f"the fixed and the moving centre are the same centre (the sub-mechanisms without "
             f"{named[0]} and without {named[1]} share it): name two different centres, or "
             "leave one out")
-    fixed_group, moving_group = _default_groups(robot, speeds, fixed_group, moving_group)
-    others = [g for g in range(robot.groups) if g != moving_group]
-    if fixed_group is None and moving_group is not None and others:
-        # Nothing stays put: measure from the nearest other centre.
-        centres = evaluation.centres
-        fixed_group = min(others, key=lambda g: float(np.nan_to_num(np.hypot(
-            *(centres[g, :2] - centres[moving_group, :2])), nan=np.inf)))
+    fixed_group, moving_group = centre_roles(robot, speeds, evaluation.centres, fixed_group,
+                                             moving_group)
     return Analysis(robot, state, evaluation, speeds, fixed_group, moving_group,
                     robot.jacobian_at(points, axes, length=jacobian_length),
                     tuple(positions.out_of_range(state)))

@@ -217,22 +217,44 @@ def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: fl
                    here: Array) -> Array:
     """Return the redundant parameter that puts the moving centre at S + λ d.
 
-    d is the gap the robot has at this pose with the redundancy ``held``; ``here`` if there is none.
+    d is the gap R - S the robot has at this pose with the redundancy ``held``, its centres'
+    roles chosen there as :func:`~icrgraph.analysis.analyze` chooses them; ``here`` if there
+    is none. The step is the compiled one (``compiled_lambda_step``) where its kernel is
+    loaded, whose Newton iteration not settling means no root near; else Newton's method in
+    Python (:func:`~icrgraph.analysis.lambda_step`).
     """
-    from icrgraph.analysis._analysis import analyze
+    from icrgraph.analysis._analysis import centre_roles
     from icrgraph.analysis._avoidance import lambda_step
+    from icrgraph.backend._launch import choose
 
     fixed_state = local_step(robot, state, held, pose)
     if fixed_state is None:
         return here
+    positions = robot.positions
+    points, axes = positions.points(fixed_state), positions.axes(fixed_state)
     try:
-        reference = analyze(robot, state=fixed_state)
-        if reference.d is None:
-            return here
-        moved = lambda_step(robot, lam, state=state, d=np.asarray(reference.d))
+        centres = robot.frame.canonical_world(robot.centres_local(points[None], axes[None]))[0]
+        fixed, moving = centre_roles(robot, robot.speeds_at(fixed_state, points, axes), centres)
     except (IcrGraphError, np.linalg.LinAlgError):
         return here
-    return robot.positions.values(moved, robot.redundant)
+    if fixed is None or moving is None:
+        return here
+    d = centres[moving, :2] - centres[fixed, :2]
+    if not (np.isfinite(d).all() and float(d @ d) > 0):
+        return here
+    kernel = robot.lambda_kernel
+    compiled = kernel is not None and choose("auto", 1, kernel) == "numba"
+    try:
+        moved = robot.motion.compiled_lambda_step(lam, state, d, fixed, moving)
+        if moved is None and compiled:   # the compiled Newton did not settle: no root near
+            return here
+        if moved is None:
+            model = robot.singularity
+            first = [model.submechanisms[model.groups[g][0]].removed for g in (fixed, moving)]
+            moved = lambda_step(robot, lam, state=state, d=d, fixed=first[0], move=first[1])
+    except (IcrGraphError, np.linalg.LinAlgError):
+        return here
+    return positions.values(moved, robot.redundant)
 
 
 def _gradient(robot: Robot, state: State, name: str, h: Array) -> Array:

@@ -255,6 +255,10 @@ def plan_path(robot: Robot, path: PlatformPath, *, method: str = "dp", clearance
     # A plan is a long computation of small batches: the compiled kernels, where they pay
     robot.prepare(len(path) * (360 if grid is None else int(np.prod(grid)))
                   if method in GLOBAL else len(path))
+    if method == "lambda":   # a Newton iteration of about ten evaluations a sample
+        from icrgraph.backend._launch import prepare
+
+        prepare([robot.lambda_kernel], 10 * len(path))
     first = place_start(robot, path, start)
     request = Request(robot=robot, path=path, measure=measure, clearance=float(clearance),
                       rate=rates, inverse_clearance=inverse_clearance)
