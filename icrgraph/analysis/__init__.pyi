@@ -27,9 +27,9 @@ from ._plan_files import write_plans as write_plans
 from ._planning import PLANNERS as PLANNERS
 from ._planning import compare as compare
 from ._planning import plan_path as plan_path
-from ._plans import JACOBIAN as JACOBIAN
 from ._plans import MAX_GRID_NODES as MAX_GRID_NODES
 from ._plans import Plan as Plan
+from ._scores import JACOBIAN as JACOBIAN
 from ._sweep import SweepSpec as SweepSpec
 from ._sweep import run_sweep as run_sweep
 from ._transmission import IOSingularity as IOSingularity

@@ -16,9 +16,9 @@ from icrgraph.analysis._planning import Progress, check_inverse, place_start
 from icrgraph.analysis._plans import (
     MAX_CONFIGURATIONS,
     Plan,
-    scores_of,
     unwrap,
 )
+from icrgraph.analysis._scores import scores_of
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError
 from icrgraph.kinematics._state import State
 from icrgraph.measures import DEFAULT_MEASURE

@@ -75,13 +75,11 @@ from icrgraph.analysis._insert import insert_samples
 from icrgraph.analysis._margins import margin_reach
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import (
-    JACOBIAN,
     MAX_CONFIGURATIONS,
     Plan,
     Request,
-    scores_and_legs,
-    scores_of,
 )
+from icrgraph.analysis._scores import JACOBIAN, scores_and_legs, scores_of
 from icrgraph.errors import IcrGraphError, NoPlanError, NoRedundancyError, UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._state import State
@@ -328,43 +326,14 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
         raise IcrGraphError(f"{K} samples × {n} grid nodes is more than "
                             f"{MAX_CONFIGURATIONS:,} configurations: use fewer samples or a "
                             "coarser grid")
+    z, platform = _solve_samples(robot, grid, first, path, method, progress)
     unknowns = first.z.shape[0]
-    z = np.full((K, n, unknowns), np.nan)
-    platform = np.zeros((K, n, 3))
-    states = solve_grid(robot, grid, first, None, None)
-    for k in range(K):
-        if k:
-            states = solve_grid(robot, grid, first, path.poses[k], states)
-        if not np.isfinite(states.z).any():
-            pose = path.poses[k]
-            raise UnreachableError(
-                f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
-                f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the "
-                f"redundancy on the grid assembles there ({grid.describe()})")
-        z[k], platform[k] = states.z, states.platform
-        if progress is not None and (k % 25 == 0 or k == K - 1):
-            progress(k + 1, K, f"{method}: configurations")
     flat = State(z.reshape(K * n, unknowns), platform.reshape(K * n, 3))
     shape = (K, *grid.shape)
     inverse = request.inverse_clearance
     values, signs, forward = (a.reshape(shape) for a in scores_and_legs(
         robot, flat, criterion, inverse, legs=legs))
-    empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
-    if empty.size:
-        k = int(empty[0])
-        pose = path.poses[k]
-        if np.isnan(values[k]).any():
-            raise NoPlanError(
-                f"no plan of {robot.mechanism.name} keeps its legs {inverse:g} from their "
-                f"inverse-kinematic singularities at sample {k} (pose {pose[0]:.6g}, "
-                f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): every value of the "
-                f"redundancy on the grid that assembles there comes nearer "
-                f"({grid.describe()}); ask for a smaller inverse clearance, or change the path")
-        raise UnreachableError(
-            f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
-            f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the redundancy on "
-            f"the grid gives a configuration there with every actuator in its range and "
-            f"{criterion} defined ({grid.describe()})")
+    _every_sample_has_a_node(robot, path, grid, values, criterion, inverse)
     windows = np.floor(rates / grid.steps[None] + 1e-9).astype(int)
     here = robot.positions.values(first, params)
     home = tuple(int(np.argmin(np.abs(wrap(a - v) if p.angular else a - v)))
@@ -450,6 +419,54 @@ def _too_little(robot: Robot, criterion: str, required: float, inverse: float | 
            f" with its legs {inverse:g} from their inverse-kinematic singularities")
         + f": the best reaches {best:.6g}{where}, at this resolution {resolution}; ask for "
         "less clearance, relax the rate limit, refine the grid, or change the path")
+
+
+def _every_sample_has_a_node(robot: Robot, path: PlatformPath, grid: Grid, values: Array,
+                             criterion: str, inverse: float | None) -> None:
+    """Raise where a sample has no grid node to use, saying why: the legs, or the workspace."""
+    K = len(path)
+    empty = np.flatnonzero(~np.isfinite(values.reshape(K, -1)).any(axis=1))
+    if not empty.size:
+        return
+    k = int(empty[0])
+    pose = path.poses[k]
+    if np.isnan(values[k]).any():
+        raise NoPlanError(
+            f"no plan of {robot.mechanism.name} keeps its legs {inverse:g} from their "
+            f"inverse-kinematic singularities at sample {k} (pose {pose[0]:.6g}, "
+            f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): every value of the "
+            f"redundancy on the grid that assembles there comes nearer "
+            f"({grid.describe()}); ask for a smaller inverse clearance, or change the path")
+    raise UnreachableError(
+        f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
+        f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the redundancy on "
+        f"the grid gives a configuration there with every actuator in its range and "
+        f"{criterion} defined ({grid.describe()})")
+
+
+def _solve_samples(robot: Robot, grid: Grid, first: State, path: PlatformPath, method: str,
+                   progress: Progress | None) -> tuple[Array, Array]:
+    """Solve every grid node at every sample by continuation from the sample before.
+
+    The unknowns ``(K, n, unknowns)`` and the held body's poses ``(K, n, 3)``.
+    """
+    K, n = len(path), len(grid.values)
+    z = np.full((K, n, first.z.shape[0]), np.nan)
+    platform = np.zeros((K, n, 3))
+    states = solve_grid(robot, grid, first, None, None)
+    for k in range(K):
+        if k:
+            states = solve_grid(robot, grid, first, path.poses[k], states)
+        if not np.isfinite(states.z).any():
+            pose = path.poses[k]
+            raise UnreachableError(
+                f"the path leaves the workspace at sample {k} (pose {pose[0]:.6g}, "
+                f"{pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg): no value of the "
+                f"redundancy on the grid assembles there ({grid.describe()})")
+        z[k], platform[k] = states.z, states.platform
+        if progress is not None and (k % 25 == 0 or k == K - 1):
+            progress(k + 1, K, f"{method}: configurations")
+    return z, platform
 
 
 def _rank(programme: Programme, values: Array, forward: Array, distance: Array,

@@ -16,6 +16,7 @@ from icrgraph.analysis._certify import Certificate, certify, nearest_leg
 from icrgraph.analysis._golden import golden_minima
 from icrgraph.analysis._margins import Margins, self_motion_margins
 from icrgraph.analysis._paths import PlatformPath
+from icrgraph.analysis._scores import plan_jacobian, scores_of
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._parameters import Parameter
@@ -23,7 +24,6 @@ from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
 __all__ = [
-    "JACOBIAN",
     "MAX_GRID_NODES",
     "Plan",
 ]
@@ -33,14 +33,11 @@ __all__ = [
 
 
 
-#: The clearance name of the jacobian method.
-JACOBIAN = "reciprocal_condition"
 #: The most redundancy grid nodes per sample (several redundant parameters).
 MAX_GRID_NODES = 4096
 #: The most configurations a plan may hold (samples × grid nodes, or poses × grid nodes):
 #: each keeps its state (a few hundred bytes), so this bounds the memory to about 1 GB.
 MAX_CONFIGURATIONS = 4_000_000
-_CHUNK = 50_000
 
 
 
@@ -790,80 +787,3 @@ class Plan:
             row["singularity_sign"] = int(self.signs[k])
             out.append(row)
         return out
-
-
-def plan_jacobian(robot: Robot, states: State) -> Any:
-    from icrgraph.kinematics._jacobian import JacobianIndices
-
-    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
-    count = len(states)
-    det, rc, vol = (np.full(count, np.nan) for _ in range(3))
-    shape: tuple[int, int] = (0, 0)
-    reference, length = "", 1.0
-    for block in np.array_split(ok, max(1, math.ceil(len(ok) / _CHUNK))):
-        if block.size == 0:
-            continue
-        found = robot.jacobian(states[block])
-        det[block] = found.determinant
-        rc[block] = found.reciprocal_condition
-        vol[block] = found.volume
-        shape, reference, length = found.shape, found.reference, found.length
-    return JacobianIndices(det, rc, vol, shape, length, reference)
-
-
-def scores_of(robot: Robot, states: State, name: str | None = None,
-              inverse: float | None = None, *, legs: bool = False) -> tuple[Array, Array]:
-    """Score every state by clearance ``name`` and sign its singularity function.
-
-    The clearance is ``-inf`` where undefined, unassembled or out of range, and NaN with ``inverse``
-    where nearer than that to a leg's singularity (none asked: all ``-inf``); the sign is 0 where
-    not assembled. The joint positions are computed once per block.
-
-    With ``legs``, the clearance is the smaller of the two kinds: the measure (the forward kind)
-    and the nearest leg's distance to its inverse singularity in the robot's unit frame (the
-    file's length over the frame's scale, the length the ICR measures are scaled by).
-    """
-    values, signs, _ = scores_and_legs(robot, states, name, inverse, legs=legs)
-    return values, signs
-
-
-def scores_and_legs(robot: Robot, states: State, name: str | None = None,
-                    inverse: float | None = None, *, legs: bool = False
-                    ) -> tuple[Array, Array, Array]:
-    """Return :func:`scores_of`, with the measure alone (the forward kind) as a third array.
-
-    Without ``legs``, the first and the third are the same.
-    """
-    positions = robot.positions
-    values = np.full(len(states), -np.inf)
-    forward = np.full(len(states), -np.inf)
-    signs = np.zeros(len(states))
-    scale = robot.jacobians.mechanism_frame[2]
-    ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
-    # small blocks: the constraint matrices of one block stay in cache
-    for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
-        if not block.size:
-            continue
-        part = states[block]
-        points, axes = positions.points(part), positions.axes(part)
-        signs[block] = np.sign(np.nan_to_num(robot.singularity_function(points, axes)))
-        if name is None:
-            continue
-        if name == JACOBIAN:
-            found = np.asarray(robot.jacobian(part).reciprocal_condition)
-        else:
-            found = robot.measure(points, axes, measures=[name]).values[name]
-        found = np.where(positions.in_range(part), found, np.nan)
-        found = np.where(np.isfinite(found), found, -np.inf)
-        nearest = (nearest_leg(robot, points, axes)
-                   if inverse is not None or legs else None)
-        if inverse is not None and nearest is not None:
-            # too near a leg's singularity: not a node to use (NaN)
-            near = ~(nearest >= inverse)
-            found = np.where(near & np.isfinite(found), np.nan, found)
-        forward[block] = found
-        if legs and nearest is not None:
-            both = np.minimum(found, nearest / scale)
-            found = np.where(np.isfinite(found) & np.isfinite(nearest), both, found)
-        values[block] = found
-    return values, signs, forward
