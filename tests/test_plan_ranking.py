@@ -161,12 +161,12 @@ def test_both_kinds_rank_by_the_smaller_and_forward_by_the_measure(paper):
 RANGE = (0.1, 12.0)
 
 
-def _ranged(tmp_path):
+def _ranged(tmp_path, low=RANGE[0]):
     text = icrgraph.bundled_path("baron2018-rpr").read_text()
     for link in ("5", "6"):
         text = text.replace(f"  {link}: {{label: leg, actuated: length}}",
                             f"  {link}: {{label: leg, actuated: length, range: "
-                            f"[{RANGE[0]}, {RANGE[1]}]}}")
+                            f"[{low}, {RANGE[1]}]}}")
     file = tmp_path / "ranged.yaml"
     file.write_text(text)
     return Robot.of(icrgraph.load(str(file)))
@@ -196,21 +196,52 @@ def test_no_plan_that_meets_leaves_an_actuators_range_at_its_written_joints(tmp_
 
 
 def test_a_sample_is_inserted_where_the_move_between_two_cannot_be_certified(tmp_path):
-    robot = _ranged(tmp_path)
-    path = PlatformPath.read(DOCS / "planning-path.yaml")
+    """Legs 5 and 6 kept 0.3 long on the docs path at 40 samples: between two samples the
+    straight move leaves that range, and a sample half-way lets it be certified. Re-checked
+    from the CSV by the robot's geometry written out by hand (tests/test_planning.py), at
+    1000 sub-steps of every move: both legs in range, det J of one sign."""
+    from test_planning import _det_by_hand, _paper_joints_by_hand
+
+    robot = _ranged(tmp_path, 0.3)
+    path = PlatformPath.from_waypoints([[8, 6, 0], [4.6, 4.6, 0], [8.6, 8.6, 35]], samples=40)
     plan = plan_path(robot, path, method="dp", clearance=0.0)
     inserted = plan.meta.get("inserted", ())
     assert inserted and len(plan) == len(path) + len(inserted)
     assert any("inserted" in note for note in plan.notes)
-    rows = plan.rows()
-    assert [r["sample"] for r in rows if r["inserted"]] == list(inserted)
+    assert plan.certificate.certified and plan.meets and plan.rate_ok
     for i in inserted:   # half-way in pose between its neighbours
         assert np.allclose(plan.path.poses[i, :2],
                            (plan.path.poses[i - 1, :2] + plan.path.poses[i + 1, :2]) / 2)
-    assert plan.rate_ok
-    # still not certified here (a leg's pins pass within 0.07 of each other between samples
-    # on every plan at this rate): flagged, not met
-    assert plan.meets == plan.certificate.certified
+    with open(write_plans([plan], tmp_path / "plan.yaml")[1], encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["sample"]) for r in rows if r["inserted"] == "1"] == list(inserted)
+    x, y, phi, p3 = (np.array([float(r[c]) for r in rows])
+                     for c in ("x", "y", "phi_deg", "redundant.P3"))
+    phi = np.radians(phi)
+    reference = (p3[0], *([float(rows[0][f"{n}.x"]), float(rows[0][f"{n}.y"])]
+                          for n in ("P4", "P5")))
+    t = np.linspace(0, 1, 1001)
+    k = np.repeat(np.arange(len(rows) - 1), len(t))
+    f = np.tile(t, len(rows) - 1)
+    turn = np.remainder(phi[k + 1] - phi[k] + math.pi, 2 * math.pi) - math.pi
+    joints = _paper_joints_by_hand(x[k] + f * (x[k + 1] - x[k]), y[k] + f * (y[k + 1] - y[k]),
+                                   phi[k] + f * turn, p3[k] + f * (p3[k + 1] - p3[k]),
+                                   reference)
+    for a, b in (("P4", "P6"), ("P5", "P7")):
+        assert np.hypot(*(joints[b] - joints[a]).T).min() >= 0.3 - 1e-9
+    det = _det_by_hand(joints)
+    assert np.all(np.sign(det) == np.sign(det[0]))
+    # without the inserted samples the moves leave the range: the insertion was needed
+    kept = np.setdiff1d(np.arange(len(rows)), inserted)
+    k2 = np.repeat(np.arange(len(kept) - 1), len(t))
+    i, j = kept[k2], kept[k2 + 1]
+    f2 = np.tile(t, len(kept) - 1)
+    turn2 = np.remainder(phi[j] - phi[i] + math.pi, 2 * math.pi) - math.pi
+    coarse = _paper_joints_by_hand(x[i] + f2 * (x[j] - x[i]), y[i] + f2 * (y[j] - y[i]),
+                                   phi[i] + f2 * turn2, p3[i] + f2 * (p3[j] - p3[i]),
+                                   reference)
+    assert min(np.hypot(*(coarse[b] - coarse[a]).T).min()
+               for a, b in (("P4", "P6"), ("P5", "P7"))) < 0.3
 
 
 def run(args):
