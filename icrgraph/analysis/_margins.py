@@ -22,7 +22,7 @@ from icrgraph.robot._robot import Robot
 __all__ = ["MARGIN_STEPS", "Margins", "margin_reach", "self_motion_margins"]
 
 #: The steps each side of a configuration at which its self-motion is followed.
-MARGIN_STEPS = 40
+MARGIN_STEPS = 20
 
 
 def margin_reach(robot: Robot) -> Array:
@@ -132,38 +132,53 @@ def self_motion_margins(robot: Robot, states: State, *, reach: Array | None = No
     s0 = np.sign(f0)
     values = positions.values(base, params)
     n = len(live)
+    # both sides of every configuration in one march: rows [0, n) go down, [n, 2n) up
+    both = State(np.concatenate([base.z, base.z]), np.concatenate([base.platform,
+                                                                   base.platform]))
+    side = np.repeat([-1.0, 1.0], n)
+    s2, f2, v2 = np.tile(s0, 2), np.tile(f0, 2), np.tile(values, (2, 1))
     for a in range(r):
-        for side, out in ((-1.0, below), (1.0, above)):
-            # march every configuration at once; each stops at its first sign change
-            current, previous = base, None
-            f_prev = f0.copy()
-            found = np.where(s0 == 0, 0.0, np.nan)
-            h = reach[a] / steps
-            for i in range(1, steps + 1):
-                open_ = np.isnan(found)
-                if not open_.any():
-                    break
-                targets = values.copy()
-                targets[:, a] += side * h * i
-                moved, assembled = positions.solve_batch(
-                    targets, start=current, max_step=h, previous=previous)
-                f = np.full(n, np.nan)
-                if assembled.any():
-                    good = np.flatnonzero(assembled)
-                    part = moved[good]
-                    f[good] = robot.singularity_function(positions.points(part),
-                                                         positions.axes(part))
-                lost = open_ & ~(assembled & np.isfinite(f))
-                found[lost] = h * (i - 1)
-                flip = open_ & ~lost & (np.sign(f) != s0)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    t = f_prev[flip] / (f_prev[flip] - f[flip])
-                found[flip] = h * (i - 1 + np.clip(np.nan_to_num(t, nan=1.0), 0.0, 1.0))
-                # the marched ones go on from their new configuration, the others stay
-                keep = np.isnan(found)
-                z = np.where(keep[:, None], moved.z, current.z)
-                platform = np.where(keep[:, None], moved.platform, current.platform)
-                previous, current = current, State(z, platform)
-                f_prev = np.where(keep, f, f_prev)
-            out[live, a] = np.where(np.isnan(found), reach[a], found)
+        found = _march(robot, both, v2, f2, s2, side, a, reach[a] / steps, steps)
+        found = np.where(np.isnan(found), reach[a], found)
+        below[live, a], above[live, a] = found[:n], found[n:]
     return Margins(below, above, reach)
+
+
+def _march(robot: Robot, start: State, values: Array, f0: Array, s0: Array, side: Array,
+           a: int, h: float, steps: int) -> Array:
+    """Follow parameter ``a`` from each of ``start`` by ``side * h`` a step, to a sign change.
+
+    The distance to each one's first (NaN where none within ``steps``; 0 where the start is
+    singular).
+    """
+    positions = robot.positions
+    n = len(start)
+    current, previous = start, None
+    f_prev = f0.copy()
+    found = np.where(s0 == 0, 0.0, np.nan)
+    for i in range(1, steps + 1):
+        open_ = np.isnan(found)
+        if not open_.any():
+            break
+        targets = values.copy()
+        targets[:, a] += side * h * i
+        moved, assembled = positions.solve_batch(targets, start=current, max_step=h,
+                                                 previous=previous)
+        f = np.full(n, np.nan)
+        if assembled.any():
+            good = np.flatnonzero(assembled)
+            part = moved[good]
+            f[good] = robot.singularity_function(positions.points(part), positions.axes(part))
+        lost = open_ & ~(assembled & np.isfinite(f))
+        found[lost] = h * (i - 1)
+        flip = open_ & ~lost & (np.sign(f) != s0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = f_prev[flip] / (f_prev[flip] - f[flip])
+        found[flip] = h * (i - 1 + np.clip(np.nan_to_num(t, nan=1.0), 0.0, 1.0))
+        # the marched ones go on from their new configuration, the others stay
+        keep = np.isnan(found)
+        z = np.where(keep[:, None], moved.z, current.z)
+        platform = np.where(keep[:, None], moved.platform, current.platform)
+        previous, current = current, State(z, platform)
+        f_prev = np.where(keep, f, f_prev)
+    return found
