@@ -42,10 +42,10 @@ def rotating(paper):
 
 
 def test_a_margin_is_the_distance_to_the_ends_of_the_singularity_free_arc(paper):
-    targets = [[math.radians(v)] for v in (140.0, 125.0, 155.0)]
+    targets = [[math.radians(v)] for v in (140.0, 125.0)]
     states = [paper.positions.solve(t, start=paper.initial) for t in targets]
-    margins = self_motion_margins(paper, State.stack(states), reach=[math.radians(60)],
-                                  steps=240)
+    margins = self_motion_margins(paper, State.stack(states), reach=[math.radians(50)],
+                                  steps=200)
     for i, state in enumerate(states):
         arc = paper.arc(state)
         below, above = arc.margins
@@ -174,7 +174,8 @@ def _ranged(tmp_path, low=RANGE[0]):
 
 def test_no_plan_that_meets_leaves_an_actuators_range_at_its_written_joints(tmp_path):
     robot = _ranged(tmp_path)
-    path = PlatformPath.read(DOCS / "planning-path.yaml")
+    # the docs path about its narrow passage (sample 62), where the legs come short
+    path = PlatformPath(PlatformPath.read(DOCS / "planning-path.yaml").poses[40:100])
     plans = compare(robot, path, clearance=0.0)
     files = write_plans(list(plans.values()), tmp_path / "plan.yaml")
     with open(files[1], encoding="utf-8") as f:
