@@ -63,7 +63,9 @@ joints:
     (["view", "fourbar", "--frames", "100000", "-o", "VIEW"], "from 2 to 5,000 frames"),
     (["sweep", "SPEC", "--workers", "-3"], "give 1 or more worker processes"),
     (["sweep", "SPEC", "--dask", "localhost"], "give the scheduler's address with its port"),
-    (["sweep", "SPEC", "--dask", "tcp://127.0.0.1:9"], "no Dask scheduler answers there"),
+    # (Dask waits its connection timeout, 10 s, before it says so: the slow tier)
+    pytest.param(["sweep", "SPEC", "--dask", "tcp://127.0.0.1:9"],
+                 "no Dask scheduler answers there", marks=pytest.mark.slow),
 ])
 def test_mistakes_get_a_message_and_status_2(args, message, tmp_path, capsys):
     (tmp_path / "folder").mkdir()
@@ -284,6 +286,7 @@ def test_the_advice_of_a_wrong_mobility_names_options_its_command_has(tmp_path, 
     assert "--lock" not in err
 
 
+@pytest.mark.slow   # a 500-link robot built and refused by five commands: 10 s
 def test_the_limit_of_icr_is_said_by_every_robot_command_before_any_search(tmp_path, capsys,
                                                                           monkeypatch):
     """A 500-link ladder: icr refuses it by its bodies; analyze, map, plan and view say the

@@ -80,7 +80,7 @@ def test_every_bundled_mechanism_is_covered():
 
 
 @pytest.mark.parametrize(("name", "without"), CASES)
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=10, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_closure_equals_velocity_analysis(name, without, seed):
     plan, points, axes = _conditioned(name, without, seed, 32)

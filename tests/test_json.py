@@ -49,7 +49,9 @@ def run(capsys, args):
     return None
 
 
-@pytest.mark.parametrize("name", icrgraph.bundled_names())
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow)
+                                  if n == "slotted-3rpr" else n      # 5 s: the slow tier
+                                  for n in icrgraph.bundled_names()])
 def test_every_json_output_is_strict(name, tmp_path, capsys):
     m = icrgraph.load(name)
     run(capsys, ["info", name, "--json"])

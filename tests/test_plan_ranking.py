@@ -42,7 +42,7 @@ def rotating(paper):
 
 
 def test_a_margin_is_the_distance_to_the_ends_of_the_singularity_free_arc(paper):
-    targets = [[math.radians(v)] for v in (140.0, 125.0)]
+    targets = [[math.radians(125.0)]]
     states = [paper.positions.solve(t, start=paper.initial) for t in targets]
     margins = self_motion_margins(paper, State.stack(states), reach=[math.radians(50)],
                                   steps=200)

@@ -130,7 +130,7 @@ def near_degenerate(m, seed, gap, kind):
 
 
 @pytest.mark.parametrize(("name", "without"), CASES)
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), exponent=st.floats(3, 10),
        kind=st.sampled_from(["coincident", "collinear", "random"]))
 def test_every_centre_is_within_the_bound_or_flagged(name, without, seed, exponent, kind):

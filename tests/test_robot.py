@@ -181,8 +181,9 @@ def test_the_robots_have_the_centres_counted_here():
     assert robot.kinematic_redundancy == 2 and len(robot.redundant) == 2
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
-def test_every_path_equals_the_oracle(name):
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow)
+                                  if n in ("5rpr", "6rpr") else n for n in sorted(ROBOTS)])
+def test_every_path_equals_the_oracle(name):   # (the largest two in the slow tier)
     m = ROBOTS[name]
     robot = Robot(m)
     result = configurations(robot, 24, seed=len(name))
