@@ -78,6 +78,30 @@ def _peak_beside_a_singularity(samples=6, n=60):
     return clearance, sign
 
 
+def test_the_compiled_programme_is_the_numpy_one(monkeypatch):
+    """On random grids of one parameter (ties, unusable states, both signs, wrapped or not):
+    the same bottleneck and the same plan, state by state, from the numba kernels and from
+    the numpy steps."""
+    rng = np.random.default_rng(3)
+    for trial in range(120):
+        K, n = int(rng.integers(2, 12)), int(rng.integers(3, 40))
+        window = rng.integers(0, 4, size=(K - 1, 1))
+        wrap = bool(trial % 2)
+        values = rng.random((K, n))
+        values[rng.random((K, n)) < 0.2] = -np.inf
+        if trial % 3 == 0:
+            values = np.round(values, 1)
+        usable = np.isfinite(values)
+        sign = np.where(usable, np.where(rng.random((K, n)) < 0.7, 1.0, -1.0), 0.0)
+        found = []
+        for backend in ("numba", "numpy"):
+            monkeypatch.setenv("ICRGRAPH_BACKEND", backend)
+            programme = Programme(GridMoves(sign, window, wrap=[wrap], cost=[0.7]), usable)
+            found.append((programme.bottleneck(values),
+                          programme.best(np.where(usable, values, 0.0), 0.3)))
+        assert found[0] == found[1], trial
+
+
 def test_a_narrow_peak_beside_a_singularity_loses_to_a_broad_region():
     clearance, sign = _peak_beside_a_singularity()
     usable = np.ones(clearance.shape, dtype=bool)

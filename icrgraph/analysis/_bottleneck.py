@@ -24,6 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from icrgraph._types import Array
+from icrgraph.backend._launch import GRID_BEST, GRID_BOTTLENECK, Kernel, choose
 
 __all__ = ["GridMoves", "Programme", "TableMoves", "bottleneck_path", "robust_clearance",
            "sign_distance"]
@@ -307,6 +308,13 @@ class Programme:
         """Return the largest smallest value along a plan of usable states (``-inf``: none)."""
         v = np.asarray(values, dtype=np.float64).reshape(self.usable.shape)
         v = np.where(self.usable & ~np.isnan(v), v, -np.inf)
+        compiled = _compiled(self.moves, GRID_BOTTLENECK)
+        if compiled is not None:
+            moves, kernel = compiled
+            return float(kernel.call(np.ascontiguousarray(v),
+                                     np.ascontiguousarray(moves.sign.reshape(v.shape)),
+                                     np.ascontiguousarray(moves.window[:, 0]),
+                                     bool(moves.wrap[0])))
         score = v[0]
         for k in range(self.moves.samples - 1):
             score = np.minimum(v[k + 1], self.moves.carry(k, score))
@@ -327,12 +335,24 @@ class Programme:
     def best(self, gain: Array, weight: float) -> list[int]:
         """Return the usable plan that maximises its total gain less ``weight`` × its travel."""
         gain = np.asarray(gain, dtype=np.float64).reshape(self.usable.shape)
-        score = np.where(self.usable[0], gain[0], -np.inf)
-        backs = []
-        for k in range(self.moves.samples - 1):
-            best, back = self.moves.cheapest(k, score, weight)
-            score = np.where(self.usable[k + 1], gain[k + 1] + best, -np.inf)
-            backs.append(back)
+        compiled = _compiled(self.moves, GRID_BEST)
+        backs: list[Array] | Array
+        if compiled is not None:
+            moves, kernel = compiled
+            score = np.empty(self.usable.shape[1])
+            backs = np.full((max(self.moves.samples - 1, 0), self.usable.shape[1]), -1,
+                            dtype=np.int64)
+            kernel.call(np.ascontiguousarray(gain), np.ascontiguousarray(self.usable),
+                        np.ascontiguousarray(moves.sign.reshape(gain.shape)),
+                        np.ascontiguousarray(moves.window[:, 0]), bool(moves.wrap[0]),
+                        float(weight), float(moves.cost[0]), backs, score)
+        else:
+            score = np.where(self.usable[0], gain[0], -np.inf)
+            backs = []
+            for k in range(self.moves.samples - 1):
+                best, back = self.moves.cheapest(k, score, weight)
+                score = np.where(self.usable[k + 1], gain[k + 1] + best, -np.inf)
+                backs.append(back)
         if not np.isfinite(score).any():
             return []
         picks = [int(np.argmax(score))]
@@ -340,6 +360,15 @@ class Programme:
             picks.append(int(back[picks[-1]]))
         picks.reverse()
         return picks
+
+
+def _compiled(moves: Moves, kernel: Kernel) -> tuple[GridMoves, Kernel] | None:
+    """Return the moves and the kernel where a grid of one parameter takes the compiled path."""
+    if not isinstance(moves, GridMoves) or len(moves.shape) != 1:
+        return None
+    if choose("auto", moves.samples * moves.size, kernel) != "numba":
+        return None
+    return moves, kernel
 
 
 def bottleneck_path(clearance: npt.ArrayLike, sign: npt.ArrayLike, window: npt.ArrayLike, *,

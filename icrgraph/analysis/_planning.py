@@ -633,9 +633,13 @@ def _refine_tube(robot: Robot, chosen: State, grid: Grid, rates: Array, criterio
         gap = cand[k + 1][:, None, :] - cand[k][None, :, :]
         return np.where(angular, wrap(gap), gap)
 
+    tables: dict[int, Array] = {}   # each step's table, made once for every criterion
+
     def allowed(k: int) -> Array:
-        inside = (np.abs(gaps(k)) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
-        return inside & (signs[k + 1][:, None] == signs[k][None, :])
+        if k not in tables:
+            inside = (np.abs(gaps(k)) <= rates[k][None, None, :] * (1 + 1e-12)).all(axis=-1)
+            tables[k] = inside & (signs[k + 1][:, None] == signs[k][None, :])
+        return tables[k]
 
     def travel(k: int) -> Array:
         return np.asarray((np.abs(gaps(k)) / scale).sum(axis=-1), dtype=np.float64)

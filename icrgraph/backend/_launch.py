@@ -30,6 +30,8 @@ __all__ = [
     "CHECK",
     "DETERMINANT",
     "DIRECT",
+    "GRID_BEST",
+    "GRID_BOTTLENECK",
     "LAMBDA",
     "NEWTON",
     "POINTS",
@@ -252,8 +254,13 @@ CENTRES = Kernel("centres")
 #: placed and the centres' program (:func:`program_arguments`) run on each iterate of a secant
 #: method, in one call.
 LAMBDA = Kernel("lambda_step", batched=False)
+#: The global planners' programme on a grid of one redundant parameter: the bottleneck of a
+#: grid of values, and the plan of the largest total gain less the travel's price (see
+#: :class:`~icrgraph.analysis._bottleneck.GridMoves`).
+GRID_BOTTLENECK = Kernel("grid_bottleneck", batched=False)
+GRID_BEST = Kernel("grid_best", batched=False)
 #: Every kernel, in the order ``icrgraph cache --warm`` compiles them.
-ALL = (CENTRES, NEWTON, POINTS, CHECK, DIRECT, DETERMINANT, LAMBDA)
+ALL = (CENTRES, NEWTON, POINTS, CHECK, DIRECT, DETERMINANT, LAMBDA, GRID_BOTTLENECK, GRID_BEST)
 
 
 def prepare(kernels: Sequence[Any], work: int) -> None:
