@@ -23,7 +23,6 @@ from icrgraph.analysis._margins import self_motion_margins
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plan_files import write_plans
 from icrgraph.analysis._planning import _rank, compare, plan_path
-from icrgraph.cli import main
 from icrgraph.kinematics import State
 from icrgraph.robot._robot import Robot
 
@@ -269,17 +268,9 @@ def test_a_sample_is_inserted_where_the_move_between_two_cannot_be_certified(tmp
                for a, b in (("P4", "P6"), ("P5", "P7"))) < 0.3
 
 
-def run(args):
-    import contextlib
-    import io
-
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(args)
-    return code, out.getvalue(), err.getvalue()
-
-
 def test_cli_margin_and_kinds(tmp_path):
+    from test_planning import run
+
     path = tmp_path / "p.yaml"
     path.write_text("waypoints: [[8, 6, 0], [8.4, 6.2, 5]]\nsamples: 6\n")
     code, out, err = run(["plan", "baron2018-rpr", str(path), "--margin", "-1"])

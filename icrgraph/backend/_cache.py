@@ -361,7 +361,8 @@ def _check_compiled(folder: Path, name: str) -> None:
 def _kernels_text() -> str:
     """Return the text of the shared kernel module: the kernels and the registry's measures.
 
-    :mod:`icrgraph.backend._kernels` as it is, the registry's scalar measures
+    :mod:`icrgraph.backend._kernels` and :mod:`icrgraph.backend._plan_kernels` as they are,
+    the registry's scalar measures
     (:attr:`~icrgraph.measures.Measure.scalar`, inlined where called: as calls they cost four
     times what the centres do) and ``measure_all``, which calls them in the registry's order.
     """
@@ -373,8 +374,10 @@ def _kernels_text() -> str:
     measures = list(REGISTRY.values())
     helpers: list[Callable[..., Any]] = list(
         dict.fromkeys([*SCALAR_HELPERS, *(m.scalar for m in measures)]))
-    # read, not imported: importing it would import numba, which a small batch never does
-    source = files("icrgraph.backend").joinpath("_kernels.py").read_text(encoding="utf-8")
+    # read, not imported: importing it would import numba, which a small batch never does;
+    # the planners' kernels are a file of their own, compiled in the same module
+    source = "\n\n".join(files("icrgraph.backend").joinpath(name).read_text(encoding="utf-8")
+                         .rstrip() for name in ("_kernels.py", "_plan_kernels.py"))
     parts = [source.rstrip(), "",
              "# -- appended by icrgraph.backend: the registry's scalar measures --",
              f"AT_INFINITY = {AT_INFINITY!r}", f"SAME_DIRECTION = {SAME_DIRECTION!r}",
