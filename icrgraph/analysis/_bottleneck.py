@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Literal, Protocol
 
 import numpy as np
@@ -261,18 +261,17 @@ class TableMoves:
         The samples, and the candidates at each.
     """
 
-    def __init__(self, allowed: object, cost: object, samples: int, size: int) -> None:
+    def __init__(self, allowed: Callable[[int], Array], cost: Callable[[int], Array],
+                 samples: int, size: int) -> None:
         self.allowed, self.travel = allowed, cost
         self.samples, self.size = samples, size
 
     def carry(self, k: int, score: Array) -> Array:
-        table = np.where(self.allowed(k), score[None, :], -np.inf)  # type: ignore[operator]
+        table = np.where(self.allowed(k), score[None, :], -np.inf)
         return np.asarray(table.max(axis=1), dtype=np.float64)
 
     def cheapest(self, k: int, score: Array, weight: float = 1.0) -> tuple[Array, Array]:
-        cost = self.travel(k)  # type: ignore[operator]
-        table = np.where(self.allowed(k), score[None, :] - weight * cost,  # type: ignore[operator]
-                         -np.inf)
+        table = np.where(self.allowed(k), score[None, :] - weight * self.travel(k), -np.inf)
         back = table.argmax(axis=1)
         return table[np.arange(self.size), back], back
 

@@ -34,6 +34,10 @@ COMPARISON: tuple[tuple[str, str, list[list[float]], float, bool], ...] = (
 )
 
 
+def _figure(value: Any) -> str:
+    return "—" if value is None or not math.isfinite(value) else f"{value:.3g}"
+
+
 def planner_comparison(quick: bool) -> tuple[list[Row], str]:
     """Plan every comparison path by every method; return its rows and a Markdown table.
 
@@ -78,21 +82,18 @@ def planner_comparison(quick: bool) -> tuple[list[Row], str]:
             margin = summary["smallest_margin"]
             margins.setdefault((name, label), {})[method] = margin
             travel = sum(summary["redundancy_travel"].values())
-
-            def figure(v: Any) -> str:
-                return "—" if v is None or not math.isfinite(v) else f"{v:.3g}"
-
+            degrees = "°" if summary["margin_unit"] == "deg" else ""
             lines.append(
                 f"| {name} | {label} ({clearance:g}) | {method} | "
-                f"{figure(summary['smallest_reciprocal_condition'])} | "
-                f"{figure(float(np.nanmin(np.abs(values['distance']))))} | "
-                f"{figure(summary['smallest_clearance'])} | "
-                f"{figure(summary['smallest_inverse_distance'])} | "
-                f"{'≥ ' if margin >= 10 - 1e-9 else ''}{figure(margin)}° | "
+                f"{_figure(summary['smallest_reciprocal_condition'])} | "
+                f"{_figure(float(np.nanmin(np.abs(values['distance']))))} | "
+                f"{_figure(summary['smallest_clearance'])} | "
+                f"{_figure(summary['smallest_inverse_distance'])} | "
+                f"{'≥ ' if summary['margin_beyond_reach'] else ''}{_figure(margin)}{degrees} | "
                 f"{'yes' if plan.certificate.certified else 'no'}"
                 f"{f' ({plan.crossed} crossed)' if plan.crossed else ''}"
                 f"{f' (stops at sample {plan.failed})' if plan.failed is not None else ''} | "
-                f"{travel:.0f}° | {cpu:.2g} s |")
+                f"{travel:.0f}{degrees} | {cpu:.2g} s |")
     for (name, label), by in margins.items():
         if "dp" in by and "jacobian" in by:
             rows.append((f"margin of dp against jacobian, {name} {label}",

@@ -242,13 +242,12 @@ def _lambda_target(robot: Robot, state: State, held: Array, pose: Array, lam: fl
     d = centres[moving, :2] - centres[fixed, :2]
     if not (np.isfinite(d).all() and float(d @ d) > 0):
         return here
-    kernel = robot.lambda_kernel
-    compiled = kernel is not None and choose("auto", 1, kernel) == "numba"
     try:
         moved = robot.motion.compiled_lambda_step(lam, state, d, fixed, moving)
-        if moved is None and compiled:   # the compiled Newton did not settle: no root near
-            return here
         if moved is None:
+            kernel = robot.lambda_kernel
+            if kernel is not None and choose("auto", 1, kernel) == "numba":
+                return here   # the compiled Newton did not settle: no root near
             model = robot.singularity
             first = [model.submechanisms[model.groups[g][0]].removed for g in (fixed, moving)]
             moved = lambda_step(robot, lam, state=state, d=d, fixed=first[0], move=first[1])

@@ -21,7 +21,6 @@ import numpy as np
 from icrgraph._types import Array
 from icrgraph.analysis._paths import PlatformPath
 from icrgraph.analysis._plans import Plan
-from icrgraph.geometry import wrap
 from icrgraph.kinematics._state import State
 
 __all__ = ["ROUNDS", "insert_samples"]
@@ -50,7 +49,6 @@ def insert_samples(plan: Plan, score: Callable[[State], tuple[Array, Array]]) ->
         with the samples inserted (its path, states, rates and notes; ``meta["inserted"]``
         lists the samples inserted, by their index in the new plan).
     """
-    inserted: list[int] = list(plan.meta.get("inserted", ()))
     for _ in range(ROUNDS):
         certificate = plan.certificate
         if certificate.certified:
@@ -60,7 +58,7 @@ def insert_samples(plan: Plan, score: Callable[[State], tuple[Array, Array]]) ->
         middles = {k: m for k in bad if (m := _middle(plan, k, score)) is not None}
         if not middles:
             break
-        plan, inserted = _with(plan, middles, inserted)
+        plan = _with(plan, middles)
     return plan
 
 
@@ -79,10 +77,7 @@ def _middle(plan: Plan, k: int, score: Callable[[State], tuple[Array, Array]]
     axes = [np.linspace(lo, hi, count) if hi > lo else np.array([lo])
             for lo, hi in zip(low, high, strict=True)]
     targets = np.array(list(itertools.product(*axes)), dtype=np.float64)
-    poses = plan.path.poses
-    pose = poses[k].copy()
-    pose[:2] = (poses[k, :2] + poses[k + 1, :2]) / 2
-    pose[2] = poses[k, 2] + wrap(poses[k + 1, 2] - poses[k, 2]) / 2
+    pose = plan.poses_along(np.array([k]), np.array([0.5]))[0]
     start = plan.states[np.full(len(targets), k)]
     found, ok = robot.positions.solve_batch(targets, poses=np.repeat(pose[None], len(targets), 0),
                                             start=start, max_step=math.radians(1))
@@ -98,11 +93,11 @@ def _middle(plan: Plan, k: int, score: Callable[[State], tuple[Array, Array]]
     return found[[best]]
 
 
-def _with(plan: Plan, middles: dict[int, State], inserted: list[int]) -> tuple[Plan, list[int]]:
-    """Return ``plan`` with ``middles`` inserted after their samples, and the inserted indices."""
+def _with(plan: Plan, middles: dict[int, State]) -> Plan:
+    """Return ``plan`` with ``middles`` inserted after their samples (``meta["inserted"]``)."""
     poses, times = plan.path.poses, plan.path.times
     z, platform, new_poses, new_times, rates, marks = [], [], [], [], [], []
-    old = set(inserted)
+    old = set(plan.meta.get("inserted", ()))
     for k in range(len(plan)):
         z.append(plan.states.z[k])
         platform.append(plan.states.platform[k])
@@ -114,12 +109,9 @@ def _with(plan: Plan, middles: dict[int, State], inserted: list[int]) -> tuple[P
             break
         if k in middles:
             middle = middles[k]
-            pose = poses[k].copy()
-            pose[:2] = (poses[k, :2] + poses[k + 1, :2]) / 2
-            pose[2] = poses[k, 2] + wrap(poses[k + 1, 2] - poses[k, 2]) / 2
             z.append(middle.z[0])
             platform.append(middle.platform[0])
-            new_poses.append(pose)
+            new_poses.append(plan.poses_along(np.array([k]), np.array([0.5]))[0])
             marks.append(True)
             if times is not None:
                 new_times.append((times[k] + times[k + 1]) / 2)
@@ -134,5 +126,4 @@ def _with(plan: Plan, middles: dict[int, State], inserted: list[int]) -> tuple[P
             + ", ".join(str(i) for i in now[:12]) + (", ..." if len(now) > 12 else ""))
     notes = (*(n for n in plan.notes if "sample(s) inserted" not in n), note)
     return replace(plan, path=path, states=State(np.array(z), np.array(platform)),
-                   rate=np.array(rates), notes=notes,
-                   meta={**plan.meta, "inserted": tuple(now)}), now
+                   rate=np.array(rates), notes=notes, meta={**plan.meta, "inserted": tuple(now)})

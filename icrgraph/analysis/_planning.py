@@ -383,8 +383,7 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
         chosen, better = _refine_tube(robot, chosen, grid, rates, criterion, refine,
                                       start_node is not None, begin == "arc" and
                                       sign_at(robot, first), inverse, required, legs,
-                                      margins, distance[np.arange(K), ...].reshape(K, -1)[
-                                          np.arange(K), index])
+                                      margins, distance.reshape(K, -1)[np.arange(K), index])
         if better:
             notes.append(f"refined in a tube of ±1 grid step at "
                          f"{2 * _levels(refine, len(params)) + 1} values per parameter, "
@@ -404,14 +403,15 @@ def _plan_dp(first: State, rates: Array, method: str, counts: Any, refine: int,
 
 
 def _too_little(robot: Robot, criterion: str, required: float, inverse: float | None,
-                best: float, worst: tuple[int, float] | None, resolution: str,
+                best: float, worst: tuple[int, float], resolution: str,
                 path: PlatformPath) -> None:
-    """Raise the error of a plan whose clearance stays below the one asked."""
-    where = ""
-    if worst is not None:
-        pose = path.poses[worst[0]]
-        where = (f" (the grid's {worst[1]:.6g}), lowest at sample {worst[0]} (pose "
-                 f"{pose[0]:.6g}, {pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg)")
+    """Raise the error of a plan whose clearance stays below the one asked.
+
+    ``worst``: the sample where it is lowest, and the grid's best smallest value.
+    """
+    pose = path.poses[worst[0]]
+    where = (f" (the grid's {worst[1]:.6g}), lowest at sample {worst[0]} (pose "
+             f"{pose[0]:.6g}, {pose[1]:.6g}, {math.degrees(pose[2]):.6g} deg)")
     raise NoPlanError(
         f"no plan of {robot.mechanism.name} keeps the clearance ({criterion}) at or above "
         f"{required:g} along the path"

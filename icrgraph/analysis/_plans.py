@@ -16,7 +16,7 @@ from icrgraph.analysis._certify import Certificate, certify, nearest_leg
 from icrgraph.analysis._golden import golden_minima
 from icrgraph.analysis._margins import Margins, self_motion_margins
 from icrgraph.analysis._paths import PlatformPath
-from icrgraph.analysis._scores import plan_jacobian, scores_of
+from icrgraph.analysis._scores import both_kinds, plan_jacobian, scores_of
 from icrgraph.errors import UnreachableError
 from icrgraph.geometry import wrap
 from icrgraph.kinematics._parameters import Parameter
@@ -212,10 +212,7 @@ class Plan:
         inverse singularity (:attr:`inverse`) over the scale of the robot's unit frame; the
         clearance alone where no leg has a geometric distance.
         """
-        scale = self.robot.jacobians.mechanism_frame[2]
-        legs = self.inverse / scale
-        return np.asarray(np.where(np.isfinite(legs), np.fmin(self.values, legs), self.values),
-                          dtype=np.float64)
+        return both_kinds(self.robot, self.values, self.inverse)
 
     @memo
     def margins(self) -> Margins:
@@ -377,6 +374,39 @@ class Plan:
 
         return State(along(ends.z, z, ends.z), along(ends.platform, platform, ends.platform))
 
+    def poses_along(self, k: Indices, t: Array) -> Array:
+        """Return the platform poses at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
+
+        The straight move of the position, and of the orientation by the shorter turn.
+
+        Parameters
+        ----------
+        k : ndarray of int, shape (K,)
+            The samples the moves start from.
+        t : ndarray, shape (K,)
+            How far along each, from 0 to 1.
+
+        Returns
+        -------
+        ndarray, shape (K, 3)
+            The poses (x, y, φ in radians).
+
+        Examples
+        --------
+        >>> import icrgraph, numpy as np
+        >>> from icrgraph.analysis import PlatformPath, plan_path
+        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
+        >>> pose = robot.positions.platform_pose(robot.initial)
+        >>> plan = plan_path(robot, PlatformPath(pose + [[0, 0, 0], [0.1, 0, 0]]), method="fixed")
+        >>> plan.poses_along(np.array([0]), np.array([0.5])).round(3).tolist()
+        [[8.05, 6.0, 0.0]]
+        """
+        poses = self.path.poses
+        moved = poses[k].copy()
+        moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
+        moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
+        return np.asarray(moved, dtype=np.float64)
+
     def along_states(self, k: Indices, t: Array, start: State) -> State:
         """Return the states at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
 
@@ -408,12 +438,10 @@ class Plan:
         >>> robot.positions.platform_pose(half[0]).round(3).tolist()
         [8.05, 6.0, 0.0]
         """
-        redundant, poses = self.redundant, self.path.poses
+        redundant = self.redundant
         targets = redundant[k] + t[:, None] * (redundant[k + 1] - redundant[k])
-        moved = poses[k].copy()
-        moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
-        moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
-        found, good = self.robot.positions.solve_batch(targets, poses=moved, start=start)
+        found, good = self.robot.positions.solve_batch(targets, poses=self.poses_along(k, t),
+                                                       start=start)
         return State(np.where(good[:, None], found.z, np.nan), found.platform)
 
     def _along(self, k: Indices, t: Array, start: State) -> tuple[Array, Array, State]:
@@ -688,6 +716,9 @@ class Plan:
             "smallest_margin": margin,
             "margin_at_sample": margin_at,
             "margin_unit": margin_unit,
+            # no singularity within the reach at any sample: the margin is at least the reach
+            "margin_beyond_reach": bool(self.margins.smallest.size
+                                        and self.margins.smallest.min() >= 1 - 1e-12),
             "margin_reach": [math.degrees(float(v)) if p.angular else float(v)
                              for v, p in zip(self.margins.reach, self.robot.redundant,
                                              strict=True)],

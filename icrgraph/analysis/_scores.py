@@ -17,7 +17,7 @@ from icrgraph.analysis._certify import nearest_leg
 from icrgraph.kinematics._state import State
 from icrgraph.robot._robot import Robot
 
-__all__ = ["JACOBIAN", "plan_jacobian", "scores_and_legs", "scores_of"]
+__all__ = ["JACOBIAN", "both_kinds", "plan_jacobian", "scores_and_legs", "scores_of"]
 
 #: The clearance name of the jacobian method.
 JACOBIAN = "reciprocal_condition"
@@ -70,7 +70,6 @@ def scores_and_legs(robot: Robot, states: State, name: str | None = None,
     values = np.full(len(states), -np.inf)
     forward = np.full(len(states), -np.inf)
     signs = np.zeros(len(states))
-    scale = robot.jacobians.mechanism_frame[2]
     ok = np.flatnonzero(np.isfinite(states.z).all(axis=1))
     # small blocks: the constraint matrices of one block stay in cache
     for block in np.array_split(ok, max(1, math.ceil(len(ok) / 8192))):
@@ -94,8 +93,18 @@ def scores_and_legs(robot: Robot, states: State, name: str | None = None,
             near = ~(nearest >= inverse)
             found = np.where(near & np.isfinite(found), np.nan, found)
         forward[block] = found
-        if legs and nearest is not None:
-            both = np.minimum(found, nearest / scale)
-            found = np.where(np.isfinite(found) & np.isfinite(nearest), both, found)
-        values[block] = found
+        values[block] = found if nearest is None or not legs else both_kinds(robot, found,
+                                                                              nearest)
     return values, signs, forward
+
+
+def both_kinds(robot: Robot, forward: Array, nearest: Array) -> Array:
+    """Return the smaller of the forward kind and the nearest leg's distance, in the unit frame.
+
+    ``forward`` (a measure, in the robot's unit frame) where it or the leg's distance (the
+    file's length, divided by the frame's scale) is not finite: a state that cannot be used
+    stays so, and a robot without a geometric leg keeps its measure.
+    """
+    legs = nearest / robot.jacobians.mechanism_frame[2]
+    return np.asarray(np.where(np.isfinite(forward) & np.isfinite(legs),
+                               np.minimum(forward, legs), forward), dtype=np.float64)

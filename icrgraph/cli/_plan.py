@@ -96,21 +96,30 @@ def _plans_asked(args: argparse.Namespace, robot: Any, between: bool, show: Any)
     else:
         path = PlatformPath.read(args.path)
         methods = list(PLANNERS) if args.method == "all" else [args.method]
-        if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
-            raise IcrGraphError(f"--rate {args.rate:g}: the rate limit is a positive number "
-                                "(degrees for angles, the file's length unit for lengths)")
-        rate = None if args.rate is None else [
-            math.radians(args.rate) if p.angular else args.rate for p in robot.redundant]
-        if args.margin is not None and not (math.isfinite(args.margin) and args.margin >= 0):
-            raise IcrGraphError(f"--margin {args.margin:g}: the margin is a number of 0 or more "
-                                "(degrees for angles, the file's length unit for lengths)")
-        margin = None if args.margin is None else [
-            math.radians(args.margin) if p.angular else args.margin for p in robot.redundant]
+        rate = _per_parameter(robot, args.rate, "--rate", "the rate limit is a positive number",
+                              zero=False)
+        margin = _per_parameter(robot, args.margin, "--margin",
+                                "the margin is a number of 0 or more", zero=True)
         return list(compare(robot, path, methods=methods, clearance=args.clearance,
                              measure=args.measure, rate=rate, per_second=args.per_second,
                              grid=args.grid, lam=args.lam, begin=args.begin,
                              inverse_clearance=args.inverse_clearance, margin=margin,
                              kinds=args.kinds, progress=show).values())
+
+
+def _per_parameter(robot: Any, value: float | None, option: str, rule: str, *,
+                   zero: bool) -> list[float] | None:
+    """Return an option's value for each redundant parameter, radians for an angle.
+
+    Given in degrees for angles and the file's length unit for lengths; refused, saying
+    ``rule``, where it is not finite or not above 0 (``zero``: 0 allowed).
+    """
+    if value is None:
+        return None
+    if not (math.isfinite(value) and (value >= 0 if zero else value > 0)):
+        raise IcrGraphError(f"{option} {value:g}: {rule} (degrees for angles, the file's "
+                            "length unit for lengths)")
+    return [math.radians(value) if p.angular else value for p in robot.redundant]
 
 
 def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
@@ -136,13 +145,14 @@ def _refuse_unmet(chosen: Any, args: argparse.Namespace) -> None:
             "--clearance or a larger --rate")
 
 
-def _margin_text(summary: dict[str, Any], unit: str) -> str:
+def _margin_text(summary: dict[str, Any]) -> str:
     """Return the plan's smallest margin as shown: at least the reach where none lies in it."""
     value = summary["smallest_margin"]
     if summary["failed_at_sample"] is not None or value is None:
         return ""
-    reach = 1.0 if summary["margin_unit"] == "fraction of reach" else min(summary["margin_reach"])
-    return (">= " if value >= reach * (1 - 1e-12) else "") + num(value) + unit
+    unit = {"deg": " deg", "length": "", "fraction of reach": " of reach"}[
+        summary["margin_unit"]]
+    return (">= " if summary["margin_beyond_reach"] else "") + num(value) + unit
 
 
 def _plan_figure(plans: list[Any], robot: Any) -> Any:
@@ -178,12 +188,10 @@ def _print_plans(m: Any, plans: list[Any], chosen: Any, args: argparse.Namespace
         summary = plan.summary()
         rcond = summary["smallest_reciprocal_condition"]
         smallest = plan.failure or num(summary["smallest_clearance"])   # never "0" for a stop
-        unit = {"deg": " deg", "length": "", "fraction of reach": " of reach"}[
-            summary["margin_unit"]]
         rows.append((plan.method, smallest, "" if plan.failure else str(summary["at_sample"]),
                      num(rcond, "undefined"),
                      num(summary["smallest_inverse_distance"], "undefined"),
-                     _margin_text(summary, unit),
+                     _margin_text(summary),
                      str(plan.crossed), "yes" if plan.certificate.certified else "no",
                      "yes" if plan.meets else "no"))
     print("\n".join(table(rows)))
