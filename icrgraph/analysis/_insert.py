@@ -77,7 +77,7 @@ def _middle(plan: Plan, k: int, score: Callable[[State], tuple[Array, Array]]
     axes = [np.linspace(lo, hi, count) if hi > lo else np.array([lo])
             for lo, hi in zip(low, high, strict=True)]
     targets = np.array(list(itertools.product(*axes)), dtype=np.float64)
-    pose = plan.poses_along(np.array([k]), np.array([0.5]))[0]
+    pose = plan.path.along([k], [0.5])[0]
     start = plan.states[np.full(len(targets), k)]
     found, ok = robot.positions.solve_batch(targets, poses=np.repeat(pose[None], len(targets), 0),
                                             start=start, max_step=math.radians(1))
@@ -111,7 +111,7 @@ def _with(plan: Plan, middles: dict[int, State]) -> Plan:
             middle = middles[k]
             z.append(middle.z[0])
             platform.append(middle.platform[0])
-            new_poses.append(plan.poses_along(np.array([k]), np.array([0.5]))[0])
+            new_poses.append(plan.path.along([k], [0.5])[0])
             marks.append(True)
             if times is not None:
                 new_times.append((times[k] + times[k + 1]) / 2)

@@ -49,6 +49,7 @@ import numpy.typing as npt
 
 from icrgraph._types import Array
 from icrgraph.errors import ArgumentError, PathFileError, Problem, UnitsWarning
+from icrgraph.geometry import wrap
 
 __all__ = ["MAX_SAMPLES", "PlatformPath"]
 
@@ -345,6 +346,36 @@ class PlatformPath:
         return cls(out, np.array(times) if timed else None, name)
 
     # -- exporters -----------------------------------------------------------------------
+    def along(self, k: npt.ArrayLike, t: npt.ArrayLike) -> Array:
+        """Return the poses at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
+
+        The straight move of the position, and of the orientation by the shorter turn.
+
+        Parameters
+        ----------
+        k : array_like of int, shape (K,)
+            The samples the moves start from.
+        t : array_like, shape (K,)
+            How far along each, from 0 to 1.
+
+        Returns
+        -------
+        ndarray, shape (K, 3)
+            The poses (x, y, φ in radians).
+
+        Examples
+        --------
+        >>> path = PlatformPath([[8, 6, 0], [8.1, 6, 0.2]])
+        >>> path.along([0], [0.5]).round(3).tolist()
+        [[8.05, 6.0, 0.1]]
+        """
+        k, t = np.asarray(k, dtype=int), np.asarray(t, dtype=np.float64)
+        poses = self.poses
+        moved = poses[k].copy()
+        moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
+        moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
+        return np.asarray(moved, dtype=np.float64)
+
     def to_dict(self) -> dict[str, Any]:
         """Plain data, angles in degrees (what :meth:`from_yaml` reads back).
 

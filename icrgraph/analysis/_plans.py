@@ -374,39 +374,6 @@ class Plan:
 
         return State(along(ends.z, z, ends.z), along(ends.platform, platform, ends.platform))
 
-    def poses_along(self, k: Indices, t: Array) -> Array:
-        """Return the platform poses at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
-
-        The straight move of the position, and of the orientation by the shorter turn.
-
-        Parameters
-        ----------
-        k : ndarray of int, shape (K,)
-            The samples the moves start from.
-        t : ndarray, shape (K,)
-            How far along each, from 0 to 1.
-
-        Returns
-        -------
-        ndarray, shape (K, 3)
-            The poses (x, y, φ in radians).
-
-        Examples
-        --------
-        >>> import icrgraph, numpy as np
-        >>> from icrgraph.analysis import PlatformPath, plan_path
-        >>> robot = icrgraph.Robot.of(icrgraph.load("baron2018-rpr"))
-        >>> pose = robot.positions.platform_pose(robot.initial)
-        >>> plan = plan_path(robot, PlatformPath(pose + [[0, 0, 0], [0.1, 0, 0]]), method="fixed")
-        >>> plan.poses_along(np.array([0]), np.array([0.5])).round(3).tolist()
-        [[8.05, 6.0, 0.0]]
-        """
-        poses = self.path.poses
-        moved = poses[k].copy()
-        moved[:, :2] += t[:, None] * (poses[k + 1, :2] - poses[k, :2])
-        moved[:, 2] += t * wrap(poses[k + 1, 2] - poses[k, 2])
-        return np.asarray(moved, dtype=np.float64)
-
     def along_states(self, k: Indices, t: Array, start: State) -> State:
         """Return the states at fraction ``t`` of the moves from samples ``k`` to ``k + 1``.
 
@@ -440,7 +407,7 @@ class Plan:
         """
         redundant = self.redundant
         targets = redundant[k] + t[:, None] * (redundant[k + 1] - redundant[k])
-        found, good = self.robot.positions.solve_batch(targets, poses=self.poses_along(k, t),
+        found, good = self.robot.positions.solve_batch(targets, poses=self.path.along(k, t),
                                                        start=start)
         return State(np.where(good[:, None], found.z, np.nan), found.platform)
 
